@@ -72,13 +72,13 @@ def test_render_writes_files(tmp_path, capsys):
     out = tmp_path / "out"
     assert main(["scene", "render", str(p), "--out", str(out)]) == 0
     printed = capsys.readouterr().out
-    for name in ("rgb.png", "depth.npy", "depth.png", "camera.json"):
+    for name in ("rgb.png", "depth.npy", "depth_preview.png", "camera.json"):
         assert (out / name).is_file() and str(out / name) in printed
     rgb = np.asarray(Image.open(out / "rgb.png"))
     depth = np.load(out / "depth.npy")
     cam = json.loads((out / "camera.json").read_text())
     assert rgb.shape == (240, 320, 3) and depth.shape == (240, 320) and depth.dtype == np.float32
-    assert np.asarray(Image.open(out / "depth.png")).shape == (240, 320, 3)
+    assert np.asarray(Image.open(out / "depth_preview.png")).shape == (240, 320, 3)
     assert (cam["width"], cam["height"]) == (320, 240)
     K, T = np.array(cam["K"]), np.array(cam["T_world_cam"])
     # The block's top centre projects into the image near where the red block is drawn.

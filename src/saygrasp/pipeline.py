@@ -24,7 +24,7 @@ from saygrasp.errors import SaygraspError
 
 log = logging.getLogger(__name__)
 
-Status = Literal["success", "failed", "ambiguous", "rejected", "error"]
+Status = Literal["success", "failed", "ambiguous", "rejected", "error", "planned"]
 Stage = Literal["speech", "language", "perception", "grasp", "motion", "execution", "done"]
 
 
@@ -38,11 +38,13 @@ class PipelineConfig:
     grasp_strategy: Literal["full", "wsgs_box"] = "full"
     speak_questions: bool = True  # ask back in speech when the command came as speech
     planning_time_s: float = 4.0  # over all grasp candidates
+    execute: bool = True  # False = a dry run: stop with status "planned" once the plan exists
 
 
 @dataclass
 class PipelineResult:
-    """What happened. ``status`` is "success" only after a verified grasp (or place)."""
+    """What happened. ``status`` is "success" only after a verified grasp (or place);
+    "planned" is a dry run's end (``PipelineConfig.execute = False``)."""
 
     status: Status
     stage: Stage
@@ -286,6 +288,9 @@ class Pipeline:
                             return stop("failed", "motion", "; ".join(failures + [err2.problem]))
             result.plan = plan
         result.place_plan = place_plan
+
+        if not self.config.execute:
+            return stop("planned", "execution", "dry run: a collision-free plan is ready; nothing was sent to the arm")
 
         # Execution: the only step that moves the arm.
         from saygrasp.robot.execution import execute_pick, execute_place

@@ -25,14 +25,20 @@ def register(subparsers: argparse._SubParsersAction) -> None:
     demo.add_argument("--text", action="store_true", help="use the command as text instead of the bundled recording")
     demo.set_defaults(func=_cmd_demo)
 
-    run = subparsers.add_parser("run", help="run one command on a scene file")
-    run.add_argument("--scene", type=Path, required=True, help="scene YAML (see docs/scene_format.md)")
+    run = subparsers.add_parser("run", help="run one command on a scene file (simulated) or a recorded RGB-D frame")
+    where = run.add_mutually_exclusive_group(required=True)
+    where.add_argument("--scene", type=Path, help="scene YAML, simulated (see docs/scene_format.md)")
+    where.add_argument("--frame", type=Path,
+                       help="frame folder from a real camera: rgb.png, depth.npy or depth.png, camera.json "
+                            "(docs/frame_format.md); a dry run unless --host is given")
     source = run.add_mutually_exclusive_group(required=True)
     source.add_argument("--say", help="the command as text")
     source.add_argument("--audio", type=Path, help="the command as a WAV/FLAC/OGG recording")
     source.add_argument("--mic", action="store_true", help="record the command from the microphone")
     run.add_argument("--robot", choices=("panda", "ur5e"), help="override the scene's robot")
     run.add_argument("--camera", help="camera name (default: the scene's first camera)")
+    run.add_argument("--host", help="with --frame: the real arm's address (panda-python / ur-rtde); "
+                                    "without it nothing moves and the commands go to commands.json")
     run.add_argument("--out", type=Path, default=Path("out/run"), help="report folder (default out/run)")
     run.add_argument("--library", type=Path, action="append", default=[], help="extra object folder(s)")
     run.add_argument("--model", help="Whisper model folder or name (default: the packaged base model)")
@@ -72,6 +78,10 @@ def _cmd_run(args: argparse.Namespace) -> int:
         audio = record_microphone(args.out.parent / f".{args.out.name}.mic.wav")
     if audio is not None and not Path(audio).exists():
         raise SaygraspError(f"audio file {audio} does not exist", "give the path of a WAV, FLAC or OGG recording")
+    if args.frame is not None:
+        return _run_frame(args, audio)
+    if args.host:
+        raise SaygraspError("--host only works with --frame", "drop --host, or give a recorded frame with --frame")
     result = run_episode(args.scene, out_dir=args.out, say=args.say, audio=audio, robot=args.robot,
                          camera=args.camera, extra_libraries=args.library, whisper_model=args.model,
                          grasp_strategy=args.strategy, seed=args.seed)
@@ -79,6 +89,21 @@ def _cmd_run(args: argparse.Namespace) -> int:
     if result.question:
         print(f"question: {result.question}")
     print(f"result: {args.out / 'result.json'}")
+    return 0 if result.ok else 1
+
+
+def _run_frame(args: argparse.Namespace, audio: Path | None) -> int:
+    from saygrasp.frame_run import run_frame
+
+    result = run_frame(args.frame, args.out, say=args.say, audio=audio, robot=args.robot, host=args.host,
+                       extra_libraries=args.library, whisper_model=args.model, grasp_strategy=args.strategy)
+    print(f"{result.status} at {result.stage}: {result.reason}")
+    if result.question:
+        print(f"question: {result.question}")
+    print(f"result: {args.out / 'result.json'}")
+    if result.status == "planned":
+        print(f"commands a robot would receive: {args.out / 'commands.json'}")
+        return 0  # a dry run asks for a plan; it has one
     return 0 if result.ok else 1
 
 

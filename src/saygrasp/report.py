@@ -38,6 +38,46 @@ def save_gif(path: Path, frames: Sequence[NDArray[np.uint8]], fps: float = 8.0, 
     return atomic_write_bytes(path, buf.getvalue())
 
 
+def summarise(result: Any, score: Any = None) -> dict[str, Any]:
+    """The JSON-able ``result.json`` of a ``PipelineResult``; ``score`` (simulation only) adds the ground-truth comparison."""
+    perception = result.perception
+    out: dict[str, Any] = {
+        "status": result.status,
+        "stage": result.stage,
+        "reason": result.reason,
+        "question": result.question or None,
+        "transcript": getattr(result.transcript, "text", None),
+        "transcript_language": getattr(result.transcript, "language", None),
+        "command": result.command.to_dict() if result.command is not None else None,
+        "timings": dict(result.timings),
+    }
+    if perception is not None:
+        out["target"] = {
+            "object": perception.target_object,
+            "score": perception.target_score,
+            "runner_up_score": perception.runner_up_score,
+            "ambiguous": perception.ambiguous,
+            "proposals": len(perception.proposals),
+            "scores": [v.__dict__ for v in perception.verdicts] if perception.verdicts else None,
+        }
+        if perception.pose is not None:
+            pose = perception.pose
+            out["pose"] = {"object": pose.object_name, "T_world_obj": pose.T_world_obj, "fitness": pose.fitness,
+                           "rmse": pose.rmse, "box_center": pose.box.center, "box_half_extents": pose.box.half_extents}
+    if result.place_outcome is not None:
+        out["place_outcome"] = {k: v for k, v in vars(result.place_outcome).items()}
+    if result.plan is not None:
+        g = result.plan.grasp
+        out["grasp"] = {"kind": g.kind, "score": g.score, "T_world_tcp": g.T_world_tcp, "opening": g.opening,
+                        "object_width": g.object_width, "candidate_index": result.plan.grasp_index,
+                        "planning_time": result.plan.planning_time}
+    if result.outcome is not None:
+        out["outcome"] = {k: v for k, v in vars(result.outcome).items()}
+    if score is not None:
+        out["ground_truth"] = vars(score)
+    return out
+
+
 def _timings_rows(timings: dict[str, float]) -> list[tuple[str, str]]:
     rows = [(name, f"{seconds * 1000:.0f} ms") for name, seconds in timings.items()]
     rows.append(("total", f"{sum(timings.values()):.2f} s"))

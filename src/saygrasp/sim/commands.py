@@ -3,7 +3,6 @@
 from __future__ import annotations
 
 import argparse
-import json
 import sys
 from pathlib import Path
 
@@ -25,7 +24,7 @@ def register(subparsers: argparse._SubParsersAction) -> None:
     check.set_defaults(func=_check)
     lst = sub.add_parser("list", help="list the built-in scenes (usable by name instead of a file)")
     lst.set_defaults(func=_list)
-    render = sub.add_parser("render", help="build a scene and write rgb.png, depth.npy, depth.png, camera.json")
+    render = sub.add_parser("render", help="build a scene and write a frame folder: rgb.png, depth.npy, depth_preview.png, camera.json")
     render.add_argument("file", type=Path, help="scene file, or a built-in scene name (saygrasp scene list)")
     render.add_argument("--out", type=Path, required=True, help="output folder")
     render.add_argument("--camera", default=None, help="camera name (default: the scene's first)")
@@ -84,32 +83,8 @@ def depth_to_png(depth: NDArray[np.floating]) -> NDArray[np.uint8]:
     return out
 
 
-def write_frame(frame, out: Path, camera_name: str, fovy_deg: float) -> list[Path]:
-    """rgb.png, depth.npy, depth.png, camera.json of one RGB-D frame."""
-    from PIL import Image
-
-    from saygrasp.core.io import atomic_write_bytes
-
-    out.mkdir(parents=True, exist_ok=True)
-    paths = [out / "rgb.png", out / "depth.npy", out / "depth.png", out / "camera.json"]
-    Image.fromarray(frame.rgb).save(paths[0])
-    np.save(paths[1], frame.depth)
-    Image.fromarray(depth_to_png(frame.depth)).save(paths[2])
-    info = {
-        "camera": camera_name,
-        "convention": "opencv (x right, y down, z forward); T_world_cam maps camera points to the world (z up)",
-        "width": frame.intrinsics.width,
-        "height": frame.intrinsics.height,
-        "fovy_deg": fovy_deg,
-        "K": frame.K.tolist(),
-        "T_world_cam": np.asarray(frame.T_world_cam).tolist(),
-        "depth": "metres along the optical axis, NaN where nothing was hit (depth.npy, float32)",
-    }
-    atomic_write_bytes(paths[3], json.dumps(info, indent=2).encode())
-    return paths
-
-
 def _render(args: argparse.Namespace) -> int:
+    from saygrasp.core.frame_io import write_frame
     from saygrasp.sim.scene import load_scene
     from saygrasp.sim.world import World
 
@@ -118,7 +93,11 @@ def _render(args: argparse.Namespace) -> int:
     cam = scene.camera(args.camera)
     with World.from_scene(scene, library, seed=args.seed) as world:
         frame = world.render_rgbd(cam.name)
-        paths = write_frame(frame, args.out, cam.name, cam.fovy_deg)
+        robot = scene.robot
+        paths = write_frame(frame, args.out, cam.name, cam.fovy_deg, depth_preview=depth_to_png(frame.depth),
+                            robot=robot.name if robot is not None else None,
+                            joints=world.arm_qpos() if robot is not None else None,
+                            T_world_base=robot.T_world_base if robot is not None else None)
         print(f"{len(world.instances)} objects: {', '.join(world.instance_names)}")
         if world.layout is not None:
             from saygrasp.sim import ground_truth  # the sim's own CLI may report what it built

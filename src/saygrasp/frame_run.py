@@ -1,0 +1,129 @@
+"""``saygrasp run --frame DIR``: one command on a recorded RGB-D frame, for a real arm or a dry run.
+
+The frame comes from disk (``core/frame_io.py``), not from a simulator, so this is
+the path a user's own camera takes. Without ``host`` nothing moves: the pipeline
+stops once a collision-free plan exists (status "planned"), and the commands a
+robot would receive are replayed through ``DryRunDriver`` into ``commands.json``.
+With ``host`` the plan goes to the real Panda (panda-python) or UR5e (ur-rtde).
+"""
+
+from __future__ import annotations
+
+import json
+import logging
+from pathlib import Path
+from typing import Any, Sequence
+
+import numpy as np
+
+from saygrasp.core.frame_io import FrameInfo, read_frame
+from saygrasp.core.io import atomic_directory, atomic_write_text, to_jsonable
+from saygrasp.errors import SaygraspError
+from saygrasp.pipeline import Pipeline, PipelineConfig, PipelineResult
+
+log = logging.getLogger(__name__)
+
+# How far (rad, any joint) the arm may be from where the frame says it was: the
+# self-filter masks the arm where the frame shows it, and the plan starts there.
+JOINT_TOLERANCE_RAD = 0.02
+
+
+def _robot_model(name: str, T_world_base: np.ndarray) -> Any:
+    import mujoco
+
+    from saygrasp.robot.models import ROBOT_NAMES, add_robot
+
+    if name not in ROBOT_NAMES:
+        raise SaygraspError(f"unknown robot {name!r}", f"use one of {', '.join(ROBOT_NAMES)}")
+    return add_robot(mujoco.MjSpec(), name, T_world_base=T_world_base)
+
+
+def _connect(robot: str, host: str) -> Any:
+    if robot == "panda":
+        from saygrasp.robot.drivers.panda import PandaDriver
+
+        return PandaDriver(host)
+    from saygrasp.robot.drivers.ur5e import UR5eDriver
+
+    return UR5eDriver(host)
+
+
+def _start_joints(model: Any, info: FrameInfo, driver: Any | None) -> np.ndarray:
+    expected = info.joints
+    if expected is not None and len(expected) != model.n_arm:
+        raise SaygraspError(f"camera.json has {len(expected)} joints but the {model.name} has {model.n_arm}",
+                            "record the arm's joint angles in order, in radians, or drop 'joints'")
+    if driver is None:
+        return model.home_qpos.copy() if expected is None else np.asarray(expected, dtype=float)
+    q = driver.joint_positions()
+    if expected is not None and np.max(np.abs(q - expected)) > JOINT_TOLERANCE_RAD:
+        raise SaygraspError(
+            f"the arm has moved {np.degrees(np.max(np.abs(q - expected))):.1f} deg since the frame was taken",
+            "take a new frame with the arm where it is now (and its joints in camera.json)")
+    return q
+
+
+def run_frame(
+    folder: str | Path,
+    out_dir: Path,
+    say: str | None = None,
+    audio: str | Path | None = None,
+    robot: str | None = None,
+    host: str | None = None,
+    extra_libraries: Sequence[Path] = (),
+    whisper_model: str | None = None,
+    grasp_strategy: str = "full",
+) -> PipelineResult:
+    """Run one command on the frame in ``folder``; write ``result.json``, pictures and (dry run) ``commands.json``."""
+    from saygrasp.grasp.draw import draw_grasp
+    from saygrasp.objects.library import ObjectLibrary
+    from saygrasp.perception.annotate import annotate
+    from saygrasp.report import summarise, write_report
+    from saygrasp.robot.driver import DryRunDriver
+
+    frame, info = read_frame(folder)
+    robot = robot or info.robot
+    if robot is None:
+        raise SaygraspError(f"{Path(folder) / 'camera.json'} names no robot", "pass --robot panda or --robot ur5e")
+    model = _robot_model(robot, info.T_world_base)
+    library = ObjectLibrary.from_folders(*extra_libraries) if extra_libraries else ObjectLibrary.builtin()
+    real = _connect(robot, host) if host else None
+    q0 = _start_joints(model, info, real)
+    config = PipelineConfig(whisper_model=whisper_model, grasp_strategy=grasp_strategy,  # type: ignore[arg-type]
+                            execute=real is not None)
+    pipeline = Pipeline(library, model, config, T_world_base=info.T_world_base)
+    dry = DryRunDriver(q0, max_opening=model.gripper.max_opening, opening=model.gripper.max_opening)
+    question_path = Path(out_dir).parent / f".{Path(out_dir).name}.question.wav"
+    result = pipeline.run(frame, real or dry, text=say, audio=audio, question_audio_path=question_path)
+
+    commands = None
+    if result.status == "planned":
+        commands = _replay(dry, result, model)
+    images = {"camera": frame.rgb}
+    if result.perception is not None:
+        images["annotated"] = annotate(frame, result.perception)
+        if result.plan is not None:
+            images["annotated"] = draw_grasp(images["annotated"], frame, result.plan.grasp, model.gripper)
+    summary = summarise(result)
+    summary["frame"] = str(folder)
+    summary["robot"] = robot
+    summary["driver"] = "dry-run" if real is None else f"{robot} at {host}"
+    with atomic_directory(out_dir) as tmp:
+        if result.question_audio is not None and Path(result.question_audio).exists():
+            Path(result.question_audio).replace(tmp / "question.wav")
+        if commands is not None:
+            atomic_write_text(tmp / "commands.json", json.dumps(to_jsonable(commands), indent=2) + "\n")
+        write_report(tmp, summary, images, title=f"saygrasp run ({summary['driver']})")
+    return result
+
+
+def _replay(dry: Any, result: PipelineResult, model: Any) -> list[dict]:
+    """What the robot would receive, step by step: the same execution code, through the logging driver."""
+    from saygrasp.robot.execution import execute_pick, execute_place
+
+    # The fingers would stop on the object at the width the grasp expects.
+    dry.closes_to = float(result.plan.grasp.object_width)
+    execute_pick(dry, result.plan)
+    if result.place_plan is not None:
+        execute_place(dry, result.place_plan)
+    return [{"command": name, **details} for name, details in dry.commands]

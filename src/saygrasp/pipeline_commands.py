@@ -53,6 +53,8 @@ def register(subparsers: argparse._SubParsersAction) -> None:
     bench.add_argument("--rounds", type=int, help="clutter suites: rounds (100 for the full protocol)")
     bench.add_argument("--limit", type=int, help="run only the first N episodes")
     bench.add_argument("--out", type=Path, default=Path("out/bench"), help="report folder")
+    bench.add_argument("--depth-noise", choices=("none", "d435", "azure_kinect"),
+                       help="give every episode's camera a real camera's depth errors (default: the suite's)")
     bench.set_defaults(func=_cmd_bench)
 
 
@@ -111,7 +113,7 @@ def _cmd_bench(args: argparse.Namespace) -> int:
     from saygrasp.eval.bench import run_suite
 
     report = run_suite(args.suite, robot=args.robot, workers=args.workers, rounds=args.rounds,
-                       limit=args.limit, out_dir=args.out)
+                       limit=args.limit, out_dir=args.out, depth_noise=args.depth_noise)
     print(report.markdown)
     print(f"report: {args.out / 'report.md'}")
     return 0

@@ -181,7 +181,7 @@ def run_clutter_round(suite_fields: dict[str, Any], robot: str, round_index: int
     record: dict[str, Any] = {"round": round_index, "seed": seed, "objects": len(names), "turns": []}
     start = time.perf_counter()
     try:
-        scene = Scene.model_validate(_scene(robot, objects, {"layout": suite.layout, "seed": seed}))
+        scene = Scene.model_validate(_scene(robot, objects, {"layout": suite.layout, "seed": seed}, suite.depth_noise))
         world = World.from_scene(scene, worker.library, seed=seed)
     except Exception as err:
         record.update(error=f"{type(err).__name__}: {err}", attempts=0, successes=0, removed=0)
@@ -332,7 +332,8 @@ def _fmt(value: float | None) -> str:
 
 
 def render_markdown(report: BenchReport, suite: Suite) -> str:
-    lines = [f"## {suite.name} ({report.robot})", "", suite.description.strip(), "",
+    noise = f", depth noise {suite.depth_noise}" if suite.depth_noise else ""
+    lines = [f"## {suite.name} ({report.robot}{noise})", "", suite.description.strip(), "",
              "| metric | saygrasp | paper |", "| --- | --- | --- |"]
     for name, ours, anchor in report.metrics:
         lines.append(f"| {name} | {_fmt(ours)} | {_fmt(anchor)} |")
@@ -377,8 +378,11 @@ def run_suite(
     rounds: int | None = None,
     limit: int | None = None,
     out_dir: Path | None = None,
+    depth_noise: str | None = None,
 ) -> BenchReport:
     suite, path = load_suite(suite_name_or_path)
+    if depth_noise is not None:
+        suite = suite.model_copy(update={"depth_noise": None if depth_noise == "none" else depth_noise})
     robot = robot or suite.robot
     if suite.protocol == "clutter":
         n = rounds or suite.rounds

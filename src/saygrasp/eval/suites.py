@@ -82,6 +82,8 @@ class Suite(_Strict):
     objects_per_round: int = 5
     max_consecutive_failures: int = 2
     object_pool: list[str] = Field(default_factory=list)
+    # every episode's camera: a real camera's depth errors (sim/depth_noise.py), None = exact depth
+    depth_noise: Literal["d435", "azure_kinect"] | None = None
 
 
 def builtin_suite_path(name: str) -> Path:
@@ -140,8 +142,8 @@ def _camera() -> dict:
             "width": 640, "height": 480}
 
 
-def _scene(robot: str, objects: list[dict], placement: dict | None) -> dict:
-    scene = {"robot": {"name": robot}, "cameras": [_camera()], "objects": objects}
+def _scene(robot: str, objects: list[dict], placement: dict | None, depth_noise: str | None = None) -> dict:
+    scene = {"robot": {"name": robot}, "cameras": [{**_camera(), "depth_noise": depth_noise}], "objects": objects}
     if placement is not None:
         scene["placement"] = placement
     return scene
@@ -170,7 +172,7 @@ def wsgs_table_episodes(suite: Suite, robot: str) -> list[EpisodeSpec]:
                 command = f"pick up the {target.colour} {_words(target.name)}"
                 occluder_command = None
             episodes.append(EpisodeSpec(
-                id=f"{target.name}@{pi}", scene=_scene(robot, objects, placement), command=command,
+                id=f"{target.name}@{pi}", scene=_scene(robot, objects, placement, suite.depth_noise), command=command,
                 expected="target", tags={"occluded": occluded, "position": pi, "target": target.name},
                 occluder_command=occluder_command,
             ))
@@ -196,7 +198,7 @@ def seed2_episodes(suite: Suite, robot: str, snrs: list[float | None] | None = N
         colours = library.get(names[0]).colours or ("grey",)  # a colour the object really comes in
         target_colour = str(colours[int(rng.integers(len(colours)))])
         objects = [{"name": names[0], "instance": "target", "colour": target_colour}] + [{"name": m} for m in names[1:]]
-        scene = _scene(robot, objects, {"layout": "packed", "seed": int(rng.integers(1 << 30))})
+        scene = _scene(robot, objects, {"layout": "packed", "seed": int(rng.integers(1 << 30))}, suite.depth_noise)
         verb = ["pick up the", "grab the", "give me the", "please pick up the"][k % 4]
         text = f"{verb} {target_colour} {_words(names[0])}"
         voice = suite.speech.voices[k % len(suite.speech.voices)]

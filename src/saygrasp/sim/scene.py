@@ -108,6 +108,8 @@ class CameraSpec(_Strict):
     fovy_deg: float = Field(default=45.0, gt=5.0, lt=170.0)
     width: int = Field(default=640, ge=16, le=4096)
     height: int = Field(default=480, ge=16, le=4096)
+    # A real camera's depth errors (sim/depth_noise.py); None = MuJoCo's exact depth.
+    depth_noise: Literal["d435", "azure_kinect"] | None = None
 
     _q = field_validator("quat_wxyz")(_check_quat)
 

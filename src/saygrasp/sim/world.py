@@ -168,6 +168,7 @@ class World:
         self.robot = robot
         self.layout = layout  # what the placement rule reported (e.g. OccludedLayout), or None
         self._renderers: dict[tuple[int, int], SimRenderer] = {}
+        self.noise_rng = np.random.default_rng(0)  # for cameras with depth_noise; reseeded by from_scene
         self.instances: dict[str, Instance] = {}
         for p in placements:
             bid = mujoco.mj_name2id(self.model, mujoco.mjtObj.mjOBJ_BODY, p.instance)
@@ -199,6 +200,7 @@ class World:
         robot_name = robot or (scene.robot.name if scene.robot is not None else None)
         spec, robot_model = build_spec(scene, placements, robot_name if with_robot else None)
         world = cls(spec, scene, library, placements, robot_model, layout)
+        world.noise_rng = np.random.default_rng(seed)
         if settle_s > 0:
             world.settle(settle_s)
         if layout is not None:
@@ -308,12 +310,17 @@ class World:
         return self._prepared(camera).render()
 
     def render_depth(self, camera: str | None = None) -> NDArray[np.float32]:
-        """Metres along the optical axis; NaN where no surface is within the far clip."""
+        """Metres along the optical axis; NaN where no surface is within the far clip. Exact (no depth_noise)."""
         return self._prepared(camera).render_depth()
 
     def render_rgbd(self, camera: str | None = None) -> RGBDFrame:
         """One RGB-D frame in the OpenCV convention, as a real camera would deliver it."""
         rgb, depth = self._prepared(camera).render_rgbd()
+        noise = self._camera(camera).depth_noise
+        if noise is not None:
+            from saygrasp.sim.depth_noise import PRESETS
+
+            depth = PRESETS[noise].apply(depth, self.noise_rng)
         return RGBDFrame(rgb=rgb, depth=depth, intrinsics=self.intrinsics(camera), T_world_cam=self.T_world_cam(camera))
 
     def close(self) -> None:

@@ -75,10 +75,8 @@ def run_frame(
     grasp_strategy: str = "full",
 ) -> PipelineResult:
     """Run one command on the frame in ``folder``; write ``result.json``, pictures and (dry run) ``commands.json``."""
-    from saygrasp.grasp.draw import draw_grasp
     from saygrasp.objects.library import ObjectLibrary
-    from saygrasp.perception.annotate import annotate
-    from saygrasp.report import summarise, write_report
+    from saygrasp.report import result_images, summarise, write_report
     from saygrasp.robot.driver import DryRunDriver
 
     frame, info = read_frame(folder)
@@ -99,11 +97,7 @@ def run_frame(
     commands = None
     if result.status == "planned":
         commands = _replay(dry, result, model)
-    images = {"camera": frame.rgb}
-    if result.perception is not None:
-        images["annotated"] = annotate(frame, result.perception)
-        if result.plan is not None:
-            images["annotated"] = draw_grasp(images["annotated"], frame, result.plan.grasp, model.gripper)
+    images = result_images(frame, result, model.gripper)
     summary = summarise(result)
     summary["frame"] = str(folder)
     summary["robot"] = robot

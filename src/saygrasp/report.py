@@ -78,6 +78,19 @@ def summarise(result: Any, score: Any = None) -> dict[str, Any]:
     return out
 
 
+def result_images(frame: Any, result: Any, gripper: Any) -> dict[str, NDArray[np.uint8]]:
+    """The camera image, and (once perception ran) the annotated one with the chosen grasp drawn in."""
+    images = {"camera": frame.rgb}
+    if result.perception is not None:
+        from saygrasp.grasp.draw import draw_grasp
+        from saygrasp.perception.annotate import annotate
+
+        images["annotated"] = annotate(frame, result.perception)
+        if result.plan is not None:
+            images["annotated"] = draw_grasp(images["annotated"], frame, result.plan.grasp, gripper)
+    return images
+
+
 def _timings_rows(timings: dict[str, float]) -> list[tuple[str, str]]:
     rows = [(name, f"{seconds * 1000:.0f} ms") for name, seconds in timings.items()]
     rows.append(("total", f"{sum(timings.values()):.2f} s"))

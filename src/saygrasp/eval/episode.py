@@ -16,7 +16,7 @@ import numpy as np
 
 from saygrasp.core.io import atomic_directory
 from saygrasp.pipeline import Pipeline, PipelineConfig, PipelineResult
-from saygrasp.report import summarise
+from saygrasp.report import result_images, summarise
 
 log = logging.getLogger(__name__)
 
@@ -204,7 +204,6 @@ def run_episode(
     with ``.score`` (an ``EpisodeScore``) attached.
     """
     from saygrasp.objects.library import ObjectLibrary
-    from saygrasp.perception.annotate import annotate
     from saygrasp.robot.drivers.sim import SimDriver
     from saygrasp.sim.world import World
     from saygrasp.sim import ground_truth as gt
@@ -239,13 +238,7 @@ def run_episode(
         score = score_episode(world, result, snapshot, expected_instance)
         result.score = score  # type: ignore[attr-defined]
         if out_dir is not None:
-            images = {"camera": frame.rgb}
-            if result.perception is not None:
-                images["annotated"] = annotate(frame, result.perception)
-                if result.plan is not None:
-                    from saygrasp.grasp.draw import draw_grasp
-
-                    images["annotated"] = draw_grasp(images["annotated"], frame, result.plan.grasp, world.robot.gripper)
+            images = result_images(frame, result, world.robot.gripper)
             if recorder is not None and result.outcome is not None:
                 recorder.frames.append(world.render_rgb(cam))
             with atomic_directory(out_dir) as tmp:

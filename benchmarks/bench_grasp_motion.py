@@ -138,7 +138,8 @@ class ContactWatch:
 
 
 def run_trial(world: World, library: ObjectLibrary, target: str, strategy: str, setting: str, scene_name: str,
-              seed: int, frames_every: float = 0.0) -> tuple[Trial, list[np.ndarray]]:
+              seed: int, frames_every: float = 0.0, kinds: set[str] | None = None) -> tuple[Trial, list[np.ndarray]]:
+    """One pick; ``kinds`` (e.g. {"rim"}) keeps only grasps of those kinds (tests of one family)."""
     from saygrasp.grasp import plan_grasps
 
     robot = world.robot
@@ -166,7 +167,8 @@ def run_trial(world: World, library: ObjectLibrary, target: str, strategy: str, 
                                                 target_mesh=mesh, T_world_target=T_obj,
                                                 T_world_base=robot.T_world_base,
                                                 target_parts=parts)
-        plan = plan_pick(robot, pscene, gplan.candidates, world.arm_qpos())
+        candidates = [g for g in gplan.candidates if kinds is None or g.kind in kinds]
+        plan = plan_pick(robot, pscene, candidates, world.arm_qpos())
     except SaygraspError as err:
         trial.plan_ms = (time.perf_counter() - t0) * 1000
         trial.plan_cpu_ms = (time.process_time() - c0) * 1000

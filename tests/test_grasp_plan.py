@@ -125,10 +125,9 @@ def test_all_returned_candidates_pass_the_verifier_ur5e_gripper(library):
     bad = []
     for key, res in results.items():
         if isinstance(res, GraspError):
-            # Known gap: a mug lying on its side, rim facing sideways, handle flat; the 2F-85's
-            # wider palm finds no pinch on it (the Panda hand does).
-            if key != ("mug", "lying_x"):
-                bad.append(f"{key}: {res.problem}")
+            # (A mug lying on its side, rim facing sideways, used to be a known gap here: the
+            # 2F-85's wider palm found no pinch on it. The rim family pinches its wall at the mouth.)
+            bad.append(f"{key}: {res.problem}")
             continue
         plan, mesh, T = res
         for i, g in enumerate(plan.candidates[:8]):

@@ -7,7 +7,8 @@ Strategies (so each addition's gain can be measured):
   ``GraspPlan.box_check`` says what the collision and contact checks think of it.
 * ``"candidates"``: the box grasp plus the box-derived families (``candidates.py``),
   each checked against the observed scene, the table and the object itself.
-* ``"full"`` (default): also antipodal point pairs on the posed mesh (``antipodal.py``).
+* ``"full"`` (default): also antipodal point pairs on the posed mesh (``antipodal.py``) and
+  pinches of thin walls at their edge: rims, handles (``rim.py``).
 
 Nothing here reads the simulator: the pose is an estimate, the obstacles are
 observed points.
@@ -32,6 +33,7 @@ from saygrasp.grasp.candidates import (
     side_candidates,
     top_down_candidates,
 )
+from saygrasp.grasp.rim import rim_candidates
 from saygrasp.grasp.collision import CheckResult, check_candidates, split_scene_points, voxel_centres, voxel_downsample
 from saygrasp.grasp.scoring import score, score_terms
 from saygrasp.grasp.types import Grasp
@@ -68,6 +70,9 @@ class GraspOptions:
     mesh_samples: tuple[int, int] = (600, 2500)  # ...within these counts
     antipodal_sources: int = 150  # surface points whose normal line is followed to the far side
     antipodal_pairs: int = 60
+    rim_max_wall: float = 0.018  # walls up to this thick are pinched at their edge (rims, handles)
+    rim_pairs: int = 40
+    rim_sources: int = 200
     voxel: float = 0.004  # downsampling of observed points
     max_observed_target: int = 400
     max_obstacles: int = 3000  # obstacle voxels kept (the voxel grows beyond this, and the clearance with it)
@@ -301,6 +306,8 @@ def plan_grasps(
         families.append(
             antipodal_candidates(samples, normals, limit, opt.friction, rng, opt.antipodal_pairs, n_sources=opt.antipodal_sources)
         )
+        families.append(rim_candidates(samples, normals, gripper, opt.friction, rng, opt.rim_max_wall,
+                                       opt.rim_pairs, opt.rim_sources))
     family = np.concatenate([np.full(len(f[0]), k + 1) for k, f in enumerate(families)])
     T_all = np.concatenate([f[0] for f in families])
     kinds = np.concatenate([f[1] for f in families])

@@ -8,7 +8,7 @@ from typing import Literal
 import numpy as np
 from numpy.typing import NDArray
 
-GraspKind = Literal["box", "top_down", "side", "along_axis", "antipodal"]
+GraspKind = Literal["box", "top_down", "side", "along_axis", "antipodal", "rim"]
 
 
 @dataclass(frozen=True)

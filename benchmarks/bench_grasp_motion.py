@@ -138,8 +138,10 @@ class ContactWatch:
 
 
 def run_trial(world: World, library: ObjectLibrary, target: str, strategy: str, setting: str, scene_name: str,
-              seed: int, frames_every: float = 0.0, kinds: set[str] | None = None) -> tuple[Trial, list[np.ndarray]]:
-    """One pick; ``kinds`` (e.g. {"rim"}) keeps only grasps of those kinds (tests of one family)."""
+              seed: int, frames_every: float = 0.0, keep=None, grasp_options=None) -> tuple[Trial, list[np.ndarray]]:
+    """One pick. ``keep(grasp, T_world_obj) -> bool``, if given, passes only some grasps on to the
+    motion planner (tests of one grasp family: the rim, the handle; ``grasp_options`` can ask
+    ``plan_grasps`` for more than the default dozen feasible grasps to pick from)."""
     from saygrasp.grasp import plan_grasps
 
     robot = world.robot
@@ -161,13 +163,13 @@ def run_trial(world: World, library: ObjectLibrary, target: str, strategy: str, 
     t0, c0 = time.perf_counter(), time.process_time()
     try:
         gplan = plan_grasps(pose, mesh, scene_pts, table_h, robot.gripper, strategy=strategy,
-                            rng=np.random.default_rng(seed))
+                            rng=np.random.default_rng(seed), options=grasp_options)
         trial.grasp_ms = (time.perf_counter() - t0) * 1000
         pscene = PlanningScene.from_observation(robot.name, table_h, scene_pts, target_points=points[target],
                                                 target_mesh=mesh, T_world_target=T_obj,
                                                 T_world_base=robot.T_world_base,
                                                 target_parts=parts)
-        candidates = [g for g in gplan.candidates if kinds is None or g.kind in kinds]
+        candidates = [g for g in gplan.candidates if keep is None or keep(g, T_obj)]
         plan = plan_pick(robot, pscene, candidates, world.arm_qpos())
     except SaygraspError as err:
         trial.plan_ms = (time.perf_counter() - t0) * 1000

@@ -14,7 +14,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from saygrasp.grasp import plan_grasps
+from saygrasp.grasp import GraspOptions, plan_grasps
 from saygrasp.grasp.antipodal import sample_surface
 from saygrasp.grasp.rim import rim_candidates
 from saygrasp.grasp.synthetic import object_pose, observed_points, resting_poses
@@ -91,7 +91,7 @@ def test_panda_lifts_a_mug_by_its_rim_in_the_simulator(library, pose, yaw, xy):
     world = bench.build_world(Scene(robot={"name": "panda"}, objects=[obj], cameras=bench.CAMERAS), library, None)
     try:
         trial, _ = bench.run_trial(world, library, world.instance_names[0], "full", "single", f"mug/{pose}", 0,
-                                   kinds={"rim"})
+                                   keep=lambda g, T: g.kind == "rim")
     finally:
         world.close()
     assert trial.planned, trial.refused_reason
@@ -99,3 +99,30 @@ def test_panda_lifts_a_mug_by_its_rim_in_the_simulator(library, pose, yaw, xy):
     assert not trial.contact_before_close
     assert trial.lifted and trial.rise >= bench.LIFT_SCORE, (trial.rise, trial.robot_reason)
     assert trial.robot_success  # the robot's own verdict (finger gap + contact) agrees
+
+
+def _on_handle(grasp, T_world_obj) -> bool:
+    """The TCP beyond the body's outer wall on the handle's side (model +x; the handle reaches 66 mm)."""
+    x = (np.linalg.inv(T_world_obj) @ np.r_[grasp.T_world_tcp[:3, 3], 1.0])[0]
+    return x > MUG_OUTER_R + 0.006
+
+
+@pytest.mark.parametrize("robot", ["panda", "ur5e"])
+def test_robot_lifts_an_upright_mug_by_its_handle_in_the_simulator(library, robot):
+    """Handle pinches (11 x 17 mm cross-section) come from the rim and antipodal families; with
+    only those allowed the mug still rises 10 cm and stays (330 g held ~55 mm off its axis)."""
+    from saygrasp.core.transforms import matrix_to_quat_wxyz, rot_z
+    from saygrasp.sim.scene import ObjectSpec, Scene
+
+    bench = _bench()
+    obj = ObjectSpec(name="mug", position=[0.5, 0.0], quat_wxyz=[float(v) for v in matrix_to_quat_wxyz(rot_z(1.5))])
+    world = bench.build_world(Scene(robot={"name": robot}, objects=[obj], cameras=bench.CAMERAS), library, None)
+    try:
+        # The handle ranks below rim and body grasps: ask for every feasible grasp, keep the handle's.
+        trial, _ = bench.run_trial(world, library, world.instance_names[0], "full", "single", "mug/handle", 0,
+                                   keep=_on_handle, grasp_options=GraspOptions(enough=400, max_returned=400))
+    finally:
+        world.close()
+    assert trial.planned, trial.refused_reason
+    assert not trial.contact_before_close
+    assert trial.lifted and trial.robot_success, (trial.rise, trial.robot_reason)

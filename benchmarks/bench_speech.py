@@ -86,6 +86,19 @@ def load_corpus(language: str) -> tuple[list[dict], str]:
     return [{"text": t} for t in texts], "built-in list (corpus not found)"
 
 
+def split_entries(entries: list, split: str) -> list:
+    """Development / held-out halves of a corpus: even positions are ``dev``, odd ones ``heldout``.
+
+    Recognition settings and the transcript correction are tuned looking only at
+    ``dev`` transcripts; ``heldout`` is scored, not inspected (docs/benchmarks.md).
+    """
+    if split == "dev":
+        return entries[0::2]
+    if split == "heldout":
+        return entries[1::2]
+    return list(entries)
+
+
 def spread(entries: list, n: int | None) -> list:
     """``n`` entries evenly spread over the corpus (its sections cover different constructions)."""
     if n is None or n >= len(entries):
@@ -138,6 +151,8 @@ def run(args: argparse.Namespace) -> dict:
                             window_seconds=None if args.window <= 0 else args.window)
     t = time.perf_counter()
     _ = recognizer.model
+    if library is not None and prompts is not None:
+        recognizer.prepare(library)  # correction vocabulary and word lists: setup, like the model
     load_s = time.perf_counter() - t
 
     items: list[Item] = []
@@ -149,7 +164,7 @@ def run(args: argparse.Namespace) -> dict:
         n = limit
         if lang == "zh" and limit is not None and args.quick:
             n = max(1, limit // 2)
-        for i, entry in enumerate(spread(entries, n)):
+        for i, entry in enumerate(spread(split_entries(entries, args.split), n)):
             voice, speed = voices[i % len(voices)]
             items.append(Item(entry["text"].strip(), lang, voice, speed, entry))
 
@@ -199,7 +214,7 @@ def run(args: argparse.Namespace) -> dict:
             try:
                 audio = load_audio(x, SAMPLE_RATE)
                 tr = recognizer.transcribe(audio, prompt=prompts, language=item.language if args.known_language else None)
-                row.update(hyp=tr.text, detected=tr.language, status=tr.status,
+                row.update(hyp=tr.text, raw_hyp=tr.raw_text, corrections=tr.corrections, detected=tr.language, status=tr.status,
                            latency=tr.timings["total"] - tr.timings["load"],
                            speech_seconds=tr.timings.get("speech_seconds", audio.speech_duration))
             except SaygraspError as err:
@@ -218,7 +233,7 @@ def run(args: argparse.Namespace) -> dict:
     return {"rows": rows, "sources": sources, "load_seconds": load_s, "parser": parse is not None,
             "conditions": [c if s is None else f"{c}{s}" for c, s in conditions],
             "settings": {"beam_size": args.beam, "cpu_threads": args.threads, "prompt": args.prompt, "window": args.window,
-                         "known_language": args.known_language}}
+                         "known_language": args.known_language, "split": args.split}}
 
 
 def summarise(result: dict) -> str:
@@ -268,6 +283,8 @@ def main(argv: list[str] | None = None) -> int:
     p.add_argument("--prompt", choices=("library", "none"), default="library", help="vocabulary prompt or none")
     p.add_argument("--known-language", action="store_true", help="tell the recogniser each command's language (no detection)")
     p.add_argument("--window", type=float, default=-1, help="encoder window seconds (<= 0: Whisper's 30 s)")
+    p.add_argument("--split", choices=("all", "dev", "heldout"), default="all",
+                   help="corpus half: dev = even positions (inspected while tuning), heldout = odd (only scored)")
     p.add_argument("--seed", type=int, default=0)
     p.add_argument("--json", type=Path, help="also write every row to this JSON file")
     p.add_argument("--no-progress", action="store_true")

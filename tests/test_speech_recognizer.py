@@ -116,3 +116,20 @@ def test_listen_cli_bad_audio_one_line(tmp_path, kind):
     lines = [line for line in proc.stderr.splitlines() if line.strip()]
     assert len(lines) == 1 and lines[0].startswith("error:") and "Fix:" in lines[0], proc.stderr
     assert "Traceback" not in proc.stderr and proc.stdout == ""
+
+
+def test_transcript_is_corrected_against_the_library_vocabulary(tmp_path, recognizer, prompts):
+    lib = _library()
+    if lib is None:
+        pytest.skip("object library unavailable")
+    from saygrasp.speech.correction import TranscriptCorrector
+
+    audio = load_audio(speak("pick up the red apple", tmp_path / "c.wav", voice="en-us", speed=160))
+    tr = recognizer.transcribe(audio, prompt=prompts)  # the prompts carry the library
+    assert tr.ok and tr.raw_text
+    expected = TranscriptCorrector(lib).correct(tr.raw_text, tr.language)
+    assert tr.text == expected.text and tr.corrections == expected.changes
+    assert tr.to_dict()["raw_text"] == tr.raw_text
+    # A plain string prompt has no library: nothing is corrected.
+    plain = recognizer.transcribe(audio, prompt=prompts["en"], language="en")
+    assert plain.text == plain.raw_text and plain.corrections == ()

@@ -48,6 +48,9 @@ DEFAULT_BEAM_SIZE = {"en": 1, "zh": 5}
 # en/zh almost no chance; otherwise accented or synthetic speech is kept.
 OTHER_LANGUAGE_MIN_PROB = 0.5
 SUPPORTED_MIN_PROB = 0.03
+# ... but the better of en/zh is still decoded if it has at least this chance,
+# and kept only when its transcript parses as a command (needs the library).
+LAST_RESORT_MIN_PROB = 0.001
 # Whisper's language ID leans to English. On 40 espeak commands per language
 # the ratio p(zh) / p(en) was <= 0.0026 for 90 % of clean English commands (one
 # outlier at 0.2) and >= 0.01 for every Mandarin one (median 1.0). zh wins at
@@ -56,6 +59,11 @@ SUPPORTED_MIN_PROB = 0.03
 # (slot accuracy 45 -> 40 %) while Mandarin slot accuracy barely moved
 # (17.5 -> 20 %). Pass language= when the speaker's language is known.
 ZH_OVER_EN = 0.2
+# p(zh) / p(en) range in which the other language is decoded too when the
+# detected one's transcript does not parse as a command (it wins only if it
+# does). Outside it the decision is clear: 90 % of clean English commands had
+# ratio <= 0.0026, every Mandarin one >= 0.01 (40 each).
+SECOND_LANGUAGE_RATIO = (0.005, 20.0)
 # Fewer fallback temperatures than Whisper's six: on unclear audio each one is a
 # full decode (a French sentence took 25 s with all six); two keep the
 # hallucination escape at a bounded cost.
@@ -100,6 +108,9 @@ class Transcript:
     segments: tuple[Segment, ...] = ()
     status: TranscriptStatus = "ok"
     message: str = ""
+    # Whisper's own words before the vocabulary correction, and what changed ((heard, replaced by), ...).
+    raw_text: str = ""
+    corrections: tuple[tuple[str, str], ...] = ()
 
     @property
     def ok(self) -> bool:
@@ -110,6 +121,7 @@ class Transcript:
             "text": self.text, "language": self.language,
             "language_probability": round(self.language_probability, 4),
             "confidence": round(self.confidence, 4), "status": self.status, "message": self.message,
+            "raw_text": self.raw_text, "corrections": [list(c) for c in self.corrections],
             "timings": {k: round(v, 4) for k, v in self.timings.items()},
         }
 
@@ -142,6 +154,19 @@ def _copied_sentence(segments: list[Any], prompt: str) -> str | None:
     return text if text and text in sentences else None
 
 
+@dataclass(frozen=True)
+class _Reading:
+    """One language's decode: corrected text, Whisper's text, and the parse status of the corrected text."""
+
+    language: str
+    text: str
+    raw_text: str
+    segments: tuple[Segment, ...]
+    confidence: float
+    corrections: tuple[tuple[str, str], ...] = ()
+    status: str = "unparsed"
+
+
 class Recognizer:
     """Lazy-loading Whisper recogniser. ``model``: a model folder, a model name
     in the local Hugging Face cache, or None for the packaged base weights."""
@@ -162,6 +187,7 @@ class Recognizer:
         self.beam_size = beam_size
         self.window_seconds = window_seconds
         self._model: Any = None
+        self._correctors: dict[int, tuple[Any, Any]] = {}
         self.resolved: ResolvedModel | None = None
         self.load_seconds = 0.0
 
@@ -247,18 +273,80 @@ class Recognizer:
         )
         return list(model.generate_segments(features, tokenizer, options, False, encoder_output))
 
+    def _read(self, features: np.ndarray, encoder_output: Any, language: str, initial_prompt: str | None) -> _Reading:
+        """Decode in one language (prompt echo checked), text joined and normalised."""
+        raw = self._decode(features, encoder_output, language, initial_prompt)
+        copied = _copied_sentence(raw, initial_prompt) if initial_prompt else None
+        if copied is not None:
+            # An unsure decoder can echo an example sentence of the prompt, which
+            # would be a confident wrong command. Decode without the prompt: if that
+            # hears roughly the same sentence the user really said it; if not,
+            # the unprompted (honest, if imperfect) transcript is kept.
+            plain = self._decode(features, encoder_output, language, None)
+            similarity = SequenceMatcher(None, copied, _normalise("".join(s.text for s in plain))).ratio()
+            if similarity < COPY_SIMILARITY:
+                log.info("transcript echoed the prompt (similarity %.2f without it); using the unprompted one", similarity)
+                raw = plain
+        segments = tuple(
+            Segment(s.start, s.end, s.text.strip(), float(s.avg_logprob), float(s.no_speech_prob), len(s.tokens))
+            for s in raw
+        )
+        text = " ".join(s.text for s in segments if s.text).strip()
+        if language == "zh":
+            text = _CJK_GAP.sub("", to_simplified(text))
+        n_tokens = sum(s.tokens for s in segments)
+        confidence = math.exp(sum(s.avg_logprob * s.tokens for s in segments) / n_tokens) if n_tokens else 0.0
+        return _Reading(language, text, text, segments, confidence)
+
+    def _corrector(self, library: Any) -> Any:
+        from saygrasp.speech.correction import TranscriptCorrector
+
+        key = id(library)
+        if self._correctors.get(key, (None, None))[0] is not library:
+            self._correctors[key] = (library, TranscriptCorrector(library))
+        return self._correctors[key][1]
+
+    def prepare(self, library: Any) -> None:
+        """Load what the first command would otherwise wait for: the model, the
+        library's correction vocabulary and the word lists (~1-3 s once)."""
+        from saygrasp.speech.correction import english_words, mandarin_words
+
+        _ = self.model
+        self._corrector(library)
+        english_words()
+        mandarin_words()
+
+    def _finish_reading(self, reading: _Reading, library: Any) -> _Reading:
+        """Sound-alike correction against the library's command vocabulary, and the parse it gives."""
+        if library is None or not reading.text or _compression_ratio(reading.text) > MAX_COMPRESSION_RATIO:
+            return reading
+        correction = self._corrector(library).correct(reading.text, reading.language)
+        from saygrasp.language import parse
+
+        command = parse(correction.text, library, language=reading.language)
+        return _Reading(reading.language, correction.text, reading.text, reading.segments, reading.confidence,
+                        correction.changes, command.status)
+
     def transcribe(
         self,
         audio: Audio | str | os.PathLike,
         prompt: str | Mapping[str, str] | None = None,
         language: str | None = None,
+        library: Any = None,
     ) -> Transcript:
         """Transcribe one command.
 
         ``prompt``: a Whisper initial prompt, or a mapping language -> prompt
         (``vocabulary_prompts(library)``) applied after detection.
         ``language``: "en" or "zh" to skip detection.
+        ``library``: the object library (default: the one ``vocabulary_prompts``
+        was built from). With it the transcript is corrected against the
+        command vocabulary (``Transcript.raw_text`` keeps Whisper's words), and
+        when English and Mandarin are both plausible both are decoded and the
+        one that reads as a command wins.
         """
+        if library is None:
+            library = getattr(prompt, "library", None)
         if not isinstance(audio, Audio):
             audio = load_audio(audio)
         if language is not None and language not in SUPPORTED_LANGUAGES:
@@ -277,10 +365,21 @@ class Recognizer:
         features, encoder_output = self._encode(samples)
         timings["encode"] = time.perf_counter() - t
         language_probability = 1.0
+        other: str | None = None  # the other supported language, when it is plausible too
         if language is None:
             language, language_probability, probs = self._detect(encoder_output)
             top, top_p = max(probs.items(), key=lambda kv: kv[1])
             if top not in SUPPORTED_LANGUAGES and top_p >= OTHER_LANGUAGE_MIN_PROB and language_probability < SUPPORTED_MIN_PROB:
+                # Espeak-like or accented Mandarin is often taken for Thai, Vietnamese...: with
+                # the library, the best supported language is still tried and kept only if its
+                # transcript reads as a command.
+                best = max(SUPPORTED_LANGUAGES, key=lambda lang: probs.get(lang, 0.0))
+                if library is not None and probs.get(best, 0.0) >= LAST_RESORT_MIN_PROB:
+                    reading = self._finish_reading(
+                        self._read(features, encoder_output, best, prompt.get(best) if isinstance(prompt, Mapping) else prompt),
+                        library)
+                    if reading.status == "ok":
+                        return self._transcript(reading, probs.get(best, 0.0), timings, t0, speech_seconds)
                 timings["total"] = time.perf_counter() - t0
                 return Transcript(
                     text="", language=top, language_probability=top_p, confidence=0.0, timings=timings,
@@ -290,44 +389,46 @@ class Recognizer:
                         "Mandarin: say the command in one of them, or pass --language en|zh"
                     ),
                 )
+            ratio = probs.get("zh", 0.0) / max(probs.get("en", 0.0), 1e-9)
+            if library is not None and SECOND_LANGUAGE_RATIO[0] <= ratio <= SECOND_LANGUAGE_RATIO[1]:
+                other = "en" if language == "zh" else "zh"
 
-        initial_prompt = prompt.get(language) if isinstance(prompt, Mapping) else prompt
+        def prompt_for(lang: str) -> str | None:
+            return prompt.get(lang) if isinstance(prompt, Mapping) else prompt
+
         t = time.perf_counter()
-        raw = self._decode(features, encoder_output, language, initial_prompt)
-        copied = _copied_sentence(raw, initial_prompt) if initial_prompt else None
-        if copied is not None:
-            # An unsure decoder can echo an example sentence of the prompt, which
-            # would be a confident wrong command. Decode without the prompt: if that
-            # hears roughly the same sentence the user really said it; if not,
-            # the unprompted (honest, if imperfect) transcript is kept.
-            plain = self._decode(features, encoder_output, language, None)
-            similarity = SequenceMatcher(None, copied, _normalise("".join(s.text for s in plain))).ratio()
-            if similarity < COPY_SIMILARITY:
-                log.info("transcript echoed the prompt (similarity %.2f without it); using the unprompted one", similarity)
-                raw = plain
+        reading = self._finish_reading(self._read(features, encoder_output, language, prompt_for(language)), library)
+        if other is not None and reading.status != "ok":
+            # The detected language's reading is no command: try the other one, and
+            # keep it only if it is one (Whisper's language ID is unreliable on
+            # short, synthetic or accented commands).
+            alternative = self._finish_reading(self._read(features, encoder_output, other, prompt_for(other)), library)
+            if alternative.status == "ok":
+                log.info("language %s read as no command (%r); %s reads as one (%r)", language, reading.text,
+                         other, alternative.text)
+                reading = alternative
+                language_probability = probs.get(other, 0.0)
         timings["decode"] = time.perf_counter() - t
-        segments = tuple(
-            Segment(s.start, s.end, s.text.strip(), float(s.avg_logprob), float(s.no_speech_prob), len(s.tokens))
-            for s in raw
-        )
-        text = " ".join(s.text for s in segments if s.text).strip()
-        if language == "zh":
-            text = _CJK_GAP.sub("", to_simplified(text))
-        n_tokens = sum(s.tokens for s in segments)
-        confidence = (
-            math.exp(sum(s.avg_logprob * s.tokens for s in segments) / n_tokens) if n_tokens else 0.0
-        )
+        return self._transcript(reading, language_probability, timings, t0, speech_seconds)
+
+    @staticmethod
+    def _transcript(reading: _Reading, language_probability: float, timings: dict[str, float], t0: float,
+                    speech_seconds: float) -> Transcript:
+        language, text, segments, confidence = reading.language, reading.text, reading.segments, reading.confidence
+        timings.setdefault("decode", time.perf_counter() - t0 - timings.get("encode", 0.0) - timings.get("load", 0.0))
         timings["total"] = time.perf_counter() - t0
         timings["speech_seconds"] = speech_seconds
         timings["real_time_factor"] = (timings["total"] - timings["load"]) / max(speech_seconds, 1e-6)
+        extra = {"raw_text": reading.raw_text, "corrections": reading.corrections}
         if not text:
             return Transcript(
                 "", language, language_probability, 0.0, timings, segments, status="no_speech",
                 message="no words were recognised; speak the command again, clearly and closer to the microphone",
+                **extra,
             )
         if _compression_ratio(text) > MAX_COMPRESSION_RATIO:
             return Transcript(
                 text, language, language_probability, confidence, timings, segments, status="unclear",
-                message="the recognised text is a repetition loop, not a command; say it again, clearly",
+                message="the recognised text is a repetition loop, not a command; say it again, clearly", **extra,
             )
-        return Transcript(text, language, language_probability, confidence, timings, segments)
+        return Transcript(text, language, language_probability, confidence, timings, segments, **extra)

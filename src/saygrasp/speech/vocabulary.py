@@ -85,6 +85,16 @@ def vocabulary_prompt(library: Any = None, language: Language = "en") -> str:
     return f"{', '.join(names)}; {', '.join(colours)}. {EXAMPLES_EN}"
 
 
-def vocabulary_prompts(library: Any = None) -> dict[str, str]:
+class VocabularyPrompts(dict):
+    """language -> prompt, plus the ``library`` they came from, so that the
+    recogniser can also correct the transcript against that library's command
+    vocabulary (``speech/correction.py``) and parse both languages' readings."""
+
+    def __init__(self, prompts: dict[str, str], library: Any = None) -> None:
+        super().__init__(prompts)
+        self.library = library
+
+
+def vocabulary_prompts(library: Any = None) -> VocabularyPrompts:
     """Both prompts, for ``Recognizer.transcribe(prompt=...)`` when the language is not known in advance."""
-    return {lang: vocabulary_prompt(library, lang) for lang in ("en", "zh")}
+    return VocabularyPrompts({lang: vocabulary_prompt(library, lang) for lang in ("en", "zh")}, library)

@@ -135,6 +135,21 @@ def test_ambiguous_is_a_question(parser):
         assert c.message.endswith("?"), c.message
 
 
+def test_side_without_of_before_a_relation_piece_is_ambiguous(parser):
+    # "to the left, on the mug": left of the mug (the "of" lost to a pause) or on the mug?
+    for text in ("to the left, on the mug", "pick up the apple to the left, on the mug",
+                 "grab the cup on the right, of the plate"):
+        c = parser.parse(text)
+        assert c.status == "ambiguous", (text, c)
+        assert "mug" in c.message or "plate" in c.message
+        assert c.message.endswith("?")
+    # Said in one piece, or a side alone, it is clear.
+    c = parser.parse("pick up the apple to the left of the mug")
+    assert c.status == "ok" and c.relation.kind == "left_of" and c.relation.reference.object_name == "mug"
+    c = parser.parse("pick up the cup on the left")
+    assert c.status == "ok" and c.selector.superlative == "leftmost"
+
+
 def test_rambling_uses_textrank_keywords(parser):
     c = parser.parse("今天的天气很好但是有一点热所以我想要一个红色的苹果解渴")
     assert c.status == "ok" and c.target.object_name == "apple" and c.target.colours == ("red",)

@@ -13,7 +13,7 @@ clause with an action verb and a known object (the second paper's fallback).
 from __future__ import annotations
 
 import re
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 
 from saygrasp.language import lexicon as L
 from saygrasp.language.assemble import Issue, Pieces, finish, noun_phrase
@@ -41,6 +41,8 @@ _MOVE_VERBS = frozenset({"bring", "take", "move", "carry", "get", "fetch"})
 _FOR_ME_VERBS = frozenset({"get", "grab", "fetch", "bring"})
 # One-word prepositions that also start other constructions ("to quench my thirst").
 _WEAK_PREPS = frozenset({"to", "at", "by", "in", "on", "into", "onto", "toward", "towards"})
+# After a bare side ("to the left,") these may be a misheard "of": ask back.
+_DANGLING_PREPS = frozenset({"on", "of", "in", "onto", "at"})
 
 
 def tokenize(text: str) -> list[str]:
@@ -451,7 +453,31 @@ class EnglishParser:
             chosen = parsed[0]
         else:
             chosen, keywords = self._choose(clauses, parsed)
-        return self._to_command(chosen, text, keywords)
+        command = self._to_command(chosen, text, keywords)
+        dangling = self._dangling_side(clauses)
+        if dangling is not None and command.status == "ok":
+            side, piece, ref = dangling
+            return replace(command, status="ambiguous",
+                           message=f"do you mean {side} of {ref}, or {piece}?")
+        return command
+
+    @staticmethod
+    def _dangling_side(clauses: list[list[str]]) -> tuple[str, str, str] | None:
+        """"to the left, on the mug": a side without its "of", then a relation piece.
+
+        It may be "left of the mug" with the "of" misheard or mis-punctuated, or
+        "on the left" and "on the mug" both: either guess could be wrong, so ask.
+        Returns (side, the piece as said, its reference) or None.
+        """
+        for a, b in zip(clauses, clauses[1:]):
+            if len(a) < 2 or a[-1] not in L.DIRECTIONS_EN or a[-2] not in ("the", "in"):
+                continue
+            if b[0] in _DANGLING_PREPS and _match(b, 0, L.ACTIONS_EN) is None and len(b) > 1:
+                m = _match(b, 0, L.RELATIONS_EN)
+                ref = b[m[1]:] if m else b[1:]
+                if ref:
+                    return a[-1], " ".join(b), " ".join(ref)
+        return None
 
     def _rejoin_fragments(self, clauses: list[list[str]]) -> list[list[str]]:
         """Join pieces that a comma cut out of one clause.

@@ -189,6 +189,16 @@ class _Envelope:
         return lowest
 
 
+def surely_hits_table(T_world_tcp: NDArray, gripper: GripperGeometry, table_height: float, table_clearance: float,
+                      pregrasp: float, min_opening: float, wrist: tuple[float, float] = (0.06, 0.16)) -> NDArray[np.bool_]:
+    """(C,) candidates whose hand goes below the table even at the narrowest opening the checks
+    could choose (``min_opening``): the same test as the last stage of ``check_candidates``, without
+    the points, so families with many such candidates (pinches of a plate's rim) can drop them first."""
+    opening = np.full(len(T_world_tcp), float(min_opening))
+    above = _Envelope.of(gripper, opening, pregrasp, wrist).lowest_point(T_world_tcp) - table_height
+    return above < table_clearance
+
+
 def check_candidates(
     T_world_tcp: NDArray,
     gripper: GripperGeometry,

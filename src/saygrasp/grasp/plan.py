@@ -34,7 +34,14 @@ from saygrasp.grasp.candidates import (
     top_down_candidates,
 )
 from saygrasp.grasp.rim import rim_candidates
-from saygrasp.grasp.collision import CheckResult, check_candidates, split_scene_points, voxel_centres, voxel_downsample
+from saygrasp.grasp.collision import (
+    CheckResult,
+    check_candidates,
+    split_scene_points,
+    surely_hits_table,
+    voxel_centres,
+    voxel_downsample,
+)
 from saygrasp.grasp.scoring import score, score_terms
 from saygrasp.grasp.types import Grasp
 from saygrasp.robot.gripper import GripperGeometry
@@ -312,6 +319,12 @@ def plan_grasps(
     T_all = np.concatenate([f[0] for f in families])
     kinds = np.concatenate([f[1] for f in families])
     T_all[family < 4] = lift_clear_of_table(T_all[family < 4], gripper, table_height, opt.table_clearance)
+    # Rim pinches are not lifted (they sit at the wall's edge); those whose hand is below the table
+    # at any opening (most of a plate's) are rejected here without the point checks, and counted.
+    low = (family == 5) & surely_hits_table(T_all, gripper, table_height, opt.table_clearance, opt.pregrasp_distance,
+                                            2 * opt.approach_clearance, opt.wrist)
+    n_low = int(low.sum())
+    T_all, kinds, family = T_all[~low], kinds[~low], family[~low]
     T_all = np.concatenate([box_grasp.T_world_tcp[None], T_all])
     kinds = np.concatenate([np.array(["box"], dtype=object), kinds])
     family = np.concatenate([[0], family])
@@ -330,7 +343,7 @@ def plan_grasps(
     tried = np.zeros(family.max() + 1)
     feasible: list[Grasp] = []
     rej: list[tuple] = []
-    counts: dict[str, int] = {}
+    counts: dict[str, int] = {"hits_table": n_low} if n_low else {}
     box_check = ""
     n_checked = 0
     while len(remaining):
@@ -366,7 +379,7 @@ def plan_grasps(
     timings["total"] = time.perf_counter() - t0
     log.debug("grasp %s: %d feasible, %d checked of %d in %.1f ms", name, len(feasible), n_checked, len(T_all),
               1000 * timings["total"])
-    return GraspPlan(name, strategy, feasible[: opt.max_returned], counts, box_check, len(T_all), n_checked, timings,
+    return GraspPlan(name, strategy, feasible[: opt.max_returned], counts, box_check, len(T_all) + n_low, n_checked, timings,
                      rejected)
 
 

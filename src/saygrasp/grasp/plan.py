@@ -324,6 +324,8 @@ def plan_grasps(
     low = (family == 5) & surely_hits_table(T_all, gripper, table_height, opt.table_clearance, opt.pregrasp_distance,
                                             2 * opt.approach_clearance, opt.wrist)
     n_low = int(low.sum())
+    dropped = (T_all[low], np.full(n_low, 2 * opt.approach_clearance), np.full(n_low, np.nan), kinds[low],
+               np.full(n_low, "hits_table", dtype=object))
     T_all, kinds, family = T_all[~low], kinds[~low], family[~low]
     T_all = np.concatenate([box_grasp.T_world_tcp[None], T_all])
     kinds = np.concatenate([np.array(["box"], dtype=object), kinds])
@@ -342,7 +344,7 @@ def plan_grasps(
     passed = np.zeros(family.max() + 1)
     tried = np.zeros(family.max() + 1)
     feasible: list[Grasp] = []
-    rej: list[tuple] = []
+    rej: list[tuple] = [dropped]
     counts: dict[str, int] = {"hits_table": n_low} if n_low else {}
     box_check = ""
     n_checked = 0

@@ -27,6 +27,13 @@ class TablePlane:
     height: float
     hull_xy: NDArray[np.float64]
     inlier_fraction: float = 0.0
+    # Depth noise measured on the table itself: std (m) at 1 m, growing with depth squared
+    # (stereo and time-of-flight cameras); ~0 for exact (simulated) depth.
+    noise_at_1m: float = 0.0
+
+    def noise_std(self, depth: NDArray[np.float64]) -> NDArray[np.float64]:
+        """Expected depth-noise std (m) at camera depths ``depth`` (m)."""
+        return self.noise_at_1m * np.square(np.asarray(depth, dtype=float))
 
     def signed_height(self, points: NDArray[np.float64]) -> NDArray[np.float64]:
         """Height of (N, 3) world points above the plane, metres."""

@@ -17,6 +17,8 @@ from saygrasp.perception.points import _LIN_LUT, CloudImage
 from saygrasp.perception.result import TablePlane
 
 MAX_TILT_RAD = np.deg2rad(20.0)
+# Residuals beyond this many noise stds are not the table (and lower points not an object).
+NOISE_STDS = 3.0
 # Approximate CIELAB lightness of an 8-bit "luma" value (weights of sRGB luminance on the encoded values).
 _LUMA = np.array([0.2126, 0.7152, 0.0722], dtype=np.float32)
 _L_OF_Y = (116.0 * np.cbrt(np.maximum(_LIN_LUT, (6 / 29) ** 3)) - 16.0).astype(np.float32)
@@ -65,7 +67,8 @@ def fit_table(
     normal, offset = n[i], d[i]
     # Least-squares refinement on the inliers of a larger subsample (two passes, tightening);
     # the 3x3 scatter matrix's smallest eigenvector is the normal.
-    sub = flat[rng.choice(vidx, size=min(30000, len(vidx)), replace=False)]
+    sub_idx = rng.choice(vidx, size=min(30000, len(vidx)), replace=False)
+    sub = flat[sub_idx]
     for tol in (2 * inlier_tol, inlier_tol):
         inl = sub[np.abs(sub @ normal + offset) < tol]
         if len(inl) < 50:
@@ -75,8 +78,12 @@ def fit_table(
         _, vecs = np.linalg.eigh(X.T @ X)
         normal = vecs[:, 0] * np.sign(vecs[2, 0])
         offset = -float(normal @ mu)
+    noise_at_1m = _noise_at_1m(sub @ normal + offset, cloud.points_cam.reshape(-1, 3)[sub_idx, 2])
+    # A real camera's table is a slab a few noise stds thick, thicker far away.
+    z = cloud.points_cam[..., 2]
     with np.errstate(invalid="ignore"):
-        inlier_mask = (np.abs(flat @ normal + offset) < inlier_tol).reshape(cloud.valid.shape)
+        tol_px = np.maximum(inlier_tol, NOISE_STDS * noise_at_1m * z * z)
+        inlier_mask = np.abs(flat @ normal + offset).reshape(cloud.valid.shape) < tol_px
     if inlier_mask.sum() < 100:
         raise PerceptionError("the table plane has too few points", "make sure the table fills a good part of the view")
     hull_src = cloud.points_world[inlier_mask][:, :2]
@@ -86,8 +93,33 @@ def fit_table(
     hull_xy = hull_src[hull.vertices]
     cxy = hull_xy.mean(axis=0)
     height = float(-(normal[:2] @ cxy + offset) / normal[2])
-    table = TablePlane(normal.astype(float), float(offset), height, hull_xy, float(inlier_mask.sum() / len(vidx)))
+    table = TablePlane(normal.astype(float), float(offset), height, hull_xy, float(inlier_mask.sum() / len(vidx)),
+                       noise_at_1m=noise_at_1m)
     return table, inlier_mask
+
+
+def _noise_at_1m(residuals: NDArray[np.float64], depth: NDArray[np.float64]) -> float:
+    """Depth-noise std at 1 m from the table's residuals: robust (MAD) fit of |r| = sigma_1m * z^2.
+
+    Only residuals within 2 cm count (the table and the feet of objects on it);
+    the median keeps the object points from mattering. Exact depth gives ~0.
+    """
+    near = np.abs(residuals) < 0.02
+    if near.sum() < 200:
+        return 0.0
+    return float(1.4826 * np.median(np.abs(residuals[near]) / np.square(depth[near])))
+
+
+def _drop_speckles(mask: NDArray[np.bool_], window: int = 5, min_count: int = 8) -> NDArray[np.bool_]:
+    """Remove the noise tail: pixels with fewer than ``min_count`` mask pixels in their window.
+
+    Noisy table pixels that clear the threshold come alone or in twos and threes; a
+    real object, even a pen's thin barrel (several pixels wide at table range), fills more.
+    """
+    from scipy.ndimage import uniform_filter
+
+    counts = uniform_filter(mask.astype(np.float32), size=window, mode="constant") * (window * window)
+    return mask & (counts >= min_count - 0.5)
 
 
 def object_mask(
@@ -110,9 +142,11 @@ def object_mask(
     count as well.
     """
     h = (cloud.points_world.reshape(-1, 3) @ table.normal + table.offset).reshape(cloud.valid.shape)  # NaN where invalid
+    # Sensor noise raises table pixels too: an object pixel must clear the table by a few noise stds.
+    floor = np.maximum(min_height, NOISE_STDS * table.noise_std(cloud.points_cam[..., 2]))
     with np.errstate(invalid="ignore"):
-        raised = ~table_inliers & (h > min_height) & (h < max_height)
-        band = (h > -0.002) & (h <= min_height + 0.002)
+        raised = ~table_inliers & (h > floor) & (h < max_height)
+        band = (h > -0.002 - floor + min_height) & (h <= floor + 0.002)
     ti = np.flatnonzero(table_inliers.ravel())
     ti = ti[:: max(1, len(ti) // 5000)]  # the table's own colour, from a sample of its pixels
     flat_rgb = np.asarray(rgb).reshape(-1, 3)
@@ -133,6 +167,8 @@ def object_mask(
     flat[bi[off]] = True
     flat = flat.reshape(band.shape)
     cand = raised | flat
+    if table.noise_at_1m > 1e-4:
+        cand = _drop_speckles(cand)
     inside = np.zeros_like(cand)
     inside[cand] = table.inside_xy(cloud.points_world[cand], margin=hull_margin)
     return inside, h

@@ -64,6 +64,7 @@ class Case:
     base_adds_mm: float = float("nan")
     base_time_s: float = float("nan")
     ours_pose_s: float = float("nan")
+    prefer: str = ""  # the command form asked for (with seed and layout it rebuilds the case: --replay)
     notes: dict = field(default_factory=dict)
 
 
@@ -243,15 +244,116 @@ def baseline_pose(frame, gt_mask, model_mesh, rng):
 # ---------------------------------------------------------------- the run
 
 
-def run(n_scenes: int = 100, seed: int = 0, baseline: bool = True, progress: bool = True, out_dir: str | None = None) -> dict:
+def run_case(library, bank, speaker, scene_seed: int, layout: str, prefer: str, baseline: bool = True,
+             explain: bool = False, image_path: str | None = None) -> Case | None:
+    """Build one seeded scene, command it, run perception (and the baseline) and score it; None if skipped."""
+    from saygrasp.errors import SaygraspError
+    from saygrasp.perception import perceive
+    from saygrasp.sim import ground_truth as gt
+    from saygrasp.sim.world import World
+
+    srng = np.random.default_rng(scene_seed)
+    try:
+        scene = make_scene(library, srng, layout)
+        world = World.from_scene(scene, library=library)
+    except SaygraspError as err:
+        log.info("scene %d skipped: %s", scene_seed, err.problem)
+        return None
+    try:
+        frame = world.render_rgbd()
+        ids, id2inst = gt.segmentation(world)
+        poses = gt.object_poses(world)
+        info = {}
+        for k in world.instance_names:
+            nm = gt.library_name(world, k)
+            tpl = bank[nm]
+            centre = apply(poses[k], tpl.box.center[None])[0]
+            vis = gt.visible_fraction(world, None, k)
+            colour_of = next(o.colour for o in scene.objects if o.instance == k)
+            info[k] = dict(name=nm, colour=colour_of, centre=centre, visible=vis)
+        made = make_command(info, srng, speaker, prefer=prefer)
+        if made is None:
+            return None
+        cmd, form, target = made
+        label_of = {v: k for k, v in id2inst.items()}
+        gt_mask = ids == label_of[target]
+        occl = info[target]["visible"] < 0.9
+        case = Case(scene_seed, layout, cmd.text, form, target, occl, info[target]["visible"], prefer=prefer)
+        t, tc = time.perf_counter(), time.process_time()
+        res = perceive(frame, cmd, library, speaker, templates=bank)
+        case.time_s = time.perf_counter() - t
+        case.cpu_s = time.process_time() - tc
+        case.ours_pose_s = res.timings.get("pose", float("nan"))
+        case.status = res.status
+        tpl = bank[info[target]["name"]]
+        entry = library.get(info[target]["name"])
+        dense = np.asarray(library.mesh(info[target]["name"]).sample(20000))
+        if res.target is not None:
+            m = res.target.mask
+            lab = np.bincount(ids[m], minlength=len(id2inst) + 1)
+            lab[0] = 0
+            chosen = id2inst.get(int(np.argmax(lab)))
+            case.right = chosen == target and res.status == "ok"
+            case.iou = mask_iou(m, gt_mask) if chosen == target else 0.0
+            if res.pose is not None and chosen == target:
+                Tt = poses[target]
+                Te = res.pose.T_world_obj
+                case.ecpe_cm = centre_error_cm(Te, Tt, tpl.box.center)
+                case.re_deg = rotation_error_deg(Te[:3, :3], Tt[:3, :3], entry.symmetry, tpl.box.R, tpl.box.half_extents)
+                case.adds_mm = 1000 * add_s(Te, Tt, tpl.points, dense)
+        case.notes = {"reason": res.reason, "chosen_object": res.target_object}
+        if explain:
+            case.notes["proposals"] = explain_proposals(res, ids, id2inst, info, target)
+        if baseline:
+            tc = time.process_time()
+            Tb, bmask, tb = baseline_pose(frame, gt_mask, library.mesh(info[target]["name"]), None)
+            case.base_time_s = tb
+            case.base_cpu_s = time.process_time() - tc
+            case.base_iou = mask_iou(bmask, gt_mask)
+            if Tb is not None:
+                Tt = poses[target]
+                case.base_ecpe_cm = centre_error_cm(Tb, Tt, tpl.box.center)
+                case.base_re_deg = rotation_error_deg(Tb[:3, :3], Tt[:3, :3], entry.symmetry, tpl.box.R, tpl.box.half_extents)
+                case.base_adds_mm = 1000 * add_s(Tb, Tt, tpl.points, dense)
+        if image_path:
+            from PIL import Image
+
+            from saygrasp.perception.annotate import annotate
+
+            os.makedirs(os.path.dirname(image_path) or ".", exist_ok=True)
+            Image.fromarray(annotate(frame, res, cmd.text)).save(image_path)
+        return case
+    finally:
+        world.close()
+
+
+def explain_proposals(res, ids, id2inst, info, target: str) -> list[str]:
+    """One line per proposal: which true instances it covers, its best guess and its scores (for --show-misses)."""
+    lines = []
+    label_of = {v: k for k, v in id2inst.items()}
+    for v in res.verdicts:
+        m = res.proposals[v.proposal_index].mask
+        cnt = np.bincount(ids[m], minlength=len(id2inst) + 1)
+        cover = ", ".join(
+            f"{id2inst[j]}({info[id2inst[j]]['colour']}) {100 * cnt[j] / m.sum():.0f}%/{100 * cnt[j] / max(1, (ids == j).sum()):.0f}%"
+            for j in np.argsort(-cnt)[:3] if j > 0 and cnt[j] > 0.05 * m.sum())
+        tag = ("T" if cnt[label_of[target]] > 0.5 * m.sum() else " ") + ("C" if v.proposal_index == res.target_index else " ")
+        lines.append(f"{tag} #{v.proposal_index} guess {v.best_object} p={v.best_object_probability:.2f} total {v.total:.3f} "
+                     f"sem {v.s_sem:.2f} appe {v.s_appe:.2f} geo {v.s_geo:.2f} ctx {v.s_context:.2f} vis {v.r_vis:.2f} | {cover or 'background'}")
+    return lines
+
+
+FORMS = ["colour", "relation", "ordinal", "superlative", "plain"]
+
+
+def run(n_scenes: int = 100, seed: int = 0, baseline: bool = True, progress: bool = True, out_dir: str | None = None,
+        explain: bool = False, replay: list[dict] | None = None) -> dict:
+    """The seeded benchmark; with ``replay`` (dicts with seed, layout, prefer) only those cases again."""
     import open3d as o3d
 
     from saygrasp.core.spatial import SpeakerFrame
-    from saygrasp.errors import SaygraspError
     from saygrasp.objects.library import ObjectLibrary
-    from saygrasp.perception import perceive, templates_for
-    from saygrasp.sim import ground_truth as gt
-    from saygrasp.sim.world import World
+    from saygrasp.perception import templates_for
 
     o3d.utility.set_verbosity_level(o3d.utility.VerbosityLevel.Error)
     o3d.utility.random.seed(seed)  # the baseline's RANSAC, repeatable
@@ -264,85 +366,26 @@ def run(n_scenes: int = 100, seed: int = 0, baseline: bool = True, progress: boo
     speaker = SpeakerFrame()
     rng = np.random.default_rng(seed)
     cases: list[Case] = []
-    bar = tqdm(total=n_scenes, desc="perception bench", disable=not progress)
+    total = len(replay) if replay is not None else n_scenes
+    bar = tqdm(total=total, desc="perception bench", disable=not progress)
     attempts = 0
-    while len(cases) < n_scenes and attempts < 4 * n_scenes:
+    while len(cases) < total and attempts < 4 * total:
         attempts += 1
-        layout = LAYOUTS[len(cases) % 3]
-        scene_seed = int(rng.integers(1 << 30))
-        srng = np.random.default_rng(scene_seed)
-        try:
-            scene = make_scene(library, srng, layout)
-            world = World.from_scene(scene, library=library)
-        except SaygraspError as err:
-            log.info("scene %d skipped: %s", scene_seed, err.problem)
+        if replay is not None:
+            r = replay[attempts - 1]
+            scene_seed, layout, prefer = int(r["seed"]), r["layout"], r["prefer"]
+        else:
+            layout = LAYOUTS[len(cases) % 3]
+            scene_seed = int(rng.integers(1 << 30))
+            prefer = FORMS[len(cases) % len(FORMS)]
+        image = os.path.join(out_dir, f"case_{len(cases):03d}_{layout}_{scene_seed}.png") if out_dir and (len(cases) < 12 or replay is not None) else None
+        case = run_case(library, bank, speaker, scene_seed, layout, prefer, baseline, explain, image)
+        if case is None:
+            if replay is not None and attempts >= len(replay):
+                break
             continue
-        try:
-            frame = world.render_rgbd()
-            ids, id2inst = gt.segmentation(world)
-            poses = gt.object_poses(world)
-            info = {}
-            for k in world.instance_names:
-                nm = gt.library_name(world, k)
-                tpl = bank[nm]
-                centre = apply(poses[k], tpl.box.center[None])[0]
-                vis = gt.visible_fraction(world, None, k)
-                colour_of = next(o.colour for o in scene.objects if o.instance == k)
-                info[k] = dict(name=nm, colour=colour_of, centre=centre, visible=vis)
-            forms = ["colour", "relation", "ordinal", "superlative", "plain"]
-            made = make_command(info, srng, speaker, prefer=forms[len(cases) % len(forms)])
-            if made is None:
-                continue
-            cmd, form, target = made
-            label_of = {v: k for k, v in id2inst.items()}
-            gt_mask = ids == label_of[target]
-            occl = info[target]["visible"] < 0.9
-            case = Case(scene_seed, layout, cmd.text, form, target, occl, info[target]["visible"])
-            t, tc = time.perf_counter(), time.process_time()
-            res = perceive(frame, cmd, library, speaker, templates=bank)
-            case.time_s = time.perf_counter() - t
-            case.cpu_s = time.process_time() - tc
-            case.ours_pose_s = res.timings.get("pose", float("nan"))
-            case.status = res.status
-            tpl = bank[info[target]["name"]]
-            entry = library.get(info[target]["name"])
-            dense = np.asarray(library.mesh(info[target]["name"]).sample(20000))
-            if res.target is not None:
-                m = res.target.mask
-                lab = np.bincount(ids[m], minlength=len(id2inst) + 1)
-                lab[0] = 0
-                chosen = id2inst.get(int(np.argmax(lab)))
-                case.right = chosen == target and res.status == "ok"
-                case.iou = mask_iou(m, gt_mask) if chosen == target else 0.0
-                if res.pose is not None and chosen == target:
-                    Tt = poses[target]
-                    Te = res.pose.T_world_obj
-                    case.ecpe_cm = centre_error_cm(Te, Tt, tpl.box.center)
-                    case.re_deg = rotation_error_deg(Te[:3, :3], Tt[:3, :3], entry.symmetry, tpl.box.R, tpl.box.half_extents)
-                    case.adds_mm = 1000 * add_s(Te, Tt, tpl.points, dense)
-            case.notes = {"reason": res.reason, "chosen_object": res.target_object}
-            if baseline:
-                tc = time.process_time()
-                Tb, bmask, tb = baseline_pose(frame, gt_mask, library.mesh(info[target]["name"]), rng)
-                case.base_time_s = tb
-                case.base_cpu_s = time.process_time() - tc
-                case.base_iou = mask_iou(bmask, gt_mask)
-                if Tb is not None:
-                    Tt = poses[target]
-                    case.base_ecpe_cm = centre_error_cm(Tb, Tt, tpl.box.center)
-                    case.base_re_deg = rotation_error_deg(Tb[:3, :3], Tt[:3, :3], entry.symmetry, tpl.box.R, tpl.box.half_extents)
-                    case.base_adds_mm = 1000 * add_s(Tb, Tt, tpl.points, dense)
-            if out_dir and len(cases) < 12:
-                from PIL import Image
-
-                from saygrasp.perception.annotate import annotate
-
-                os.makedirs(out_dir, exist_ok=True)
-                Image.fromarray(annotate(frame, res, cmd.text)).save(os.path.join(out_dir, f"case_{len(cases):03d}_{layout}_{form}.png"))
-            cases.append(case)
-            bar.update(1)
-        finally:
-            world.close()
+        cases.append(case)
+        bar.update(1)
     bar.close()
     return summarise(cases)
 
@@ -399,10 +442,19 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--seed", type=int, default=0)
     ap.add_argument("--no-baseline", action="store_true")
     ap.add_argument("--json", default="", help="write all numbers and per-case results here")
-    ap.add_argument("--images", default="", help="write annotated images of the first cases here")
+    ap.add_argument("--images", default="", help="write annotated images of the first cases (every replayed case) here")
+    ap.add_argument("--show-misses", action="store_true", help="list every miss with what each proposal covers in the ground truth")
+    ap.add_argument("--replay", default="", help="rerun only the misses of this --json file (add --replay-all for all its cases)")
+    ap.add_argument("--replay-all", action="store_true")
     a = ap.parse_args(argv)
     logging.basicConfig(level=logging.WARNING)
-    s = run(a.scenes, a.seed, baseline=not a.no_baseline, out_dir=a.images or None)
+    replay = None
+    if a.replay:
+        with open(a.replay) as f:
+            old = json.load(f)
+        # Files written before 'prefer' was recorded: the form asked for was FORMS[case index % 5].
+        replay = [{**c, "prefer": c.get("prefer") or FORMS[i % len(FORMS)]} for i, c in enumerate(old["cases"]) if a.replay_all or not c["right"]]
+    s = run(a.scenes, a.seed, baseline=not a.no_baseline, out_dir=a.images or None, explain=a.show_misses, replay=replay)
     if a.json:
         with open(a.json, "w") as f:
             json.dump(s, f, indent=1, default=float)
@@ -417,8 +469,11 @@ def main(argv: list[str] | None = None) -> int:
     print(f"time per view:       {1000 * s['median_time_s']:.0f} ms (pose {1000 * s['median_pose_time_s']:.0f} ms)   (target < 400 ms)   baseline {1000 * s['baseline_median_time_s']:.0f} ms  speed-up {s['speedup_vs_baseline']:.2f}x")
     print(f"CPU time per view:   {1000 * s['median_cpu_s']:.0f} ms   baseline {1000 * s['baseline_median_cpu_s']:.0f} ms  speed-up {s['cpu_speedup_vs_baseline']:.2f}x  (CPU time excludes waiting for the shared cores)")
     print(f"baseline S-AOI with oracle instance choice: {s['baseline_s_aoi_pct_oracle_instance']:.1f} %")
-    for f in s["failures"][:15]:
+    for f in s["failures"] if a.show_misses else s["failures"][:15]:
+        lines = f.pop("proposals", None)
         print("  miss:", f)
+        for line in lines or ():
+            print("       ", line)
     return 0
 
 

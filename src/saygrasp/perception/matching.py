@@ -250,6 +250,23 @@ def _superlative_key(prop: str, p: Proposal, o: Observed, speaker: SpeakerFrame)
 ORDINAL_TO_SUPERLATIVE = {"left": "leftmost", "right": "rightmost", "front": "frontmost", "back": "backmost"}
 
 
+def shape_tables(proposals: list[Proposal], obs: list[Observed], tpls: list[ObjectTemplate]) -> tuple[NDArray, NDArray]:
+    """Geometric score and colour prior of every proposal against every template, (proposals, objects) each."""
+    geo = np.zeros((len(proposals), len(tpls)))
+    colp = np.zeros((len(proposals), len(tpls)))
+    for i, (p, ob) in enumerate(zip(proposals, obs)):
+        for j, tpl in enumerate(tpls):
+            # A resting pose explains the view best; the pose-free fit is a capped fallback for piles.
+            geo[i, j] = max(geometric_score(ob, tpl, p.r_vis), POSE_FREE_CAP * pose_free_score(ob, tpl, p.r_vis))
+            colp[i, j] = colour_prior(ob, tpl)
+    return geo, colp
+
+
+def likelihood(geo: NDArray, colp: NDArray) -> NDArray:
+    """How well each library object explains each proposal: shape, with colour as a soft prior."""
+    return geo * (0.25 + 0.75 * colp)
+
+
 @dataclass(frozen=True)
 class MatchOutcome:
     scores: tuple[MatchScore, ...]
@@ -282,17 +299,9 @@ def match(
     tpls = [bank[n] for n in names]
     obs = observed if observed is not None else [describe(p, rng, o.max_pixels, camera_world, table_normal) for p in proposals]
     n_p, n_o = len(proposals), len(names)
-    if shape_colour is not None:  # a second pass (after verification) reuses the first's tables
-        geo, colp = shape_colour
-    else:
-        geo = np.zeros((n_p, n_o))
-        colp = np.zeros((n_p, n_o))
-        for i, (p, ob) in enumerate(zip(proposals, obs)):
-            for j, tpl in enumerate(tpls):
-                # A resting pose explains the view best; the pose-free fit is a capped fallback for piles.
-                geo[i, j] = max(geometric_score(ob, tpl, p.r_vis), POSE_FREE_CAP * pose_free_score(ob, tpl, p.r_vis))
-                colp[i, j] = colour_prior(ob, tpl)
-    like = geo * (0.25 + 0.75 * colp)
+    # A second pass (after verification) reuses the first's tables.
+    geo, colp = shape_colour if shape_colour is not None else shape_tables(proposals, obs, tpls)
+    like = likelihood(geo, colp)
     # Recognition: a softened normalisation with a reject slot for unknown things.
     logits = np.log(np.concatenate([like, np.full((n_p, 1), o.reject_likelihood)], axis=1) + 1e-9)
     logits /= o.recognition_temperature

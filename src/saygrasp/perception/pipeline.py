@@ -14,11 +14,12 @@ from saygrasp.core.spatial import SpeakerFrame
 from saygrasp.errors import PerceptionError
 from saygrasp.language.command import Command
 from saygrasp.perception import colour
-from saygrasp.perception.matching import MatchOptions, match
+from saygrasp.perception.matching import MatchOptions, describe, match, shape_tables
 from saygrasp.perception.points import backproject
 from saygrasp.perception.pose import PoseEstimate, PoseOptions, estimate_pose
 from saygrasp.perception.proposals import GeometricSegmenter, SegmentationHints, Segmenter, build_proposals, merge_fragments
 from saygrasp.perception.result import PerceptionResult
+from saygrasp.perception.split import SplitOptions, split_unexplained
 from saygrasp.perception.table import fit_table, object_mask
 from saygrasp.perception.templates import TemplateBank
 from saygrasp.sim.colours import COLOURS
@@ -42,7 +43,9 @@ class PerceptionOptions:
     verify_max: int = 6  # ... and at most this many when the command counts or ranks candidates
     min_colour: float = 0.35  # and have the said colour this much
     estimate_pose: bool = True
+    split_merged: bool = True  # cut proposals no library object explains along concave creases (split.py)
     match: MatchOptions = field(default_factory=MatchOptions)
+    split: SplitOptions = field(default_factory=SplitOptions)
     pose: PoseOptions = field(default_factory=PoseOptions)
 
 
@@ -131,10 +134,20 @@ def perceive(
         return _empty("not_found", "nothing stands on the table in this view", table, scene_points=scene_points, timings=timings)
 
     cam = frame.T_world_cam[:3, 3]
+    t = time.perf_counter()
+    # Shape tables once: the splitter needs them and matching reuses them.
+    tpls = [bank[n] for n in bank.names()]
+    observed = [describe(p, rng, opt.match.max_pixels, cam, table.normal) for p in proposals]
+    geo, colp = shape_tables(proposals, observed, tpls)
+    if opt.split_merged:
+        proposals, observed, geo, colp, _ = split_unexplained(
+            proposals, observed, geo, colp, tpls, frame, cloud, heights, rng, table.normal, opt.match.max_pixels, opt.split)
+    timings["describe_split"] = time.perf_counter() - t
 
-    def decide(proposals: list, allow_merge: bool) -> PerceptionResult:
+    def decide(proposals: list, allow_merge: bool, tables: tuple | None = None) -> PerceptionResult:
         t = time.perf_counter()
-        m = match(proposals, bank, command, speaker, rng, cam, table.normal, opt.match)
+        obs, sc = tables if tables is not None else (None, None)
+        m = match(proposals, bank, command, speaker, rng, cam, table.normal, opt.match, observed=obs, shape_colour=sc)
         timings["matching"] = time.perf_counter() - t
         said = command.target.words or " ".join([*command.target.colours, command.target.head]).strip()
 
@@ -244,7 +257,7 @@ def perceive(
             timings=timings,
         )
 
-    return decide(proposals, allow_merge=True)
+    return decide(proposals, allow_merge=True, tables=(observed, (geo, colp)))
 
 
 def _look_alikes(command: Command, m: Any, verdicts: list, best: int, runner: int, best_score: float,

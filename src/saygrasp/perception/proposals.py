@@ -183,11 +183,13 @@ class GeometricSegmenter:
         label_img[on_table] = labels
         out = []
         del full_on
+        # Pixels of crumbs (components too small to be proposals) may fill a mask's pinholes;
+        # pixels of another proposal may not (closing would take a neighbour's corner).
+        crumbs = on_table & (sizes[np.maximum(label_img, 0)] < self.min_pixels)
         for k in np.flatnonzero(sizes >= self.min_pixels):
             m = label_img == k
             sl = bbox_slices(m, 2)
-            # Fill pinholes (specular dropouts) so masks are whole.
-            m[sl] = ndimage.binary_closing(m[sl], iterations=1) & on_table[sl] | m[sl]
+            m[sl] = ndimage.binary_closing(m[sl], iterations=1) & crumbs[sl] | m[sl]
             full = np.zeros((H, W), dtype=bool)
             full[crop] = m
             conf = float(min(1.0, sizes[k] / (4.0 * self.min_pixels)))
@@ -267,37 +269,48 @@ def build_proposals(
 ) -> list[Proposal]:
     """Run the segmenter and attach points, colours, normals and visibility to each mask."""
     raw = segmenter.propose(frame, cloud, on_table, hints)
-    depth_cam = cloud.points_cam[..., 2]
     out: list[Proposal] = []
     for r in raw:
-        m = r.mask & on_table
-        if m.sum() < 20:
-            continue
-        # Per-mask work on the mask's crop (a margin for the outline tests).
-        sl = bbox_slices(m, 4)
-        mc = m[sl]
-        if touches_tall_structure(mc, tall[sl], depth_cam[sl]):
-            continue
-        pts = cloud.points_world[m]
-        n = pixel_normals(cloud.points_world[sl])[mc]
-        # Orient normals toward the camera (needed by point-to-plane terms).
-        cam = frame.T_world_cam[:3, 3]
-        flip = np.einsum("ij,ij->i", n, cam - pts) < 0
-        n[flip] *= -1
-        n = np.nan_to_num(n)
-        out.append(
-            Proposal(
-                mask=m,
-                confidence=r.confidence,
-                points_world=pts,
-                centroid_world=pts.mean(axis=0),
-                lab=cloud.lab(m),
-                normals_world=n,
-                r_vis=visibility_ratio(mc, depth_cam[sl], cloud.valid[sl], at_border=_border_flags(sl, m.shape)),
-                heights=heights[m],
-            )
-        )
+        p = proposal_from_mask(frame, cloud, r.mask & on_table, heights, tall, r.confidence)
+        if p is not None:
+            out.append(p)
     return out
+
+
+def proposal_from_mask(
+    frame: RGBDFrame,
+    cloud: CloudImage,
+    m: NDArray[np.bool_],
+    heights: NDArray[np.float64],
+    tall: NDArray[np.bool_] | None,
+    confidence: float,
+) -> Proposal | None:
+    """Points, colours, normals and visibility of one on-table mask; None for slivers and the robot arm."""
+    if m.sum() < 20:
+        return None
+    depth_cam = cloud.points_cam[..., 2]
+    # Per-mask work on the mask's crop (a margin for the outline tests).
+    sl = bbox_slices(m, 4)
+    mc = m[sl]
+    if tall is not None and touches_tall_structure(mc, tall[sl], depth_cam[sl]):
+        return None
+    pts = cloud.points_world[m]
+    n = pixel_normals(cloud.points_world[sl])[mc]
+    # Orient normals toward the camera (needed by point-to-plane terms).
+    cam = frame.T_world_cam[:3, 3]
+    flip = np.einsum("ij,ij->i", n, cam - pts) < 0
+    n[flip] *= -1
+    n = np.nan_to_num(n)
+    return Proposal(
+        mask=m,
+        confidence=confidence,
+        points_world=pts,
+        centroid_world=pts.mean(axis=0),
+        lab=cloud.lab(m),
+        normals_world=n,
+        r_vis=visibility_ratio(mc, depth_cam[sl], cloud.valid[sl], at_border=_border_flags(sl, m.shape)),
+        heights=heights[m],
+    )
 
 
 def merge_fragments(a: Proposal, b: Proposal, model_extents: NDArray[np.float64], max_gap_m: float = 0.02, max_colour: float = 10.0) -> Proposal | None:

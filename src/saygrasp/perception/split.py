@@ -1,0 +1,187 @@
+"""Splitting a proposal that is two touching objects: cuts along concave creases.
+
+Touching objects of similar colour with no depth step between them come out of
+the segmenter as one region (a book with a sponge on it, two remotes side by
+side). Where two objects meet, the surface folds *inward*: the book's top runs
+into the sponge's side in a valley. An object's own edges (a box's, a can's
+rim) fold *outward*. So a concave fold is a cut between objects.
+
+Concavity between pixels a and b a few pixels apart on the organised image,
+with normals n turned toward the camera:
+    c = (p_b - p_a) . (n_b - n_a) / |p_b - p_a|
+is about +sqrt(2) across a convex right-angled edge, -sqrt(2) across a concave
+one and near 0 on flat or gently curved surfaces.
+
+Only proposals that no library object explains well are tried (the caller
+decides), and the caller keeps a split only when the parts are explained
+better than the whole, so a mug's handle or a bottle's shoulder stays put.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+from numpy.typing import NDArray
+from scipy import ndimage
+
+from saygrasp.core.camera import RGBDFrame
+from saygrasp.perception.matching import Observed, describe, likelihood, shape_tables
+from saygrasp.perception.points import CloudImage
+from saygrasp.perception.proposals import bbox_slices, pixel_normals, proposal_from_mask
+from saygrasp.perception.result import Proposal
+from saygrasp.perception.templates import ObjectTemplate
+
+DIRECTIONS = ((0, 1), (1, 0), (1, 1), (1, -1))
+
+
+@dataclass(frozen=True)
+class CreaseOptions:
+    offset_px: int = 3  # a and b sit this many pixels either side of the tested pixel
+    concave: float = -0.6  # c below this is a crease (about a 45 deg inward fold)
+    min_part_px: int = 60
+    min_part_share: float = 0.06  # of the proposal's pixels
+    full_res_below_px: int = 3000
+
+
+def concave_creases(points: NDArray[np.float64], mask: NDArray[np.bool_], camera_world: NDArray[np.float64], offset_px: int, concave: float) -> NDArray[np.bool_]:
+    """(h, w) pixels of ``mask`` that lie on an inward fold of the surface (``points`` an organised crop)."""
+    n = pixel_normals(points)
+    flip = np.einsum("hwi,hwi->hw", n, camera_world - points) < 0
+    n[flip] *= -1
+    # Normals need both central-difference neighbours on the object (outline normals straddle depth jumps).
+    good = ndimage.binary_erosion(mask) & np.isfinite(n).all(axis=2)
+    h, w = mask.shape
+    k = offset_px
+    crease = np.zeros((h, w), dtype=bool)
+    for di, dj in DIRECTIONS:
+        oi, oj = di * k, dj * k
+        # Pixel x = (i, j) with a = x - (oi, oj) and b = x + (oi, oj), all inside the crop.
+        i0, i1 = abs(oi), h - abs(oi)
+        j0, j1 = abs(oj), w - abs(oj)
+        if i1 <= i0 or j1 <= j0:
+            continue
+        xa = (slice(i0 - oi, i1 - oi), slice(j0 - oj, j1 - oj))
+        xb = (slice(i0 + oi, i1 + oi), slice(j0 + oj, j1 + oj))
+        x = (slice(i0, i1), slice(j0, j1))
+        ok = good[xa] & good[xb] & mask[x]
+        if not ok.any():
+            continue
+        dp = points[xb][ok] - points[xa][ok]
+        dn = n[xb][ok] - n[xa][ok]
+        c = np.einsum("ij,ij->i", dp, dn) / (np.linalg.norm(dp, axis=1) + 1e-9)
+        sub = crease[x]
+        sub[ok] |= c < concave
+    return crease
+
+
+def crease_split(mask: NDArray[np.bool_], points_world: NDArray[np.float64], camera_world: NDArray[np.float64], options: CreaseOptions | None = None) -> list[NDArray[np.bool_]]:
+    """Full-size masks of the parts a crease cuts ``mask`` into (every pixel goes to the nearest part); [] if none."""
+    o = options or CreaseOptions()
+    sl = bbox_slices(mask, o.offset_px + 1)
+    m_full = mask[sl]
+    # Large regions are searched on every second pixel (a quarter of the work; creases are long).
+    s = 2 if m_full.sum() > o.full_res_below_px else 1
+    m = m_full[::s, ::s]
+    crease = concave_creases(points_world[sl][::s, ::s], m, camera_world, max(2, o.offset_px // s + (s > 1)), o.concave)
+    if crease.sum() < 3:
+        return []
+    cut = ndimage.binary_dilation(crease) & m
+    labels, n = ndimage.label(m & ~cut)  # 4-connected, so a diagonal step does not bridge a cut
+    if n < 2:
+        return []
+    sizes = np.bincount(labels.ravel(), minlength=n + 1)
+    sizes[0] = 0
+    big = np.flatnonzero(sizes >= max(o.min_part_px, o.min_part_share * m_full.sum()) / s**2)
+    if len(big) < 2:
+        return []
+    seeds = np.isin(labels, big) & (labels > 0)
+    # Crease pixels and crumbs go to the nearest part, so the parts tile the whole mask.
+    _, (ii, jj) = ndimage.distance_transform_edt(~seeds, return_indices=True)
+    owner = labels[ii, jj]
+    if s > 1:
+        owner = np.repeat(np.repeat(owner, s, axis=0), s, axis=1)[: m_full.shape[0], : m_full.shape[1]]
+    out = []
+    for lab in big:
+        part = np.zeros_like(mask)
+        part[sl] = m_full & (owner == lab)
+        out.append(part)
+    return out
+
+
+@dataclass(frozen=True)
+class SplitOptions:
+    """When a proposal is tried and when its parts replace it (measured on the 100-scene benchmark's proposals)."""
+
+    # Tried: not explained well by any one library object. Merged pairs scored 0.0003-0.29 here
+    # (the score moves by about 0.04 with the pixel subsample), single objects mostly above 0.3
+    # (a mug with its handle 0.33-0.40, a bottle 0.35); but a blue block beside a blue book
+    # passes for a lying cereal box (0.53), so anything below `try_below` is looked at.
+    try_below: float = 0.7
+    min_pixels: int = 300
+    # Kept when the whole is poorly explained (< `poor`): the best part is explained this much
+    # better than the whole (merged pairs 2.7-1000x; a mug cut at its handle, whose body alone
+    # looks like a cup, 1.2-1.6x; a bottle at its shoulder 1.0x) and the parts together,
+    # pixel-weighted, better too (merged 1.9x and more).
+    poor: float = 0.35
+    min_best_gain: float = 2.2
+    min_mean_gain: float = 1.3
+    min_mean_gain_abs: float = 0.1
+    # Kept whatever the whole scored: every part is an object on its own (a cut-off handle or
+    # neck scored 0.07-0.33, each of a merged pair 0.4-0.97).
+    min_every_part: float = 0.6
+    min_every_part_gain: float = 0.2
+    crease: CreaseOptions = CreaseOptions()
+
+
+def split_unexplained(
+    proposals: list[Proposal],
+    observed: list[Observed],
+    geo: NDArray[np.float64],
+    colp: NDArray[np.float64],
+    templates: list[ObjectTemplate],
+    frame: RGBDFrame,
+    cloud: CloudImage,
+    heights: NDArray[np.float64],
+    rng: np.random.Generator,
+    table_normal: NDArray[np.float64],
+    max_pixels: int,
+    options: SplitOptions | None = None,
+) -> tuple[list[Proposal], list[Observed], NDArray[np.float64], NDArray[np.float64], int]:
+    """Replace proposals that are two touching objects by their parts; returns the new lists and how many were split.
+
+    ``observed``, ``geo`` and ``colp`` are the matching stage's shape tables for
+    ``proposals``; the returned ones cover the returned proposals, so matching
+    need not describe anything twice.
+    """
+    o = options or SplitOptions()
+    cam = frame.T_world_cam[:3, 3]
+    like = likelihood(geo, colp).max(axis=1) if len(proposals) else np.zeros(0)
+    out_p, out_o, out_g, out_c = [], [], [], []
+    n_split = 0
+    for i, p in enumerate(proposals):
+        parts: list[Proposal] = []
+        if like[i] < o.try_below and p.n_pixels >= o.min_pixels:
+            masks = crease_split(p.mask, cloud.points_world, cam, o.crease)
+            parts = [q for q in (proposal_from_mask(frame, cloud, mk, heights, None, p.confidence) for mk in masks) if q is not None]
+        if len(parts) >= 2:
+            obs = [describe(q, rng, max_pixels, cam, table_normal) for q in parts]
+            g, c = shape_tables(parts, obs, templates)
+            lq = likelihood(g, c).max(axis=1)
+            px = np.array([q.n_pixels for q in parts], dtype=float)
+            mean = float((lq * px).sum() / px.sum())
+            poorly = like[i] < o.poor and lq.max() >= o.min_best_gain * like[i] and mean >= max(o.min_mean_gain * like[i], like[i] + o.min_mean_gain_abs)
+            each = lq.min() >= max(o.min_every_part, like[i] + o.min_every_part_gain)
+            if poorly or each:
+                out_p += parts
+                out_o += obs
+                out_g += list(g)
+                out_c += list(c)
+                n_split += 1
+                continue
+        out_p.append(p)
+        out_o.append(observed[i])
+        out_g.append(geo[i])
+        out_c.append(colp[i])
+    n_o = geo.shape[1]
+    return out_p, out_o, np.array(out_g).reshape(-1, n_o), np.array(out_c).reshape(-1, n_o), n_split

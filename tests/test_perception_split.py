@@ -1,0 +1,91 @@
+"""Touching objects of the same colour: the concave-crease splitter must make them two proposals.
+
+A blue toy block stands against the side of a blue book lying flat: no depth
+step and no colour edge between them, so the segmenter's connected components
+make one region (it even passes for a lying cereal box). The fold where the
+book's top meets the block's side is concave; the splitter cuts there.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+from saygrasp.eval.perception_metrics import mask_iou
+from saygrasp.language.command import Command, NounPhrase
+from saygrasp.objects.library import ObjectLibrary
+from saygrasp.perception import PerceptionOptions, perceive, templates_for
+from saygrasp.perception.points import backproject
+from saygrasp.perception.split import crease_split
+from saygrasp.sim import ground_truth
+from saygrasp.sim.scene import parse_scene
+from saygrasp.sim.world import World
+
+# Book 150 x 220 mm centred at y = 0 (its +y side at y = 0.110); the 70 mm block's -y face at 0.1115.
+SCENE = """
+robot: {name: panda}
+objects:
+  - {name: book, instance: book, colour: blue, position: [0.50, 0.0], yaw_deg: 0}
+  - {name: toy_block_large, instance: block, colour: blue, position: [0.50, 0.1465], yaw_deg: 0}
+  - {name: apple, instance: apple, colour: red, position: [0.45, -0.20]}
+"""
+
+
+@pytest.fixture(scope="module")
+def library() -> ObjectLibrary:
+    return ObjectLibrary.builtin()
+
+
+@pytest.fixture(scope="module")
+def view(library):
+    with World.from_scene(parse_scene(SCENE), library, settle_s=0.3) as world:
+        frame = world.render_rgbd()
+        ids, id2 = ground_truth.segmentation(world)
+    masks = {name: ids == label for label, name in id2.items()}
+    return frame, masks
+
+
+def _command(name: str, colour: str) -> Command:
+    return Command("pick", NounPhrase(name, colours=(colour,), object_names=(name,), grounding_scores=(1.0,)))
+
+
+def _covering(result, mask):
+    """Proposals holding more than half of ``mask``'s pixels."""
+    return [p for p in result.proposals if (p.mask & mask).sum() > 0.5 * mask.sum()]
+
+
+def test_segmenter_alone_merges_them(view, library):
+    # The precondition that makes the next test mean something: without the splitter one
+    # proposal holds most of both objects.
+    frame, masks = view
+    r = perceive(frame, _command("book", "blue"), library, options=PerceptionOptions(split_merged=False), templates=templates_for(library))
+    both = [p for p in _covering(r, masks["book"]) if (p.mask & masks["block"]).sum() > 0.5 * masks["block"].sum()]
+    assert len(both) == 1
+
+
+@pytest.mark.parametrize("name,instance", [("toy_block_large", "block"), ("book", "book")])
+def test_split_makes_two_proposals_and_finds_each(view, library, name, instance):
+    frame, masks = view
+    r = perceive(frame, _command(name, "blue"), library, templates=templates_for(library))
+    book, block = _covering(r, masks["book"]), _covering(r, masks["block"])
+    assert len(book) == 1 and len(block) == 1 and book[0] is not block[0]
+    assert mask_iou(book[0].mask, masks["book"]) > 0.9
+    assert mask_iou(block[0].mask, masks["block"]) > 0.85
+    assert r.status == "ok", r.reason
+    assert r.target_object == name
+    assert mask_iou(r.target.mask, masks[instance]) > 0.85
+
+
+def test_crease_split_leaves_a_single_object_whole(view):
+    # The apple is one convex surface: no concave fold, no parts.
+    frame, masks = view
+    cloud = backproject(frame)
+    assert crease_split(masks["apple"] & cloud.valid, cloud.points_world, frame.T_world_cam[:3, 3]) == []
+    parts = crease_split((masks["book"] | masks["block"]) & cloud.valid, cloud.points_world, frame.T_world_cam[:3, 3])
+    assert len(parts) == 2
+    # The parts tile the region and each is mostly one object.
+    assert not (parts[0] & parts[1]).any()
+    for part in parts:
+        share = max((part & masks[k]).sum() for k in ("book", "block")) / part.sum()
+        assert share > 0.95
+    assert np.all((parts[0] | parts[1]) == ((masks["book"] | masks["block"]) & cloud.valid))

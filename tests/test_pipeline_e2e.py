@@ -116,3 +116,17 @@ def test_place_on_a_missing_destination_does_not_move(library, pipelines):
     assert result.status == "failed" and result.stage == "motion"
     assert "plate" in result.reason
     assert result.outcome is None  # the arm never moved
+
+
+def test_give_backs_off_straight_up_when_the_approach_line_is_blocked_by_a_joint_limit(library, pipelines):
+    """seed2_table scene 10 (Panda): backing out along the approach axis from the spot in front of the
+    speaker runs into a joint limit (off by 4.9 mm); straight up works, so the give succeeds."""
+    scene = {"robot": {"name": "panda"},
+             "cameras": [{"name": "front", "position": [1.2, 0.0, 0.75], "look_at": [0.5, 0.0, 0.0]}],
+             "objects": [{"name": "apple", "instance": "target", "colour": "red"}, {"name": "phone"},
+                         {"name": "cup"}, {"name": "mug"}],
+             "placement": {"layout": "packed", "seed": 493616274}}
+    result = run_episode(scene, say="give me the red apple", library=library, pipeline_factory=pipelines,
+                         expected_instance="target", record_frames=False)
+    assert result.ok, result.reason
+    assert result.score.extra["placed"] is True

@@ -407,6 +407,26 @@ class PlacePlan:
     planning_time: float
 
 
+def _retreat_from(scene: PlanningScene, q_release: Array, T_release: Array, distance: float,
+                  opts: MotionOptions) -> Array:
+    """Back the open hand away from a put-down object: along the approach axis, else straight up.
+
+    Near a joint limit the approach-axis line can be impossible to follow while
+    straight up (or a shorter way back) is fine; the object stays where it is either way.
+    """
+    up = np.array([0.0, 0.0, 1.0])
+    errors = []
+    for direction, length in ((-T_release[:3, 2], distance), (up, distance), (up, 0.5 * distance)):
+        T_back = np.asarray(T_release, float).copy()
+        T_back[:3, 3] += length * direction
+        try:
+            return cartesian_path(scene, q_release, T_back, position_tol=opts.ik_position_tol,
+                                  rotation_tol=opts.ik_rotation_tol, what="retreat from the place spot")
+        except MotionError as err:
+            errors.append(err)
+    raise errors[0]
+
+
 def plan_place(
     robot,
     scene: PlanningScene,
@@ -459,10 +479,7 @@ def plan_place(
                                   rng=np.random.default_rng(opts.seed))
     finally:
         scene.hold(None)
-    T_back = T_release.copy()
-    T_back[:3, 3] -= pick.grasp.pregrasp_distance * T_release[:3, 2]
-    retreat = cartesian_path(scene, lower[-1], T_back, position_tol=opts.ik_position_tol,
-                             rotation_tol=opts.ik_rotation_tol, what="retreat from the place spot")
+    retreat = _retreat_from(scene, lower[-1], T_release, pick.grasp.pregrasp_distance, opts)
 
     def timed(path: Array, scale: float, stop: bool) -> Trajectory:
         return time_parameterise(path, vel, acc, opts.dt, speed_scale=scale, stop_at_waypoints=stop)

@@ -150,6 +150,14 @@ def test_side_without_of_before_a_relation_piece_is_ambiguous(parser):
     assert c.status == "ok" and c.selector.superlative == "leftmost"
 
 
+def test_comma_before_a_second_object_still_asks_which(parser):
+    # Whisper punctuates pauses: "Pick up the apple, and banana." is still two objects.
+    for text in ("Pick up the apple, and banana.", "pick up the cup, or the mug"):
+        assert parser.parse(text).status == "ambiguous", text
+    c = parser.parse("pick up the cup, and put it on the plate")
+    assert c.status == "ok" and c.action == "place" and c.destination.reference.object_name == "plate"
+
+
 def test_rambling_uses_textrank_keywords(parser):
     c = parser.parse("今天的天气很好但是有一点热所以我想要一个红色的苹果解渴")
     assert c.status == "ok" and c.target.object_name == "apple" and c.target.colours == ("red",)

@@ -489,11 +489,17 @@ class EnglishParser:
         """
         out: list[list[str]] = []
         for c in clauses:
-            if out and (self._starts_with_relation(c) or self._is_bare_verb(out[-1])):
+            if out and (self._starts_with_relation(c) or self._is_bare_verb(out[-1]) or self._continues_np(c)):
                 out[-1] = out[-1] + c
             else:
                 out.append(c)
         return out
+
+    @staticmethod
+    def _continues_np(tokens: list[str]) -> bool:
+        """", and the banana" / ", or the cup": a second object, not a new command."""
+        return (len(tokens) > 1 and tokens[0] in ("and", "or") and tokens[1] != "then"
+                and _match(tokens, 1, L.ACTIONS_EN) is None and tokens[1] not in L.PRONOUNS_EN)
 
     @staticmethod
     def _starts_with_relation(tokens: list[str]) -> bool:

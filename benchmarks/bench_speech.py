@@ -145,10 +145,12 @@ def run(args: argparse.Namespace) -> dict:
         log.warning("object library unavailable (%s); using the stand-in vocabulary", err)
         library = None
     prompts = vocabulary_prompts(library) if args.prompt == "library" else None
+    if prompts is not None and args.no_correct:
+        prompts = dict(prompts)  # a plain mapping carries no library: Whisper's transcript as it is
     from saygrasp.language import parse
 
     recognizer = Recognizer(model=args.model, cpu_threads=args.threads, beam_size=args.beam,
-                            window_seconds=None if args.window <= 0 else args.window)
+                            window_seconds=None if args.window <= 0 else args.window, rescore=not args.no_rescore)
     t = time.perf_counter()
     _ = recognizer.model
     if library is not None and prompts is not None:
@@ -233,7 +235,8 @@ def run(args: argparse.Namespace) -> dict:
     return {"rows": rows, "sources": sources, "load_seconds": load_s, "parser": parse is not None,
             "conditions": [c if s is None else f"{c}{s}" for c, s in conditions],
             "settings": {"beam_size": args.beam, "cpu_threads": args.threads, "prompt": args.prompt, "window": args.window,
-                         "known_language": args.known_language, "split": args.split}}
+                         "known_language": args.known_language, "split": args.split,
+                         "rescore": not args.no_rescore, "correct": not args.no_correct}}
 
 
 def summarise(result: dict) -> str:
@@ -285,6 +288,8 @@ def main(argv: list[str] | None = None) -> int:
     p.add_argument("--window", type=float, default=-1, help="encoder window seconds (<= 0: Whisper's 30 s)")
     p.add_argument("--split", choices=("all", "dev", "heldout"), default="all",
                    help="corpus half: dev = even positions (inspected while tuning), heldout = odd (only scored)")
+    p.add_argument("--no-rescore", action="store_true", help="no n-best rescoring by the parser")
+    p.add_argument("--no-correct", action="store_true", help="no vocabulary correction / second language (Whisper alone)")
     p.add_argument("--seed", type=int, default=0)
     p.add_argument("--json", type=Path, help="also write every row to this JSON file")
     p.add_argument("--no-progress", action="store_true")

@@ -10,7 +10,7 @@ enough; words the vocabulary knows are kept. Nothing here comes from the test
 corpus.
 
 English sounds are compared as coarse phonetic keys (voicing ignored: b/p,
-d/t, g/k, v/f, z/s; every vowel one symbol), computed over the spelling of
+d/t, g/k, v/f, z/s; four vowel classes), computed over the spelling of
 word n-grams *without* spaces, so wrong word boundaries ("big cup" / "pick
 up") cost nothing. Mandarin is compared as toneless pinyin syllables (pypinyin)
 with a per-syllable cost that is lower for the initials and finals Whisper
@@ -79,22 +79,35 @@ _EN_RULES = (
 _EN_CLASSES = str.maketrans({
     "b": "P", "p": "P", "d": "T", "t": "T", "g": "K", "k": "K", "q": "K", "c": "K", "v": "F", "f": "F",
     "z": "S", "s": "S", "j": "J", "m": "M", "n": "N", "l": "L", "r": "R", "w": "W", "h": "H", "y": "Y",
-    "a": "A", "e": "A", "i": "A", "o": "A", "u": "A",
+    "a": "a", "e": "e", "i": "e", "o": "o", "u": "u",
 })
+_VOWELS = frozenset("aeou")
 
 
 @functools.lru_cache(maxsize=4096)
 def phonetic_key(words: str) -> str:
-    """Coarse sound key of an English word or phrase (spaces ignored): "big cup" == "pick up"."""
+    """Coarse sound key of an English word or phrase (spaces ignored): "big cup" == "pick up".
+
+    Consonants by place, voicing ignored; vowels in four classes (a; e/i/y; o; u),
+    a run of vowels keeps its first ("read" == "red", "fun" != "phone").
+    """
     key = ""
     for word in words.lower().split():
         w = re.sub(r"[^a-z]", "", word)
         for pat, rep in _EN_RULES:
             w = re.sub(pat, rep, w)
         w = w.translate(_EN_CLASSES)
-        w = re.sub(r"(?<=[^A])H", "", w)  # h after a consonant is silent or part of a digraph
+        w = re.sub(r"(?<=[^aeou])H", "", w)  # h after a consonant is silent or part of a digraph
+        w = re.sub(r"([aeou])[aeou]+", r"\1", w)
         key += w
-    return re.sub(r"(.)\1+", r"\1", key)  # doubled letters and vowel runs are one sound
+    return re.sub(r"(.)\1+", r"\1", key)  # doubled letters are one sound
+
+
+def _en_sub(x: str, y: str) -> float:
+    """Substitution cost between key symbols: one vowel for another is half a change."""
+    if x == y:
+        return 0.0
+    return 0.5 if x in _VOWELS and y in _VOWELS else 1.0
 
 
 def _levenshtein(a: Any, b: Any, sub_cost=None) -> float:
@@ -114,7 +127,7 @@ def sound_distance_en(heard: str, phrase: str) -> float:
     a, b = phonetic_key(heard), phonetic_key(phrase)
     if not a or not b:
         return 1.0
-    return _levenshtein(a, b) / max(len(a), len(b))
+    return _levenshtein(a, b, _en_sub) / max(len(a), len(b))
 
 
 # ---------------------------------------------------------------- Mandarin sounds
@@ -303,7 +316,7 @@ class TranscriptCorrector:
         for phrase, pkey in pool:
             if abs(len(pkey) - len(key)) > max(1, int(max_distance * len(key))):
                 continue
-            d = _levenshtein(key, pkey) / max(len(key), len(pkey))
+            d = _levenshtein(key, pkey, _en_sub) / max(len(key), len(pkey))
             if d > 0 and min(len(key), len(pkey)) < MIN_FUZZY_KEY or d > max_distance:
                 continue
             # Ties go to the phrase whose spelling is closer (ball / bowl).

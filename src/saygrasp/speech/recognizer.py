@@ -64,6 +64,11 @@ ZH_OVER_EN = 0.2
 # does). Outside it the decision is clear: 90 % of clean English commands had
 # ratio <= 0.0026, every Mandarin one >= 0.01 (40 each).
 SECOND_LANGUAGE_RATIO = (0.005, 20.0)
+# n-best rescoring: when the transcript is no command, the beam's N_BEST
+# hypotheses within N_BEST_MARGIN (mean token log-probability) of the best are
+# parsed and the likeliest that reads as a command is taken.
+N_BEST = 5
+N_BEST_MARGIN = 0.35
 # Fewer fallback temperatures than Whisper's six: on unclear audio each one is a
 # full decode (a French sentence took 25 s with all six); two keep the
 # hallucination escape at a bounded cost.
@@ -74,6 +79,8 @@ TOKENS_PER_SECOND = 10
 # Character similarity (difflib ratio) between an echoed prompt sentence and the
 # unprompted transcript above which the echo is believed.
 COPY_SIMILARITY = 0.6
+# A transcript this similar (difflib ratio) to a prompt sentence counts as an echo of it.
+ECHO_SIMILARITY = 0.8
 MAX_COMPRESSION_RATIO = 2.4  # as faster-whisper's compression_ratio_threshold
 # Encoder window: None = Whisper's 30 s; a number = at least that many seconds,
 # more if the speech is longer (CTranslate2 accepts shorter encoder inputs).
@@ -148,10 +155,15 @@ def _compression_ratio(text: str) -> float:
 
 
 def _copied_sentence(segments: list[Any], prompt: str) -> str | None:
-    """The prompt sentence the decoded text repeats (normalised), or None."""
+    """The decoded text (normalised) when it repeats a prompt sentence, exactly or
+    nearly ("把桌子放在它的左边" for the example "把桌子上的那个放在它的左边"), else None."""
     text = _normalise("".join(s.text for s in segments))
-    sentences = {_normalise(p) for p in _SENTENCE_END.split(prompt) if p.strip()}
-    return text if text and text in sentences else None
+    if not text:
+        return None
+    for sentence in {_normalise(p) for p in _SENTENCE_END.split(prompt) if p.strip()}:
+        if text == sentence or SequenceMatcher(None, text, sentence).ratio() >= ECHO_SIMILARITY:
+            return text
+    return None
 
 
 @dataclass(frozen=True)
@@ -167,6 +179,17 @@ class _Reading:
     status: str = "unparsed"
 
 
+def _no_command(reading: _Reading) -> bool:
+    """The parser rejected the transcript (an ambiguous one is a fair question, kept)."""
+    return reading.status in ("rejected", "unparsed")
+
+
+def _plausible_command(reading: _Reading) -> bool:
+    """A second-guess reading (the other language) is taken only if it parses as a
+    command with at most one word corrected: noise corrected into objects is no command."""
+    return reading.status == "ok" and len(reading.corrections) <= 1
+
+
 class Recognizer:
     """Lazy-loading Whisper recogniser. ``model``: a model folder, a model name
     in the local Hugging Face cache, or None for the packaged base weights."""
@@ -179,6 +202,7 @@ class Recognizer:
         cpu_threads: int = DEFAULT_CPU_THREADS,
         beam_size: int | None = None,
         window_seconds: float | None = DEFAULT_WINDOW_SECONDS,
+        rescore: bool = True,
     ) -> None:
         self.model_spec = model
         self.device = device
@@ -186,6 +210,7 @@ class Recognizer:
         self.cpu_threads = cpu_threads
         self.beam_size = beam_size
         self.window_seconds = window_seconds
+        self.rescore = rescore  # n-best rescoring by the parser (needs the library)
         self._model: Any = None
         self._correctors: dict[int, tuple[Any, Any]] = {}
         self.resolved: ResolvedModel | None = None
@@ -298,6 +323,58 @@ class Recognizer:
         confidence = math.exp(sum(s.avg_logprob * s.tokens for s in segments) / n_tokens) if n_tokens else 0.0
         return _Reading(language, text, text, segments, confidence)
 
+    def _alternatives(self, features: np.ndarray, encoder_output: Any, language: str,
+                      initial_prompt: str | None) -> list[tuple[_Reading, float]]:
+        """The beam's n best transcripts with their mean token log-probability, best first."""
+        from faster_whisper.tokenizer import Tokenizer
+        from faster_whisper.transcribe import get_suppressed_tokens
+
+        model = self.model
+        tokenizer = Tokenizer(model.hf_tokenizer, model.model.is_multilingual, task="transcribe", language=language)
+        previous = tokenizer.encode(" " + initial_prompt.strip()) if initial_prompt else []
+        prompt = model.get_prompt(tokenizer, previous, without_timestamps=True)
+        seconds = features.shape[-1] / 100.0
+        max_length = min(model.max_length, len(prompt) + int(TOKENS_PER_SECOND * seconds) + 16)
+        result = model.model.generate(
+            encoder_output, [prompt], beam_size=N_BEST, num_hypotheses=N_BEST, return_scores=True,
+            length_penalty=1.0, max_length=max_length, suppress_blank=True,
+            suppress_tokens=get_suppressed_tokens(tokenizer, [-1]),
+        )[0]
+        out = []
+        for ids, score in zip(result.sequences_ids, result.scores):
+            text = tokenizer.decode(ids).strip()
+            if language == "zh":
+                text = _CJK_GAP.sub("", to_simplified(text))
+            avg_logprob = score * len(ids) / (len(ids) + 1)
+            segment = Segment(0.0, seconds, text, float(avg_logprob), 0.0, len(ids))
+            out.append((_Reading(language, text, text, (segment,), math.exp(avg_logprob)), float(avg_logprob)))
+        return out
+
+    def _rescore(self, reading: _Reading, features: np.ndarray, encoder_output: Any, prompt_text: str | None,
+                 library: Any) -> _Reading:
+        """When the transcript is no command, take the likeliest of the beam's n best that is one.
+
+        Only hypotheses nearly as likely as the beam's best (``N_BEST_MARGIN``
+        in mean token log-probability) are considered, so an unlikely reading
+        is never preferred just because it parses.
+        """
+        if library is None or not _no_command(reading) or not reading.text:
+            return reading
+        alternatives = self._alternatives(features, encoder_output, reading.language, prompt_text)
+        if not alternatives:
+            return reading
+        top = alternatives[0][1]
+        for alt, logprob in alternatives:
+            if logprob < top - N_BEST_MARGIN:
+                break
+            if _copied_sentence(list(alt.segments), prompt_text or "") is not None:
+                continue  # a prompt echo is no reading of the audio
+            finished = self._finish_reading(alt, library)
+            if _plausible_command(finished):
+                log.info("n-best: %r reads as a command where %r did not", finished.text, reading.text)
+                return finished
+        return reading
+
     def _corrector(self, library: Any) -> Any:
         from saygrasp.speech.correction import TranscriptCorrector
 
@@ -378,7 +455,7 @@ class Recognizer:
                     reading = self._finish_reading(
                         self._read(features, encoder_output, best, prompt.get(best) if isinstance(prompt, Mapping) else prompt),
                         library)
-                    if reading.status == "ok":
+                    if _plausible_command(reading):
                         return self._transcript(reading, probs.get(best, 0.0), timings, t0, speech_seconds)
                 timings["total"] = time.perf_counter() - t0
                 return Transcript(
@@ -398,16 +475,19 @@ class Recognizer:
 
         t = time.perf_counter()
         reading = self._finish_reading(self._read(features, encoder_output, language, prompt_for(language)), library)
-        if other is not None and reading.status != "ok":
-            # The detected language's reading is no command: try the other one, and
-            # keep it only if it is one (Whisper's language ID is unreliable on
-            # short, synthetic or accented commands).
+        # The detected language's transcript is no command: first the other language's
+        # reading (when that language is plausible too; Whisper's language ID is
+        # unreliable on short, synthetic or accented commands), then the detected
+        # language's n-best. Each is kept only if it reads as a command.
+        if other is not None and _no_command(reading):
             alternative = self._finish_reading(self._read(features, encoder_output, other, prompt_for(other)), library)
-            if alternative.status == "ok":
+            if _plausible_command(alternative):
                 log.info("language %s read as no command (%r); %s reads as one (%r)", language, reading.text,
                          other, alternative.text)
                 reading = alternative
                 language_probability = probs.get(other, 0.0)
+        if self.rescore:
+            reading = self._rescore(reading, features, encoder_output, prompt_for(reading.language), library)
         timings["decode"] = time.perf_counter() - t
         return self._transcript(reading, language_probability, timings, t0, speech_seconds)
 

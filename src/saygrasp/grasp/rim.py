@@ -31,20 +31,30 @@ def rim_candidates(
     friction: float,
     rng: np.random.Generator,
     max_wall: float = 0.018,
-    max_pairs: int = 60,
-    n_sources: int = 300,
+    max_pairs: int = 40,
+    n_sources: int = 200,
     n_rolls: int = 16,
+    tilts: tuple[int, ...] = (-2, -1, 1, 2),
     edge_inset: float = 0.002,
     slab_margin: float = 0.002,
+    min_run: float = 0.01,
 ) -> tuple[NDArray, NDArray]:
     """TCP poses pinching thin walls at their edge: (C, 4, 4) and kinds ("rim").
 
     ``points`` / ``normals``: posed mesh samples (world). For every thin pair
-    (p, q) and each of ``n_rolls`` approach directions a perpendicular to the
-    closing axis y: the wall near the pair is the samples within the wall's slab
+    (p, q) with centre c and closing axis y, and each of ``n_rolls`` directions a
+    perpendicular to y: the wall near the pair is the samples within its slab
     (|(s - c).y| <= w/2 + slab_margin) under the finger's width (|(s - c).x| <=
-    finger_width/2 + slab_margin); the TCP moves from the pair centre c back
-    along -a to where the wall ends, less half a pad and ``edge_inset``.
+    finger_width/2 + slab_margin); ``edge`` = how far it goes on along -a. The
+    TCP slides from c along -a to half a pad + ``edge_inset`` short of that edge
+    and approaches along a. Along the directions where the wall runs farthest
+    (local maxima of ``edge`` over the directions, at least ``min_run``: a
+    cylinder's straight line to its mouth, a bowl's flank up to its rim) the
+    slide stays on a curved wall, so the approaches tilted from there by
+    ``tilts`` roll steps (22.5° each) come over the same edge point: a mug
+    lying on its side is pinched at its mouth from 22-45° above, where a level
+    approach would put the wrist into the table. Each TCP is then re-centred on
+    the wall (``_onto_wall``).
     """
     p, q, _ = antipodal_pairs(points, normals, max_wall, friction, rng, max_pairs, n_sources=n_sources)
     if len(p) == 0:
@@ -61,28 +71,25 @@ def rim_candidates(
     theta = np.arange(n_rolls) * (2 * np.pi / n_rolls)
     half_fw = gripper.finger_width / 2 + slab_margin
     reach = 0.15  # m: how far along the wall its edge is looked for (a lying mug's whole length)
-    starts, approaches, closings = [], [], []
+    centres, approaches, closings = [], [], []
     for i in range(len(c)):
         rel = points - c[i]
-        slab = np.abs(rel @ y[i]) <= w[i] / 2 + slab_margin
-        rel = rel[slab]
-        a = np.cos(theta)[:, None] * u[i] + np.sin(theta)[:, None] * v[i]  # (K, 3) approach directions
-        a = a[a[:, 2] <= 0.4]  # none from below (checked again once the axis is re-measured)
-        if not len(a):
-            continue
+        rel = rel[np.abs(rel @ y[i]) <= w[i] / 2 + slab_margin]
+        a = np.cos(theta)[:, None] * u[i] + np.sin(theta)[:, None] * v[i]  # (K, 3) directions around y
         x = np.cross(y[i], a)  # finger-width axis of each
         back = -(rel @ a.T)  # (S, K) distance toward the palm
-        under = np.abs(rel @ x.T) <= half_fw
-        wall = under & (back >= 0) & (back <= reach)
+        wall = (np.abs(rel @ x.T) <= half_fw) & (back >= 0) & (back <= reach)
         edge = np.where(wall, back, 0.0).max(axis=0)  # how far the wall goes on toward the palm
         # Signed: a pair nearer the edge than half a pad moves in, so the whole pad is on the wall.
-        shift = edge - gripper.pad_depth / 2 - edge_inset
-        starts.append(c[i] - shift[:, None] * a)
-        approaches.append(a)
-        closings.append(np.tile(y[i], (len(a), 1)))
-    if not starts:
-        return np.zeros((0, 4, 4)), np.zeros(0, dtype=object)
-    centres, a, yy = np.concatenate(starts), np.concatenate(approaches), np.concatenate(closings)
+        tcp = c[i] - (edge - gripper.pad_depth / 2 - edge_inset)[:, None] * a  # (K, 3)
+        run = (edge >= np.roll(edge, 1)) & (edge >= np.roll(edge, -1)) & (edge >= min_run)
+        k_slide = np.concatenate([np.arange(n_rolls)] + [np.nonzero(run)[0]] * len(tilts))
+        k_appr = np.concatenate([np.arange(n_rolls)] + [(np.nonzero(run)[0] + t) % n_rolls for t in tilts])
+        ok = a[k_appr, 2] <= 0.4  # none from below (checked again once the axis is re-measured)
+        centres.append(tcp[k_slide[ok]])
+        approaches.append(a[k_appr[ok]])
+        closings.append(np.tile(y[i], (int(ok.sum()), 1)))
+    centres, a, yy = np.concatenate(centres), np.concatenate(approaches), np.concatenate(closings)
     centres, yy = _onto_wall(points, normals, centres, yy, max_wall)
     # Keep the approach perpendicular to the (re-measured) closing axis.
     a = a - (a * yy).sum(axis=1, keepdims=True) * yy
@@ -104,7 +111,10 @@ def _onto_wall(points: NDArray, normals: NDArray, centres: NDArray, y: NDArray, 
     found = np.isfinite(dist)
     idx = np.where(found, idx, 0)
     n = normals[idx]  # (C, k, 3)
-    sign = np.sign((n * y[:, None, :]).sum(axis=2, keepdims=True))
+    ny = (n * y[:, None, :]).sum(axis=2)
+    # Only the wall's two faces: the edge's own face and anything across it would tilt the normal.
+    found &= np.abs(ny) >= np.cos(np.deg2rad(45.0))
+    sign = np.sign(ny)[..., None]
     m = (np.where(found[..., None], n * sign, 0.0)).sum(axis=1)
     norm = np.linalg.norm(m, axis=1, keepdims=True)
     ok = (found.sum(axis=1) >= 3) & (norm[:, 0] > 1e-6)

@@ -69,6 +69,15 @@ def classify(lab: NDArray) -> NDArray[np.int64]:
     return np.argmin(distances(lab), axis=1)
 
 
+def classify_rgb8(rgb8: NDArray[np.uint8]) -> NDArray[np.int64]:
+    """``classify`` of (N, 3) uint8 sRGB pixels, computed once per distinct colour (shaded surfaces repeat a lot)."""
+    px = np.asarray(rgb8, dtype=np.uint8).reshape(-1, 3)
+    key = (px[:, 0].astype(np.int32) << 16) | (px[:, 1].astype(np.int32) << 8) | px[:, 2]
+    uniq, inverse = np.unique(key, return_inverse=True)
+    u8 = np.stack([(uniq >> 16) & 255, (uniq >> 8) & 255, uniq & 255], axis=1).astype(np.uint8)
+    return classify(srgb_to_lab(u8))[inverse.ravel()]
+
+
 def similarity_to_rgb(lab: NDArray, rgb: NDArray) -> NDArray[np.float64]:
     """(N,) similarity in [0, 1] of pixels to a reflectance colour given as sRGB."""
     d = _distance(np.asarray(lab, dtype=float).reshape(-1, 3), prototype_lab(rgb))

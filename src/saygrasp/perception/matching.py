@@ -51,6 +51,7 @@ class MatchOptions:
     # guess (a white mug whose best guess is a wide box is still one of the mugs to count).
     plausible_ratio: float = 0.9  # likelihood of the named object / the proposal's best likelihood
     plausible_geo: float = 0.3  # and the named object's shape must fit this much
+    relation_floor: float = 0.1  # the best candidate's eq. 6 context below this: no candidate holds the relation
 
 
 @dataclass(frozen=True)
@@ -375,6 +376,14 @@ def match(
                 v = ref_w[k] / ref_w.max() * _direction(rel.kind, ci, ck, speaker) * np.exp(-0.5 * d**2 / o.sigma_context_m**2)
                 best = max(best, float(v))
             s_ctx[i] = best
+        # Eq. 6 is relative: the candidate that holds the relation best holds it. Its Gaussian
+        # falls off with distance (sigma 0.15 m), so a can 20 cm behind the figure scored 0.27 and
+        # lost to a nearer-looking can that is not behind it at all (0.00). Scale the candidates'
+        # context so the best one gets 1 (only when one holds it at all).
+        if candidates:
+            top = float(s_ctx[candidates].max())
+            if top >= o.relation_floor:
+                s_ctx[candidates] = np.minimum(1.0, s_ctx[candidates] / top)
 
     sel = command.selector
     sup = None

@@ -27,7 +27,7 @@ from scipy.sparse.csgraph import connected_components
 
 from saygrasp.core.camera import RGBDFrame
 from saygrasp.perception import colour
-from saygrasp.perception.points import CloudImage
+from saygrasp.perception.points import CloudImage, srgb_to_lab
 from saygrasp.perception.result import Proposal
 
 
@@ -140,7 +140,7 @@ class GeometricSegmenter:
             names = [c for c in (colour.canonical(x) for x in hints.colours) if c]
             if names:
                 cls = np.full((h, w), -1)
-                cls[on_table] = colour.classify(lab[on_table])
+                cls[on_table] = colour.classify_rgb8(frame.rgb[crop][on_table])
                 wanted = [colour.NAMES.index(c) for c in names]
                 match = np.isin(cls, wanted)
         rows, cols = [], []
@@ -269,9 +269,16 @@ def build_proposals(
 ) -> list[Proposal]:
     """Run the segmenter and attach points, colours, normals and visibility to each mask."""
     raw = segmenter.propose(frame, cloud, on_table, hints)
+    # Normals once for the whole object zone (central differences: a pixel's normal needs only
+    # its neighbours, so one crop with a margin gives every mask the same values as its own crop).
+    normals = None
+    if on_table.any():
+        sl = bbox_slices(on_table, 4)
+        normals = np.full(cloud.points_world.shape, np.nan)
+        normals[sl] = pixel_normals(cloud.points_world[sl])
     out: list[Proposal] = []
     for r in raw:
-        p = proposal_from_mask(frame, cloud, r.mask & on_table, heights, tall, r.confidence)
+        p = proposal_from_mask(frame, cloud, r.mask & on_table, heights, tall, r.confidence, normals)
         if p is not None:
             out.append(p)
     return out
@@ -284,18 +291,23 @@ def proposal_from_mask(
     heights: NDArray[np.float64],
     tall: NDArray[np.bool_] | None,
     confidence: float,
+    normals_world: NDArray[np.float64] | None = None,
 ) -> Proposal | None:
-    """Points, colours, normals and visibility of one on-table mask; None for slivers and the robot arm."""
-    if m.sum() < 20:
+    """Points, colours, normals and visibility of one on-table mask; None for slivers and the robot arm.
+
+    ``normals_world`` (H, W, 3): the organised cloud's pixel normals when already computed.
+    """
+    # Per-mask work on the mask's crop (a margin for the outline tests); a crop keeps the
+    # pixels in the full image's row-major order.
+    sl = bbox_slices(m, 4) if m.any() else (slice(0, 0), slice(0, 0))
+    mc = m[sl]
+    if mc.sum() < 20:
         return None
     depth_cam = cloud.points_cam[..., 2]
-    # Per-mask work on the mask's crop (a margin for the outline tests).
-    sl = bbox_slices(m, 4)
-    mc = m[sl]
     if tall is not None and touches_tall_structure(mc, tall[sl], depth_cam[sl]):
         return None
-    pts = cloud.points_world[m]
-    n = pixel_normals(cloud.points_world[sl])[mc]
+    pts = cloud.points_world[sl][mc]
+    n = (pixel_normals(cloud.points_world[sl]) if normals_world is None else normals_world[sl])[mc]
     # Orient normals toward the camera (needed by point-to-plane terms).
     cam = frame.T_world_cam[:3, 3]
     flip = np.einsum("ij,ij->i", n, cam - pts) < 0
@@ -306,10 +318,10 @@ def proposal_from_mask(
         confidence=confidence,
         points_world=pts,
         centroid_world=pts.mean(axis=0),
-        lab=cloud.lab(m),
+        lab=srgb_to_lab(cloud.rgb[sl][mc]),
         normals_world=n,
         r_vis=visibility_ratio(mc, depth_cam[sl], cloud.valid[sl], at_border=_border_flags(sl, m.shape)),
-        heights=heights[m],
+        heights=heights[sl][mc],
     )
 
 

@@ -50,3 +50,20 @@ def test_exact_depth_measures_no_noise() -> None:
     assert table.noise_at_1m < 1e-4
     mask, _ = object_mask(cloud, table, inliers, frame.rgb)
     assert mask[box].all() and not mask[~box].any()
+
+
+def test_smoothing_quiets_the_noise_and_keeps_depth_edges() -> None:
+    from saygrasp.perception.denoise import smooth_depth
+
+    model = DepthNoise(sigma_at_1m=0.004, edge_dropout=0.0, hole_rate=0.0, quantum_m=0.0)
+    frame, box = _table_with_a_box(model)
+    smooth = smooth_depth(frame.depth, 0.004)
+    interior = np.zeros_like(box)
+    interior[10:40, 10:150] = True  # table pixels away from the box
+    raw_err = np.nanstd(frame.depth[interior] - 0.9)
+    assert np.nanstd(smooth[interior] - 0.9) < raw_err / 3
+    # Across the 4 cm step nothing is averaged with the other side: no pixel lands in between.
+    ring = np.zeros_like(box)
+    ring[48:72, 68:92] = True
+    between = (smooth[ring] > 0.86 + 0.012) & (smooth[ring] < 0.9 - 0.012)
+    assert between.mean() < 0.01

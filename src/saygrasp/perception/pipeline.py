@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import logging
 import time
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 from typing import Any
 
 import numpy as np
@@ -15,6 +15,7 @@ from saygrasp.errors import PerceptionError
 from saygrasp.language.command import Command
 from saygrasp.perception import colour
 from saygrasp.perception.matching import MatchOptions, describe, match, shape_tables
+from saygrasp.perception.denoise import NOISY_AT_1M, smooth_depth
 from saygrasp.perception.points import backproject
 from saygrasp.perception.pose import PoseEstimate, PoseOptions, estimate_pose
 from saygrasp.perception.proposals import GeometricSegmenter, SegmentationHints, Segmenter, build_proposals, merge_fragments
@@ -115,6 +116,12 @@ def perceive(
     t = time.perf_counter()
     cloud = backproject(frame)
     table, inliers = fit_table(cloud, rng)
+    if table.noise_at_1m > NOISY_AT_1M:
+        # A real camera's depth: smooth it (edges kept). The table and its noise stay as measured on
+        # the raw depth: smoothing lifts table pixels beside an object by up to the raw noise, so the
+        # object floor must stay at the raw noise's 3 sigma.
+        frame = replace(frame, depth=smooth_depth(frame.depth, table.noise_at_1m))
+        cloud = backproject(frame)
     # Nothing in the library is taller than its tallest model: higher points are the arm or people.
     max_h = min(opt.max_object_height_m, 1.3 * max(max(r.height for r in t.resting) for t in bank.templates.values()) + 0.02)
     on_table, heights = object_mask(cloud, table, inliers, frame.rgb, min_height=opt.min_object_height_m, max_height=max_h)

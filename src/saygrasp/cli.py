@@ -23,6 +23,7 @@ COMMAND_MODULES = (
     "saygrasp.speech.commands",  # listen
     "saygrasp.language.commands",  # parse
     "saygrasp.perception.commands",  # perceive
+    "saygrasp.sensors.commands",  # capture
 )
 
 

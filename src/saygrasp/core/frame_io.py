@@ -42,7 +42,7 @@ class FrameInfo:
     T_world_base: NDArray[np.float64]
 
 
-def _matrix(info: dict, key: str, shape: tuple[int, int], path: Path) -> NDArray[np.float64]:
+def matrix_field(info: dict, key: str, shape: tuple[int, int], path: Path) -> NDArray[np.float64]:
     try:
         value = np.asarray(info[key], dtype=float)
     except KeyError:
@@ -56,7 +56,7 @@ def _matrix(info: dict, key: str, shape: tuple[int, int], path: Path) -> NDArray
     return value
 
 
-def _check_pose(T: NDArray[np.float64], key: str, path: Path) -> None:
+def check_rigid(T: NDArray[np.float64], key: str, path: Path) -> None:
     R = T[:3, :3]
     if not np.allclose(R @ R.T, np.eye(3), atol=1e-3) or np.linalg.det(R) < 0 or not np.allclose(T[3], [0, 0, 0, 1]):
         raise SaygraspError(f"{path}: '{key}' is not a rigid transform (rotation not orthonormal or last row not 0 0 0 1)",
@@ -72,11 +72,11 @@ def read_camera_json(path: Path) -> tuple[CameraIntrinsics, NDArray[np.float64],
         raise SaygraspError(f"{path} is not valid JSON ({err})", "fix the file (saygrasp scene render writes an example)") from None
     if not isinstance(info, dict):
         raise SaygraspError(f"{path} is not a JSON object", "write camera.json as {\"K\": ..., \"T_world_cam\": ...}")
-    K = _matrix(info, "K", (3, 3), path)
-    T_world_cam = _matrix(info, "T_world_cam", (4, 4), path)
-    _check_pose(T_world_cam, "T_world_cam", path)
-    T_world_base = _matrix(info, "T_world_base", (4, 4), path) if "T_world_base" in info else np.eye(4)
-    _check_pose(T_world_base, "T_world_base", path)
+    K = matrix_field(info, "K", (3, 3), path)
+    T_world_cam = matrix_field(info, "T_world_cam", (4, 4), path)
+    check_rigid(T_world_cam, "T_world_cam", path)
+    T_world_base = matrix_field(info, "T_world_base", (4, 4), path) if "T_world_base" in info else np.eye(4)
+    check_rigid(T_world_base, "T_world_base", path)
     try:
         width, height = int(info["width"]), int(info["height"])
     except (KeyError, TypeError, ValueError):

@@ -39,3 +39,31 @@ def test_small_benchmark_pose_accuracy(summary):
     # scenes with its oracle cluster both are within a fraction of a millimetre); it is
     # made by the full benchmark. Here: the baseline ran on the same instances.
     assert summary["baseline_median_time_s"] > 0
+
+
+@pytest.fixture(scope="module")
+def bench():
+    spec = importlib.util.spec_from_file_location("bench_perception", BENCH)
+    mod = importlib.util.module_from_spec(spec)
+    sys.modules["bench_perception"] = mod
+    spec.loader.exec_module(mod)
+    return mod
+
+
+@pytest.mark.parametrize("seed,layout,prefer", [
+    # "the can behind the blue toy figure": the right can is 20 cm behind it (eq. 6's Gaussian
+    # gave 0.27) and lost to a can not behind it at all until the context became relative.
+    (909003241, "occluded", "relation"),
+    # "the second remote from the left": a white and a grey remote side by side were one proposal.
+    (873242270, "pile", "ordinal"),
+])
+def test_former_misses(bench, seed, layout, prefer):
+    from saygrasp.core.spatial import SpeakerFrame
+    from saygrasp.objects.library import ObjectLibrary
+    from saygrasp.perception import templates_for
+
+    library = ObjectLibrary.builtin()
+    case = bench.run_case(library, templates_for(library), SpeakerFrame(), seed, layout, prefer, baseline=False)
+    assert case is not None and case.kind == prefer
+    assert case.right, case.notes
+    assert case.iou > 0.8

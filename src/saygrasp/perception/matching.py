@@ -81,8 +81,10 @@ def describe(p: Proposal, rng: np.random.Generator, max_pixels: int, camera_worl
     _, half, _ = min_area_rect(p.points_world[:, :2])
     fp = np.sort(2 * half)[::-1]
     # Region weights: pixels well inside the mask count fully, the outline less.
-    ii, jj = np.nonzero(p.mask)
-    r0, r1, c0, c1 = ii.min(), ii.max() + 1, jj.min(), jj.max() + 1
+    rows, cols = np.flatnonzero(p.mask.any(axis=1)), np.flatnonzero(p.mask.any(axis=0))
+    r0, r1, c0, c1 = rows[0], rows[-1] + 1, cols[0], cols[-1] + 1
+    ii, jj = np.nonzero(p.mask[r0:r1, c0:c1])
+    ii, jj = ii + r0, jj + c0
     crop = np.pad(p.mask[r0:r1, c0:c1], 1)
     dist = ndimage.distance_transform_edt(crop)[1:-1, 1:-1]
     w_img = np.clip(dist / 3.0, 0.2, 1.0)
@@ -162,13 +164,23 @@ def pose_free_score(obs: Observed, tpl: ObjectTemplate, r_vis: float) -> float:
     return float(s)
 
 
-def colour_prior(obs: Observed, tpl: ObjectTemplate) -> float:
-    """How well the region's colour fits one of the colours the object comes in (eq. 5 against its templates)."""
+def colour_prior(obs: Observed, tpl: ObjectTemplate, named: NDArray[np.float64] | None = None) -> float:
+    """How well the region's colour fits one of the colours the object comes in (eq. 5 against its templates).
+
+    ``named``: the region-weighted similarity to every named colour, when already computed for this region.
+    """
     wsum = obs.weights.sum() + 1e-12
     idx = [colour.NAMES.index(c) for c in tpl.colour_names]
     if idx:
-        return float(((obs.colour_sim[:, idx] * obs.weights[:, None]).sum(axis=0) / wsum).max())
+        if named is None:
+            named = named_colour_shares(obs)
+        return float(named[idx].max())
     return max(float((colour.similarity_to_rgb(obs.lab, rgb) * obs.weights).sum() / wsum) for rgb in tpl.colour_rgbs)
+
+
+def named_colour_shares(obs: Observed) -> NDArray[np.float64]:
+    """(C,) region-weighted similarity of the sampled pixels to each named colour (``colour.NAMES`` order)."""
+    return (obs.colour_sim * obs.weights[:, None]).sum(axis=0) / (obs.weights.sum() + 1e-12)
 
 
 def commanded_colour_score(obs: Observed, names: tuple[str, ...]) -> float:
@@ -256,10 +268,11 @@ def shape_tables(proposals: list[Proposal], obs: list[Observed], tpls: list[Obje
     geo = np.zeros((len(proposals), len(tpls)))
     colp = np.zeros((len(proposals), len(tpls)))
     for i, (p, ob) in enumerate(zip(proposals, obs)):
+        named = named_colour_shares(ob)  # once per proposal, not once per object
         for j, tpl in enumerate(tpls):
             # A resting pose explains the view best; the pose-free fit is a capped fallback for piles.
             geo[i, j] = max(geometric_score(ob, tpl, p.r_vis), POSE_FREE_CAP * pose_free_score(ob, tpl, p.r_vis))
-            colp[i, j] = colour_prior(ob, tpl)
+            colp[i, j] = colour_prior(ob, tpl, named)
     return geo, colp
 
 

@@ -71,6 +71,25 @@ def test_mug_on_its_side_gets_a_rim_pinch_that_fits_the_panda_hand(library):
     assert all(g.object_width < 0.015 for g in rims)  # across the 4 mm wall, not the body
 
 
+def test_boxed_in_lying_mug_says_its_rim_pinches_are_blocked(library):
+    """Observed points all around a mug on its side, 12 mm off it: the reason names both the width
+    and the neighbours (the fix is to clear them, not a wider gripper)."""
+    from saygrasp.errors import GraspError
+
+    mesh = library.mesh("mug")
+    T = resting_poses(mesh)["lying_x"]
+    pose = object_pose("mug", mesh, T)
+    lo, hi = pose.box.center - pose.box.half_extents.max() - 0.012, pose.box.center + pose.box.half_extents.max() + 0.012
+    g = np.mgrid[lo[0]:hi[0]:0.004, lo[1]:hi[1]:0.004, 0.004:0.12:0.004].reshape(3, -1).T
+    shell = g[(np.abs(g[:, :2] - pose.box.center[:2]).max(axis=1) > pose.box.half_extents.max() + 0.010)]
+    pts = np.vstack([observed_points(mesh, T, np.random.default_rng(0)), shell])
+    with pytest.raises(GraspError) as err:
+        plan_grasps(pose, mesh, pts, 0.0, PANDA_HAND, rng=np.random.default_rng(1))
+    assert err.value.problem.startswith("cannot grasp: mug is 78 mm at its narrowest")
+    assert "would hit something next to it" in err.value.problem
+    assert err.value.fix.startswith("clear the objects around it")
+
+
 @pytest.mark.parametrize(
     "pose, yaw, xy",
     [

@@ -189,7 +189,11 @@ def _failure_message(name: str, box, table_height: float, gripper: GripperGeomet
     opens = f"the {gripper.name} opens {1000 * gripper.max_opening:.0f} mm"
     narrowest = 2.0 * float(np.min(box.half_extents))
     if narrowest > limit:
-        return f"cannot grasp: {name} is {1000 * narrowest:.0f} mm at its narrowest, {opens}"
+        blocked = counts.get("hits_scene", 0)
+        # Grasps that fit (rim, handle) got as far as the neighbour check only when something is next to it.
+        extra = (f"; the {blocked} grasps across narrower parts (a rim, a handle) would hit something next to it"
+                 if blocked else "")
+        return f"cannot grasp: {name} is {1000 * narrowest:.0f} mm at its narrowest, {opens}{extra}"
     top = float(box.center[2] + np.abs(box.R[2, :]) @ box.half_extents) - table_height
     if top < opt.table_clearance + 0.002:
         return (f"cannot grasp: {name} stands only {1000 * top:.0f} mm high, the fingertips must stay "
@@ -207,6 +211,8 @@ def _failure_message(name: str, box, table_height: float, gripper: GripperGeomet
 
 
 def _failure_fix(counts: dict, box_narrowest: float, limit: float) -> str:
+    if box_narrowest > limit and counts.get("hits_scene", 0):
+        return "clear the objects around it first (a rim or handle pinch would fit), or push it free"
     if box_narrowest > limit or (counts and max(counts, key=counts.get) == "too_wide"):
         return "use a gripper with a wider stroke, or push the object instead"
     if counts and max(counts, key=counts.get) == "hits_scene":

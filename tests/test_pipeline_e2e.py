@@ -130,3 +130,12 @@ def test_give_backs_off_straight_up_when_the_approach_line_is_blocked_by_a_joint
                          expected_instance="target", record_frames=False)
     assert result.ok, result.reason
     assert result.score.extra["placed"] is True
+
+
+def test_a_mandarin_speaker_is_asked_back_in_mandarin(library, pipelines):
+    result = _run(library, pipelines, "把红色的苹果给我")
+    assert result.status == "ambiguous" and result.outcome is None
+    assert "红色的苹果" in result.question and "哪一个" in result.question
+    assert "more than one" in result.reason  # the English detail, with its numbers, stays in the reason
+    english = _run(library, pipelines, "give me the red apple")
+    assert english.status == "ambiguous" and english.question == english.reason

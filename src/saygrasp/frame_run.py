@@ -73,6 +73,7 @@ def run_frame(
     extra_libraries: Sequence[Path] = (),
     whisper_model: str | None = None,
     grasp_strategy: str = "full",
+    language: str | None = None,
 ) -> PipelineResult:
     """Run one command on the frame in ``folder``; write ``result.json``, pictures and (dry run) ``commands.json``."""
     from saygrasp.objects.library import ObjectLibrary
@@ -88,7 +89,7 @@ def run_frame(
     real = _connect(robot, host) if host else None
     q0 = _start_joints(model, info, real)
     config = PipelineConfig(whisper_model=whisper_model, grasp_strategy=grasp_strategy,  # type: ignore[arg-type]
-                            execute=real is not None)
+                            execute=real is not None, language=language)
     pipeline = Pipeline(library, model, config, T_world_base=info.T_world_base)
     dry = DryRunDriver(q0, max_opening=model.gripper.max_opening, opening=model.gripper.max_opening)
     question_path = Path(out_dir).parent / f".{Path(out_dir).name}.question.wav"

@@ -360,8 +360,11 @@ class Pipeline:
 
     def _ask_back(self, result: PipelineResult, stage: Stage, question: str, spoken: bool,
                   path: Path | None) -> PipelineResult:
-        """Do not guess: say what is unclear, and (if the user spoke) say it aloud too."""
+        """Do not guess: say what is unclear, and (if the user spoke) say it aloud too, in their language."""
+        from saygrasp.questions import ask_back_question
+
         result.status, result.stage, result.reason = "ambiguous", stage, question
+        question = ask_back_question(result.command, stage, question)
         result.question = question
         if spoken and self.config.speak_questions and path is not None:
             from saygrasp.speech.tts import speak

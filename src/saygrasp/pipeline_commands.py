@@ -42,6 +42,7 @@ def register(subparsers: argparse._SubParsersAction) -> None:
     run.add_argument("--out", type=Path, default=Path("out/run"), help="report folder (default out/run)")
     run.add_argument("--library", type=Path, action="append", default=[], help="extra object folder(s)")
     run.add_argument("--model", help="Whisper model folder or name (default: the packaged base model)")
+    run.add_argument("--language", choices=("en", "zh"), help="the command's language (default: detect it)")
     run.add_argument("--strategy", choices=("full", "wsgs_box"), default="full", help="grasp strategy")
     run.add_argument("--seed", type=int, default=0)
     run.set_defaults(func=_cmd_run)
@@ -86,7 +87,7 @@ def _cmd_run(args: argparse.Namespace) -> int:
         raise SaygraspError("--host only works with --frame", "drop --host, or give a recorded frame with --frame")
     result = run_episode(args.scene, out_dir=args.out, say=args.say, audio=audio, robot=args.robot,
                          camera=args.camera, extra_libraries=args.library, whisper_model=args.model,
-                         grasp_strategy=args.strategy, seed=args.seed)
+                         grasp_strategy=args.strategy, seed=args.seed, language=args.language)
     print(f"{result.status} at {result.stage}: {result.reason}")
     if result.question:
         print(f"question: {result.question}")
@@ -98,7 +99,8 @@ def _run_frame(args: argparse.Namespace, audio: Path | None) -> int:
     from saygrasp.frame_run import run_frame
 
     result = run_frame(args.frame, args.out, say=args.say, audio=audio, robot=args.robot, host=args.host,
-                       extra_libraries=args.library, whisper_model=args.model, grasp_strategy=args.strategy)
+                       extra_libraries=args.library, whisper_model=args.model, grasp_strategy=args.strategy,
+                       language=args.language)
     print(f"{result.status} at {result.stage}: {result.reason}")
     if result.question:
         print(f"question: {result.question}")

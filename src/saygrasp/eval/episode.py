@@ -187,6 +187,7 @@ def run_episode(
     camera: str | None = None,
     extra_libraries: Sequence[Path] = (),
     whisper_model: str | None = None,
+    language: str | None = None,
     grasp_strategy: str = "full",
     seed: int = 0,
     title: str = "saygrasp run",
@@ -229,7 +230,8 @@ def run_episode(
         if pipeline_factory is not None:
             pipeline = pipeline_factory(world)
         else:
-            config = PipelineConfig(whisper_model=whisper_model, grasp_strategy=grasp_strategy)  # type: ignore[arg-type]
+            config = PipelineConfig(whisper_model=whisper_model, grasp_strategy=grasp_strategy,  # type: ignore[arg-type]
+                                    language=language)
             pipeline = Pipeline(library, world.robot, config, T_world_base=world_scene.robot.T_world_base)
         question_path = None
         if out_dir is not None:

@@ -85,6 +85,9 @@ def test_pile_settles_deterministically(library):
     # Settled on the table, at rest: dropped again with zero velocity they stay put.
     for p in a:
         assert -0.01 < p.T_world_obj[2, 3] < 0.25
+        # Nothing that rolled out of GIGA's workspace (the region grown by 8 cm) is kept.
+        assert REGION[0] - 0.08 <= p.T_world_obj[0, 3] <= REGION[2] + 0.08
+        assert REGION[1] - 0.08 <= p.T_world_obj[1, 3] <= REGION[3] + 0.08
     tilted = [abs(p.T_world_obj[2, 2]) < 0.99 for p in a]
     assert any(tilted) or len({round(p.T_world_obj[2, 3], 3) for p in a}) > 1  # a pile, not a packed row
 

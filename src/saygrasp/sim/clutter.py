@@ -248,13 +248,14 @@ def _body_T(world, instance: str) -> NDArray[np.float64]:
 
 def pile(
     items: Sequence[ClutterItem], region: Region, rng: np.random.Generator, table: TableSpec | None = None,
-    settle_s: float = 1.0, spread: float = 0.06,
+    settle_s: float = 1.0, spread: float = 0.06, workspace_margin: float = 0.08,
 ) -> list[Placement]:
     """Drop the objects one after the other, in random orientations, onto the region's centre.
 
     Each object falls from just above the pile so far and is settled (up to
     ``settle_s``) before the next one drops: a heap, not a scatter. Objects
-    that roll off the table are left out (logged), as in GIGA's pile scenes.
+    that roll off the table, or out of the region grown by ``workspace_margin``,
+    are left out (logged), as GIGA removes objects that leave its workspace.
     """
     from scipy.spatial.transform import Rotation
 
@@ -295,10 +296,13 @@ def pile(
     for p in parked:
         T = _body_T(world, p.instance)
         on_table = T[2, 3] > table.height - 0.02 and bool(table.contains_xy(T[:2, 3]))
-        if on_table:
+        in_workspace = bool(np.all(T[:2, 3] >= np.array(region[:2]) - workspace_margin)
+                            and np.all(T[:2, 3] <= np.array(region[2:]) + workspace_margin))
+        if on_table and in_workspace:
             out.append(Placement(p.instance, p.entry, T, p.rgba))
         else:
-            log.info("pile: %s fell off the table and is left out", p.instance)
+            log.info("pile: %s %s and is left out", p.instance,
+                     "fell off the table" if not on_table else "rolled out of the workspace")
     world.close()
     return out
 

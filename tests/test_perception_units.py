@@ -13,7 +13,7 @@ from saygrasp.perception.bbox import min_area_rect, model_box
 from saygrasp.perception.points import backproject, srgb_to_lab
 from saygrasp.perception.pose import _planar_svd
 from saygrasp.perception.table import fit_table
-from saygrasp.perception.templates import tilt_histograms
+from saygrasp.perception.templates import tilt_bins, tilt_histograms
 from saygrasp.sim.colours import COLOURS
 
 
@@ -91,6 +91,19 @@ def test_tilt_histogram_separates_box_from_sphere():
     k = 6  # 30 degrees elevation
     assert np.sqrt(hb[k] * hs[k]).sum() < 0.8  # Bhattacharyya: clearly different shapes
     assert abs(hs[k].sum() - 1) < 1e-9
+
+
+def test_tilt_histogram_ignores_a_hair_of_tilt():
+    # A box's vertical sides (nz = 0) must not change bin with the sign of a thousandth:
+    # the same box tilted by +-0.3 deg (or a table fitted that much off) looks the same.
+    assert len(set(tilt_bins(np.array([-2e-3, -1e-3, 0.0, 1e-3, 2e-3])).tolist())) == 1
+    box = trimesh.creation.box([0.06, 0.06, 0.06])
+    normals = box.face_normals[np.repeat(np.arange(len(box.faces)), 50)]
+    k = 9  # 45 degrees elevation
+    for deg in (-0.3, 0.3):
+        c, s = np.cos(np.radians(deg)), np.sin(np.radians(deg))
+        tilted = normals @ np.array([[1, 0, 0], [0, c, -s], [0, s, c]]).T
+        assert np.sqrt(tilt_histograms(normals)[k] * tilt_histograms(tilted)[k]).sum() > 0.99
 
 
 def test_symmetric_rotation_errors():

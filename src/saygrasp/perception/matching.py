@@ -32,7 +32,7 @@ from saygrasp.language.command import Command, NounPhrase
 from saygrasp.perception import colour
 from saygrasp.perception.bbox import min_area_rect
 from saygrasp.perception.result import MatchScore, Proposal, ProposalVerdict
-from saygrasp.perception.templates import ELEVATIONS, N_TILT_BINS, ObjectTemplate, TemplateBank, tilt_bins
+from saygrasp.perception.templates import ELEVATIONS, N_TILT_BINS, ObjectTemplate, TemplateBank, smooth_tilt_hist, tilt_bins
 
 POSE_FREE_CAP = 0.5
 VERIFIED_SEM_CAP = 0.6
@@ -66,7 +66,7 @@ class Observed:
     volume_proxy: float
     colour_sim: NDArray[np.float64]  # (n, C) similarity of each sampled pixel to each named colour
     name_prob: NDArray[np.float64]  # (n, C) soft colour-name assignment of each sampled pixel
-    tilt_hist: NDArray[np.float64]  # (N_TILT_BINS,) observed pixel share per normal-tilt bin
+    tilt_hist: NDArray[np.float64]  # (N_TILT_BINS,) observed pixel share per normal-tilt bin, smoothed like the templates'
     extents3: NDArray[np.float64]  # (3,) sorted extents of the points along their principal axes
     elevation: float  # of the camera above the table as seen from the proposal, radians
 
@@ -98,7 +98,7 @@ def describe(p: Proposal, rng: np.random.Generator, max_pixels: int, camera_worl
     inner = w >= 0.99
     nz = (p.normals_world[inner] if inner.sum() > 20 else p.normals_world) @ table_normal
     hist = np.bincount(tilt_bins(nz), minlength=N_TILT_BINS).astype(float)
-    hist /= max(hist.sum(), 1.0)
+    hist = smooth_tilt_hist(hist / max(hist.sum(), 1.0))
     ray = p.centroid_world - camera_world
     elev = float(np.arcsin(np.clip(-(ray @ table_normal) / np.linalg.norm(ray), 0.0, 1.0)))
     lab = p.lab[sel]

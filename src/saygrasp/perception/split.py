@@ -113,11 +113,12 @@ def crease_split(mask: NDArray[np.bool_], points_world: NDArray[np.float64], cam
 class SplitOptions:
     """When a proposal is tried and when its parts replace it (measured on the 100-scene benchmark's proposals)."""
 
-    # Tried: not explained well by any one library object. Merged pairs scored 0.0003-0.29 here
+    # Tried: not explained well by any one library object. Merged pairs scored 0.0003-0.25 here
     # (the score moves by about 0.04 with the pixel subsample), single objects mostly above 0.3
     # (a mug with its handle 0.33-0.40, a bottle 0.35); but a blue block beside a blue book
-    # passes for a lying cereal box (0.53), so anything below `try_below` is looked at.
-    try_below: float = 0.7
+    # passes for a lying cereal box (0.54), so anything below `try_below` is looked at (40 % of
+    # the proposals of 300 pixels or more; 0.7 would be 63 %, 3.4 crease searches a view).
+    try_below: float = 0.6
     min_pixels: int = 300
     # Kept when the whole is poorly explained (< `poor`): the best part is explained this much
     # better than the whole (merged pairs 2.7-1000x; a mug cut at its handle, whose body alone

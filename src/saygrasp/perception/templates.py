@@ -24,12 +24,34 @@ from saygrasp.sim.colours import COLOURS
 log = logging.getLogger(__name__)
 
 # Shape histogram: how a camera at a given elevation sees the surface's normal tilts.
-N_TILT_BINS = 8
+# Bins are centred on nz = -1, -0.75, ..., 0, ..., 1, so a vertical face (nz = 0) sits mid-bin.
+# With a bin edge at nz = 0 a box's sides fell into one bin or its neighbour by the sign of a
+# thousandth (a hair of tilt in the box or the fitted table), and the histogram match of a
+# white box lying on its side dropped to 0.06 (its shape score to 0.12).
+N_TILT_BINS = 9
 ELEVATIONS = np.deg2rad(np.arange(0.0, 91.0, 5.0))
 
 
 def tilt_bins(nz: NDArray[np.float64]) -> NDArray[np.int64]:
-    return np.clip(((np.asarray(nz) + 1.0) / 2.0 * N_TILT_BINS).astype(int), 0, N_TILT_BINS - 1)
+    return np.clip(np.rint((np.asarray(nz) + 1.0) * (N_TILT_BINS - 1) / 2.0).astype(int), 0, N_TILT_BINS - 1)
+
+
+SMOOTH = 0.15  # share of each bin spread into each neighbour
+
+
+def smooth_tilt_hist(hist: NDArray[np.float64]) -> NDArray[np.float64]:
+    """Spread a share ``SMOOTH`` of each bin into each neighbour (along the last axis; mass kept).
+
+    Observed normals scatter by a bin (noise, curvature, a cup's taper), so observed and
+    expected histograms are both smoothed before they are compared.
+    """
+    h = np.asarray(hist, dtype=float)
+    out = (1.0 - 2 * SMOOTH) * h
+    out[..., 1:] += SMOOTH * h[..., :-1]
+    out[..., :-1] += SMOOTH * h[..., 1:]
+    out[..., 0] += SMOOTH * h[..., 0]
+    out[..., -1] += SMOOTH * h[..., -1]
+    return out
 
 
 def tilt_histograms(normals_rest: NDArray[np.float64]) -> NDArray[np.float64]:
@@ -51,7 +73,7 @@ def tilt_histograms(normals_rest: NDArray[np.float64]) -> NDArray[np.float64]:
         w = np.where(b > 1e-9, w, np.maximum(a, 0.0))
         h = np.bincount(bins, weights=np.maximum(w, 0.0), minlength=N_TILT_BINS)
         out[i] = h / max(h.sum(), 1e-12)
-    return out
+    return smooth_tilt_hist(out)
 
 
 @dataclass(frozen=True)

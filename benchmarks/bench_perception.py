@@ -338,7 +338,7 @@ def explain_proposals(res, ids, id2inst, info, target: str) -> list[str]:
             f"{id2inst[j]}({info[id2inst[j]]['colour']}) {100 * cnt[j] / m.sum():.0f}%/{100 * cnt[j] / max(1, (ids == j).sum()):.0f}%"
             for j in np.argsort(-cnt)[:3] if j > 0 and cnt[j] > 0.05 * m.sum())
         tag = ("T" if cnt[label_of[target]] > 0.5 * m.sum() else " ") + ("C" if v.proposal_index == res.target_index else " ")
-        lines.append(f"{tag} #{v.proposal_index} guess {v.best_object} p={v.best_object_probability:.2f} total {v.total:.3f} "
+        lines.append(f"{tag} #{v.proposal_index} {int(m.sum())}px guess {v.best_object} p={v.best_object_probability:.2f} total {v.total:.3f} "
                      f"sem {v.s_sem:.2f} appe {v.s_appe:.2f} geo {v.s_geo:.2f} ctx {v.s_context:.2f} vis {v.r_vis:.2f} | {cover or 'background'}")
     return lines
 

@@ -37,6 +37,7 @@ from saygrasp.perception.templates import ELEVATIONS, N_TILT_BINS, ObjectTemplat
 POSE_FREE_CAP = 0.5
 VERIFIED_SEM_CAP = 0.6
 VERIFIED_FLOOR = 0.6
+VERIFIED_MIN_PIXELS = 50  # fewer observed pixels than this are no evidence (a pen in view has 65 or more)
 SIZE_TO_SUPERLATIVE = {"big": "biggest", "large": "biggest", "small": "smallest", "little": "smallest", "tall": "tallest", "short": "shortest", "long": "longest"}
 
 
@@ -332,6 +333,10 @@ def match(
         # so only the part above VERIFIED_FLOOR counts, and it stays capped below a
         # confident recognition (a cup's points also fit a mug model).
         evidence = float(np.clip((score - VERIFIED_FLOOR) / (0.95 - VERIFIED_FLOOR), 0.0, 1.0))
+        if proposals[i].n_pixels < VERIFIED_MIN_PIXELS:
+            # Any model "explains" a sliver: 32 pixels of a sponge peeking between two others
+            # registered as a whole sponge and was counted as the backmost one.
+            evidence = 0.0
         t_sem[i] = max(t_sem[i], VERIFIED_SEM_CAP * g_t[t_obj[i]] * evidence)
         t_geo[i] = max(t_geo[i], evidence)
     no_colour = np.isnan(t_appe)

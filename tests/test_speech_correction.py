@@ -76,3 +76,21 @@ def test_correction_never_breaks_a_written_corpus_command(corrector, library, la
     assert len(changed) <= 0.03 * len(entries), [c.text for _, c in changed]
     broken = [c.text for e, c in changed if not slots_match(e, parse(c.text, library, language=language))]
     assert not broken
+
+
+def test_second_guesses_need_a_named_object_and_skip_unknown_real_objects(library):
+    """The recogniser's fallback policy (other language, n-best), without loading Whisper."""
+    from saygrasp.speech.recognizer import Recognizer, _no_command, _plausible_command, _Reading
+
+    rec = Recognizer()  # the model loads lazily: never here
+
+    def reading(text, language="en"):
+        return rec._finish_reading(_Reading(language, text, text, (), 0.5), library)
+
+    assert _no_command(reading("Big hut mackloss is terrible."))  # noise: look for another reading
+    assert not _no_command(reading("Grab a note."))  # an unknown real object: the user said it
+    assert not _no_command(reading("拿起锤子", "zh"))
+    assert not _no_command(reading("pick up the apple or the banana"))  # ambiguous is a fair question
+    assert _plausible_command(reading("Pick up the closest apple."))
+    assert not _plausible_command(reading("把桌子上的放在上面。", "zh"))  # no named object
+    assert rec._model is None

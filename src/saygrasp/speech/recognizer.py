@@ -177,17 +177,41 @@ class _Reading:
     confidence: float
     corrections: tuple[tuple[str, str], ...] = ()
     status: str = "unparsed"
+    command: Any = None
+
+
+def _unknown_real_object(reading: _Reading) -> bool:
+    """Rejected because the object is a real word the library lacks ("teapot", 锤子):
+    the user said an unknown object; no other reading should turn it into a known one."""
+    command = reading.command
+    if command is None or command.status != "rejected" or command.target.object_names:
+        return False
+    head = command.target.head.strip()
+    if not head:
+        return False
+    from saygrasp.speech.correction import english_words, mandarin_words
+
+    if reading.language == "zh":
+        return head in mandarin_words()
+    words = english_words()
+    return all(w in words for w in head.lower().split())
 
 
 def _no_command(reading: _Reading) -> bool:
-    """The parser rejected the transcript (an ambiguous one is a fair question, kept)."""
-    return reading.status in ("rejected", "unparsed")
+    """The parser rejected the transcript (an ambiguous one is a fair question, kept),
+    and not because of an unknown object said plainly."""
+    return reading.status in ("rejected", "unparsed") and not _unknown_real_object(reading)
 
 
 def _plausible_command(reading: _Reading) -> bool:
-    """A second-guess reading (the other language) is taken only if it parses as a
-    command with at most one word corrected: noise corrected into objects is no command."""
-    return reading.status == "ok" and len(reading.corrections) <= 1
+    """A second guess (the other language, the n-best) is taken only if it parses as a
+    command about a named object ("the one on the left" is no second guess) with at
+    most one word corrected: noise corrected into objects is no command."""
+    from saygrasp.language.lexicon import WILDCARD_HEADS_EN, WILDCARD_HEADS_ZH
+
+    command = reading.command
+    return (reading.status == "ok" and len(reading.corrections) <= 1 and command is not None
+            and command.target.head not in WILDCARD_HEADS_EN | WILDCARD_HEADS_ZH)
 
 
 class Recognizer:
@@ -402,7 +426,7 @@ class Recognizer:
 
         command = parse(correction.text, library, language=reading.language)
         return _Reading(reading.language, correction.text, reading.text, reading.segments, reading.confidence,
-                        correction.changes, command.status)
+                        correction.changes, command.status, command)
 
     def transcribe(
         self,

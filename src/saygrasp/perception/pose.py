@@ -14,7 +14,10 @@ The best hypotheses are verified against the depth image (model surface that
 would hide what the camera actually sees is penalised) and refined by
 point-to-plane ICP of the observed points onto the model (observed -> model,
 then inverted: every observed point has a partner on the complete model, not
-the reverse). Symmetric objects need no special case here: their equivalent
+the reverse). A pose that still puts model surface where the camera sees
+through (a partly hidden box whose visible corner also fits a quarter turn
+away) tries the quarter turns, slid over a small grid, and keeps what free
+space prefers. Symmetric objects need no special case here: their equivalent
 hypotheses score the same, and errors are measured modulo symmetry.
 """
 
@@ -52,6 +55,8 @@ class PoseOptions:
     inlier_m: float = 0.005
     free_space_tol_m: float = 0.012
     n_icp_points: int = 400
+    quarter_turn_viol: float = 0.15  # a pose this much in front of what was seen also tries quarter turns
+    quarter_turn_step_m: float = 0.01  # grid step of the slides tried with them (5 x 5)
     rmse_ok_m: float = 0.002  # inlier residual a right model leaves on this (noise-free) depth; raise for real sensors
     refine_6d: bool = True  # a last full 6-DoF ICP (objects leaning in a pile); off for quick checks
 
@@ -95,6 +100,13 @@ def _planar_svd(src: NDArray, dst: NDArray, w: NDArray) -> tuple[NDArray, NDArra
     return a, t
 
 
+def _axis_angle(axis: NDArray, angle: float) -> NDArray[np.float64]:
+    """Rotation by ``angle`` about the unit ``axis`` (Rodrigues)."""
+    k = np.asarray(axis, dtype=float) / np.linalg.norm(axis)
+    Kx = np.array([[0.0, -k[2], k[1]], [k[2], 0.0, -k[0]], [-k[1], k[0], 0.0]])
+    return np.eye(3) + np.sin(angle) * Kx + (1.0 - np.cos(angle)) * Kx @ Kx
+
+
 def _rotz_batch(a: NDArray) -> NDArray:
     c, s = np.cos(a), np.sin(a)
     R = np.zeros((len(a), 3, 3))
@@ -122,6 +134,44 @@ def _free_space_violation(T_world_obj: NDArray, tpl: ObjectTemplate, frame: RGBD
     seen = np.isfinite(d)
     bad = seen & (p[inside, 2] < d - tol)
     return float(bad.sum() / max(1, len(p)))
+
+
+def _score(T: NDArray, Pd: NDArray, tpl: ObjectTemplate, tree: cKDTree, frame: RGBDFrame, depth: NDArray,
+           o: "PoseOptions") -> tuple[float, float, float, float]:
+    """(score, fitness, rmse, free-space violation) of one pose: inliers, residual tightness, seen-through surface."""
+    fitness, rmse = _evaluate(Pd, tpl, tree, T, o.inlier_m)
+    viol = _free_space_violation(T, tpl, frame, depth, o.free_space_tol_m)
+    # A model of the wrong size still puts most points within the inlier band (a 9 cm
+    # ball on an 8 cm orange); their residual tells. Right models leave ~1.5-2 mm here.
+    tight = float(np.exp(-0.5 * (max(0.0, rmse - o.rmse_ok_m) / 0.0015) ** 2)) if np.isfinite(rmse) else 0.0
+    return fitness * tight - 1.5 * viol, fitness, rmse, viol
+
+
+def _try_quarter_turns(best: tuple, P: NDArray, Pd: NDArray, Pw: NDArray, tpl: ObjectTemplate, tree: cKDTree,
+                       table: TablePlane, frame: RGBDFrame, depth: NDArray, o: "PoseOptions") -> tuple:
+    """A partly hidden box fits its visible corner at two yaws a quarter turn apart; the wrong one
+    pokes out into space the camera sees to be empty (``best`` has a high violation). Turn the pose
+    a quarter either way about the seen part, slide it over a small grid, refine the two best starts."""
+    pivot = P.mean(axis=0)
+    steps = np.arange(-2, 3) * o.quarter_turn_step_m
+    normal = table.normal / np.linalg.norm(table.normal)
+    u = np.cross(normal, [1.0, 0.0, 0.0] if abs(normal[0]) < 0.9 else [0.0, 1.0, 0.0])
+    u /= np.linalg.norm(u)
+    v = np.cross(normal, u)
+    starts = []
+    for sign in (1.0, -1.0):
+        turn = make_transform(_axis_angle(normal, sign * np.pi / 2), pivot) @ make_transform(np.eye(3), -pivot)
+        for a in steps:
+            for b in steps:
+                Ts = make_transform(np.eye(3), a * u + b * v) @ turn @ best[1]
+                starts.append((_score(Ts, Pd, tpl, tree, frame, depth, o)[0], Ts))
+    starts.sort(key=lambda x: -x[0])
+    for _, Ts in starts[:2]:
+        Tc = _icp(Pd, Pw, tpl, tree, Ts, o.icp_iters, planar_axis=table.normal)
+        score, fitness, rmse, viol = _score(Tc, Pd, tpl, tree, frame, depth, o)
+        if score > best[0] + 1e-9:
+            best = (score, Tc, fitness, rmse, viol)
+    return best
 
 
 def _icp(
@@ -296,15 +346,12 @@ def estimate_pose(
         T = _icp(Pd, Pw, tpl, tree, T, o.icp_iters, planar_axis=table.normal)
         cands = [T, _icp(Pd, Pw, tpl, tree, T, max(4, o.icp_iters // 3), planar_axis=None)] if o.refine_6d else [T]
         for Tc in cands:
-            fitness, rmse = _evaluate(Pd, tpl, tree, Tc, o.inlier_m)
-            viol = _free_space_violation(Tc, tpl, frame, depth, o.free_space_tol_m)
-            # A model of the wrong size still puts most points within the inlier band (a 9 cm
-            # ball on an 8 cm orange); their residual tells. Right models leave ~1.5-2 mm here.
-            tight = float(np.exp(-0.5 * (max(0.0, rmse - o.rmse_ok_m) / 0.0015) ** 2)) if np.isfinite(rmse) else 0.0
-            score = fitness * tight - 1.5 * viol
+            score, fitness, rmse, viol = _score(Tc, Pd, tpl, tree, frame, depth, o)
             if best is None or score > best[0] + 1e-9:
                 best = (score, Tc, fitness, rmse, viol)
     assert best is not None
+    if best[4] > o.quarter_turn_viol and tpl.symmetry not in ("sphere", "cylinder"):  # a turn changes nothing there
+        best = _try_quarter_turns(best, P, Pd, Pw, tpl, tree, table, frame, depth, o)
     score, T, fitness, rmse, viol = best
     pose = ObjectPose(object_name=tpl.name, T_world_obj=T, box=posed_box(tpl.box, T), fitness=float(fitness), rmse=float(rmse))
     return PoseEstimate(pose, float(viol), float(np.clip(score, 0.0, 1.0)))

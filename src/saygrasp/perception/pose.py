@@ -15,9 +15,9 @@ would hide what the camera actually sees is penalised) and refined by
 point-to-plane ICP of the observed points onto the model (observed -> model,
 then inverted: every observed point has a partner on the complete model, not
 the reverse). A pose that still puts model surface where the camera sees
-through (a partly hidden box whose visible corner also fits a quarter turn
-away) tries the quarter turns, slid over a small grid, and keeps what free
-space prefers. Symmetric objects need no special case here: their equivalent
+through, or explains under 90 % of the seen points (a partly hidden box whose
+visible corner also fits a quarter turn away), tries the quarter turns, slid
+over a small grid, and keeps the better score. Symmetric objects need no special case here: their equivalent
 hypotheses score the same, and errors are measured modulo symmetry.
 """
 
@@ -56,6 +56,7 @@ class PoseOptions:
     free_space_tol_m: float = 0.012
     n_icp_points: int = 400
     quarter_turn_viol: float = 0.15  # a pose this much in front of what was seen also tries quarter turns
+    quarter_turn_fitness: float = 0.9  # ... and so does one that explains fewer of the seen points
     quarter_turn_step_m: float = 0.01  # grid step of the slides tried with them (5 x 5)
     rmse_ok_m: float = 0.002  # inlier residual a right model leaves on this (noise-free) depth; raise for real sensors
     refine_6d: bool = True  # a last full 6-DoF ICP (objects leaning in a pile); off for quick checks
@@ -147,10 +148,16 @@ def _score(T: NDArray, Pd: NDArray, tpl: ObjectTemplate, tree: cKDTree, frame: R
     return fitness * tight - 1.5 * viol, fitness, rmse, viol
 
 
+def _doubtful(best: tuple, o: "PoseOptions") -> bool:
+    """A pose that puts surface where the camera sees through, or explains too few of the seen points."""
+    return best[4] > o.quarter_turn_viol or best[2] < o.quarter_turn_fitness
+
+
 def _try_quarter_turns(best: tuple, P: NDArray, Pd: NDArray, Pw: NDArray, tpl: ObjectTemplate, tree: cKDTree,
                        table: TablePlane, frame: RGBDFrame, depth: NDArray, o: "PoseOptions") -> tuple:
     """A partly hidden box fits its visible corner at two yaws a quarter turn apart; the wrong one
-    pokes out into space the camera sees to be empty (``best`` has a high violation). Turn the pose
+    pokes out into space the camera sees to be empty (``best`` has a high violation) or leaves
+    seen points unexplained (a low fitness). Turn the pose
     a quarter either way about the seen part, slide it over a small grid, refine the two best starts."""
     pivot = P.mean(axis=0)
     steps = np.arange(-2, 3) * o.quarter_turn_step_m
@@ -341,7 +348,9 @@ def estimate_pose(
         R_to = Rz[h] @ R0[h]
         T_table_obj = make_transform(R_to, t[h])
         T = T_wt @ T_table_obj
-        if rank >= o.n_refine and best is not None:
+        # Past the first few, refine only while the best so far is doubtful (a partly hidden
+        # object whose seen part fits a wrong resting pose or yaw better before refinement).
+        if rank >= o.n_refine and best is not None and not _doubtful(best, o):
             break
         T = _icp(Pd, Pw, tpl, tree, T, o.icp_iters, planar_axis=table.normal)
         cands = [T, _icp(Pd, Pw, tpl, tree, T, max(4, o.icp_iters // 3), planar_axis=None)] if o.refine_6d else [T]
@@ -350,7 +359,7 @@ def estimate_pose(
             if best is None or score > best[0] + 1e-9:
                 best = (score, Tc, fitness, rmse, viol)
     assert best is not None
-    if best[4] > o.quarter_turn_viol and tpl.symmetry not in ("sphere", "cylinder"):  # a turn changes nothing there
+    if _doubtful(best, o) and tpl.symmetry not in ("sphere", "cylinder"):  # a turn changes nothing there
         best = _try_quarter_turns(best, P, Pd, Pw, tpl, tree, table, frame, depth, o)
     score, T, fitness, rmse, viol = best
     pose = ObjectPose(object_name=tpl.name, T_world_obj=T, box=posed_box(tpl.box, T), fitness=float(fitness), rmse=float(rmse))

@@ -104,6 +104,7 @@ class Pipeline:
         # Where the arm is mounted: calibration the user gives, not something we observe.
         self.T_world_base = np.eye(4) if T_world_base is None else np.asarray(T_world_base, dtype=float)
         self._recognizer = None
+        self._prepared_for: Any = None  # the library the recogniser's corrector was built for
         self._templates = None
         self._self_filter = None
 
@@ -135,6 +136,12 @@ class Pipeline:
             self._recognizer = Recognizer(model=self.config.whisper_model)
         return self._recognizer
 
+    def _prepare_recognizer(self) -> None:
+        """Build the library's correction vocabulary once, not inside the first command's timing."""
+        if self._prepared_for is not self.library:
+            self.recognizer.prepare(self.library)
+            self._prepared_for = self.library
+
     def transcribe(self, audio_path: str | Path) -> Any:
         from saygrasp.speech import load_audio, vocabulary_prompt, vocabulary_prompts
 
@@ -142,7 +149,8 @@ class Pipeline:
         language = self.config.language
         # Unknown language: one prompt per language; the recogniser uses the detected one's.
         prompt = vocabulary_prompt(self.library, language) if language else vocabulary_prompts(self.library)
-        return self.recognizer.transcribe(audio, prompt=prompt, language=language)
+        # The library also corrects the transcript against the command vocabulary (known language too).
+        return self.recognizer.transcribe(audio, prompt=prompt, language=language, library=self.library)
 
     def understand(self, text: str) -> Any:
         from saygrasp.language import parse
@@ -179,6 +187,7 @@ class Pipeline:
             try:
                 with timer.stage("setup"):  # once per Pipeline: load (and verify) the Whisper model
                     self.recognizer.model
+                    self._prepare_recognizer()
                 with timer.stage("speech"):
                     transcript = self.transcribe(audio)
             except SaygraspError as err:

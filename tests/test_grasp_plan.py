@@ -8,7 +8,6 @@ from saygrasp.errors import GraspError
 from saygrasp.grasp import GraspOptions, plan_grasps
 from saygrasp.grasp.antipodal import sample_surface
 from saygrasp.grasp.synthetic import STANDIN_SHAPES, object_pose, observed_points, resting_poses
-from saygrasp.objects.library import ObjectLibrary
 from saygrasp.robot.gripper import PANDA_HAND, ROBOTIQ_2F85
 
 POSES = ("upright", "rotated", "lying_x", "lying_y")
@@ -25,11 +24,6 @@ UNGRASPABLE = {
     ("plate", "upright"): "lies flat", ("plate", "rotated"): "lies flat",
     ("cereal_box", "lying_x"): "lies flat",
 }
-
-
-@pytest.fixture(scope="module")
-def library():
-    return ObjectLibrary.builtin()
 
 
 def verify(grasp, mesh, T_world_obj, gripper, table_height, obstacles=None, margin=0.006, rng_seed=7,

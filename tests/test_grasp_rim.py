@@ -18,16 +18,10 @@ from saygrasp.grasp import GraspOptions, plan_grasps
 from saygrasp.grasp.antipodal import sample_surface
 from saygrasp.grasp.rim import rim_candidates
 from saygrasp.grasp.synthetic import object_pose, observed_points, resting_poses
-from saygrasp.objects.library import ObjectLibrary
 from saygrasp.robot.gripper import PANDA_HAND
 
 BENCH = Path(__file__).resolve().parents[1] / "benchmarks" / "bench_grasp_motion.py"
 MUG_HEIGHT, MUG_OUTER_R, MUG_INNER_R = 0.095, 0.039, 0.035  # objects/generate.py
-
-
-@pytest.fixture(scope="module")
-def library():
-    return ObjectLibrary.builtin()
 
 
 def _bench():

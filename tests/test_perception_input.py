@@ -10,15 +10,9 @@ import pytest
 from saygrasp.core.camera import CameraIntrinsics, RGBDFrame
 from saygrasp.errors import PerceptionError
 from saygrasp.language.command import Command, NounPhrase
-from saygrasp.objects.library import ObjectLibrary
 from saygrasp.perception import perceive
 from saygrasp.sim.scene import parse_scene
 from saygrasp.sim.world import World
-
-
-@pytest.fixture(scope="module")
-def library() -> ObjectLibrary:
-    return ObjectLibrary.builtin()
 
 
 @pytest.fixture(scope="module")

@@ -3,21 +3,14 @@
 from __future__ import annotations
 
 import numpy as np
-import pytest
 
 from saygrasp.eval.episode import load_world_scene
 from saygrasp.eval.suites import _words, load_suite, wsgs_table_episodes
 from saygrasp.language import parse
-from saygrasp.objects.library import ObjectLibrary
 from saygrasp.perception import perceive
 from saygrasp.robot.self_filter import RobotSelfFilter
 from saygrasp.sim import ground_truth
 from saygrasp.sim.world import World
-
-
-@pytest.fixture(scope="module")
-def library():
-    return ObjectLibrary.builtin()
 
 
 def test_sponge_behind_the_cereal_box_gets_its_yaw_right(library):

@@ -8,7 +8,6 @@ import pytest
 from saygrasp.cli import main
 from saygrasp.eval.perception_metrics import centre_error_cm, mask_iou, rotation_error_deg
 from saygrasp.language.command import Command, NounPhrase, Relation, Selector
-from saygrasp.objects.library import ObjectLibrary
 from saygrasp.perception import annotate, perceive, templates_for
 from saygrasp.sim import ground_truth
 from saygrasp.sim.scene import parse_scene
@@ -24,11 +23,6 @@ objects:
   - {name: toy_block_large, instance: big_block, colour: yellow, position: [0.62, -0.10], yaw_deg: 20}
   - {name: toy_block, instance: small_block, colour: red, position: [0.40, 0.02], yaw_deg: 40}
 """
-
-
-@pytest.fixture(scope="module")
-def library() -> ObjectLibrary:
-    return ObjectLibrary.builtin()
 
 
 @pytest.fixture(scope="module")

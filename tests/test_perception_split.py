@@ -13,7 +13,6 @@ import pytest
 
 from saygrasp.eval.perception_metrics import mask_iou
 from saygrasp.language.command import Command, NounPhrase
-from saygrasp.objects.library import ObjectLibrary
 from saygrasp.perception import PerceptionOptions, perceive, templates_for
 from saygrasp.perception.points import backproject
 from saygrasp.perception.split import crease_split
@@ -29,11 +28,6 @@ objects:
   - {name: toy_block_large, instance: block, colour: blue, position: [0.50, 0.1465], yaw_deg: 0}
   - {name: apple, instance: apple, colour: red, position: [0.45, -0.20]}
 """
-
-
-@pytest.fixture(scope="module")
-def library() -> ObjectLibrary:
-    return ObjectLibrary.builtin()
 
 
 @pytest.fixture(scope="module")

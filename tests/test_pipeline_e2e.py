@@ -6,20 +6,13 @@ import json
 from importlib import resources
 from pathlib import Path
 
-import numpy as np
 import pytest
 
 from saygrasp.cli import main
 from saygrasp.eval.episode import run_episode
-from saygrasp.objects.library import ObjectLibrary
 from saygrasp.pipeline import Pipeline
 
 DEMO_SCENE = Path(str(resources.files("saygrasp.assets").joinpath("demo_scene.yaml")))
-
-
-@pytest.fixture(scope="module")
-def library():
-    return ObjectLibrary.builtin()
 
 
 @pytest.fixture(scope="module")

@@ -12,7 +12,6 @@ import mujoco
 import numpy as np
 import pytest
 
-from saygrasp.objects.library import ObjectLibrary
 from saygrasp.objects.mjcf import add_object
 from saygrasp.objects.physics import configure_physics
 from saygrasp.robot.models import add_robot
@@ -22,11 +21,6 @@ from saygrasp.robot.scripted_grasp import ScriptedPick, object_in_hand
 # can's rim (pads below the top, palm above it), the apple's widest ring.
 GRASP_HEIGHT = {"toy_block": 0.025, "can": 0.097, "apple": 0.034}
 POSITIONS = {"toy_block": (0.50, 0.10), "can": (0.55, -0.05), "apple": (0.45, 0.0)}
-
-
-@pytest.fixture(scope="module")
-def library():
-    return ObjectLibrary.builtin()
 
 
 def build_world(robot_name, entry, xy):

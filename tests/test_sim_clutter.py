@@ -6,17 +6,11 @@ import numpy as np
 import pytest
 
 from saygrasp.errors import SceneError
-from saygrasp.objects.library import ObjectLibrary
 from saygrasp.sim import clutter, ground_truth
 from saygrasp.sim.scene import CameraSpec, TableSpec, footprint_overlap, object_footprint, parse_scene
 from saygrasp.sim.world import World
 
 REGION = (0.3, -0.35, 0.7, 0.35)  # the scene default
-
-
-@pytest.fixture(scope="module")
-def library() -> ObjectLibrary:
-    return ObjectLibrary.builtin()
 
 
 def _names(library, n, seed=0):

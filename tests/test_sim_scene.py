@@ -15,11 +15,6 @@ from saygrasp.sim.colours import COLOURS, colour_rgba, nearest_colour_name
 from saygrasp.sim.scene import CameraSpec, check_scene_file, footprint_overlap, load_scene, object_footprint, parse_scene
 
 
-@pytest.fixture(scope="module")
-def library() -> ObjectLibrary:
-    return ObjectLibrary.builtin()
-
-
 def _write(tmp_path: Path, text: str, name: str = "scene.yaml") -> Path:
     p = tmp_path / name
     p.write_text(textwrap.dedent(text).lstrip("\n"))

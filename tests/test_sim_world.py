@@ -7,16 +7,10 @@ import numpy as np
 import pytest
 
 from saygrasp.core.transforms import apply, invert
-from saygrasp.objects.library import ObjectLibrary
 from saygrasp.sim import ground_truth
 from saygrasp.sim.camera import backproject, project_points
 from saygrasp.sim.scene import parse_scene
 from saygrasp.sim.world import World
-
-
-@pytest.fixture(scope="module")
-def library() -> ObjectLibrary:
-    return ObjectLibrary.builtin()
 
 
 @pytest.fixture(scope="module")

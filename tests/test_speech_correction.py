@@ -6,15 +6,9 @@ import pytest
 
 from saygrasp.eval.slots import load_corpus, slots_match
 from saygrasp.language import parse
-from saygrasp.objects.library import ObjectLibrary
 from saygrasp.speech.correction import (
     TranscriptCorrector, phonetic_key, pinyin, sound_distance_en, sound_distance_zh,
 )
-
-
-@pytest.fixture(scope="module")
-def library():
-    return ObjectLibrary.builtin()
 
 
 @pytest.fixture(scope="module")

@@ -56,3 +56,13 @@ def test_atomic_directory_keeps_previous_run_on_failure(tmp_path):
             raise RuntimeError("interrupted")
     assert sorted(p.name for p in out.iterdir()) == ["result.json"]
     assert not [p for p in tmp_path.iterdir() if p.name.startswith(".")]
+
+
+def test_rotation_vector_matches_rot_z_and_keeps_its_axis():
+    from saygrasp.core.transforms import rot_z, rotvec_to_matrix
+
+    assert np.allclose(rotvec_to_matrix([0.0, 0.0, 0.7]), rot_z(0.7))
+    axis = np.array([1.0, 2.0, -0.5]) / np.linalg.norm([1.0, 2.0, -0.5])
+    R = rotvec_to_matrix(1.3 * axis)
+    assert np.allclose(R @ axis, axis) and np.allclose(R @ R.T, np.eye(3))
+    assert np.allclose(rotvec_to_matrix(np.zeros(3)), np.eye(3))

@@ -38,7 +38,8 @@ def _robot_model(name: str, T_world_base: np.ndarray) -> Any:
     return add_robot(mujoco.MjSpec(), name, T_world_base=T_world_base)
 
 
-def _connect(robot: str, host: str) -> Any:
+def connect_arm(robot: str, host: str) -> Any:
+    """The real arm's driver (its optional extra must be installed)."""
     if robot == "panda":
         from saygrasp.robot.drivers.panda import PandaDriver
 
@@ -86,7 +87,7 @@ def run_frame(
         raise SaygraspError(f"{Path(folder) / 'camera.json'} names no robot", "pass --robot panda or --robot ur5e")
     model = _robot_model(robot, info.T_world_base)
     library = ObjectLibrary.from_folders(*extra_libraries) if extra_libraries else ObjectLibrary.builtin()
-    real = _connect(robot, host) if host else None
+    real = connect_arm(robot, host) if host else None
     q0 = _start_joints(model, info, real)
     config = PipelineConfig(whisper_model=whisper_model, grasp_strategy=grasp_strategy,  # type: ignore[arg-type]
                             execute=real is not None, language=language)

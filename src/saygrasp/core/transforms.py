@@ -54,6 +54,17 @@ def matrix_to_quat_wxyz(R: ArrayLike) -> NDArray[np.float64]:
     return q if q[0] >= 0 else -q
 
 
+def rotvec_to_matrix(w: ArrayLike) -> NDArray[np.float64]:
+    """Rotation matrix of the rotation vector ``w`` (axis times angle, Rodrigues)."""
+    w = np.asarray(w, dtype=float)
+    theta = float(np.linalg.norm(w))
+    if theta < 1e-12:
+        return np.eye(3)
+    k = w / theta
+    K = np.array([[0.0, -k[2], k[1]], [k[2], 0.0, -k[0]], [-k[1], k[0], 0.0]])
+    return np.eye(3) + np.sin(theta) * K + (1.0 - np.cos(theta)) * (K @ K)
+
+
 def rot_z(angle: float) -> NDArray[np.float64]:
     c, s = np.cos(angle), np.sin(angle)
     return np.array([[c, -s, 0.0], [s, c, 0.0], [0.0, 0.0, 1.0]])

@@ -31,7 +31,7 @@ from scipy.spatial import cKDTree
 
 from saygrasp.core.camera import RGBDFrame
 from saygrasp.core.pose import ObjectPose
-from saygrasp.core.transforms import invert, make_transform, rot_z
+from saygrasp.core.transforms import invert, make_transform, rot_z, rotvec_to_matrix
 from saygrasp.perception import colour
 from saygrasp.perception.bbox import posed_box
 from saygrasp.perception.result import Proposal, TablePlane
@@ -101,13 +101,6 @@ def _planar_svd(src: NDArray, dst: NDArray, w: NDArray) -> tuple[NDArray, NDArra
     return a, t
 
 
-def _axis_angle(axis: NDArray, angle: float) -> NDArray[np.float64]:
-    """Rotation by ``angle`` about the unit ``axis`` (Rodrigues)."""
-    k = np.asarray(axis, dtype=float) / np.linalg.norm(axis)
-    Kx = np.array([[0.0, -k[2], k[1]], [k[2], 0.0, -k[0]], [-k[1], k[0], 0.0]])
-    return np.eye(3) + np.sin(angle) * Kx + (1.0 - np.cos(angle)) * Kx @ Kx
-
-
 def _rotz_batch(a: NDArray) -> NDArray:
     c, s = np.cos(a), np.sin(a)
     R = np.zeros((len(a), 3, 3))
@@ -167,7 +160,7 @@ def _try_quarter_turns(best: tuple, P: NDArray, Pd: NDArray, Pw: NDArray, tpl: O
     v = np.cross(normal, u)
     starts = []
     for sign in (1.0, -1.0):
-        turn = make_transform(_axis_angle(normal, sign * np.pi / 2), pivot) @ make_transform(np.eye(3), -pivot)
+        turn = make_transform(rotvec_to_matrix(sign * np.pi / 2 * normal), pivot) @ make_transform(np.eye(3), -pivot)
         for a in steps:
             for b in steps:
                 Ts = make_transform(np.eye(3), a * u + b * v) @ turn @ best[1]

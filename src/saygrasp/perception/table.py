@@ -146,7 +146,8 @@ def object_mask(
     floor = np.maximum(min_height, NOISE_STDS * table.noise_std(cloud.points_cam[..., 2]))
     with np.errstate(invalid="ignore"):
         raised = ~table_inliers & (h > floor) & (h < max_height)
-        band = (h > -0.002 - floor + min_height) & (h <= floor + 0.002)
+        # Near-plane band for flat things, widened below the plane as much as the floor rose above it.
+        band = (h > -0.002 - (floor - min_height)) & (h <= floor + 0.002)
     ti = np.flatnonzero(table_inliers.ravel())
     ti = ti[:: max(1, len(ti) // 5000)]  # the table's own colour, from a sample of its pixels
     flat_rgb = np.asarray(rgb).reshape(-1, 3)

@@ -25,7 +25,7 @@ import mujoco
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
-from saygrasp.core.transforms import rotation_angle
+from saygrasp.core.transforms import rotation_angle, rotvec_to_matrix
 from saygrasp.errors import MotionError
 from saygrasp.grasp.types import Grasp
 from saygrasp.robot.collision import PlanningScene
@@ -146,16 +146,6 @@ def _rot_only(R: Array) -> Array:
     return T
 
 
-def _rodrigues(w: Array) -> Array:
-    """Rotation matrix of the rotation vector ``w``."""
-    theta = float(np.linalg.norm(w))
-    if theta < 1e-12:
-        return np.eye(3)
-    k = w / theta
-    K = np.array([[0.0, -k[2], k[1]], [k[2], 0.0, -k[0]], [-k[1], k[0], 0.0]])
-    return np.eye(3) + np.sin(theta) * K + (1.0 - np.cos(theta)) * (K @ K)
-
-
 def track_pose(scene: PlanningScene, q_seed: Array, T_goal: Array, iterations: int = 30,
                damping: float = 1e-4) -> tuple[Array, float, float]:
     """Damped-least-squares IK from a nearby seed: (q, position error m, rotation error rad)."""
@@ -204,7 +194,7 @@ def cartesian_path(
     q = path[0]
     for s in np.linspace(0.0, 1.0, n)[1:]:
         T = np.eye(4)
-        T[:3, :3] = T0[:3, :3] @ _rodrigues(s * w)
+        T[:3, :3] = T0[:3, :3] @ rotvec_to_matrix(s * w)
         T[:3, 3] = (1 - s) * T0[:3, 3] + s * T_goal[:3, 3]
         q_new, pe, re = track_pose(scene, q, T)
         if pe > position_tol or re > rotation_tol:

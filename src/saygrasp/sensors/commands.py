@@ -49,9 +49,9 @@ def _capture(args: argparse.Namespace) -> int:
     T_world_cam, T_world_base = _calibration(args.calibration)
     joints = None
     if args.host:
-        from saygrasp.frame_run import _connect
+        from saygrasp.frame_run import connect_arm
 
-        joints = _connect(args.robot, args.host).joint_positions()
+        joints = connect_arm(args.robot, args.host).joint_positions()
     frame = capture_realsense(T_world_cam, args.width, args.height, serial=args.serial)
     for p in write_frame(frame, args.out, "realsense", robot=args.robot, joints=joints, T_world_base=T_world_base):
         print(p)

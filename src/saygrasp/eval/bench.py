@@ -189,7 +189,9 @@ def run_clutter_round(suite_fields: dict[str, Any], robot: str, round_index: int
     try:
         pipeline = worker.pipeline(world)
         cam = world.camera_names[0]
-        remaining = [f"obj{i}" for i in range(len(names))]
+        # A pile leaves out objects that rolled out of the workspace (sim.clutter): never ask for those.
+        remaining = [f"obj{i}" for i in range(len(names)) if f"obj{i}" in world.instances]
+        record["objects"] = len(remaining)
         failures_in_a_row, removed, slot = 0, 0, 0
         while remaining and failures_in_a_row < suite.max_consecutive_failures:
             target = remaining[int(rng.integers(len(remaining)))]

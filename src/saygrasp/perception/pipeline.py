@@ -20,7 +20,7 @@ from saygrasp.perception.points import backproject
 from saygrasp.perception.pose import PoseEstimate, PoseOptions, estimate_pose
 from saygrasp.perception.proposals import GeometricSegmenter, SegmentationHints, Segmenter, build_proposals, merge_fragments
 from saygrasp.perception.result import PerceptionResult
-from saygrasp.perception.split import SplitOptions, split_unexplained
+from saygrasp.perception.split import JoinOptions, SplitOptions, join_appendages, split_unexplained
 from saygrasp.perception.table import fit_table, object_mask
 from saygrasp.perception.templates import TemplateBank
 from saygrasp.sim.colours import COLOURS
@@ -45,8 +45,10 @@ class PerceptionOptions:
     min_colour: float = 0.35  # and have the said colour this much
     estimate_pose: bool = True
     split_merged: bool = True  # cut proposals no library object explains along concave creases (split.py)
+    join_pieces: bool = True  # join small unexplained pieces (a cut-off handle) to their same-coloured neighbour (split.py)
     match: MatchOptions = field(default_factory=MatchOptions)
     split: SplitOptions = field(default_factory=SplitOptions)
+    join: JoinOptions = field(default_factory=JoinOptions)
     pose: PoseOptions = field(default_factory=PoseOptions)
 
 
@@ -149,6 +151,9 @@ def perceive(
     if opt.split_merged:
         proposals, observed, geo, colp, _ = split_unexplained(
             proposals, observed, geo, colp, tpls, frame, cloud, heights, rng, table.normal, opt.match.max_pixels, opt.split)
+    if opt.join_pieces:
+        proposals, observed, geo, colp, _ = join_appendages(
+            proposals, observed, geo, colp, tpls, rng, cam, table.normal, opt.match.max_pixels, opt.join)
     timings["describe_split"] = time.perf_counter() - t
 
     def decide(proposals: list, allow_merge: bool, tables: tuple | None = None) -> PerceptionResult:

@@ -15,6 +15,12 @@ one and near 0 on flat or gently curved surfaces.
 Only proposals that no library object explains well are tried (the caller
 decides), and the caller keeps a split only when the parts are explained
 better than the whole, so a mug's handle or a bottle's shoulder stays put.
+
+The opposite mistake too (``join_appendages``): the segmenter cuts a lying mug's
+handle off its body at the depth jump where the handle meets the body's
+silhouette; the body alone then looks like a cup and the handle like nothing.
+A small, poorly explained piece that touches a bigger one of the same colour is
+joined to it when the union is explained about as well as the bigger piece alone.
 """
 
 from __future__ import annotations
@@ -26,9 +32,12 @@ from numpy.typing import NDArray
 from scipy import ndimage
 
 from saygrasp.core.camera import RGBDFrame
+from scipy.spatial import cKDTree
+
+from saygrasp.perception import colour
 from saygrasp.perception.matching import Observed, describe, likelihood, shape_tables
 from saygrasp.perception.points import CloudImage
-from saygrasp.perception.proposals import bbox_slices, pixel_normals, proposal_from_mask
+from saygrasp.perception.proposals import bbox_slices, merge_fragments, pixel_normals, proposal_from_mask
 from saygrasp.perception.result import Proposal
 from saygrasp.perception.templates import ObjectTemplate
 
@@ -186,3 +195,83 @@ def split_unexplained(
         out_c.append(colp[i])
     n_o = geo.shape[1]
     return out_p, out_o, np.array(out_g).reshape(-1, n_o), np.array(out_c).reshape(-1, n_o), n_split
+
+
+@dataclass(frozen=True)
+class JoinOptions:
+    """When a small piece is joined to a neighbour (``join_appendages``)."""
+
+    poor: float = 0.35  # the piece is explained by no library object better than this (a cut-off handle: 0.16-0.21)
+    max_share: float = 0.25  # and has at most this share of the neighbour's pixels
+    max_gap_m: float = 0.02  # its nearest observed point within this of the neighbour's (a handle's ends: 2-19 mm)
+    max_colour: float = 10.0  # region mean colours (Lab, lightness at half weight) at most this far apart
+    keep: float = 0.9  # the union's best likelihood at least this share of the neighbour's own
+    # ... and the neighbour is an object on its own (a mug's body 0.73-0.74 as a cup); a poorly explained
+    # neighbour may itself be two objects (a bowl against a cup, 0.36), where a piece tips the balance.
+    min_neighbour: float = 0.5
+
+
+def join_appendages(
+    proposals: list[Proposal],
+    observed: list[Observed],
+    geo: NDArray[np.float64],
+    colp: NDArray[np.float64],
+    templates: list[ObjectTemplate],
+    rng: np.random.Generator,
+    camera_world: NDArray[np.float64],
+    table_normal: NDArray[np.float64],
+    max_pixels: int,
+    options: JoinOptions | None = None,
+) -> tuple[list[Proposal], list[Observed], NDArray[np.float64], NDArray[np.float64], int]:
+    """Join small pieces no library object explains to the same-coloured neighbour they belong to.
+
+    A piece (under ``max_share`` of the neighbour's pixels, best likelihood under
+    ``poor``) is joined to a touching neighbour of the same colour, itself explained
+    at least ``min_neighbour``, when the union
+    is still explained at least ``keep`` times as well as the neighbour alone
+    (a mug's body 0.73-0.74 as a cup, with its handle 0.68-0.78 as a mug). A
+    separate object of the same colour lying against it makes a shape no library
+    object fits, so it stays apart. Returns the lists as ``split_unexplained`` does,
+    and how many pieces were joined.
+    """
+    o = options or JoinOptions()
+    n_o = geo.shape[1]
+    props, obs, g, c = list(proposals), list(observed), list(geo), list(colp)
+    like = [float(x) for x in likelihood(geo, colp).max(axis=1)] if len(proposals) else []
+    n_joined = 0
+    order = sorted(range(len(props)), key=lambda k: props[k].n_pixels)  # smallest pieces first
+    gone: set[int] = set()
+    for s_i in order:
+        if s_i in gone or like[s_i] >= o.poor:
+            continue
+        piece = props[s_i]
+        mean_s = piece.lab.mean(axis=0)
+        best = None
+        for b_i in range(len(props)):
+            big = props[b_i]
+            if b_i == s_i or b_i in gone or piece.n_pixels > o.max_share * big.n_pixels or like[b_i] < o.min_neighbour:
+                continue
+            d = big.lab.mean(axis=0) - mean_s
+            d[0] *= colour.L_WEIGHT
+            if np.linalg.norm(d) > o.max_colour:
+                continue
+            gap = cKDTree(big.points_world[:: max(1, len(big.points_world) // 1500)]).query(
+                piece.points_world[:: max(1, len(piece.points_world) // 300)], distance_upper_bound=o.max_gap_m)[0]
+            if not np.isfinite(gap).any():
+                continue
+            union = merge_fragments(big, piece, np.full(3, np.inf), max_gap_m=np.inf, max_colour=o.max_colour)
+            if union is None:
+                continue
+            ob = describe(union, rng, max_pixels, camera_world, table_normal)
+            gu, cu = shape_tables([union], [ob], templates)
+            lu = float(likelihood(gu, cu).max())
+            if lu >= o.keep * like[b_i] and (best is None or lu > best[0]):
+                best = (lu, b_i, union, ob, gu[0], cu[0])
+        if best is not None:
+            lu, b_i, union, ob, gu, cu = best
+            props[b_i], obs[b_i], g[b_i], c[b_i], like[b_i] = union, ob, gu, cu, lu
+            gone.add(s_i)
+            n_joined += 1
+    keep = [k for k in range(len(props)) if k not in gone]
+    return ([props[k] for k in keep], [obs[k] for k in keep], np.array([g[k] for k in keep]).reshape(-1, n_o),
+            np.array([c[k] for k in keep]).reshape(-1, n_o), n_joined)

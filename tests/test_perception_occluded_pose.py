@@ -1,8 +1,10 @@
-"""A partly hidden box's yaw: the visible corner fits a quarter turn too; free space decides."""
+"""A partly hidden box's yaw: the visible corner fits a quarter turn too; free space, and the
+space the occluder fills, decide."""
 
 from __future__ import annotations
 
 import numpy as np
+import pytest
 
 from saygrasp.eval.episode import load_world_scene
 from saygrasp.eval.suites import _words, load_suite, wsgs_table_episodes
@@ -13,11 +15,15 @@ from saygrasp.sim import ground_truth
 from saygrasp.sim.world import World
 
 
-def test_sponge_behind_the_cereal_box_gets_its_yaw_right(library):
-    """wsgs_table sponge@3 (Panda): 39 % visible; the pose used to come out a quarter turn off (RE 89.7 deg)."""
+@pytest.mark.parametrize("robot", ["panda", "ur5e"])
+def test_sponge_behind_the_cereal_box_gets_its_yaw_right(library, robot):
+    """wsgs_table sponge@3: 39 % visible; the pose used to come out a quarter turn off (RE 89.7 deg).
+
+    Panda: the wrong yaw put surface where the camera sees through. UR5e: both yaws fit the
+    seen sliver and free space; the wrong one reaches in under the cereal box's seen top."""
     suite, _ = load_suite("wsgs_table")
-    spec = next(s for s in wsgs_table_episodes(suite, "panda") if s.id == "sponge@3")
-    scene = load_world_scene(spec.scene, library)
+    spec = next(s for s in wsgs_table_episodes(suite, robot) if s.id == "sponge@3")
+    scene = load_world_scene(spec.scene, library, robot)
     with World.from_scene(scene, library, seed=0) as world:
         text = spec.occluder_command.format(occluder=_words(world.instances[world.layout.occluder].entry.name))
         frame = world.render_rgbd()

@@ -15,10 +15,17 @@ would hide what the camera actually sees is penalised) and refined by
 point-to-plane ICP of the observed points onto the model (observed -> model,
 then inverted: every observed point has a partner on the complete model, not
 the reverse). A pose that still puts model surface where the camera sees
-through, or explains under 90 % of the seen points (a partly hidden box whose
-visible corner also fits a quarter turn away), tries the quarter turns, slid
-over a small grid, and keeps the better score. Symmetric objects need no special case here: their equivalent
+through, explains under 90 % of the seen points, or (partly hidden) reaches in
+under another object's seen top (a partly hidden box whose visible corner also
+fits a quarter turn away), tries the quarter turns, slid over a small grid, and
+keeps the better one. Symmetric objects need no special case here: their equivalent
 hypotheses score the same, and errors are measured modulo symmetry.
+
+A nearly round object with one feature (a mug: its handle; ``SpinAxis`` in the
+template) is turned about its own axis in fine steps instead: the body fits every
+yaw, the handle seen in the depth image (or the space it cannot be in) picks it.
+A hidden handle leaves an arc of yaws the view cannot tell apart; the pose takes
+its middle and reports its width (``PoseEstimate.yaw_spread_deg``).
 """
 
 from __future__ import annotations
@@ -27,15 +34,16 @@ from dataclasses import dataclass, replace
 
 import numpy as np
 from numpy.typing import NDArray
+from scipy.ndimage import binary_dilation
 from scipy.spatial import cKDTree
 
-from saygrasp.core.camera import RGBDFrame
+from saygrasp.core.camera import CameraIntrinsics, RGBDFrame
 from saygrasp.core.pose import ObjectPose
 from saygrasp.core.transforms import invert, make_transform, rot_z, rotvec_to_matrix
 from saygrasp.perception import colour
 from saygrasp.perception.bbox import posed_box
 from saygrasp.perception.result import Proposal, TablePlane
-from saygrasp.perception.templates import ObjectTemplate
+from saygrasp.perception.templates import ObjectTemplate, SpinAxis
 
 
 @dataclass(frozen=True)
@@ -58,6 +66,18 @@ class PoseOptions:
     quarter_turn_viol: float = 0.15  # a pose this much in front of what was seen also tries quarter turns
     quarter_turn_fitness: float = 0.9  # ... and so does one that explains fewer of the seen points
     quarter_turn_step_m: float = 0.01  # grid step of the slides tried with them (5 x 5)
+    spin_steps: int = 36  # yaws tried about a spin axis (a mug's body): every 10 deg
+    spin_free_space_tol_m: float = 0.006  # a feature (handle) this far in front of what was seen is seen through
+    spin_seen_tol_m: float = 0.004  # ... and this close to it is seen there
+    spin_seen_floor: float = 0.15  # ... by at least this share of the feature's samples
+    spin_margin: float = 0.03  # yaws whose feature evidence is this close to the best are equally possible
+    occupied_tol_m: float = 0.01  # model surface this far under another object's seen surface is inside it
+    occupied_doubt: float = 0.03  # a pose with this share of its surface inside another object tries quarter turns
+    occupied_top_m: float = 0.40  # how high other objects' tops may be (the table mask's ceiling)
+    occupied_r_vis: float = 0.95  # proposals with less of their outline in view are partly hidden
+    # Scores this close are one pose as far as the data go (the tightness term moves by 0.05-0.08
+    # between poses the view cannot tell apart): then the one less inside other objects wins.
+    occupied_tie: float = 0.08
     rmse_ok_m: float = 0.002  # inlier residual a right model leaves on this (noise-free) depth; raise for real sensors
     refine_6d: bool = True  # a last full 6-DoF ICP (objects leaning in a pile); off for quick checks
 
@@ -108,26 +128,180 @@ def _rotz_batch(a: NDArray) -> NDArray:
     return R
 
 
+def _project(p_world: NDArray, n_world: NDArray, frame: RGBDFrame) -> tuple[NDArray, NDArray, NDArray, NDArray, NDArray]:
+    """Camera depth, pixel (u, v), faces-the-camera and faces-and-in-the-image, per point."""
+    T_cam_world = invert(frame.T_world_cam)
+    p = p_world @ T_cam_world[:3, :3].T + T_cam_world[:3, 3]
+    n = n_world @ T_cam_world[:3, :3].T
+    facing = (np.einsum("ij,ij->i", n, -p) > 0) & (p[:, 2] > 0.05)
+    K = frame.intrinsics
+    z = np.where(facing, p[:, 2], 1.0)
+    u = np.round(K.fx * p[:, 0] / z + K.cx).astype(int)
+    v = np.round(K.fy * p[:, 1] / z + K.cy).astype(int)
+    inside = facing & (u >= 0) & (u < K.width) & (v >= 0) & (v < K.height)
+    return p[:, 2], u, v, facing, inside
+
+
+def _seen_through(p_world: NDArray, n_world: NDArray, frame: RGBDFrame, depth: NDArray,
+                  tol: float) -> tuple[NDArray, NDArray, NDArray]:
+    """Per point: (faces the camera, ... and is in the image, ... and is in front of what the camera saw there by ``tol``)."""
+    z, u, v, facing, inside = _project(p_world, n_world, frame)
+    d = np.full(len(z), np.nan)
+    d[inside] = depth[v[inside], u[inside]]
+    with np.errstate(invalid="ignore"):
+        bad = inside & np.isfinite(d) & (z < d - tol)
+    return facing, inside, bad
+
+
+def _window(u: NDArray, v: NDArray, K: CameraIntrinsics, reach_px: int) -> tuple[NDArray, NDArray]:
+    """Pixel rows and columns of the (2 reach + 1)^2 window around each pixel, clipped to the image."""
+    r = np.arange(-reach_px, reach_px + 1)
+    vv = np.clip(v[:, None] + np.repeat(r, len(r))[None], 0, K.height - 1)
+    uu = np.clip(u[:, None] + np.tile(r, len(r))[None], 0, K.width - 1)
+    return vv, uu
+
+
+def _feature_in_view(p_world: NDArray, n_world: NDArray, frame: RGBDFrame, depth: NDArray, tol_through: float,
+                     tol_seen: float, reach_px: int = 2) -> tuple[NDArray, NDArray]:
+    """Per feature point: (seen: a surface at its depth within ``reach_px`` pixels; seen through:
+    every surface there is farther by ``tol_through``).
+
+    The depth image, not the proposal, is asked: the segmenter may cut a handle off its mug.
+    The window keeps a thin part (a handle) from rounding onto the background beside its outline.
+    """
+    z, u, v, _, inside = _project(p_world, n_world, frame)
+    vv, uu = _window(u[inside], v[inside], frame.intrinsics, reach_px)
+    d = depth[vv, uu]  # (points in view, window)
+    zi = z[inside, None]
+    seen, through = np.zeros(len(z), bool), np.zeros(len(z), bool)
+    with np.errstate(invalid="ignore"):
+        seen[inside] = (np.abs(d - zi) < tol_seen).any(axis=1)
+        through[inside] = np.isfinite(d).any(axis=1) & ~(d < zi + tol_through).any(axis=1)
+    return seen, through
+
+
+def _points_at(p_world: NDArray, n_world: NDArray, frame: RGBDFrame, depth: NDArray, tol: float,
+               reach_px: int = 2) -> NDArray:
+    """The observed 3D points (world) within ``reach_px`` pixels of where these model points
+    project and within ``tol`` of their depth: what the camera saw of that part."""
+    z, u, v, _, inside = _project(p_world, n_world, frame)
+    K = frame.intrinsics
+    vv, uu = _window(u[inside], v[inside], K, reach_px)
+    with np.errstate(invalid="ignore"):
+        near = np.abs(depth[vv, uu] - z[inside, None]) < tol
+    pix = np.unique(vv[near] * K.width + uu[near])
+    vs, us = pix // K.width, pix % K.width
+    d = depth[vs, us]
+    pc = np.stack([(us - K.cx) / K.fx * d, (vs - K.cy) / K.fy * d, d], axis=1)
+    return pc @ frame.T_world_cam[:3, :3].T + frame.T_world_cam[:3, 3]
+
+
 def _free_space_violation(T_world_obj: NDArray, tpl: ObjectTemplate, frame: RGBDFrame, depth: NDArray, tol: float) -> float:
     """Share of the posed model's camera-facing surface that sits in front of what the camera saw."""
-    T_cam_world = invert(frame.T_world_cam)
-    T = T_cam_world @ T_world_obj
-    p = tpl.points @ T[:3, :3].T + T[:3, 3]
-    n = tpl.normals @ T[:3, :3].T
-    facing = np.einsum("ij,ij->i", n, -p) > 0
-    p = p[facing & (p[:, 2] > 0.05)]
-    if len(p) == 0:
-        return 1.0
-    K = frame.intrinsics
-    u = np.round(K.fx * p[:, 0] / p[:, 2] + K.cx).astype(int)
-    v = np.round(K.fy * p[:, 1] / p[:, 2] + K.cy).astype(int)
-    inside = (u >= 0) & (u < K.width) & (v >= 0) & (v < K.height)
+    p = tpl.points @ T_world_obj[:3, :3].T + T_world_obj[:3, 3]
+    facing, inside, bad = _seen_through(p, tpl.normals @ T_world_obj[:3, :3].T, frame, depth, tol)
     if not inside.any():
         return 1.0
-    d = depth[v[inside], u[inside]]
-    seen = np.isfinite(d)
-    bad = seen & (p[inside, 2] < d - tol)
-    return float(bad.sum() / max(1, len(p)))
+    return float(bad.sum() / facing.sum())
+
+
+VIOLATION_WEIGHT = 1.5  # score lost per share of model surface where the view says none can be
+
+
+@dataclass(frozen=True)
+class _Candidate:
+    """One verified pose: its score (fitness x tightness - 1.5 x seen-through surface) and the parts of it."""
+
+    score: float
+    T: NDArray
+    fitness: float
+    rmse: float
+    viol: float
+    occupied: float = 0.0  # share of the model inside another object's column (set where it was measured)
+
+    @property
+    def key(self) -> float:
+        """The score less what would sit inside another object (weighed as the seen-through
+        surface is: both are model surface where none can be)."""
+        return self.score - VIOLATION_WEIGHT * self.occupied
+
+    def beats(self, other: "_Candidate", tie: float) -> bool:
+        """Ranked by score; within ``tie`` of each other by ``key``. Occupancy only breaks near
+        ties: a right pose of an object that others lie on is "inside" them too (a wide box
+        half under a pile: 0.49 of it, at score 0.82 against 0.42 for a quarter turn)."""
+        if abs(self.score - other.score) <= tie:
+            return self.key > other.key + 1e-9
+        return self.score > other.score
+
+
+@dataclass(frozen=True)
+class _Columns:
+    """Space that other objects fill: a height map, over the table, of the surfaces seen around the proposal.
+
+    Unseen is not empty: an object standing on the table fills the column under its
+    seen top, so a model that reaches in under it (the sponge behind the cereal box,
+    turned a quarter so that its hidden end lies under the box's top) sits inside that
+    object, though the camera sees nothing in front of it. The proposal's own pixels
+    are left out. A stacked object (one lying on another) also hides a column it does
+    not fill, so this only breaks near ties; it is not part of the returned score.
+    """
+
+    T_tw: NDArray  # world -> table frame (origin under the proposal)
+    reach: float  # half size of the map, metres
+    cell: float
+    top: NDArray  # (n, n) highest seen surface above the table per cell, -inf where none
+
+    def inside(self, points_world: NDArray, tol: float) -> NDArray[np.bool_]:
+        q = points_world @ self.T_tw[:3, :3].T + self.T_tw[:3, 3]
+        ij = np.floor((q[:, :2] + self.reach) / self.cell).astype(int)
+        n = self.top.shape[0]
+        ok = (ij >= 0).all(axis=1) & (ij < n).all(axis=1)
+        out = np.zeros(len(q), dtype=bool)
+        out[ok] = self.top[ij[ok, 0], ij[ok, 1]] > q[ok, 2] + tol
+        return out
+
+
+def _columns(proposal: Proposal, tpl: ObjectTemplate, frame: RGBDFrame, depth: NDArray, T_tw: NDArray,
+             top_m: float, cell: float = 0.005) -> _Columns:
+    """The height map of other surfaces within the model's reach of the proposal.
+
+    Read from the image window that the reach's columns, up to ``top_m`` above the table,
+    cover (a tall occluder's top lies far above the hidden object in the image).
+    """
+    K = frame.intrinsics
+    reach = 1.2 * float(tpl.extents[0])
+    corners = np.array([[x, y, z] for x in (-reach, reach) for y in (-reach, reach) for z in (0.0, top_m)])
+    T_ct = invert(frame.T_world_cam) @ invert(T_tw)
+    c = corners @ T_ct[:3, :3].T + T_ct[:3, 3]
+    c = c[c[:, 2] > 0.05]
+    h, w = depth.shape
+    if len(c) == 0:
+        return _Columns(T_tw, reach, cell, np.full((1, 1), -np.inf))
+    us, vs = K.fx * c[:, 0] / c[:, 2] + K.cx, K.fy * c[:, 1] / c[:, 2] + K.cy
+    u0, u1 = int(np.clip(np.floor(us.min()), 0, w)), int(np.clip(np.ceil(us.max()) + 1, 0, w))
+    v0, v1 = int(np.clip(np.floor(vs.min()), 0, h)), int(np.clip(np.ceil(vs.max()) + 1, 0, h))
+    d = depth[v0:v1, u0:u1]
+    # The proposal's own outline pixels (a few the segmenter left out) are not another object.
+    own = binary_dilation(proposal.mask[v0:v1, u0:u1], iterations=3)
+    with np.errstate(invalid="ignore"):
+        vv, uu = np.nonzero(np.isfinite(d) & (d > 0) & ~own)
+    z = d[vv, uu]
+    pc = np.stack([(uu + u0 - K.cx) / K.fx * z, (vv + v0 - K.cy) / K.fy * z, z], axis=1)
+    T = T_tw @ frame.T_world_cam
+    q = pc @ T[:3, :3].T + T[:3, 3]
+    n = int(np.ceil(2 * reach / cell))
+    ij = np.floor((q[:, :2] + reach) / cell).astype(int)
+    keep = (q[:, 2] > 0.01) & (ij >= 0).all(axis=1) & (ij < n).all(axis=1)  # above the table: other objects
+    top = np.full((n, n), -np.inf)
+    np.maximum.at(top, (ij[keep, 0], ij[keep, 1]), q[keep, 2])
+    return _Columns(T_tw, reach, cell, top)
+
+
+def _with_occupied(c: _Candidate, tpl: ObjectTemplate, columns: _Columns | None, o: "PoseOptions") -> _Candidate:
+    if columns is None:
+        return c
+    p = tpl.points @ c.T[:3, :3].T + c.T[:3, 3]
+    return replace(c, occupied=float(columns.inside(p, o.occupied_tol_m).mean()))
 
 
 def _score(T: NDArray, Pd: NDArray, tpl: ObjectTemplate, tree: cKDTree, frame: RGBDFrame, depth: NDArray,
@@ -138,20 +312,29 @@ def _score(T: NDArray, Pd: NDArray, tpl: ObjectTemplate, tree: cKDTree, frame: R
     # A model of the wrong size still puts most points within the inlier band (a 9 cm
     # ball on an 8 cm orange); their residual tells. Right models leave ~1.5-2 mm here.
     tight = float(np.exp(-0.5 * (max(0.0, rmse - o.rmse_ok_m) / 0.0015) ** 2)) if np.isfinite(rmse) else 0.0
-    return fitness * tight - 1.5 * viol, fitness, rmse, viol
+    return fitness * tight - VIOLATION_WEIGHT * viol, fitness, rmse, viol
 
 
-def _doubtful(best: tuple, o: "PoseOptions") -> bool:
-    """A pose that puts surface where the camera sees through, or explains too few of the seen points."""
-    return best[4] > o.quarter_turn_viol or best[2] < o.quarter_turn_fitness
+def _doubtful(best: _Candidate, o: "PoseOptions") -> bool:
+    """A pose that puts surface where the camera sees through, explains too few of the seen points,
+    or reaches in under another object's seen top."""
+    return best.viol > o.quarter_turn_viol or best.fitness < o.quarter_turn_fitness or best.occupied > o.occupied_doubt
 
 
-def _try_quarter_turns(best: tuple, P: NDArray, Pd: NDArray, Pw: NDArray, tpl: ObjectTemplate, tree: cKDTree,
-                       table: TablePlane, frame: RGBDFrame, depth: NDArray, o: "PoseOptions") -> tuple:
+def _candidate(T: NDArray, Pd: NDArray, tpl: ObjectTemplate, tree: cKDTree, frame: RGBDFrame, depth: NDArray,
+               o: "PoseOptions", columns: _Columns | None = None) -> _Candidate:
+    score, fitness, rmse, viol = _score(T, Pd, tpl, tree, frame, depth, o)
+    return _with_occupied(_Candidate(score, T, fitness, rmse, viol), tpl, columns, o)
+
+
+def _try_quarter_turns(best: _Candidate, P: NDArray, Pd: NDArray, Pw: NDArray, tpl: ObjectTemplate, tree: cKDTree,
+                       table: TablePlane, frame: RGBDFrame, depth: NDArray, o: "PoseOptions",
+                       columns: _Columns | None) -> _Candidate:
     """A partly hidden box fits its visible corner at two yaws a quarter turn apart; the wrong one
-    pokes out into space the camera sees to be empty (``best`` has a high violation) or leaves
-    seen points unexplained (a low fitness). Turn the pose
-    a quarter either way about the seen part, slide it over a small grid, refine the two best starts."""
+    pokes out into space the camera sees to be empty (``best`` has a high violation), leaves
+    seen points unexplained (a low fitness), or reaches in under the occluder's top. Turn the pose
+    a quarter either way about the seen part, slide it over a small grid, refine the two best starts
+    (the better one returned, ``_Candidate.beats``)."""
     pivot = P.mean(axis=0)
     steps = np.arange(-2, 3) * o.quarter_turn_step_m
     normal = table.normal / np.linalg.norm(table.normal)
@@ -163,15 +346,113 @@ def _try_quarter_turns(best: tuple, P: NDArray, Pd: NDArray, Pw: NDArray, tpl: O
         turn = make_transform(rotvec_to_matrix(sign * np.pi / 2 * normal), pivot) @ make_transform(np.eye(3), -pivot)
         for a in steps:
             for b in steps:
-                Ts = make_transform(np.eye(3), a * u + b * v) @ turn @ best[1]
-                starts.append((_score(Ts, Pd, tpl, tree, frame, depth, o)[0], Ts))
-    starts.sort(key=lambda x: -x[0])
-    for _, Ts in starts[:2]:
-        Tc = _icp(Pd, Pw, tpl, tree, Ts, o.icp_iters, planar_axis=table.normal)
-        score, fitness, rmse, viol = _score(Tc, Pd, tpl, tree, frame, depth, o)
-        if score > best[0] + 1e-9:
-            best = (score, Tc, fitness, rmse, viol)
+                Ts = make_transform(np.eye(3), a * u + b * v) @ turn @ best.T
+                starts.append(_candidate(Ts, Pd, tpl, tree, frame, depth, o, columns))
+    starts.sort(key=lambda c: -c.score)
+    for c in starts[:2]:
+        Tc = _icp(Pd, Pw, tpl, tree, c.T, o.icp_iters, planar_axis=table.normal)
+        cand = _candidate(Tc, Pd, tpl, tree, frame, depth, o, columns)
+        if cand.beats(best, o.occupied_tie):
+            best = cand
     return best
+
+
+def _spin_axis_world(T: NDArray, tpl: ObjectTemplate, normal: NDArray) -> tuple[NDArray, NDArray, SpinAxis] | None:
+    """The template's spin axis that stands upright in pose ``T`` (point, direction, axis), if any."""
+    for a in tpl.spin_axes:
+        d = T[:3, :3] @ a.direction
+        if abs(float(d @ normal)) > 0.97:
+            return T[:3, :3] @ a.point + T[:3, 3], d / np.linalg.norm(d), a
+    return None
+
+
+def _spin_sweep(best: _Candidate, axis: tuple[NDArray, NDArray, SpinAxis], Pd: NDArray, Pw: NDArray,
+                tpl: ObjectTemplate, tree: cKDTree, table: TablePlane, frame: RGBDFrame, depth: NDArray,
+                o: "PoseOptions") -> tuple[_Candidate, float]:
+    """Yaw of a nearly round object (a mug) about its own axis, from its one feature (the handle).
+
+    The body fits every yaw equally, so only the feature tells. Evidence per yaw: the seen
+    points explained (fitness), plus the share of the feature that the depth image shows at
+    its place, less the share that the camera sees through. Every ``spin_steps``-th of a turn
+    is tried; the yaws within ``spin_margin`` of the best evidence form an arc. A seen handle
+    makes it one or a few steps wide (then searched finer); a hidden one can sit anywhere
+    behind the body or an occluder, so the pose takes the arc's middle (the least wrong guess)
+    and the arc's width is returned as what the view cannot tell.
+    Returns the refined candidate and the arc's width in degrees.
+    """
+    p0, d, spin = axis
+    n = o.spin_steps
+    step = 2 * np.pi / n
+
+    def turned(theta: float) -> NDArray:
+        return make_transform(rotvec_to_matrix(theta * d), p0) @ make_transform(np.eye(3), -p0) @ best.T
+
+    F, Fn = tpl.points[spin.feature], tpl.normals[spin.feature]
+    # The body turns onto itself, so the seen points it explains are the same at every yaw:
+    # only the rest (the handle's, if seen) are matched again, against the feature alone.
+    Ti = invert(best.T)
+    body = cKDTree(tpl.points[~spin.feature]).query(Pd @ Ti[:3, :3].T + Ti[:3, 3])[0] < o.inlier_m
+    rest, feature = Pd[~body], cKDTree(F)
+
+    def evidence(thetas: NDArray) -> NDArray:
+        Ts = [turned(float(a)) for a in thetas]
+        fit = np.full(len(Ts), float(body.mean()))
+        if len(rest):
+            for k, T in enumerate(Ts):
+                Tk = invert(T)
+                fit[k] += (feature.query(rest @ Tk[:3, :3].T + Tk[:3, 3])[0] < o.inlier_m).sum() / len(Pd)
+        pf = np.concatenate([F @ T[:3, :3].T + T[:3, 3] for T in Ts])
+        nf = np.concatenate([Fn @ T[:3, :3].T for T in Ts])
+        seen, through = _feature_in_view(pf, nf, frame, depth, o.spin_free_space_tol_m, o.spin_seen_tol_m)
+        seen_share = seen.reshape(len(Ts), -1).mean(axis=1)
+        # A seen handle shows ~half its samples (its camera side); a few points that happen to
+        # lie at some surface's depth (the body's outline, a neighbour) are no sighting.
+        seen_share = np.where(seen_share >= o.spin_seen_floor, seen_share, 0.0)
+        return fit + seen_share - through.reshape(len(Ts), -1).mean(axis=1)
+
+    e = evidence(np.arange(n) * step)
+    good = np.flatnonzero(e >= e.max() - o.spin_margin)
+    if len(good) == n:
+        return best, 360.0  # nothing in the view tells the yaw: keep it
+    # The smallest arc that holds every equally likely yaw (the complement of the widest gap
+    # between them: a hidden handle may leave two arcs, one either side of straight behind)
+    # and its middle, the yaw least far from any of them.
+    gaps = (np.roll(good, -1) - good) % n
+    gaps[gaps == 0] = n  # a single yaw
+    i = int(np.argmax(gaps))
+    start, length = int(good[(i + 1) % len(good)]), int(n - gaps[i] + 1)
+    centre = (start + (length - 1) / 2) * step
+    if length <= 3:
+        # A narrow arc: the feature is seen. Find its yaw to a tenth of a step.
+        fine = centre + np.linspace(-step, step, 21)
+        ef = evidence(fine)
+        top = np.flatnonzero(ef >= ef.max() - 0.02)  # the depth test is a few degrees tolerant: its plateau's middle
+        centre = float(fine[(top.min() + top.max()) // 2])
+    T = turned(centre)
+    if length <= 3:
+        # ICP fits the seen handle closely, with the handle's points from the depth image added
+        # (the segmenter may have cut the handle off the proposal: ICP on the body alone cannot
+        # tell the yaw and drifts it). Should it still turn far, the turned pose stands (the turn
+        # is about the body's own axis: the body stays where the refinement put it).
+        extra = _points_at(F @ T[:3, :3].T + T[:3, 3], Fn @ T[:3, :3].T, frame, depth, 2 * o.spin_seen_tol_m)
+        Q = np.concatenate([Pd, extra])
+        Qw = np.concatenate([Pw, np.full(len(extra), float(np.mean(Pw)))])
+        Tc = _icp(Q, Qw, tpl, tree, T, o.icp_iters, planar_axis=table.normal)
+        if _angle_between(Tc[:3, :3] @ spin.direction, T[:3, :3] @ spin.direction) < 2.0 and \
+                _angle_between(Tc[:3, 0], T[:3, 0]) < np.degrees(step) / 2:
+            T = Tc
+    out = _candidate(T, Pd, tpl, tree, frame, depth, o)
+    if good[0] == 0:
+        # The pose it started from is one the view cannot tell from this one: the model's score
+        # is the better of the two (the residual of a turned, sparsely sampled model moves by a
+        # few tenths of a millimetre, and the score's tightness term with it).
+        out = replace(out, score=max(out.score, best.score))
+    return out, float(np.degrees(length * step))
+
+
+def _angle_between(a: NDArray, b: NDArray) -> float:
+    c = float(a @ b / (np.linalg.norm(a) * np.linalg.norm(b)))
+    return float(np.degrees(np.arccos(np.clip(c, -1.0, 1.0))))
 
 
 def _icp(
@@ -235,6 +516,9 @@ class PoseEstimate:
     pose: ObjectPose
     free_space_violation: float
     score: float
+    # Width of the arc of yaws the view cannot tell apart, degrees: a mug whose handle is hidden
+    # behind its body (~60-200 deg); near one step (10 deg) where the handle is seen; 0 where not measured.
+    yaw_spread_deg: float = 0.0
 
 
 def estimate_pose(
@@ -336,7 +620,8 @@ def estimate_pose(
     tree = cKDTree(tpl.points)
     sel_d = rng.choice(len(P), size=min(o.n_icp_points, len(P)), replace=False)
     Pd, Pw = P[sel_d], point_w[sel_d]
-    best = None
+    best: _Candidate | None = None
+    most: _Candidate | None = None  # the candidate that explains most seen points (a quarter turn keeps that)
     for rank, h in enumerate(order):
         R_to = Rz[h] @ R0[h]
         T_table_obj = make_transform(R_to, t[h])
@@ -348,12 +633,33 @@ def estimate_pose(
         T = _icp(Pd, Pw, tpl, tree, T, o.icp_iters, planar_axis=table.normal)
         cands = [T, _icp(Pd, Pw, tpl, tree, T, max(4, o.icp_iters // 3), planar_axis=None)] if o.refine_6d else [T]
         for Tc in cands:
-            score, fitness, rmse, viol = _score(Tc, Pd, tpl, tree, frame, depth, o)
-            if best is None or score > best[0] + 1e-9:
-                best = (score, Tc, fitness, rmse, viol)
-    assert best is not None
-    if _doubtful(best, o) and tpl.symmetry not in ("sphere", "cylinder"):  # a turn changes nothing there
-        best = _try_quarter_turns(best, P, Pd, Pw, tpl, tree, table, frame, depth, o)
-    score, T, fitness, rmse, viol = best
-    pose = ObjectPose(object_name=tpl.name, T_world_obj=T, box=posed_box(tpl.box, T), fitness=float(fitness), rmse=float(rmse))
-    return PoseEstimate(pose, float(viol), float(np.clip(score, 0.0, 1.0)))
+            c = _candidate(Tc, Pd, tpl, tree, frame, depth, o)
+            if best is None or c.score > best.score + 1e-9:
+                best = c
+            if most is None or c.fitness > most.fitness + 1e-9:
+                most = c
+    assert best is not None and most is not None
+    round_ = tpl.symmetry in ("sphere", "cylinder")  # a turn about the vertical changes nothing there
+    spin = _spin_axis_world(best.T, tpl, table.normal)
+    columns = None
+    if spin is None and not round_ and proposal.r_vis < o.occupied_r_vis:
+        # Partly hidden: what may sit where the camera cannot see. (Not for a mug's handle: a
+        # handle the segmenter cut off is "another object" above the model's own handle.)
+        columns = _columns(proposal, tpl, frame, depth, T_tw, o.occupied_top_m)
+        best, most = _with_occupied(best, tpl, columns, o), _with_occupied(most, tpl, columns, o)
+    spread = 0.0
+    if spin is not None:
+        best, spread = _spin_sweep(best, spin, Pd, Pw, tpl, tree, table, frame, depth, o)
+    elif _doubtful(best, o) and not round_:
+        # Turn the best, and the one that explains the most seen points when that is another
+        # (a partly hidden box seen at the right face, a quarter turn off, pokes into free space
+        # and can lose to a wrong resting pose that explains fewer points).
+        bases = [best] + ([most] if most.fitness > best.fitness + 0.02 else [])
+        for b in bases:
+            c = _try_quarter_turns(b, P, Pd, Pw, tpl, tree, table, frame, depth, o, columns)
+            if c.beats(best, o.occupied_tie):
+                best = c
+    T = best.T
+    pose = ObjectPose(object_name=tpl.name, T_world_obj=T, box=posed_box(tpl.box, T), fitness=float(best.fitness),
+                      rmse=float(best.rmse))
+    return PoseEstimate(pose, float(best.viol), float(np.clip(best.score, 0.0, 1.0)), spread)

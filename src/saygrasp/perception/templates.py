@@ -2,8 +2,11 @@
 
 For every object: surface samples with normals (for registration), its compact
 box, the colours it may have (its listed colour names, else its default rgba),
-and its stable resting poses on a plane with, for each, the height and
-footprint a camera would see (the shape descriptors of the geometric score).
+its stable resting poses on a plane with, for each, the height and
+footprint a camera would see (the shape descriptors of the geometric score),
+and any spin axis: an upright line about which nearly all of the surface turns
+onto itself (a mug's body), so that one small feature (the handle) alone fixes
+the yaw and registration has to search the yaw finely about that line.
 """
 
 from __future__ import annotations
@@ -88,6 +91,69 @@ class RestingPose:
 
 
 @dataclass(frozen=True)
+class SpinAxis:
+    """A line in the model frame about which most of the surface turns onto itself (a mug's body).
+
+    ``feature`` marks the surface samples that do not (a mug's handle): where they sit is
+    all that tells the yaw about this axis.
+    """
+
+    point: NDArray[np.float64]  # (3,) model frame
+    direction: NDArray[np.float64]  # (3,) unit, model frame
+    share: float  # least share of the samples that land on the surface again, over the turns tried
+    feature: NDArray[np.bool_]  # (N,) over ``ObjectTemplate.points``
+
+
+# A spin axis needs this share of the surface to turn onto itself at every turn tried
+# (measured: the mug's body 0.94; next best a flat book 0.69, boxes and fruit far below).
+# Objects whose metadata already calls them round about the axis need no search.
+SPIN_SHARE = 0.85
+SPIN_TURNS_DEG = (60.0, 120.0, 180.0, 240.0, 300.0)
+
+
+def _spin_axes(points: NDArray, normals: NDArray, resting: tuple["RestingPose", ...], symmetry: str) -> tuple[SpinAxis, ...]:
+    """Spin axes among the resting poses' upright directions: nearly, but not fully, round objects."""
+    from scipy.spatial import cKDTree
+
+    from saygrasp.core.transforms import rotvec_to_matrix
+
+    if symmetry in ("sphere", "cylinder", "cylinder_flip") or len(points) < 50:
+        return ()
+    tree = cKDTree(points)
+    tol = 1.5 * float(np.median(tree.query(points, k=2)[0][:, 1]))  # a sample spacing and a half
+    out: list[SpinAxis] = []
+    for rest in resting:
+        up = rest.T_rest_model[:3, :3].T @ np.array([0.0, 0.0, 1.0])
+        if any(abs(float(a.direction @ up)) > 0.99 for a in out):
+            continue  # standing on its rim: the same line
+        e1 = np.cross(up, [1.0, 0.0, 0.0] if abs(up[0]) < 0.9 else [0.0, 1.0, 0.0])
+        e1 /= np.linalg.norm(e1)
+        e2 = np.cross(up, e1)
+        xy = np.c_[points @ e1, points @ e2]
+        # The axis: a circle fitted (Kasa, least squares) to the wall samples, trimmed of
+        # samples off it (a handle is a minority of the wall).
+        wall = np.abs(normals @ up) < 0.3
+        sel = wall.copy()
+        centre = xy.mean(axis=0)
+        for _ in range(5):
+            if sel.sum() < 10:
+                break
+            A = np.c_[2 * xy[sel], np.ones(int(sel.sum()))]
+            sol, *_ = np.linalg.lstsq(A, (xy[sel] ** 2).sum(axis=1), rcond=None)
+            centre = sol[:2]
+            radius = np.sqrt(max(float(sol[2] + centre @ centre), 0.0))
+            res = np.abs(np.linalg.norm(xy - centre, axis=1) - radius)
+            sel = wall & (res < max(0.005, 2 * float(np.median(res[sel]))))
+        p0 = centre[0] * e1 + centre[1] * e2
+        on = np.stack([tree.query((points - p0) @ rotvec_to_matrix(np.radians(a) * up).T + p0)[0] < tol
+                       for a in SPIN_TURNS_DEG])
+        share = float(on.mean(axis=1).min())
+        if SPIN_SHARE <= share < 0.99:
+            out.append(SpinAxis(p0, up, share, on.mean(axis=0) < 0.5))
+    return tuple(out)
+
+
+@dataclass(frozen=True)
 class ObjectTemplate:
     name: str
     category: str
@@ -100,6 +166,7 @@ class ObjectTemplate:
     resting: tuple[RestingPose, ...]
     volume: float
     extents: NDArray[np.float64]  # (3,) sorted descending, of the compact box
+    spin_axes: tuple[SpinAxis, ...] = ()
 
 
 def _resting_poses(mesh: Any, normals: NDArray, max_poses: int = 4, min_probability: float = 0.08) -> tuple[RestingPose, ...]:
@@ -152,18 +219,22 @@ def build_template(name: str, entry: Any, mesh: Any, n_points: int, rng: np.rand
         volume = float(abs(mesh.volume)) if mesh.is_watertight else float(mesh.convex_hull.volume)
     except Exception:
         volume = float(np.prod(2 * box.half_extents))
+    points = np.asarray(pts, dtype=float)
+    resting = _resting_poses(mesh, normals)
+    symmetry = getattr(entry, "symmetry", "none")
     return ObjectTemplate(
         name=name,
         category=getattr(entry, "category", name),
-        symmetry=getattr(entry, "symmetry", "none"),
-        points=np.asarray(pts, dtype=float),
+        symmetry=symmetry,
+        points=points,
         normals=normals,
         box=box,
         colour_names=names,
         colour_rgbs=np.asarray(rgbs, dtype=float),
-        resting=_resting_poses(mesh, normals),
+        resting=resting,
         volume=volume,
         extents=np.sort(2 * box.half_extents)[::-1],
+        spin_axes=_spin_axes(points, normals, resting, symmetry),
     )
 
 

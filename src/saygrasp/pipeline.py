@@ -265,6 +265,8 @@ class Pipeline:
                     T_world_base=self.T_world_base,
                     # The target's convex parts, so that a finger sweeping through the object is caught.
                     target_parts=self.library.collision_meshes(pose.object_name),
+                    # Where the camera was: what lies in the shadow of a seen surface is not known to be free.
+                    camera_position=frame.T_world_cam[:3, 3],
                 )
                 plan = plan_pick(self.robot, scene, grasps.candidates, driver.joint_positions(),
                                  options=MotionOptions(total_time_limit=self.config.planning_time_s))

@@ -2,12 +2,17 @@
 
 It is a separate MuJoCo model, built only from the observation (never from
 the simulator's state): the robot (the same ``add_robot`` as the world), the
-table as a plane at the observed height, every observed point above the table
-as axis-aligned boxes (one column per ``voxel`` x ``voxel`` cell, from the
-table up to the highest point seen there: the camera cannot see under
-things, so the column is the safe guess), and the target on its own: its
-posed mesh when one is given (else its points as columns), so that the hand
-may touch it while approaching and closing but the arm may not.
+table as a plane at the observed height, the observed obstacles as
+axis-aligned boxes, and the target on its own: its posed mesh when one is
+given (else its points as columns), so that the hand may touch it while
+approaching and closing but the arm may not.
+
+Obstacles, given where the camera was (``camera_position``, from its
+extrinsics): the seen surface, the far side behind its steep parts along the
+camera's rays, and the support column under it where the camera did not see
+through (``obstacle_samples``), one box per vertical run of occupied
+``voxel`` cells (``occupancy_boxes``). Without the camera: one column per
+``voxel`` x ``voxel`` cell from the table up to the highest point seen there.
 
 The robot's own finger geoms are switched off and replaced by two boxes of
 the shared ``GripperGeometry`` on slide joints of our own: their gap is set
@@ -89,6 +94,194 @@ def voxel_columns(points: Array, table_height: float, voxel: float, min_points: 
     return boxes
 
 
+def _flat_keys(cells: NDArray[np.int64]) -> NDArray[np.int64]:
+    """One int64 per row of small integer cell indices (21 bits an axis), so that sorting and
+    ``np.unique`` run on a flat array (several times faster than row-wise)."""
+    c = cells - cells.min(axis=0)
+    key = np.zeros(len(c), dtype=np.int64)
+    for k in range(c.shape[1]):
+        key = (key << 21) | c[:, k]
+    return key
+
+
+def steep_surface(query: Array, points: Array, max_up: float = 0.7, k: int = 12,
+                  view: Array | None = None, min_facing: float = 0.5) -> NDArray[np.bool_]:
+    """Whether the surface the ``points`` sample is steep at each query point (its normal, from the
+    ``k`` nearest points, is within acos(``max_up``) of horizontal): a wall or side, not a top.
+    ``view``: the unit rays from the camera to the queries; then the surface must also face the
+    camera within acos(``min_facing``) (a side seen at a grazing angle, near an object's outline,
+    says little about how deep the object is behind it)."""
+    if len(query) == 0 or len(points) < 3:
+        return np.zeros(len(query), dtype=bool)
+    _, idx = cKDTree(points).query(query, k=min(k, len(points)))
+    nb = points[idx]  # (Q, k, 3)
+    nb = nb - nb.mean(axis=1, keepdims=True)
+    _, vecs = np.linalg.eigh(np.einsum("qki,qkj->qij", nb, nb))
+    normal = vecs[:, :, 0]  # the smallest-variance direction
+    steep = np.abs(normal[:, 2]) < max_up
+    if view is not None:
+        steep &= np.abs(np.einsum("qi,qi->q", normal, view)) > min_facing
+    return steep
+
+
+def shadow_samples(points: Array, camera_position: ArrayLike, table_height: float, step: float = 0.005,
+                   spacing: float = 0.01, max_length: float = 1.0, steep_only: bool = False) -> Array:
+    """The seen points plus samples of the space they hide: each point's camera ray continued past it,
+    every ``step`` metres, for ``max_length`` or until it meets the table.
+
+    What the camera saw at a pixel is the first surface along its ray: the space
+    between the camera and that surface is known to be free, the space behind it
+    is not known (the object's own far side, or whatever stands in its shadow).
+    Points closer than ``spacing`` to each other cast one ray (their shadows
+    coincide to within the spacing). ``steep_only``: only points on steep
+    surfaces facing the camera cast one (a side facing the camera has the object
+    behind it; a top has it below, which the support columns cover).
+    """
+    P = np.asarray(points, dtype=float).reshape(-1, 3)
+    if len(P) == 0:
+        return P
+    c = np.asarray(camera_position, dtype=float).reshape(3)
+    _, first = np.unique(_flat_keys(np.floor(P / spacing).astype(np.int64)), return_index=True)
+    Q = P[first]
+    u = Q - c
+    u /= np.linalg.norm(u, axis=1, keepdims=True)
+    if steep_only:
+        steep = steep_surface(Q, P, view=u)
+        Q, u = Q[steep], u[steep]
+    length = np.full(len(Q), float(max_length))
+    down = u[:, 2] < -1e-6
+    length[down] = np.clip((Q[down, 2] - table_height) / -u[down, 2], 0.0, max_length)
+    n = np.floor(length / step).astype(np.int64) + 1  # samples per ray after the point; the last at its end
+    ray = np.repeat(np.arange(len(Q)), n)
+    k = np.arange(len(ray)) - np.repeat(np.cumsum(n) - n, n) + 1  # 1, 2, ..., n along each ray
+    s = np.minimum(k * step, length[ray])
+    return np.vstack([P, Q[ray] + s[:, None] * u[ray]])
+
+
+def _view_frame(directions: Array) -> Array:
+    """Rows: an orthonormal frame whose third axis is the mean of the given unit directions."""
+    z = directions.mean(axis=0)
+    z /= np.linalg.norm(z)
+    x = np.cross(z, [0.0, 0.0, 1.0]) if abs(z[2]) < 0.99 else np.cross(z, [1.0, 0.0, 0.0])
+    x /= np.linalg.norm(x)
+    return np.stack([x, np.cross(z, x), z])
+
+
+def hidden_from_camera(queries: Array, seen: Array, camera_position: ArrayLike, angle: float = 0.004,
+                       tolerance: float = 0.01) -> NDArray[np.bool_]:
+    """Which query points lie behind a seen point along the camera's view (their space is unknown),
+    as a depth buffer of the seen points: bins of ``angle`` rad, the nearest range in each. A query in
+    a bin with nothing seen (the camera saw the table there) or in front of what was seen is known free."""
+    Qs, P = np.asarray(queries, float).reshape(-1, 3), np.asarray(seen, float).reshape(-1, 3)
+    if len(Qs) == 0 or len(P) == 0:
+        return np.zeros(len(Qs), dtype=bool)
+    c = np.asarray(camera_position, float).reshape(3)
+    dp = P - c
+    rp = np.linalg.norm(dp, axis=1)
+    R = _view_frame(dp / rp[:, None])
+
+    def bins_and_range(D: Array) -> tuple[NDArray[np.int64], Array]:
+        local = D @ R.T
+        depth = np.maximum(local[:, 2], 1e-6)
+        ij = np.floor(local[:, :2] / depth[:, None] / angle).astype(np.int64)
+        return ij, np.linalg.norm(D, axis=1)
+
+    ij_p, _ = bins_and_range(dp)
+    ij_q, rq = bins_and_range(Qs - c)
+    lo = np.minimum(ij_p.min(axis=0), ij_q.min(axis=0))
+    span = np.maximum(ij_p.max(axis=0), ij_q.max(axis=0)) - lo + 1
+    key_p = (ij_p[:, 0] - lo[0]) * span[1] + (ij_p[:, 1] - lo[1])
+    key_q = (ij_q[:, 0] - lo[0]) * span[1] + (ij_q[:, 1] - lo[1])
+    order = np.argsort(key_p, kind="stable")
+    key_p, rp = key_p[order], rp[order]
+    starts = np.flatnonzero(np.r_[True, key_p[1:] != key_p[:-1]])
+    bins, nearest = key_p[starts], np.minimum.reduceat(rp, starts)
+    at = np.clip(np.searchsorted(bins, key_q), 0, len(bins) - 1)
+    return (bins[at] == key_q) & (rq > nearest[at] + tolerance)
+
+
+def column_samples(points: Array, table_height: float, step: float = 0.005, spacing: float = 0.01) -> Array:
+    """Samples straight down from each point to the table (points closer than ``spacing`` share one line)."""
+    P = np.asarray(points, dtype=float).reshape(-1, 3)
+    if len(P) == 0:
+        return P
+    _, first = np.unique(_flat_keys(np.floor(P / spacing).astype(np.int64)), return_index=True)
+    Q = P[first]
+    length = np.maximum(Q[:, 2] - table_height, 0.0)
+    n = np.floor(length / step).astype(np.int64) + 1
+    line = np.repeat(np.arange(len(Q)), n)
+    k = np.arange(len(line)) - np.repeat(np.cumsum(n) - n, n) + 1
+    out = Q[line].copy()
+    out[:, 2] -= np.minimum(k * step, length[line])
+    return out
+
+
+def obstacle_samples(obstacle_points: Array, seen_points: Array, camera_position: ArrayLike, table_height: float,
+                     shadow_depth: float = 0.06) -> Array:
+    """Samples of the space the obstacles may fill, from one view.
+
+    * the seen surface itself;
+    * behind each steep surface (a side facing the camera), ``shadow_depth`` of its
+      shadow along the camera's rays: the object's far side, which the camera cannot
+      see and columns leave out (an arm reaching from the robot's side met the back of
+      a can whose front was seen). Only so deep: the shadow as a whole is unknown, but
+      all of it as an obstacle would wall off every object standing behind another
+      (a target behind an occluder is in its shadow) and the gaps fingers use in a pile;
+    * under each seen point, the column down to the table (objects stand on
+      something), except where the camera saw through it: under an overhang facing the
+      camera, the rays that reached the table passed there.
+
+    ``seen_points``: everything the camera saw, the target too (it hides things as well).
+    """
+    below = column_samples(obstacle_points, table_height)
+    return np.vstack([
+        shadow_samples(obstacle_points, camera_position, table_height, max_length=shadow_depth, steep_only=True),
+        below[hidden_from_camera(below, seen_points, camera_position)],
+    ])
+
+
+def occupancy_boxes(samples: Array, table_height: float, voxel: float, z_voxel: float = 0.01,
+                    pad: float = 0.003) -> list[tuple[Array, Array]]:
+    """(centre, half_extents) boxes covering the occupied space given as samples: one box per vertical run
+    of occupied ``voxel`` x ``voxel`` x ``z_voxel`` cells, shrunk to the samples' extent in the run (grown
+    by ``pad``; never beyond the cell in x and y), so a seen surface stays where it was seen."""
+    S = np.asarray(samples, dtype=float).reshape(-1, 3)
+    S = S[np.isfinite(S).all(axis=1) & (S[:, 2] >= table_height)]
+    if len(S) == 0:
+        return []
+    ij = np.floor(S[:, :2] / voxel).astype(np.int64)
+    kz = np.floor((S[:, 2] - table_height) / z_voxel).astype(np.int64)
+    key = _flat_keys(np.column_stack([ij, kz]))  # sorted keys order cells by (i, j, k)
+    order = np.argsort(key, kind="stable")
+    key, S, ij, kz = key[order], S[order], ij[order], kz[order]
+    first = np.flatnonzero(np.r_[True, key[1:] != key[:-1]])  # first sample of each occupied cell
+    # A new run starts where the column (i, j) changes or the cell above the last one is empty.
+    cij, ck = ij[first], kz[first]
+    new_run = np.r_[True, np.any(cij[1:] != cij[:-1], axis=1) | (ck[1:] != ck[:-1] + 1)]
+    starts = first[new_run]
+    lo = np.minimum.reduceat(S, starts, axis=0)
+    hi = np.maximum.reduceat(S, starts, axis=0)
+    cell_lo = ij[starts] * voxel
+    lo[:, :2] = np.maximum(lo[:, :2] - pad, cell_lo)
+    hi[:, :2] = np.minimum(hi[:, :2] + pad, cell_lo + voxel)
+    lo[:, 2] = np.maximum(lo[:, 2] - pad, table_height)
+    hi[:, 2] += pad
+    half = np.maximum((hi - lo) / 2, 1e-3)
+    return list(zip((lo + hi) / 2, half))
+
+
+def stray_filter(points: Array, table_height: float, voxel: float, min_points: int = 2) -> Array:
+    """The points above the table (by 4 mm: its own noise) in ``voxel`` x ``voxel`` cells holding at least
+    ``min_points`` of them: fewer is a stray depth pixel, not an object (as ``voxel_columns`` rules)."""
+    P = np.asarray(points, dtype=float).reshape(-1, 3)
+    P = P[np.isfinite(P).all(axis=1) & (P[:, 2] > table_height + 0.004)]
+    if len(P) == 0:
+        return P
+    _, inverse, counts = np.unique(_flat_keys(np.floor(P[:, :2] / voxel).astype(np.int64)), return_inverse=True,
+                                   return_counts=True)
+    return P[counts[inverse] >= min_points]
+
+
 @dataclass
 class PlanningScene:
     """Collision checking of arm configurations against the observed scene. Build with ``from_observation``."""
@@ -125,6 +318,8 @@ class PlanningScene:
         clearance: float = 0.01,
         target_exclusion: float = 0.015,
         target_parts: Sequence[trimesh.Trimesh] | None = None,
+        camera_position: ArrayLike | None = None,
+        shadow_depth: float = 0.06,
     ) -> "PlanningScene":
         """Build the scene from what perception saw.
 
@@ -139,6 +334,13 @@ class PlanningScene:
         ``collision_meshes``); with them the target is modelled part by part instead
         of by one convex hull, so a finger sweeping through a mug's wall or a
         book's spine is seen (see ``collisions(target_depth=)``).
+        ``camera_position``: where the camera that saw the points was (world, from its
+        extrinsics). With it, obstacles are ``obstacle_samples``: what the camera saw,
+        ``shadow_depth`` of the unknown space behind its steep surfaces along the
+        camera's rays (the far side of a can whose front was seen), and the column
+        under each seen point except where the camera saw through it. Without it, a
+        column from the table up to each seen point (which leaves out the far side of
+        everything and fills the space under overhangs).
         """
         T_world_base = np.eye(4) if T_world_base is None else np.asarray(T_world_base, dtype=float)
         if not np.isfinite(table_height):
@@ -155,12 +357,26 @@ class PlanningScene:
         if tgt_pts is not None and len(tgt_pts) and len(scene_pts):
             d, _ = cKDTree(tgt_pts).query(scene_pts, distance_upper_bound=target_exclusion)
             keep &= ~np.isfinite(d)
-        if target_mesh is not None and T_world_target is not None and len(scene_pts):
-            # Points inside the posed mesh's (slightly grown) bounding box belong to the target.
-            local = apply(invert(np.asarray(T_world_target, float)), scene_pts)
+        def outside_target(P: Array) -> NDArray[np.bool_]:
+            """Not inside the posed mesh's (slightly grown) bounding box: that space is the target's."""
+            if target_mesh is None or T_world_target is None or len(P) == 0:
+                return np.ones(len(P), dtype=bool)
+            local = apply(invert(np.asarray(T_world_target, float)), P)
             lo, hi = target_mesh.bounds[0] - target_exclusion, target_mesh.bounds[1] + target_exclusion
-            keep &= ~np.all((local >= lo) & (local <= hi), axis=1)
-        obstacles = voxel_columns(scene_pts[keep], table_height, voxel)
+            return ~np.all((local >= lo) & (local <= hi), axis=1)
+
+        keep &= outside_target(scene_pts)
+        if camera_position is None:
+            obstacles = voxel_columns(scene_pts[keep], table_height, voxel)
+        else:
+            cam = np.asarray(camera_position, dtype=float).reshape(-1)
+            if cam.shape != (3,) or not np.all(np.isfinite(cam)):
+                raise MotionError(f"camera_position must be 3 finite numbers, got {camera_position!r}",
+                                  "pass the camera's position in the world frame (T_world_cam[:3, 3])")
+            samples = obstacle_samples(stray_filter(scene_pts[keep], table_height, voxel), scene_pts, cam,
+                                       table_height, shadow_depth)
+            # Where an obstacle's shadow falls on the target, the target's model says what is there.
+            obstacles = occupancy_boxes(samples[outside_target(samples)], table_height, voxel)
 
         margin = float(clearance)
         spec.worldbody.add_geom(
@@ -366,6 +582,11 @@ class PlanningScene:
     def is_valid(self, q: ArrayLike, opening: float | None = None, allow_target: bool = False,
                  clearance: float | None = None, target_depth: float | None = None) -> bool:
         return not self.collisions(q, opening, allow_target, clearance, target_depth)
+
+    def is_arm_geom(self, name: str) -> bool:
+        """Whether the geom called ``name`` is part of the arm (links, not the hand or fingers)."""
+        g = mujoco.mj_name2id(self.model, mujoco.mjtObj.mjOBJ_GEOM, name)
+        return g >= 0 and self.category[g] == ARM
 
     def tcp_pose(self, q: ArrayLike) -> Array:
         """``T_world_tcp`` at arm configuration ``q``."""

@@ -147,11 +147,17 @@ def _rot_only(R: Array) -> Array:
 
 
 def track_pose(scene: PlanningScene, q_seed: Array, T_goal: Array, iterations: int = 30,
-               damping: float = 1e-4) -> tuple[Array, float, float]:
-    """Damped-least-squares IK from a nearby seed: (q, position error m, rotation error rad)."""
+               damping: float = 1e-4, fixed: int | None = None) -> tuple[Array, float, float]:
+    """Damped-least-squares IK from a nearby seed: (q, position error m, rotation error rad).
+
+    ``fixed``: index of an arm joint held at its seed value (the others solve the pose).
+    """
     robot, model, data = scene.robot, scene.model, scene.data
     q = np.asarray(q_seed, float).copy()
     dofs = np.array([model.jnt_dofadr[mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_JOINT, j)] for j in robot.arm_joints])
+    free = np.ones(len(dofs), dtype=bool)
+    if fixed is not None:
+        free[fixed] = False
     jp, jr = np.zeros((3, model.nv)), np.zeros((3, model.nv))
     for _ in range(iterations):
         T = scene.tcp_pose(q)
@@ -160,9 +166,10 @@ def track_pose(scene: PlanningScene, q_seed: Array, T_goal: Array, iterations: i
             break
         mujoco.mj_comPos(model, data)  # the Jacobian needs the dof axes mj_kinematics leaves out
         mujoco.mj_jacSite(model, data, jp, jr, scene.tcp_site_id)
-        J = np.vstack([jp[:, dofs], jr[:, dofs]])
+        J = np.vstack([jp[:, dofs[free]], jr[:, dofs[free]]])
         dq = J.T @ np.linalg.solve(J @ J.T + damping * np.eye(6), err)
-        q = np.clip(q + dq, robot.joint_lower, robot.joint_upper)
+        q[free] += dq
+        q = np.clip(q, robot.joint_lower, robot.joint_upper)
     T = scene.tcp_pose(q)
     return q, float(np.linalg.norm(T_goal[:3, 3] - T[:3, 3])), rotation_angle(T[:3, :3], T_goal[:3, :3])
 
@@ -209,6 +216,60 @@ def cartesian_path(
         path.append(q_new)
         q = q_new
     return np.array(path)
+
+
+def self_motion(scene: PlanningScene, q: Array, T_goal: Array, step: float = 0.25,
+                max_turn: float = 2.5) -> list[Array]:
+    """Other configurations of a redundant arm that put the TCP at ``T_goal``: its self-motion.
+
+    The Panda has seven joints for a six-dimensional pose; its last joint
+    parametrises the rest (as in Franka's analytical IK): turning it swings
+    link 6, which stands 8.8 cm off the flange axis, around the hand, and
+    joints 1-6 follow to keep the hand where it is. Walked outward in
+    ``step`` rad increments from ``q`` in both directions (each solution seeds
+    the next, so the walk stays on one branch) until a joint limit or an
+    unreachable pose; returned nearest first, alternating sides.
+    A six-joint arm has no self-motion: the answer is empty.
+    """
+    n = scene.n_joints
+    if n <= 6:
+        return []
+    j = n - 1
+    lo, hi = scene.robot.joint_lower, scene.robot.joint_upper
+    sides: list[list[Array]] = []
+    for sign in (1.0, -1.0):
+        found, q_cur = [], np.asarray(q, float)
+        for k in range(1, int(max_turn / step) + 1):
+            value = q[j] + sign * k * step
+            if not lo[j] <= value <= hi[j]:
+                break
+            seed = q_cur.copy()
+            seed[j] = value
+            q_new, pe, re = track_pose(scene, seed, T_goal, iterations=40, fixed=j)
+            if pe > 1e-3 or re > np.deg2rad(0.5):
+                break
+            found.append(q_new)
+            q_cur = q_new
+        sides.append(found)
+    out = []
+    for k in range(max(len(s) for s in sides)):
+        out += [s[k] for s in sides if k < len(s)]
+    return out
+
+
+def _robot_alternatives(scene: PlanningScene, T_world_tcp: Array, q: Array) -> list[Array]:
+    """Other joint solutions for the same TCP pose: the self-motion of a redundant arm, else
+    the other closed-form branches of a six-joint arm (UR5e: elbow up / down, wrist flipped)."""
+    if scene.n_joints > 6:
+        return self_motion(scene, q, T_world_tcp)
+    if getattr(scene.robot, "name", "") != "ur5e":  # only the UR5e has a closed form listing its branches
+        return []
+    if scene.ik_solver is None:
+        from saygrasp.robot.ik import IKSolver
+
+        scene.ik_solver = IKSolver(scene.model, scene.robot)
+    return [np.asarray(r.q, float) for r in scene.ik_solver.solve_all(T_world_tcp, q)
+            if np.max(np.abs(np.asarray(r.q) - q)) > 1e-3]
 
 
 # ---------------------------------------------------------------------- the pick plan
@@ -309,6 +370,30 @@ def plan_pick(
     def timed(path: Array, scale: float, stop: bool) -> Trajectory:
         return time_parameterise(path, vel, acc, opts.dt, speed_scale=scale, stop_at_waypoints=stop)
 
+    def approach_and_lift(grasp: Grasp, q_pre: Array, opening: float, hits: list) -> tuple[Array, Array]:
+        """Straight approach from ``q_pre`` and straight lift; the offending contacts go to ``hits``."""
+
+        def check(q: Array, gap: float, depth: float | None) -> list:
+            bad = scene.collisions(q, gap, allow_target=True, clearance=opts.contact_clearance, target_depth=depth)
+            hits[:] = bad
+            return bad
+
+        bad = scene.collisions(q_pre, opening)
+        hits[:] = bad
+        if bad:
+            raise MotionError(f"pre-grasp in collision ({bad[0][0]} with {bad[0][1]})", "")
+        approach = cartesian_path(scene, q_pre, grasp.T_world_tcp, position_tol=opts.ik_position_tol,
+                                  rotation_tol=opts.ik_rotation_tol, what="approach",
+                                  check=lambda q: check(q, opening, opts.approach_target_depth))
+        T_lift = grasp.T_world_tcp.copy()
+        T_lift[2, 3] += opts.lift_height
+        # While lifting the fingers hold the object: their gap is its width.
+        closed = float(np.clip(grasp.object_width, 0.0, opening))
+        lift = cartesian_path(scene, approach[-1], T_lift, position_tol=opts.ik_position_tol,
+                              rotation_tol=opts.ik_rotation_tol, what="lift",
+                              check=lambda q: check(q, closed, None))
+        return approach, lift
+
     def attempt(grasp: Grasp) -> tuple[Array, Array, Array]:
         """(transit, approach, lift) joint paths for one grasp, or MotionError saying why not."""
         opening = float(min(grasp.opening, robot.gripper.max_opening))
@@ -318,26 +403,29 @@ def plan_pick(
         if not res.success:
             raise MotionError(f"no IK solution for the pre-grasp ({res.message})", "")
         q_pre = np.asarray(res.q, float)
-        bad = scene.collisions(q_pre, opening)
-        if bad and ik is _default_ik:  # the quick solution collides: the robot's solver from home may not
-            alt = _robot_ik(scene, T_pre, robot.home_qpos)
-            if alt.success and scene.is_valid(alt.q, opening):
-                q_pre, bad = np.asarray(alt.q, float), []
-        if bad:
-            raise MotionError(f"pre-grasp in collision ({bad[0][0]} with {bad[0][1]})", "")
-        approach = cartesian_path(scene, q_pre, grasp.T_world_tcp, position_tol=opts.ik_position_tol,
-                                  rotation_tol=opts.ik_rotation_tol, what="approach",
-                                  check=lambda q: scene.collisions(q, opening, allow_target=True,
-                                                                   clearance=opts.contact_clearance,
-                                                                   target_depth=opts.approach_target_depth))
-        T_lift = grasp.T_world_tcp.copy()
-        T_lift[2, 3] += opts.lift_height
-        # While lifting the fingers hold the object: their gap is its width.
-        closed = float(np.clip(grasp.object_width, 0.0, opening))
-        lift = cartesian_path(scene, approach[-1], T_lift, position_tol=opts.ik_position_tol,
-                              rotation_tol=opts.ik_rotation_tol, what="lift",
-                              check=lambda q: scene.collisions(q, closed, allow_target=True,
-                                                               clearance=opts.contact_clearance))
+        hits: list = []
+        try:
+            approach, lift = approach_and_lift(grasp, q_pre, opening, hits)
+        except MotionError as first:
+            # The hand's path is fixed by the grasp, the arm's is not: when an arm link (not the hand)
+            # is what collides, try the other arm configurations that hold the hand at the same
+            # pre-grasp (the Panda's self-motion, the UR5e's other IK branches).
+            if not hits or not any(scene.is_arm_geom(a) or scene.is_arm_geom(b) for a, b, _ in hits):
+                raise
+            alternatives = _robot_alternatives(scene, T_pre, q_pre)
+            if ik is _default_ik:  # the robot's own solver from home, as a last resort
+                alt = _robot_ik(scene, T_pre, robot.home_qpos)
+                if alt.success:
+                    alternatives.append(np.asarray(alt.q, float))
+            for q_alt in alternatives:
+                try:
+                    approach, lift = approach_and_lift(grasp, q_alt, opening, hits)
+                    q_pre = q_alt
+                    break
+                except MotionError:
+                    continue
+            else:
+                raise first from None
         remaining = max(0.05, min(opts.time_limit, opts.total_time_limit - (time.perf_counter() - t0)))
         transit = plan_joint_path(lambda q: scene.is_valid(q, opening), q_start, q_pre, robot.joint_lower,
                                   robot.joint_upper, time_limit=remaining, resolution=opts.resolution, rng=rng)

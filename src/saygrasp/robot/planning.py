@@ -394,8 +394,12 @@ def plan_pick(
                               check=lambda q: check(q, closed, None))
         return approach, lift
 
-    def attempt(grasp: Grasp) -> tuple[Array, Array, Array]:
-        """(transit, approach, lift) joint paths for one grasp, or MotionError saying why not."""
+    def attempt(grasp: Grasp, other_arms: bool = False) -> tuple[Array, Array, Array]:
+        """(transit, approach, lift) joint paths for one grasp, or MotionError saying why not.
+
+        ``other_arms``: instead of the IK solution itself, the other arm configurations that hold
+        the hand at the same pre-grasp (the Panda's self-motion, the UR5e's other IK branches).
+        """
         opening = float(min(grasp.opening, robot.gripper.max_opening))
         T_pre = grasp.pregrasp()
         # Pre-grasp by IK; approach and lift are tracked from it so all three stay on one branch.
@@ -404,20 +408,19 @@ def plan_pick(
             raise MotionError(f"no IK solution for the pre-grasp ({res.message})", "")
         q_pre = np.asarray(res.q, float)
         hits: list = []
-        try:
-            approach, lift = approach_and_lift(grasp, q_pre, opening, hits)
-        except MotionError as first:
-            # The hand's path is fixed by the grasp, the arm's is not: when an arm link (not the hand)
-            # is what collides, try the other arm configurations that hold the hand at the same
-            # pre-grasp (the Panda's self-motion, the UR5e's other IK branches).
-            if not hits or not any(scene.is_arm_geom(a) or scene.is_arm_geom(b) for a, b, _ in hits):
-                raise
-            alternatives = _robot_alternatives(scene, T_pre, q_pre)
-            if ik is _default_ik:  # the robot's own solver from home, as a last resort
+        if not other_arms:
+            if ik is _default_ik and not scene.is_valid(q_pre, opening):
+                # The quick solution collides: the robot's solver from home may not.
                 alt = _robot_ik(scene, T_pre, robot.home_qpos)
-                if alt.success:
-                    alternatives.append(np.asarray(alt.q, float))
-            for q_alt in alternatives:
+                if alt.success and scene.is_valid(alt.q, opening):
+                    q_pre = np.asarray(alt.q, float)
+            try:
+                approach, lift = approach_and_lift(grasp, q_pre, opening, hits)
+            except MotionError:
+                arm_blocked[id(grasp)] = any(scene.is_arm_geom(a) or scene.is_arm_geom(b) for a, b, _ in hits)
+                raise
+        else:
+            for q_alt in _robot_alternatives(scene, T_pre, q_pre):
                 try:
                     approach, lift = approach_and_lift(grasp, q_alt, opening, hits)
                     q_pre = q_alt
@@ -425,30 +428,52 @@ def plan_pick(
                 except MotionError:
                     continue
             else:
-                raise first from None
+                raise MotionError("no other arm configuration clears it either", "")
         remaining = max(0.05, min(opts.time_limit, opts.total_time_limit - (time.perf_counter() - t0)))
         transit = plan_joint_path(lambda q: scene.is_valid(q, opening), q_start, q_pre, robot.joint_lower,
                                   robot.joint_upper, time_limit=remaining, resolution=opts.resolution, rng=rng)
         return transit, approach, lift
 
-    for idx, candidate in enumerate(grasps[: opts.max_candidates]):
+    def first_that_works(candidate: Grasp, other_arms: bool) -> tuple | None:
+        """A parallel-jaw grasp turned half a turn about its approach axis is the same grasp; the wrist
+        sits differently, which often clears a joint limit or the table. Try both."""
+        nonlocal why
+        for grasp in twins[id(candidate)]:
+            if other_arms and not arm_blocked.get(id(grasp), False):
+                continue
+            try:
+                return (grasp, *attempt(grasp, other_arms))
+            except MotionError as err:
+                if grasp is candidate and not other_arms:
+                    why = err.problem
+        return None
+
+    arm_blocked: dict[int, bool] = {}  # per grasp tried: did an arm link (not the hand) block it?
+    twins: dict[int, tuple[Grasp, Grasp]] = {}
+    why = ""
+    found, idx = None, -1
+    candidates = list(grasps[: opts.max_candidates])
+    for idx, candidate in enumerate(candidates):
         if time.perf_counter() - t0 > opts.total_time_limit:
             rejected.append((idx, "planning time used up"))
             break
-        found = None
-        # A parallel-jaw grasp turned half a turn about its approach axis is the same grasp; the
-        # wrist sits differently, which often clears a joint limit or the table.
-        for grasp in (candidate, flipped(candidate)):
-            try:
-                found = (grasp, *attempt(grasp))
+        twins[id(candidate)] = (candidate, flipped(candidate))
+        found = first_that_works(candidate, other_arms=False)
+        if found is not None:
+            break
+        rejected.append((idx, why))
+        log.debug("grasp %d (%s) rejected: %s", idx, candidate.kind, why)
+    if found is None:
+        # Only then the arm's other configurations (each costs a walk or more IK, and a transit that
+        # may not exist), best grasp first: where an arm link, not the hand, was what collided.
+        for idx, candidate in enumerate(candidates):
+            if time.perf_counter() - t0 > opts.total_time_limit:
                 break
-            except MotionError as err:
-                if grasp is candidate:
-                    why = err.problem
-        if found is None:
-            rejected.append((idx, why))
-            log.debug("grasp %d (%s) rejected: %s", idx, candidate.kind, why)
-            continue
+            if id(candidate) in twins:
+                found = first_that_works(candidate, other_arms=True)
+                if found is not None:
+                    break
+    if found is not None:
         grasp, transit, approach, lift = found
         plan = PickPlan(
             grasp=grasp,

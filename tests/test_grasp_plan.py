@@ -7,6 +7,7 @@ import pytest
 from saygrasp.errors import GraspError
 from saygrasp.grasp import GraspOptions, plan_grasps
 from saygrasp.grasp.antipodal import sample_surface
+from saygrasp.grasp.plan import _looks_reachable
 from saygrasp.grasp.synthetic import STANDIN_SHAPES, object_pose, observed_points, resting_poses
 from saygrasp.robot.gripper import PANDA_HAND, ROBOTIQ_2F85
 
@@ -106,8 +107,12 @@ def test_every_library_object_and_pose_gets_a_verified_grasp_panda(library):
         problems = verify(plan.best, mesh, T, PANDA_HAND, 0.0)
         if problems:
             bad.append(f"{key} best ({plan.best.kind}): {problems}")
-        scores = [g.score for g in plan.candidates]
-        assert scores == sorted(scores, reverse=True)
+        # Best first among the grasps whose wrist looks within reach of the base, then the rest.
+        near = _looks_reachable(np.array([g.T_world_tcp for g in plan.candidates]), GraspOptions())
+        assert not (~near[:-1] & near[1:]).any()
+        for block in (near, ~near):
+            scores = [g.score for g, b in zip(plan.candidates, block) if b]
+            assert scores == sorted(scores, reverse=True)
     assert not bad, "\n".join(bad)
     # Selection time: the target is ~50 ms on an idle machine; CI machines are shared, so allow 3x.
     assert np.median(times) < 0.15, f"median {np.median(times) * 1000:.0f} ms"
@@ -239,3 +244,20 @@ def test_dense_scene_cloud_is_thinned_but_still_respected():
     for g in plan.candidates:
         assert not verify(g, mesh, T, PANDA_HAND, 0.0, obstacles=obstacles), g.kind
     assert plan.timings["total"] < 1.0
+
+
+def test_grasps_from_beyond_the_object_rank_after_reachable_ones():
+    """The arm stands at the origin: a level approach toward it from beyond an object 0.6 m out puts the
+    wrist 0.91 m away at the pre-grasp pose (Panda reach ~0.8 m), a top-down one 0.6 m."""
+    def tcp(approach, at):
+        a = np.asarray(approach, float) / np.linalg.norm(approach)
+        y = np.cross(a, [0.0, 1.0, 0.0]) if abs(a[1]) < 0.9 else np.array([1.0, 0.0, 0.0])
+        y /= np.linalg.norm(y)
+        T = np.eye(4)
+        T[:3, :3] = np.stack([np.cross(y, a), y, a], axis=1)
+        T[:3, 3] = at
+        return T
+
+    at = [0.6, 0.0, 0.05]
+    T = np.stack([tcp([0, 0, -1], at), tcp([-1, 0, 0], at), tcp([1, 0, 0], at)])
+    assert _looks_reachable(T, GraspOptions()).tolist() == [True, False, True]

@@ -65,6 +65,23 @@ def test_mug_on_its_side_gets_a_rim_pinch_that_fits_the_panda_hand(library):
     assert all(g.object_width < 0.015 for g in rims)  # across the 4 mm wall, not the body
 
 
+def test_few_feasible_grasps_draw_the_wall_pinches_again_denser(library):
+    """A first draw of only 4 wall pairs finds at most a couple of pinches on a lying mug; the
+    denser second draw (``GraspOptions.few_feasible``) gives the motion planner a choice."""
+    mesh = library.mesh("mug")
+    T = resting_poses(mesh)["lying_x"]
+    pose = object_pose("mug", mesh, T)
+    pts = observed_points(mesh, T, np.random.default_rng(0))
+    sparse = plan_grasps(pose, mesh, pts, 0.0, PANDA_HAND, rng=np.random.default_rng(0),
+                         options=GraspOptions(rim_pairs=4, few_feasible=0))
+    dense = plan_grasps(pose, mesh, pts, 0.0, PANDA_HAND, rng=np.random.default_rng(0),
+                        options=GraspOptions(rim_pairs=4))
+    assert len(sparse.candidates) < 4
+    rims = [g for g in dense.candidates if g.kind == "rim"]
+    assert len(rims) >= 4
+    assert all(g.object_width < 0.015 for g in rims)
+
+
 def test_boxed_in_lying_mug_says_its_rim_pinches_are_blocked(library):
     """Observed points all around a mug on its side, 12 mm off it: the reason names both the width
     and the neighbours (the fix is to clear them, not a wider gripper)."""

@@ -80,11 +80,23 @@ class GraspOptions:
     rim_max_wall: float = 0.018  # walls up to this thick are pinched at their edge (rims, handles)
     rim_pairs: int = 40
     rim_sources: int = 200
+    # Few feasible grasps leave the motion planner little choice (a lying mug in a pile: its
+    # mouth pinches are a few of 40 random wall pairs): then the walls are sampled again, denser.
+    few_feasible: int = 4
+    rim_pairs_dense: int = 80
+    rim_sources_dense: int = 400
     voxel: float = 0.004  # downsampling of observed points
     max_observed_target: int = 400
     max_obstacles: int = 3000  # obstacle voxels kept (the voxel grows beyond this, and the clearance with it)
     chunk: int = 96  # candidates checked per batch
-    enough: int = 12  # stop checking once this many feasible grasps are found
+    enough: int = 12  # stop checking once this many feasible grasps are found (that look reachable)
+    # The arm stands at the world origin (the project's convention, as for the side grasps): a hand
+    # whose wrist, at the pre-grasp pose, is farther than this from the base horizontally comes
+    # from beyond the object, out of an arm's reach (a lying mug's mouth facing away: all 12 first
+    # feasible pinches were). Such grasps are checked and ranked after the others, never dropped.
+    base_xy: tuple[float, float] = (0.0, 0.0)
+    reach_xy: float = 0.75
+    wrist_back: float = 0.21  # TCP to the wrist along -approach (Franka Hand 0.210 m, 2F-85 0.151 + flange)
     max_returned: int = 20
     clearance_cap: float = 0.03
     wrist: tuple[float, float] = (0.06, 0.16)  # half width and length of the arm's wrist behind the palm (table check)
@@ -342,6 +354,7 @@ def plan_grasps(
     # in turn so that one whose every member fails (a mug's body) does not hide the others,
     # and stop once enough pass. The paper's grasp is always checked first.
     prior = -T_all[:, 2, 2] - 3.0 * np.linalg.norm(T_all[:, :3, 3] - com, axis=1) / max(object_radius, 1e-3)
+    prior -= 10.0 * ~_looks_reachable(T_all, opt)
     rank = np.empty(len(T_all))
     for k in np.unique(family):
         members = np.nonzero(family == k)[0]
@@ -352,23 +365,32 @@ def plan_grasps(
     feasible: list[Grasp] = []
     rej: list[tuple] = [dropped]
     counts: dict[str, int] = {"hits_table": n_low} if n_low else {}
-    box_check = ""
     n_checked = 0
-    while len(remaining):
-        idx, remaining = remaining[: opt.chunk], remaining[opt.chunk :]
-        checks = check_candidates(T_all[idx], gripper, target_points, target_normals, obstacles, table_height,
-                                  **check_kw)
-        if n_checked == 0:
-            box_check = str(checks.reason[0])
-        n_checked += len(idx)
+    n_reachable = 0
+
+    def check(T: NDArray, kinds_batch: NDArray) -> tuple[CheckResult, NDArray]:
+        """Check one batch; the feasible go to ``feasible``, the rest (with their reason) to ``rej``."""
+        nonlocal n_checked, n_reachable
+        checks = check_candidates(T, gripper, target_points, target_normals, obstacles, table_height, **check_kw)
+        n_checked += len(T)
         ok = checks.reason == ""
         s = score(score_terms(checks, com, object_radius, gripper.max_opening, opt.clearance_cap, opt.approach_clearance))
-        feasible.extend(_grasps(checks, np.nonzero(ok)[0], kinds[idx], s, opt.pregrasp_distance))
+        feasible.extend(_grasps(checks, np.nonzero(ok)[0], kinds_batch, s, opt.pregrasp_distance))
+        n_reachable += int((ok & _looks_reachable(checks.T_world_tcp, opt)).sum())
         bad = ~ok
-        rej.append((checks.T_world_tcp[bad], checks.opening[bad], checks.width[bad], kinds[idx][bad], checks.reason[bad]))
+        rej.append((checks.T_world_tcp[bad], checks.opening[bad], checks.width[bad], kinds_batch[bad], checks.reason[bad]))
         for r in checks.reason[bad]:
             counts[str(r)] = counts.get(str(r), 0) + 1
-        if len(feasible) >= opt.enough:
+        return checks, ok
+
+    box_check = ""
+    while len(remaining):
+        idx, remaining = remaining[: opt.chunk], remaining[opt.chunk :]
+        first = n_checked == 0
+        checks, ok = check(T_all[idx], kinds[idx])
+        if first:
+            box_check = str(checks.reason[0])
+        if n_reachable >= opt.enough or len(feasible) >= opt.max_returned * 3:
             break
         # Families that work get checked first from now on (a mug's body fails every box
         # family, its rim and handle pairs do not); ties keep the round-robin order.
@@ -376,6 +398,21 @@ def plan_grasps(
         np.add.at(passed, family[idx], ok)
         rate = passed / np.maximum(tried, 1)
         remaining = remaining[np.argsort(-rate[family[remaining]], kind="stable")]
+    if strategy == "full" and n_reachable < opt.few_feasible:
+        # A denser second draw of wall pinches (new pairs; the first draw's were all checked).
+        T_d, kinds_d = rim_candidates(samples, normals, gripper, opt.friction, rng, opt.rim_max_wall,
+                                      opt.rim_pairs_dense, opt.rim_sources_dense)
+        low_d = surely_hits_table(T_d, gripper, table_height, opt.table_clearance, opt.pregrasp_distance,
+                                  2 * opt.approach_clearance, opt.wrist)
+        counts["hits_table"] = counts.get("hits_table", 0) + int(low_d.sum())
+        T_d, kinds_d = T_d[~low_d], kinds_d[~low_d]
+        order = np.argsort(T_d[:, 2, 2] + 3.0 * np.linalg.norm(T_d[:, :3, 3] - com, axis=1) / max(object_radius, 1e-3)
+                           + 10.0 * ~_looks_reachable(T_d, opt), kind="stable")
+        for start in range(0, len(order), opt.chunk):
+            idx = order[start:start + opt.chunk]
+            check(T_d[idx], kinds_d[idx])
+            if n_reachable >= opt.enough:
+                break
     t_check = time.perf_counter()
     rejected = _Rejected(*(np.concatenate(parts) for parts in zip(*rej)), pregrasp=opt.pregrasp_distance)
 
@@ -383,12 +420,20 @@ def plan_grasps(
     if not feasible:
         raise GraspError(_failure_message(name, box, table_height, gripper, opt, counts),
                          _failure_fix(counts, box_narrowest, limit))
-    feasible.sort(key=lambda g: -g.score)
+    # Best first among those that look reachable, then the rest (the motion planner decides).
+    reach = _looks_reachable(np.array([g.T_world_tcp for g in feasible]), opt)
+    feasible = [g for _, g in sorted(zip(reach, feasible), key=lambda rg: (not rg[0], -rg[1].score))]
     timings["total"] = time.perf_counter() - t0
     log.debug("grasp %s: %d feasible, %d checked of %d in %.1f ms", name, len(feasible), n_checked, len(T_all),
               1000 * timings["total"])
     return GraspPlan(name, strategy, feasible[: opt.max_returned], counts, box_check, len(T_all) + n_low, n_checked, timings,
                      rejected)
+
+
+def _looks_reachable(T_world_tcp: NDArray, opt: GraspOptions) -> NDArray[np.bool_]:
+    """(C,) whether the wrist at the pre-grasp pose is within ``opt.reach_xy`` of the arm's base (horizontally)."""
+    wrist = T_world_tcp[:, :3, 3] - (opt.wrist_back + opt.pregrasp_distance) * T_world_tcp[:, :3, 2]
+    return np.hypot(wrist[:, 0] - opt.base_xy[0], wrist[:, 1] - opt.base_xy[1]) <= opt.reach_xy
 
 
 def _centre_of_mass(vertices: NDArray, faces: NDArray) -> NDArray[np.float64]:

@@ -146,7 +146,9 @@ def shadow_samples(points: Array, camera_position: ArrayLike, table_height: floa
     u = Q - c
     u /= np.linalg.norm(u, axis=1, keepdims=True)
     if steep_only:
-        steep = steep_surface(Q, P, view=u)
+        # Normals from the points thinned to 4 mm (enough for a plane fit over ~1 cm, a quarter of the cost).
+        _, thin = np.unique(_flat_keys(np.floor(P / 0.004).astype(np.int64)), return_index=True)
+        steep = steep_surface(Q, P[thin], k=8, view=u)
         Q, u = Q[steep], u[steep]
     length = np.full(len(Q), float(max_length))
     down = u[:, 2] < -1e-6

@@ -150,7 +150,8 @@ def run(args: argparse.Namespace) -> dict:
     from saygrasp.language import parse
 
     recognizer = Recognizer(model=args.model, cpu_threads=args.threads, beam_size=args.beam,
-                            window_seconds=None if args.window <= 0 else args.window, rescore=not args.no_rescore)
+                            window_seconds=None if args.window <= 0 else args.window, rescore=not args.no_rescore,
+                            acoustic=not args.no_acoustic)
     t = time.perf_counter()
     _ = recognizer.model
     if library is not None and prompts is not None:
@@ -218,7 +219,8 @@ def run(args: argparse.Namespace) -> dict:
                 tr = recognizer.transcribe(audio, prompt=prompts, language=item.language if args.known_language else None)
                 row.update(hyp=tr.text, raw_hyp=tr.raw_text, corrections=tr.corrections, detected=tr.language, status=tr.status,
                            latency=tr.timings["total"] - tr.timings["load"],
-                           speech_seconds=tr.timings.get("speech_seconds", audio.speech_duration))
+                           speech_seconds=tr.timings.get("speech_seconds", audio.speech_duration),
+                           timings=tr.timings)
             except SaygraspError as err:
                 row.update(hyp="", detected=None, status=f"audio_error: {err.problem}", latency=None, speech_seconds=None)
             if item.language == "en":
@@ -236,7 +238,8 @@ def run(args: argparse.Namespace) -> dict:
             "conditions": [c if s is None else f"{c}{s}" for c, s in conditions],
             "settings": {"beam_size": args.beam, "cpu_threads": args.threads, "prompt": args.prompt, "window": args.window,
                          "known_language": args.known_language, "split": args.split,
-                         "rescore": not args.no_rescore, "correct": not args.no_correct}}
+                         "rescore": not args.no_rescore, "acoustic": not args.no_acoustic,
+                         "correct": not args.no_correct}}
 
 
 def summarise(result: dict) -> str:
@@ -289,6 +292,7 @@ def main(argv: list[str] | None = None) -> int:
     p.add_argument("--split", choices=("all", "dev", "heldout"), default="all",
                    help="corpus half: dev = even positions (inspected while tuning), heldout = odd (only scored)")
     p.add_argument("--no-rescore", action="store_true", help="no n-best rescoring by the parser")
+    p.add_argument("--no-acoustic", action="store_true", help="no acoustic rescoring of sound-alike alternatives")
     p.add_argument("--no-correct", action="store_true", help="no vocabulary correction / second language (Whisper alone)")
     p.add_argument("--seed", type=int, default=0)
     p.add_argument("--json", type=Path, help="also write every row to this JSON file")

@@ -69,6 +69,16 @@ SECOND_LANGUAGE_RATIO = (0.005, 20.0)
 # parsed and the likeliest that reads as a command is taken.
 N_BEST = 5
 N_BEST_MARGIN = 0.35
+# Acoustic rescoring: words of the transcript whose least sure token (teacher-forced, window
+# cut to the speech, no prompt) is below this get sound-alike alternatives. On dev commands the
+# misheard "toy" (for "tall") had 0.05, "me" (for "the") 0.05; words after the first few are
+# mostly sure (0.8-1.0: "from the left"), the first ones rarely (without context Whisper does
+# not expect "Pick"), so the gate mainly saves work on longer commands.
+UNSURE_PROB = 0.5
+# Languages rescored so. Mandarin was measured and is off: on 40 + 40 commands (clean, white
+# 10 dB) it fixed one dev transcript (灰线面 -> 最前面) but on held-out ones broke a right one
+# (海绵 -> 后面, an object swapped for a direction) and only changed four wrong ones.
+ACOUSTIC_LANGUAGES = ("en",)
 # Fewer fallback temperatures than Whisper's six: on unclear audio each one is a
 # full decode (a French sentence took 25 s with all six); two keep the
 # hallucination escape at a bounded cost.
@@ -227,6 +237,7 @@ class Recognizer:
         beam_size: int | None = None,
         window_seconds: float | None = DEFAULT_WINDOW_SECONDS,
         rescore: bool = True,
+        acoustic: bool = True,
     ) -> None:
         self.model_spec = model
         self.device = device
@@ -235,8 +246,9 @@ class Recognizer:
         self.beam_size = beam_size
         self.window_seconds = window_seconds
         self.rescore = rescore  # n-best rescoring by the parser (needs the library)
+        self.acoustic = acoustic  # sound-alike alternatives scored by Whisper (needs the library)
         self._model: Any = None
-        self._correctors: dict[int, tuple[Any, Any]] = {}
+        self._correctors: dict[Any, tuple[Any, Any]] = {}  # per library: corrector, candidate generator
         self.resolved: ResolvedModel | None = None
         self.load_seconds = 0.0
 
@@ -263,6 +275,9 @@ class Recognizer:
         except Exception as err:  # CTranslate2 / HF errors have no common base class
             first = str(err).splitlines()[0][:160] if str(err) else type(err).__name__
             raise ModelError(f"cannot load Whisper model {resolved.model!r}: {first}", INSTALL_FIX) from None
+        from saygrasp.speech.tokens import repair_tokenizer
+
+        model.hf_tokenizer = repair_tokenizer(model.hf_tokenizer)  # the shipped one splits " the" (tokens.py)
         self.resolved = resolved
         self.load_seconds = time.perf_counter() - t0
         log.info("loaded Whisper %s (%s) in %.2f s", resolved.model, resolved.source, self.load_seconds)
@@ -399,6 +414,58 @@ class Recognizer:
                 return finished
         return reading
 
+    def _acoustic_rescore(self, reading: _Reading, features: np.ndarray, encoder_output: Any, library: Any) -> _Reading:
+        """Sound-alike alternatives of the transcript that parse as other commands, scored by
+        Whisper on this audio; the likeliest replaces the transcript (``rescoring.py``)."""
+        if (library is None or reading.language not in ACOUSTIC_LANGUAGES or not reading.text
+                or _compression_ratio(reading.text) > MAX_COMPRESSION_RATIO or _unknown_real_object(reading)):
+            return reading
+        from faster_whisper.tokenizer import Tokenizer
+
+        from saygrasp.language import parse
+        from saygrasp.speech.acoustic import score_texts
+        from saygrasp.speech.rescoring import choose
+        from saygrasp.speech.vocabulary import EXAMPLES_EN, EXAMPLES_ZH
+
+        language = reading.language
+        model = self.model
+        tokenizer = Tokenizer(model.hf_tokenizer, model.model.is_multilingual, task="transcribe", language=language)
+        prefix = tokenizer.encode(" " + (EXAMPLES_ZH if language == "zh" else EXAMPLES_EN))
+        content = features.shape[-1] - 1
+        # The transcript's own tokens first: only words Whisper was unsure of get alternatives
+        # (a sure, clean command costs this one pass and nothing more). The cheap passes go
+        # without the prefix (it doubles each text's length); the full-window check has it.
+        own = score_texts(model, encoder_output, content, tokenizer, [reading.text])[0]
+        candidates = self._generator(library, language).candidates(
+            reading.text, lambda start, end: own.min_prob(start, end) < UNSURE_PROB)
+        if not candidates:
+            return reading
+
+        def score(texts: list[str]) -> list[float]:  # window cut to the speech: cheap, proposes
+            rest = [s.logprob for s in score_texts(model, encoder_output, content, tokenizer, texts[1:])]
+            return [own.logprob, *rest]  # texts[0] is the transcript, scored above
+
+        def verify(texts: list[str]) -> list[float]:  # the whole 30 s window, as Whisper decodes: decides
+            return [s.logprob for s in score_texts(model, encoder_output, content, tokenizer, texts, prefix, None)]
+
+        best = choose(reading.text, reading.command, candidates, score,
+                      lambda text: parse(text, library, language=language), library, verify)
+        if best is None:
+            return reading
+        log.info("acoustic rescoring: %r fits the audio better than %r", best.text, reading.text)
+        changes = reading.corrections + ((reading.text, best.text),)
+        return _Reading(reading.language, best.text, reading.raw_text, reading.segments, reading.confidence,
+                        changes, best.command.status, best.command)
+
+    def _generator(self, library: Any, language: str) -> Any:
+        from saygrasp.speech.candidates import CandidateGenerator, MandarinCandidateGenerator
+
+        key = (language, id(library))
+        if self._correctors.get(key, (None, None))[0] is not library:
+            make = MandarinCandidateGenerator if language == "zh" else CandidateGenerator
+            self._correctors[key] = (library, make(library))
+        return self._correctors[key][1]
+
     def _corrector(self, library: Any) -> Any:
         from saygrasp.speech.correction import TranscriptCorrector
 
@@ -414,6 +481,8 @@ class Recognizer:
 
         _ = self.model
         self._corrector(library)
+        for language in ACOUSTIC_LANGUAGES:
+            self._generator(library, language)
         english_words()
         mandarin_words()
 
@@ -512,6 +581,10 @@ class Recognizer:
                 language_probability = probs.get(other, 0.0)
         if self.rescore:
             reading = self._rescore(reading, features, encoder_output, prompt_for(reading.language), library)
+        if self.acoustic:
+            t_acoustic = time.perf_counter()
+            reading = self._acoustic_rescore(reading, features, encoder_output, library)
+            timings["acoustic"] = time.perf_counter() - t_acoustic
         timings["decode"] = time.perf_counter() - t
         return self._transcript(reading, language_probability, timings, t0, speech_seconds)
 

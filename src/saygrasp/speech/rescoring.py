@@ -1,0 +1,115 @@
+"""Pick, among the transcript and its sound-alike alternatives, the command the audio fits best.
+
+The transcript and every alternative from ``candidates.py`` that parses as a
+command with *different* slots are scored by Whisper itself
+(``acoustic.score_texts``: teacher-forced log p(text | audio)), after a short
+context (the prompt's example sentences, which set Whisper's sentence style;
+the full vocabulary prompt costs 5x more and pulls every candidate towards
+the listed words alike). An alternative replaces the transcript only when it
+is more likely by ``SWITCH_MARGIN``: Whisper's greedy decode commits to one
+token at a time ("white" before it hears "box"), scoring whole texts does not.
+
+A small prior uses what the library declares: a colour that none of the named
+objects comes in ("the blue banana") costs ``COLOUR_PRIOR``. It applies to the
+transcript and the alternatives alike, so it only tips close calls.
+"""
+
+from __future__ import annotations
+
+import logging
+from dataclasses import dataclass
+from typing import Any, Sequence
+
+log = logging.getLogger(__name__)
+
+# log-probability (nats) an alternative must gain over the transcript in the cheap
+# proposal pass (window cut to the speech), then (VERIFY_MARGIN) on the full window.
+SWITCH_MARGIN = 0.5
+VERIFY_MARGIN = 0.0
+MAX_VERIFY = 1  # proposals checked on the full window (each ~0.1 s)
+# Penalty (nats) for a colour the library says the object does not come in.
+COLOUR_PRIOR = 2.0
+
+
+@dataclass(frozen=True)
+class Scored:
+    text: str
+    command: Any
+    acoustic: float
+    prior: float
+
+    @property
+    def total(self) -> float:
+        return self.acoustic + self.prior
+
+
+def colour_prior(command: Any, library: Any) -> float:
+    """0, or ``-COLOUR_PRIOR`` per noun phrase whose colours no named object has."""
+    if library is None or command is None:
+        return 0.0
+    phrases = [command.target]
+    if command.relation is not None:
+        phrases.append(command.relation.reference)
+    penalty = 0.0
+    for np_ in phrases:
+        if not np_.colours or not np_.object_names:
+            continue
+        declared = set()
+        for name in np_.object_names:
+            if name in library:
+                declared |= set(library.get(name).colours)
+        if declared and not set(np_.colours) & declared:
+            penalty -= COLOUR_PRIOR
+    return penalty
+
+
+def slot_key(command: Any) -> tuple:
+    """What a command asks for; alternatives with the same key need no scoring."""
+    if command is None:
+        return ("none",)
+    t, rel, sel, dest = command.target, command.relation, command.selector, command.destination
+    return (
+        command.status, command.action, t.object_names, tuple(sorted(t.colours)), tuple(sorted(t.sizes)),
+        (rel.kind, rel.reference.object_names, rel.reference2.object_names if rel.reference2 else None) if rel else None,
+        (sel.kind, sel.index, sel.direction, sel.superlative) if sel else None,
+        (dest.kind, dest.reference.object_names if dest.reference else None) if dest else None,
+    )
+
+
+def choose(original: str, original_command: Any, candidates: Sequence[str], score: Any, parse: Any,
+           library: Any, verify: Any = None) -> Scored | None:
+    """The alternative to use instead of ``original``, or None.
+
+    ``score(texts) -> [log p]``: the cheap acoustic scorer for this audio (all
+    texts, one batch); ``verify(texts) -> [log p]``: the exact one, run only on
+    the transcript and a proposal (None: ``score`` decides alone);
+    ``parse(text) -> Command``. Only texts that could still win are parsed,
+    likeliest first (a parse that needs the embedding costs 10-80 ms).
+    """
+    if not candidates:
+        return None
+    acoustic = score([original, *candidates])
+    prior0 = colour_prior(original_command, library)
+    base = Scored(original, original_command, acoustic[0], prior0)
+    base_key = slot_key(original_command)
+    ranked = sorted(zip(candidates, acoustic[1:]), key=lambda x: -x[1])
+    checks = 0
+    for text, a in ranked:
+        if a < base.total + SWITCH_MARGIN or checks >= MAX_VERIFY:  # the prior only lowers a total
+            break
+        command = parse(text)
+        if command.status != "ok":
+            continue
+        cand = Scored(text, command, a, colour_prior(command, library))
+        if cand.total < base.total + SWITCH_MARGIN:
+            continue
+        if slot_key(command) == base_key:
+            return None  # the likeliest reading asks for the same thing
+        if verify is None:
+            return cand
+        checks += 1
+        exact = verify([original, text])
+        log.debug("rescoring: %r %.2f vs %r %.2f (full window)", text, exact[1], original, exact[0])
+        if exact[1] + cand.prior >= exact[0] + prior0 + VERIFY_MARGIN:
+            return Scored(text, command, exact[1], cand.prior)
+    return None

@@ -1,0 +1,105 @@
+"""Tokenizer repair, sound-alike candidates and acoustic rescoring (real Whisper base, loaded once)."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+from saygrasp.language import parse
+from saygrasp.speech import Recognizer, load_audio
+from saygrasp.speech.acoustic import encoder_frames, score_texts
+from saygrasp.speech.candidates import CandidateGenerator, MandarinCandidateGenerator
+from saygrasp.speech.rescoring import choose, colour_prior
+from saygrasp.speech.tts import speak
+from saygrasp.speech.vocabulary import EXAMPLES_EN
+
+
+@pytest.fixture(scope="module")
+def recognizer() -> Recognizer:
+    rec = Recognizer()
+    _ = rec.model
+    return rec
+
+
+@pytest.fixture(scope="module")
+def tokenizer(recognizer):
+    from faster_whisper.tokenizer import Tokenizer
+
+    m = recognizer.model
+    return Tokenizer(m.hf_tokenizer, m.model.is_multilingual, task="transcribe", language="en")
+
+
+def test_tokenizer_keeps_whole_words_starting_with_t(tokenizer):
+    # The shipped tokenizer.json lost the merge "Ġ t": " the" became [220, 3322].
+    assert tokenizer.encode(" the") == [264]
+    assert len(tokenizer.encode(" to the table")) == 3
+    assert tokenizer.decode(tokenizer.encode(" Pick up the toy block.")) == " Pick up the toy block."
+
+
+def test_candidates_swap_slot_words_not_actions(library):
+    gen = CandidateGenerator(library)
+    cands = gen.candidates("Pick up the white box.")
+    assert "Pick up the wide box." in cands
+    assert not any(c.startswith(("Big", "Back")) for c in cands)  # actions are not swapped
+    assert "Lift the tall white bottle." in gen.candidates("Lift the toy white bottle.", lambda a, b: a == 9)
+    assert "Get the apple on the plate." in gen.candidates("Get me apple on the plate.")
+    assert "Pick up the cup." in gen.candidates("Pick up the 2nd cup.")
+    assert "Pick up the white box." not in cands  # the transcript itself is no alternative
+    # Only the words Whisper was unsure of (characters 12-17: "white") are swapped.
+    only = gen.candidates("Pick up the white box.", lambda start, end: start >= 11 and end <= 18)
+    assert only and all(c.startswith("Pick up the ") and c.endswith(" box.") for c in only)
+
+
+def test_mandarin_candidates_keep_known_words_whole(library):
+    gen = MandarinCandidateGenerator(library)
+    assert "拿起最前面的碗。" in gen.candidates("拿起灰线面的碗。")  # hui xian mian ~ zui qian mian
+    cands = gen.candidates("把海绵放在绵子后面。")
+    assert cands and all(c.startswith("把") and "放在" in c for c in cands)  # 放在 is never split
+
+
+def test_colour_prior_uses_declared_colours(library):
+    assert colour_prior(parse("pick up the yellow banana", library, "en"), library) == 0.0
+    assert colour_prior(parse("pick up the blue banana", library, "en"), library) < 0.0
+    assert colour_prior(parse("pick up the banana", library, "en"), library) == 0.0
+
+
+@pytest.fixture(scope="module")
+def wide_box(tmp_path_factory, recognizer):
+    path = speak("pick up the wide box", tmp_path_factory.mktemp("a") / "wide.wav", voice="en-us", speed=160)
+    audio = load_audio(path)
+    features, encoder_output = recognizer._encode(audio.speech_samples())
+    return features, encoder_output
+
+
+def test_acoustic_score_prefers_what_was_said(recognizer, tokenizer, wide_box):
+    features, encoder_output = wide_box
+    content = features.shape[-1] - 1
+    prefix = tokenizer.encode(" " + EXAMPLES_EN)
+    texts = ["Pick up the wide box.", "Pick up the white ball.", "Pick up the wide blocks."]
+    scores = score_texts(recognizer.model, encoder_output, content, tokenizer, texts, prefix)
+    assert [s.text for s in scores] == texts and all(s.tokens > 4 for s in scores)
+    assert scores[0].logprob > scores[1].logprob + 2 and scores[0].logprob > scores[2].logprob + 2
+    assert all(np.isfinite(s.logprob) and s.logprob < 0 for s in scores)
+    assert encoder_frames(content, 1500) < 1500 and encoder_frames(content, 1500, None) == 1500
+    # Per-token probabilities map back to the text's characters.
+    wide = scores[0].min_prob(12, 16)
+    assert 0 < wide <= 1 and scores[0].min_prob(0, 0) == 1.0
+
+
+def test_choose_switches_only_to_a_likelier_command(library):
+    def parser(text):
+        return parse(text, library, "en")
+
+    orig = "Pick up the white box."
+    # A scorer that prefers the alternative by 3 nats switches; by 0.2 it does not.
+    out = choose(orig, parser(orig), ["Pick up the wide box."], lambda ts: [-5.0, -2.0], parser, library)
+    assert out is not None and out.text == "Pick up the wide box." and out.command.target.object_name == "wide_box"
+    assert choose(orig, parser(orig), ["Pick up the wide box."], lambda ts: [-5.0, -4.8], parser, library) is None
+    # The exact (full window) score must agree with the cheap one.
+    assert choose(orig, parser(orig), ["Pick up the wide box."], lambda ts: [-5.0, -2.0], parser, library,
+                  verify=lambda ts: [-3.0, -4.0]) is None
+    out = choose(orig, parser(orig), ["Pick up the wide box."], lambda ts: [-5.0, -2.0], parser, library,
+                 verify=lambda ts: [-4.0, -3.0])
+    assert out is not None and out.acoustic == -3.0
+    # A likelier text that is no command is never taken.
+    assert choose(orig, parser(orig), ["Pick up the zzz."], lambda ts: [-5.0, -1.0], parser, library) is None

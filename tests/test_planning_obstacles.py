@@ -67,7 +67,8 @@ def test_far_side_of_a_seen_object_is_an_obstacle_with_the_camera_not_as_columns
     seen = _seen_box_faces(lo, hi)
     seen = seen[seen[:, 2] > 0.006]
     far_side = [0.403, 0.0, 0.06]  # inside the post, 3 mm from its back face, 6 cm below its top
-    model = occupancy_boxes(obstacle_samples(seen, seen, CAMERA, 0.0), 0.0, 0.02)
+    # A far side as deep as the post (the default, SHADOW_DEPTH, is shallower: packed clutter's gaps).
+    model = occupancy_boxes(obstacle_samples(seen, seen, CAMERA, 0.0, shadow_depth=0.06), 0.0, 0.02)
     assert _covered(model, far_side)
     # The whole post is inside the model, but the space well away from it is not.
     rng = np.random.default_rng(0)

@@ -51,6 +51,10 @@ CATEGORY_NAMES = {NONE: "none", ARM: "arm", HAND: "hand", TABLE: "table", OBSTAC
 _PARKED = np.array([0.0, 0.0, 100.0])  # where the held-object copy waits while nothing is held
 
 FINGER_PREFIX = "planning/finger_"
+# How much of the space behind a seen steep surface counts as the object's unseen far side. 6 cm
+# walled off the gaps between packed objects (clutter_packed, Panda, 100 rounds: 20 approach / pre-grasp
+# collision refusals and 89.7 % success, against 10 and 91.6 % with plain columns); 3 cm: 12, 91.7 %.
+SHADOW_DEPTH = 0.03
 
 
 def _robot_builder(robot: object, T_world_base: Array) -> Callable[[mujoco.MjSpec], object]:
@@ -219,7 +223,7 @@ def column_samples(points: Array, table_height: float, step: float = 0.005, spac
 
 
 def obstacle_samples(obstacle_points: Array, seen_points: Array, camera_position: ArrayLike, table_height: float,
-                     shadow_depth: float = 0.06) -> Array:
+                     shadow_depth: float = SHADOW_DEPTH) -> Array:
     """Samples of the space the obstacles may fill, from one view.
 
     * the seen surface itself;
@@ -321,7 +325,7 @@ class PlanningScene:
         target_exclusion: float = 0.015,
         target_parts: Sequence[trimesh.Trimesh] | None = None,
         camera_position: ArrayLike | None = None,
-        shadow_depth: float = 0.06,
+        shadow_depth: float = SHADOW_DEPTH,
     ) -> "PlanningScene":
         """Build the scene from what perception saw.
 

@@ -39,6 +39,10 @@ class PipelineConfig:
     speak_questions: bool = True  # ask back in speech when the command came as speech
     planning_time_s: float = 4.0  # over all grasp candidates
     execute: bool = True  # False = a dry run: stop with status "planned" once the plan exists
+    # Motion obstacles: also the unseen far side behind seen steep surfaces, along the camera's rays
+    # (robot/collision.py). Safer around an object whose back is hidden, but on these benchmarks it
+    # refused more grasps than it saved (docs/benchmarks.md, session 3), so off by default: columns.
+    shadow_obstacles: bool = False
 
 
 @dataclass
@@ -266,7 +270,7 @@ class Pipeline:
                     # The target's convex parts, so that a finger sweeping through the object is caught.
                     target_parts=self.library.collision_meshes(pose.object_name),
                     # Where the camera was: what lies in the shadow of a seen surface is not known to be free.
-                    camera_position=frame.T_world_cam[:3, 3],
+                    camera_position=frame.T_world_cam[:3, 3] if self.config.shadow_obstacles else None,
                 )
                 plan = plan_pick(self.robot, scene, grasps.candidates, driver.joint_positions(),
                                  options=MotionOptions(total_time_limit=self.config.planning_time_s))

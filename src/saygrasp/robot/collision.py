@@ -108,6 +108,22 @@ def _flat_keys(cells: NDArray[np.int64]) -> NDArray[np.int64]:
     return key
 
 
+def _one_per_cell(points: Array, size: float) -> Array:
+    """The first of the points in each ``size`` cube (their shadows or columns coincide within it)."""
+    _, first = np.unique(_flat_keys(np.floor(points / size).astype(np.int64)), return_index=True)
+    return points[first]
+
+
+def _along(starts: Array, directions: Array, lengths: Array, step: float) -> Array:
+    """Samples every ``step`` along each ray from ``starts`` (not the start itself), the last at its
+    ``lengths`` end."""
+    n = np.floor(lengths / step).astype(np.int64) + 1
+    ray = np.repeat(np.arange(len(starts)), n)
+    k = np.arange(len(ray)) - np.repeat(np.cumsum(n) - n, n) + 1  # 1, 2, ..., n along each ray
+    s = np.minimum(k * step, lengths[ray])
+    return starts[ray] + s[:, None] * directions[ray]
+
+
 def steep_surface(query: Array, points: Array, max_up: float = 0.7, k: int = 12,
                   view: Array | None = None, min_facing: float = 0.5) -> NDArray[np.bool_]:
     """Whether the surface the ``points`` sample is steep at each query point (its normal, from the
@@ -145,23 +161,17 @@ def shadow_samples(points: Array, camera_position: ArrayLike, table_height: floa
     if len(P) == 0:
         return P
     c = np.asarray(camera_position, dtype=float).reshape(3)
-    _, first = np.unique(_flat_keys(np.floor(P / spacing).astype(np.int64)), return_index=True)
-    Q = P[first]
+    Q = _one_per_cell(P, spacing)
     u = Q - c
     u /= np.linalg.norm(u, axis=1, keepdims=True)
     if steep_only:
         # Normals from the points thinned to 4 mm (enough for a plane fit over ~1 cm, a quarter of the cost).
-        _, thin = np.unique(_flat_keys(np.floor(P / 0.004).astype(np.int64)), return_index=True)
-        steep = steep_surface(Q, P[thin], k=8, view=u)
+        steep = steep_surface(Q, _one_per_cell(P, 0.004), k=8, view=u)
         Q, u = Q[steep], u[steep]
     length = np.full(len(Q), float(max_length))
     down = u[:, 2] < -1e-6
     length[down] = np.clip((Q[down, 2] - table_height) / -u[down, 2], 0.0, max_length)
-    n = np.floor(length / step).astype(np.int64) + 1  # samples per ray after the point; the last at its end
-    ray = np.repeat(np.arange(len(Q)), n)
-    k = np.arange(len(ray)) - np.repeat(np.cumsum(n) - n, n) + 1  # 1, 2, ..., n along each ray
-    s = np.minimum(k * step, length[ray])
-    return np.vstack([P, Q[ray] + s[:, None] * u[ray]])
+    return np.vstack([P, _along(Q, u, length, step)])
 
 
 def _view_frame(directions: Array) -> Array:
@@ -211,15 +221,9 @@ def column_samples(points: Array, table_height: float, step: float = 0.005, spac
     P = np.asarray(points, dtype=float).reshape(-1, 3)
     if len(P) == 0:
         return P
-    _, first = np.unique(_flat_keys(np.floor(P / spacing).astype(np.int64)), return_index=True)
-    Q = P[first]
-    length = np.maximum(Q[:, 2] - table_height, 0.0)
-    n = np.floor(length / step).astype(np.int64) + 1
-    line = np.repeat(np.arange(len(Q)), n)
-    k = np.arange(len(line)) - np.repeat(np.cumsum(n) - n, n) + 1
-    out = Q[line].copy()
-    out[:, 2] -= np.minimum(k * step, length[line])
-    return out
+    Q = _one_per_cell(P, spacing)
+    down = np.tile([0.0, 0.0, -1.0], (len(Q), 1))
+    return _along(Q, down, np.maximum(Q[:, 2] - table_height, 0.0), step)
 
 
 def obstacle_samples(obstacle_points: Array, seen_points: Array, camera_position: ArrayLike, table_height: float,

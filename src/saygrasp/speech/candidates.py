@@ -24,7 +24,7 @@ from dataclasses import dataclass
 from typing import Any, Callable
 
 from saygrasp.language import lexicon as L
-from saygrasp.speech.correction import _en_sub, _levenshtein, phonetic_key
+from saygrasp.speech.correction import key_distance_en, phonetic_key
 
 # Alternatives may sound this different (normalised key distance): "toy" ~ "tall"
 # (0.5), "boat" ~ "bowl" (0.33); "one" ~ "book" (1.0) is out of reach.
@@ -104,7 +104,7 @@ class CandidateGenerator:
         for w, k in self.pool:
             if w == low or abs(len(k) - len(key)) > max(1, len(key) // 2):
                 continue
-            d = _levenshtein(key, k, _en_sub) / max(len(key), len(k))
+            d = key_distance_en(key, k)
             if d <= SWAP_DISTANCE:
                 found.append((w, d))
         found.sort(key=lambda x: (x[1], x[0]))

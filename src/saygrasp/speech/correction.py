@@ -122,12 +122,16 @@ def _levenshtein(a: Any, b: Any, sub_cost=None) -> float:
     return prev[-1]
 
 
-def sound_distance_en(heard: str, phrase: str) -> float:
-    """Normalised distance (0 = same sound) between two English strings, by phonetic key."""
-    a, b = phonetic_key(heard), phonetic_key(phrase)
+def key_distance_en(a: str, b: str) -> float:
+    """Normalised distance (0 = same sound) between two phonetic keys."""
     if not a or not b:
         return 1.0
     return _levenshtein(a, b, _en_sub) / max(len(a), len(b))
+
+
+def sound_distance_en(heard: str, phrase: str) -> float:
+    """Normalised distance (0 = same sound) between two English strings, by phonetic key."""
+    return key_distance_en(phonetic_key(heard), phonetic_key(phrase))
 
 
 # ---------------------------------------------------------------- Mandarin sounds

@@ -3,6 +3,7 @@ verifier (dense mesh samples and the GripperGeometry boxes directly), plus scene
 
 import numpy as np
 import pytest
+import trimesh
 
 from saygrasp.errors import GraspError
 from saygrasp.grasp import GraspOptions, plan_grasps
@@ -27,8 +28,8 @@ UNGRASPABLE = {
 }
 
 
-def verify(grasp, mesh, T_world_obj, gripper, table_height, obstacles=None, margin=0.006, rng_seed=7,
-           table_clearance=0.0):
+def verify(grasp, mesh, T_world_obj, gripper, table_height, obstacles=None, margin=GraspOptions().width_margin,
+           rng_seed=7, table_clearance=0.0):
     """Independent check of one grasp: returns a list of problems (empty = fine)."""
     rng = np.random.default_rng(rng_seed)
     p, _ = sample_surface(np.asarray(mesh.vertices), np.asarray(mesh.faces), 12000, rng)
@@ -137,11 +138,13 @@ def test_all_returned_candidates_pass_the_verifier_ur5e_gripper(library):
 
 
 def test_full_strategy_grasps_what_the_box_grasp_misses(library):
-    """The issue's list: spheres near the stroke, a mug (wider than the gripper across its body,
+    """The issue's list: a mug (wider than the gripper across its body,
     held by rim or handle), a thin pen lying down (the box centre puts the fingers into the table)."""
     for name, pose_name, box_failure in (
         ("mug", "upright", "too wide"),
-        ("ball_large", "upright", "too wide"),
+        # (ball_large, 75.8 mm, left the list with the 4 mm width margin: its box grasp now leaves
+        # 2.1 mm a side, which the independent verifier accepts; the checks still prefer a chord
+        # a little above the equator, outside their sampling margin.)
         ("pen", "upright", "hits_table"),
         ("marker", "lying_x", "hits_table"),
     ):
@@ -220,11 +223,29 @@ def test_options_margin_is_honoured():
     T = resting_poses(mesh)["upright"]
     pose = object_pose("ball", mesh, T)
     plan = plan_grasps(pose, mesh, None, 0.0, PANDA_HAND)
-    assert all(g.object_width <= PANDA_HAND.max_opening - 0.006 for g in plan.candidates)
+    assert all(g.object_width <= PANDA_HAND.max_opening - GraspOptions().width_margin for g in plan.candidates)
     # A 30 mm margin leaves 50 mm: the ball's centre chord is then too wide, and chords that
     # narrow are 41 deg off the surface normal, outside the 26.6 deg friction cone: they slip.
     with pytest.raises(GraspError, match="ball is 66 mm at its narrowest"):
         plan_grasps(pose, mesh, None, 0.0, PANDA_HAND, options=GraspOptions(width_margin=0.030))
+
+
+def test_a_75_mm_apple_is_grasped_near_its_equator_with_room_for_the_pose_error():
+    """75 mm in an 80 mm stroke: 2 mm a side is kept for the pose error (the measured p95 is 1.7 mm),
+    so chords near the equator (the most stable) pass, and the hand still clears the true surface."""
+    mesh = trimesh.creation.icosphere(subdivisions=3, radius=0.0375)
+    T = np.eye(4)
+    T[:3, 3] = [0.5, 0.0, 0.0375]
+    pose = object_pose("apple", mesh, T)
+    plan = plan_grasps(pose, mesh, None, 0.0, PANDA_HAND)
+    limit = PANDA_HAND.max_opening - GraspOptions().width_margin
+    assert all(g.object_width <= limit for g in plan.candidates)
+    assert max(g.object_width for g in plan.candidates) > 0.074
+    for g in plan.candidates:
+        assert verify(g, mesh, T, PANDA_HAND, 0.0) == []
+    # 3 mm a side (the old margin) left only chords 15-20 deg above the equator.
+    old = plan_grasps(pose, mesh, None, 0.0, PANDA_HAND, options=GraspOptions(width_margin=0.006))
+    assert max(g.object_width for g in old.candidates) < 0.072
 
 
 def test_dense_scene_cloud_is_thinned_but_still_respected():

@@ -66,7 +66,12 @@ REASON_TEXT = {
 class GraspOptions:
     """Tunables of ``plan_grasps`` (SI units)."""
 
-    width_margin: float = 0.006  # the object must be this much narrower than the full stroke
+    # The object must be this much narrower than the full stroke: 2 mm a side for the pose error
+    # across the fingers. Measured on clutter_pile (Panda, 100 rounds, 127 grasps opened to within
+    # 15 mm of the object's width): the room the estimate promised each finger and the true pose
+    # did not give, p50 0.1 / p90 1.1 / p95 1.7 mm. 6 mm (3 a side) refused the 75 mm apple and
+    # the orange wherever the curved wall's sampling slack was added.
+    width_margin: float = 0.004
     approach_clearance: float = 0.012  # open this much wider than the object on each side
     table_clearance: float = 0.003  # lowest point of the hand above the table top
     obstacle_clearance: float = 0.002  # free space around the hand beyond the obstacle voxels' own error

@@ -144,7 +144,7 @@ def geometric_score(obs: Observed, tpl: ObjectTemplate, r_vis: float) -> float:
         k_e = int(np.argmin(np.abs(ELEVATIONS - obs.elevation)))
         bc = float(np.sqrt(obs.tilt_hist * rest.tilt_hist[k_e]).sum())
         s *= bc**4
-        best = max(best, float(s) * (0.6 + 0.4 * min(1.0, rest.probability * 3)))
+        best = max(best, float(s) * (0.6 + 0.4 * min(1.0, rest.alike_probability * 3)))
     return best
 
 

@@ -557,14 +557,15 @@ def estimate_pose(
     mp, mn = tpl.points[sel_m], tpl.normals[sel_m]
 
     # Hypotheses: resting pose x yaw (fewer yaws where the rest is symmetric about the vertical).
-    hyp_R0 = []
-    for rest in tpl.resting:
+    hyp_R0, hyp_rest = [], []
+    for k, rest in enumerate(tpl.resting):
         R_rest = rest.T_rest_model[:3, :3]
         upright_axis = R_rest @ np.array([0.0, 0.0, 1.0])
         sym_vertical = tpl.symmetry == "sphere" or (tpl.symmetry in ("cylinder", "cylinder_flip") and abs(upright_axis[2]) > 0.99)
         n_yaw = 1 if sym_vertical else o.n_yaw
         for yaw in np.arange(n_yaw) * 2 * np.pi / n_yaw:
             hyp_R0.append(rot_z(yaw) @ R_rest)
+            hyp_rest.append(k)
     R0 = np.stack(hyp_R0)  # (H, 3, 3) model -> table frame rotation
     H = len(R0)
     M = np.einsum("hij,nj->hni", R0, mp)  # (H, Nm, 3)
@@ -615,25 +616,35 @@ def estimate_pose(
     qf = q.astype(np.float32)
     d2 = (qf * qf).sum(1)[None, :, None] + (Mw * Mw).sum(2)[:, None, :] - 2.0 * np.matmul(qf[None], Mw.transpose(0, 2, 1))
     fit = (d2.min(axis=2) < (2 * o.inlier_m) ** 2).mean(axis=1)
-    order = np.argsort(-fit)[: max(o.n_refine * 2, 6)]
+    order = list(np.argsort(-fit)[: max(o.n_refine * 2, 6)])
+    # Poses that look alike in height and footprint (an upright mug and an upside-down one) are
+    # told apart only by the refined fit and the free-space test: refine the best start of each,
+    # however the soft assignment ranked them (an upright red mug, its handle seen, came out
+    # upside down in 3 of 10 draws when only flipped starts made the first two).
+    twins = [k for k, r in enumerate(tpl.resting) if r.alike_probability > r.probability + 1e-9]
+    fit_rank = np.argsort(-fit)
+    must = {int(next(h for h in fit_rank if hyp_rest[h] == k)) for k in twins}
+    order += [h for h in must if h not in order]
 
     tree = cKDTree(tpl.points)
     sel_d = rng.choice(len(P), size=min(o.n_icp_points, len(P)), replace=False)
     Pd, Pw = P[sel_d], point_w[sel_d]
     best: _Candidate | None = None
     most: _Candidate | None = None  # the candidate that explains most seen points (a quarter turn keeps that)
+    tried: list[_Candidate] = []
     for rank, h in enumerate(order):
         R_to = Rz[h] @ R0[h]
         T_table_obj = make_transform(R_to, t[h])
         T = T_wt @ T_table_obj
         # Past the first few, refine only while the best so far is doubtful (a partly hidden
         # object whose seen part fits a wrong resting pose or yaw better before refinement).
-        if rank >= o.n_refine and best is not None and not _doubtful(best, o):
-            break
+        if rank >= o.n_refine and best is not None and not _doubtful(best, o) and h not in must:
+            continue
         T = _icp(Pd, Pw, tpl, tree, T, o.icp_iters, planar_axis=table.normal)
         cands = [T, _icp(Pd, Pw, tpl, tree, T, max(4, o.icp_iters // 3), planar_axis=None)] if o.refine_6d else [T]
         for Tc in cands:
             c = _candidate(Tc, Pd, tpl, tree, frame, depth, o)
+            tried.append(c)
             if best is None or c.score > best.score + 1e-9:
                 best = c
             if most is None or c.fitness > most.fitness + 1e-9:
@@ -649,7 +660,20 @@ def estimate_pose(
         best, most = _with_occupied(best, tpl, columns, o), _with_occupied(most, tpl, columns, o)
     spread = 0.0
     if spin is not None:
+        # The other way up too (a mug upright or upside down): before the sweep a wrong yaw
+        # leaves the handle's points unexplained, so the wrong way up with the handle in place
+        # could win (an upright white mug behind a soda bottle: 0.74 upside down against 0.70
+        # upright before the sweep, 0.87 after it).
+        up = spin[1]
+        other = [c for c in tried if float((c.T[:3, :3] @ spin[2].direction) @ up) < -0.9]
         best, spread = _spin_sweep(best, spin, Pd, Pw, tpl, tree, table, frame, depth, o)
+        if other:
+            start = max(other, key=lambda c: c.score)
+            axis = _spin_axis_world(start.T, tpl, table.normal)
+            if axis is not None:
+                alt, alt_spread = _spin_sweep(start, axis, Pd, Pw, tpl, tree, table, frame, depth, o)
+                if alt.score > best.score:
+                    best, spread = alt, alt_spread
     elif _doubtful(best, o) and not round_:
         # Turn the best, and the one that explains the most seen points when that is another
         # (a partly hidden box seen at the right face, a quarter turn off, pokes into free space

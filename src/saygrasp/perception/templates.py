@@ -88,6 +88,9 @@ class RestingPose:
     height: float
     footprint: NDArray[np.float64]  # (2,) long and short side of the smallest footprint rectangle, metres
     tilt_hist: NDArray[np.float64]  # (len(ELEVATIONS), N_TILT_BINS): expected pixel share per normal-tilt bin
+    # Summed probability of the kept poses with this height and footprint (an upright bowl and an
+    # upside-down one): what the height and footprint alone say, for the recognition prior.
+    alike_probability: float = 0.0
 
 
 @dataclass(frozen=True)
@@ -169,12 +172,42 @@ class ObjectTemplate:
     spin_axes: tuple[SpinAxis, ...] = ()
 
 
-def _resting_poses(mesh: Any, normals: NDArray, max_poses: int = 4, min_probability: float = 0.08) -> tuple[RestingPose, ...]:
-    """Distinct stable poses (grouped by the height and footprint they show), most likely first.
+# Top profile: the highest surface in each of these rings about the footprint centre (radius
+# over the largest), what a camera above sees whatever the yaw. Two poses of the same height and
+# footprint are one pose to the camera only if their profiles agree this well (a share of the height):
+# an upright bowl (low in the middle, its rim high) and an upside-down one (a dome) differ by ~0.9 of
+# it, a box on either of its faces by 0.
+N_PROFILE_RINGS = 5
+PROFILE_TOL = 0.25
+
+
+def top_profile(points_rest: NDArray[np.float64]) -> NDArray[np.float64]:
+    """(N_PROFILE_RINGS,) highest point per ring about the xy origin, over the pose's height (NaN: empty ring)."""
+    r = np.linalg.norm(points_rest[:, :2], axis=1)
+    ring = np.minimum((r / max(float(r.max()), 1e-9) * N_PROFILE_RINGS).astype(int), N_PROFILE_RINGS - 1)
+    z = points_rest[:, 2] - points_rest[:, 2].min()
+    top = np.full(N_PROFILE_RINGS, -np.inf)
+    np.maximum.at(top, ring, z)
+    top[~np.isfinite(top)] = np.nan
+    return top / max(float(z.max()), 1e-9)
+
+
+def _profiles_agree(a: NDArray, b: NDArray) -> bool:
+    both = np.isfinite(a) & np.isfinite(b)
+    return bool(both.any() and np.abs(a[both] - b[both]).max() < PROFILE_TOL)
+
+
+def _resting_poses(mesh: Any, points: NDArray, normals: NDArray, max_poses: int = 4,
+                   min_probability: float = 0.08) -> tuple[RestingPose, ...]:
+    """Distinct stable poses (grouped by what a camera above sees of them), most likely first.
 
     A can lying on its side is dozens of hull facets of the round side, each
     unlikely; grouped by what a camera sees they are one pose with their summed
-    probability. The library's own frame (standing on z = 0) is always kept.
+    probability. What it sees: the height, the footprint and the top profile
+    (``top_profile``): an upside-down bowl or cup has the height and footprint of an
+    upright one but shows its closed bottom, not its open top, so it is a pose of its
+    own (registered with only the upright one, its bottom read as a rim and the grasp
+    closed on nothing). The library's own frame (standing on z = 0) is always kept.
     """
     import trimesh
 
@@ -185,7 +218,7 @@ def _resting_poses(mesh: Any, normals: NDArray, max_poses: int = 4, min_probabil
         poses += [(np.asarray(Ts[i], dtype=float), float(probs[i])) for i in order]
     except Exception as err:  # a non-watertight mesh still has its default pose
         log.debug("stable poses failed for a mesh: %s", err)
-    groups: list[list] = []  # [T, prob, height, footprint]
+    groups: list[list] = []  # [T, prob, height, footprint, profile]
     verts = np.asarray(mesh.vertices)
     for T, p in poses:
         v = verts @ T[:3, :3].T + T[:3, 3]
@@ -194,15 +227,21 @@ def _resting_poses(mesh: Any, normals: NDArray, max_poses: int = 4, min_probabil
         T[:3, 3] -= np.array([centre[0], centre[1], v[:, 2].min()])  # footprint centred, standing on z = 0
         height = float(v[:, 2].max() - v[:, 2].min())
         fp = np.sort(2 * half)[::-1]
+        profile = top_profile(points @ T[:3, :3].T + T[:3, 3])
         for g in groups:
-            if abs(g[2] - height) < 0.006 and np.allclose(g[3], fp, atol=0.008):
+            if abs(g[2] - height) < 0.006 and np.allclose(g[3], fp, atol=0.008) and _profiles_agree(g[4], profile):
                 g[1] += p
                 break
         else:
-            groups.append([T, p, height, fp])
+            groups.append([T, p, height, fp, profile])
     default, rest = groups[0], sorted(groups[1:], key=lambda g: -g[1])
     keep = [default] + [g for g in rest if g[1] >= min_probability][: max_poses - 1]
-    return tuple(RestingPose(g[0], float(g[1]), g[2], g[3], tilt_histograms(normals @ g[0][:3, :3].T)) for g in keep)
+
+    def alike(g: list) -> float:
+        return float(sum(k[1] for k in keep if abs(k[2] - g[2]) < 0.006 and np.allclose(k[3], g[3], atol=0.008)))
+
+    return tuple(RestingPose(g[0], float(g[1]), g[2], g[3], tilt_histograms(normals @ g[0][:3, :3].T), alike(g))
+                 for g in keep)
 
 
 def build_template(name: str, entry: Any, mesh: Any, n_points: int, rng: np.random.Generator) -> ObjectTemplate:
@@ -220,7 +259,7 @@ def build_template(name: str, entry: Any, mesh: Any, n_points: int, rng: np.rand
     except Exception:
         volume = float(np.prod(2 * box.half_extents))
     points = np.asarray(pts, dtype=float)
-    resting = _resting_poses(mesh, normals)
+    resting = _resting_poses(mesh, points, normals)
     symmetry = getattr(entry, "symmetry", "none")
     return ObjectTemplate(
         name=name,

@@ -79,11 +79,16 @@ class PoseOptions:
     # between poses the view cannot tell apart): then the one less inside other objects wins.
     occupied_tie: float = 0.08
     rmse_ok_m: float = 0.002  # inlier residual a right model leaves on this (noise-free) depth; raise for real sensors
-    refine_6d: bool = True  # a last full 6-DoF ICP (objects leaning in a pile); off for quick checks
+    # A last full 6-DoF ICP from each refined hypothesis (objects leaning in a pile), kept only where
+    # it scores better. Quick checks too: verification of a tilted object by the planar fit alone
+    # scored 0.0-0.3 (a can, a sponge, a bowl lying against others in clutter_pile: "not found").
+    # 12 steps: 4 left a bowl tilted by 43 deg at 0.49, 12 reach it (0.79).
+    refine_6d: bool = True
+    icp_6d_iters: int = 12
 
     def quick(self) -> "PoseOptions":
         """Cheaper settings for verifying candidates (the chosen one is registered again in full)."""
-        return replace(self, n_yaw=6, rounds=4, n_refine=1, icp_iters=6, n_icp_points=250, refine_6d=False)
+        return replace(self, n_yaw=6, rounds=4, n_refine=1, icp_iters=6, n_icp_points=250)
 
 
 def table_frame(table: TablePlane, centre_world: NDArray[np.float64]) -> NDArray[np.float64]:
@@ -641,7 +646,7 @@ def estimate_pose(
         if rank >= o.n_refine and best is not None and not _doubtful(best, o) and h not in must:
             continue
         T = _icp(Pd, Pw, tpl, tree, T, o.icp_iters, planar_axis=table.normal)
-        cands = [T, _icp(Pd, Pw, tpl, tree, T, max(4, o.icp_iters // 3), planar_axis=None)] if o.refine_6d else [T]
+        cands = [T, _icp(Pd, Pw, tpl, tree, T, o.icp_6d_iters, planar_axis=None)] if o.refine_6d else [T]
         for Tc in cands:
             c = _candidate(Tc, Pd, tpl, tree, frame, depth, o)
             tried.append(c)

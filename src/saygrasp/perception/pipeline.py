@@ -227,7 +227,9 @@ def perceive(
         runner_score = float(totals[runner]) if runner is not None else 0.0
         ambiguous = runner is not None and totals[best] - runner_score < opt.ambiguity_margin
         target_object = m.target_object_per_proposal[best]
-        look_alike = runner is not None and not ambiguous and _look_alikes(
+        # Two of the same object and colour: say so, whether their scores are within the margin
+        # or not (registration noise moves two identical apples' scores by a few hundredths).
+        look_alike = runner is not None and _look_alikes(
             command, m, verdicts, best, runner, float(totals[best]), runner_score, target_object)
         ambiguous = ambiguous or look_alike
         if ambiguous and allow_merge and runner is not None and m.target_object_per_proposal[runner] == target_object:

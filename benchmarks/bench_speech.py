@@ -151,7 +151,7 @@ def run(args: argparse.Namespace) -> dict:
 
     recognizer = Recognizer(model=args.model, cpu_threads=args.threads, beam_size=args.beam,
                             window_seconds=None if args.window <= 0 else args.window, rescore=not args.no_rescore,
-                            acoustic=not args.no_acoustic)
+                            acoustic=not args.no_acoustic, closed=not args.no_closed)
     t = time.perf_counter()
     _ = recognizer.model
     if library is not None and prompts is not None:
@@ -238,7 +238,7 @@ def run(args: argparse.Namespace) -> dict:
             "conditions": [c if s is None else f"{c}{s}" for c, s in conditions],
             "settings": {"beam_size": args.beam, "cpu_threads": args.threads, "prompt": args.prompt, "window": args.window,
                          "known_language": args.known_language, "split": args.split,
-                         "rescore": not args.no_rescore, "acoustic": not args.no_acoustic,
+                         "rescore": not args.no_rescore, "acoustic": not args.no_acoustic, "closed": not args.no_closed,
                          "correct": not args.no_correct}}
 
 
@@ -293,6 +293,7 @@ def main(argv: list[str] | None = None) -> int:
                    help="corpus half: dev = even positions (inspected while tuning), heldout = odd (only scored)")
     p.add_argument("--no-rescore", action="store_true", help="no n-best rescoring by the parser")
     p.add_argument("--no-acoustic", action="store_true", help="no acoustic rescoring of sound-alike alternatives")
+    p.add_argument("--no-closed", action="store_true", help="no vocabulary-only second decode (English)")
     p.add_argument("--no-correct", action="store_true", help="no vocabulary correction / second language (Whisper alone)")
     p.add_argument("--seed", type=int, default=0)
     p.add_argument("--json", type=Path, help="also write every row to this JSON file")

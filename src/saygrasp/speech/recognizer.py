@@ -79,6 +79,21 @@ UNSURE_PROB = 0.5
 # 10 dB) it fixed one dev transcript (灰线面 -> 最前面) but on held-out ones broke a right one
 # (海绵 -> 后面, an object swapped for a direction) and only changed four wrong ones.
 ACOUSTIC_LANGUAGES = ("en",)
+# Vocabulary-only decode (closed.py): beam width and hypotheses tried (best first). Scores are
+# mean token log-probabilities on the whole window after the prompt's example sentences. A
+# transcript that is no command is replaced by a hypothesis at most CLOSED_MARGIN less likely (on
+# dev the right "Bring the banana to the plate." had -0.83 against "Bring them on at the plate."
+# -0.58). A valid or ambiguous one is decoded again only when Whisper was unsure of it (mean below
+# CLOSED_SURE; right transcripts had -0.08 to -0.56, misread ones -0.77 to -2.2) and replaced only
+# by a hypothesis CLOSED_GAIN likelier: on 40 + 40 dev and held-out commands (clean, white 10 dB)
+# with no gain required, the right switches gained 0.15-1.06 ("Big cup, no telephone." -> "Pick up
+# the telephone.") but also three wrong ones 0.05-0.12 ("left of the plate" -> "left on the plate",
+# "Grab the mug, the blue one." -> "Grab the mug. Then do one.").
+CLOSED_BEAM = 5
+CLOSED_HYPOTHESES = 3
+CLOSED_MARGIN = 0.3
+CLOSED_SURE = -0.45
+CLOSED_GAIN = 0.13
 # Fewer fallback temperatures than Whisper's six: on unclear audio each one is a
 # full decode (a French sentence took 25 s with all six); two keep the
 # hallucination escape at a bounded cost.
@@ -224,6 +239,15 @@ def _plausible_command(reading: _Reading) -> bool:
             and command.target.head not in WILDCARD_HEADS_EN | WILDCARD_HEADS_ZH)
 
 
+def _generic_words(text: str) -> int:
+    """How many words of ``text`` name no object ("one", "thing", "it"): the parser's wildcard heads and
+    the object pronouns ("that" / "this" are mostly determiners: "take that red ball")."""
+    from saygrasp.language.lexicon import WILDCARD_HEADS_EN
+
+    generic = WILDCARD_HEADS_EN | {"it", "them"}
+    return sum(w in generic for w in re.findall(r"[a-z]+", text.lower()))
+
+
 class Recognizer:
     """Lazy-loading Whisper recogniser. ``model``: a model folder, a model name
     in the local Hugging Face cache, or None for the packaged base weights."""
@@ -238,6 +262,7 @@ class Recognizer:
         window_seconds: float | None = DEFAULT_WINDOW_SECONDS,
         rescore: bool = True,
         acoustic: bool = True,
+        closed: bool = True,
     ) -> None:
         self.model_spec = model
         self.device = device
@@ -247,6 +272,7 @@ class Recognizer:
         self.window_seconds = window_seconds
         self.rescore = rescore  # n-best rescoring by the parser (needs the library)
         self.acoustic = acoustic  # sound-alike alternatives scored by Whisper (needs the library)
+        self.closed = closed  # a second, vocabulary-only decode (needs the library; closed.py)
         self._model: Any = None
         self._correctors: dict[Any, tuple[Any, Any]] = {}  # per library: corrector, candidate generator
         self.resolved: ResolvedModel | None = None
@@ -457,6 +483,87 @@ class Recognizer:
         return _Reading(reading.language, best.text, reading.raw_text, reading.segments, reading.confidence,
                         changes, best.command.status, best.command)
 
+    def _closed_hypotheses(self, features: np.ndarray, encoder_output: Any, prompt_text: str | None,
+                           library: Any) -> list[str]:
+        """The vocabulary-only beam decode's texts (``closed.py``), best first, same prompt as the free decode."""
+        from faster_whisper.tokenizer import Tokenizer
+
+        model = self.model
+        tokenizer = Tokenizer(model.hf_tokenizer, model.model.is_multilingual, task="transcribe", language="en")
+        closed = self._closed_words(library, tokenizer)
+        previous = tokenizer.encode(" " + prompt_text.strip()) if prompt_text else []
+        prompt = model.get_prompt(tokenizer, previous, without_timestamps=True)
+        seconds = features.shape[-1] / 100.0
+        max_length = min(model.max_length, len(prompt) + int(TOKENS_PER_SECOND * seconds) + 16)
+        result = model.model.generate(
+            encoder_output, [prompt], beam_size=CLOSED_BEAM, num_hypotheses=CLOSED_HYPOTHESES, return_scores=True,
+            length_penalty=1.0, max_length=max_length, suppress_blank=True, suppress_tokens=list(closed.suppressed),
+        )[0]
+        return [tokenizer.decode(ids).strip() for ids in result.sequences_ids]
+
+    def _closed_vocabulary(self, reading: _Reading, features: np.ndarray, encoder_output: Any,
+                           prompt_text: str | None, library: Any) -> _Reading:
+        """The vocabulary-only decode's likeliest hypothesis that parses as a command about a named
+        object replaces the transcript when Whisper, scoring both texts on the whole window after the
+        prompt's example sentences, finds it about as likely per token (``CLOSED_MARGIN``) where the
+        transcript is no command, or clearly likelier (``CLOSED_GAIN``) where it is one that Whisper
+        itself was unsure of (mean below ``CLOSED_SURE``); a sure command is kept without the decode."""
+        if library is None or reading.language != "en" or not reading.text or _unknown_real_object(reading):
+            return reading
+        from faster_whisper.tokenizer import Tokenizer
+
+        from saygrasp.speech.acoustic import score_texts
+        from saygrasp.speech.rescoring import slot_key
+        from saygrasp.speech.vocabulary import EXAMPLES_EN
+
+        model = self.model
+        tokenizer = Tokenizer(model.hf_tokenizer, model.model.is_multilingual, task="transcribe", language="en")
+        content = features.shape[-1] - 1
+        prefix = tokenizer.encode(" " + EXAMPLES_EN)
+
+        def exact(texts: list[str]) -> list[float]:  # mean token log p on the whole window, as Whisper decodes
+            return [s.mean for s in score_texts(model, encoder_output, content, tokenizer, texts, prefix, None)]
+
+        # The transcript's evidence is Whisper's own words, before the vocabulary correction
+        # (a corrected text, "hand me" for "Handle", scores badly and would lose to anything).
+        heard = [reading.text] if reading.raw_text in ("", reading.text) else [reading.text, reading.raw_text]
+        no_command = _no_command(reading)
+        own = None
+        if not no_command:
+            own = max(exact(heard))
+            if own >= CLOSED_SURE:
+                return reading
+        closed = self._closed_words(library, tokenizer)
+        base_key = slot_key(reading.command)
+        for text in self._closed_hypotheses(features, encoder_output, prompt_text, library):
+            if (not closed.only_known(text) or _normalise(text) == _normalise(reading.text)
+                    or _compression_ratio(text) > MAX_COMPRESSION_RATIO):
+                continue
+            candidate = self._finish_reading(_Reading("en", text, text, reading.segments, reading.confidence), library)
+            if (not _plausible_command(candidate) or slot_key(candidate.command) == base_key
+                    or _generic_words(text) > _generic_words(reading.raw_text)):
+                continue  # the restricted decode fills spans it cannot read with "one", "it": no reading
+            if own is None:
+                *scores, alt = exact([*heard, text])
+                own = max(scores)
+            else:
+                alt = exact([text])[0]
+            log.info("closed vocabulary: %r %.3f vs %r %.3f", text, alt, reading.text, own)
+            if alt >= own + (-CLOSED_MARGIN if no_command else CLOSED_GAIN):
+                changes = reading.corrections + ((reading.text, text),)
+                return _Reading("en", text, reading.raw_text, reading.segments, reading.confidence, changes,
+                                candidate.status, candidate.command)
+            break  # the likeliest command among the hypotheses was not likely enough; the rest are less so
+        return reading
+
+    def _closed_words(self, library: Any, tokenizer: Any) -> Any:
+        from saygrasp.speech.closed import ClosedVocabulary
+
+        key = ("closed", id(library))
+        if self._correctors.get(key, (None, None))[0] is not library:
+            self._correctors[key] = (library, ClosedVocabulary.build(self.model.hf_tokenizer, tokenizer.eot, library))
+        return self._correctors[key][1]
+
     def _generator(self, library: Any, language: str) -> Any:
         from saygrasp.speech.candidates import CandidateGenerator, MandarinCandidateGenerator
 
@@ -483,6 +590,10 @@ class Recognizer:
         self._corrector(library)
         for language in ACOUSTIC_LANGUAGES:
             self._generator(library, language)
+        if self.closed:
+            from faster_whisper.tokenizer import Tokenizer
+
+            self._closed_words(library, Tokenizer(self.model.hf_tokenizer, True, task="transcribe", language="en"))
         english_words()
         mandarin_words()
 
@@ -581,6 +692,10 @@ class Recognizer:
                 language_probability = probs.get(other, 0.0)
         if self.rescore:
             reading = self._rescore(reading, features, encoder_output, prompt_for(reading.language), library)
+        if self.closed:
+            t_closed = time.perf_counter()
+            reading = self._closed_vocabulary(reading, features, encoder_output, prompt_for(reading.language), library)
+            timings["closed"] = time.perf_counter() - t_closed
         if self.acoustic:
             t_acoustic = time.perf_counter()
             reading = self._acoustic_rescore(reading, features, encoder_output, library)

@@ -1,0 +1,63 @@
+"""The vocabulary-only second decode (speech/closed.py), on the real Whisper base model."""
+
+from __future__ import annotations
+
+import pytest
+
+from saygrasp.speech import Recognizer, load_audio
+from saygrasp.speech.closed import ClosedVocabulary
+from saygrasp.speech.tts import speak
+from saygrasp.speech.vocabulary import vocabulary_prompts
+
+
+@pytest.fixture(scope="module")
+def recognizer() -> Recognizer:
+    rec = Recognizer()
+    _ = rec.model
+    return rec
+
+
+@pytest.fixture(scope="module")
+def closed(recognizer, library) -> ClosedVocabulary:
+    from faster_whisper.tokenizer import Tokenizer
+
+    tok = Tokenizer(recognizer.model.hf_tokenizer, True, task="transcribe", language="en")
+    return ClosedVocabulary.build(recognizer.model.hf_tokenizer, tok.eot, library)
+
+
+def test_vocabulary_words_and_suppressed_tokens(recognizer, closed):
+    enc = recognizer.model.hf_tokenizer.encode
+    assert {"pick", "banana", "left", "of", "yellow"} <= closed.words
+    suppressed = set(closed.suppressed)
+    for word in (" banana", " Pick", " plate", "."):
+        assert not suppressed & set(enc(word, add_special_tokens=False).ids), word
+    assert set(enc(" hunter", add_special_tokens=False).ids) <= suppressed
+    assert closed.only_known("Bring the banana to the plate.")
+    assert not closed.only_known("Pick up the tea putt.")  # token pieces that join into a non-word
+    assert not closed.only_known("...")
+
+
+@pytest.mark.parametrize("text", ["grab the giraffe", "hello there", "what time is it"])
+def test_no_command_is_made_up(tmp_path, recognizer, library, text):
+    # An unknown object or a greeting must stay no command: the vocabulary-only decode
+    # may not turn it into one.
+    from saygrasp.language import parse
+
+    audio = load_audio(speak(text, tmp_path / "x.wav", voice="en-us", speed=160))
+    tr = recognizer.transcribe(audio, prompt=vocabulary_prompts(library), library=library)
+    assert parse(tr.text, library, language="en").status == "rejected", tr.text
+
+
+def test_closed_decode_reads_a_misheard_command(tmp_path, recognizer, library, closed):
+    # en-gb 150 wpm "pick up the telephone": the free decode wrote "Big cup, no telephone."
+    # (no command); the vocabulary-only decode cannot write "Big cup," and finds the command.
+    from saygrasp.language import parse
+
+    audio = load_audio(speak("pick up the telephone", tmp_path / "tel.wav", voice="en-gb", speed=150))
+    features, encoder_output = recognizer._encode(audio.speech_samples())
+    prompt = vocabulary_prompts(library)["en"]
+    texts = recognizer._closed_hypotheses(features, encoder_output, prompt, library)
+    assert texts and any(closed.only_known(t) for t in texts)
+    tr = recognizer.transcribe(audio, prompt=vocabulary_prompts(library), library=library)
+    command = parse(tr.text, library, language="en")
+    assert command.status == "ok" and command.target.object_names == ("phone",), (tr.raw_text, tr.text)

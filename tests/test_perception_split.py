@@ -83,3 +83,17 @@ def test_crease_split_leaves_a_single_object_whole(view):
         share = max((part & masks[k]).sum() for k in ("book", "block")) / part.sum()
         assert share > 0.95
     assert np.all((parts[0] | parts[1]) == ((masks["book"] | masks["block"]) & cloud.valid))
+
+
+def test_parts_explained_no_worse_and_clearly_better_together_replace_the_whole():
+    from saygrasp.perception.split import SplitOptions, parts_explain_better
+
+    o = SplitOptions()
+    # A green apple against a green banana (clutter_pile): the whole just above `poor`.
+    assert parts_explain_better(0.354, np.array([0.461, 0.788]), np.array([1536.0, 1837.0]), o)
+    # A mug cut at its handle: the body alone reads as a cup, the handle as nothing.
+    assert not parts_explain_better(0.38, np.array([0.73, 0.20]), np.array([2600.0, 300.0]), o)
+    # A bottle cut at its shoulder: no better.
+    assert not parts_explain_better(0.35, np.array([0.36, 0.34]), np.array([1500.0, 600.0]), o)
+    # A yellow sponge against a yellow lemon read as a cup (0.61): the parts are no better.
+    assert not parts_explain_better(0.609, np.array([0.537, 0.538]), np.array([1435.0, 696.0]), o)

@@ -141,7 +141,24 @@ class SplitOptions:
     # neck scored 0.07-0.33, each of a merged pair 0.4-0.97).
     min_every_part: float = 0.6
     min_every_part_gain: float = 0.2
+    # Kept whatever the whole scored: no part explained worse than the whole, the parts together
+    # (pixel-weighted) this much better.
+    min_mean_gain_every: float = 1.5
     crease: CreaseOptions = CreaseOptions()
+
+
+def parts_explain_better(whole: float, part_likes: NDArray[np.float64], part_px: NDArray[np.float64],
+                         o: SplitOptions) -> bool:
+    """Whether parts (best likelihoods ``part_likes``, sizes ``part_px``) replace a whole explained ``whole``."""
+    mean = float((part_likes * part_px).sum() / part_px.sum())
+    poorly = whole < o.poor and part_likes.max() >= o.min_best_gain * whole and \
+        mean >= max(o.min_mean_gain * whole, whole + o.min_mean_gain_abs)
+    each = part_likes.min() >= max(o.min_every_part, whole + o.min_every_part_gain)
+    # Every part explained at least as well as the whole, and together clearly better: a green apple
+    # against a green banana (whole 0.354, just above `poor`; parts 0.46 and 0.79). A cut-off
+    # handle or neck is explained worse than its object (0.07-0.33), so that stays put.
+    better = part_likes.min() >= whole and mean >= o.min_mean_gain_every * whole
+    return bool(poorly or each or better)
 
 
 def split_unexplained(
@@ -179,10 +196,7 @@ def split_unexplained(
             g, c = shape_tables(parts, obs, templates)
             lq = likelihood(g, c).max(axis=1)
             px = np.array([q.n_pixels for q in parts], dtype=float)
-            mean = float((lq * px).sum() / px.sum())
-            poorly = like[i] < o.poor and lq.max() >= o.min_best_gain * like[i] and mean >= max(o.min_mean_gain * like[i], like[i] + o.min_mean_gain_abs)
-            each = lq.min() >= max(o.min_every_part, like[i] + o.min_every_part_gain)
-            if poorly or each:
+            if parts_explain_better(float(like[i]), lq, px, o):
                 out_p += parts
                 out_o += obs
                 out_g += list(g)

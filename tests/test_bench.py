@@ -3,10 +3,11 @@
 from __future__ import annotations
 
 import json
+from types import SimpleNamespace
 
 import pytest
 
-from saygrasp.eval.bench import run_suite
+from saygrasp.eval.bench import arm_moved, clutter_metrics, run_suite
 from saygrasp.eval.suites import SuiteError, builtin_suites, load_suite, seed2_episodes, wsgs_table_episodes
 
 
@@ -66,8 +67,43 @@ def test_one_clutter_round_follows_the_protocol(tmp_path):
     report = run_suite("clutter_packed", rounds=1, out_dir=tmp_path)
     (record,) = report.records
     assert "error" not in record, record.get("error")
-    assert 1 <= record["attempts"] <= 5 + 5  # at most one retry per object before 2 failures end it
+    assert 1 <= record["attempts"] <= record["requests"]
+    assert record["attempts"] == sum(t["executed"] for t in record["turns"])
+    assert record["ended"] in ("table clear", "declined every remaining object", "2 failed grasps in a row")
     metrics = {name: ours for name, ours, _ in report.metrics}
     # Packed, seeded round: at least 4 of 5 objects cleared and most grasps succeed.
     assert metrics["declutter rate (%)"] >= 80.0
     assert metrics["grasp success rate (%)"] >= 70.0
+
+
+def _turn(executed: bool, success: bool = False) -> dict:
+    return {"executed": executed, "success": success, "timings": {}}
+
+
+def test_clutter_metrics_use_giga_definitions():
+    # GIGA logs only executed grasps (a planner with no grasp ends the round), and pools the
+    # declutter rate over all objects placed. Declined requests count only in the request rate.
+    records = [
+        {"objects": 5, "removed": 3, "turns": [_turn(True, True), _turn(False), _turn(True, True),
+                                                _turn(True, False), _turn(True, True)]},
+        {"objects": 3, "removed": 1, "turns": [_turn(False), _turn(False), _turn(True, True)]},
+    ]
+    metrics = dict(clutter_metrics(records))
+    assert metrics["grasp success rate (%)"] == pytest.approx(100 * 4 / 5)
+    assert metrics["request success rate (%)"] == pytest.approx(100 * 4 / 8)
+    assert metrics["declutter rate (%)"] == pytest.approx(100 * 4 / 8)
+    assert metrics["grasp attempts"] == 5 and metrics["requests"] == 8
+
+
+def test_reports_without_executed_flags_count_every_request_as_an_attempt():
+    records = [{"objects": 2, "removed": 1, "turns": [{"success": True, "timings": {}}, {"success": False, "timings": {}}]}]
+    assert dict(clutter_metrics(records))["grasp success rate (%)"] == pytest.approx(50.0)
+
+
+@pytest.mark.parametrize("status, stage, moved", [
+    ("success", "done", True), ("failed", "execution", True),
+    ("failed", "grasp", False), ("failed", "motion", False), ("failed", "perception", False),
+    ("ambiguous", "perception", False), ("planned", "execution", False), ("rejected", "speech", False),
+])
+def test_only_turns_where_the_arm_went_for_the_object_are_grasp_attempts(status, stage, moved):
+    assert arm_moved(SimpleNamespace(status=status, stage=stage)) is moved

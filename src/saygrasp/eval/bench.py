@@ -158,8 +158,20 @@ def _park(world: Any, instance: str, slot: int) -> None:
     mujoco.mj_forward(world.model, world.data)
 
 
+def arm_moved(result: Any) -> bool:
+    """Whether the turn executed a grasp: the arm went for the object (lifted it or not).
+
+    GIGA / VGN log only executed grasps; a planner that finds no grasp ends the
+    round instead of counting a failure. Our request-driven analogue: a request
+    the robot declines (not found, ambiguous, cannot grasp, no collision-free
+    path) is not a grasp attempt.
+    """
+    return result.status == "success" or (result.status == "failed" and result.stage == "execution")
+
+
 def run_clutter_round(suite_fields: dict[str, Any], robot: str, round_index: int, seed: int) -> dict[str, Any]:
-    """One GIGA round: ask for a remaining object each turn until the table is clear or 2 failures in a row."""
+    """One GIGA round: ask for a remaining object each turn until the table is clear, 2 executed grasps
+    in a row failed, or the robot declined every remaining object (GIGA's "no grasp found")."""
     from saygrasp.eval.episode import Snapshot, score_episode
     from saygrasp.robot.drivers.sim import SimDriver
     from saygrasp.sim import ground_truth as gt
@@ -193,8 +205,13 @@ def run_clutter_round(suite_fields: dict[str, Any], robot: str, round_index: int
         remaining = [f"obj{i}" for i in range(len(names)) if f"obj{i}" in world.instances]
         record["objects"] = len(remaining)
         failures_in_a_row, removed, slot = 0, 0, 0
-        while remaining and failures_in_a_row < suite.max_consecutive_failures:
-            target = remaining[int(rng.integers(len(remaining)))]
+        declined: set[str] = set()  # asked for since the scene last changed, and the robot did not try
+        while failures_in_a_row < suite.max_consecutive_failures:
+            askable = [n for n in remaining if n not in declined]
+            if not askable:
+                record["ended"] = "declined every remaining object" if remaining else "table clear"
+                break
+            target = askable[int(rng.integers(len(askable)))]
             colour, name = colour_of[target]
             text = f"pick up the {colour} {_words(name)}"
             frame = world.render_rgbd(cam)
@@ -203,7 +220,12 @@ def run_clutter_round(suite_fields: dict[str, Any], robot: str, round_index: int
             score = score_episode(world, result, snapshot, target)
             record["turns"].append({"command": text, "status": result.status, "stage": result.stage,
                                     "reason": result.reason, "success": score.grasp_success,
+                                    "executed": arm_moved(result),
                                     "right_instance": score.right_instance, "timings": dict(result.timings)})
+            if not record["turns"][-1]["executed"]:
+                declined.add(target)  # nothing moved: ask for another object
+                continue
+            declined.clear()  # the arm touched the scene: every object may be worth asking for again
             failures_in_a_row = 0 if score.grasp_success else failures_in_a_row + 1
             # Whatever was lifted clear, and whatever fell off the table, leaves the scene.
             poses = gt.object_poses(world)
@@ -217,11 +239,14 @@ def run_clutter_round(suite_fields: dict[str, Any], robot: str, round_index: int
                     removed += int(lifted)
             world.set_arm_qpos(world.robot.home_qpos)
             world.settle(0.5)
-        attempts = len(record["turns"])
-        record.update(attempts=attempts, successes=sum(t["success"] for t in record["turns"]), removed=removed)
+        else:
+            record["ended"] = f"{failures_in_a_row} failed grasps in a row"
+        record.update(attempts=_executed(record["turns"]), requests=len(record["turns"]),
+                      successes=sum(t["success"] for t in record["turns"]), removed=removed)
     except Exception as err:
         record.update(error=f"{type(err).__name__}: {err}", traceback=traceback.format_exc(limit=6))
-        record.setdefault("attempts", len(record["turns"]))
+        record.setdefault("attempts", _executed(record["turns"]))
+        record.setdefault("requests", len(record["turns"]))
         record.setdefault("successes", sum(t["success"] for t in record["turns"]))
         record.setdefault("removed", 0)
     finally:
@@ -302,16 +327,28 @@ def speech_noise_metrics(records: list[dict[str, Any]]) -> list[tuple[str, float
     return out
 
 
+def _executed(turns: Iterable[dict[str, Any]]) -> int:
+    # Turns from reports written before "executed" existed counted every request as an attempt.
+    return sum(bool(t.get("executed", True)) for t in turns)
+
+
+def _percent(part: float, whole: float) -> float:
+    return 100.0 * part / whole if whole else float("nan")
+
+
 def clutter_metrics(records: list[dict[str, Any]]) -> list[tuple[str, float]]:
-    attempts = sum(r.get("attempts", 0) for r in records)
-    successes = sum(r.get("successes", 0) for r in records)
-    declutter = [r.get("removed", 0) / r["objects"] for r in records if r.get("objects")]
+    """GIGA's definitions: success over executed grasps, objects removed over objects placed (pooled)."""
     turns = [t for r in records for t in r.get("turns", [])]
+    attempts = _executed(turns)
+    successes = sum(bool(t.get("success")) for t in turns)
+    placed = sum(r.get("objects", 0) for r in records)
     return [
-        ("grasp success rate (%)", 100.0 * successes / attempts if attempts else float("nan")),
-        ("declutter rate (%)", 100.0 * float(np.mean(declutter)) if declutter else float("nan")),
+        ("grasp success rate (%)", _percent(successes, attempts)),
+        ("declutter rate (%)", _percent(sum(r.get("removed", 0) for r in records), placed)),
+        ("request success rate (%)", _percent(successes, len(turns))),
         ("rounds", float(len(records))),
         ("grasp attempts", float(attempts)),
+        ("requests", float(len(turns))),
         ("speech end -> grasp chosen, mean (s)", mean_sd(
             sum(t["timings"].get(k, 0.0) for k in TO_GRASP_STAGES) for t in turns)[0]),
     ]

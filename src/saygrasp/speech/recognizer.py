@@ -540,9 +540,14 @@ class Recognizer:
                     or _compression_ratio(text) > MAX_COMPRESSION_RATIO):
                 continue
             candidate = self._finish_reading(_Reading("en", text, text, reading.segments, reading.confidence), library)
-            if (not _plausible_command(candidate) or slot_key(candidate.command) == base_key
+            key = slot_key(candidate.command)
+            if (not _plausible_command(candidate) or key == base_key
                     or _generic_words(text) > _generic_words(reading.raw_text)):
                 continue  # the restricted decode fills spans it cannot read with "one", "it": no reading
+            if not no_command and key[2:] == base_key[2:]:
+                # Only the verb differs ("Trump, the long spoon." corrected to "grab", decoded as
+                # "Drop"): twice measured, both wrong; the verb is the correction's call.
+                continue
             if own is None:
                 *scores, alt = exact([*heard, text])
                 own = max(scores)

@@ -1,9 +1,12 @@
 name: clutter_packed
 description: >
   The GIGA/VGN clutter-removal protocol, packed layout: 5 upright objects a round;
-  each turn "pick up the <colour> <object>" names a remaining object; a round
-  ends when the table is clear or after 2 failures in a row. Grasp success rate
-  = successful grasps / attempts; declutter rate = share of objects removed.
+  each turn "pick up the <colour> <object>" names a remaining object. As in GIGA, only
+  executed grasps are attempts: a request the robot declines without moving asks for
+  another object, and the round ends when every remaining object was declined (GIGA:
+  no grasp found), the table is clear, or 2 executed grasps in a row failed. Grasp success
+  rate = successful grasps / executed grasps; declutter rate = objects removed / objects
+  placed; request success rate = successful grasps / requests (declined ones included).
 protocol: clutter
 layout: packed
 robot: panda

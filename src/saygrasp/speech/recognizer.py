@@ -396,15 +396,9 @@ class Recognizer:
 
         model = self.model
         tokenizer = Tokenizer(model.hf_tokenizer, model.model.is_multilingual, task="transcribe", language=language)
-        previous = tokenizer.encode(" " + initial_prompt.strip()) if initial_prompt else []
-        prompt = model.get_prompt(tokenizer, previous, without_timestamps=True)
         seconds = features.shape[-1] / 100.0
-        max_length = min(model.max_length, len(prompt) + int(TOKENS_PER_SECOND * seconds) + 16)
-        result = model.model.generate(
-            encoder_output, [prompt], beam_size=N_BEST, num_hypotheses=N_BEST, return_scores=True,
-            length_penalty=1.0, max_length=max_length, suppress_blank=True,
-            suppress_tokens=get_suppressed_tokens(tokenizer, [-1]),
-        )[0]
+        result = self._beam(tokenizer, features, encoder_output, initial_prompt, N_BEST, N_BEST,
+                            get_suppressed_tokens(tokenizer, [-1]))
         out = []
         for ids, score in zip(result.sequences_ids, result.scores):
             text = tokenizer.decode(ids).strip()
@@ -491,15 +485,23 @@ class Recognizer:
         model = self.model
         tokenizer = Tokenizer(model.hf_tokenizer, model.model.is_multilingual, task="transcribe", language="en")
         closed = self._closed_words(library, tokenizer)
+        result = self._beam(tokenizer, features, encoder_output, prompt_text, CLOSED_BEAM, CLOSED_HYPOTHESES,
+                            list(closed.suppressed))
+        return [tokenizer.decode(ids).strip() for ids in result.sequences_ids]
+
+    def _beam(self, tokenizer: Any, features: np.ndarray, encoder_output: Any, prompt_text: str | None,
+              beam: int, hypotheses: int, suppress_tokens: list[int]) -> Any:
+        """One beam decode on the encoder output already computed, after the prompt, no timestamps,
+        at most as many tokens as speech this long can hold."""
+        model = self.model
         previous = tokenizer.encode(" " + prompt_text.strip()) if prompt_text else []
         prompt = model.get_prompt(tokenizer, previous, without_timestamps=True)
         seconds = features.shape[-1] / 100.0
         max_length = min(model.max_length, len(prompt) + int(TOKENS_PER_SECOND * seconds) + 16)
-        result = model.model.generate(
-            encoder_output, [prompt], beam_size=CLOSED_BEAM, num_hypotheses=CLOSED_HYPOTHESES, return_scores=True,
-            length_penalty=1.0, max_length=max_length, suppress_blank=True, suppress_tokens=list(closed.suppressed),
+        return model.model.generate(
+            encoder_output, [prompt], beam_size=beam, num_hypotheses=hypotheses, return_scores=True,
+            length_penalty=1.0, max_length=max_length, suppress_blank=True, suppress_tokens=suppress_tokens,
         )[0]
-        return [tokenizer.decode(ids).strip() for ids in result.sequences_ids]
 
     def _closed_vocabulary(self, reading: _Reading, features: np.ndarray, encoder_output: Any,
                            prompt_text: str | None, library: Any) -> _Reading:

@@ -4,17 +4,10 @@ from __future__ import annotations
 
 import pytest
 
-from saygrasp.speech import Recognizer, load_audio
+from saygrasp.speech import load_audio
 from saygrasp.speech.closed import ClosedVocabulary
 from saygrasp.speech.tts import speak
 from saygrasp.speech.vocabulary import vocabulary_prompts
-
-
-@pytest.fixture(scope="module")
-def recognizer() -> Recognizer:
-    rec = Recognizer()
-    _ = rec.model
-    return rec
 
 
 @pytest.fixture(scope="module")

@@ -9,7 +9,7 @@ import sys
 import numpy as np
 import pytest
 
-from saygrasp.speech import Recognizer, load_audio, to_simplified, vocabulary_prompt, vocabulary_prompts
+from saygrasp.speech import load_audio, to_simplified, vocabulary_prompt, vocabulary_prompts
 from saygrasp.speech.metrics import cer, wer
 from saygrasp.speech.tts import speak
 
@@ -21,13 +21,6 @@ def _library():
         return ObjectLibrary.builtin()
     except Exception:  # objects stage broken: the stand-in vocabulary is still a real prompt
         return None
-
-
-@pytest.fixture(scope="module")
-def recognizer() -> Recognizer:
-    rec = Recognizer()
-    _ = rec.model  # load once, here, so each test's timing is recognition only
-    return rec
 
 
 @pytest.fixture(scope="module")

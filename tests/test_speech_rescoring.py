@@ -6,19 +6,12 @@ import numpy as np
 import pytest
 
 from saygrasp.language import parse
-from saygrasp.speech import Recognizer, load_audio
+from saygrasp.speech import load_audio
 from saygrasp.speech.acoustic import encoder_frames, score_texts
 from saygrasp.speech.candidates import CandidateGenerator, MandarinCandidateGenerator
 from saygrasp.speech.rescoring import choose, colour_prior
 from saygrasp.speech.tts import speak
 from saygrasp.speech.vocabulary import EXAMPLES_EN
-
-
-@pytest.fixture(scope="module")
-def recognizer() -> Recognizer:
-    rec = Recognizer()
-    _ = rec.model
-    return rec
 
 
 @pytest.fixture(scope="module")

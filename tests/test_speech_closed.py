@@ -54,3 +54,18 @@ def test_closed_decode_reads_a_misheard_command(tmp_path, recognizer, library, c
     tr = recognizer.transcribe(audio, prompt=vocabulary_prompts(library), library=library)
     command = parse(tr.text, library, language="en")
     assert command.status == "ok" and command.target.object_names == ("phone",), (tr.raw_text, tr.text)
+
+
+def test_a_right_command_with_a_comma_is_not_replaced(recognizer, library):
+    # The bundled demo recording: Whisper writes "Pick up the red apple, left of the mug." (the
+    # comma costs it probability); the comma-free restricted decode "... left on the mug." must
+    # be compared with Whisper's words without the comma, and lose.
+    from importlib import resources
+
+    from saygrasp.language import parse
+
+    wav = resources.files("saygrasp.assets").joinpath("demo_command.wav")
+    tr = recognizer.transcribe(load_audio(str(wav)), prompt=vocabulary_prompts(library), library=library)
+    command = parse(tr.text, library, language="en")
+    assert command.relation is not None and command.relation.kind == "left_of", tr.text
+    assert command.relation.reference.object_names == ("mug",), tr.text

@@ -222,6 +222,10 @@ def _unknown_real_object(reading: _Reading) -> bool:
     return all(w in words for w in head.lower().split())
 
 
+def _without_commas(text: str) -> str:
+    return re.sub(r"\s*,\s*", " ", text).strip()
+
+
 def _no_command(reading: _Reading) -> bool:
     """The parser rejected the transcript (an ambiguous one is a fair question, kept),
     and not because of an unknown object said plainly."""
@@ -529,6 +533,10 @@ class Recognizer:
         # The transcript's evidence is Whisper's own words, before the vocabulary correction
         # (a corrected text, "hand me" for "Handle", scores badly and would lose to anything).
         heard = [reading.text] if reading.raw_text in ("", reading.text) else [reading.text, reading.raw_text]
+        # The restricted decode cannot write commas, and a comma costs Whisper's own words
+        # probability: "Pick up the red apple, left of the mug." scored -0.67 and lost to
+        # "... left on the mug." (-0.30). Compare like with like.
+        heard += [t for t in dict.fromkeys(_without_commas(h) for h in heard) if t not in heard]
         no_command = _no_command(reading)
         own = None
         if not no_command:

@@ -621,13 +621,13 @@ def estimate_pose(
     qf = q.astype(np.float32)
     d2 = (qf * qf).sum(1)[None, :, None] + (Mw * Mw).sum(2)[:, None, :] - 2.0 * np.matmul(qf[None], Mw.transpose(0, 2, 1))
     fit = (d2.min(axis=2) < (2 * o.inlier_m) ** 2).mean(axis=1)
-    order = list(np.argsort(-fit)[: max(o.n_refine * 2, 6)])
+    fit_rank = np.argsort(-fit)
+    order = list(fit_rank[: max(o.n_refine * 2, 6)])
     # Poses that look alike in height and footprint (an upright mug and an upside-down one) are
     # told apart only by the refined fit and the free-space test: refine the best start of each,
     # however the soft assignment ranked them (an upright red mug, its handle seen, came out
     # upside down in 3 of 10 draws when only flipped starts made the first two).
     twins = [k for k, r in enumerate(tpl.resting) if r.alike_probability > r.probability + 1e-9]
-    fit_rank = np.argsort(-fit)
     must = {int(next(h for h in fit_rank if hyp_rest[h] == k)) for k in twins}
     order += [h for h in must if h not in order]
 

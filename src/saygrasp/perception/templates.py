@@ -192,6 +192,11 @@ def top_profile(points_rest: NDArray[np.float64]) -> NDArray[np.float64]:
     return top / max(float(z.max()), 1e-9)
 
 
+def _same_outline(height_a: float, footprint_a: NDArray, height_b: float, footprint_b: NDArray) -> bool:
+    """Same height and footprint to within what the camera resolves (the grouping of resting poses)."""
+    return abs(height_a - height_b) < 0.006 and bool(np.allclose(footprint_a, footprint_b, atol=0.008))
+
+
 def _profiles_agree(a: NDArray, b: NDArray) -> bool:
     both = np.isfinite(a) & np.isfinite(b)
     return bool(both.any() and np.abs(a[both] - b[both]).max() < PROFILE_TOL)
@@ -229,7 +234,7 @@ def _resting_poses(mesh: Any, points: NDArray, normals: NDArray, max_poses: int 
         fp = np.sort(2 * half)[::-1]
         profile = top_profile(points @ T[:3, :3].T + T[:3, 3])
         for g in groups:
-            if abs(g[2] - height) < 0.006 and np.allclose(g[3], fp, atol=0.008) and _profiles_agree(g[4], profile):
+            if _same_outline(g[2], g[3], height, fp) and _profiles_agree(g[4], profile):
                 g[1] += p
                 break
         else:
@@ -238,7 +243,7 @@ def _resting_poses(mesh: Any, points: NDArray, normals: NDArray, max_poses: int 
     keep = [default] + [g for g in rest if g[1] >= min_probability][: max_poses - 1]
 
     def alike(g: list) -> float:
-        return float(sum(k[1] for k in keep if abs(k[2] - g[2]) < 0.006 and np.allclose(k[3], g[3], atol=0.008)))
+        return float(sum(k[1] for k in keep if _same_outline(k[2], k[3], g[2], g[3])))
 
     return tuple(RestingPose(g[0], float(g[1]), g[2], g[3], tilt_histograms(normals @ g[0][:3, :3].T), alike(g))
                  for g in keep)

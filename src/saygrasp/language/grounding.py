@@ -119,6 +119,13 @@ class Grounder:
             if e.category:
                 self.category_index.setdefault(e.category.lower().replace("_", " "), []).append(e.name)
         self.vocab: set[str] = {w for p in self.en_index for w in p.split()}
+        # Words an object's names use only to qualify another word: "tea" in "tea mug",
+        # "tennis" in "tennis ball" (not "cereal": it is a name of the cereal box by itself).
+        self.modifier_words: dict[str, frozenset[str]] = {}
+        for name in self.names:
+            own = [p.split() for p, owners in self.en_index.items() if name in owners]
+            heads = {w[-1] for w in own}
+            self.modifier_words[name] = frozenset(x for w in own for x in w[:-1]) - heads
         # Objects that share every English phrase except their own name (cup / cup_large)
         # are one group: a tie between them is not an ambiguity for language.
         self._group = {}
@@ -172,14 +179,33 @@ class Grounder:
                 break
         if not head_names and words and words[-1] in self.head_index:
             head_names = self.head_index[words[-1]]
-        if head_names:
-            head_best = max(scores[self.names.index(n)] for n in head_names)
-            best = int(order[0])
-            if self.names[best] not in head_names and scores[best] >= ACCEPT_SCORE and scores[best] - head_best >= OVERRIDE_MARGIN:
-                return self._from_scores(phrase, scores, order)
-            ranked = sorted(head_names, key=lambda n: -scores[self.names.index(n)])
-            return Grounding(phrase, "ok", tuple(ranked), tuple(float(scores[self.names.index(n)]) for n in ranked), "synonym")
-        return self._from_scores(phrase, scores, order)
+        if not head_names:
+            return self._unless_by_modifier(words, self._from_scores(phrase, scores, order))
+        head_best = max(scores[self.names.index(n)] for n in head_names)
+        best = int(order[0])
+        if self.names[best] not in head_names and scores[best] >= ACCEPT_SCORE and scores[best] - head_best >= OVERRIDE_MARGIN:
+            return self._from_scores(phrase, scores, order)
+        ranked = sorted(head_names, key=lambda n: -scores[self.names.index(n)])
+        return Grounding(phrase, "ok", tuple(ranked), tuple(float(scores[self.names.index(n)]) for n in ranked), "synonym")
+
+    def _unless_by_modifier(self, words: list[str], g: Grounding) -> Grounding:
+        """An unknown noun is not grounded by a word that only qualifies an object's name.
+
+        "tea pot" is 0.79 like "tea mug" and "tennis racket" 0.80 like "tennis
+        ball": the shared "tea" / "tennis" says what the thing is for, not what it
+        is. Such a match stands only if the other words ground to the same object
+        on their own ("cell telephone": "telephone" is a phone).
+        """
+        if g.status != "ok" or len(words) < 2:
+            return g
+        shared = set(words[:-1]) & self.modifier_words[g.object_names[0]]
+        if not shared:
+            return g
+        rest = self.ground_en([w for w in words if w not in shared])
+        if rest.status == "ok" and g.object_names[0] in rest.object_names:
+            return g
+        log.debug("'%s' matched %s only through %s", g.phrase, g.object_names[0], sorted(shared))
+        return Grounding(g.phrase, "unknown", (), (), "embedding", g.closest)
 
     def _exact(self, phrase: str, names: list[str], method: Method) -> Grounding:
         # The object whose own name was said comes first ("cup" before "cup_large").

@@ -39,6 +39,8 @@ _GERUNDS = {"picking": "pick", "grabbing": "grab", "taking": "take", "lifting": 
 _MOVE_VERBS = frozenset({"bring", "take", "move", "carry", "get", "fetch"})
 # Verbs after which "for me" means "give it to me".
 _FOR_ME_VERBS = frozenset({"get", "grab", "fetch", "bring"})
+# Words of the action phrases ("i want", "can i have"): known, never an unknown verb.
+_ACTION_PHRASE_WORDS = frozenset(w for phrase in L.ACTIONS_EN for w in phrase)
 # One-word prepositions that also start other constructions ("to quench my thirst").
 _WEAK_PREPS = frozenset({"to", "at", "by", "in", "on", "into", "onto", "toward", "towards"})
 # After a bare side ("to the left,") these may be a misheard "of": ask back.
@@ -138,6 +140,7 @@ class Clause:
     statement: bool = False  # a question or remark, not a command
     side_pp: PP | None = None  # "put it on the left": a destination on the speaker's side
     middle: bool = False  # "the one in the middle": of what is not said
+    unknown_verb: str = ""  # "close it on the plate": a verb that is no action of ours
 
 
 def _match(tokens: list[str], i: int, table: dict[tuple[str, ...], str]) -> tuple[str, int] | None:
@@ -243,6 +246,8 @@ class EnglishParser:
             c.negated = True
             toks = toks[2:] if toks[:2] == ["do", "not"] else toks[1:]
         i = self._parse_verb(toks, 0, c)
+        if c.action is None:
+            i = self._unknown_verb(toks, i, c)
         c.statement = c.action is None and bool(toks) and (toks[0] in L.STATEMENT_WORDS_EN or any(
             t in L.STATEMENT_WORDS_EN - {"is", "are", "do", "does"} for t in toks))
         target, i = self.parse_np(toks, i)
@@ -263,10 +268,56 @@ class EnglishParser:
 
     def _find_np(self, toks: list[str], i: int) -> tuple[NP | None, int]:
         for k in range(i, len(toks)):
+            if self._starts_relation(toks, k):
+                # "on the plate", "next to the mug": the plate is where, not what; the relation is parsed as one.
+                return None, k
             np_, j = self.parse_np(toks, k)
             if np_ is not None and np_.kind in ("noun", "location"):
                 return np_, j
         return None, len(toks)
+
+    def _starts_relation(self, toks: list[str], i: int) -> bool:
+        """A relation phrase with its reference starts at ``i`` ("on the plate", "next to me")."""
+        m = _match(toks, i, L.RELATIONS_EN)
+        if m is None:
+            return False
+        j = i + m[1]
+        return m[1] > 1 or toks[i] not in _WEAK_PREPS or self._starts_object(toks, j)
+
+    def _starts_object(self, toks: list[str], j: int) -> bool:
+        return j < len(toks) and (toks[j] in L.DETERMINERS_EN or toks[j] in L.SPEAKER_EN or toks[j] in ("you", "yourself")
+                                  or toks[j] in self.object_words or toks[j] in L.COLOURS_EN or toks[j] in L.SIZES_EN)
+
+    def _may_be_verb(self, tok: str) -> bool:
+        """Not a function word, nor a word with another role here (colour, object noun, "left", ...)."""
+        return tok.isalpha() and not (
+            tok in L.FUNCTION_WORDS_EN or tok in L.STATEMENT_WORDS_EN or tok in L.CORRECTION_EN
+            or tok in L.COLOURS_EN or tok in L.SIZES_EN or tok in L.SUPERLATIVES_EN or tok in L.ORDINALS_EN
+            or tok in L.QUANTITY_EN or tok in L.WILDCARD_HEADS_EN or tok in L.SPEAKER_EN or tok in L.LOCATIONS_EN
+            or tok in L.DETERMINERS_EN or tok in L.PRONOUNS_EN or tok in _ACTION_PHRASE_WORDS
+            or tok in self.g.head_index or tok in self.g.en_index or tok in ("last", "far", "number"))
+
+    def _unknown_verb(self, toks: list[str], i: int, c: Clause) -> int:
+        """"close it on the plate", "wash the mug": a verb we have no action for, then its object.
+
+        Only a verb, a preposition, a conjunction or an adverb stands before a
+        determiner or an object pronoun, and the function words are known, so a
+        content word there is a verb. Skipped as an unknown noun, it would let a
+        later noun phrase ("the plate") become a confident pick. Returns the
+        index of the object (``i`` when there is no such verb).
+        """
+        if i >= len(toks) or not self._may_be_verb(toks[i]):
+            return i
+        j = i + 1
+        while j < len(toks) and toks[j] in L.PARTICLES_EN:
+            j += 1
+        if j < len(toks) and toks[j] in ("me", "us") and j + 1 < len(toks) and (
+                toks[j + 1] in L.DETERMINERS_EN or toks[j + 1] in L.PRONOUNS_EN):
+            j += 1  # "throw me the ball"
+        if j < len(toks) and toks[j] not in ("one", "of") and (toks[j] in L.DETERMINERS_EN or toks[j] in L.PRONOUNS_EN):
+            c.unknown_verb = " ".join(t for t in toks[i:j] if t not in ("me", "us"))
+            return j
+        return i
 
     def _parse_verb(self, toks: list[str], i: int, c: Clause) -> int:
         m = _match(toks, i, L.ACTIONS_EN)
@@ -455,7 +506,9 @@ class EnglishParser:
             chosen, keywords = self._choose(clauses, parsed)
         command = self._to_command(chosen, text, keywords)
         dangling = self._dangling_side(clauses)
-        if dangling is not None and command.status == "ok":
+        # A bare relation ("to the left, on the mug") has no object of its own: the same question.
+        fragment = chosen.target is None and chosen.action is None and not chosen.unknown_verb and not chosen.statement
+        if dangling is not None and (command.status == "ok" or fragment):
             side, piece, ref = dangling
             return replace(command, status="ambiguous",
                            message=f"do you mean {side} of {ref}, or {piece}?")
@@ -489,11 +542,17 @@ class EnglishParser:
         """
         out: list[list[str]] = []
         for c in clauses:
-            if out and (self._starts_with_relation(c) or self._is_bare_verb(out[-1]) or self._continues_np(c)):
+            if out and (self._starts_with_relation(c) or self._is_bare_verb(out[-1]) or self._continues_np(c)
+                        or self._for_speaker(c)):
                 out[-1] = out[-1] + c
             else:
                 out.append(c)
         return out
+
+    @staticmethod
+    def _for_speaker(tokens: list[str]) -> bool:
+        """", for me" / ", to me": who the object is for belongs to the verb before the comma."""
+        return len(tokens) == 2 and tokens[0] in ("for", "to") and tokens[1] in L.SPEAKER_EN - {"here"}
 
     @staticmethod
     def _continues_np(tokens: list[str]) -> bool:
@@ -615,6 +674,9 @@ class EnglishParser:
         p = Pieces(action=c.action or "pick", keywords=keywords)
         if c.negated:
             p.issues.append(Issue("rejected", "I only act on positive commands; say what to pick up instead"))
+        if c.unknown_verb:
+            p.issues.append(Issue("rejected", f"'{c.unknown_verb}' is not something I can do; I can pick up, place or hand over "
+                                              "an object, e.g. 'pick up the red apple'"))
         target = c.target
         if target is not None and target.kind == "location":
             target = None
@@ -624,10 +686,10 @@ class EnglishParser:
         if target is not None and target.kind == "pronoun":
             p.issues.append(Issue("ambiguous", f"which object do you mean by '{target.text}'?"))
             target = None
-        if target is None and not p.issues:
-            p.issues.append(Issue("rejected", "I could not find an object in the command; say e.g. 'pick up the red apple'"))
         if c.statement and not p.issues:
             p.issues.append(Issue("rejected", "that sounds like a question or a remark, not a command; say e.g. 'pick up the red apple'"))
+        if target is None and not p.issues:
+            p.issues.append(Issue("rejected", "I could not find an object in the command; say e.g. 'pick up the red apple'"))
         if c.middle:
             p.issues.append(Issue("ambiguous", "in the middle of what: between which two objects?"))
         if c.quantity and target is not None:

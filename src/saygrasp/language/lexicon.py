@@ -189,6 +189,19 @@ today weather nice good great bad hot cold warm big small is
 looking searching wondering trying going am hoping wish
 """.split())
 
+# Stop words that carry meaning (verbs, adjectives): everything else in
+# STOPWORDS_EN is a function word (article, pronoun, preposition, conjunction,
+# auxiliary, adverb), the only words that may stand before "the" / "it" in a
+# clause without a verb. A content word there is a verb ("close it").
+_CONTENT_STOPWORDS_EN = frozenset("""
+love like hate want need see look think know say said eat ate feel find found tell told make made keep let
+today weather nice good great bad hot cold warm big small looking searching wondering trying going hoping wish
+""".split())
+FUNCTION_WORDS_EN = STOPWORDS_EN - _CONTENT_STOPWORDS_EN
+
+# Verb particles: "pick up", "turn over", "push away".
+PARTICLES_EN = frozenset({"up", "down", "out", "over", "away", "off", "around"})
+
 # Words that end a noun phrase because a modifier or clause follows.
 NP_BOUNDARY_EN = frozenset({
     "that", "which", "who", "from", "or", "and", "to", "on", "in", "into", "onto", "at", "by", "near",

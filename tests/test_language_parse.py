@@ -158,6 +158,58 @@ def test_comma_before_a_second_object_still_asks_which(parser):
     assert c.status == "ok" and c.action == "place" and c.destination.reference.object_name == "plate"
 
 
+def test_unknown_compound_is_not_grounded_by_a_shared_modifier(parser):
+    g = parser.grounder
+    # The embedding alone would accept these ("tea pot" ~ "tea mug", "tennis racket" ~ "tennis ball").
+    for words, name in ((["tea", "pot"], "mug"), (["tennis", "racket"], "ball")):
+        assert g.embedding_scores(" ".join(words))[g.names.index(name)] >= ACCEPT_SCORE
+        got = g.ground_en(words)
+        assert got.status == "unknown" and got.object_names == () and name in got.closest, (words, got)
+    # A shared word that is a name by itself, or a head that grounds alone, still grounds.
+    assert g.ground_en(["cereal", "packet"]).object_names[0] == "cereal_box"
+    assert g.ground_en(["cell", "telephone"]).object_names[0] == "phone"
+    for noun in ("tea pot", "coffee pot", "frying pan", "tennis racket"):
+        c = parser.parse(f"pick up the {noun}")
+        assert c.status == "rejected" and c.message.startswith(f"I don't know '{noun}'; closest: "), c
+
+
+@pytest.mark.parametrize("text,verb,ours", [
+    ("Close it on the plate.", "close", "Put it on the plate."), ("close the mug", "close", "grab the mug"),
+    ("please drink the soda bottle", "drink", "please take the soda bottle"), ("wash it", "wash", "lift it"),
+    ("turn over the mug on the plate", "turn over", "pick up the mug on the plate"),
+    ("throw me the ball", "throw", "toss me the ball")])
+def test_a_verb_that_is_no_action_is_rejected_not_picked(parser, text, verb, ours):
+    c = parser.parse(text)
+    assert c.status == "rejected" and c.message.startswith(f"'{verb}' is not something I can do"), c
+    assert "plate" not in c.target.object_names, c
+    # The same words with one of our verbs are a command (or a question about "it").
+    assert parser.parse(ours).status in ("ok", "ambiguous")
+
+
+def test_a_bare_relation_is_no_target(parser):
+    for text in ("on the plate", "next to the mug", "to the left of the bowl"):
+        c = parser.parse(text)
+        assert c.status == "rejected" and c.target.object_names == () and "object" in c.message, c
+        assert c.relation is not None
+
+
+def test_comma_before_for_me_is_the_same_command(parser):
+    def key(c):
+        d = c.destination
+        return (c.status, c.action, c.target.object_names, c.target.colours,
+                (c.relation.kind, c.relation.reference.object_name) if c.relation else None,
+                (d.kind, d.reference.object_name if d.reference else None) if d else None, c.selector)
+
+    gives = 0
+    for verb in ("get", "grab", "fetch", "bring", "pick up", "hand me", "could you get"):
+        for obj in ("the red mug", "the apple left of the mug", "the biggest ball"):
+            for plain, comma in (("for me", ", for me."), ("for me please", ", for me, please"), ("to me", ", to me")):
+                a, b = parser.parse(f"{verb} {obj} {plain}"), parser.parse(f"{verb} {obj}{comma}")
+                assert key(a) == key(b), (verb, obj, comma, key(a), key(b))
+                gives += a.action == "give"
+    assert gives >= 50  # mostly gives: the check compares real commands
+
+
 def test_rambling_uses_textrank_keywords(parser):
     c = parser.parse("今天的天气很好但是有一点热所以我想要一个红色的苹果解渴")
     assert c.status == "ok" and c.target.object_name == "apple" and c.target.colours == ("red",)

@@ -464,3 +464,32 @@ commands:
   - {text: "lift the apple and place it between the bowl and the plate", action: place, target: apple, destination: between bowl plate}
   - {text: "put the ball in front of you", action: place, target: "ball|ball_large", destination: behind me}
   - {text: "grab a doughnut", status: rejected}
+  # --- misreads from benchmark logs, kept fixed -------------------------------------------
+  # An unknown compound is not grounded by a word that only qualifies a library name ("tea" of "tea mug").
+  - {text: "Pick up the tea pot.", status: rejected, message: "'tea pot' closest", note: "was the mug: 'tea pot' 0.79 like 'tea mug'"}
+  - {text: "pick up the coffee pot", status: rejected, message: "'coffee pot' closest"}
+  - {text: "grab the frying pan", status: rejected, message: "'frying pan' closest"}
+  - {text: "pick up the tennis racket", status: rejected, message: "'tennis racket' closest", note: "was the ball, like 'tennis ball'"}
+  - {text: "put the apple in the tea pot", status: rejected, message: "'tea pot' destination"}
+  - {text: "pick up the tea cup", target: mug, note: "the head 'cup' is overridden by the embedding (0.89 'tea mug' vs 0.73 'cup'), as in 'dry erase pen'; the mug is the library's cup with a handle"}
+  - {text: "grab the teacup", target: mug}
+  - {text: "pick up the mobile telephone", target: phone, note: "the shared 'mobile' is a name of the phone by itself"}
+  # A verb that is none of our actions, before its object: rejected, not a pick of a noun after it.
+  - {text: "Close it on the plate.", status: rejected, message: "'close' not", note: "was a pick of the plate"}
+  - {text: "close the mug", status: rejected, message: "'close' not"}
+  - {text: "open the can", status: rejected, message: "'open' not"}
+  - {text: "wash it", status: rejected, message: "'wash' not"}
+  - {text: "turn over the red mug", status: rejected, message: "'turn over' not"}
+  - {text: "dry the mug", status: rejected, message: "'dry' not", note: "a word of a library name (dry erase marker) used as a verb"}
+  - {text: "throw me the ball", status: rejected, message: "'throw' not"}
+  - {text: "on the plate", status: rejected, message: "object", note: "the plate is where, not what"}
+  - {text: "next to the mug", status: rejected, message: "object"}
+  # ", for me" / ", to me" after a comma is the same command as without it.
+  - {text: "Bring the red mug, for me.", action: give, target: mug, colours: [red], destination: near me}
+  - {text: "Get the apple, for me.", action: give, target: apple, destination: near me, note: "was a pick"}
+  - {text: "Grab the banana, for me, please.", action: give, target: banana, destination: near me}
+  - {text: "Could you fetch the cup, for me?", action: give, target: "cup|cup_large", destination: near me}
+  - {text: "Grab the red apple, left of the mug, for me.", action: give, target: apple, colours: [red], relation: left_of mug, destination: near me}
+  - {text: "Hand me the banana, please", action: give, target: banana, destination: near me}
+  - {text: "grab the apple, to me", action: give, target: apple, destination: near me}
+  - {text: "pick up the apple, for me", target: apple, note: "as without the comma: 'pick up' is no fetching verb"}

@@ -285,6 +285,7 @@ class EnglishParser:
         return m[1] > 1 or toks[i] not in _WEAK_PREPS or self._starts_object(toks, j)
 
     def _starts_object(self, toks: list[str], j: int) -> bool:
+        """A noun phrase can start at ``j``: a weak preposition ("to", "in") before anything else is no relation."""
         return j < len(toks) and (toks[j] in L.DETERMINERS_EN or toks[j] in L.SPEAKER_EN or toks[j] in ("you", "yourself")
                                   or toks[j] in self.object_words or toks[j] in L.COLOURS_EN or toks[j] in L.SIZES_EN)
 
@@ -471,9 +472,7 @@ class EnglishParser:
             return i + 1
         kind, k = m
         j = i + k
-        if k == 1 and toks[i] in _WEAK_PREPS and j < len(toks) and not (
-                toks[j] in L.DETERMINERS_EN or toks[j] in L.SPEAKER_EN or toks[j] in ("you", "yourself") or toks[j] in self.object_words
-                or toks[j] in L.COLOURS_EN or toks[j] in L.SIZES_EN):
+        if k == 1 and toks[i] in _WEAK_PREPS and j < len(toks) and not self._starts_object(toks, j):
             return j
         ref, j2 = self.parse_np(toks, j)
         if ref is None:

@@ -181,7 +181,7 @@ def test_unknown_compound_is_not_grounded_by_a_shared_modifier(parser):
 def test_a_verb_that_is_no_action_is_rejected_not_picked(parser, text, verb, ours):
     c = parser.parse(text)
     assert c.status == "rejected" and c.message.startswith(f"'{verb}' is not something I can do"), c
-    assert "plate" not in c.target.object_names, c
+    assert c.target.object_names == () and c.relation is None and c.destination is None, c
     # The same words with one of our verbs are a command (or a question about "it").
     assert parser.parse(ours).status in ("ok", "ambiguous")
 

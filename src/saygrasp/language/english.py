@@ -674,8 +674,11 @@ class EnglishParser:
         if c.negated:
             p.issues.append(Issue("rejected", "I only act on positive commands; say what to pick up instead"))
         if c.unknown_verb:
+            # No action understood, so nothing to act on: the words after the verb are not reported as a
+            # target ("Bramp the model" is not about an unknown 'model'; "close the mug" not about the mug).
             p.issues.append(Issue("rejected", f"'{c.unknown_verb}' is not something I can do; I can pick up, place or hand over "
                                               "an object, e.g. 'pick up the red apple'"))
+            return finish(p, "en", text)
         target = c.target
         if target is not None and target.kind == "location":
             target = None

@@ -162,3 +162,22 @@ def test_merge_fragments_of_an_occluded_pen():
     assert merge_fragments(a, _fragment(slice(22, 32), [60.0, 40.0, 0.0], 0.8), pen) is None  # another colour
     assert merge_fragments(a, _fragment(slice(22, 32), [30.0, 0.0, 0.0], 1.0), pen) is None  # nothing hides the gap
     assert merge_fragments(a, b, np.array([0.06, 0.014, 0.014])) is None  # too long for the model
+
+
+def test_merge_fragments_of_one_surface_lit_differently():
+    """A tilted red bowl in a pile came out as its lit inside (Lab 52.8, 75.1, 56.0) and its shaded
+    outside (40.1, 60.9, 44.9): 19 apart in weighted Lab, so they were two "red bowls" and the robot
+    asked which one. A brightness ratio explains the difference; another hue does not."""
+    from saygrasp.perception import colour
+    from saygrasp.perception.proposals import merge_fragments
+
+    bowl = np.array([0.15, 0.15, 0.061])
+    lit, shaded = [52.8, 75.1, 56.0], [40.1, 60.9, 44.9]
+    assert colour.shading_distance(lit, shaded) < 2.0 and colour.shading_distance(shaded, lit) < 2.0
+    a = _fragment(slice(0, 10), lit, 1.0)
+    assert merge_fragments(a, _fragment(slice(10, 20), shaded, 0.6), bowl) is not None
+    orange = colour.srgb_to_lab(np.array([0.9, 0.45, 0.1]))
+    assert colour.shading_distance(lit, orange) > 10.0
+    assert merge_fragments(a, _fragment(slice(10, 20), orange, 0.6), bowl) is None
+    black, white = colour.srgb_to_lab(np.array([0.1, 0.1, 0.1])), colour.srgb_to_lab(np.array([0.9, 0.9, 0.9]))
+    assert colour.shading_distance(white, black) > 10.0  # no lighting turns white into black

@@ -19,6 +19,12 @@ from saygrasp.sim.colours import ALIASES, COLOURS
 SCALES = np.array([0.45, 0.55, 0.65, 0.75, 0.85, 1.0, 1.15, 1.3])
 L_WEIGHT = 0.5
 SIGMA_LAB = 14.0
+# Brightness ratios between two lit sides of one surface (a bowl's inside against its outside):
+# symmetric about 1, so either region may be the brighter one.
+SHADING_RATIOS = np.geomspace(0.4, 2.5, 21)
+_RGB_TO_XYZ = np.array([[0.4124564, 0.3575761, 0.1804375], [0.2126729, 0.7151522, 0.0721750],
+                        [0.0193339, 0.1191920, 0.9503041]])
+_WHITE = np.array([0.95047, 1.0, 1.08883])
 
 
 def canonical(name: str) -> str | None:
@@ -33,6 +39,31 @@ def _srgb_to_linear(c: NDArray) -> NDArray:
 def _linear_to_srgb(c: NDArray) -> NDArray:
     c = np.clip(c, 0.0, 1.0)
     return np.where(c <= 0.0031308, 12.92 * c, 1.055 * c ** (1 / 2.4) - 0.055)
+
+
+def lab_to_linear_rgb(lab: NDArray) -> NDArray[np.float64]:
+    """Linear RGB (D65) of CIELAB values (last axis 3): the inverse of ``srgb_to_lab`` before gamma."""
+    L, a, b = np.moveaxis(np.asarray(lab, dtype=float), -1, 0)
+    fy = (L + 16.0) / 116.0
+    f = np.stack([fy + a / 500.0, fy, fy - b / 200.0], axis=-1)
+    d = 6.0 / 29.0
+    xyz = np.where(f > d, f**3, 3.0 * d * d * (f - 4.0 / 29.0)) * _WHITE
+    return xyz @ np.linalg.inv(_RGB_TO_XYZ).T
+
+
+def shading_distance(lab_a: NDArray, lab_b: NDArray) -> float:
+    """Weighted Lab distance between two region colours after the best brightness ratio.
+
+    Two pieces of one surface lit differently (a bowl's bright inside, its shaded
+    outside) differ by a brightness scale in linear RGB, which moves lightness *and*
+    chroma: (52.8, 75.1, 56.0) against (40.1, 60.9, 44.9) is 19 apart in plain
+    weighted Lab and 0.5 here. Different hues stay apart (red against orange ~30).
+    """
+    lin = lab_to_linear_rgb(lab_a)
+    scaled = srgb_to_lab(_linear_to_srgb(SHADING_RATIOS[:, None] * lin[None, :]))
+    d = scaled - np.asarray(lab_b, dtype=float)
+    d[:, 0] *= L_WEIGHT
+    return float(np.sqrt((d * d).sum(axis=1)).min())
 
 
 def prototype_lab(rgb: NDArray) -> NDArray[np.float64]:

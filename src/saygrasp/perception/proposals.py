@@ -328,15 +328,15 @@ def proposal_from_mask(
 def merge_fragments(a: Proposal, b: Proposal, model_extents: NDArray[np.float64], max_gap_m: float = 0.02, max_colour: float = 10.0) -> Proposal | None:
     """One proposal from two pieces of the same object (an occluder cut it in two), or None.
 
-    The pieces must have the same colour overall and together still fit inside the
+    The pieces must have the same colour overall (up to a brightness ratio:
+    ``colour.shading_distance``) and together still fit inside the
     model's extents; pieces further apart than ``max_gap_m`` must both be partly
     hidden (r_vis < 0.95), as when the occluder covers the middle.
     """
     from scipy.spatial import cKDTree
 
-    da = a.lab.mean(axis=0) - b.lab.mean(axis=0)
-    da[0] *= colour.L_WEIGHT
-    if np.linalg.norm(da) > max_colour:
+    # Shading-tolerant: an occluder or a rim often divides one surface into a lit and a shaded piece.
+    if colour.shading_distance(a.lab.mean(axis=0), b.lab.mean(axis=0)) > max_colour:
         return None
     sa = a.points_world[:: max(1, len(a.points_world) // 400)]
     sb = b.points_world[:: max(1, len(b.points_world) // 400)]

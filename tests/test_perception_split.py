@@ -97,3 +97,38 @@ def test_parts_explained_no_worse_and_clearly_better_together_replace_the_whole(
     assert not parts_explain_better(0.35, np.array([0.36, 0.34]), np.array([1500.0, 600.0]), o)
     # A yellow sponge against a yellow lemon read as a cup (0.61): the parts are no better.
     assert not parts_explain_better(0.609, np.array([0.537, 0.538]), np.array([1435.0, 696.0]), o)
+
+
+# From a pile round (clutter_pile seed 337139902): a yellow sponge on its side with a yellow lemon
+# against it. The pair is one region that passes for a cup (0.61), too well for the general split
+# to try it, so both were "not found" turn after turn. The second look, at proposals of the said
+# colour when the named object is missing (split.TARGET_SPLIT), cuts it.
+LEMON_SPONGE = """
+robot: {name: panda}
+objects:
+  - {name: lemon, instance: lemon, colour: yellow, position: [0.5012, -0.0125, 0.0068], quat_wxyz: [0.8881, 0.2347, 0.2769, 0.2821]}
+  - {name: sponge, instance: sponge, colour: yellow, position: [0.4800, 0.0217, 0.0517], quat_wxyz: [0.3159, 0.4152, 0.8387, -0.1562]}
+  - {name: banana, instance: banana, colour: green, position: [0.5758, -0.1218, 0.0383], quat_wxyz: [0.1412, 0.7486, -0.6268, -0.1637]}
+"""
+
+
+@pytest.fixture(scope="module")
+def lemon_sponge(library):
+    with World.from_scene(parse_scene(LEMON_SPONGE), library, settle_s=0.3) as world:
+        frame = world.render_rgbd()
+        ids, id2 = ground_truth.segmentation(world)
+    return frame, {name: ids == label for label, name in id2.items()}
+
+
+@pytest.mark.parametrize("name", ["sponge", "lemon"])
+def test_second_look_splits_a_pair_that_passes_for_another_object(lemon_sponge, library, name):
+    from dataclasses import replace
+
+    frame, masks = lemon_sponge
+    no_second_look = PerceptionOptions(target_split=replace(PerceptionOptions().target_split, try_below=0.0))
+    r = perceive(frame, _command(name, "yellow"), library, options=no_second_look, templates=templates_for(library))
+    assert r.status == "not_found"  # the precondition: the general split leaves the pair whole
+    r = perceive(frame, _command(name, "yellow"), library, templates=templates_for(library))
+    assert r.status == "ok", r.reason
+    assert r.target_object == name
+    assert mask_iou(r.target.mask, masks[name]) > 0.85

@@ -20,7 +20,7 @@ from saygrasp.perception.points import backproject
 from saygrasp.perception.pose import PoseEstimate, PoseOptions, estimate_pose
 from saygrasp.perception.proposals import GeometricSegmenter, SegmentationHints, Segmenter, build_proposals, merge_fragments
 from saygrasp.perception.result import PerceptionResult
-from saygrasp.perception.split import JoinOptions, SplitOptions, join_appendages, split_unexplained
+from saygrasp.perception.split import TARGET_SPLIT, JoinOptions, SplitOptions, join_appendages, split_unexplained
 from saygrasp.perception.table import fit_table, object_mask
 from saygrasp.perception.templates import TemplateBank
 from saygrasp.sim.colours import COLOURS
@@ -48,6 +48,7 @@ class PerceptionOptions:
     join_pieces: bool = True  # join small unexplained pieces (a cut-off handle) to their same-coloured neighbour (split.py)
     match: MatchOptions = field(default_factory=MatchOptions)
     split: SplitOptions = field(default_factory=SplitOptions)
+    target_split: SplitOptions = TARGET_SPLIT  # the second look when the named object is not found
     join: JoinOptions = field(default_factory=JoinOptions)
     pose: PoseOptions = field(default_factory=PoseOptions)
 
@@ -271,7 +272,22 @@ def perceive(
             timings=timings,
         )
 
-    return decide(proposals, allow_merge=True, tables=(observed, (geo, colp)))
+    first = decide(proposals, allow_merge=True, tables=(observed, (geo, colp)))
+    if first.status != "not_found" or not opt.split_merged or not first.verdicts or not command.target.object_names:
+        return first
+    # "I don't see the yellow sponge": it may touch something of its colour, the two making one
+    # region that passes for a third object, which the general split leaves alone. Look again at
+    # the proposals of the said colour, with the split rule for this question (split.TARGET_SPLIT);
+    # the answer stands only if the target is then found.
+    t = time.perf_counter()
+    said_colour = [not command.target.colours or v.s_appe >= opt.min_colour for v in first.verdicts]
+    again = split_unexplained(proposals, observed, geo, colp, tpls, frame, cloud, heights, rng, table.normal,
+                              opt.match.max_pixels, opt.target_split, consider=said_colour)
+    timings["target_split"] = time.perf_counter() - t
+    if again[4] == 0:
+        return first
+    second = decide(again[0], allow_merge=True, tables=(again[1], (again[2], again[3])))
+    return first if second.status == "not_found" else second
 
 
 def _look_alikes(command: Command, m: Any, verdicts: list, best: int, runner: int, best_score: float,

@@ -147,6 +147,13 @@ class SplitOptions:
     crease: CreaseOptions = CreaseOptions()
 
 
+# A second look when the named object was not found (``perceive``), at the proposals of its colour only:
+# a lemon against a sponge, both yellow, passed for a cup (0.61) and was not tried; its parts were a
+# lemon (0.54) and a sponge-shaped piece (0.54) that registration then confirmed as the sponge. So:
+# tried below 0.8, kept when every part is an object on its own (a cut-off handle: 0.07-0.33).
+TARGET_SPLIT = SplitOptions(try_below=0.8, min_every_part=0.5, min_every_part_gain=-1.0)
+
+
 def parts_explain_better(whole: float, part_likes: NDArray[np.float64], part_px: NDArray[np.float64],
                          o: SplitOptions) -> bool:
     """Whether parts (best likelihoods ``part_likes``, sizes ``part_px``) replace a whole explained ``whole``."""
@@ -174,12 +181,14 @@ def split_unexplained(
     table_normal: NDArray[np.float64],
     max_pixels: int,
     options: SplitOptions | None = None,
+    consider: list[bool] | None = None,
 ) -> tuple[list[Proposal], list[Observed], NDArray[np.float64], NDArray[np.float64], int]:
     """Replace proposals that are two touching objects by their parts; returns the new lists and how many were split.
 
     ``observed``, ``geo`` and ``colp`` are the matching stage's shape tables for
     ``proposals``; the returned ones cover the returned proposals, so matching
-    need not describe anything twice.
+    need not describe anything twice. ``consider``: which proposals may be
+    tried at all (default: every one).
     """
     o = options or SplitOptions()
     cam = frame.T_world_cam[:3, 3]
@@ -188,7 +197,7 @@ def split_unexplained(
     n_split = 0
     for i, p in enumerate(proposals):
         parts: list[Proposal] = []
-        if like[i] < o.try_below and p.n_pixels >= o.min_pixels:
+        if like[i] < o.try_below and p.n_pixels >= o.min_pixels and (consider is None or consider[i]):
             masks = crease_split(p.mask, cloud.points_world, cam, o.crease)
             parts = [q for q in (proposal_from_mask(frame, cloud, mk, heights, None, p.confidence) for mk in masks) if q is not None]
         if len(parts) >= 2:

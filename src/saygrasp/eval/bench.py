@@ -218,10 +218,13 @@ def run_clutter_round(suite_fields: dict[str, Any], robot: str, round_index: int
             snapshot = Snapshot.take(world, cam)
             result = pipeline.run(frame, SimDriver(world), text=text)
             score = score_episode(world, result, snapshot, target)
+            pose = result.perception.pose if result.perception is not None else None
             record["turns"].append({"command": text, "status": result.status, "stage": result.stage,
                                     "reason": result.reason, "success": score.grasp_success,
                                     "executed": arm_moved(result),
-                                    "right_instance": score.right_instance, "timings": dict(result.timings)})
+                                    "right_instance": score.right_instance,
+                                    "pose_fitness": None if pose is None else round(float(pose.fitness), 4),
+                                    "timings": dict(result.timings)})
             if not record["turns"][-1]["executed"]:
                 declined.add(target)  # nothing moved: ask for another object
                 continue

@@ -1,5 +1,6 @@
-"""Shared fixtures, loaded once per test session: the built-in object library (read-only) and the
-default Whisper recogniser (tests that need other settings build their own)."""
+"""Shared fixtures, loaded once per test session: the built-in object library (read-only), the
+default Whisper recogniser (tests that need other settings build their own), and a renderer of
+scene files into a camera frame with each instance's true mask."""
 
 from __future__ import annotations
 
@@ -19,3 +20,19 @@ def recognizer() -> Recognizer:
     rec = Recognizer()
     _ = rec.model  # load once, here, so each test's timing is recognition only
     return rec
+
+
+@pytest.fixture(scope="session")
+def scene_view(library):
+    """``scene_view(yaml_text)`` -> (RGB-D frame of the default camera, {instance: true mask})."""
+    from saygrasp.sim import ground_truth
+    from saygrasp.sim.scene import parse_scene
+    from saygrasp.sim.world import World
+
+    def render(scene_yaml: str, settle_s: float = 0.3):
+        with World.from_scene(parse_scene(scene_yaml), library, settle_s=settle_s) as world:
+            frame = world.render_rgbd()
+            ids, id2 = ground_truth.segmentation(world)
+        return frame, {name: ids == label for label, name in id2.items()}
+
+    return render

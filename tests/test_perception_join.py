@@ -14,9 +14,6 @@ import pytest
 from saygrasp.eval.perception_metrics import mask_iou
 from saygrasp.language.command import Command, NounPhrase
 from saygrasp.perception import PerceptionOptions, perceive, templates_for
-from saygrasp.sim import ground_truth
-from saygrasp.sim.scene import parse_scene
-from saygrasp.sim.world import World
 
 # The pose of a white mug in clutter_pile round 14 (Panda), where it was not found.
 SCENE = """
@@ -28,11 +25,8 @@ objects:
 
 
 @pytest.fixture(scope="module")
-def view(library):
-    with World.from_scene(parse_scene(SCENE), library, settle_s=0.3) as world:
-        frame = world.render_rgbd()
-        ids, id2 = ground_truth.segmentation(world)
-    return frame, {name: ids == label for label, name in id2.items()}
+def view(scene_view):
+    return scene_view(SCENE)
 
 
 def _command(name: str) -> Command:

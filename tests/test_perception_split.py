@@ -16,9 +16,6 @@ from saygrasp.language.command import Command, NounPhrase
 from saygrasp.perception import PerceptionOptions, perceive, templates_for
 from saygrasp.perception.points import backproject
 from saygrasp.perception.split import crease_split
-from saygrasp.sim import ground_truth
-from saygrasp.sim.scene import parse_scene
-from saygrasp.sim.world import World
 
 # Book 150 x 220 mm centred at y = 0 (its +y side at y = 0.110); the 70 mm block's -y face at 0.1115.
 SCENE = """
@@ -31,12 +28,8 @@ objects:
 
 
 @pytest.fixture(scope="module")
-def view(library):
-    with World.from_scene(parse_scene(SCENE), library, settle_s=0.3) as world:
-        frame = world.render_rgbd()
-        ids, id2 = ground_truth.segmentation(world)
-    masks = {name: ids == label for label, name in id2.items()}
-    return frame, masks
+def view(scene_view):
+    return scene_view(SCENE)
 
 
 def _command(name: str, colour: str) -> Command:
@@ -113,11 +106,8 @@ objects:
 
 
 @pytest.fixture(scope="module")
-def lemon_sponge(library):
-    with World.from_scene(parse_scene(LEMON_SPONGE), library, settle_s=0.3) as world:
-        frame = world.render_rgbd()
-        ids, id2 = ground_truth.segmentation(world)
-    return frame, {name: ids == label for label, name in id2.items()}
+def lemon_sponge(scene_view):
+    return scene_view(LEMON_SPONGE)
 
 
 @pytest.mark.parametrize("name", ["sponge", "lemon"])

@@ -8,7 +8,6 @@ found" in the clutter_pile benchmark). A white cup standing nearby must stay a c
 
 from __future__ import annotations
 
-import numpy as np
 import pytest
 
 from saygrasp.eval.perception_metrics import mask_iou

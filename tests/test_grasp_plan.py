@@ -1,6 +1,8 @@
 """plan_grasps over the built-in library in several resting poses, checked by an independent
 verifier (dense mesh samples and the GripperGeometry boxes directly), plus scene collisions."""
 
+import re
+
 import numpy as np
 import pytest
 import trimesh
@@ -201,7 +203,7 @@ def test_boxed_in_object_gets_a_cannot_grasp_reason():
     d /= np.linalg.norm(d, axis=1, keepdims=True)
     shell = pose.box.center + d * (np.linalg.norm(pose.box.half_extents) + 0.01)
     shell = shell[shell[:, 2] > 0.0]
-    with pytest.raises(GraspError, match=r"cannot grasp: none of \d+ grasps of can works .*would hit something next to it"):
+    with pytest.raises(GraspError, match=r"cannot grasp: none of \d+ grasps of can works: the \d+ that fit it would hit something next to it"):
         plan_grasps(pose, mesh, shell, 0.0, PANDA_HAND)
 
 
@@ -282,3 +284,49 @@ def test_grasps_from_beyond_the_object_rank_after_reachable_ones():
     at = [0.6, 0.0, 0.05]
     T = np.stack([tcp([0, 0, -1], at), tcp([-1, 0, 0], at), tcp([1, 0, 0], at)])
     assert _looks_reachable(T, GraspOptions()).tolist() == [True, False, True]
+
+
+def test_hemmed_in_flat_phone_is_refused_for_its_neighbours(library):
+    """A phone flat on the table with a neighbour along each long side, 12 mm off its edges (as in
+    clutter_pile): the grasps across its 71 mm width fit it, only the neighbours stop them, and
+    the refusal says so, although most of its candidates would hit the table (a flat object)."""
+    mesh = library.mesh("phone")
+    pose = object_pose("phone", mesh, np.eye(4))
+    c, h = pose.box.center, pose.box.half_extents  # 71 x 147 x 8 mm, the width along x
+    rng = np.random.default_rng(3)
+    n = 3000
+    walls = [np.column_stack([c[0] + side * (h[0] + 0.012 + rng.uniform(0, 0.01, n)),
+                              c[1] + rng.uniform(-h[1], h[1], n), rng.uniform(0.004, 0.04, n)]) for side in (-1, 1)]
+    own = observed_points(mesh, np.eye(4), rng)
+    free = plan_grasps(pose, mesh, own, 0.0, PANDA_HAND)
+    assert all(abs(g.T_world_tcp[0, 1]) > 0.9 for g in free.candidates)  # alone: across its width
+    with pytest.raises(GraspError) as err:
+        plan_grasps(pose, mesh, np.vstack([own, *walls]), 0.0, PANDA_HAND)
+    assert re.search(r"grasps of phone works: the \d+ that fit it would hit something next to it", err.value.problem)
+    assert err.value.fix.startswith("clear the objects around it")
+
+
+def test_the_neighbour_check_runs_last(library):
+    """A candidate that would both go below the table and meet a neighbour is refused for the table:
+    "hits_scene" is left for grasps that fit the object and clear the table."""
+    from saygrasp.grasp.candidates import lift_clear_of_table
+    from saygrasp.grasp.collision import check_candidates
+
+    mesh = library.mesh("phone")
+    pose = object_pose("phone", mesh, np.eye(4))
+    c = pose.box.center
+    G = np.eye(4)
+    G[:3, :3] = [[0.0, 1.0, 0.0], [1.0, 0.0, 0.0], [0.0, 0.0, -1.0]]  # straight down, closing across the width
+    G[:3, 3] = c
+    above = lift_clear_of_table(G[None], PANDA_HAND, 0.0, 0.003)[0]  # fingertips 3 mm over the table
+    below = G.copy()
+    below[2, 3] = 0.0
+    samples, normals = sample_surface(np.asarray(mesh.vertices), np.asarray(mesh.faces), 2500, np.random.default_rng(0))
+    # A neighbour's point where the open finger comes down (40-52 mm from the centre), 2 cm up.
+    neighbour = np.array([[c[0] + 0.046, c[1], 0.02]])
+    kw = dict(width_margin=0.004, approach_clearance=0.012, table_clearance=0.003, obstacle_clearance=0.002,
+              pregrasp=0.10)
+    res = check_candidates(np.stack([above, below]), PANDA_HAND, samples, normals, neighbour, 0.0, **kw)
+    assert list(res.reason) == ["hits_scene", "hits_table"]
+    alone = check_candidates(above[None], PANDA_HAND, samples, normals, np.zeros((0, 3)), 0.0, **kw)
+    assert list(alone.reason) == [""]

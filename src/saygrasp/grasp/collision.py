@@ -11,10 +11,12 @@ comparison there, run only on the candidates that survived the tests before it:
   the contact normals lie inside the friction cone;
 * the *envelope* (both fingers at the chosen opening plus the palm, each swept
   back along -z by the pre-grasp distance, because the hand travels in from
-  there) must hold no object point outside the squeezed part and keep a
-  clearance from every obstacle point, the gap the fingers close through included;
+  there) must hold no object point outside the squeezed part;
 * the lowest corner of the swept envelope, and of the wrist behind the palm,
-  must stay above the table.
+  must stay above the table;
+* last, the envelope must keep a clearance from every obstacle point, the gap
+  the fingers close through included: a candidate refused as ``hits_scene``
+  would fit the object and clear the table, only a neighbour is in the way.
 """
 
 from __future__ import annotations
@@ -343,17 +345,19 @@ def check_candidates(
             hit[np.nonzero(hit)[0][~still]] = False
         reject(alive, hit, "hits_object")
 
-    # 4. ... and keep obstacle_clearance from everything else, the gap they close through included.
+    # 4. The lowest corner of the swept hand (and the wrist behind it) stays above the table.
+    above = _Envelope.of(gripper, opening, pregrasp, wrist).lowest_point(T) - table_height
+    reject(np.arange(C), above < table_clearance, "hits_table")
+
+    # 5. ... and the hand keeps obstacle_clearance from everything else, the gap the fingers close
+    #    through included. Last, so that "hits_scene" means the grasp fits the object and clears
+    #    the table, and only a neighbour is in the way (the refusal can then say so).
     alive = np.nonzero(reason == "")[0]
     if len(alive) and len(obstacle_points):
         env = _Envelope.of(gripper, opening[alive], pregrasp)
         d = env.distance(*to_tcp_frames(T[alive], obstacle_points)).min(axis=1)
         reject(alive, d <= obstacle_clearance, "hits_scene")
         clearance[alive] = np.minimum(clearance[alive], d)
-
-    # 5. The lowest corner of the swept hand (and the wrist behind it) stays above the table.
-    above = _Envelope.of(gripper, opening, pregrasp, wrist).lowest_point(T) - table_height
-    reject(np.arange(C), above < table_clearance, "hits_table")
     clearance = np.minimum(clearance, np.maximum(above, 0.0))
 
     return CheckResult(

@@ -223,17 +223,25 @@ def _failure_message(name: str, box, table_height: float, gripper: GripperGeomet
         return (f"cannot grasp: {name} lies flat, {1000 * horizontal:.0f} mm across at its narrowest on the table "
                 f"and {1000 * top:.0f} mm high, {opens} (none of {total} grasps works)")
     total = sum(counts.values())
-    parts = ", ".join(f"{n} {REASON_TEXT[r]}" for r, n in sorted(counts.items(), key=lambda kv: -kv[1]))
-    return f"cannot grasp: none of {total} grasps of {name} works ({parts}; {opens})"
+    blocked = counts.get("hits_scene", 0)
+    # The neighbour check runs last (collision.check_candidates): those grasps fit the object and
+    # clear the table, so the neighbours are what stops them, whatever the other tallies are
+    # (a flat phone hemmed in by the pile: most of its thousands of candidates hit the table).
+    lead = f": the {blocked} that fit it would hit something next to it" if blocked else ""
+    parts = ", ".join(f"{n} {REASON_TEXT[r]}" for r, n in sorted(counts.items(), key=lambda kv: -kv[1])
+                      if r != "hits_scene")
+    return f"cannot grasp: none of {total} grasps of {name} works{lead} ({'; '.join(filter(None, (parts, opens)))})"
 
 
 def _failure_fix(counts: dict, box_narrowest: float, limit: float) -> str:
     if box_narrowest > limit and counts.get("hits_scene", 0):
         return "clear the objects around it first (a rim or handle pinch would fit), or push it free"
-    if box_narrowest > limit or (counts and max(counts, key=counts.get) == "too_wide"):
+    if box_narrowest > limit:
         return "use a gripper with a wider stroke, or push the object instead"
-    if counts and max(counts, key=counts.get) == "hits_scene":
+    if counts.get("hits_scene", 0):  # some grasps fit it; only the neighbours are in the way
         return "clear the objects around it first, or move them apart"
+    if counts and max(counts, key=counts.get) == "too_wide":
+        return "use a gripper with a wider stroke, or push the object instead"
     return "check the pose estimate and the object's mesh"
 
 

@@ -69,3 +69,46 @@ def test_a_right_command_with_a_comma_is_not_replaced(recognizer, library):
     command = parse(tr.text, library, language="en")
     assert command.relation is not None and command.relation.kind == "left_of", tr.text
     assert command.relation.reference.object_names == ("mug",), tr.text
+
+
+def test_a_sure_right_command_is_not_decoded_again(tmp_path, recognizer, library, monkeypatch):
+    # en-us 160 "pick up the red apple": the free decode is sure of it (mean token log-prob about
+    # -0.06), but scored on the whole window after the example sentences it gets about -1.06, below
+    # CLOSED_SURE, so without the free decode's own gate (CLOSED_FREE_SURE) it paid for a scoring
+    # pass and a beam-5 vocabulary-only decode that changed nothing. Neither may run.
+    import math
+
+    from saygrasp.speech import acoustic
+    from saygrasp.speech import recognizer as rec
+    from saygrasp.language import parse
+
+    calls: list[str] = []
+    inside: list[bool] = []
+    real_closed, real_hypotheses, real_score = (rec.Recognizer._closed_vocabulary, rec.Recognizer._closed_hypotheses,
+                                                acoustic.score_texts)
+
+    def closed(self, *args, **kwargs):
+        inside.append(True)
+        try:
+            return real_closed(self, *args, **kwargs)
+        finally:
+            inside.pop()
+
+    def hypotheses(self, *args, **kwargs):
+        calls.append("decode")
+        return real_hypotheses(self, *args, **kwargs)
+
+    def score(*args, **kwargs):
+        if inside:
+            calls.append("score")
+        return real_score(*args, **kwargs)
+
+    monkeypatch.setattr(rec.Recognizer, "_closed_vocabulary", closed)
+    monkeypatch.setattr(rec.Recognizer, "_closed_hypotheses", hypotheses)
+    monkeypatch.setattr(acoustic, "score_texts", score)
+    audio = load_audio(speak("pick up the red apple", tmp_path / "apple.wav", voice="en-us", speed=160))
+    tr = recognizer.transcribe(audio, prompt=vocabulary_prompts(library), library=library)
+    command = parse(tr.text, library, language="en")
+    assert command.status == "ok" and command.target.object_names == ("apple",), tr.text
+    assert calls == [], calls
+    assert tr.confidence >= math.exp(rec.CLOSED_FREE_SURE), tr.confidence  # the gate's premise

@@ -94,6 +94,13 @@ CLOSED_HYPOTHESES = 3
 CLOSED_MARGIN = 0.3
 CLOSED_SURE = -0.45
 CLOSED_GAIN = 0.13
+# Skipped outright (no scoring, no decode) when the free decode itself was this sure of its words
+# (mean token log-probability, ``Transcript.confidence``), command or not. Measured with the free
+# decode memoised, en --limit 40, clean + white 10 dB, dev and held-out (160 transcripts): of 67
+# second decodes, the 13 that changed a transcript all had free -0.29 or less, the 12 above -0.2
+# (right commands such as "Pick up the red apple." at -0.06, sure no-commands such as "Pick up
+# the table." at -0.08) changed nothing; gated at -0.2, 69 of the 160 cost nothing.
+CLOSED_FREE_SURE = -0.2
 # Fewer fallback temperatures than Whisper's six: on unclear audio each one is a
 # full decode (a French sentence took 25 s with all six); two keep the
 # hallucination escape at a bounded cost.
@@ -513,9 +520,12 @@ class Recognizer:
         object replaces the transcript when Whisper, scoring both texts on the whole window after the
         prompt's example sentences, finds it about as likely per token (``CLOSED_MARGIN``) where the
         transcript is no command, or clearly likelier (``CLOSED_GAIN``) where it is one that Whisper
-        itself was unsure of (mean below ``CLOSED_SURE``); a sure command is kept without the decode."""
+        itself was unsure of (mean below ``CLOSED_SURE``); a sure command is kept without the decode, and
+        a transcript the free decode was sure of (``CLOSED_FREE_SURE``) costs nothing here at all."""
         if library is None or reading.language != "en" or not reading.text or _unknown_real_object(reading):
             return reading
+        if reading.confidence >= math.exp(CLOSED_FREE_SURE):
+            return reading  # Whisper was sure of its words: nothing to decode again (CLOSED_FREE_SURE)
         from faster_whisper.tokenizer import Tokenizer
 
         from saygrasp.speech.acoustic import score_texts
@@ -540,9 +550,14 @@ class Recognizer:
         no_command = _no_command(reading)
         own = None
         if not no_command:
-            own = max(exact(heard))
-            if own >= CLOSED_SURE:
-                return reading
+            # One text at a time: the first that Whisper is sure of ends it (a batch costs the same
+            # per text), and the rest would not change the answer.
+            scores = []
+            for h in heard:
+                scores += exact([h])
+                if scores[-1] >= CLOSED_SURE:
+                    return reading
+            own = max(scores)
         closed = self._closed_words(library, tokenizer)
         base_key = slot_key(reading.command)
         for text in self._closed_hypotheses(features, encoder_output, prompt_text, library):

@@ -132,3 +132,27 @@ def test_a_mandarin_speaker_is_asked_back_in_mandarin(library, pipelines):
     assert "more than one" in result.reason  # the English detail, with its numbers, stays in the reason
     english = _run(library, pipelines, "give me the red apple")
     assert english.status == "ambiguous" and english.question == english.reason
+
+
+def test_a_pose_that_explains_too_little_is_not_grasped(library, pipelines):
+    # The demo's can registers well; asking for more than any pose can give shows the gate: the
+    # result names the object and the shortfall, and nothing is sent to the arm.
+    from dataclasses import replace
+
+    used = []
+
+    def strict(world):
+        pipe = pipelines(world)
+        used.append((pipe, pipe.config))
+        pipe.config = replace(pipe.config, min_pose_fitness=1.01)
+        return pipe
+
+    try:
+        result = run_episode(DEMO_SCENE, out_dir=None, say="grab the blue can", library=library,
+                             pipeline_factory=strict, expected_instance="can", record_frames=False)
+    finally:
+        for pipe, config in used:  # the module's shared pipeline keeps its own settings
+            pipe.config = config
+    assert result.status == "failed" and result.stage == "perception", result.reason
+    assert "can" in result.reason and "cannot make out how it lies" in result.reason
+    assert result.grasps is None and result.plan is None and result.outcome is None

@@ -43,6 +43,11 @@ class PipelineConfig:
     # (robot/collision.py). Safer around an object whose back is hidden, but on these benchmarks it
     # refused more grasps than it saved (docs/benchmarks.md, session 3), so off by default: columns.
     shadow_obstacles: bool = False
+    # A registered pose that explains less of the seen points than this is no basis for a grasp: the
+    # arm would close on air. In 200 pile rounds (both robots) every lifted object's pose explained
+    # >= 53 % of its points; the grasps made on poses under 45 % (cereal boxes and a spoon on top of
+    # others, 0-38 %) all closed on nothing.
+    min_pose_fitness: float = 0.45
 
 
 @dataclass
@@ -234,6 +239,13 @@ class Pipeline:
                                   path=question_audio_path)
         if perception.status != "ok" or perception.pose is None:
             return stop("failed", "perception", perception.reason or "the object was not found")
+        if perception.pose.fitness < self.config.min_pose_fitness:
+            name = perception.pose.object_name.replace("_", " ")
+            return stop("failed", "perception",
+                        f"I see the {name} but cannot make out how it lies: its model explains only "
+                        f"{100 * perception.pose.fitness:.0f} % of the points I see there (a grasp needs "
+                        f"{100 * self.config.min_pose_fitness:.0f} %); move what lies on or against it, or "
+                        "give the camera another view")
 
         # Grasp candidates, best first.
         from saygrasp.grasp import plan_grasps

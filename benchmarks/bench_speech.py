@@ -218,6 +218,7 @@ def run(args: argparse.Namespace) -> dict:
                 audio = load_audio(x, SAMPLE_RATE)
                 tr = recognizer.transcribe(audio, prompt=prompts, language=item.language if args.known_language else None)
                 row.update(hyp=tr.text, raw_hyp=tr.raw_text, corrections=tr.corrections, detected=tr.language, status=tr.status,
+                           confidence=tr.confidence,
                            latency=tr.timings["total"] - tr.timings["load"],
                            speech_seconds=tr.timings.get("speech_seconds", audio.speech_duration),
                            timings=tr.timings)

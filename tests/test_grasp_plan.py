@@ -101,6 +101,8 @@ def test_every_library_object_and_pose_gets_a_verified_grasp_panda(library):
                 bad.append(f"{key}: expected 'cannot grasp', got {len(res[0].candidates)} grasps")
             elif not (res.problem.startswith(f"cannot grasp: {key[0]} ") and UNGRASPABLE[key] in res.problem):
                 bad.append(f"{key}: unexpected reason {res.problem!r}")
+            elif UNGRASPABLE[key] == "lies flat" and "table edge" not in res.fix:
+                bad.append(f"{key}: a flat object's fix should say how to make it graspable, got {res.fix!r}")
             continue
         if isinstance(res, GraspError):
             bad.append(f"{key}: {res.problem}")

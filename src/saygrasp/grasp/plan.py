@@ -211,14 +211,11 @@ def _failure_message(name: str, box, table_height: float, gripper: GripperGeomet
         extra = (f"; the {blocked} grasps across narrower parts (a rim, a handle) would hit something next to it"
                  if blocked else "")
         return f"cannot grasp: {name} is {1000 * narrowest:.0f} mm at its narrowest, {opens}{extra}"
-    top = float(box.center[2] + np.abs(box.R[2, :]) @ box.half_extents) - table_height
+    horizontal, top = _footprint(box, table_height)
     if top < opt.table_clearance + 0.002:
         return (f"cannot grasp: {name} stands only {1000 * top:.0f} mm high, the fingertips must stay "
                 f"{1000 * opt.table_clearance:.0f} mm above the table")
-    yaw = np.linspace(0, np.pi, 90, endpoint=False)
-    dirs = np.stack([np.cos(yaw), np.sin(yaw), np.zeros_like(yaw)], axis=1)
-    horizontal = 2.0 * float((np.abs(dirs @ box.R) @ box.half_extents).min())
-    if horizontal > limit and 2.0 * (top - 0.0) < horizontal:
+    if _lies_flat(horizontal, top, limit):
         total = sum(counts.values())
         return (f"cannot grasp: {name} lies flat, {1000 * horizontal:.0f} mm across at its narrowest on the table "
                 f"and {1000 * top:.0f} mm high, {opens} (none of {total} grasps works)")
@@ -233,7 +230,24 @@ def _failure_message(name: str, box, table_height: float, gripper: GripperGeomet
     return f"cannot grasp: none of {total} grasps of {name} works{lead} ({'; '.join(filter(None, (parts, opens)))})"
 
 
-def _failure_fix(counts: dict, box_narrowest: float, limit: float) -> str:
+def _footprint(box, table_height: float) -> tuple[float, float]:
+    """(narrowest horizontal width, height of the top above the table) of a posed box."""
+    top = float(box.center[2] + np.abs(box.R[2, :]) @ box.half_extents) - table_height
+    yaw = np.linspace(0, np.pi, 90, endpoint=False)
+    dirs = np.stack([np.cos(yaw), np.sin(yaw), np.zeros_like(yaw)], axis=1)
+    return 2.0 * float((np.abs(dirs @ box.R) @ box.half_extents).min()), top
+
+
+def _lies_flat(horizontal: float, top: float, limit: float) -> bool:
+    """Wider than the stroke every way across on the table, and lower than it is wide: no way under it."""
+    return horizontal > limit and 2.0 * top < horizontal
+
+
+def _failure_fix(counts: dict, box_narrowest: float, limit: float, lies_flat: bool = False) -> str:
+    if lies_flat and box_narrowest <= limit:
+        # Narrow only through its thickness, which faces the table: the fingers would have to get under it.
+        return ("stand it on its side, or slide it over the table edge so the fingers can close across "
+                "its thickness")
     if box_narrowest > limit and counts.get("hits_scene", 0):
         return "clear the objects around it first (a rim or handle pinch would fit), or push it free"
     if box_narrowest > limit:
@@ -432,7 +446,7 @@ def plan_grasps(
     timings = {"prepare": t_prep - t0, "generate": t_gen - t_prep, "check": t_check - t_gen}
     if not feasible:
         raise GraspError(_failure_message(name, box, table_height, gripper, opt, counts),
-                         _failure_fix(counts, box_narrowest, limit))
+                         _failure_fix(counts, box_narrowest, limit, _lies_flat(*_footprint(box, table_height), limit)))
     # Best first among those that look reachable, then the rest (the motion planner decides).
     reach = _looks_reachable(np.array([g.T_world_tcp for g in feasible]), opt)
     feasible = [g for _, g in sorted(zip(reach, feasible), key=lambda rg: (not rg[0], -rg[1].score))]

@@ -13,7 +13,7 @@ from __future__ import annotations
 import numpy as np
 from numpy.typing import NDArray
 
-from saygrasp.perception.points import srgb_to_lab
+from saygrasp.perception.points import lab_to_linear_rgb, srgb_to_lab
 from saygrasp.sim.colours import ALIASES, COLOURS
 
 SCALES = np.array([0.45, 0.55, 0.65, 0.75, 0.85, 1.0, 1.15, 1.3])
@@ -22,9 +22,6 @@ SIGMA_LAB = 14.0
 # Brightness ratios between two lit sides of one surface (a bowl's inside against its outside):
 # symmetric about 1, so either region may be the brighter one.
 SHADING_RATIOS = np.geomspace(0.4, 2.5, 21)
-_RGB_TO_XYZ = np.array([[0.4124564, 0.3575761, 0.1804375], [0.2126729, 0.7151522, 0.0721750],
-                        [0.0193339, 0.1191920, 0.9503041]])
-_WHITE = np.array([0.95047, 1.0, 1.08883])
 
 
 def canonical(name: str) -> str | None:
@@ -39,16 +36,6 @@ def _srgb_to_linear(c: NDArray) -> NDArray:
 def _linear_to_srgb(c: NDArray) -> NDArray:
     c = np.clip(c, 0.0, 1.0)
     return np.where(c <= 0.0031308, 12.92 * c, 1.055 * c ** (1 / 2.4) - 0.055)
-
-
-def lab_to_linear_rgb(lab: NDArray) -> NDArray[np.float64]:
-    """Linear RGB (D65) of CIELAB values (last axis 3): the inverse of ``srgb_to_lab`` before gamma."""
-    L, a, b = np.moveaxis(np.asarray(lab, dtype=float), -1, 0)
-    fy = (L + 16.0) / 116.0
-    f = np.stack([fy + a / 500.0, fy, fy - b / 200.0], axis=-1)
-    d = 6.0 / 29.0
-    xyz = np.where(f > d, f**3, 3.0 * d * d * (f - 4.0 / 29.0)) * _WHITE
-    return xyz @ np.linalg.inv(_RGB_TO_XYZ).T
 
 
 def shading_distance(lab_a: NDArray, lab_b: NDArray) -> float:

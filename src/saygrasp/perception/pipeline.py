@@ -157,6 +157,9 @@ def perceive(
             proposals, observed, geo, colp, tpls, rng, cam, table.normal, opt.match.max_pixels, opt.join)
     timings["describe_split"] = time.perf_counter() - t
 
+    def colour_ok(v) -> bool:  # the proposal has the colour the command said (any, when it said none)
+        return not command.target.colours or v.s_appe >= opt.min_colour
+
     def decide(proposals: list, allow_merge: bool, tables: tuple | None = None) -> PerceptionResult:
         t = time.perf_counter()
         obs, sc = tables if tables is not None else (None, None)
@@ -186,9 +189,6 @@ def perceive(
                 poses[i] = (estimate_pose(proposals[i], tpl, table, frame, cloud.points_cam[..., 2], rng, rgb, po), quick)
                 timings["pose"] = timings.get("pose", 0.0) + time.perf_counter() - tp
             return poses[i][0]
-
-        def colour_ok(v) -> bool:
-            return not command.target.colours or v.s_appe >= opt.min_colour
 
         def ranking(mm) -> tuple[np.ndarray, np.ndarray]:
             totals = np.array([v.total for v in mm.verdicts])
@@ -280,9 +280,8 @@ def perceive(
     # the proposals of the said colour, with the split rule for this question (split.TARGET_SPLIT);
     # the answer stands only if the target is then found.
     t = time.perf_counter()
-    said_colour = [not command.target.colours or v.s_appe >= opt.min_colour for v in first.verdicts]
     again = split_unexplained(proposals, observed, geo, colp, tpls, frame, cloud, heights, rng, table.normal,
-                              opt.match.max_pixels, opt.target_split, consider=said_colour)
+                              opt.match.max_pixels, opt.target_split, consider=[colour_ok(v) for v in first.verdicts])
     timings["target_split"] = time.perf_counter() - t
     if again[4] == 0:
         return first

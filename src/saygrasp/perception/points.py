@@ -77,6 +77,11 @@ def validate_frame(frame: RGBDFrame) -> None:
 _LIN_LUT = np.where(np.arange(256) / 255.0 <= 0.04045, np.arange(256) / 255.0 / 12.92, ((np.arange(256) / 255.0 + 0.055) / 1.055) ** 2.4)
 
 
+RGB_TO_XYZ = np.array([[0.4124564, 0.3575761, 0.1804375], [0.2126729, 0.7151522, 0.0721750],
+                       [0.0193339, 0.1191920, 0.9503041]])  # linear sRGB -> CIE XYZ
+D65_WHITE = np.array([0.95047, 1.0, 1.08883])
+
+
 def srgb_to_lab(rgb: NDArray) -> NDArray[np.float64]:
     """CIELAB (D65) of sRGB values in [0, 1] (any leading shape, last axis 3); uint8 input uses a lookup table."""
     if np.asarray(rgb).dtype == np.uint8:
@@ -84,13 +89,22 @@ def srgb_to_lab(rgb: NDArray) -> NDArray[np.float64]:
     else:
         c = np.asarray(rgb, dtype=float)
         lin = np.where(c <= 0.04045, c / 12.92, ((c + 0.055) / 1.055) ** 2.4)
-    M = np.array([[0.4124564, 0.3575761, 0.1804375], [0.2126729, 0.7151522, 0.0721750], [0.0193339, 0.1191920, 0.9503041]])
-    xyz = lin @ M.T / np.array([0.95047, 1.0, 1.08883])
+    xyz = lin @ RGB_TO_XYZ.T / D65_WHITE
     f = np.where(xyz > (6 / 29) ** 3, np.cbrt(xyz), xyz / (3 * (6 / 29) ** 2) + 4 / 29)
     L = 116 * f[..., 1] - 16
     a = 500 * (f[..., 0] - f[..., 1])
     b = 200 * (f[..., 1] - f[..., 2])
     return np.stack([L, a, b], axis=-1)
+
+
+def lab_to_linear_rgb(lab: NDArray) -> NDArray[np.float64]:
+    """Linear RGB (D65) of CIELAB values (last axis 3): ``srgb_to_lab`` undone, before the gamma."""
+    L, a, b = np.moveaxis(np.asarray(lab, dtype=float), -1, 0)
+    fy = (L + 16.0) / 116.0
+    f = np.stack([fy + a / 500.0, fy, fy - b / 200.0], axis=-1)
+    d = 6.0 / 29.0
+    xyz = np.where(f > d, f**3, 3.0 * d * d * (f - 4.0 / 29.0)) * D65_WHITE
+    return xyz @ np.linalg.inv(RGB_TO_XYZ).T
 
 
 def backproject(frame: RGBDFrame) -> CloudImage:

@@ -1,0 +1,61 @@
+"""The neural-voice recordings of the command corpora (tests/data/recordings/, made by
+benchmarks/record_voices.py): complete, decodable, and understood by the real recogniser."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import pytest
+import soundfile as sf
+import yaml
+
+from saygrasp.eval.slots import load_corpus
+from saygrasp.language import parse
+from saygrasp.speech import load_audio, vocabulary_prompts
+
+DATA = Path(__file__).parent / "data"
+VOICES = {"en-joe": "en", "zh-baker": "zh"}
+
+
+def _manifest(voice: str) -> dict:
+    return yaml.safe_load((DATA / "recordings" / voice / "manifest.yaml").read_text(encoding="utf-8"))
+
+
+@pytest.mark.parametrize("voice", sorted(VOICES))
+def test_every_corpus_command_is_recorded_or_listed_as_unsayable(voice):
+    manifest = _manifest(voice)
+    recorded = {r["text"] for r in manifest["recordings"]}
+    skipped = set(manifest["skipped"])
+    texts = {e["text"].strip() for e in load_corpus(DATA / f"commands_{VOICES[voice]}.yaml")}
+    missing = sorted(texts - recorded - skipped)
+    assert not missing, f"not recorded (run benchmarks/record_voices.py --voice {voice}): {missing[:5]}"
+    assert not recorded - texts, "recordings of texts no longer in the corpus"
+    folder = DATA / "recordings" / voice
+    assert {p.name for p in folder.glob("*.opus")} == {r["file"] for r in manifest["recordings"]}
+
+
+@pytest.mark.parametrize("voice", sorted(VOICES))
+def test_recordings_decode_to_16k_mono_of_the_listed_length(voice):
+    manifest = _manifest(voice)
+    for record in manifest["recordings"][::25]:
+        info = sf.info(DATA / "recordings" / voice / record["file"])
+        assert info.samplerate == 16000 and info.channels == 1
+        assert info.duration == pytest.approx(record["seconds"], abs=0.05)
+
+
+@pytest.mark.parametrize("voice, text", [
+    ("en-joe", "pick up the red apple to the left of the mug"),
+    ("zh-baker", "把桌子上的那个红色的苹果放在我的前面"),
+    ("zh-baker", "拿起香蕉和柠檬之间的苹果"),
+])
+def test_recorded_command_is_understood(recognizer, library, voice, text):
+    record = next(r for r in _manifest(voice)["recordings"] if r["text"] == text)
+    audio = load_audio(DATA / "recordings" / voice / record["file"])
+    transcript = recognizer.transcribe(audio, prompt=vocabulary_prompts(library))
+    assert transcript.ok and transcript.language == VOICES[voice], transcript
+    heard = parse(transcript.text, library, language=transcript.language)
+    said = parse(text, library, language=VOICES[voice])
+    assert heard.status == "ok", transcript.text
+    assert heard.target.object_names == said.target.object_names
+    assert heard.target.colours == said.target.colours
+    assert (heard.relation is None) == (said.relation is None)

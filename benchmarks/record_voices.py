@@ -17,6 +17,12 @@ were made and how to remake them after the corpus changes:
         tensorflow-cpu==2.15.1 "numpy<2" scipy pypinyin soundfile pyyaml
     /tmp/voices-zh/bin/python benchmarks/record_voices.py --voice zh-baker
 
+The English voice also records the commands of the built-in speech suites (seed2_table,
+speech_noise, both robots), so that ``saygrasp bench --voices tests/data/recordings/en-joe`` can
+play them. Their texts come from the suites' seeded generators, which need the project itself:
+``.venv/bin/python benchmarks/record_voices.py --list-suite-texts`` writes them to
+tests/data/recordings/suite_texts.yaml first.
+
 Each voice folder holds one ``<sha1 of the text>.opus`` per command and ``manifest.yaml``
 (text -> file, seconds, the voice's speed; texts the voice cannot say are listed as skipped).
 Speeds rotate over the corpus (0.9, 1.0, 1.1 x the voice's own) for some variety. The corpus
@@ -48,6 +54,29 @@ _NOT_MANDARIN = re.compile(r"[A-Za-z\u3040-\u30ff\u0400-\u04ff]")
 
 def file_name(text: str) -> str:
     return hashlib.sha1(text.strip().encode("utf-8")).hexdigest()[:12] + ".opus"
+
+
+SUITE_TEXTS = OUT / "suite_texts.yaml"
+SPEECH_SUITES = ("seed2_table", "speech_noise")
+
+
+def list_suite_texts() -> None:
+    """Write the built-in speech suites' command texts (run with the project's own Python)."""
+    from saygrasp.eval.suites import load_suite, seed2_episodes
+
+    texts: list[str] = []
+    for name in SPEECH_SUITES:
+        suite, _ = load_suite(name)
+        for robot in ("panda", "ur5e"):
+            texts += [s.command for s in seed2_episodes(suite, robot, snrs=[None]) if s.command]
+    texts = sorted(set(texts))
+    SUITE_TEXTS.write_text(yaml.safe_dump({"suites": list(SPEECH_SUITES), "texts": texts}, allow_unicode=True),
+                           encoding="utf-8")
+    print(f"{len(texts)} texts -> {SUITE_TEXTS}")
+
+
+def suite_texts() -> list[str]:
+    return list(yaml.safe_load(SUITE_TEXTS.read_text(encoding="utf-8"))["texts"]) if SUITE_TEXTS.is_file() else []
 
 
 def corpus_texts(language: str) -> list[str]:
@@ -123,9 +152,16 @@ class ZhttsBaker:
 
 def main(argv: list[str] | None = None) -> int:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    parser.add_argument("--voice", choices=sorted(VOICES), required=True)
+    parser.add_argument("--voice", choices=sorted(VOICES))
     parser.add_argument("--force", action="store_true", help="record again texts already recorded")
+    parser.add_argument("--list-suite-texts", action="store_true",
+                        help="only write the built-in speech suites' texts (needs the project's environment)")
     args = parser.parse_args(argv)
+    if args.list_suite_texts:
+        list_suite_texts()
+        return 0
+    if args.voice is None:
+        parser.error("--voice is required")
     language = VOICES[args.voice]
     engine = PiperJoe() if args.voice == "en-joe" else ZhttsBaker()
     folder = OUT / args.voice
@@ -134,21 +170,24 @@ def main(argv: list[str] | None = None) -> int:
     old = yaml.safe_load(manifest_path.read_text(encoding="utf-8")) if manifest_path.is_file() else {}
     known = {r["text"]: r for r in (old or {}).get("recordings", [])}
     recordings, skipped = [], []
-    texts = list(dict.fromkeys(corpus_texts(language)))
+    corpus = list(dict.fromkeys(corpus_texts(language)))
+    texts = corpus + [t for t in (suite_texts() if language == "en" else []) if t not in corpus]
     for k, text in enumerate(texts):
+        source = "corpus" if k < len(corpus) else "suites"
         if not re.search(r"\w", text) or not engine.can_say(text):  # an empty command has no sound
             skipped.append(text)
             continue
         name = file_name(text)
         if text in known and (folder / name).is_file() and not args.force:
-            recordings.append(known[text])
+            recordings.append({**known[text], "source": source})
             continue
         speed = SPEEDS[k % len(SPEEDS)]
         samples, rate = engine.say(text, speed)
         samples = resample_poly(np.asarray(samples, dtype=np.float64), RATE, rate)
         samples = (0.7 * samples / max(1e-6, float(np.abs(samples).max()))).astype(np.float32)
         sf.write(folder / name, samples, RATE, format="OGG", subtype="OPUS")
-        recordings.append({"text": text, "file": name, "seconds": round(len(samples) / RATE, 2), "speed": speed})
+        recordings.append({"text": text, "file": name, "seconds": round(len(samples) / RATE, 2), "speed": speed,
+                           "source": source})
         print(f"{k + 1}/{len(texts)} {name} {text}", flush=True)
     wanted = {r["file"] for r in recordings}
     for stale in folder.glob("*.opus"):

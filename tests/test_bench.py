@@ -38,6 +38,23 @@ def test_seed2_runs_each_scene_as_text_and_as_speech():
     assert sum(e.speech is not None for e in episodes) == suite.scenes
 
 
+def test_seed2_speech_plays_a_recorded_voice(tmp_path, library):
+    """--voices with a recordings folder: the speech episode hears the recording, not espeak."""
+    from pathlib import Path
+
+    from saygrasp.language import parse
+
+    voice = str(Path(__file__).parent / "data" / "recordings" / "en-joe")
+    report = run_suite("seed2_table", robot="panda", limit=2, out_dir=tmp_path, voices=[voice])
+    speech = [r for r in report.records if r["tags"]["input"] == "speech"]
+    assert len(speech) == 1
+    record = speech[0]
+    assert record["grasp_success"], record
+    heard, said = parse(record["transcript"], library), parse(record["command"], library)
+    assert (heard.target.object_names, heard.target.colours) == (said.target.object_names, said.target.colours)
+    assert f"Speech voices: {voice}." in report.markdown
+
+
 def test_bad_suite_files_name_the_problem(tmp_path):
     with pytest.raises(SuiteError, match="built-in suites"):
         load_suite("no_such_suite")

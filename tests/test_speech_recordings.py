@@ -9,9 +9,13 @@ import pytest
 import soundfile as sf
 import yaml
 
+from saygrasp.errors import AudioError
+from saygrasp.eval.bench import _check_recorded
 from saygrasp.eval.slots import load_corpus
+from saygrasp.eval.suites import load_suite, seed2_episodes
 from saygrasp.language import parse
 from saygrasp.speech import load_audio, vocabulary_prompts
+from saygrasp.speech.recordings import Recordings, is_recordings_folder
 
 DATA = Path(__file__).parent / "data"
 VOICES = {"en-joe": "en", "zh-baker": "zh"}
@@ -24,7 +28,7 @@ def _manifest(voice: str) -> dict:
 @pytest.mark.parametrize("voice", sorted(VOICES))
 def test_every_corpus_command_is_recorded_or_listed_as_unsayable(voice):
     manifest = _manifest(voice)
-    recorded = {r["text"] for r in manifest["recordings"]}
+    recorded = {r["text"] for r in manifest["recordings"] if r["source"] == "corpus"}
     skipped = set(manifest["skipped"])
     texts = {e["text"].strip() for e in load_corpus(DATA / f"commands_{VOICES[voice]}.yaml")}
     missing = sorted(texts - recorded - skipped)
@@ -59,3 +63,30 @@ def test_recorded_command_is_understood(recognizer, library, voice, text):
     assert heard.target.object_names == said.target.object_names
     assert heard.target.colours == said.target.colours
     assert (heard.relation is None) == (said.relation is None)
+
+
+def test_the_builtin_speech_suites_can_play_in_the_recorded_voice():
+    """``saygrasp bench --suite seed2_table --voices tests/data/recordings/en-joe`` has every command
+    (remake with ``record_voices.py --list-suite-texts`` and ``--voice en-joe`` after a suite changes)."""
+    folder = DATA / "recordings" / "en-joe"
+    assert is_recordings_folder(folder) and not is_recordings_folder("en-us")
+    for name in ("seed2_table", "speech_noise"):
+        suite, _ = load_suite(name)
+        voiced = suite.model_copy(update={"speech": suite.speech.model_copy(update={"voices": [str(folder)]})})
+        specs = [s for s in seed2_episodes(voiced, "panda") if s.speech is not None]  # same texts for the UR5e
+        assert specs and all(s.speech["voice"] == str(folder) for s in specs)
+        _check_recorded(specs)  # raises for a command with no recording
+
+
+def test_recordings_folder_errors_name_the_problem(tmp_path):
+    with pytest.raises(AudioError, match="no manifest.yaml"):
+        Recordings.load(tmp_path)
+    (tmp_path / "manifest.yaml").write_text("recordings: [{text: pick up the cup}]\n")
+    with pytest.raises(AudioError, match="malformed"):
+        Recordings.load(tmp_path)
+    (tmp_path / "manifest.yaml").write_text("recordings: [{text: Pick up the cup., file: cup.opus}]\n")
+    recordings = Recordings.load(tmp_path)
+    with pytest.raises(AudioError, match="is missing"):
+        recordings.audio_for("pick up  the cup")  # found (case, spaces, end punctuation ignored), file absent
+    with pytest.raises(AudioError, match="no recording of 'pick up the mug'"):
+        recordings.audio_for("pick up the mug")

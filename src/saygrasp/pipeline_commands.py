@@ -56,6 +56,9 @@ def register(subparsers: argparse._SubParsersAction) -> None:
     bench.add_argument("--out", type=Path, default=Path("out/bench"), help="report folder")
     bench.add_argument("--depth-noise", choices=("none", "d435", "azure_kinect"),
                        help="give every episode's camera a real camera's depth errors (default: the suite's)")
+    bench.add_argument("--voices", nargs="+", metavar="VOICE",
+                       help="speech episodes' voices: espeak-ng voice names, or folders of recordings whose "
+                            "manifest.yaml maps each command to a file (e.g. tests/data/recordings/en-joe)")
     bench.set_defaults(func=_cmd_bench)
 
 
@@ -115,7 +118,8 @@ def _cmd_bench(args: argparse.Namespace) -> int:
     from saygrasp.eval.bench import run_suite
 
     report = run_suite(args.suite, robot=args.robot, workers=args.workers, rounds=args.rounds,
-                       limit=args.limit, out_dir=args.out, depth_noise=args.depth_noise)
+                       limit=args.limit, out_dir=args.out, depth_noise=args.depth_noise,
+                       voices=args.voices)
     print(report.markdown)
     print(f"report: {args.out / 'report.md'}")
     return 0

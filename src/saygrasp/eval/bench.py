@@ -76,12 +76,19 @@ def _worker() -> _Worker:
 
 
 def _synthesise(text: str, speech: dict[str, Any], seed: int, folder: Path) -> Path:
-    """The command as speech: espeak-ng, then noise at the requested SNR."""
+    """The command as speech (espeak-ng, or a recordings folder's recording of it), then noise at the
+    requested SNR."""
     import soundfile as sf
 
     from saygrasp.speech import noise, tts
+    from saygrasp.speech.recordings import Recordings, is_recordings_folder
 
-    samples, rate_hz = tts.synthesize(text, voice=speech.get("voice", "en-us"), speed=int(speech.get("speed", 160)))
+    voice = str(speech.get("voice", "en-us"))
+    if is_recordings_folder(voice):
+        recorded, rate_hz = sf.read(str(Recordings.load(voice).audio_for(text)), dtype="float32", always_2d=True)
+        samples = recorded.mean(axis=1)
+    else:
+        samples, rate_hz = tts.synthesize(text, voice=voice, speed=int(speech.get("speed", 160)))
     snr = speech.get("snr_db")
     if snr is not None:
         rng = np.random.default_rng(seed)
@@ -375,8 +382,10 @@ def _fmt(value: float | None) -> str:
 
 def render_markdown(report: BenchReport, suite: Suite) -> str:
     noise = f", depth noise {suite.depth_noise}" if suite.depth_noise else ""
-    lines = [f"## {suite.name} ({report.robot}{noise})", "", suite.description.strip(), "",
-             "| metric | saygrasp | paper |", "| --- | --- | --- |"]
+    lines = [f"## {suite.name} ({report.robot}{noise})", "", suite.description.strip(), ""]
+    if suite.protocol in ("seed2_table", "speech_noise"):
+        lines += [f"Speech voices: {', '.join(suite.speech.voices)}.", ""]
+    lines += ["| metric | saygrasp | paper |", "| --- | --- | --- |"]
     for name, ours, anchor in report.metrics:
         lines.append(f"| {name} | {_fmt(ours)} | {_fmt(anchor)} |")
     failures: dict[str, int] = {}
@@ -413,6 +422,17 @@ def _run_parallel(fn: Callable, jobs: list[tuple], workers: int, desc: str) -> l
     return results
 
 
+def _check_recorded(specs: list[EpisodeSpec]) -> None:
+    """Fail before the first episode, not in each, when a recordings folder lacks a command."""
+    from saygrasp.speech.recordings import Recordings, is_recordings_folder
+
+    folders: dict[str, Recordings] = {}
+    for spec in specs:
+        voice = str((spec.speech or {}).get("voice", ""))
+        if voice and is_recordings_folder(voice):
+            folders.setdefault(voice, Recordings.load(voice)).audio_for(spec.command or "")
+
+
 def run_suite(
     suite_name_or_path: str | Path,
     robot: str | None = None,
@@ -421,8 +441,13 @@ def run_suite(
     limit: int | None = None,
     out_dir: Path | None = None,
     depth_noise: str | None = None,
+    voices: list[str] | None = None,
 ) -> BenchReport:
+    """``voices``: speech episodes' voices instead of the suite's (espeak-ng voice names or
+    recordings folders, ``speech/recordings.py``)."""
     suite, path = load_suite(suite_name_or_path)
+    if voices:
+        suite = suite.model_copy(update={"speech": suite.speech.model_copy(update={"voices": list(voices)})})
     if depth_noise is not None:
         suite = suite.model_copy(update={"depth_noise": None if depth_noise == "none" else depth_noise})
     robot = robot or suite.robot
@@ -443,6 +468,7 @@ def run_suite(
             specs, metric_fn = explicit_episodes(suite, path.parent), episodes_metrics
         if limit:
             specs = specs[:limit]
+        _check_recorded(specs)
         records = _run_parallel(run_spec, [(s,) for s in specs], workers, suite.name)
         records.sort(key=lambda r: r["id"])
         metrics = metric_fn(records)

@@ -1,0 +1,22 @@
+suites:
+- seed2_table
+- speech_noise
+texts:
+- give me the green ball
+- give me the green marker
+- give me the grey phone
+- give me the orange orange
+- give me the red apple
+- grab the blue bottle
+- grab the green cup
+- grab the orange orange
+- grab the yellow mug
+- pick up the green banana
+- pick up the grey phone
+- pick up the orange orange
+- pick up the red ball
+- pick up the yellow lemon
+- please pick up the green bottle
+- please pick up the orange orange
+- please pick up the red apple
+- please pick up the yellow banana

@@ -85,9 +85,21 @@ def test_object_not_in_view_is_not_found_with_reason(frame, library):
     assert "banana" in r.reason
 
 
-def test_colour_not_in_view_is_not_found(frame, library):
+def test_object_seen_only_in_another_colour_is_asked_back(frame, library):
+    """'the blue apple' with only a red one in view: likelier a misheard colour than an absent
+    apple, so ask (status ambiguous, nothing chosen), naming the colour seen."""
     r = perceive(frame, _cmd("apple", ("blue",)), library)
-    assert r.status == "not_found", r.reason
+    assert r.status == "ambiguous", r.reason
+    assert r.seen_colours == ("red",)
+    assert r.target_index is None and r.pose is None
+    assert "I see no blue apple, but there is a red apple: do you mean the red apple?" == r.reason
+
+
+def test_colour_asked_back_in_mandarin():
+    from saygrasp.questions import ask_back_question
+
+    command = Command("pick", NounPhrase("苹果", colours=("blue",), words="蓝色的苹果"), language="zh")
+    assert ask_back_question(command, "perception", "...", ("red",)) == "我没看到蓝色的苹果，但是有红色的苹果，你要的是它吗？"
 
 
 def test_unknown_object_word(frame, library):

@@ -236,7 +236,7 @@ class Pipeline:
         result.perception = perception
         if perception.status == "ambiguous":
             return self._ask_back(result, "perception", perception.reason, spoken=audio is not None,
-                                  path=question_audio_path)
+                                  path=question_audio_path, seen_colours=perception.seen_colours)
         if perception.status != "ok" or perception.pose is None:
             return stop("failed", "perception", perception.reason or "the object was not found")
         if perception.pose.fitness < self.config.min_pose_fitness:
@@ -386,12 +386,12 @@ class Pipeline:
         return best
 
     def _ask_back(self, result: PipelineResult, stage: Stage, question: str, spoken: bool,
-                  path: Path | None) -> PipelineResult:
+                  path: Path | None, seen_colours: tuple[str, ...] = ()) -> PipelineResult:
         """Do not guess: say what is unclear, and (if the user spoke) say it aloud too, in their language."""
         from saygrasp.questions import ask_back_question
 
         result.status, result.stage, result.reason = "ambiguous", stage, question
-        question = ask_back_question(result.command, stage, question)
+        question = ask_back_question(result.command, stage, question, seen_colours)
         result.question = question
         if spoken and self.config.speak_questions and path is not None:
             from saygrasp.speech.tts import speak

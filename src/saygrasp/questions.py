@@ -13,14 +13,27 @@ from typing import Any
 _ZH_EXAMPLES = "比如说“左边的那个”，或者“杯子旁边的那个”"
 
 
-def ask_back_question(command: Any, stage: str, english: str) -> str:
-    """The question to show and speak: ``english`` unless the command was Mandarin."""
+def ask_back_question(command: Any, stage: str, english: str, seen_colours: tuple[str, ...] = ()) -> str:
+    """The question to show and speak: ``english`` unless the command was Mandarin.
+    ``seen_colours``: the named object is in view only in these colours (not the one said)."""
     if command is None or getattr(command, "language", "en") != "zh":
         return english
     target = getattr(command, "target", None)
     named = (getattr(target, "words", "") or getattr(target, "head", "")) if target is not None else ""
+    if stage == "perception" and seen_colours and target is not None:
+        seen = "和".join(f"{_colour_zh(c)}的{target.head}" for c in seen_colours)
+        ask = "你要的是它吗？" if len(seen_colours) == 1 else "你要哪一个？"
+        return f"我没看到{named}，但是有{seen}，{ask}"
     if stage == "perception" and named:
         return f"我看到不止一个{named}，你要哪一个？{_ZH_EXAMPLES}。"
     if stage == "perception":
         return f"我看到好几个可能的东西，你要哪一个？{_ZH_EXAMPLES}。"
     return "我没听明白你要哪一个，请说得具体一点，比如“把左边的红色苹果给我”。"
+
+
+def _colour_zh(colour: str) -> str:
+    """A canonical (English) colour in Mandarin: the lexicon's first word for it ending in 色."""
+    from saygrasp.language.lexicon import COLOURS_ZH
+
+    words = [w for w, c in COLOURS_ZH.items() if c == colour]
+    return next((w for w in words if w.endswith("色")), words[0] if words else colour)

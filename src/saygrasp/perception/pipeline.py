@@ -220,6 +220,16 @@ def perceive(
             return _empty("not_found", m.problem, **args(m))
         verdicts = list(m.verdicts)
         if not ok.any():
+            other = _other_colours(command, m, verdicts, proposals, bank, opt.min_semantic) if cname else ()
+            if other:
+                # The named object is here, in another colour: a misheard or misremembered colour is
+                # likelier than an absent object ("red phone" heard for "grey phone"). Ask, do not guess.
+                noun = " ".join([*command.target.colours, *command.target.sizes, command.target.head])
+                head = command.target.head
+                seen = " and ".join(f"a {c} {head}" for c in other)
+                ask = f"do you mean the {other[0]} {head}?" if len(other) == 1 else "which one do you mean?"
+                return replace(_empty("ambiguous", f"I see no {noun}, but there is {seen}: {ask}", **args(m)),
+                               seen_colours=other)
             looks = ", ".join(sorted({v.best_object for v in verdicts if v.best_object != "unknown"})) or "nothing I know"
             return _empty("not_found", f"I don't see {said} here (I see: {looks})", **args(m))
         order = np.argsort(-np.where(ok, totals, -1.0))
@@ -273,7 +283,8 @@ def perceive(
         )
 
     first = decide(proposals, allow_merge=True, tables=(observed, (geo, colp)))
-    if first.status != "not_found" or not opt.split_merged or not first.verdicts or not command.target.object_names:
+    missing = first.status == "not_found" or bool(first.seen_colours)  # not seen as said
+    if not missing or not opt.split_merged or not first.verdicts or not command.target.object_names:
         return first
     # "I don't see the yellow sponge": it may touch something of its colour, the two making one
     # region that passes for a third object, which the general split leaves alone. Look again at
@@ -286,7 +297,26 @@ def perceive(
     if again[4] == 0:
         return first
     second = decide(again[0], allow_merge=True, tables=(again[1], (again[2], again[3])))
-    return first if second.status == "not_found" else second
+    return first if second.status == "not_found" or second.seen_colours else second
+
+
+def _other_colours(command: Command, m: Any, verdicts: list, proposals: list, bank: Any,
+                   min_semantic: float) -> tuple[str, ...]:
+    """The colours (of those the library gives the object) in which the named object is seen,
+    when it is not seen in the colour the command said."""
+    found: list[str] = []
+    for v in verdicts:
+        name = m.target_object_per_proposal[v.proposal_index]
+        if v.s_sem < min_semantic or v.best_object != name or name not in command.target.object_names:
+            continue
+        tpl = bank[name]
+        if not tpl.colour_names:
+            continue
+        lab = proposals[v.proposal_index].lab
+        sims = [float(colour.similarity_to_rgb(lab, c).mean()) for c in tpl.colour_rgbs]
+        found.append(tpl.colour_names[int(np.argmax(sims))])
+    said = {colour.canonical(c) for c in command.target.colours}
+    return tuple(sorted(set(found) - said))
 
 
 def _look_alikes(command: Command, m: Any, verdicts: list, best: int, runner: int, best_score: float,

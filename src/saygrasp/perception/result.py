@@ -121,6 +121,8 @@ class PerceptionResult:
     table: TablePlane | None
     scene_points_world: NDArray[np.float64]
     timings: dict[str, float] = field(default_factory=dict)
+    # Asked back because the named object is here only in other colours: those colours.
+    seen_colours: tuple[str, ...] = ()
 
     @property
     def target(self) -> Proposal | None:

@@ -24,7 +24,11 @@ from saygrasp.language.textrank import make_zh_ranker, textrank_zh
 
 log = logging.getLogger(__name__)
 
-_CLAUSE_SPLIT = re.compile(r"[，,。.！!？?；;、\s]+|" + "|".join(L.CLAUSE_WORDS_ZH))
+# 、 (the list comma) joins nouns rather than clauses, and Whisper writes it between a
+# colour and its noun ("黄色、香蕉"): it is no clause boundary.
+_CLAUSE_SPLIT = re.compile(r"[，,。.！!？?；;\s]+|" + "|".join(L.CLAUSE_WORDS_ZH))
+# Corrections that are a clause of their own even without a comma around them ("拿起苹果不对香蕉").
+_INLINE_CORRECTION = re.compile("(不对不对|不对|说错了|我是说|等一下)")
 _ORDINAL = re.compile(r"^第([一二三四五六七八九十两\d]+)(个|只|根|支|瓶|本|把|块|件|部|颗|张)?$")
 _GIVE_EXTRA = ("帮我拿", "帮我取", "帮我递", "帮我拿来", "给我拿来")
 _ACTIONS = sorted(
@@ -35,10 +39,15 @@ _PRONOUNS = frozenset({"它", "它们", "这个东西"})
 _ORD_SKIP = frozenset({"数", "起", "开始", "往", "向", "的", "往右", "往左", "向右", "向左", "数起", "算", "算起", "边数", "从"})
 _NEGATION = ("不要", "别", "不用", "不许", "禁止", "不准")
 # Whole tokens that say where counting starts.
-_COUNT_FROM = {"从左往右": "left", "从右往左": "right", "从前往后": "front", "从后往前": "back",
+COUNT_FROM_ZH = {"从左往右": "left", "从右往左": "right", "从前往后": "front", "从后往前": "back",
                "左起": "left", "右起": "right", "从左数": "left", "从右数": "right"}
 _CORRECTIONS = frozenset({"不对", "不是", "错了", "等等", "我是说", "不对不对", "不", "说错了", "哦不", "等一下"})
 _NUM_BEFORE_BA = frozenset({"一", "那", "这", "哪", "两", "几"})
+_HAN = re.compile(r"^[\u4e00-\u9fff]+$")
+# Function words and verb complements that say nothing about which object.
+_QUIET = frozenset({"的", "了", "着", "过", "来", "去", "上", "下", "里", "在", "到", "个", "把", "是", "也", "都", "还",
+                    "很", "又", "起来", "过来", "出来", "下来", "好", "这", "那", "一", "和", "或", "给", "让", "被",
+                    "将", "从", "向", "往", "对", "用", "拿", "放", "要", "想", "能", "会", "得", "地", "之", "中"})
 
 
 @dataclass
@@ -131,6 +140,8 @@ class MandarinParser:
         n = len(words)
 
         start = 0  # first token of the noun phrase being read (for NounPhrase.words)
+        unread: list[str] = []  # the last run of tokens no rule read, ending at token unread_end
+        unread_end = -2
 
         def add(np_: ZNP) -> None:
             nonlocal colours, sizes, selector, conj_pending, start
@@ -182,8 +193,8 @@ class MandarinParser:
                     i += 1
                     continue
                 selector = Selector(kind="superlative", superlative=sup, words=said)  # type: ignore[arg-type]
-            elif w in _COUNT_FROM:
-                ord_dir = _COUNT_FROM[w]
+            elif w in COUNT_FROM_ZH:
+                ord_dir = COUNT_FROM_ZH[w]
             elif w in L.RELATIONS_ZH or (w in L.DIRECTIONS_ZH):
                 # A direction before an ordinal says where counting starts ("左边第二个").
                 j = i + 1
@@ -196,6 +207,10 @@ class MandarinParser:
                 kind = L.RELATIONS_ZH.get(w, "near")
                 prev = last_free()
                 prev_is_adjacent = prev is not None and any(t == prev.word for t in words[max(0, i - 2) : i])
+                if not prev_is_adjacent and unread and unread_end == i - 1:
+                    # "放在茶湖旁边": the reference was said but not understood: an unknown object.
+                    add(ZNP("".join(unread), "unknown", words="".join(unread)))
+                    prev, prev_is_adjacent, unread = r.nps[-1], True, []
                 if kind == "between" and len([p for p in r.nps if not p.used]) >= 2:
                     a, b = [p for p in r.nps if not p.used][-2:]
                     a.used = b.used = True
@@ -224,15 +239,30 @@ class MandarinParser:
                 add(ZNP(w, "noun", words=w))
             elif w in L.WILDCARD_HEADS_ZH - {"那个", "这个", "一个", "那一个", "这一个"}:
                 add(ZNP(w, "wildcard", words=w))
-            elif flag.startswith("n") and len(w) >= 2 and w not in L.FILLERS_ZH and w not in L.DETERMINER_ZH:
+            elif (flag.startswith("n") and len(w) >= 2 and w not in L.FILLERS_ZH and w not in L.DETERMINER_ZH
+                  and not self._attribute(words, i)):
                 add(ZNP(w, "unknown", words=w))
+            elif _HAN.match(w) and w not in _QUIET and w not in L.FILLERS_ZH and w not in L.DETERMINER_ZH:
+                # Characters no rule reads (jieba splits an unknown word into them: 茶湖 -> 茶, 湖).
+                if unread_end != i - 1:
+                    unread = []
+                unread.append(w)
+                unread_end = i
             i += 1
         # "最大的", "红色的那个", "马克杯和碗之间的": modifiers with no noun after them mean "that one".
         trailing_rel = bool(r.relations) and words[-1:] == ["的"] and not any(
             not np_.used and np_.kind in ("noun", "unknown", "wildcard") for np_ in r.nps)
         if selector is not None or colours or sizes or trailing_rel:
+            # (Characters left after the modifiers are no reason to refuse: "红色的那页",
+            # "最左边等" are Whisper's words for 那个 / 的 far more often than a noun.)
             add(ZNP("那个", "wildcard", words="那个"))
         return r
+
+    def _attribute(self, words: list[str], i: int) -> bool:
+        """An unknown noun before 的 and an object noun describes that object ("那个颜色的易拉罐"),
+        it is not a second object."""
+        return (i + 1 < len(words) and words[i + 1] == "的"
+                and any(self.g.is_object_zh(w) for w in words[i + 2 :]))
 
     # ------------------------------------------------------------ clause
     def _parse_clause(self, toks: list[tuple[str, str]]) -> tuple[Pieces, Region, Region | None]:
@@ -257,6 +287,8 @@ class MandarinParser:
                 if act != "place" and any(a[2] == "place" for a in after[1:]):
                     pl = next(a for a in after[1:] if a[2] == "place")
                     p.action, dest_toks = "place", toks[pl[1] :]
+                elif act == "pick" and any(a[2] == "give" for a in after[1:]):
+                    p.action = "give"  # "把杯子拿出来给我": picked up to be handed over
             else:
                 target_toks = toks[ba + 1 :]
         elif acts:
@@ -371,7 +403,8 @@ class MandarinParser:
     # ------------------------------------------------------------ command
     def parse(self, text: str) -> Command:
         original, text = text, self._t2s(text)
-        clauses = [c for c in _CLAUSE_SPLIT.split(text) if c and c.strip()]
+        clauses = [part for c in _CLAUSE_SPLIT.split(text) if c and c.strip()
+                   for part in _INLINE_CORRECTION.split(c) if part and part.strip()]
         if not clauses:
             return finish(Pieces(issues=[Issue("rejected", "the command is empty; say e.g. '给我一个红色的苹果'")]), "zh", text)
         # "拿起苹果，不对，香蕉": the clause after a correction replaces the one before it.

@@ -88,3 +88,35 @@ def test_second_guesses_need_a_named_object_and_skip_unknown_real_objects(librar
     assert _plausible_command(reading("Pick up the closest apple."))
     assert not _plausible_command(reading("把桌子上的放在上面。", "zh"))  # no named object
     assert rec._model is None
+
+
+def test_palatal_and_retroflex_initials_differ_by_the_initial_only():
+    # j/q/x carry a medial i: xiao ~ shao is one near initial, not a changed final too.
+    assert sound_distance_zh(["xiao", "zi"], ["shao", "zi"]) == pytest.approx(0.125)
+    assert sound_distance_zh(["chui", "zi"], ["shao", "zi"]) >= 0.25
+
+
+@pytest.mark.parametrize("heard,said", [
+    ("拿起一拉罐", "拿起易拉罐"),  # a homophone over a known character (一)
+    ("拿起气水瓶", "拿起汽水瓶"),  # ... and over a known word (水瓶)
+    ("拿起节目", "拿起积木"),  # a real word one near sound off
+    ("拿起最长的小子", "拿起最长的勺子"),
+    ("拿去做起第三个积木", "拿去左起第三个积木"),  # where counting starts
+    ("我想要右边替三个橙子", "我想要右边第三个橙子"),  # spelled ordinals
+    ("把那个绿色的苹果地过来", "把那个绿色的苹果递过来"),  # the action 把 announces
+    ("把手机替过来吧", "把手机递过来吧"),
+    ("把勺子放到晚和盘子之间", "把勺子放到碗和盘子之间"),  # an isolated one-character noun
+    ("拿起碗粒的橙子", "拿起碗里的橙子"),
+])
+def test_mandarin_sound_alikes_of_command_words(corrector, library, heard, said):
+    out = corrector.correct(heard, "zh")
+    assert out.text == said, out
+    assert parse(out.text, library, language="zh").status == "ok"
+
+
+@pytest.mark.parametrize("text", [
+    "拿起锤子", "给我一个叉子", "给我一个茶壶", "拿起右边的一个苹果", "拿起红色的苹果吧", "把苹果放在盘子上",
+    "把手机拿给我", "给我一个菠萝",
+])
+def test_mandarin_rules_leave_these_alone(corrector, text):
+    assert not corrector.correct(text, "zh").changed, corrector.correct(text, "zh")

@@ -55,6 +55,12 @@ UNKNOWN_COST = 1.0
 REPLACE_COST = 2.0
 MAX_SPAN = 3  # words (English) replaced at once
 MAX_SPAN_ZH = 4  # characters (Mandarin)
+# A real Mandarin word, or a span over known characters, changes only into a word this
+# close: one near initial or final in two syllables (小子 xiao zi -> 勺子 shao zi, 0.125);
+# 锤子 (chui zi) is 0.5 from 勺子 and stays the unknown object it is.
+MAX_NEAR_DISTANCE = 0.125
+# An action after 把 that is none (地过来, 替过来): one near sound in three syllables.
+MAX_ACTION_DISTANCE_ZH = 0.1
 
 
 @dataclass(frozen=True)
@@ -141,6 +147,7 @@ _INITIALS = ("zh", "ch", "sh", "b", "p", "m", "f", "d", "t", "n", "l", "g", "k",
 _NEAR_INITIALS = {frozenset(p) for p in (("zh", "z"), ("ch", "c"), ("sh", "s"), ("n", "l"), ("f", "h"), ("l", "r"),
                                          ("b", "p"), ("d", "t"), ("g", "k"), ("j", "q"), ("q", "x"), ("j", "zh"),
                                          ("q", "ch"), ("x", "sh"), ("y", ""), ("w", ""))}
+_PALATAL_RETROFLEX = {frozenset(p) for p in (("j", "zh"), ("q", "ch"), ("x", "sh"))}
 _NEAR_FINALS = {frozenset(p) for p in (("ing", "in"), ("eng", "en"), ("ang", "an"), ("ong", "eng"), ("iang", "ian"),
                                        ("uang", "uan"), ("i", "ie"), ("u", "ou"), ("o", "uo"), ("e", "ei"), ("ao", "ou"),
                                        ("ian", "an"), ("in", "en"), ("ui", "ei"), ("iu", "ou"), ("i", "ei"))}
@@ -158,6 +165,9 @@ def syllable_cost(a: str, b: str) -> float:
     if a == b:
         return 0.0
     (ia, fa), (ib, fb) = _split_syllable(a), _split_syllable(b)
+    if frozenset((ia, ib)) in _PALATAL_RETROFLEX:
+        # j/q/x always carry a medial i that zh/ch/sh lack: xiao ~ shao differ in the initial only.
+        fa, fb = (f[1:] if i in "jqx" and f.startswith("i") and len(f) > 1 else f for i, f in ((ia, fa), (ib, fb)))
     ci = 0.0 if ia == ib else (0.25 if frozenset((ia, ib)) in _NEAR_INITIALS else 0.5)
     cf = 0.0 if fa == fb else (0.25 if frozenset((fa, fb)) in _NEAR_FINALS else 0.5)
     return ci + cf
@@ -229,6 +239,7 @@ class Vocabulary:
     known_zh: tuple[str, ...]
     targets_zh: tuple[str, ...]
     actions_zh: tuple[str, ...]
+    singles_zh: tuple[str, ...] = ()
 
     @classmethod
     def from_library(cls, library: Any) -> "Vocabulary":
@@ -263,8 +274,14 @@ class Vocabulary:
                "不", "是", "有", "我", "你", "他", "她", "了", "着", "过", "也", "还", "很", "都", "对", "用", "被"}
         )
         # Replacement targets: object names, colours and relation words of two characters
-        # or more, so that noise is never turned into a stray one-character word.
-        targets_zh = objects_zh | colours_zh | set(L.RELATIONS_ZH) | set(L.SUPERLATIVES_ZH)
+        # or more, so that noise is never turned into a stray one-character word; also the
+        # words that say where counting starts (做起 -> 左起) and spelled ordinals (替三个 -> 第三个).
+        from saygrasp.language.mandarin import COUNT_FROM_ZH
+
+        ordinals_zh = {"第" + d + "个" for d in "一二三四五六七八九十"}
+        targets_zh = objects_zh | colours_zh | set(L.RELATIONS_ZH) | set(L.SUPERLATIVES_ZH) | set(COUNT_FROM_ZH) | ordinals_zh
+        # One-character nouns and 里 (in): only an isolated character of the same sound becomes one.
+        singles_zh = {w for w in objects_zh if len(w) == 1} | {"里"}
         return cls(
             known_en=frozenset(known),
             objects_en=tuple(sorted(objects_en)), modifiers_en=tuple(sorted(modifiers)),
@@ -273,6 +290,7 @@ class Vocabulary:
             known_zh=tuple(sorted(words_zh, key=len, reverse=True)),
             targets_zh=tuple(sorted(w for w in targets_zh if len(w) >= 2)),
             actions_zh=tuple(sorted(w for w in actions_zh if len(w) >= 2)),
+            singles_zh=tuple(sorted(singles_zh)),
         )
 
 
@@ -294,6 +312,7 @@ class TranscriptCorrector:
         self._actions_en = [(t, phonetic_key(t)) for t in v.actions_en]
         self._pinyin_zh = [(w, pinyin(w)) for w in v.targets_zh]
         self._actions_zh = [(w, pinyin(w)) for w in v.actions_zh]
+        self._singles_zh = [(w, pinyin(w)) for w in v.singles_zh]
 
     def known_en(self, word: str) -> bool:
         """The parsers know the word, or its singular / stem ("bananas", "drinking")."""
@@ -415,19 +434,24 @@ class TranscriptCorrector:
         n = len(chars)
         if not _HAN_CHAR.search(text):
             return Correction(text)
-        # Characters inside an exact vocabulary word are known.
+        # Characters inside an exact vocabulary word are known; cut[k]: the gap before
+        # character k lies inside a known word of two or more (no span starts or ends there).
         covered = [not _HAN_CHAR.match(c) for c in chars]
+        cut = [False] * (n + 1)
         for w in self.vocabulary.known_zh:
             start = text.find(w)
             while start >= 0:
                 for k in range(start, start + len(w)):
                     covered[k] = True
+                for k in range(start + 1, start + len(w)):
+                    cut[k] = True
                 start = text.find(w, start + 1)
         syllables = pinyin(text)
         if len(syllables) != n:  # pypinyin kept a non-Han run together: align by character instead
             syllables = [pinyin(c)[0] if _HAN_CHAR.match(c) else c for c in chars]
-        action_span = self._action_start_zh(text, syllables)
-        if all(covered) and action_span is None:
+        action_spans = [s for s in (self._action_start_zh(text, syllables), self._action_after_ba_zh(text, syllables, cut))
+                        if s is not None]
+        if all(covered) and not action_spans:
             return Correction(text)
         best: list[tuple[float, list[str], list[tuple[str, str]]] | None] = [None] * (n + 1)
         best[0] = (0.0, [], [])
@@ -436,15 +460,28 @@ class TranscriptCorrector:
                 continue
             cost, out, changes = best[i]
             self._relax(best, i + 1, (cost + (0.0 if covered[i] else UNKNOWN_COST), out + [chars[i]], changes))
-            if action_span is not None and action_span[0] == i:
-                j, word, d = action_span[1], action_span[2], action_span[3]
-                self._relax(best, j, (cost + REPLACE_COST * d - UNKNOWN_COST, out + [word], changes + [(text[i:j], word)]))
+            for start, j, word, d in action_spans:
+                if start == i:  # a command without its action is worse than a changed word
+                    self._relax(best, j, (cost + REPLACE_COST * d - UNKNOWN_COST, out + [word], changes + [(text[i:j], word)]))
+            if cut[i]:
+                continue
+            if not covered[i] and self._isolated(covered, chars, i):
+                # One unknown character between known words: a one-character noun (or 里) of
+                # the same sound ("放到晚和盘子之间" -> 碗, "碗粒的橙子" -> 里).
+                found = self._best_zh(syllables[i : i + 1], self._singles_zh, 0.0)
+                if found is not None and found[0] != chars[i]:
+                    self._relax(best, i + 1, (cost, out + [found[0]], changes + [(chars[i], found[0])]))
+            unknown = 0
             for j in range(i + 1, min(n, i + MAX_SPAN_ZH) + 1):
-                if covered[j - 1] or not _HAN_CHAR.match(chars[j - 1]):
-                    break  # only runs of unknown characters are replaced
-                # A real word only changes into a word of the same toneless pinyin.
-                limit = 0.0 if text[i:j] in mandarin_words() else MAX_DISTANCE
-                found = self._best_zh(syllables[i:j], self._pinyin_zh, limit)
+                if not _HAN_CHAR.match(chars[j - 1]):
+                    break
+                unknown += not covered[j - 1]
+                if not unknown or cut[j]:
+                    continue  # only spans with an unknown character, and no known word cut in two
+                # A real word, or a span over known characters, only changes into a word that
+                # sounds the same or one near sound off (小子 -> 勺子, 一拉罐 -> 易拉罐, 节目 -> 积木).
+                near = unknown < j - i or text[i:j] in mandarin_words()
+                found = self._best_zh(syllables[i:j], self._pinyin_zh, MAX_NEAR_DISTANCE if near else MAX_DISTANCE)
                 if found is None or found[0] == text[i:j]:
                     continue
                 word, d = found
@@ -453,6 +490,12 @@ class TranscriptCorrector:
         if not changes:
             return Correction(text)
         return Correction("".join(out), tuple(changes))
+
+    @staticmethod
+    def _isolated(covered: list[bool], chars: list[str], i: int) -> bool:
+        """Character i is unknown and its neighbours are known words or punctuation."""
+        return ((i == 0 or covered[i - 1]) and (i + 1 == len(chars) or covered[i + 1])
+                and bool(_HAN_CHAR.match(chars[i])))
 
     @staticmethod
     def _best_zh(heard: list[str], pool, max_distance: float = MAX_DISTANCE) -> tuple[str, float] | None:
@@ -484,6 +527,25 @@ class TranscriptCorrector:
             cand = self._best_zh(syllables[i:j], self._actions_zh)
             if cand is not None and (found is None or cand[1] < found[3]):
                 found = (i, j, cand[0], cand[1])
+        return found
+
+
+    def _action_after_ba_zh(self, text: str, syllables: list[str], cut: list[bool]) -> tuple[int, int, str, float] | None:
+        """(start, end, action, distance) for "把 <object> <sound-alike of an action>" with no action
+        after 把 ("把手机地过来" -> 递过来): 把 announces its verb, so a span that sounds like one is it."""
+        ba = text.find("把")
+        if ba < 0 or any(a in text[ba + 1 :] for a in _ZH_ACTIONS):
+            return None
+        found = None
+        for i in range(ba + 2, len(text)):
+            if cut[i]:
+                continue
+            for j in range(i + 2, min(len(text), i + 3) + 1):
+                if cut[j] or not all(_HAN_CHAR.match(c) for c in text[i:j]):
+                    continue
+                cand = self._best_zh(syllables[i:j], self._actions_zh, MAX_ACTION_DISTANCE_ZH)
+                if cand is not None and (found is None or cand[1] < found[3]):
+                    found = (i, j, cand[0], cand[1])
         return found
 
 

@@ -120,3 +120,16 @@ def test_mandarin_sound_alikes_of_command_words(corrector, library, heard, said)
 ])
 def test_mandarin_rules_leave_these_alone(corrector, text):
     assert not corrector.correct(text, "zh").changed, corrector.correct(text, "zh")
+
+
+@pytest.mark.parametrize("heard,said,unknown", [
+    ("拿起场景录", "拿起长颈鹿", "长颈鹿"),  # a non-word read exactly as a real noun the library lacks
+    ("把苹果放在茶湖旁边", "把苹果放在茶壶旁边", "茶壶"),
+])
+def test_non_word_homophone_of_a_real_noun_is_refused_by_its_name(corrector, library, heard, said, unknown):
+    out = corrector.correct(heard, "zh")
+    assert out.text == said, out
+    command = parse(out.text, library, language="zh")
+    assert command.status == "rejected" and unknown in command.message
+    # Only where a noun stands: not at the start, not before another word.
+    assert not corrector.correct("场景录拿起苹果", "zh").changed

@@ -61,6 +61,11 @@ MAX_SPAN_ZH = 4  # characters (Mandarin)
 MAX_NEAR_DISTANCE = 0.125
 # An action after 把 that is none (地过来, 替过来): one near sound in three syllables.
 MAX_ACTION_DISTANCE_ZH = 0.1
+# A non-word where a noun stands that reads exactly as a common real noun the library lacks
+# (场景录 -> 长颈鹿) becomes it, so the refusal names what was said; it costs as much as a
+# vocabulary word 0.3 away, so any vocabulary word close enough wins.
+REAL_NOUN_DISTANCE = 0.3
+MIN_NOUN_FREQUENCY = 20
 
 
 @dataclass(frozen=True)
@@ -213,6 +218,35 @@ def mandarin_words() -> dict[str, int]:
     jieba.setLogLevel(logging.WARNING)
     jieba.dt.initialize()
     return jieba.dt.FREQ
+
+
+@functools.lru_cache(maxsize=1)
+def _characters_by_syllable() -> dict[str, frozenset[str]]:
+    """Toneless syllable -> the common-block Han characters with that reading (pypinyin's table, ~1 s once)."""
+    from pypinyin.contrib.tone_convert import to_normal
+    from pypinyin.pinyin_dict import pinyin_dict
+
+    table: dict[str, set[str]] = {}
+    for code, readings in pinyin_dict.items():
+        if 0x4E00 <= code <= 0x9FFF:
+            for reading in readings.split(","):
+                table.setdefault(to_normal(reading), set()).add(chr(code))
+    return {k: frozenset(v) for k, v in table.items()}
+
+
+@functools.lru_cache(maxsize=256)
+def real_noun_homophone(syllables: tuple[str, ...]) -> str | None:
+    """The commonest jieba noun (tag n, frequency >= ``MIN_NOUN_FREQUENCY``) read as exactly these
+    toneless syllables, or None. Characters are tried one syllable at a time and only prefixes
+    jieba's dictionary holds are kept (it stores every word's prefixes), so this is fast."""
+    import jieba.posseg
+
+    freq, tags, chars = mandarin_words(), jieba.posseg.dt.word_tag_tab, _characters_by_syllable()
+    prefixes = [""]
+    for syllable in syllables:
+        prefixes = [p + c for p in prefixes for c in chars.get(syllable, ()) if p + c in freq]
+    words = [w for w in prefixes if freq[w] >= MIN_NOUN_FREQUENCY and tags.get(w) == "n" and tuple(pinyin(w)) == syllables]
+    return max(words, key=lambda w: freq[w], default=None)
 
 
 # ---------------------------------------------------------------- vocabulary
@@ -482,6 +516,9 @@ class TranscriptCorrector:
                 # sounds the same or one near sound off (小子 -> 勺子, 一拉罐 -> 易拉罐, 节目 -> 积木).
                 near = unknown < j - i or text[i:j] in mandarin_words()
                 found = self._best_zh(syllables[i:j], self._pinyin_zh, MAX_NEAR_DISTANCE if near else MAX_DISTANCE)
+                if found is None and not near and j - i >= 2 and self._noun_slot(text, covered, i, j):
+                    noun = real_noun_homophone(tuple(syllables[i:j]))
+                    found = (noun, REAL_NOUN_DISTANCE) if noun else None
                 if found is None or found[0] == text[i:j]:
                     continue
                 word, d = found
@@ -490,6 +527,14 @@ class TranscriptCorrector:
         if not changes:
             return Correction(text)
         return Correction("".join(out), tuple(changes))
+
+    @staticmethod
+    def _noun_slot(text: str, covered: list[bool], i: int, j: int) -> bool:
+        """text[i:j] follows a known word and ends the command or comes before 的 or a relation word."""
+        if i == 0 or not covered[i - 1] or not _HAN_CHAR.match(text[i - 1]):
+            return False
+        rest = text[j:]
+        return not rest or not _HAN_CHAR.match(rest[0]) or rest.startswith(("的", *L.RELATIONS_ZH))
 
     @staticmethod
     def _isolated(covered: list[bool], chars: list[str], i: int) -> bool:

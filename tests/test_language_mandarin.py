@@ -47,3 +47,10 @@ def test_unknown_noun_before_de_and_an_object_describes_it(parser):
     assert c.status == "ok" and c.target.object_name == "can" and c.relation.reference.object_name == "bottle"
     assert _zh(parser, "拿起锤子").status == "rejected"
     assert _zh(parser, "给我一个茶壶").status == "rejected"
+
+
+def test_on_the_table_alone_picks_out_no_object(parser):
+    # Everything stands on the table: "把桌子上的" names nothing (Whisper's reading of noise).
+    assert _zh(parser, "然后把桌子上的轻轻轻轻轻轻").status == "rejected"
+    c = _zh(parser, "拿起碗旁边的")
+    assert c.status == "ok" and c.relation.kind == "near" and c.relation.reference.object_name == "bowl"

@@ -250,7 +250,8 @@ class MandarinParser:
                 unread_end = i
             i += 1
         # "最大的", "红色的那个", "马克杯和碗之间的": modifiers with no noun after them mean "that one".
-        trailing_rel = bool(r.relations) and words[-1:] == ["的"] and not any(
+        # (Not "桌子上的": everything is on the table, that picks out no object.)
+        trailing_rel = any(rel.ref.kind != "location" for rel in r.relations) and words[-1:] == ["的"] and not any(
             not np_.used and np_.kind in ("noun", "unknown", "wildcard") for np_ in r.nps)
         if selector is not None or colours or sizes or trailing_rel:
             # (Characters left after the modifiers are no reason to refuse: "红色的那页",

@@ -210,6 +210,47 @@ def test_comma_before_for_me_is_the_same_command(parser):
     assert gives >= 50  # mostly gives: the check compares real commands
 
 
+def test_comma_before_a_relative_clause_keeps_the_relation(parser):
+    # Whisper writes "Pick up the apple, which is on the plate.": the clause still says where the apple is.
+    for comma, relation in (("Pick up the apple, which is on the plate.", ("on", "plate")),
+                            ("Take the banana, that's closest to the bowl.", ("near", "bowl")),
+                            ("Pick up the green bottle, which is behind the can.", ("behind", "can"))):
+        c = parser.parse(comma)
+        assert c.status == "ok" and c.relation is not None, (comma, c)
+        assert (c.relation.kind, c.relation.reference.object_name) == relation, comma
+    c = parser.parse("Grab the ball, that is the farthest from me.")
+    assert c.status == "ok" and c.selector.superlative == "farthest", c
+
+
+def test_front_of_without_in_is_in_front_of(parser):
+    # "in" heard as "and" / "an": "front of" has no other reading.
+    for heard in ("Put the red apple on the table and front of me.", "put the red apple an front of me"):
+        c = parser.parse(heard)
+        assert c.status == "ok" and c.action == "place" and c.target.object_name == "apple", (heard, c)
+        assert c.destination.kind == "in_front_of" and c.destination.reference is None, (heard, c.destination)
+    c = parser.parse("pick up the cup and front of the bowl")
+    assert c.relation.kind == "in_front_of" and c.relation.reference.object_name == "bowl"
+    assert parser.parse("pick up the front one").selector.superlative == "frontmost"  # "front" alone is unchanged
+
+
+def test_a_pronoun_as_the_reference_is_asked_about(parser):
+    # Alone, "it" names no object: the relation was dropped and the cup picked ("... left of it, elephant").
+    for text in ("pick up the cup next to it", "Pick up the cup left of it, elephant.", "put the mug in front of it"):
+        c = parser.parse(text)
+        assert c.status == "ambiguous" and "'it'" in c.message, (text, c)
+    c = parser.parse("pick up the cup, then put it next to the bottle")  # "it" is the cup: a command
+    assert c.status == "ok" and c.destination.reference.object_name == "bottle"
+
+
+def test_want_to_before_a_noun_phrase_is_want_a(parser):
+    # "I want to red apple": no verb follows the "to", so it stands for "a".
+    for heard in ("I want to red apple.", "so I want to apple to quench my thirst", "I need to big cup"):
+        c = parser.parse(heard)
+        assert c.status == "ok" and c.action == "give" and c.target.object_names, (heard, c)
+    assert parser.parse("I want to red apple").target.colours == ("red",)
+    assert parser.parse("i would like to have the lemon").target.object_name == "lemon"  # the verb is still read
+
+
 def test_rambling_uses_textrank_keywords(parser):
     c = parser.parse("今天的天气很好但是有一点热所以我想要一个红色的苹果解渴")
     assert c.status == "ok" and c.target.object_name == "apple" and c.target.colours == ("red",)

@@ -330,6 +330,10 @@ class EnglishParser:
         # "i would like to have the lemon", "i need to get the cup"
         if c.action == "give" and toks[i : i + 1] == ["to"] and toks[i + 1 : i + 2] in (["have"], ["get"], ["take"]):
             i += 2
+        elif c.verb.startswith("i ") and toks[i : i + 1] == ["to"] and i + 1 < len(toks) and (
+                toks[i + 1] in L.COLOURS_EN or toks[i + 1] in L.SIZES_EN or toks[i + 1] in self.object_words):
+            # "i want to red apple": no verb follows this "to", so it is a misheard "a" ("i want a red apple").
+            i += 1
         while i < len(toks) and toks[i] in ("up", "down", "out", "over", "away"):
             i += 1
         return i
@@ -542,11 +546,17 @@ class EnglishParser:
         out: list[list[str]] = []
         for c in clauses:
             if out and (self._starts_with_relation(c) or self._is_bare_verb(out[-1]) or self._continues_np(c)
-                        or self._for_speaker(c)):
+                        or self._for_speaker(c) or self._relative_clause(c)):
                 out[-1] = out[-1] + c
             else:
                 out.append(c)
         return out
+
+    @staticmethod
+    def _relative_clause(tokens: list[str]) -> bool:
+        """", which is on the plate" / ", that's closest to the bowl": Whisper puts a comma before a
+        relative clause; it still says where the object before the comma is."""
+        return len(tokens) > 2 and tokens[0] in ("which", "that", "who") and tokens[1] in ("is", "are")
 
     @staticmethod
     def _for_speaker(tokens: list[str]) -> bool:
@@ -761,6 +771,12 @@ class EnglishParser:
         if target is not None:
             p.target_grounding = self._np_grounding(target)
             p.target = self._noun_phrase(target, p.target_grounding, c.post_colours)
+        # "left of it", "put the mug in front of it": a pronoun as the reference names no object in a lone
+        # command (Whisper also inserts one: "the cup left of it, elephant"); ask rather than act without it.
+        place_ref = dest_pps[-1].ref if p.action == "place" and dest_pps else None
+        for ref in [pp.ref for pp in pps[:1]] + ([place_ref] if place_ref is not None else []):
+            if ref.kind == "pronoun" and not any(i.status == "ambiguous" for i in p.issues):
+                p.issues.append(Issue("ambiguous", f"which object do you mean by '{ref.text}'?"))
         if pps:
             pp = pps[0]
             g1 = self._np_grounding(pp.ref)

@@ -117,6 +117,8 @@ RELATIONS_EN: dict[tuple[str, ...], str] = {
     ("at", "the", "right", "of"): "right_of", ("right", "of"): "right_of",
     ("in", "front", "of"): "in_front_of", ("just", "in", "front", "of"): "in_front_of",
     ("right", "in", "front", "of"): "in_front_of",
+    # "front of" alone has no other reading: its "in" was heard as "and" / "an" ("on the table and front of me").
+    ("front", "of"): "in_front_of",
     ("behind",): "behind", ("in", "back", "of"): "behind", ("at", "the", "back", "of"): "behind",
     ("right", "behind"): "behind", ("just", "behind"): "behind",
     ("next", "to"): "near", ("right", "next", "to"): "near", ("beside",): "near", ("besides",): "near",

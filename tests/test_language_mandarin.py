@@ -54,3 +54,10 @@ def test_on_the_table_alone_picks_out_no_object(parser):
     assert _zh(parser, "然后把桌子上的轻轻轻轻轻轻").status == "rejected"
     c = _zh(parser, "拿起碗旁边的")
     assert c.status == "ok" and c.relation.kind == "near" and c.relation.reference.object_name == "bowl"
+
+
+def test_a_second_object_offered_but_not_understood_is_asked_about(parser):
+    c = _zh(parser, "拿起盘子或者外")
+    assert c.status == "ambiguous" and "盘子" in c.message
+    assert _zh(parser, "拿起苹果和").status == "ambiguous"
+    assert _zh(parser, "拿起盘子").status == "ok"

@@ -78,6 +78,7 @@ class Region:
     ors: int = 0
     ands: int = 0
     middle: bool = False  # "中间的" with no two objects to be between
+    dangling: str | None = None  # "或者" / "和" with no object read after it ("拿起盘子或者外")
 
 
 class MandarinParser:
@@ -249,6 +250,7 @@ class MandarinParser:
                 unread.append(w)
                 unread_end = i
             i += 1
+        r.dangling = conj_pending
         # "最大的", "红色的那个", "马克杯和碗之间的": modifiers with no noun after them mean "that one".
         # (Not "桌子上的": everything is on the table, that picks out no object.)
         trailing_rel = any(rel.ref.kind != "location" for rel in r.relations) and words[-1:] == ["的"] and not any(
@@ -350,6 +352,10 @@ class MandarinParser:
                 p.issues.append(Issue("ambiguous", f"I can take one object at a time: {' or '.join(o.word for o in objects)} first?"))
         if region.middle:
             p.issues.append(Issue("ambiguous", "in the middle of what: between which two objects?"))
+        if region.dangling and len(objects) == 1:
+            # A second object was offered but not understood: ask rather than take the first.
+            p.issues.append(Issue("ambiguous", f"{target.word} or what else? I can take one object at a time"
+                                  if region.dangling == "or" else f"{target.word} and what else? I can take one object at a time"))
         p.target_grounding = self._ground(target)
         p.target = self._np(target, p.target_grounding)
         selector = target.selector

@@ -94,5 +94,31 @@ def test_choose_switches_only_to_a_likelier_command(library):
     out = choose(orig, parser(orig), ["Pick up the wide box."], lambda ts: [-5.0, -2.0], parser, library,
                  verify=lambda ts: [-4.0, -3.0])
     assert out is not None and out.acoustic == -3.0
+    # A switch the exact check accepts (by its margin, 1 nat) must also pass the confirmation, when given.
+    seen = []
+    assert choose(orig, parser(orig), ["Pick up the wide box."], lambda ts: [-5.0, -2.0], parser, library,
+                  verify=lambda ts: [-4.0, -3.0], confirm=lambda o, t, m: seen.append((o, t, m)) or False) is None
+    assert seen == [(orig, "Pick up the wide box.", 1.0)]
+    out = choose(orig, parser(orig), ["Pick up the wide box."], lambda ts: [-5.0, -2.0], parser, library,
+                 verify=lambda ts: [-4.0, -3.0], confirm=lambda o, t, m: True)
+    assert out is not None and out.acoustic == -3.0
     # A likelier text that is no command is never taken.
     assert choose(orig, parser(orig), ["Pick up the zzz."], lambda ts: [-5.0, -1.0], parser, library) is None
+
+
+def test_the_deciding_check_reads_the_texts_after_the_decoding_prompt(recognizer, library):
+    # Recorded voice (en-joe), dev half: the free decode writes "behind the bowl"; after the example
+    # sentences alone Whisper's prior put "ball" ahead and the rescoring swapped it (the vocabulary
+    # prompt the decode had says "bowl" is a word here: -0.57 vs -1.12 for "ball").
+    from pathlib import Path
+
+    from saygrasp.speech import vocabulary_prompts
+    from saygrasp.speech.recordings import Recordings
+
+    folder = Path(__file__).parent / "data" / "recordings" / "en-joe"
+    audio = load_audio(Recordings.load(folder).audio_for("pick up the sponge behind the bowl"))
+    transcript = recognizer.transcribe(audio, prompt=vocabulary_prompts(library))
+    assert transcript.raw_text == "Pick up the sponge behind the bowl.", transcript
+    c = parse(transcript.text, library, "en")
+    assert c.status == "ok" and c.target.object_name == "sponge", transcript.text
+    assert (c.relation.kind, c.relation.reference.object_name) == ("behind", "bowl"), transcript.text

@@ -229,6 +229,10 @@ def _unknown_real_object(reading: _Reading) -> bool:
     return all(w in words for w in head.lower().split())
 
 
+def _words_of(text: str) -> list[str]:
+    return re.findall(r"[a-z]+", text.lower())
+
+
 def _without_commas(text: str) -> str:
     return re.sub(r"\s*,\s*", " ", text).strip()
 
@@ -445,9 +449,11 @@ class Recognizer:
                 return finished
         return reading
 
-    def _acoustic_rescore(self, reading: _Reading, features: np.ndarray, encoder_output: Any, library: Any) -> _Reading:
+    def _acoustic_rescore(self, reading: _Reading, features: np.ndarray, encoder_output: Any, library: Any,
+                          prompt_text: str | None = None) -> _Reading:
         """Sound-alike alternatives of the transcript that parse as other commands, scored by
-        Whisper on this audio; the likeliest replaces the transcript (``rescoring.py``)."""
+        Whisper on this audio; the likeliest replaces the transcript (``rescoring.py``). A swap between
+        two words the decode's prompt (``prompt_text``) both lists must also hold after that prompt."""
         if (library is None or reading.language not in ACOUSTIC_LANGUAGES or not reading.text
                 or _compression_ratio(reading.text) > MAX_COMPRESSION_RATIO or _unknown_real_object(reading)):
             return reading
@@ -479,8 +485,26 @@ class Recognizer:
         def verify(texts: list[str]) -> list[float]:  # the whole 30 s window, as Whisper decodes: decides
             return [s.logprob for s in score_texts(model, encoder_output, content, tokenizer, texts, prefix, None)]
 
+        def confirm(original: str, text: str, margin: float) -> bool:
+            """A swap between words the prompt both lists is also scored after that prompt (as the free
+            decode read it; faster-whisper keeps its last max_length / 2 - 1 tokens), and the two margins
+            together must favour it. After the examples alone Whisper's prior decides: on en-joe dev
+            recordings "ball" beat "bowl" by 0.36 and 0.28 (both said "bowl"), after the prompt it lost by
+            0.55 and 0.71; espeak's "ball" beat "bowl" by 2.22, lost by 0.29. A word the prompt lists is
+            favoured by it ("toy" for "tall": -2.45 after the prompt), so where only one side is listed the
+            examples decide alone. Costs a full-window pass with 161 prompt tokens (~0.1-0.3 s), rarely."""
+            swapped = set(_words_of(original)) ^ set(_words_of(text))
+            if not swapped or not swapped <= set(_words_of(prompt_text or "")):
+                return True
+            prompt = tokenizer.encode(" " + prompt_text.strip())[-(model.max_length // 2 - 1):]
+            a, b = (s.logprob for s in score_texts(model, encoder_output, content, tokenizer, [original, text],
+                                                   prompt, None))
+            log.info("acoustic rescoring: %r vs %r: %+.2f after the examples, %+.2f after the prompt",
+                     text, original, margin, b - a)
+            return margin + b - a >= 0
+
         best = choose(reading.text, reading.command, candidates, score,
-                      lambda text: parse(text, library, language=language), library, verify)
+                      lambda text: parse(text, library, language=language), library, verify, confirm)
         if best is None:
             return reading
         log.info("acoustic rescoring: %r fits the audio better than %r", best.text, reading.text)
@@ -728,7 +752,7 @@ class Recognizer:
             timings["closed"] = time.perf_counter() - t_closed
         if self.acoustic:
             t_acoustic = time.perf_counter()
-            reading = self._acoustic_rescore(reading, features, encoder_output, library)
+            reading = self._acoustic_rescore(reading, features, encoder_output, library, prompt_for(reading.language))
             timings["acoustic"] = time.perf_counter() - t_acoustic
         timings["decode"] = time.perf_counter() - t
         return self._transcript(reading, language_probability, timings, t0, speech_seconds)

@@ -8,6 +8,12 @@ the full vocabulary prompt costs 5x more and pulls every candidate towards
 the listed words alike). An alternative replaces the transcript only when it
 is more likely by ``SWITCH_MARGIN``: Whisper's greedy decode commits to one
 token at a time ("white" before it hears "box"), scoring whole texts does not.
+A switch between two words the vocabulary prompt both lists ("bowl" /
+"ball") must also hold with the evidence of the prompt the free decode had
+(``confirm``, ``recognizer._acoustic_rescore``): after the example sentences
+alone Whisper's general prior decides such close calls, and on the recorded
+voice (en-joe) every switch of the dev half was "bowl" -> "ball", wrong, where
+the free decode, prompted, had heard "bowl".
 
 A small prior uses what the library declares: a colour that none of the named
 objects comes in ("the blue banana") costs ``COLOUR_PRIOR``. It applies to the
@@ -77,12 +83,14 @@ def slot_key(command: Any) -> tuple:
 
 
 def choose(original: str, original_command: Any, candidates: Sequence[str], score: Any, parse: Any,
-           library: Any, verify: Any = None) -> Scored | None:
+           library: Any, verify: Any = None, confirm: Any = None) -> Scored | None:
     """The alternative to use instead of ``original``, or None.
 
     ``score(texts) -> [log p]``: the cheap acoustic scorer for this audio (all
     texts, one batch); ``verify(texts) -> [log p]``: the exact one, run only on
     the transcript and a proposal (None: ``score`` decides alone);
+    ``confirm(original, text, margin) -> bool``: a last say on a switch
+    ``verify`` accepted by ``margin`` nats (None: no such check);
     ``parse(text) -> Command``. Only texts that could still win are parsed,
     likeliest first (a parse that needs the embedding costs 10-80 ms).
     """
@@ -111,5 +119,7 @@ def choose(original: str, original_command: Any, candidates: Sequence[str], scor
         exact = verify([original, text])
         log.debug("rescoring: %r %.2f vs %r %.2f (full window)", text, exact[1], original, exact[0])
         if exact[1] + cand.prior >= exact[0] + prior0 + VERIFY_MARGIN:
+            if confirm is not None and not confirm(original, text, exact[1] + cand.prior - exact[0] - prior0):
+                return None
             return Scored(text, command, exact[1], cand.prior)
     return None

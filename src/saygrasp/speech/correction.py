@@ -221,7 +221,7 @@ def mandarin_words() -> dict[str, int]:
 
 
 @functools.lru_cache(maxsize=1)
-def _characters_by_syllable() -> dict[str, frozenset[str]]:
+def characters_by_syllable() -> dict[str, frozenset[str]]:
     """Toneless syllable -> the common-block Han characters with that reading (pypinyin's table, ~1 s once)."""
     from pypinyin.contrib.tone_convert import to_normal
     from pypinyin.pinyin_dict import pinyin_dict
@@ -241,7 +241,7 @@ def real_noun_homophone(syllables: tuple[str, ...]) -> str | None:
     jieba's dictionary holds are kept (it stores every word's prefixes), so this is fast."""
     import jieba.posseg
 
-    freq, tags, chars = mandarin_words(), jieba.posseg.dt.word_tag_tab, _characters_by_syllable()
+    freq, tags, chars = mandarin_words(), jieba.posseg.dt.word_tag_tab, characters_by_syllable()
     prefixes = [""]
     for syllable in syllables:
         prefixes = [p + c for p in prefixes for c in chars.get(syllable, ()) if p + c in freq]

@@ -638,7 +638,7 @@ class Recognizer:
     def prepare(self, library: Any) -> None:
         """Load what the first command would otherwise wait for: the model, the
         library's correction vocabulary and the word lists (~1-3 s once)."""
-        from saygrasp.speech.correction import english_words, mandarin_words
+        from saygrasp.speech.correction import characters_by_syllable, english_words, mandarin_words
 
         _ = self.model
         self._corrector(library)
@@ -650,6 +650,7 @@ class Recognizer:
             self._closed_words(library, Tokenizer(self.model.hf_tokenizer, True, task="transcribe", language="en"))
         english_words()
         mandarin_words()
+        characters_by_syllable()  # Mandarin homophones of real nouns (~1 s once)
 
     def _finish_reading(self, reading: _Reading, library: Any) -> _Reading:
         """Sound-alike correction against the library's command vocabulary, and the parse it gives."""

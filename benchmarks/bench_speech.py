@@ -32,14 +32,14 @@ from pathlib import Path
 os.environ.setdefault("OMP_NUM_THREADS", "1")
 
 import numpy as np  # noqa: E402
-import soundfile as sf  # noqa: E402
 from tqdm import tqdm  # noqa: E402
 
 from saygrasp.errors import SaygraspError  # noqa: E402
-from saygrasp.speech.audio import SAMPLE_RATE, load_audio, resample  # noqa: E402
+from saygrasp.speech.audio import SAMPLE_RATE, load_audio, read_mono, resample  # noqa: E402
 from saygrasp.speech.metrics import chars_zh, edit_distance, words_en  # noqa: E402
 from saygrasp.speech.noise import babble_noise, mix_at_snr, white_noise  # noqa: E402
 from saygrasp.speech.recognizer import Recognizer  # noqa: E402
+from saygrasp.speech.recordings import Recordings, is_recordings_folder, text_key  # noqa: E402
 from saygrasp.speech.tts import synthesize  # noqa: E402
 from saygrasp.speech.vocabulary import vocabulary_prompts  # noqa: E402
 
@@ -77,18 +77,6 @@ class Item:
     expected: dict
     source: str = "espeak"  # "espeak" (synthesised now) or the recorded voice's folder name
     path: Path | None = None
-
-
-def recordings(language: str) -> dict[str, tuple[Path, float]]:
-    """text -> (recording, relative speed) of the language's recorded voice (empty if none)."""
-    import yaml
-
-    folder = RECORDINGS / RECORDED_VOICE[language]
-    manifest = folder / "manifest.yaml"
-    if not manifest.is_file():
-        return {}
-    data = yaml.safe_load(manifest.read_text(encoding="utf-8"))
-    return {r["text"]: (folder / r["file"], float(r["speed"])) for r in data["recordings"]}
 
 
 def load_corpus(language: str) -> tuple[list[dict], str]:
@@ -190,22 +178,21 @@ def run(args: argparse.Namespace) -> dict:
         n = limit
         if lang == "zh" and limit is not None and args.quick:
             n = max(1, limit // 2)
-        recorded = recordings(lang) if "recorded" in args.voices else {}
+        folder = RECORDINGS / RECORDED_VOICE[lang]
+        recorded = Recordings.load(folder).files if "recorded" in args.voices and is_recordings_folder(folder) else {}
         for i, entry in enumerate(spread(split_entries(entries, args.split), n)):
             text = entry["text"].strip()
             if "espeak" in args.voices:
                 voice, speed = voices[i % len(voices)]
                 items.append(Item(text, lang, voice, speed, entry))
-            if text in recorded:
-                path, speed = recorded[text]
-                items.append(Item(text, lang, RECORDED_VOICE[lang], speed, entry, RECORDED_VOICE[lang], path))
+            if text_key(text) in recorded:  # the voice's own speed is in its manifest
+                items.append(Item(text, lang, folder.name, 1.0, entry, folder.name, recorded[text_key(text)]))
 
     # Synthesise once; babble for an item is made of the other items of its language.
     clean: list[np.ndarray] = []
     for item in tqdm(items, desc="synthesise", unit="cmd", disable=args.no_progress):
         if item.path is not None:
-            samples, rate = sf.read(item.path, dtype="float32", always_2d=True)
-            samples = samples.mean(axis=1)
+            samples, rate = read_mono(item.path)
         else:
             samples, rate = synthesize(item.text, voice=item.voice, speed=int(item.speed))
         clean.append(resample(samples, rate, SAMPLE_RATE))

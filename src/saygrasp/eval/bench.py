@@ -81,12 +81,12 @@ def _synthesise(text: str, speech: dict[str, Any], seed: int, folder: Path) -> P
     import soundfile as sf
 
     from saygrasp.speech import noise, tts
+    from saygrasp.speech.audio import read_mono
     from saygrasp.speech.recordings import Recordings, is_recordings_folder
 
     voice = str(speech.get("voice", "en-us"))
     if is_recordings_folder(voice):
-        recorded, rate_hz = sf.read(str(Recordings.load(voice).audio_for(text)), dtype="float32", always_2d=True)
-        samples = recorded.mean(axis=1)
+        samples, rate_hz = read_mono(Recordings.load(voice).audio_for(text))
     else:
         samples, rate_hz = tts.synthesize(text, voice=voice, speed=int(speech.get("speed", 160)))
     snr = speech.get("snr_db")

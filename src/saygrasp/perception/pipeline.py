@@ -183,8 +183,7 @@ def perceive(
                 if cname is not None:
                     rgb = np.array(COLOURS[cname][:3])
                 else:
-                    sims = [float(colour.similarity_to_rgb(proposals[i].lab, c).mean()) for c in tpl.colour_rgbs]
-                    rgb = tpl.colour_rgbs[int(np.argmax(sims))]
+                    rgb = tpl.colour_rgbs[_nearest_declared_colour(proposals[i].lab, tpl)]
                 po = opt.pose.quick() if quick else opt.pose
                 poses[i] = (estimate_pose(proposals[i], tpl, table, frame, cloud.points_cam[..., 2], rng, rgb, po), quick)
                 timings["pose"] = timings.get("pose", 0.0) + time.perf_counter() - tp
@@ -300,6 +299,11 @@ def perceive(
     return first if second.status == "not_found" or second.seen_colours else second
 
 
+def _nearest_declared_colour(lab: np.ndarray, tpl: Any) -> int:
+    """Index of the library colour of ``tpl`` that the observed points look most like."""
+    return int(np.argmax([float(colour.similarity_to_rgb(lab, c).mean()) for c in tpl.colour_rgbs]))
+
+
 def _other_colours(command: Command, m: Any, verdicts: list, proposals: list, bank: Any,
                    min_semantic: float) -> tuple[str, ...]:
     """The colours (of those the library gives the object) in which the named object is seen,
@@ -312,9 +316,7 @@ def _other_colours(command: Command, m: Any, verdicts: list, proposals: list, ba
         tpl = bank[name]
         if not tpl.colour_names:
             continue
-        lab = proposals[v.proposal_index].lab
-        sims = [float(colour.similarity_to_rgb(lab, c).mean()) for c in tpl.colour_rgbs]
-        found.append(tpl.colour_names[int(np.argmax(sims))])
+        found.append(tpl.colour_names[_nearest_declared_colour(proposals[v.proposal_index].lab, tpl)])
     said = {colour.canonical(c) for c in command.target.colours}
     return tuple(sorted(set(found) - said))
 

@@ -66,6 +66,13 @@ def resample(samples: np.ndarray, rate_in: int, rate_out: int = SAMPLE_RATE) -> 
     return out.astype(np.float32)
 
 
+def read_mono(path: str | os.PathLike) -> tuple[np.ndarray, int]:
+    """A file's samples mixed down to mono, at its own rate, unchecked (for benchmarks that add
+    noise before ``load_audio``); unreadable files raise ``AudioError`` as ``load_audio`` does."""
+    data, rate = _read_file(Path(path))
+    return data.mean(axis=1), rate
+
+
 def _read_file(path: Path) -> tuple[np.ndarray, int]:
     if not path.exists():
         raise AudioError(f"audio file {path} does not exist", "check the path")

@@ -222,6 +222,16 @@ def test_comma_before_a_relative_clause_keeps_the_relation(parser):
     assert c.status == "ok" and c.selector.superlative == "farthest", c
 
 
+def test_comma_between_a_colour_and_its_noun_keeps_the_colour(parser):
+    # Whisper writes "Grab the orange, orange." for "grab the orange orange".
+    for heard, colour, name in (("Grab the orange, orange.", "orange", "orange"), ("grab the red, apple", "red", "apple")):
+        c = parser.parse(heard)
+        assert c.status == "ok" and c.target.object_name == name and c.target.colours == (colour,), (heard, c.target)
+    # A lone word that is no noun of that colour stays its own piece.
+    c = parser.parse("pick up the orange, please")
+    assert c.status == "ok" and c.target.object_name == "orange" and not c.target.colours, c.target
+
+
 def test_front_of_without_in_is_in_front_of(parser):
     # "in" heard as "and" / "an": "front of" has no other reading.
     for heard in ("Put the red apple on the table and front of me.", "put the red apple an front of me"):

@@ -546,11 +546,23 @@ class EnglishParser:
         out: list[list[str]] = []
         for c in clauses:
             if out and (self._starts_with_relation(c) or self._is_bare_verb(out[-1]) or self._continues_np(c)
-                        or self._for_speaker(c) or self._relative_clause(c)):
+                        or self._for_speaker(c) or self._relative_clause(c) or self._noun_after_colour(out[-1], c)):
                 out[-1] = out[-1] + c
             else:
                 out.append(c)
         return out
+
+    @staticmethod
+    def _noun_after_colour(before: list[str], tokens: list[str]) -> bool:
+        """"the orange, orange": a lone noun after a piece that ends in a colour is that colour's noun.
+        Whisper writes a comma between two same words ("orange orange"); split, the colour is lost."""
+        if len(tokens) != 1 or not before or before[-1] not in L.COLOURS_EN:
+            return False
+        word = tokens[0]
+        # A second colour ("the red, green") is a correction or a list, unless it repeats the first.
+        return (word.isalpha() and (word not in L.COLOURS_EN or word == before[-1]) and word not in L.STOPWORDS_EN
+                and word not in L.PRONOUNS_EN and word not in L.SPEAKER_EN and word not in L.CORRECTION_EN
+                and word not in L.DIRECTIONS_EN and word not in L.WILDCARD_HEADS_EN)
 
     @staticmethod
     def _relative_clause(tokens: list[str]) -> bool:

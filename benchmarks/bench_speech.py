@@ -38,6 +38,7 @@ from saygrasp.errors import SaygraspError  # noqa: E402
 from saygrasp.speech.audio import SAMPLE_RATE, load_audio, read_mono, resample  # noqa: E402
 from saygrasp.speech.metrics import chars_zh, edit_distance, words_en  # noqa: E402
 from saygrasp.speech.noise import babble_noise, mix_at_snr, white_noise  # noqa: E402
+from saygrasp.speech.plausibility import review  # noqa: E402
 from saygrasp.speech.recognizer import Recognizer  # noqa: E402
 from saygrasp.speech.recordings import Recordings, is_recordings_folder, text_key  # noqa: E402
 from saygrasp.speech.tts import synthesize  # noqa: E402
@@ -253,7 +254,13 @@ def run(args: argparse.Namespace) -> dict:
                 ref, hyp = chars_zh(item.text), chars_zh(row["hyp"])
             row["errors"], row["ref_len"] = edit_distance(ref, hyp), len(ref)
             if parse is not None:
-                row["slots_ok"] = slots_ok(parsed(row["hyp"], item), k)
+                command = parsed(row["hyp"], item)
+                if command is not None and row["status"] == "ok" and not args.no_plausibility:
+                    # As the pipeline does: a command made of the recogniser's guesses is asked back.
+                    command = review(command, tr, library)
+                row["command_status"] = command.status if command is not None else None
+                row["expected_status"] = items[k].expected.get("status", "ok")
+                row["slots_ok"] = slots_ok(command, k)
                 row["text_slots_ok"] = text_ok[k]
             rows.append(row)
             bar.update(1)
@@ -263,7 +270,7 @@ def run(args: argparse.Namespace) -> dict:
             "settings": {"beam_size": args.beam, "cpu_threads": args.threads, "prompt": args.prompt, "window": args.window,
                          "known_language": args.known_language, "split": args.split, "voices": args.voices,
                          "rescore": not args.no_rescore, "acoustic": not args.no_acoustic, "closed": not args.no_closed,
-                         "correct": not args.no_correct}}
+                         "correct": not args.no_correct, "plausibility": not args.no_plausibility}}
 
 
 def _summary_row(result: dict, rs: list[dict], lang: str, label: str) -> str:
@@ -293,6 +300,14 @@ def summarise(result: dict) -> str:
         rs = [r for r in rows if r["language"] == lang and r.get("source", "espeak") == source and r["condition"] == cond]
         if rs:
             lines.append(_summary_row(result, rs, lang, f"{lang} | {source} | {cond}"))
+    # Commands the corpus says must be refused that came out of speech as valid ones.
+    refused = [r for r in rows if r.get("expected_status") == "rejected"]
+    if refused:
+        counts = []
+        for lang, source, cond in sorted({(r["language"], r["source"], r["condition"]) for r in refused}):
+            rs = [r for r in refused if (r["language"], r["source"], r["condition"]) == (lang, source, cond)]
+            counts.append(f"{lang} {source} {cond} {sum(r['command_status'] == 'ok' for r in rs)} / {len(rs)}")
+        lines += ["", "must-reject commands heard as valid ones (false accepts): " + "; ".join(counts)]
     three = [r for r in rows if r["condition"] == "clean" and r["latency"] is not None
              and 2.5 <= r["speech_seconds"] <= 3.5]
     if three:
@@ -322,6 +337,8 @@ def main(argv: list[str] | None = None) -> int:
     p.add_argument("--no-acoustic", action="store_true", help="no acoustic rescoring of sound-alike alternatives")
     p.add_argument("--no-closed", action="store_true", help="no vocabulary-only second decode (English)")
     p.add_argument("--no-correct", action="store_true", help="no vocabulary correction / second language (Whisper alone)")
+    p.add_argument("--no-plausibility", action="store_true",
+                   help="take every parsed transcript as it is (no plausibility review, speech/plausibility.py)")
     p.add_argument("--seed", type=int, default=0)
     p.add_argument("--json", type=Path, help="also write every row to this JSON file")
     p.add_argument("--no-progress", action="store_true")

@@ -211,6 +211,10 @@ class Pipeline:
         try:
             with timer.stage("language"):
                 command = self.understand(text or "")
+                if audio is not None:  # a command made of the recogniser's guesses is asked back, not run
+                    from saygrasp.speech.plausibility import review
+
+                    command = review(command, result.transcript, self.library)
         except SaygraspError as err:
             return stop("rejected", "language", str(err))
         result.command = command

@@ -64,7 +64,10 @@ def _cmd_listen(args: argparse.Namespace) -> int:
     out: dict[str, Any] = {"transcript": transcript.to_dict()}
     if not args.no_parse:
         from saygrasp.language import parse
+        from saygrasp.speech.plausibility import review
 
-        out["command"] = parse(transcript.text, library, language=transcript.language).to_dict()
+        # As the pipeline does: a command made of the recogniser's guesses is a question.
+        command = parse(transcript.text, library, language=transcript.language)
+        out["command"] = review(command, transcript, library).to_dict()
     print(json.dumps(out, ensure_ascii=False, indent=2))
     return 0

@@ -7,7 +7,8 @@ noise they can end in a valid command nobody said. This module looks at the fina
 parse together with Whisper's own words and raises a doubt when the command rests on
 guesses alone; a doubted command is asked back (status "ambiguous"), not executed.
 
-Rules (each measured on the dev half of the recorded corpora, docs/benchmarks.md):
+Rules (tuned on the dev half of the recorded corpora with benchmarks/bench_speech.py; it and
+the pipeline both call ``review``, ``--no-plausibility`` turns it off there):
 
 - ``nothing_heard``: no word that makes it a command (an action, an object, a colour, a size,
   a superlative, a relation) is Whisper's own; every one came from a correction or a swap.
@@ -15,8 +16,9 @@ Rules (each measured on the dev half of the recorded corpora, docs/benchmarks.md
 - ``conflicting_superlatives``: two superlatives of different properties ("tallest largest")
   of which at least one was guessed: "ramasse la tasse bleue" heard as "RANNEST LIGHT TAST
   BLUE" became "tallest largest BLUE", an ok pick of any blue object.
-- ``unread_wildcard`` (Mandarin): the target is "that one" (那个) but its words hold characters
-  no word list reads: 给我一个长胡 (Whisper, for 茶壶) is "a long one" only by dropping 胡.
+- ``unread_wildcard`` (Mandarin): the target is "that one" (那个) and a one-character modifier in
+  it starts a word no list knows: 给我一个长胡 (Whisper, for 茶壶) is "a long one" only by
+  dropping 胡. Whisper's own words, but the parse guesses.
 """
 
 from __future__ import annotations

@@ -8,6 +8,7 @@ import soundfile as sf
 
 from saygrasp.errors import AudioError
 from saygrasp.speech.audio import SAMPLE_RATE, load_audio, record, resample
+from saygrasp.speech.frontend import NOISE_PAD_S
 from saygrasp.speech.noise import active_power, babble_noise, mix_at_snr, white_noise
 from saygrasp.speech.tts import speak, synthesize, to_pinyin
 from saygrasp.speech.vad import detect_speech
@@ -146,7 +147,9 @@ def test_vad_trims_silence_and_survives_noise(speech):
         assert audio.vad.start == pytest.approx(1.0 + inner.start, abs=0.12)
         assert audio.vad.end == pytest.approx(1.0 + inner.end, abs=0.2)
         assert audio.speech_duration < audio.duration - 1.6
-        assert len(audio.speech_samples()) == pytest.approx(audio.speech_duration * SAMPLE_RATE, abs=2)
+        assert len(audio.speech_samples(widen_in_noise=False)) == pytest.approx(audio.speech_duration * SAMPLE_RATE, abs=2)
+        extra = 0.0 if snr is None else 2 * NOISE_PAD_S  # in noise the recogniser hears a wider span (frontend.py)
+        assert len(audio.speech_samples()) == pytest.approx((audio.speech_duration + extra) * SAMPLE_RATE, abs=2)
 
 
 def test_mix_at_snr_hits_target(speech):

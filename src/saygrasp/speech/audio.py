@@ -15,6 +15,7 @@ import soundfile as sf
 from scipy.signal import resample_poly
 
 from saygrasp.errors import AudioError
+from saygrasp.speech.frontend import estimate_snr_db, recognition_span
 from saygrasp.speech.vad import VadResult, detect_speech
 
 log = logging.getLogger(__name__)
@@ -35,6 +36,7 @@ class Audio:
     ``samples`` is the whole recording; ``vad`` says where the speech is and
     ``speech_samples()`` returns just that part (what the recogniser hears).
     ``original_rate`` / ``channels`` describe the input before conversion.
+    ``snr_db`` is the estimated speech-to-background ratio (``inf``: too short to tell).
     """
 
     samples: np.ndarray
@@ -45,15 +47,18 @@ class Audio:
     warnings: tuple[str, ...] = ()
     source: str = ""
     sample_rate: int = field(default=SAMPLE_RATE)
+    snr_db: float = float("inf")
 
     @property
     def speech_duration(self) -> float:
         return self.vad.end - self.vad.start
 
-    def speech_samples(self) -> np.ndarray:
-        """The padded speech span found by voice-activity detection."""
-        a = int(self.vad.start * self.sample_rate)
-        b = int(np.ceil(self.vad.end * self.sample_rate))
+    def speech_samples(self, widen_in_noise: bool = True) -> np.ndarray:
+        """The padded speech span found by voice-activity detection; in noise a wider one
+        (``widen_in_noise``: the VAD misses weak word edges under noise, frontend.py)."""
+        start, end = recognition_span(self.vad, self.snr_db, self.duration, widen_in_noise)
+        a = int(start * self.sample_rate)
+        b = int(np.ceil(end * self.sample_rate))
         return self.samples[a:b]
 
 
@@ -165,6 +170,7 @@ def _check_and_convert(data: np.ndarray, rate: int, source: str) -> Audio:
         vad=vad,
         warnings=tuple(warnings),
         source=source,
+        snr_db=estimate_snr_db(samples, SAMPLE_RATE),
     )
 
 

@@ -9,7 +9,7 @@ from saygrasp.language import parse
 from saygrasp.speech import load_audio
 from saygrasp.speech.acoustic import encoder_frames, score_texts
 from saygrasp.speech.candidates import CandidateGenerator, MandarinCandidateGenerator
-from saygrasp.speech.rescoring import choose, colour_prior
+from saygrasp.speech.rescoring import UNKNOWN_OBJECT_PRIOR, choose, colour_prior, unknown_object_prior
 from saygrasp.speech.tts import speak
 from saygrasp.speech.vocabulary import EXAMPLES_EN
 
@@ -54,6 +54,22 @@ def test_colour_prior_uses_declared_colours(library):
     assert colour_prior(parse("pick up the yellow banana", library, "en"), library) == 0.0
     assert colour_prior(parse("pick up the blue banana", library, "en"), library) < 0.0
     assert colour_prior(parse("pick up the banana", library, "en"), library) == 0.0
+
+
+def test_unknown_object_prior_marks_readings_refused_for_an_object_the_library_lacks(library):
+    assert unknown_object_prior(parse("grab this foam", library, "en")) == -UNKNOWN_OBJECT_PRIOR
+    assert unknown_object_prior(parse("pick up the cup left of the elephant", library, "en")) == -UNKNOWN_OBJECT_PRIOR
+    assert unknown_object_prior(parse("grab this phone", library, "en")) == 0.0
+    assert unknown_object_prior(parse("hello there", library, "en")) == 0.0  # refused, but no object named
+    # The transcript refused for "foam" loses to a command Whisper finds 2 nats less likely, not 5.
+    orig, alt = "Grab this foam.", "Grab this phone."
+
+    def parser(text):
+        return parse(text, library, "en")
+
+    out = choose(orig, parser(orig), [alt], lambda ts: [-5.0, -7.0], parser, library)
+    assert out is not None and out.command.target.object_name == "phone"
+    assert choose(orig, parser(orig), [alt], lambda ts: [-5.0, -5.0 - UNKNOWN_OBJECT_PRIOR - 1], parser, library) is None
 
 
 @pytest.fixture(scope="module")
@@ -122,3 +138,25 @@ def test_the_deciding_check_reads_the_texts_after_the_decoding_prompt(recognizer
     c = parse(transcript.text, library, "en")
     assert c.status == "ok" and c.target.object_name == "sponge", transcript.text
     assert (c.relation.kind, c.relation.reference.object_name) == ("behind", "bowl"), transcript.text
+
+
+@pytest.mark.parametrize("said, heard, refused", [
+    ("grab this phone", "Grab this phone.", None),  # Whisper writes "Grab this foam."
+    ("hand me the kettle", "Hand me the kettle.", "kettle"),  # an object the library lacks stays refused
+])
+def test_a_reading_refused_for_an_unknown_object_gives_way_to_a_close_library_one(recognizer, library, said,
+                                                                                    heard, refused):
+    from pathlib import Path
+
+    from saygrasp.speech import vocabulary_prompts
+    from saygrasp.speech.recordings import Recordings
+
+    folder = Path(__file__).parent / "data" / "recordings" / "en-joe"
+    transcript = recognizer.transcribe(load_audio(Recordings.load(folder).audio_for(said)),
+                                       prompt=vocabulary_prompts(library))
+    assert transcript.text == heard, transcript
+    c = parse(transcript.text, library, "en")
+    if refused is None:
+        assert transcript.raw_text == "Grab this foam." and c.status == "ok", transcript
+    else:
+        assert c.status == "rejected" and refused in c.message, c.message

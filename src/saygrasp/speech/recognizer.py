@@ -455,13 +455,13 @@ class Recognizer:
         Whisper on this audio; the likeliest replaces the transcript (``rescoring.py``). A swap between
         two words the decode's prompt (``prompt_text``) both lists must also hold after that prompt."""
         if (library is None or reading.language not in ACOUSTIC_LANGUAGES or not reading.text
-                or _compression_ratio(reading.text) > MAX_COMPRESSION_RATIO or _unknown_real_object(reading)):
+                or _compression_ratio(reading.text) > MAX_COMPRESSION_RATIO):
             return reading
         from faster_whisper.tokenizer import Tokenizer
 
         from saygrasp.language import parse
         from saygrasp.speech.acoustic import score_texts
-        from saygrasp.speech.rescoring import choose
+        from saygrasp.speech.rescoring import choose, unknown_object_prior
         from saygrasp.speech.vocabulary import EXAMPLES_EN, EXAMPLES_ZH
 
         language = reading.language
@@ -472,9 +472,17 @@ class Recognizer:
         # The transcript's own tokens first: only words Whisper was unsure of get alternatives
         # (a sure, clean command costs this one pass and nothing more). The cheap passes go
         # without the prefix (it doubles each text's length); the full-window check has it.
+        # A reading refused for an object the library lacks gets alternatives for every word:
+        # Whisper can be fairly sure of a wrong common word ("foam" for "phone": 0.57).
         own = score_texts(model, encoder_output, content, tokenizer, [reading.text])[0]
+        refused_object = unknown_object_prior(reading.command) < 0
         candidates = self._generator(library, language).candidates(
-            reading.text, lambda start, end: own.min_prob(start, end) < UNSURE_PROB)
+            reading.text, None if refused_object else lambda start, end: own.min_prob(start, end) < UNSURE_PROB)
+        if refused_object:
+            # ... and only readings in the command vocabulary may replace it: "T-boss" (for "teapot",
+            # white noise 10 dB) must not become "T-box", which grounds to a box through its last word.
+            known = self._corrector(library).known_en
+            candidates = [c for c in candidates if all(known(w) for w in _words_of(c))]
         if not candidates:
             return reading
 

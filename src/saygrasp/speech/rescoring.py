@@ -15,9 +15,16 @@ alone Whisper's general prior decides such close calls, and on the recorded
 voice (en-joe) every switch of the dev half was "bowl" -> "ball", wrong, where
 the free decode, prompted, had heard "bowl".
 
-A small prior uses what the library declares: a colour that none of the named
-objects comes in ("the blue banana") costs ``COLOUR_PRIOR``. It applies to the
-transcript and the alternatives alike, so it only tips close calls.
+Priors use what the library declares. A colour that none of the named
+objects comes in ("the blue banana") costs ``COLOUR_PRIOR``. A reading that
+names no library object where a noun phrase stands ("grab this foam": refused
+as an unknown object) costs ``UNKNOWN_OBJECT_PRIOR``: the user speaks to a
+robot whose library lists what it can pick, and Whisper base's language prior
+prefers common words ("foam", "line") to the library's ("phone", "lime"); the
+free decode had that evidence in its vocabulary prompt, the rescoring context
+(the example sentences) has not. The prior is bounded: an object said plainly
+that the library lacks stays the refusal it is (``UNKNOWN_OBJECT_PRIOR``).
+Both apply to the transcript and the alternatives alike.
 """
 
 from __future__ import annotations
@@ -35,6 +42,12 @@ VERIFY_MARGIN = 0.0
 MAX_VERIFY = 1  # proposals checked on the full window (each ~0.1 s)
 # Penalty (nats) for a colour the library says the object does not come in.
 COLOUR_PRIOR = 2.0
+# Penalty (nats) for a reading refused because a noun phrase names no library object. On en-joe
+# dev recordings (full window after the example sentences) the misheard readings were within
+# 2.4 ("foam" for "phone") and 7.1 nats ("line" for "lime") of the said command; for objects
+# the library lacks, said plainly, the best alternative that parses was 11.2 nats ("a doughnut"
+# -> "a giant") to 21 nats below the transcript, and at white noise 10 dB ... .
+UNKNOWN_OBJECT_PRIOR = 3.5
 
 
 @dataclass(frozen=True)
@@ -69,6 +82,26 @@ def colour_prior(command: Any, library: Any) -> float:
     return penalty
 
 
+def unknown_object_prior(command: Any) -> float:
+    """0, or ``-UNKNOWN_OBJECT_PRIOR`` when the command is refused for an object the library lacks
+    (a noun phrase with a head word but no library object)."""
+    if command is None or command.status != "rejected":
+        return 0.0
+    phrases = [command.target]
+    if command.relation is not None:
+        phrases += [command.relation.reference, command.relation.reference2]
+    if command.destination is not None:
+        phrases.append(command.destination.reference)
+    unknown = any(np_ is not None and np_.head.strip() and not np_.object_names for np_ in phrases)
+    return -UNKNOWN_OBJECT_PRIOR if unknown else 0.0
+
+
+def prior(command: Any, library: Any) -> float:
+    """Log-prior (nats, <= 0) of a reading from what the library declares (``colour_prior``,
+    ``unknown_object_prior``)."""
+    return colour_prior(command, library) + unknown_object_prior(command)
+
+
 def slot_key(command: Any) -> tuple:
     """What a command asks for; alternatives with the same key need no scoring."""
     if command is None:
@@ -97,7 +130,7 @@ def choose(original: str, original_command: Any, candidates: Sequence[str], scor
     if not candidates:
         return None
     acoustic = score([original, *candidates])
-    prior0 = colour_prior(original_command, library)
+    prior0 = prior(original_command, library)
     base = Scored(original, original_command, acoustic[0], prior0)
     base_key = slot_key(original_command)
     ranked = sorted(zip(candidates, acoustic[1:]), key=lambda x: -x[1])
@@ -108,7 +141,7 @@ def choose(original: str, original_command: Any, candidates: Sequence[str], scor
         command = parse(text)
         if command.status != "ok":
             continue
-        cand = Scored(text, command, a, colour_prior(command, library))
+        cand = Scored(text, command, a, prior(command, library))
         if cand.total < base.total + SWITCH_MARGIN:
             continue
         if slot_key(command) == base_key:

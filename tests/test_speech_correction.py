@@ -37,6 +37,15 @@ def test_misheard_english_command_is_corrected(corrector):
     assert corrector.correct("Pick up the banaba.", "en").text == "Pick up the banana."
 
 
+def test_words_before_from_me_that_sound_like_a_superlative_become_it(corrector):
+    # en-joe: "pick up the ball farthest from me" heard as "... ball for this from me".
+    out = corrector.correct("Pick up the ball for this from me.", "en")
+    assert out.text == "Pick up the ball farthest from me." and out.changes == (("for this", "farthest"),)
+    for text in ("Put the apple next to me.", "give this to me", "bring the apple over to me",
+                 "move the apple away from me", "pick up the ball far from me", "Pick up the ball closest to me."):
+        assert not corrector.correct(text, "en").changed, text
+
+
 def test_correct_sentences_are_left_alone(corrector):
     for text in ("pick up the red apple", "the big cup", "big cup", "then pick up the apple",
                  "I love bananas", "grab the pen lying next to the notebook"):

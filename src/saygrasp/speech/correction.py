@@ -344,6 +344,7 @@ class TranscriptCorrector:
         self._spatial_en = [(t, phonetic_key(t)) for t in v.spatial_en]
         self._modifiers_en = [(t, phonetic_key(t)) for t in v.modifiers_en]
         self._actions_en = [(t, phonetic_key(t)) for t in v.actions_en]
+        self._distance_en = [(t, phonetic_key(t)) for t in ("nearest", "closest", "farthest", "furthest")]
         self._pinyin_zh = [(w, pinyin(w)) for w in v.targets_zh]
         self._actions_zh = [(w, pinyin(w)) for w in v.actions_zh]
         self._singles_zh = [(w, pinyin(w)) for w in v.singles_zh]
@@ -395,6 +396,7 @@ class TranscriptCorrector:
         best: list[tuple[float, list[str], list[tuple[str, str]]] | None] = [None] * (n + 1)
         best[0] = (0.0, [], [])
         action_span = self._action_start(low, is_word)
+        distance_spans = {sp[0]: sp for sp in self._distance_superlatives(low, is_word)}
         for i in range(n):
             if best[i] is None:
                 continue
@@ -405,6 +407,11 @@ class TranscriptCorrector:
                 # A command without its action is worse than a changed word: the
                 # missing action costs as much as an unknown word.
                 j, phrase, d = action_span[1], action_span[2], action_span[3]
+                self._relax(best, j, (cost + REPLACE_COST * d - UNKNOWN_COST, out + [phrase],
+                                      changes + [(" ".join(tokens[i:j]), phrase)]))
+            if i in distance_spans:
+                # The same for a distance without its superlative ("the ball for this from me").
+                j, phrase, d = distance_spans[i][1:]
                 self._relax(best, j, (cost + REPLACE_COST * d - UNKNOWN_COST, out + [phrase],
                                       changes + [(" ".join(tokens[i:j]), phrase)]))
             if not is_word[i]:
@@ -455,6 +462,26 @@ class TranscriptCorrector:
             if cand is not None and (found is None or cand[1] < found[3]):
                 found = (i, j, cand[0], cand[1])
         return found
+
+    def _distance_superlatives(self, low: list[str], is_word: list[bool]) -> list[tuple[int, int, str, float]]:
+        """(start, end, superlative, distance) for words before "from me" / "to me" that are no
+        superlative but sound like one: "for this from me" -> "farthest from me". Nothing else
+        stands between an object and "from me" in a command."""
+        out = []
+        for j in range(1, len(low) - 1):
+            if low[j] not in ("from", "to") or low[j + 1] != "me":
+                continue
+            best = None
+            for i in range(max(0, j - 2), j):
+                span = low[i:j]
+                if not all(is_word[i:j]) or any(w in L.SUPERLATIVES_EN or w in ("the", "a", "an", "it", "them") for w in span):
+                    continue
+                found = self._best_en(" ".join(span), MAX_DISTANCE, self._distance_en)
+                if found is not None and (best is None or found[1] < best[3]):
+                    best = (i, j, found[0], found[1])
+            if best is not None:
+                out.append(best)
+        return out
 
     @staticmethod
     def _relax(best, j, candidate) -> None:

@@ -46,6 +46,14 @@ def test_words_before_from_me_that_sound_like_a_superlative_become_it(corrector)
         assert not corrector.correct(text, "en").changed, text
 
 
+def test_a_command_starting_and_me_is_hand_me(corrector):
+    # en-joe, white noise 10 dB: "hand me the red apple" heard as "And me the red apple."
+    assert corrector.correct("And me the red apple.", "en").text == "hand me the red apple."
+    assert corrector.correct("Um, and me the cup", "en").text == "Um, hand me the cup"
+    for text in ("and then pick up the apple", "and me too"):
+        assert not corrector.correct(text, "en").changed, text
+
+
 def test_correct_sentences_are_left_alone(corrector):
     for text in ("pick up the red apple", "the big cup", "big cup", "then pick up the apple",
                  "I love bananas", "grab the pen lying next to the notebook"):

@@ -447,7 +447,8 @@ class TranscriptCorrector:
             if filler is None:
                 break
             i += len(filler)
-        if i >= len(low) or low[i] in v.starters_en:
+        # "And me the apple" is no sentence: "hand me" with its h lost in noise, not a starter.
+        if i >= len(low) or (low[i] in v.starters_en and low[i : i + 2] != ["and", "me"]):
             return None
         pool = self._actions_en
         found = None

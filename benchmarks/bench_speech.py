@@ -163,7 +163,8 @@ def run(args: argparse.Namespace) -> dict:
 
     recognizer = Recognizer(model=args.model, cpu_threads=args.threads, beam_size=args.beam,
                             window_seconds=None if args.window <= 0 else args.window, rescore=not args.no_rescore,
-                            acoustic=not args.no_acoustic, closed=not args.no_closed)
+                            acoustic=not args.no_acoustic, closed=not args.no_closed,
+                            widen_in_noise=not args.no_noise_pad)
     t = time.perf_counter()
     _ = recognizer.model
     if library is not None and prompts is not None:
@@ -270,7 +271,8 @@ def run(args: argparse.Namespace) -> dict:
             "settings": {"beam_size": args.beam, "cpu_threads": args.threads, "prompt": args.prompt, "window": args.window,
                          "known_language": args.known_language, "split": args.split, "voices": args.voices,
                          "rescore": not args.no_rescore, "acoustic": not args.no_acoustic, "closed": not args.no_closed,
-                         "correct": not args.no_correct, "plausibility": not args.no_plausibility}}
+                         "correct": not args.no_correct, "plausibility": not args.no_plausibility,
+                         "noise_pad": not args.no_noise_pad}}
 
 
 def _summary_row(result: dict, rs: list[dict], lang: str, label: str) -> str:
@@ -339,6 +341,8 @@ def main(argv: list[str] | None = None) -> int:
     p.add_argument("--no-correct", action="store_true", help="no vocabulary correction / second language (Whisper alone)")
     p.add_argument("--no-plausibility", action="store_true",
                    help="take every parsed transcript as it is (no plausibility review, speech/plausibility.py)")
+    p.add_argument("--no-noise-pad", action="store_true",
+                   help="recognise the VAD's speech span as it is, also in noise (frontend.py)")
     p.add_argument("--seed", type=int, default=0)
     p.add_argument("--json", type=Path, help="also write every row to this JSON file")
     p.add_argument("--no-progress", action="store_true")

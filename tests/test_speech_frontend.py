@@ -76,3 +76,17 @@ def test_edge_cases(clips):
         load_audio(x, SAMPLE_RATE)
     with pytest.raises(AudioError, match="silent"):
         load_audio(np.zeros(SAMPLE_RATE, dtype=np.float32), SAMPLE_RATE)
+
+
+def test_recognizer_hears_the_wider_span_unless_told_not_to(recognizer, clips):
+    x = clips[0]
+    audio = load_audio(mix_at_snr(x, white_noise(len(x), np.random.default_rng(5)), 10, SAMPLE_RATE), SAMPLE_RATE)
+    heard = {}
+    try:
+        for widen in (True, False):
+            recognizer.widen_in_noise = widen
+            heard[widen] = recognizer.transcribe(audio, language="en").timings["speech_seconds"]
+    finally:
+        recognizer.widen_in_noise = True
+    assert heard[False] == pytest.approx(len(audio.speech_samples(widen_in_noise=False)) / SAMPLE_RATE)
+    assert heard[True] == pytest.approx(len(audio.speech_samples()) / SAMPLE_RATE) and heard[True] > heard[False]

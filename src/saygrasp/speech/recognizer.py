@@ -278,6 +278,7 @@ class Recognizer:
         rescore: bool = True,
         acoustic: bool = True,
         closed: bool = True,
+        widen_in_noise: bool = True,
     ) -> None:
         self.model_spec = model
         self.device = device
@@ -288,6 +289,7 @@ class Recognizer:
         self.rescore = rescore  # n-best rescoring by the parser (needs the library)
         self.acoustic = acoustic  # sound-alike alternatives scored by Whisper (needs the library)
         self.closed = closed  # a second, vocabulary-only decode (needs the library; closed.py)
+        self.widen_in_noise = widen_in_noise  # a noisy recording's speech span is widened (frontend.py)
         self._model: Any = None
         self._correctors: dict[Any, tuple[Any, Any]] = {}  # per library: corrector, candidate generator
         self.resolved: ResolvedModel | None = None
@@ -702,7 +704,7 @@ class Recognizer:
         t0 = time.perf_counter()
         model = self.model
         timings["load"] = time.perf_counter() - t0
-        samples = audio.speech_samples()
+        samples = audio.speech_samples(self.widen_in_noise)
         speech_seconds = len(samples) / audio.sample_rate
 
         t = time.perf_counter()

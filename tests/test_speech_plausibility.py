@@ -119,5 +119,6 @@ def test_pipeline_asks_back_a_guessed_spoken_command(library, recognizer):
     scene = Path(str(resources.files("saygrasp.assets").joinpath("demo_scene.yaml")))
     result = run_episode(scene, audio=_recording("en-joe", "ramasse la tasse bleue"), library=library,
                          pipeline_factory=factory)
-    assert result.status in ("ambiguous", "rejected"), (result.status, result.reason)
+    assert result.status in ("ambiguous", "rejected") and result.stage in ("speech", "language"), \
+        (result.status, result.stage, result.reason)
     assert result.perception is None and result.outcome is None and result.plan is None

@@ -102,6 +102,15 @@ def test_colour_asked_back_in_mandarin():
     assert ask_back_question(command, "perception", "...", ("red",)) == "我没看到蓝色的苹果，但是有红色的苹果，你要的是它吗？"
 
 
+def test_doubted_speech_asked_back_in_mandarin():
+    from saygrasp.questions import ask_back_question
+
+    command = Command("pick", NounPhrase("水瓶"), language="zh")
+    english = "I am not sure I understood you: I heard '刷瓶。' ..."
+    assert ask_back_question(command, "language", english, heard="刷瓶。") == "我不太确定听懂了：我听到的是“刷瓶”。请再说一遍。"
+    assert ask_back_question(Command("pick", NounPhrase("bottle")), "language", english, heard="x") == english
+
+
 def test_unknown_object_word(frame, library):
     r = perceive(frame, Command("pick", NounPhrase("teapot")), library)
     assert r.status == "not_found" and "teapot" in r.reason

@@ -211,17 +211,22 @@ class Pipeline:
         try:
             with timer.stage("language"):
                 command = self.understand(text or "")
+                doubted = ""  # what Whisper heard, when the command rests on the recogniser's guesses
                 if audio is not None:  # a command made of the recogniser's guesses is asked back, not run
                     from saygrasp.speech.plausibility import review
 
-                    command = review(command, result.transcript, self.library)
+                    reviewed = review(command, result.transcript, self.library)
+                    if reviewed is not command:
+                        doubted = result.transcript.raw_text or result.transcript.text
+                    command = reviewed
         except SaygraspError as err:
             return stop("rejected", "language", str(err))
         result.command = command
         if command.status == "rejected":
             return stop("rejected", "language", command.message)
         if command.status == "ambiguous":
-            return self._ask_back(result, "language", command.message, spoken=audio is not None, path=question_audio_path)
+            return self._ask_back(result, "language", command.message, spoken=audio is not None, path=question_audio_path,
+                                  heard=doubted)
 
         # Perception: find the instance and its pose.
         from saygrasp.perception import perceive
@@ -390,12 +395,12 @@ class Pipeline:
         return best
 
     def _ask_back(self, result: PipelineResult, stage: Stage, question: str, spoken: bool,
-                  path: Path | None, seen_colours: tuple[str, ...] = ()) -> PipelineResult:
+                  path: Path | None, seen_colours: tuple[str, ...] = (), heard: str = "") -> PipelineResult:
         """Do not guess: say what is unclear, and (if the user spoke) say it aloud too, in their language."""
         from saygrasp.questions import ask_back_question
 
         result.status, result.stage, result.reason = "ambiguous", stage, question
-        question = ask_back_question(result.command, stage, question, seen_colours)
+        question = ask_back_question(result.command, stage, question, seen_colours, heard)
         result.question = question
         if spoken and self.config.speak_questions and path is not None:
             from saygrasp.speech.tts import speak

@@ -13,11 +13,15 @@ from typing import Any
 _ZH_EXAMPLES = "比如说“左边的那个”，或者“杯子旁边的那个”"
 
 
-def ask_back_question(command: Any, stage: str, english: str, seen_colours: tuple[str, ...] = ()) -> str:
+def ask_back_question(command: Any, stage: str, english: str, seen_colours: tuple[str, ...] = (),
+                      heard: str = "") -> str:
     """The question to show and speak: ``english`` unless the command was Mandarin.
-    ``seen_colours``: the named object is in view only in these colours (not the one said)."""
+    ``seen_colours``: the named object is in view only in these colours (not the one said);
+    ``heard``: what the recogniser heard, when the command rests on its guesses (``speech.plausibility``)."""
     if command is None or getattr(command, "language", "en") != "zh":
         return english
+    if heard:
+        return f"我不太确定听懂了：我听到的是“{heard.strip().rstrip('。.！!？?')}”。请再说一遍。"
     target = getattr(command, "target", None)
     named = (getattr(target, "words", "") or getattr(target, "head", "")) if target is not None else ""
     if stage == "perception" and seen_colours and target is not None:

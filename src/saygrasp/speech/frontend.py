@@ -30,8 +30,10 @@ QUANTILE_BIAS = float(-np.log1p(-NOISE_QUANTILE))
 MIN_FRAMES = 8  # below this (~0.1 s) a quantile over frames says nothing about the background
 # All recorded clean commands estimate >= 28.7 dB, white noise at 20 dB SNR 16.7-18.7 dB.
 NOISY_SNR_DB = 22.0
-# Added to the VAD's own 0.15 s pad. en-joe dev, white 10 dB, 60 commands: total pad
-# 0.15 s 80.0 %, 0.4 s 88.3 %, no trimming at all 86.7 % slot accuracy.
+# Added to the VAD's own 0.15 s pad (0.4 s in all). bench_speech dev, white 10 dB, without -> with:
+# en-joe (233) 83.3 -> 84.1 % slot accuracy, WER 0.085 -> 0.071, false accepts 3 -> 0 of 27;
+# zh-baker (107) 71.0 -> 73.8 %, CER 0.100 -> 0.082. A small gain: the lost endings were not
+# what most noisy commands got wrong. (A first 60-command subset had shown 80.0 -> 88.3 %.)
 NOISE_PAD_S = 0.25
 
 

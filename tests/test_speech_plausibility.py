@@ -103,8 +103,8 @@ def test_recorded_command_through_recogniser(recognizer, library, voice, said, e
         assert reviewed is None or reviewed.status != "ok", (transcript, reviewed)
 
 
-def test_pipeline_asks_back_a_guessed_spoken_command(library, recognizer):
-    """End to end: the French recording is asked back at the language stage; the arm never moves."""
+def _spoken_episode(library, recognizer, voice: str, said: str):
+    """The demo scene's episode for the recording of ``said``, with the session's (real) recogniser."""
     from importlib import resources
 
     from saygrasp.eval.episode import run_episode
@@ -112,13 +112,17 @@ def test_pipeline_asks_back_a_guessed_spoken_command(library, recognizer):
 
     def factory(world):
         pipe = Pipeline(library, world.robot, T_world_base=world.scene.robot.T_world_base)
-        pipe._recognizer = recognizer  # the session's (real) recogniser: the model loads once
+        pipe._recognizer = recognizer  # the model loads once
         pipe.config.speak_questions = False
         return pipe
 
     scene = Path(str(resources.files("saygrasp.assets").joinpath("demo_scene.yaml")))
-    result = run_episode(scene, audio=_recording("en-joe", "ramasse la tasse bleue"), library=library,
-                         pipeline_factory=factory)
+    return run_episode(scene, audio=_recording(voice, said), library=library, pipeline_factory=factory)
+
+
+def test_pipeline_asks_back_a_guessed_spoken_command(library, recognizer):
+    """End to end: the French recording is asked back at the language stage; the arm never moves."""
+    result = _spoken_episode(library, recognizer, "en-joe", "ramasse la tasse bleue")
     assert result.status in ("ambiguous", "rejected") and result.stage in ("speech", "language"), \
         (result.status, result.stage, result.reason)
     assert result.perception is None and result.outcome is None and result.plan is None
@@ -126,19 +130,7 @@ def test_pipeline_asks_back_a_guessed_spoken_command(library, recognizer):
 
 def test_pipeline_asks_a_doubted_mandarin_reading_back_in_mandarin_with_what_it_heard(library, recognizer):
     """en-joe "wash it" is heard as Mandarin 刷瓶 and corrected to 水瓶: the question names 刷瓶."""
-    from importlib import resources
-
-    from saygrasp.eval.episode import run_episode
-    from saygrasp.pipeline import Pipeline
-
-    def factory(world):
-        pipe = Pipeline(library, world.robot, T_world_base=world.scene.robot.T_world_base)
-        pipe._recognizer = recognizer
-        pipe.config.speak_questions = False
-        return pipe
-
-    scene = Path(str(resources.files("saygrasp.assets").joinpath("demo_scene.yaml")))
-    result = run_episode(scene, audio=_recording("en-joe", "wash it"), library=library, pipeline_factory=factory)
+    result = _spoken_episode(library, recognizer, "en-joe", "wash it")
     assert (result.status, result.stage) == ("ambiguous", "language"), (result.status, result.stage, result.reason)
     assert result.question == "我不太确定听懂了：我听到的是“刷瓶”。请再说一遍。", result.question
     assert "刷瓶" in result.reason and result.outcome is None

@@ -59,6 +59,8 @@ def test_colour_prior_uses_declared_colours(library):
 def test_unknown_object_prior_marks_readings_refused_for_an_object_the_library_lacks(library):
     assert unknown_object_prior(parse("grab this foam", library, "en")) == -UNKNOWN_OBJECT_PRIOR
     assert unknown_object_prior(parse("pick up the cup left of the elephant", library, "en")) == -UNKNOWN_OBJECT_PRIOR
+    # The second reference of a place "between" counts too.
+    assert unknown_object_prior(parse("put the apple between the bowl and the vase", library, "en")) == -UNKNOWN_OBJECT_PRIOR
     assert unknown_object_prior(parse("grab this phone", library, "en")) == 0.0
     assert unknown_object_prior(parse("hello there", library, "en")) == 0.0  # refused, but no object named
     # The transcript refused for "foam" loses to a command Whisper finds 2 nats less likely, not 5.

@@ -114,5 +114,13 @@ class Command:
     message: str = ""
     keywords: tuple[str, ...] = field(default_factory=tuple)
 
+    def noun_phrases(self) -> tuple[NounPhrase, ...]:
+        """Every object the command names: the target, the relation's and the destination's references."""
+        phrases = [self.target]
+        for part in (self.relation, self.destination):
+            if part is not None:
+                phrases += [np_ for np_ in (part.reference, part.reference2) if np_ is not None]
+        return tuple(phrases)
+
     def to_dict(self) -> dict:
         return asdict(self)

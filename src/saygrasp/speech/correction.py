@@ -395,23 +395,19 @@ class TranscriptCorrector:
         # best[i] = (cost, output tokens, changes) for tokens[:i]
         best: list[tuple[float, list[str], list[tuple[str, str]]] | None] = [None] * (n + 1)
         best[0] = (0.0, [], [])
+        # Grammar rules may change known words: a command's first words that sound like an action
+        # but are none, and words before "from me" that sound like a distance superlative.
         action_span = self._action_start(low, is_word)
-        distance_spans = {sp[0]: sp for sp in self._distance_superlatives(low, is_word)}
+        rule_spans = ([action_span] if action_span is not None else []) + self._distance_superlatives(low, is_word)
         for i in range(n):
             if best[i] is None:
                 continue
             cost, out, changes = best[i]
             keep = 0.0 if (not is_word[i] or known[i]) else UNKNOWN_COST
             self._relax(best, i + 1, (cost + keep, out + [tokens[i]], changes))
-            if action_span is not None and action_span[0] == i:
-                # A command without its action is worse than a changed word: the
-                # missing action costs as much as an unknown word.
-                j, phrase, d = action_span[1], action_span[2], action_span[3]
-                self._relax(best, j, (cost + REPLACE_COST * d - UNKNOWN_COST, out + [phrase],
-                                      changes + [(" ".join(tokens[i:j]), phrase)]))
-            if i in distance_spans:
-                # The same for a distance without its superlative ("the ball for this from me").
-                j, phrase, d = distance_spans[i][1:]
+            for _, j, phrase, d in (span for span in rule_spans if span[0] == i):
+                # A command without its action (a distance without its superlative) is worse than
+                # a changed word: what is missing costs as much as an unknown word.
                 self._relax(best, j, (cost + REPLACE_COST * d - UNKNOWN_COST, out + [phrase],
                                       changes + [(" ".join(tokens[i:j]), phrase)]))
             if not is_word[i]:

@@ -62,18 +62,9 @@ def _tokens(text: str, zh: bool) -> list[str]:
     return _HAN.findall(text) if zh else _EN_WORD.findall(text.lower())
 
 
-_CACHE: dict[tuple[int, bool], tuple[Any, _Words]] = {}
-
-
+@lru_cache(maxsize=8)
 def _words(library: Any, zh: bool) -> _Words:
     """The library's command words, built once per library and language."""
-    key = (id(library), zh)
-    if key not in _CACHE or _CACHE[key][0] is not library:
-        _CACHE[key] = (library, _build_words(library, zh))
-    return _CACHE[key][1]
-
-
-def _build_words(library: Any, zh: bool) -> _Words:
     entries = list(library) if library is not None else []
     if zh:
         phrases = ({s for e in entries for s in e.synonyms_zh} | set(L.COLOURS_ZH) | set(L.SIZES_ZH)

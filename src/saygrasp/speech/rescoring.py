@@ -87,12 +87,7 @@ def unknown_object_prior(command: Any) -> float:
     (a noun phrase with a head word but no library object)."""
     if command is None or command.status != "rejected":
         return 0.0
-    phrases = [command.target]
-    if command.relation is not None:
-        phrases += [command.relation.reference, command.relation.reference2]
-    if command.destination is not None:
-        phrases.append(command.destination.reference)
-    unknown = any(np_ is not None and np_.head.strip() and not np_.object_names for np_ in phrases)
+    unknown = any(np_.head.strip() and not np_.object_names for np_ in command.noun_phrases())
     return -UNKNOWN_OBJECT_PRIOR if unknown else 0.0
 
 

@@ -232,6 +232,27 @@ def test_comma_between_a_colour_and_its_noun_keeps_the_colour(parser):
     assert c.status == "ok" and c.target.object_name == "orange" and not c.target.colours, c.target
 
 
+def test_a_shade_word_before_a_colour_is_part_of_the_colour(parser):
+    # Whisper writes "lemon-yellow" without its hyphen: the sponge is yellow, no lemon is meant.
+    for heard, name, colour in (("Pick up the lemon yellow sponge.", "sponge", "yellow"),
+                                ("grab the sky blue mug", "mug", "blue"), ("pick up the lime green block", "toy_block", "green")):
+        c = parser.parse(heard)
+        assert c.status == "ok" and c.target.object_name == name and c.target.colours == (colour,), (heard, c.target)
+    # A shade noun that is the object stays it.
+    c = parser.parse("pick up the lemon next to the yellow sponge")
+    assert c.target.object_name == "lemon" and c.relation.reference.object_name == "sponge"
+    assert parser.parse("give me the lemon, yellow").target.object_name == "lemon"
+
+
+def test_further_towards_a_side_is_the_farthest_that_way(parser):
+    # "furthest" heard as "further": with nothing to compare to, the same superlative.
+    for heard, superlative in (("Take the cup further to the left.", "leftmost"), ("take the cup furthest to the left", "leftmost"),
+                               ("grab the mug farther right", "rightmost"), ("give me the cup further from me", "farthest")):
+        c = parser.parse(heard)
+        assert c.status == "ok" and c.selector.superlative == superlative, (heard, c)
+        assert c.target.object_names[0] in ("cup", "mug"), (heard, c.target)
+
+
 def test_front_of_without_in_is_in_front_of(parser):
     # "in" heard as "and" / "an": "front of" has no other reading.
     for heard in ("Put the red apple on the table and front of me.", "put the red apple an front of me"):

@@ -54,6 +54,24 @@ def test_a_command_starting_and_me_is_hand_me(corrector):
         assert not corrector.correct(text, "en").changed, text
 
 
+def test_known_words_around_a_misheard_one_may_become_an_object_name_that_sounds_the_same(corrector):
+    # en-joe: "grab the dry erase pen" heard as "Grab the dry race pen."; "race" alone is a real word.
+    out = corrector.correct("Grab the dry race pen.", "en")
+    assert out.text == "Grab the dry erase pen." and out.changes == (("dry race", "dry erase"),)
+    for text in ("pick up the dry mug", "the red race car"):
+        assert not corrector.correct(text, "en").changed, text
+
+
+def test_a_word_between_an_object_and_a_relation_that_sounds_like_a_participle_is_one(corrector):
+    # en-joe: "grab the pen lying next to the notebook" heard as "Grab the pen line next to the notebook."
+    assert corrector.correct("Grab the pen line next to the notebook.", "en").text == \
+        "Grab the pen lying next to the notebook."
+    assert corrector.correct("pick up the cup lion on the plate", "en").text == "pick up the cup lying on the plate"
+    # Not after an object, or not before a relation: left alone.
+    for text in ("draw a line next to the cup", "pick up the pen line"):
+        assert "lying" not in corrector.correct(text, "en").text, text
+
+
 def test_correct_sentences_are_left_alone(corrector):
     for text in ("pick up the red apple", "the big cup", "big cup", "then pick up the apple",
                  "I love bananas", "grab the pen lying next to the notebook"):

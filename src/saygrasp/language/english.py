@@ -62,7 +62,11 @@ def tokenize(text: str) -> list[str]:
             out[-1] = _MERGE[(out[-1], tok)]
         else:
             out.append(tok)
-    return out
+    # "lemon yellow sponge" as a recogniser writes "lemon-yellow": a shade word before a colour
+    # before a noun is part of the colour, not a second object.
+    return [tok for k, tok in enumerate(out)
+            if not (tok in L.SHADES_EN and out[k + 1 : k + 2] and out[k + 1] in L.COLOURS_EN
+                    and out[k + 2 : k + 3] and out[k + 2].isalpha() and out[k + 2] not in L.NP_BOUNDARY_EN)]
 
 
 def split_clauses(tokens: list[str]) -> list[list[str]]:
@@ -421,7 +425,9 @@ class EnglishParser:
                 to_robot = nxt == "to" and toks[i + 2] == "you"
                 c.superlative = ("farthest" if to_robot else "nearest", " ".join(toks[i : i + (2 if nxt == "me" else 3)]))
                 i += 2 if nxt == "me" else 3
-            elif tok in ("farthest", "furthest") and nxt in ("from", "away", "to", "left", "right", ""):
+            elif tok in ("farthest", "furthest") and nxt in ("from", "away", "to", "left", "right", "") or (
+                    # "the cup further to the left", with nothing to compare it to: the farthest that way.
+                    tok in ("farther", "further") and nxt in ("from", "away", "to", "left", "right")):
                 if nxt in ("left", "right") or (nxt == "to" and i + 3 < n and toks[i + 3] in ("left", "right")):
                     side = nxt if nxt in ("left", "right") else toks[i + 3]
                     c.superlative = (f"{side}most", " ".join(toks[i : i + (2 if nxt == side else 4)]))

@@ -201,6 +201,12 @@ today weather nice good great bad hot cold warm big small looking searching wond
 """.split())
 FUNCTION_WORDS_EN = STOPWORDS_EN - _CONTENT_STOPWORDS_EN
 
+# Nouns that name a shade of the colour after them ("lemon yellow", "sky blue").
+SHADES_EN = frozenset({
+    "lemon", "lime", "sky", "sea", "ocean", "forest", "grass", "olive", "mint", "cherry", "blood", "brick",
+    "fire", "ruby", "royal", "baby", "jet", "snow", "pitch",
+})
+
 # Verb particles: "pick up", "turn over", "push away".
 PARTICLES_EN = frozenset({"up", "down", "out", "over", "away", "off", "around"})
 
@@ -208,7 +214,7 @@ PARTICLES_EN = frozenset({"up", "down", "out", "over", "away", "off", "around"})
 NP_BOUNDARY_EN = frozenset({
     "that", "which", "who", "from", "or", "and", "to", "on", "in", "into", "onto", "at", "by", "near",
     "next", "beside", "besides", "behind", "between", "left", "right", "closest", "nearest", "farthest",
-    "furthest", "for", "with", "please", "sitting", "lying", "located", "placed", "standing", "over",
+    "furthest", "farther", "further", "for", "with", "please", "sitting", "lying", "located", "placed", "standing", "over",
     "inside", "atop", "upon", "close", "alongside", "toward", "towards", "most", "here", "there",
     "up", "down", "so", "then", "of", "the", "a", "an", "it", "them", "me", "counting", "nearby",
     "within", "either", "number",

@@ -51,7 +51,13 @@ MIN_FUZZY_KEY = 4
 # The sentence-start action rule changes words the vocabulary knows ("big"),
 # so it demands a closer match.
 MAX_ACTION_DISTANCE = 0.2
+# An unknown word between an object and a relation becomes a participle this far away ("line" ~ "lying").
+PARTICIPLE_DISTANCE = 0.4
+PARTICIPLES_EN = ("lying", "sitting", "standing", "resting", "located", "placed")
+_RELATION_STARTS_EN = frozenset({"next", "on", "in", "near", "beside", "behind", "by", "under", "at", "between",
+                                  "inside", "close", "left", "right"})
 UNKNOWN_COST = 1.0
+KNOWN_WORD_TIE = 0.01
 REPLACE_COST = 2.0
 MAX_SPAN = 3  # words (English) replaced at once
 MAX_SPAN_ZH = 4  # characters (Mandarin)
@@ -345,6 +351,12 @@ class TranscriptCorrector:
         self._modifiers_en = [(t, phonetic_key(t)) for t in v.modifiers_en]
         self._actions_en = [(t, phonetic_key(t)) for t in v.actions_en]
         self._distance_en = [(t, phonetic_key(t)) for t in ("nearest", "closest", "farthest", "furthest")]
+        self._participles_en = [(t, phonetic_key(t)) for t in PARTICIPLES_EN]
+        self._object_words = frozenset(_words(v.objects_en) - L.STOPWORDS_EN)
+        # Objects' names and their runs of two words or more ("dry erase" of "dry erase marker").
+        runs = {" ".join(w[a:b]) for w in (o.split() for o in v.objects_en)
+                for a in range(len(w)) for b in range(a + 2, len(w) + 1)}
+        self._object_runs_en = [(t, phonetic_key(t)) for t in sorted(runs | set(v.objects_en))]
         self._pinyin_zh = [(w, pinyin(w)) for w in v.targets_zh]
         self._actions_zh = [(w, pinyin(w)) for w in v.actions_zh]
         self._singles_zh = [(w, pinyin(w)) for w in v.singles_zh]
@@ -398,7 +410,8 @@ class TranscriptCorrector:
         # Grammar rules may change known words: a command's first words that sound like an action
         # but are none, and words before "from me" that sound like a distance superlative.
         action_span = self._action_start(low, is_word)
-        rule_spans = ([action_span] if action_span is not None else []) + self._distance_superlatives(low, is_word)
+        rule_spans = ([action_span] if action_span is not None else []) + self._distance_superlatives(low, is_word) \
+            + self._participles(low, is_word, known)
         for i in range(n):
             if best[i] is None:
                 continue
@@ -413,18 +426,28 @@ class TranscriptCorrector:
             if not is_word[i]:
                 continue
             for j in range(i + 1, min(n, i + MAX_SPAN) + 1):
-                if not is_word[j - 1] or known[j - 1]:
-                    break  # only runs of unknown words are replaced: known words stay as heard
+                if not is_word[j - 1]:
+                    break
+                if all(known[i:j]):
+                    continue  # known words stay as heard ...
                 heard = " ".join(low[i:j])
-                # Colours, sizes, ordinals come before a noun: only where a word follows.
-                followed = j < n and is_word[j]
-                pool = self._objects_en + self._spatial_en + (self._modifiers_en if followed else [])
-                # Real words only change into a phrase that sounds the same.
-                limit = 0.0 if all(w in real for w in low[i:j]) else MAX_DISTANCE
+                if any(known[i:j]):
+                    # ... unless, with an unknown word, they sound the same as an object's name:
+                    # Whisper splits a name it does not expect into words it does ("dry race pen").
+                    pool, limit = self._object_runs_en, 0.0
+                else:
+                    # Colours, sizes, ordinals come before a noun: only where a word follows.
+                    followed = j < n and is_word[j]
+                    pool = self._objects_en + self._spatial_en + (self._modifiers_en if followed else [])
+                    # Real words only change into a phrase that sounds the same.
+                    limit = 0.0 if all(w in real for w in low[i:j]) else MAX_DISTANCE
                 found = self._best_en(heard, limit, pool)
                 if found is None or found[0] == heard:
                     continue
                 phrase, d = found
+                # Of two equal readings the one that changes fewer known words is kept ("read" -> "red"
+                # rather than "read apple" -> "red apple").
+                d += KNOWN_WORD_TIE * sum(known[i:j])
                 self._relax(best, j, (cost + REPLACE_COST * d, out + [phrase], changes + [(" ".join(tokens[i:j]), phrase)]))
         _, out, changes = best[n]
         if not changes:
@@ -478,6 +501,21 @@ class TranscriptCorrector:
                     best = (i, j, found[0], found[1])
             if best is not None:
                 out.append(best)
+        return out
+
+    def _participles(self, low: list[str], is_word: list[bool], known: list[bool]) -> list[tuple[int, int, str, float]]:
+        """(start, end, participle, distance) for an unknown word between an object and a relation
+        that sounds like "lying", "sitting"...: "the pen line next to the notebook". A participle is
+        what stands there in a command; the word is farther from it than ``MAX_DISTANCE`` allows
+        elsewhere ("line" ~ "lying" is 0.4), the place licenses it."""
+        out = []
+        for k in range(1, len(low) - 1):
+            if (is_word[k] and not known[k] and low[k - 1] in self._object_words
+                    and low[k + 1] in _RELATION_STARTS_EN):
+                key = phonetic_key(low[k])
+                d, word = min((key_distance_en(key, pkey), word) for word, pkey in self._participles_en)
+                if key and d <= PARTICIPLE_DISTANCE:
+                    out.append((k, k + 1, word, d))
         return out
 
     @staticmethod

@@ -72,6 +72,13 @@ def test_a_word_between_an_object_and_a_relation_that_sounds_like_a_participle_i
         assert "lying" not in corrector.correct(text, "en").text, text
 
 
+def test_an_action_before_you_and_an_action_is_could_you(corrector):
+    # en-joe, white noise 10 dB: "Could you grab me the yellow banana?" heard as "Pick you grab me ...".
+    assert corrector.correct("Pick you grab me the yellow banana.", "en").text == "could you grab me the yellow banana."
+    for text in ("give you the apple", "pick up the apple you grab", "could you grab the cup"):
+        assert not corrector.correct(text, "en").changed, text
+
+
 def test_correct_sentences_are_left_alone(corrector):
     for text in ("pick up the red apple", "the big cup", "big cup", "then pick up the apple",
                  "I love bananas", "grab the pen lying next to the notebook"):

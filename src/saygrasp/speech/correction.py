@@ -411,7 +411,7 @@ class TranscriptCorrector:
         # but are none, and words before "from me" that sound like a distance superlative.
         action_span = self._action_start(low, is_word)
         rule_spans = ([action_span] if action_span is not None else []) + self._distance_superlatives(low, is_word) \
-            + self._participles(low, is_word, known)
+            + self._participles(low, is_word, known) + self._polite_start(low, is_word)
         for i in range(n):
             if best[i] is None:
                 continue
@@ -502,6 +502,17 @@ class TranscriptCorrector:
             if best is not None:
                 out.append(best)
         return out
+
+    @staticmethod
+    def _polite_start(low: list[str], is_word: list[bool]) -> list[tuple[int, int, str, float]]:
+        """(0, 1, "could", 0) for an action verb before "you" and another action verb: "Pick you grab
+        me the banana" is "could you grab me the banana" with its first word misheard (white noise)."""
+        words = [k for k, w in enumerate(is_word) if w][:3]
+        if len(words) == 3 and words == list(range(words[0], words[0] + 3)):
+            first, you, verb = (low[k] for k in words)
+            if first in L.ACTION_VERBS_EN and you == "you" and verb in L.ACTION_VERBS_EN:
+                return [(words[0], words[0] + 1, "could", 0.0)]
+        return []
 
     def _participles(self, low: list[str], is_word: list[bool], known: list[bool]) -> list[tuple[int, int, str, float]]:
         """(start, end, participle, distance) for an unknown word between an object and a relation

@@ -33,7 +33,8 @@ def test_candidates_swap_slot_words_not_actions(library):
     gen = CandidateGenerator(library)
     cands = gen.candidates("Pick up the white box.")
     assert "Pick up the wide box." in cands
-    assert not any(c.startswith(("Big", "Back")) for c in cands)  # actions are not swapped
+    assert not any(c.startswith(("Big", "Back")) for c in cands)  # actions are not swapped for sound-alikes ...
+    assert "Put the white box." in cands  # ... only "pick (up)" for "put", which Whisper confuses
     assert "Lift the tall white bottle." in gen.candidates("Lift the toy white bottle.", lambda a, b: a == 9)
     assert "Get the apple on the plate." in gen.candidates("Get me apple on the plate.")
     assert "Pick up the cup." in gen.candidates("Pick up the 2nd cup.")
@@ -41,6 +42,49 @@ def test_candidates_swap_slot_words_not_actions(library):
     # Only the words Whisper was unsure of (characters 12-17: "white") are swapped.
     only = gen.candidates("Pick up the white box.", lambda start, end: start >= 11 and end <= 18)
     assert only and all(c.startswith("Pick up the ") and c.endswith(" box.") for c in only)
+
+
+def test_grammar_swaps_only_where_whisper_was_unsure(library):
+    gen = CandidateGenerator(library)
+    assert "Drop the ball in the bowl." in gen.candidates("Drop the ball and the bowl.")
+    assert "pick the cup up" not in gen.candidates("put the cup up")  # one way only: "put" is heard well
+    sure_of_start = gen.candidates("Pick up the pen beside the phone.", lambda start, end: start >= 8)
+    assert not any(c.startswith("Put") for c in sure_of_start)
+    unsure_of_and = gen.candidates("Drop the ball and the bowl.", lambda start, end: start == 14)
+    assert unsure_of_and == ["Drop the ball in the bowl."]
+
+
+@pytest.mark.parametrize("said, other", [
+    ("put the apple next to the banana on the plate", "Pick up the apple next to the banana on the plate."),
+    ("pick up the pen closest to the marker", "Put the pen closest to the marker."),
+])
+def test_the_scoring_context_favours_neither_pick_up_nor_put(recognizer, tokenizer, said, other):
+    # After EXAMPLES_EN ("Pick up ...", "Give me ...") Whisper's prior leans to "Pick up": on en-joe
+    # at white noise 10 dB the "put" clip lost to "Pick up ..." (-0.2 to -1.0 nats over five noise
+    # draws) and was transcribed so; after the scoring context, with both starts, it wins by 2.0-3.0.
+    from pathlib import Path
+
+    from saygrasp.speech.audio import read_mono, resample
+    from saygrasp.speech.noise import mix_at_snr, white_noise
+    from saygrasp.speech.recordings import Recordings
+    from saygrasp.speech.vocabulary import SCORING_EXAMPLES_EN
+
+    folder = Path(__file__).parent / "data" / "recordings" / "en-joe"
+    clean, rate = read_mono(Recordings.load(folder).audio_for(said))
+    clean = resample(clean, rate, 16000)
+    noisy = mix_at_snr(clean, white_noise(len(clean), np.random.default_rng(0)), 10.0, 16000)
+    features, encoder_output = recognizer._encode(load_audio(noisy, 16000).speech_samples())
+    texts = [said[0].upper() + said[1:] + ".", other]
+
+    def margin(context: str) -> float:
+        own, alt = score_texts(recognizer.model, encoder_output, features.shape[-1] - 1, tokenizer, texts,
+                               tokenizer.encode(" " + context), None)
+        return own.logprob - alt.logprob
+
+    if said.startswith("put"):
+        assert margin(SCORING_EXAMPLES_EN) > 1.0 and margin(SCORING_EXAMPLES_EN) > margin(EXAMPLES_EN) + 2.0
+    else:
+        assert margin(SCORING_EXAMPLES_EN) > 10.0  # "pick up" said stays far ahead
 
 
 def test_mandarin_candidates_keep_known_words_whole(library):

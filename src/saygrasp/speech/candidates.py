@@ -12,8 +12,10 @@ command vocabulary (colours, sizes, object nouns, ordinals, directions,
 superlatives, "the") that sounds alike (``correction.phonetic_key`` distance
 <= ``SWAP_DISTANCE``), keeping the transcript's case and punctuation. Numerals
 Whisper writes for a spoken word ("2nd") also get their spelled form and
-"the". Everything comes from the lexicon and the object library, nothing from
-a test corpus.
+"the". Two grammar swaps (``GRAMMAR_SWAPS``) add the readings Whisper confuses
+with the words it wrote: "put" for a leading "pick (up)", "in" for "and" before
+a noun phrase. Everything comes from the lexicon and the object library,
+nothing from a test corpus.
 """
 
 from __future__ import annotations
@@ -54,6 +56,16 @@ class Swap:
 # Function words Whisper swaps for one another ("get me apple" for "get the apple"):
 # they are swapped only within this group, never into content words.
 FUNCTION_GROUP = ("the", "a", "me")
+
+
+# Grammar words Whisper confuses, each a pattern and the reading it may have been: "Put the pen
+# beside the phone" heard as "Pick up the pen ..." (the free decode's prompt examples start with
+# "Pick up"), "drop the ball in the bowl" as "... ball and the bowl". Proposed only where
+# Whisper was unsure of the words, as every swap; the audio decides.
+GRAMMAR_SWAPS = (
+    (re.compile(r"^\W*(pick(?: up)?)\b", re.I), "put"),
+    (re.compile(r"\b(and)(?= (?:the|a)\b)", re.I), "in"),
+)
 
 
 def _slot_words(library: Any) -> list[str]:
@@ -134,6 +146,14 @@ class CandidateGenerator:
                 for s in group:
                     new[s.index] = _same_case(tokens[s.index], s.word)
                 candidate = re.sub(r" {2,}", " ", "".join(new)).strip()
+                if candidate not in seen:
+                    seen.add(candidate)
+                    out.append(candidate)
+            for pattern, word in GRAMMAR_SWAPS:
+                m = pattern.search(text)  # group 1: the words to swap
+                if m is None or (unsure is not None and not unsure(m.start(1), m.end(1))):
+                    continue
+                candidate = text[:m.start(1)] + _same_case(m.group(1), word) + text[m.end(1):]
                 if candidate not in seen:
                     seen.add(candidate)
                     out.append(candidate)

@@ -464,12 +464,12 @@ class Recognizer:
         from saygrasp.language import parse
         from saygrasp.speech.acoustic import score_texts
         from saygrasp.speech.rescoring import choose, unknown_object_prior
-        from saygrasp.speech.vocabulary import EXAMPLES_EN, EXAMPLES_ZH
+        from saygrasp.speech.vocabulary import EXAMPLES_ZH, SCORING_EXAMPLES_EN
 
         language = reading.language
         model = self.model
         tokenizer = Tokenizer(model.hf_tokenizer, model.model.is_multilingual, task="transcribe", language=language)
-        prefix = tokenizer.encode(" " + (EXAMPLES_ZH if language == "zh" else EXAMPLES_EN))
+        prefix = tokenizer.encode(" " + (EXAMPLES_ZH if language == "zh" else SCORING_EXAMPLES_EN))
         content = features.shape[-1] - 1
         # The transcript's own tokens first: only words Whisper was unsure of get alternatives
         # (a sure, clean command costs this one pass and nothing more). The cheap passes go

@@ -3,7 +3,8 @@
 The transcript and every alternative from ``candidates.py`` that parses as a
 command with *different* slots are scored by Whisper itself
 (``acoustic.score_texts``: teacher-forced log p(text | audio)), after a short
-context (the prompt's example sentences, which set Whisper's sentence style;
+context (``vocabulary.SCORING_EXAMPLES_EN``: two example sentences, which set
+Whisper's sentence style and start with "pick up" and "put" alike;
 the full vocabulary prompt costs 5x more and pulls every candidate towards
 the listed words alike). An alternative replaces the transcript only when it
 is more likely by ``SWITCH_MARGIN``: Whisper's greedy decode commits to one

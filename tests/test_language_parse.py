@@ -253,6 +253,15 @@ def test_further_towards_a_side_is_the_farthest_that_way(parser):
         assert c.target.object_names[0] in ("cup", "mug"), (heard, c.target)
 
 
+def test_a_relation_whose_object_cannot_be_read_is_asked_about(parser):
+    # Whisper writes "next to the both" for "next to the book": the relation must not be dropped.
+    for heard, words in (("I need the scissors next to the both.", "next to the both"), ("Lay the scissors on the both.", "on the both")):
+        c = parser.parse(heard)
+        assert c.status == "ambiguous" and words in c.message, (heard, c)
+    for text in ("grab the cup next to the big one", "put the apple on the plate"):
+        assert parser.parse(text).status == "ok", text
+
+
 def test_front_of_without_in_is_in_front_of(parser):
     # "in" heard as "and" / "an": "front of" has no other reading.
     for heard in ("Put the red apple on the table and front of me.", "put the red apple an front of me"):

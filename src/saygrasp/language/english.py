@@ -145,6 +145,7 @@ class Clause:
     side_pp: PP | None = None  # "put it on the left": a destination on the speaker's side
     middle: bool = False  # "the one in the middle": of what is not said
     unknown_verb: str = ""  # "close it on the plate": a verb that is no action of ours
+    unread_reference: str = ""  # "next to the both": a relation whose object could not be read
 
 
 def _match(tokens: list[str], i: int, table: dict[tuple[str, ...], str]) -> tuple[str, int] | None:
@@ -486,6 +487,10 @@ class EnglishParser:
             return j
         ref, j2 = self.parse_np(toks, j)
         if ref is None:
+            if j < len(toks) and toks[j] in ("the", "a", "an"):
+                # A reference begun but not read ("next to the both"): dropping the relation would
+                # act on a command nobody gave.
+                c.unread_reference = c.unread_reference or " ".join(toks[i:])
             return i + k
         pp = PP(kind, ref, words=toks[i:j2])
         if kind == "between" and j2 < len(toks) and toks[j2] == "and":
@@ -722,6 +727,9 @@ class EnglishParser:
             p.issues.append(Issue("rejected", "I could not find an object in the command; say e.g. 'pick up the red apple'"))
         if c.middle:
             p.issues.append(Issue("ambiguous", "in the middle of what: between which two objects?"))
+        if c.unread_reference and not p.issues:
+            p.issues.append(Issue("ambiguous", f"'{c.unread_reference}': which object is that? Say it again, e.g. "
+                                               "'next to the mug'"))
         if c.quantity and target is not None:
             p.issues.append(Issue("ambiguous", f"I can take one object at a time: which {' '.join(target.head)} first?"))
         for conj, other in c.extra_targets:

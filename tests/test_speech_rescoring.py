@@ -186,6 +186,27 @@ def test_the_deciding_check_reads_the_texts_after_the_decoding_prompt(recognizer
     assert (c.relation.kind, c.relation.reference.object_name) == ("behind", "bowl"), transcript.text
 
 
+@pytest.mark.parametrize("said, seed", [("pick up the white one behind the bowl", 1), ("lift the bowl", 5)])
+def test_a_swap_between_two_prompt_words_must_win_after_the_prompt(recognizer, library, said, seed):
+    # en-joe at white noise 10 dB; the free decode hears "bowl". "... behind the ball." scored +2.06 after
+    # the examples and -0.48 after the prompt (the sum of the two had let it through); "Lift the ball."
+    # was the vocabulary-only decode's pick, likelier after the examples, less likely after the prompt.
+    from pathlib import Path
+
+    from saygrasp.speech import vocabulary_prompts
+    from saygrasp.speech.audio import read_mono, resample
+    from saygrasp.speech.noise import mix_at_snr, white_noise
+    from saygrasp.speech.recordings import Recordings
+
+    folder = Path(__file__).parent / "data" / "recordings" / "en-joe"
+    clean, rate = read_mono(Recordings.load(folder).audio_for(said))
+    clean = resample(clean, rate, 16000)
+    noisy = mix_at_snr(clean, white_noise(len(clean), np.random.default_rng(seed)), 10.0, 16000)
+    transcript = recognizer.transcribe(load_audio(noisy, 16000), prompt=vocabulary_prompts(library), library=library)
+    assert "bowl" in transcript.raw_text, transcript  # what the free decode heard
+    assert "bowl" in transcript.text and "ball" not in transcript.text, transcript
+
+
 @pytest.mark.parametrize("said, heard, refused", [
     ("grab this phone", "Grab this phone.", None),  # Whisper writes "Grab this foam."
     ("hand me the kettle", "Hand me the kettle.", "kettle"),  # an object the library lacks stays refused

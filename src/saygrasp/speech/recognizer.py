@@ -496,22 +496,11 @@ class Recognizer:
             return [s.logprob for s in score_texts(model, encoder_output, content, tokenizer, texts, prefix, None)]
 
         def confirm(original: str, text: str, margin: float) -> bool:
-            """A swap between words the prompt both lists is also scored after that prompt (as the free
-            decode read it; faster-whisper keeps its last max_length / 2 - 1 tokens), and the two margins
-            together must favour it. After the examples alone Whisper's prior decides: on en-joe dev
-            recordings "ball" beat "bowl" by 0.36 and 0.28 (both said "bowl"), after the prompt it lost by
-            0.55 and 0.71; espeak's "ball" beat "bowl" by 2.22, lost by 0.29. A word the prompt lists is
-            favoured by it ("toy" for "tall": -2.45 after the prompt), so where only one side is listed the
-            examples decide alone. Costs a full-window pass with 161 prompt tokens (~0.1-0.3 s), rarely."""
-            swapped = set(_words_of(original)) ^ set(_words_of(text))
-            if not swapped or not swapped <= set(_words_of(prompt_text or "")):
-                return True
-            prompt = tokenizer.encode(" " + prompt_text.strip())[-(model.max_length // 2 - 1):]
-            a, b = (s.logprob for s in score_texts(model, encoder_output, content, tokenizer, [original, text],
-                                                   prompt, None))
-            log.info("acoustic rescoring: %r vs %r: %+.2f after the examples, %+.2f after the prompt",
-                     text, original, margin, b - a)
-            return margin + b - a >= 0
+            ok, after_prompt = self._wins_after_prompt(original, text, prompt_text, encoder_output, content, tokenizer)
+            if after_prompt is not None:
+                log.info("acoustic rescoring: %r vs %r: %+.2f after the examples, %+.2f after the prompt",
+                         text, original, margin, after_prompt)
+            return ok
 
         best = choose(reading.text, reading.command, candidates, score,
                       lambda text: parse(text, library, language=language), library, verify, confirm)
@@ -521,6 +510,33 @@ class Recognizer:
         changes = reading.corrections + ((reading.text, best.text),)
         return _Reading(reading.language, best.text, reading.raw_text, reading.segments, reading.confidence,
                         changes, best.command.status, best.command)
+
+    def _wins_after_prompt(self, original: str, text: str, prompt_text: str | None, encoder_output: Any,
+                           content: int, tokenizer: Any) -> tuple[bool, float | None]:
+        """Whether a switch from ``original`` to ``text`` stands; (ok, log p margin after the prompt,
+        or None where it was not scored).
+
+        A swap between words the prompt both lists ("bowl" / "ball") is also scored after that prompt
+        (as the free decode read it; faster-whisper keeps its last max_length / 2 - 1 tokens) and must
+        win there too: the free decode chose between two of its listed words with that evidence. After
+        the examples alone Whisper's prior decides: on en-joe dev recordings "ball" beat "bowl" by 0.36
+        and 0.28 (both said "bowl"), after the prompt it lost by 0.55 and 0.71; espeak's "ball" beat
+        "bowl" by 2.22, lost by 0.29. Requiring only the sum of the two margins to favour the swap let
+        "behind the ball" replace the decode's right "behind the bowl" at white noise 10 dB (+2.06 after
+        the examples, -0.48 after the prompt). The vocabulary-only decode's replacements, scored after
+        the examples, get the same check ("Lift the ball." for a right "Lift the bowl."). A word the
+        prompt lists is favoured by it ("toy" for "tall": -2.45 after the prompt), so where only one
+        side is listed the examples decide alone. Costs a full-window pass with 161 prompt tokens
+        (~0.1-0.3 s), rarely."""
+        from saygrasp.speech.acoustic import score_texts
+
+        swapped = set(_words_of(original)) ^ set(_words_of(text))
+        if not swapped or not swapped <= set(_words_of(prompt_text or "")):
+            return True, None
+        model = self.model
+        prompt = tokenizer.encode(" " + prompt_text.strip())[-(model.max_length // 2 - 1):]
+        a, b = (s.logprob for s in score_texts(model, encoder_output, content, tokenizer, [original, text], prompt, None))
+        return b - a >= 0, b - a
 
     def _closed_hypotheses(self, features: np.ndarray, encoder_output: Any, prompt_text: str | None,
                            library: Any) -> list[str]:
@@ -614,6 +630,9 @@ class Recognizer:
                 alt = exact([text])[0]
             log.info("closed vocabulary: %r %.3f vs %r %.3f", text, alt, reading.text, own)
             if alt >= own + (-CLOSED_MARGIN if no_command else CLOSED_GAIN):
+                if not self._wins_after_prompt(reading.text, text, prompt_text, encoder_output, content, tokenizer)[0]:
+                    log.info("closed vocabulary: %r loses to %r after the prompt", text, reading.text)
+                    break
                 changes = reading.corrections + ((reading.text, text),)
                 return _Reading("en", text, reading.raw_text, reading.segments, reading.confidence, changes,
                                 candidate.status, candidate.command)

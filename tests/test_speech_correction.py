@@ -79,6 +79,14 @@ def test_an_action_before_you_and_an_action_is_could_you(corrector):
         assert not corrector.correct(text, "en").changed, text
 
 
+def test_the_last_two_words_after_is_that_sound_like_a_side_superlative_become_it(corrector):
+    # en-joe, clean and white noise 10 dB: "... that is furthest right" heard as "... further straight."
+    assert corrector.correct("Pick up the apple that is further straight.", "en").text == \
+        "Pick up the apple that is furthest right."
+    for text in ("pick up the cup that is very bright", "pick up the apple that is further right"):
+        assert not corrector.correct(text, "en").changed, text
+
+
 def test_correct_sentences_are_left_alone(corrector):
     for text in ("pick up the red apple", "the big cup", "big cup", "then pick up the apple",
                  "I love bananas", "grab the pen lying next to the notebook"):

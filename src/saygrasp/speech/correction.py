@@ -352,6 +352,8 @@ class TranscriptCorrector:
         self._actions_en = [(t, phonetic_key(t)) for t in v.actions_en]
         self._distance_en = [(t, phonetic_key(t)) for t in ("nearest", "closest", "farthest", "furthest")]
         self._participles_en = [(t, phonetic_key(t)) for t in PARTICIPLES_EN]
+        self._side_superlatives_en = [(f"{far} {side}", phonetic_key(f"{far} {side}"))
+                                      for far in ("farthest", "furthest") for side in ("left", "right")]
         self._object_words = frozenset(_words(v.objects_en) - L.STOPWORDS_EN)
         # Objects' names and their runs of two words or more ("dry erase" of "dry erase marker").
         runs = {" ".join(w[a:b]) for w in (o.split() for o in v.objects_en)
@@ -411,7 +413,8 @@ class TranscriptCorrector:
         # but are none, and words before "from me" that sound like a distance superlative.
         action_span = self._action_start(low, is_word)
         rule_spans = ([action_span] if action_span is not None else []) + self._distance_superlatives(low, is_word) \
-            + self._participles(low, is_word, known) + self._polite_start(low, is_word)
+            + self._participles(low, is_word, known) + self._polite_start(low, is_word) \
+            + self._side_superlatives(low, is_word, known)
         for i in range(n):
             if best[i] is None:
                 continue
@@ -502,6 +505,20 @@ class TranscriptCorrector:
             if best is not None:
                 out.append(best)
         return out
+
+    def _side_superlatives(self, low: list[str], is_word: list[bool], known: list[bool]) -> list[tuple[int, int, str, float]]:
+        """(start, end, superlative, distance) for the last two words of a command after "is", one of
+        them unknown, that sound like "furthest right" / "farthest left": "the apple that is further
+        straight" (en-joe, clean and white noise 10 dB). What ends "that is ..." in a command is a
+        superlative or a relation, and a relation has its own words."""
+        words = [k for k, w in enumerate(is_word) if w]
+        if len(words) < 3:
+            return []
+        i, j = words[-2], words[-1] + 1
+        if words[-3] != i - 1 or low[i - 1] != "is" or j - i != 2 or all(known[i:j]):
+            return []
+        found = self._best_en(" ".join(low[i:j]), MAX_DISTANCE, self._side_superlatives_en)
+        return [] if found is None else [(i, j, found[0], found[1])]
 
     @staticmethod
     def _polite_start(low: list[str], is_word: list[bool]) -> list[tuple[int, int, str, float]]:

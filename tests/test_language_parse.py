@@ -232,6 +232,16 @@ def test_comma_between_a_colour_and_its_noun_keeps_the_colour(parser):
     assert c.status == "ok" and c.target.object_name == "orange" and not c.target.colours, c.target
 
 
+def test_slot_checker_takes_the_first_from_a_side_as_that_sides_superlative(parser):
+    # Perception ranks an ordinal by its direction's superlative: the first from the right is the rightmost.
+    rightmost = parser.parse("pick up the rightmost apple")
+    assert slots_match({"target": "apple", "selector": "ordinal 1 right"}, rightmost)
+    assert slots_match({"target": "apple", "selector": "superlative rightmost"}, parser.parse("pick up the first apple from the right"))
+    assert not slots_match({"target": "apple", "selector": "ordinal 1 left"}, rightmost)
+    assert not slots_match({"target": "apple", "selector": "ordinal 2 right"}, rightmost)
+    assert not slots_match({"target": "apple", "selector": "ordinal 2 right"}, parser.parse("pick up the second apple from the left"))
+
+
 def test_a_shade_word_before_a_colour_is_part_of_the_colour(parser):
     # Whisper writes "lemon-yellow" without its hyphen: the sponge is yellow, no lemon is meant.
     for heard, name, colour in (("Pick up the lemon yellow sponge.", "sponge", "yellow"),

@@ -114,12 +114,10 @@ def slot_mismatches(expected: dict, command: Command) -> list[str]:
         parts = str(sel).split()
         if s is None:
             bad.append(f"missing selector {sel}")
-        elif parts[0] == "ordinal":
-            want = ("ordinal", int(parts[1]), parts[2] if len(parts) > 2 else None)
-            if (s.kind, s.index, s.direction) != want:
-                bad.append(f"selector {s.kind} {s.index} {s.direction} != {sel}")
-        elif (s.kind, s.superlative) != ("superlative", parts[1]):
-            bad.append(f"selector {s.kind} {s.superlative} != {sel}")
+        elif _selector_key(parts) != _selector_key([s.kind, s.index, s.direction] if s.kind == "ordinal"
+                                                   else [s.kind, s.superlative]):
+            got = f"{s.kind} {s.index} {s.direction}" if s.kind == "ordinal" else f"{s.kind} {s.superlative}"
+            bad.append(f"selector {got} != {sel}")
     dest = expected.get("destination")
     d = command.destination
     if dest is None and d is not None:
@@ -132,6 +130,22 @@ def slot_mismatches(expected: dict, command: Command) -> list[str]:
                 or (ref2 and not _np_matches(ref2[0], d.reference2)):
             bad.append(f"destination {d.kind} {d.reference.object_name if d.reference else 'me'} != {dest}")
     return bad
+
+
+# "the first apple from the right" selects what "the rightmost apple" does: perception ranks an
+# ordinal by its direction's superlative (``perception.matching.ORDINAL_TO_SUPERLATIVE``, counting
+# from the left when no direction is said) and takes the index-th.
+_FIRST_FROM = {"left": "leftmost", "right": "rightmost", "front": "frontmost", "back": "backmost"}
+
+
+def _selector_key(parts: list) -> tuple:
+    """(kind, ...) of a selector, the first from a side as that side's superlative."""
+    if parts[0] == "ordinal":
+        index, direction = int(parts[1]), (parts[2] if len(parts) > 2 and parts[2] else None)
+        if index == 1:
+            return ("superlative", _FIRST_FROM[direction or "left"])
+        return ("ordinal", index, direction)
+    return ("superlative", parts[1])
 
 
 def slots_match(expected: dict, command: Command) -> bool:

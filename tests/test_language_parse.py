@@ -242,6 +242,14 @@ def test_slot_checker_takes_the_first_from_a_side_as_that_sides_superlative(pars
     assert not slots_match({"target": "apple", "selector": "ordinal 2 right"}, parser.parse("pick up the second apple from the left"))
 
 
+def test_put_it_on_a_pronoun_is_asked_about(parser):
+    # "on it" used to be dropped, and "put the apple on it" was run as a place without a destination.
+    for text in ("put the apple on it", "put the apple in it"):
+        c = parser.parse(text)
+        assert c.status == "ambiguous" and "'it'" in c.message, (text, c)
+    assert parser.parse("pick up the bowl that has the apple in it").status == "ok"  # the bowl's own "it"
+
+
 def test_a_shade_word_before_a_colour_is_part_of_the_colour(parser):
     # Whisper writes "lemon-yellow" without its hyphen: the sponge is yellow, no lemon is meant.
     for heard, name, colour in (("Pick up the lemon yellow sponge.", "sponge", "yellow"),

@@ -483,7 +483,10 @@ class EnglishParser:
             return i + 1
         kind, k = m
         j = i + k
-        if k == 1 and toks[i] in _WEAK_PREPS and j < len(toks) and not self._starts_object(toks, j):
+        # "put the apple on it": where to put it is asked about, not dropped (a pick's "in it" may
+        # be the target's own: "the bowl that has the apple in it").
+        placed_on_pronoun = c.action == "place" and j < len(toks) and toks[j] in L.PRONOUNS_EN
+        if k == 1 and toks[i] in _WEAK_PREPS and j < len(toks) and not (self._starts_object(toks, j) or placed_on_pronoun):
             return j
         ref, j2 = self.parse_np(toks, j)
         if ref is None:

@@ -250,6 +250,13 @@ def test_put_it_on_a_pronoun_is_asked_about(parser):
     assert parser.parse("pick up the bowl that has the apple in it").status == "ok"  # the bowl's own "it"
 
 
+def test_wanting_to_do_an_action_is_a_request(parser):
+    for text, action in (("I would like to hold the cup", "give"), ("I want to pick up the cup", "give"),
+                         ("i need to get the cup", "give"), ("I would like to put the cup on the plate", "place")):
+        c = parser.parse(text)
+        assert c.status == "ok" and c.action == action and c.target.object_names[0] == "cup", (text, c)
+
+
 def test_a_shade_word_before_a_colour_is_part_of_the_colour(parser):
     # Whisper writes "lemon-yellow" without its hyphen: the sponge is yellow, no lemon is meant.
     for heard, name, colour in (("Pick up the lemon yellow sponge.", "sponge", "yellow"),

@@ -332,9 +332,14 @@ class EnglishParser:
         c.action, n = m
         c.verb = " ".join(toks[i : i + n])
         i += n
-        # "i would like to have the lemon", "i need to get the cup"
-        if c.action == "give" and toks[i : i + 1] == ["to"] and toks[i + 1 : i + 2] in (["have"], ["get"], ["take"]):
+        # "i would like to have the lemon", "i need to get the cup", "i want to hold the cup": the
+        # speaker is to have it; "i would like to put the apple on the plate": a place.
+        wanted = _match(toks, i + 1, L.ACTIONS_EN) if c.action == "give" and toks[i : i + 1] == ["to"] else None
+        if c.action == "give" and toks[i : i + 1] == ["to"] and toks[i + 1 : i + 2] == ["have"]:
             i += 2
+        elif wanted is not None:
+            c.action = "place" if wanted[0] == "place" else "give"
+            i += 1 + wanted[1]
         elif c.verb.startswith("i ") and toks[i : i + 1] == ["to"] and i + 1 < len(toks) and (
                 toks[i + 1] in L.COLOURS_EN or toks[i + 1] in L.SIZES_EN or toks[i + 1] in self.object_words):
             # "i want to red apple": no verb follows this "to", so it is a misheard "a" ("i want a red apple").

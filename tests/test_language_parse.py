@@ -257,6 +257,17 @@ def test_wanting_to_do_an_action_is_a_request(parser):
         assert c.status == "ok" and c.action == action and c.target.object_names[0] == "cup", (text, c)
 
 
+def test_in_an_object_that_holds_nothing_is_asked_about(parser):
+    # Whisper writes "in" for "and" ("pick up the banana in the apple"), "ball" for "bowl".
+    c = parser.parse("Pick up the banana in the apple.")
+    assert c.status == "ambiguous" and "banana and the apple" in c.message, c
+    c = parser.parse("place the little ball in the big ball")
+    assert c.status == "ambiguous" and "where should I put the ball" in c.message, c
+    for text in ("pick up the apple in the bowl", "put the pen in the can", "put the spoon inside the cup",
+                 "pick up the orange in front of the apple", "put the apple on the book"):
+        assert parser.parse(text).status == "ok", text
+
+
 def test_a_shade_word_before_a_colour_is_part_of_the_colour(parser):
     # Whisper writes "lemon-yellow" without its hyphen: the sponge is yellow, no lemon is meant.
     for heard, name, colour in (("Pick up the lemon yellow sponge.", "sponge", "yellow"),

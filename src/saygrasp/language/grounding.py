@@ -88,6 +88,12 @@ def _singular(word: str, vocab: set[str]) -> str:
     return word
 
 
+# Library categories of objects nothing is put in or found in: "the banana in the apple" is "in"
+# misheard (for "and"), or a slip. Categories not listed (container, dish, box, drink, or a user's
+# own) may hold things.
+SOLID_CATEGORIES = frozenset({"fruit", "vegetable", "toy", "electronics", "tool", "utensil", "household", "stationery"})
+
+
 class Grounder:
     """Maps English phrases and Mandarin words to library object names."""
 
@@ -102,6 +108,7 @@ class Grounder:
         self.head_index: dict[str, list[str]] = {}  # last word of a name -> objects ("box")
         self._zh_rank: dict[tuple[str, str], int] = {}
         self.category_index: dict[str, list[str]] = {}
+        self.category_of: dict[str, str] = {e.name: (e.category or "").lower() for e in entries}
         phrases: list[str] = []
         owner: list[int] = []
         for i, e in enumerate(entries):

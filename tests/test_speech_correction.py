@@ -87,6 +87,15 @@ def test_the_last_two_words_after_is_that_sound_like_a_side_superlative_become_i
         assert not corrector.correct(text, "en").changed, text
 
 
+def test_mandarin_counting_words_need_an_ordinal_and_shu_between_a_side_and_one_is_counting(corrector):
+    # zh-baker, white noise 10 dB: 抓起剪刀 heard as 桌器剪刀 (no 左起: nothing is counted);
+    # 左边数第二个碗 heard as 左边书第二个碗 (书 "book" sounds as 数 "count").
+    assert "左起" not in corrector.correct("桌器剪刀。", "zh").text
+    assert corrector.correct("拿起做起第二个碗", "zh").text == "拿起左起第二个碗"
+    assert corrector.correct("拿起左边书第二个碗。", "zh").text == "拿起左边数第二个碗。"
+    assert not corrector.correct("把书放在左边", "zh").changed
+
+
 def test_correct_sentences_are_left_alone(corrector):
     for text in ("pick up the red apple", "the big cup", "big cup", "then pick up the apple",
                  "I love bananas", "grab the pen lying next to the notebook"):

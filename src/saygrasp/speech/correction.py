@@ -258,6 +258,11 @@ def real_noun_homophone(syllables: tuple[str, ...]) -> str | None:
 # ---------------------------------------------------------------- vocabulary
 
 
+# Mandarin counting words (左起, 从左数: ``mandarin.COUNT_FROM_ZH``) lead to an ordinal (第二个, 2个).
+_ORDINAL_AHEAD_ZH = re.compile(r"第|[0-9]")
+_SIDE_SHU_ORDINAL_ZH = re.compile(r"(?:左边|右边|前面|后面|左|右)([书树输])(?=第)")
+
+
 def _words(phrases: Iterable[str]) -> set[str]:
     return {w for p in phrases for w in p.lower().replace("-", " ").replace("_", " ").split()}
 
@@ -554,6 +559,8 @@ class TranscriptCorrector:
     # Mandarin -----------------------------------------------------------------
 
     def correct_zh(self, text: str) -> Correction:
+        from saygrasp.language.mandarin import COUNT_FROM_ZH
+
         chars = list(text)
         n = len(chars)
         if not _HAN_CHAR.search(text):
@@ -574,7 +581,7 @@ class TranscriptCorrector:
         if len(syllables) != n:  # pypinyin kept a non-Han run together: align by character instead
             syllables = [pinyin(c)[0] if _HAN_CHAR.match(c) else c for c in chars]
         action_spans = [s for s in (self._action_start_zh(text, syllables), self._action_after_ba_zh(text, syllables, cut))
-                        if s is not None]
+                        if s is not None] + self._count_after_side_zh(text)
         if all(covered) and not action_spans:
             return Correction(text)
         best: list[tuple[float, list[str], list[tuple[str, str]]] | None] = [None] * (n + 1)
@@ -612,11 +619,20 @@ class TranscriptCorrector:
                 if found is None or found[0] == text[i:j]:
                     continue
                 word, d = found
+                if word in COUNT_FROM_ZH and not _ORDINAL_AHEAD_ZH.search(text, j):
+                    continue  # "counting from the left" counts to an ordinal: 桌器剪刀 (抓起) is no 左起剪刀
                 self._relax(best, j, (cost + REPLACE_COST * d + 0.01 * (j - i), out + [word], changes + [(text[i:j], word)]))
         _, out, changes = best[n]
         if not changes:
             return Correction(text)
         return Correction("".join(out), tuple(changes))
+
+    @staticmethod
+    def _count_after_side_zh(text: str) -> list[tuple[int, int, str, float]]:
+        """(start, end, "数", 0) for 书 / 树 / 输 (shu) between a side and an ordinal: "左边书第二个碗"
+        is "左边数第二个碗" (counting from the left), a homophone the sound-alike search cannot
+        see, since 书 (book) is a word of its own."""
+        return [(m.start(1), m.end(1), "数", 0.0) for m in _SIDE_SHU_ORDINAL_ZH.finditer(text)]
 
     @staticmethod
     def _noun_slot(text: str, covered: list[bool], i: int, j: int) -> bool:

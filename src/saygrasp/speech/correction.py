@@ -414,12 +414,7 @@ class TranscriptCorrector:
         # best[i] = (cost, output tokens, changes) for tokens[:i]
         best: list[tuple[float, list[str], list[tuple[str, str]]] | None] = [None] * (n + 1)
         best[0] = (0.0, [], [])
-        # Grammar rules may change known words: a command's first words that sound like an action
-        # but are none, and words before "from me" that sound like a distance superlative.
-        action_span = self._action_start(low, is_word)
-        rule_spans = ([action_span] if action_span is not None else []) + self._distance_superlatives(low, is_word) \
-            + self._participles(low, is_word, known) + self._polite_start(low, is_word) \
-            + self._side_superlatives(low, is_word, known)
+        rule_spans = self._rule_spans_en(low, is_word, known)
         for i in range(n):
             if best[i] is None:
                 continue
@@ -461,6 +456,17 @@ class TranscriptCorrector:
         if not changes:
             return Correction(text)
         return Correction(_join_en(out), tuple(changes))
+
+    def _rule_spans_en(self, low: list[str], is_word: list[bool], known: list[bool]) -> list[tuple[int, int, str, float]]:
+        """(start, end, phrase, distance) of the grammar rules, which may change known words, each
+        licensed by where the words stand: a command's first words that sound like an action but are
+        none, words before "from me" that sound like a distance superlative, the last words after
+        "is" that sound like a side superlative, a word between an object and a relation that sounds
+        like a participle, and an action before "you" and another action."""
+        action = self._action_start(low, is_word)
+        return (([action] if action is not None else []) + self._distance_superlatives(low, is_word)
+                + self._side_superlatives(low, is_word, known) + self._participles(low, is_word, known)
+                + self._polite_start(low, is_word))
 
     def _action_start(self, low: list[str], is_word: list[bool]) -> tuple[int, int, str, float] | None:
         """(start, end, action, distance) when the command's first words sound like an action but are none."""

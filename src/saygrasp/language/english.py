@@ -335,7 +335,7 @@ class EnglishParser:
         # "i would like to have the lemon", "i need to get the cup", "i want to hold the cup": the
         # speaker is to have it; "i would like to put the apple on the plate": a place.
         wanted = _match(toks, i + 1, L.ACTIONS_EN) if c.action == "give" and toks[i : i + 1] == ["to"] else None
-        if c.action == "give" and toks[i : i + 1] == ["to"] and toks[i + 1 : i + 2] == ["have"]:
+        if c.action == "give" and toks[i : i + 2] == ["to", "have"]:
             i += 2
         elif wanted is not None:
             c.action = "place" if wanted[0] == "place" else "give"

@@ -135,29 +135,22 @@ class CandidateGenerator:
 
     def candidates(self, text: str, unsure: Unsure | None = None) -> list[str]:
         """Alternative texts of the transcript (one- and two-word swaps), without the transcript itself."""
-        seen = {text}
-        out: list[str] = []
-        if text:
-            tokens, swaps = self.swaps(text, unsure)
-            singles = swaps[:MAX_SINGLE]
-            pairs = [(a, b) for a, b in itertools.combinations(singles, 2) if a.index != b.index][:MAX_PAIRS]
-            for group in [(s,) for s in singles] + pairs:
-                new = list(tokens)
-                for s in group:
-                    new[s.index] = _same_case(tokens[s.index], s.word)
-                candidate = re.sub(r" {2,}", " ", "".join(new)).strip()
-                if candidate not in seen:
-                    seen.add(candidate)
-                    out.append(candidate)
-            for pattern, word in GRAMMAR_SWAPS:
-                m = pattern.search(text)  # group 1: the words to swap
-                if m is None or (unsure is not None and not unsure(m.start(1), m.end(1))):
-                    continue
-                candidate = text[:m.start(1)] + _same_case(m.group(1), word) + text[m.end(1):]
-                if candidate not in seen:
-                    seen.add(candidate)
-                    out.append(candidate)
-        return out
+        if not text:
+            return []
+        found: list[str] = []
+        tokens, swaps = self.swaps(text, unsure)
+        singles = swaps[:MAX_SINGLE]
+        pairs = [(a, b) for a, b in itertools.combinations(singles, 2) if a.index != b.index][:MAX_PAIRS]
+        for group in [(s,) for s in singles] + pairs:
+            new = list(tokens)
+            for s in group:
+                new[s.index] = _same_case(tokens[s.index], s.word)
+            found.append(re.sub(r" {2,}", " ", "".join(new)).strip())
+        for pattern, word in GRAMMAR_SWAPS:
+            m = pattern.search(text)  # group 1: the words to swap
+            if m is not None and (unsure is None or unsure(m.start(1), m.end(1))):
+                found.append(text[:m.start(1)] + _same_case(m.group(1), word) + text[m.end(1):])
+        return [c for c in dict.fromkeys(found) if c != text]
 
 
 def _same_case(heard: str, word: str) -> str:

@@ -61,3 +61,12 @@ def test_a_second_object_offered_but_not_understood_is_asked_about(parser):
     assert c.status == "ambiguous" and "盘子" in c.message
     assert _zh(parser, "拿起苹果和").status == "ambiguous"
     assert _zh(parser, "拿起盘子").status == "ok"
+
+
+def test_in_an_object_that_holds_nothing_is_asked_about_in_mandarin(parser):
+    c = parser.parse("把香蕉放进苹果里", "zh")
+    assert c.status == "ambiguous" and "放在哪里" in c.message, c
+    c = parser.parse("拿起苹果里的香蕉", "zh")
+    assert c.status == "ambiguous" and "香蕉和苹果" in c.message, c
+    for text in ("把勺子放进碗里", "拿起碗里的橙子"):
+        assert parser.parse(text, "zh").status == "ok", text

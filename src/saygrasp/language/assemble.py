@@ -9,7 +9,7 @@ from __future__ import annotations
 from dataclasses import dataclass, field
 
 from saygrasp.language.command import Command, Destination, NounPhrase, Relation, Selector
-from saygrasp.language.grounding import Grounding
+from saygrasp.language.grounding import SOLID_CATEGORIES, Grounding
 
 
 @dataclass
@@ -35,6 +35,21 @@ class Pieces:
     issues: list[Issue] = field(default_factory=list)
     keywords: tuple[str, ...] = ()
     has_verb: bool = False  # an action word was said (for choosing among rambling clauses)
+
+
+def inside_nothing(p: Pieces, category_of: dict[str, str], is_inside) -> tuple[Relation | Destination, str] | None:
+    """(the part, "find" | "put") when the command finds or puts its target *in* an object whose
+    library category holds nothing (``grounding.SOLID_CATEGORIES``): "pick up the banana in the
+    apple" is Whisper's "in" for "and", "place the ball in the big ball" a slip. ``is_inside(words)``
+    says whether a part's words mean "in" (they are read as kind "on")."""
+    if p.issues or p.target is None:
+        return None
+    for part, where in ((p.relation, "find"), (p.destination, "put")):
+        if (part is not None and part.kind == "on" and part.reference is not None and part.reference.object_names
+                and is_inside(part.words)
+                and all(category_of.get(name, "") in SOLID_CATEGORIES for name in part.reference.object_names)):
+            return part, where
+    return None
 
 
 def noun_phrase(head: str, colours, sizes, grounding: Grounding | None, words: str) -> NounPhrase:

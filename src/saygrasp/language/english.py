@@ -16,9 +16,9 @@ import re
 from dataclasses import dataclass, field, replace
 
 from saygrasp.language import lexicon as L
-from saygrasp.language.assemble import Issue, Pieces, finish, noun_phrase
+from saygrasp.language.assemble import Issue, Pieces, finish, inside_nothing, noun_phrase
 from saygrasp.language.command import Command, Destination, Relation, Selector
-from saygrasp.language.grounding import SOLID_CATEGORIES, Grounder, Grounding
+from saygrasp.language.grounding import Grounder, Grounding
 from saygrasp.language.textrank import textrank
 
 _CONTRACTIONS = (
@@ -848,18 +848,10 @@ class EnglishParser:
         return finish(p, "en", text)
 
     def _check_inside(self, p: Pieces) -> None:
-        """Ask back when the command puts or finds the target *in* an object that holds nothing
-        ("pick up the banana in the apple": Whisper's "in" for "and"; "place the ball in the big ball")."""
-        if p.issues or p.target is None:
-            return
-        for part, where in ((p.relation, "find"), (p.destination, "put")):
-            if part is None or part.reference is None or not part.reference.object_names:
-                continue
-            if part.kind != "on" or part.words.split()[:1] not in (["in"], ["inside"], ["into"], ["within"]):
-                continue  # "in" is read as "on" (in front of is its own kind)
-            if all(self.g.category_of.get(name, "") in SOLID_CATEGORIES for name in part.reference.object_names):
-                head, target = part.reference.head, p.target.head
-                question = (f"did you mean the {target} and the {head}?" if where == "find"
-                            else f"where should I put the {target}?")
-                p.issues.append(Issue("ambiguous", f"'{part.words}': nothing goes in the {head}; {question}"))
-                return
+        """Ask back when the target is found or put *in* an object that holds nothing (``inside_nothing``)."""
+        found = inside_nothing(p, self.g.category_of, lambda words: words.split()[:1] in (["in"], ["inside"], ["into"], ["within"]))
+        if found is not None:
+            part, where = found
+            head, target = part.reference.head, p.target.head
+            question = f"did you mean the {target} and the {head}?" if where == "find" else f"where should I put the {target}?"
+            p.issues.append(Issue("ambiguous", f"'{part.words}': nothing goes in the {head}; {question}"))

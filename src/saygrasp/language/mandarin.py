@@ -17,7 +17,7 @@ import re
 from dataclasses import dataclass, field
 
 from saygrasp.language import lexicon as L
-from saygrasp.language.assemble import Issue, Pieces, finish, noun_phrase
+from saygrasp.language.assemble import Issue, Pieces, finish, inside_nothing, noun_phrase
 from saygrasp.language.command import Command, Destination, Relation, Selector
 from saygrasp.language.grounding import Grounder, Grounding
 from saygrasp.language.textrank import make_zh_ranker, textrank_zh
@@ -405,6 +405,12 @@ class MandarinParser:
                 p.destination = Destination(kind="on", reference=self._np(dnps[-1], g), words=dnps[-1].words)
             elif any(d.kind == "speaker" for d in dest.nps):
                 p.destination = Destination(kind="near", reference=None, words="我")
+        found = inside_nothing(p, self.g.category_of, lambda words: words.endswith(("里", "里面", "里边", "内", "中")))
+        if found is not None:
+            part, where = found
+            head, target = part.reference.head, p.target.head
+            question = f"你是说{target}和{head}吗？" if where == "find" else f"要把{target}放在哪里？"
+            p.issues.append(Issue("ambiguous", f"“{part.words}”：{head}里放不了东西；{question}"))
         return p
 
     # ------------------------------------------------------------ command

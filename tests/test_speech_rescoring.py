@@ -207,6 +207,26 @@ def test_a_swap_between_two_prompt_words_must_win_after_the_prompt(recognizer, l
     assert "bowl" in transcript.text and "ball" not in transcript.text, transcript
 
 
+def test_a_refused_reading_sends_any_alternative_within_the_prior_to_the_full_window(recognizer, library):
+    # en-joe at white noise 10 dB: "Get the blue boat behind the phone." ("boat": no library object);
+    # "book" scored 3.1 nats below it on the cut window, short of the old proposal bar (3.5 - 0.5),
+    # and 2.9 below on the full window, within the 3.5-nat prior.
+    from pathlib import Path
+
+    from saygrasp.speech import vocabulary_prompts
+    from saygrasp.speech.audio import read_mono, resample
+    from saygrasp.speech.noise import mix_at_snr, white_noise
+    from saygrasp.speech.recordings import Recordings
+
+    folder = Path(__file__).parent / "data" / "recordings" / "en-joe"
+    clean, rate = read_mono(Recordings.load(folder).audio_for("get the blue book behind the phone"))
+    clean = resample(clean, rate, 16000)
+    noisy = mix_at_snr(clean, white_noise(len(clean), np.random.default_rng(5)), 10.0, 16000)
+    transcript = recognizer.transcribe(load_audio(noisy, 16000), prompt=vocabulary_prompts(library), library=library)
+    assert transcript.raw_text == "Get the blue boat behind the phone.", transcript
+    assert transcript.text == "Get the blue book behind the phone.", transcript
+
+
 @pytest.mark.parametrize("said, heard, refused", [
     ("grab this phone", "Grab this phone.", None),  # Whisper writes "Grab this foam."
     ("hand me the kettle", "Hand me the kettle.", "kettle"),  # an object the library lacks stays refused

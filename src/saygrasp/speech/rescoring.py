@@ -39,6 +39,11 @@ log = logging.getLogger(__name__)
 # log-probability (nats) an alternative must gain over the transcript in the cheap
 # proposal pass (window cut to the speech), then (VERIFY_MARGIN) on the full window.
 SWITCH_MARGIN = 0.5
+# ... but a reading refused for an object the library lacks is wrong as it stands: any alternative
+# the prior lets win goes to the full window. "Get the blue boat behind the phone." (white noise
+# 10 dB, said "book"): "book" was 3.1 nats below on the cut window, 0.1 short of the proposal bar,
+# and 2.9 below on the full window, within the prior.
+SWITCH_MARGIN_REFUSED = 0.0
 VERIFY_MARGIN = 0.0
 MAX_VERIFY = 1  # proposals checked on the full window (each ~0.1 s)
 # Penalty (nats) for a colour the library says the object does not come in.
@@ -131,14 +136,15 @@ def choose(original: str, original_command: Any, candidates: Sequence[str], scor
     base_key = slot_key(original_command)
     ranked = sorted(zip(candidates, acoustic[1:]), key=lambda x: -x[1])
     checks = 0
+    margin = SWITCH_MARGIN_REFUSED if unknown_object_prior(original_command) < 0 else SWITCH_MARGIN
     for text, a in ranked:
-        if a < base.total + SWITCH_MARGIN or checks >= MAX_VERIFY:  # the prior only lowers a total
+        if a < base.total + margin or checks >= MAX_VERIFY:  # the prior only lowers a total
             break
         command = parse(text)
         if command.status != "ok":
             continue
         cand = Scored(text, command, a, prior(command, library))
-        if cand.total < base.total + SWITCH_MARGIN:
+        if cand.total < base.total + margin:
             continue
         if slot_key(command) == base_key:
             return None  # the likeliest reading asks for the same thing

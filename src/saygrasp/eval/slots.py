@@ -25,7 +25,7 @@ import yaml
 
 from saygrasp.errors import SaygraspError
 from saygrasp.language.command import Command, NounPhrase
-from saygrasp.language.lexicon import WILDCARD_HEADS_EN, WILDCARD_HEADS_ZH
+from saygrasp.language.lexicon import SIDE_SUPERLATIVES, WILDCARD_HEADS_EN, WILDCARD_HEADS_ZH
 
 SLOT_KEYS = frozenset({"text", "language", "action", "target", "colours", "sizes", "relation", "selector",
                        "destination", "status", "message", "note"})
@@ -132,18 +132,14 @@ def slot_mismatches(expected: dict, command: Command) -> list[str]:
     return bad
 
 
-# "the first apple from the right" selects what "the rightmost apple" does: perception ranks an
-# ordinal by its direction's superlative (``perception.matching.ORDINAL_TO_SUPERLATIVE``, counting
-# from the left when no direction is said) and takes the index-th.
-_FIRST_FROM = {"left": "leftmost", "right": "rightmost", "front": "frontmost", "back": "backmost"}
-
-
 def _selector_key(parts: list) -> tuple:
-    """(kind, ...) of a selector, the first from a side as that side's superlative."""
+    """(kind, ...) of a selector, the first from a side as that side's superlative: "the first apple
+    from the right" selects what "the rightmost apple" does (``lexicon.SIDE_SUPERLATIVES``; perception
+    counts from the left when no side is said)."""
     if parts[0] == "ordinal":
         index, direction = int(parts[1]), (parts[2] if len(parts) > 2 and parts[2] else None)
         if index == 1:
-            return ("superlative", _FIRST_FROM[direction or "left"])
+            return ("superlative", SIDE_SUPERLATIVES[direction or "left"])
         return ("ordinal", index, direction)
     return ("superlative", parts[1])
 

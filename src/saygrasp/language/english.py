@@ -424,7 +424,7 @@ class EnglishParser:
                     i = j
                 else:
                     c.direction = c.direction or side
-                    c.superlative = c.superlative or ({"left": "leftmost", "right": "rightmost", "front": "frontmost", "back": "backmost"}[side], " ".join(toks[i:j]))
+                    c.superlative = c.superlative or (L.SIDE_SUPERLATIVES[side], " ".join(toks[i:j]))
                     i = j
             elif tok in ("closest", "nearest") and nxt in ("to", "me") and (nxt == "me" or (i + 2 < n and toks[i + 2] in L.SPEAKER_EN | {"you"})):
                 # The robot ("you") is across the table: closest to it is farthest from the speaker.

@@ -83,6 +83,10 @@ SUPERLATIVES_EN: dict[str, str] = {
     "left": "leftmost", "right": "rightmost",
 }
 
+# The superlative of counting from a side: "the first from the right" is the rightmost (perception
+# ranks an ordinal by its side's superlative; the slot check takes the two as one).
+SIDE_SUPERLATIVES: dict[str, str] = {"left": "leftmost", "right": "rightmost", "front": "frontmost", "back": "backmost"}
+
 # Mandarin superlatives, written after 最 (or as the whole token).
 SUPERLATIVES_ZH: dict[str, str] = {
     "大": "biggest", "小": "smallest", "高": "tallest", "矮": "shortest", "长": "longest",

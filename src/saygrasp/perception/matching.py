@@ -29,6 +29,7 @@ from scipy import ndimage
 
 from saygrasp.core.spatial import SpeakerFrame
 from saygrasp.language.command import Command, NounPhrase
+from saygrasp.language.lexicon import SIDE_SUPERLATIVES
 from saygrasp.perception import colour
 from saygrasp.perception.bbox import min_area_rect
 from saygrasp.perception.result import MatchScore, Proposal, ProposalVerdict
@@ -261,7 +262,6 @@ def _superlative_key(prop: str, p: Proposal, o: Observed, speaker: SpeakerFrame)
     raise ValueError(prop)
 
 
-ORDINAL_TO_SUPERLATIVE = {"left": "leftmost", "right": "rightmost", "front": "frontmost", "back": "backmost"}
 
 
 def shape_tables(proposals: list[Proposal], obs: list[Observed], tpls: list[ObjectTemplate]) -> tuple[NDArray, NDArray]:
@@ -406,7 +406,7 @@ def match(
     sel = command.selector
     sup = None
     if sel is not None:
-        sup = sel.superlative if sel.kind == "superlative" else ORDINAL_TO_SUPERLATIVE.get(sel.direction or "left", "leftmost")
+        sup = sel.superlative if sel.kind == "superlative" else SIDE_SUPERLATIVES.get(sel.direction or "left", "leftmost")
     elif command.target.sizes:
         sup = SIZE_TO_SUPERLATIVE.get(command.target.sizes[0])
     if sup is not None and n_p:

@@ -52,7 +52,7 @@ COLOUR_PRIOR = 2.0
 # dev recordings (full window after the example sentences) the misheard readings were within
 # 2.4 ("foam" for "phone") and 7.1 nats ("line" for "lime") of the said command; for objects
 # the library lacks, said plainly, the best alternative that parses was 11.2 nats ("a doughnut"
-# -> "a giant") to 21 nats below the transcript, and at white noise 10 dB ... .
+# -> "a giant") to 21 nats below the transcript, and 9.0 nats or more at white noise 10 dB.
 UNKNOWN_OBJECT_PRIOR = 3.5
 
 

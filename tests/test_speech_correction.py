@@ -87,6 +87,18 @@ def test_the_last_two_words_after_is_that_sound_like_a_side_superlative_become_i
         assert not corrector.correct(text, "en").changed, text
 
 
+def test_on_after_an_objects_side_is_of(corrector):
+    # The bundled demo recording where CTranslate2 runs oneDNN (AMD): "Pick up the red apple left on
+    # the mug." for "... left of the mug", which parses as the apple *on* the mug.
+    out = corrector.correct("Pick up the red apple left on the mug.", "en")
+    assert out.text == "Pick up the red apple left of the mug." and out.changes == (("on", "of"),)
+    assert corrector.correct("grab the cup right on a plate", "en").text == "grab the cup right of a plate"
+    # Not after an object, not before a noun phrase, or no side word: left alone.
+    for text in ("put it to the right on the plate", "pick up the cup on the left on the plate",
+                 "pick up the apple left on", "put the apple on the plate"):
+        assert not corrector.correct(text, "en").changed, text
+
+
 def test_mandarin_counting_words_need_an_ordinal_and_shu_between_a_side_and_one_is_counting(corrector):
     # zh-baker, white noise 10 dB: 抓起剪刀 heard as 桌器剪刀 (no 左起: nothing is counted);
     # 左边数第二个碗 heard as 左边书第二个碗 (书 "book" sounds as 数 "count").

@@ -462,11 +462,11 @@ class TranscriptCorrector:
         licensed by where the words stand: a command's first words that sound like an action but are
         none, words before "from me" that sound like a distance superlative, the last words after
         "is" that sound like a side superlative, a word between an object and a relation that sounds
-        like a participle, and an action before "you" and another action."""
+        like a participle, an action before "you" and another action, and "on" after an object's side."""
         action = self._action_start(low, is_word)
         return (([action] if action is not None else []) + self._distance_superlatives(low, is_word)
                 + self._side_superlatives(low, is_word, known) + self._participles(low, is_word, known)
-                + self._polite_start(low, is_word))
+                + self._polite_start(low, is_word) + self._side_of(low, is_word))
 
     def _action_start(self, low: list[str], is_word: list[bool]) -> tuple[int, int, str, float] | None:
         """(start, end, action, distance) when the command's first words sound like an action but are none."""
@@ -541,6 +541,18 @@ class TranscriptCorrector:
             if first in L.ACTION_VERBS_EN and you == "you" and verb in L.ACTION_VERBS_EN:
                 return [(words[0], words[0] + 1, "could", 0.0)]
         return []
+
+    def _side_of(self, low: list[str], is_word: list[bool]) -> list[tuple[int, int, str, float]]:
+        """(k, k + 1, "of", 0) for "on" between a side word that follows an object and a noun phrase:
+        "the red apple left on the mug" is "left of the mug". Whisper writes "on" for the unstressed
+        "of" (the bundled demo recording, on CPUs where CTranslate2 runs oneDNN, speech/engine.py);
+        after an object, "left" / "right" starts a relation, and a side relation needs "of"."""
+        out = []
+        for k in range(2, len(low) - 1):
+            if (low[k] == "on" and low[k - 1] in ("left", "right") and low[k - 2] in self._object_words
+                    and all(is_word[k - 2 : k + 2]) and low[k + 1] in L.DETERMINERS_EN):
+                out.append((k, k + 1, "of", 0.0))
+        return out
 
     def _participles(self, low: list[str], is_word: list[bool], known: list[bool]) -> list[tuple[int, int, str, float]]:
         """(start, end, participle, distance) for an unknown word between an object and a relation

@@ -59,7 +59,8 @@ def test_closed_decode_reads_a_misheard_command(tmp_path, recognizer, library, c
 def test_a_right_command_with_a_comma_is_not_replaced(recognizer, library):
     # The bundled demo recording: Whisper writes "Pick up the red apple, left of the mug." (the
     # comma costs it probability); the comma-free restricted decode "... left on the mug." must
-    # be compared with Whisper's words without the comma, and lose.
+    # be compared with Whisper's words without the comma, and lose. Where CTranslate2 runs oneDNN
+    # (AMD) the free decode itself writes "left on the mug", which the correction reads as "left of".
     from importlib import resources
 
     from saygrasp.language import parse
@@ -112,3 +113,14 @@ def test_a_sure_right_command_is_not_decoded_again(tmp_path, recognizer, library
     assert command.status == "ok" and command.target.object_names == ("apple",), tr.text
     assert calls == [], calls
     assert tr.confidence >= math.exp(rec.CLOSED_FREE_SURE), tr.confidence  # the gate's premise
+
+
+def test_a_command_whisper_wrote_is_only_re_read_into_sound_alike_words():
+    # The vocabulary-only decode may turn "ball" into "bowl" in a command Whisper wrote, but not
+    # "banana" into "man" (espeak "give me the banana", read "Give me the man." on an AMD CPU).
+    from saygrasp.speech.recognizer import _sounds_alike_en
+
+    assert _sounds_alike_en("Lift the ball.", "Lift the bowl.")
+    assert _sounds_alike_en("Pick up the red apple, left of the mug.", "Pick up the red apple left on the mug.")
+    assert not _sounds_alike_en("Give me the banana.", "Give me the man.")
+    assert not _sounds_alike_en("Pick up the cup.", "Pick up the scissors.")

@@ -254,6 +254,17 @@ def _plausible_command(reading: _Reading) -> bool:
             and command.target.head not in WILDCARD_HEADS_EN | WILDCARD_HEADS_ZH)
 
 
+def _sounds_alike_en(heard: str, text: str) -> bool:
+    """Whether each run of words ``text`` puts in place of ``heard``'s sounds like it
+    (``candidates.SWAP_DISTANCE``); words only added or dropped are not compared."""
+    from saygrasp.speech.candidates import SWAP_DISTANCE
+    from saygrasp.speech.correction import sound_distance_en
+
+    a, b = _words_of(heard), _words_of(text)
+    return all(sound_distance_en(" ".join(a[i1:i2]), " ".join(b[j1:j2])) <= SWAP_DISTANCE
+               for op, i1, i2, j1, j2 in SequenceMatcher(None, a, b, autojunk=False).get_opcodes() if op == "replace")
+
+
 def _generic_words(text: str) -> int:
     """How many words of ``text`` name no object ("one", "thing", "it"): the parser's wildcard heads and
     the object pronouns ("that" / "this" are mostly determiners: "take that red ball")."""
@@ -622,6 +633,12 @@ class Recognizer:
             if not no_command and key[2:] == base_key[2:]:
                 # Only the verb differs ("Trump, the long spoon." corrected to "grab", decoded as
                 # "Drop"): twice measured, both wrong; the verb is the correction's call.
+                continue
+            if not no_command and not _sounds_alike_en(reading.raw_text or reading.text, text):
+                # A command Whisper wrote is only re-read where the new words sound like the old
+                # ("ball" / "bowl"): espeak's "Give me the banana." decoded as "Give me the man."
+                # (the toy figure's "toy man") scored likelier per token on an AMD CPU (oneDNN;
+                # docs/benchmarks.md, speech, session 9): a different object, not a mishearing.
                 continue
             if own is None:
                 *scores, alt = exact([*heard, text])

@@ -128,6 +128,7 @@ def test_pipeline_asks_back_a_guessed_spoken_command(library, recognizer):
     assert result.perception is None and result.outcome is None and result.plan is None
 
 
+@pytest.mark.intel_numerics
 def test_pipeline_asks_a_doubted_mandarin_reading_back_in_mandarin_with_what_it_heard(library, recognizer):
     """en-joe "wash it" is heard as Mandarin 刷瓶 and corrected to 水瓶: the question names 刷瓶."""
     result = _spoken_episode(library, recognizer, "en-joe", "wash it")

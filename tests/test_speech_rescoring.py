@@ -168,6 +168,7 @@ def test_choose_switches_only_to_a_likelier_command(library):
     assert choose(orig, parser(orig), ["Pick up the zzz."], lambda ts: [-5.0, -1.0], parser, library) is None
 
 
+@pytest.mark.intel_numerics
 def test_the_deciding_check_reads_the_texts_after_the_decoding_prompt(recognizer, library):
     # Recorded voice (en-joe), dev half: the free decode writes "behind the bowl"; after the example
     # sentences alone Whisper's prior put "ball" ahead and the rescoring swapped it (the vocabulary
@@ -186,7 +187,10 @@ def test_the_deciding_check_reads_the_texts_after_the_decoding_prompt(recognizer
     assert (c.relation.kind, c.relation.reference.object_name) == ("behind", "bowl"), transcript.text
 
 
-@pytest.mark.parametrize("said, seed", [("pick up the white one behind the bowl", 1), ("lift the bowl", 5)])
+@pytest.mark.parametrize("said, seed", [
+    pytest.param("pick up the white one behind the bowl", 1, marks=pytest.mark.intel_numerics),
+    ("lift the bowl", 5),
+])
 def test_a_swap_between_two_prompt_words_must_win_after_the_prompt(recognizer, library, said, seed):
     # en-joe at white noise 10 dB; the free decode hears "bowl". "... behind the ball." scored +2.06 after
     # the examples and -0.48 after the prompt (the sum of the two had let it through); "Lift the ball."
@@ -228,7 +232,8 @@ def test_a_refused_reading_sends_any_alternative_within_the_prior_to_the_full_wi
 
 
 @pytest.mark.parametrize("said, heard, refused", [
-    ("grab this phone", "Grab this phone.", None),  # Whisper writes "Grab this foam."
+    pytest.param("grab this phone", "Grab this phone.", None,  # Whisper writes "Grab this foam."
+                 marks=pytest.mark.intel_numerics),
     ("hand me the kettle", "Hand me the kettle.", "kettle"),  # an object the library lacks stays refused
 ])
 def test_a_reading_refused_for_an_unknown_object_gives_way_to_a_close_library_one(recognizer, library, said,

@@ -14,12 +14,15 @@ import difflib
 import logging
 from dataclasses import dataclass
 from pathlib import Path
-from typing import TYPE_CHECKING, Any, Literal
+from typing import TYPE_CHECKING, Annotated, Any, Literal
 
 import numpy as np
 import yaml
-from pydantic import BaseModel, ConfigDict, Field, PrivateAttr, ValidationError, field_validator, model_validator
+from pydantic import (AfterValidator, BaseModel, ConfigDict, Field, PrivateAttr, StrictBool, StringConstraints,
+                      ValidationError, field_validator, model_validator)
+from pydantic import Strict as _StrictType
 
+from saygrasp.core.safe_yaml import MAX_YAML_BYTES, YamlInputError, load_yaml, read_text_capped
 from saygrasp.core.transforms import look_at, make_transform, quat_wxyz_to_matrix, rot_z
 from saygrasp.errors import SaygraspError, SceneError
 from saygrasp.sim.colours import colour_rgba
@@ -29,25 +32,46 @@ if TYPE_CHECKING:
 
 log = logging.getLogger(__name__)
 
-Vec3 = tuple[float, float, float]
-Colour = str | list[float]
-
-
 # Validators put their fix after this marker; the error reporter splits it off.
 _FIX_SEP = " |fix| "
 
 
-class _Strict(BaseModel):
-    model_config = ConfigDict(extra="forbid", frozen=True)
-
-
-def _check_colour(v: Colour | None) -> Colour | None:
-    if v is not None:
+def _colour(v: Any) -> Any:
+    """A colour name or 3-4 numbers in [0, 1]: one check, so a bad colour gives one message, not one per type tried."""
+    if isinstance(v, str) or (isinstance(v, list) and all(isinstance(c, (int, float)) and not isinstance(c, bool) for c in v)):
         try:
-            colour_rgba(v)
+            colour_rgba(v)  # also refuses NaN and infinity: they are not in [0, 1]
         except SceneError as err:
             raise ValueError(f"{err.problem}{_FIX_SEP}{err.fix}") from None
-    return v
+        return v if isinstance(v, str) else [float(c) for c in v]
+    raise ValueError(f"colour must be a colour name or a list of 3-4 numbers in [0, 1], not {_short(v)}"
+                     f"{_FIX_SEP}write e.g. colour: red or colour: [0.8, 0.1, 0.1, 1]")
+
+
+def _short(v: Any) -> str:
+    text = repr(v)
+    return text if len(text) <= 40 else text[:37] + "..."
+
+
+# Every number in a scene file goes through one of these types. Finiteness needs no type: the base model's
+# ``allow_inf_nan=False`` refuses NaN and infinity in every float field, present and future. ``Strict`` refuses
+# YAML's `true`/`yes` and quoted strings where a number belongs (pydantic would read them as 1.0 and 0.5), and
+# floats where a whole number belongs. The bounds keep every later computation finite: nothing on a tabletop is
+# 100 m away, and 1e300 would overflow footprints and projections into NaN.
+Real = Annotated[float, _StrictType()]
+Metres = Annotated[float, _StrictType(), Field(ge=-100.0, le=100.0)]
+Degrees = Annotated[float, _StrictType(), Field(ge=-360.0, le=360.0)]
+Component = Annotated[float, _StrictType(), Field(ge=-1000.0, le=1000.0)]  # quaternion / direction entries
+Int = Annotated[int, _StrictType()]
+Vec3 = tuple[Metres, Metres, Metres]
+Colour = Annotated[Any, AfterValidator(_colour)]
+# Names end up in MuJoCo models, file names and messages: one line of printable text.
+Name = Annotated[str, StringConstraints(min_length=1, max_length=100, pattern=r"^[^\x00-\x1f\x7f]+$")]
+MeshPath = Annotated[str, StringConstraints(min_length=1, max_length=4096, pattern=r"^[^\x00-\x1f\x7f]+$")]
+
+
+class _Strict(BaseModel):
+    model_config = ConfigDict(extra="forbid", frozen=True, allow_inf_nan=False)
 
 
 def _check_quat(v: list[float] | None) -> list[float] | None:
@@ -62,7 +86,7 @@ class RobotSpec(_Strict):
 
     name: Literal["panda", "ur5e"] = "panda"
     position: Vec3 = (0.0, 0.0, 0.0)
-    yaw_deg: float = 0.0
+    yaw_deg: Degrees = 0.0
 
     @property
     def T_world_base(self) -> np.ndarray:
@@ -72,20 +96,18 @@ class RobotSpec(_Strict):
 class TableSpec(_Strict):
     """A box table. ``height`` is the z of the top surface; ``size`` its x and y extent in metres."""
 
-    size: tuple[float, float] = (1.1, 1.2)
-    center: tuple[float, float] = (0.35, 0.0)
-    height: float = 0.0
-    thickness: float = 0.04
-    leg_height: float = 0.72
+    size: tuple[Real, Real] = (1.1, 1.2)
+    center: tuple[Metres, Metres] = (0.35, 0.0)
+    height: Metres = 0.0
+    thickness: Real = Field(default=0.04, gt=0.0, le=1.0)
+    leg_height: Real = Field(default=0.72, ge=0.0, le=3.0)
     colour: Colour = Field(default_factory=lambda: [0.62, 0.50, 0.38, 1.0])
-
-    _c = field_validator("colour")(_check_colour)
 
     @field_validator("size")
     @classmethod
     def _positive(cls, v: tuple[float, float]) -> tuple[float, float]:
-        if min(v) <= 0.05:
-            raise ValueError("table size must be two lengths in metres larger than 0.05")
+        if min(v) <= 0.05 or max(v) > 20.0:
+            raise ValueError("table size must be two lengths in metres, each larger than 0.05 and at most 20")
         return v
 
     def contains_xy(self, xy: np.ndarray, margin: float = 0.0) -> np.ndarray:
@@ -101,13 +123,13 @@ class CameraSpec(_Strict):
     z forward) in the world. ``fovy_deg`` is the vertical field of view.
     """
 
-    name: str = "front"
+    name: Name = "front"
     position: Vec3 = (1.2, 0.0, 0.75)
     look_at: Vec3 | None = None
-    quat_wxyz: list[float] | None = None
-    fovy_deg: float = Field(default=45.0, gt=5.0, lt=170.0)
-    width: int = Field(default=640, ge=16, le=4096)
-    height: int = Field(default=480, ge=16, le=4096)
+    quat_wxyz: list[Component] | None = None
+    fovy_deg: Real = Field(default=45.0, gt=5.0, lt=170.0)
+    width: Int = Field(default=640, ge=16, le=4096)
+    height: Int = Field(default=480, ge=16, le=4096)
     # A real camera's depth errors (sim/depth_noise.py); None = MuJoCo's exact depth.
     depth_noise: Literal["d435", "azure_kinect"] | None = None
 
@@ -134,11 +156,18 @@ class LightSpec(_Strict):
     """A light; directional lights shine along ``direction`` from infinitely far away."""
 
     position: Vec3 = (0.6, 0.0, 2.0)
-    direction: Vec3 = (0.0, 0.0, -1.0)
-    directional: bool = True
-    diffuse: float = Field(default=0.6, ge=0.0, le=2.0)
-    specular: float = Field(default=0.1, ge=0.0, le=2.0)
-    ambient: float = Field(default=0.0, ge=0.0, le=2.0)
+    direction: tuple[Component, Component, Component] = (0.0, 0.0, -1.0)
+    directional: StrictBool = True
+    diffuse: Real = Field(default=0.6, ge=0.0, le=2.0)
+    specular: Real = Field(default=0.1, ge=0.0, le=2.0)
+    ambient: Real = Field(default=0.0, ge=0.0, le=2.0)
+
+    @field_validator("direction")
+    @classmethod
+    def _nonzero(cls, v: tuple[float, float, float]) -> tuple[float, float, float]:
+        if np.linalg.norm(v) < 1e-9:
+            raise ValueError("a light's direction must not be (0, 0, 0)")
+        return v
 
 
 class ObjectSpec(_Strict):
@@ -148,15 +177,14 @@ class ObjectSpec(_Strict):
     ``position`` may be (x, y): the object then rests on the table top.
     """
 
-    name: str | None = None
-    mesh: str | None = None
-    instance: str | None = None
+    name: Name | None = None
+    mesh: MeshPath | None = None
+    instance: Name | None = None
     colour: Colour | None = None
-    position: list[float] | None = None
-    yaw_deg: float | None = None
-    quat_wxyz: list[float] | None = None
+    position: list[Metres] | None = None
+    yaw_deg: Degrees | None = None
+    quat_wxyz: list[Component] | None = None
 
-    _c = field_validator("colour")(_check_colour)
     _q = field_validator("quat_wxyz")(_check_quat)
 
     @field_validator("position")
@@ -195,11 +223,12 @@ class PlacementSpec(_Strict):
     """
 
     layout: Literal["packed", "pile", "occluded"] = "packed"
-    seed: int = 0
-    count: int | None = Field(default=None, ge=1, le=40)
-    region: tuple[float, float, float, float] = (0.3, -0.35, 0.7, 0.35)
-    target: str | None = None
-    camera: str | None = None
+    # numpy's Generator takes any non-negative int, but seeds are shown, stored and passed on as 32-bit values.
+    seed: Int = Field(default=0, ge=0, le=2**32 - 1)
+    count: Int | None = Field(default=None, ge=1, le=40)
+    region: tuple[Metres, Metres, Metres, Metres] = (0.3, -0.35, 0.7, 0.35)
+    target: Name | None = None
+    camera: Name | None = None
 
     @field_validator("region")
     @classmethod
@@ -214,15 +243,17 @@ class Scene(_Strict):
 
     robot: RobotSpec | None = Field(default_factory=RobotSpec)
     table: TableSpec = Field(default_factory=TableSpec)
-    cameras: list[CameraSpec] = Field(default_factory=lambda: [CameraSpec(look_at=(0.5, 0.0, 0.0))])
+    cameras: list[CameraSpec] = Field(default_factory=lambda: [CameraSpec(look_at=(0.5, 0.0, 0.0))], max_length=16)
     lights: list[LightSpec] = Field(
         default_factory=lambda: [
             # Key light from the speaker's side (lights the faces the camera sees), fill light from above.
             LightSpec(position=(1.8, -0.5, 1.6), direction=(-0.7, 0.25, -0.65), diffuse=0.45),
             LightSpec(position=(0.5, 0.3, 2.0), direction=(0.0, -0.1, -1.0), diffuse=0.25),
-        ]
+        ],
+        max_length=8,
     )
-    objects: list[ObjectSpec] = Field(default_factory=list)
+    # More than a table holds; the overlap check is quadratic in it.
+    objects: list[ObjectSpec] = Field(default_factory=list, max_length=100)
     placement: PlacementSpec | None = None
 
     # Where the file came from, for relative mesh paths and error lines.
@@ -334,7 +365,26 @@ _FIXES = {
     "extra_forbidden": "remove it or check its spelling against docs/scene_format.md",
     "missing": "add this field",
     "literal_error": "use one of the allowed values",
+    "finite_number": "write a finite number (not .nan or .inf)",
+    "float_type": "write a plain number (no quotes, not true/false)",
+    "int_type": "write a whole number without a decimal point (no quotes, not true/false)",
+    "bool_type": "write true or false",
+    "string_type": "write text (a name), not a number or list",
+    "string_pattern_mismatch": "use one line of printable text",
+    "greater_than": "use a larger value (see docs/scene_format.md for the range)",
+    "greater_than_equal": "use a larger value (see docs/scene_format.md for the range)",
+    "less_than": "use a smaller value (see docs/scene_format.md for the range)",
+    "less_than_equal": "use a smaller value (see docs/scene_format.md for the range)",
+    "too_long": "use fewer entries",
+    "too_short": "add the missing entries",
+    "tuple_type": "write a list like [0.5, 0.0, 0.1]",
+    "list_type": "write a list like [0.5, 0.0, 0.1]",
+    "model_type": "write a mapping (key: value lines)",
+    "dict_type": "write a mapping (key: value lines)",
 }
+# Types whose message is clearer with the value that was given.
+_ECHO_INPUT = {"finite_number", "float_type", "int_type", "bool_type", "string_type", "greater_than", "greater_than_equal",
+               "less_than", "less_than_equal", "float_parsing", "int_parsing", "int_from_float"}
 
 
 def _pydantic_issues(err: ValidationError, root: Any, file: str) -> list[SceneIssue]:
@@ -345,6 +395,8 @@ def _pydantic_issues(err: ValidationError, root: Any, file: str) -> list[SceneIs
         clean = tuple(p for i, p in enumerate(loc) if isinstance(p, int) or p in _known_fields() or (i == len(loc) - 1 and e["type"] == "extra_forbidden"))
         line = _key_line(root, clean) if e["type"] == "extra_forbidden" else _line_of(root, clean)
         msg = e["msg"].removeprefix("Value error, ")
+        if e["type"] in _ECHO_INPUT:
+            msg = f"{msg}, got {_short(e['input'])}"
         own_fix = None
         if _FIX_SEP in msg:
             msg, own_fix = msg.split(_FIX_SEP, 1)
@@ -370,19 +422,14 @@ def _known_fields() -> set[str]:
 
 def parse_scene(text: str, file: str = "<scene>", path: Path | None = None) -> Scene:
     """Parse and structurally validate scene YAML (no library checks)."""
+    if len(text) > MAX_YAML_BYTES:
+        raise _issues_error([SceneIssue(file, None, "", f"scene text is longer than {MAX_YAML_BYTES // 1000} kB",
+                                        "a scene file is a short text file; check that this is the right file")])
     try:
-        root = yaml.compose(text, Loader=yaml.SafeLoader)
-        data = yaml.safe_load(text)
-    except yaml.YAMLError as err:
-        mark = getattr(err, "problem_mark", None)
-        line = mark.line + 1 if mark else None
-        problem = getattr(err, "problem", None) or str(err)
-        ctx = getattr(err, "context_mark", None)
-        if ctx is not None and mark is not None and ctx.line != mark.line:
-            problem += f" ({getattr(err, 'context', '') or 'started'} at line {ctx.line + 1})"
-        raise _issues_error(
-            [SceneIssue(file, line, "", f"malformed YAML: {problem}", "check indentation, colons and brackets on this line")]
-        ) from None
+        # Duplicate keys, alias bombs, deep nesting and tags are refused here, with their line.
+        root, data = load_yaml(text)
+    except YamlInputError as err:
+        raise _issues_error([SceneIssue(file, err.line, "", err.problem, err.fix)]) from None
     if data is None:
         data = {}
     if not isinstance(data, dict):
@@ -428,15 +475,16 @@ def resolve_scene_path(path: str | Path) -> Path:
 
 def _read(path: Path) -> Scene:
     path = resolve_scene_path(path)
-    if not path.is_file():
+    if not path.exists() and not path.is_symlink():
         raise SceneError(
             f"scene file {path} does not exist",
             f"check the path (relative paths start from the current folder) or use a built-in scene: {', '.join(builtin_scenes())}",
         )
     try:
-        text = path.read_text(encoding="utf-8")
-    except (OSError, UnicodeDecodeError) as err:
-        raise SceneError(f"cannot read scene file {path}: {err}", "give a UTF-8 text YAML file") from None
+        # Folders, special files, unreadable, non-UTF-8 and oversized files (capped at 1 MB read) are refused.
+        text = read_text_capped(path, what="scene file")
+    except YamlInputError as err:
+        raise SceneError(err.problem, err.fix) from None
     return parse_scene(text, str(path), path.resolve())
 
 
@@ -509,6 +557,8 @@ def footprint_overlap(a: Footprint, b: Footprint) -> float:
         normals = np.column_stack([-edges[:, 1], edges[:, 0]])
         norms = np.linalg.norm(normals, axis=1)
         normals = normals[norms > 1e-12] / norms[norms > 1e-12, None]
+        if len(normals) == 0:  # a hull shrunk to a point: no axis separates it, the z overlap stands
+            continue
         pa, pb = a.hull_xy @ normals.T, b.hull_xy @ normals.T
         overlap = np.minimum(pa.max(0), pb.max(0)) - np.maximum(pa.min(0), pb.min(0))
         depth = min(depth, float(overlap.min()))

@@ -25,7 +25,7 @@ BUILTIN_DIR = Path(__file__).parent / "builtin"
 def _find_mesh_file(folder: Path, spec: ObjectSpec, yaml_path: Path) -> Path:
     if spec.mesh:
         return folder / spec.mesh
-    found = sorted(p for p in folder.iterdir() if p.is_file() and p.suffix.lower() in MESH_SUFFIXES)
+    found = sorted(p for p in _listing(folder) if p.is_file() and p.suffix.lower() in MESH_SUFFIXES)
     if not found:
         raise ObjectLibraryError(
             f"{folder} has no mesh file ({', '.join(MESH_SUFFIXES)})",
@@ -122,6 +122,14 @@ def entry_from_mesh(
     )
 
 
+def _listing(folder: Path) -> list[Path]:
+    """A folder's entries; an unreadable folder is the user's to fix, not a traceback."""
+    try:
+        return list(folder.iterdir())
+    except OSError as err:
+        raise ObjectLibraryError(f"cannot list {folder}: {err.strerror or err}", "check the folder's permissions") from None
+
+
 def _object_folders(path: Path) -> list[Path]:
     """``path`` itself when it is an object folder, else its sub-folders that hold object.yaml."""
     if not path.exists():
@@ -133,7 +141,7 @@ def _object_folders(path: Path) -> list[Path]:
         )
     if (path / "object.yaml").exists():
         return [path]
-    folders = sorted(p for p in path.iterdir() if p.is_dir() and (p / "object.yaml").exists())
+    folders = sorted(p for p in _listing(path) if p.is_dir() and (p / "object.yaml").exists())
     if not folders:
         raise ObjectLibraryError(
             f"{path} holds no object folders (no object.yaml in it or in its sub-folders)",

@@ -6,43 +6,50 @@ See docs/object_format.md for the format with an example.
 from __future__ import annotations
 
 from pathlib import Path
-from typing import Literal
+from typing import Annotated, Literal
 
-import yaml
-from pydantic import BaseModel, ConfigDict, Field, ValidationError, field_validator
+from pydantic import BaseModel, ConfigDict, Field, Strict, StringConstraints, ValidationError, field_validator
 
+from saygrasp.core.safe_yaml import YamlInputError, load_yaml, read_text_capped
 from saygrasp.errors import ObjectLibraryError
 from saygrasp.sim.colours import ALIASES, COLOURS
 
 MESH_SUFFIXES = (".obj", ".stl", ".ply", ".glb")
 # Which way is up in the file; the loader rotates it to +z.
 UpAxis = Literal["+z", "-z", "+y", "-y", "+x", "-x"]
+# As in scene files: a YAML `true` or "0.5" is not a number, 3.0 is not a count; NaN and infinity are refused for
+# every float field by the model's allow_inf_nan=False.
+Real = Annotated[float, Strict()]
+Int = Annotated[int, Strict()]
+Text = Annotated[str, StringConstraints(min_length=1, max_length=200, pattern=r"^[^\x00-\x1f\x7f]+$")]
+# object.yaml is a few hundred bytes; the cap only stops a wrong file from being read whole.
+MAX_OBJECT_YAML_BYTES = 100_000
 
 
 class ObjectSpec(BaseModel):
     """The fields of object.yaml. Units: kilograms, metres."""
 
-    model_config = ConfigDict(extra="forbid")
+    model_config = ConfigDict(extra="forbid", allow_inf_nan=False)
 
     name: str = Field(pattern=r"^[a-z0-9][a-z0-9_\-]*$", max_length=64)
-    category: str = Field(min_length=1)
-    synonyms_en: list[str] = []
-    synonyms_zh: list[str] = []
-    colours: list[str] = Field(min_length=1)
-    mass: float = Field(gt=0.0, le=50.0)
-    friction: float = Field(gt=0.0, le=3.0)
+    category: Text
+    synonyms_en: list[Text] = Field(default=[], max_length=100)
+    synonyms_zh: list[Text] = Field(default=[], max_length=100)
+    colours: list[Text] = Field(min_length=1, max_length=20)
+    mass: Real = Field(gt=0.0, le=50.0)
+    friction: Real = Field(gt=0.0, le=3.0)
     symmetry: Literal["none", "box", "cylinder", "cylinder_flip", "sphere"] = "none"
-    rgba: tuple[float, float, float, float] | None = None
-    mesh: str | None = None
+    rgba: tuple[Real, Real, Real, Real] | None = None
+    mesh: Text | None = None
     up_axis: UpAxis = "+z"
     # Pre-computed convex parts (paths relative to the folder); computed and cached when absent.
-    collision: list[str] | None = None
+    collision: list[Text] | None = Field(default=None, max_length=256)
     # How collision parts are made when absent: hull for (nearly) convex meshes, coacd otherwise.
     decomposition: Literal["auto", "hull", "coacd"] = "auto"
-    coacd_threshold: float = Field(default=0.05, gt=0.0, le=1.0)
-    max_parts: int = Field(default=12, ge=1, le=64)
+    coacd_threshold: Real = Field(default=0.05, gt=0.0, le=1.0)
+    max_parts: Int = Field(default=12, ge=1, le=64)
     # Size variants ("cup_large") name the object they are a bigger/smaller copy of.
-    variant_of: str | None = None
+    variant_of: Text | None = None
 
     @field_validator("colours")
     @classmethod
@@ -72,25 +79,17 @@ class ObjectSpec(BaseModel):
 
 def load_object_yaml(path: Path) -> ObjectSpec:
     """Parse and validate ``path``; ObjectLibraryError names the file, the field and the fix."""
-    if not path.is_file():
+    if not path.exists():
         raise ObjectLibraryError(
             f"{path.parent} has no object.yaml",
             f"add {path} with at least name, category, colours, mass and friction (see docs/object_format.md)",
         )
     try:
-        # The C loader when PyYAML has it: 10x faster for the 27 built-ins.
-        data = yaml.load(path.read_text(encoding="utf-8"), Loader=getattr(yaml, "CSafeLoader", yaml.SafeLoader))
-    except yaml.YAMLError as err:
-        where = ""
-        mark = getattr(err, "problem_mark", None)
-        if mark is not None:
-            where = f" at line {mark.line + 1}, column {mark.column + 1}"
-        raise ObjectLibraryError(
-            f"{path} is not valid YAML{where}: {getattr(err, 'problem', err)}",
-            "fix the YAML syntax (indentation, colons, quotes) at that line",
-        ) from None
-    except UnicodeDecodeError:
-        raise ObjectLibraryError(f"{path} is not UTF-8 text", "save object.yaml as UTF-8") from None
+        # Folders, unreadable, oversized and non-UTF-8 files, duplicate keys, alias bombs and tags are refused.
+        _, data = load_yaml(read_text_capped(path, MAX_OBJECT_YAML_BYTES, what="object.yaml"))
+    except YamlInputError as err:
+        where = f" (line {err.line})" if err.line else ""
+        raise ObjectLibraryError(f"{path}{where}: {err.problem}", err.fix) from None
     if not isinstance(data, dict):
         raise ObjectLibraryError(
             f"{path} does not hold a mapping of fields (got {type(data).__name__})",
@@ -102,6 +101,9 @@ def load_object_yaml(path: Path) -> ObjectSpec:
         first = err.errors()[0]
         field = ".".join(str(p) for p in first["loc"]) or "(top level)"
         msg = first["msg"]
+        if first["type"] not in ("missing", "extra_forbidden"):
+            text = repr(first["input"])
+            msg = f"{msg}, got {text if len(text) <= 40 else text[:37] + '...'}"
         if first["type"] == "extra_forbidden":
             fix = f"remove field {field!r} or check its spelling; allowed fields: {', '.join(ObjectSpec.model_fields)}"
         elif first["type"] == "missing":

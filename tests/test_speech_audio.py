@@ -38,7 +38,12 @@ def test_formats_rates_channels(tmp_path, speech, fmt, ext, rate, channels):
     mono_gain = 0.75 if channels == 2 else 1.0
     corr = np.corrcoef(ref[:n], audio.samples[:n] / mono_gain)[0, 1]
     assert corr > (0.6 if rate == 8000 else 0.97)  # 8 kHz loses everything above 4 kHz
-    assert not audio.warnings
+    if rate == 8000:  # a telephone-band recording is said to be one, not refused
+        assert audio.narrow_band and audio.bandwidth_hz <= 4000
+        assert len(audio.warnings) == 1 and "telephone" in audio.warnings[0]
+    else:
+        assert not audio.narrow_band and audio.bandwidth_hz > 7000
+        assert not audio.warnings
 
 
 def test_array_input_needs_rate(speech):

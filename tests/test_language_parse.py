@@ -247,7 +247,10 @@ def test_put_it_on_a_pronoun_is_asked_about(parser):
     for text in ("put the apple on it", "put the apple in it"):
         c = parser.parse(text)
         assert c.status == "ambiguous" and "'it'" in c.message, (text, c)
-    assert parser.parse("pick up the bowl that has the apple in it").status == "ok"  # the bowl's own "it"
+    # The bowl's own "it" is not asked about; the apple it holds is (no relation says "contains"),
+    # since every content word is used or asked back.
+    c = parser.parse("pick up the bowl that has the apple in it")
+    assert c.status == "ambiguous" and "'apple'" in c.message and "'it'" not in c.message, c
 
 
 def test_wanting_to_do_an_action_is_a_request(parser):

@@ -375,7 +375,7 @@ commands:
   - {text: "pick up the banana and the apple", status: ambiguous}
   - {text: "pick up the mug or cup", status: ambiguous}
   - {text: "hi robot how are you", status: rejected}
-  - {text: "pick up the cup on the plate next to the bowl", target: "cup|cup_large", relation: on plate}
+  - {text: "pick up the cup on the plate next to the bowl", status: ambiguous, message: "'bowl'", note: "was ok with 'next to the bowl' dropped (one relation per target): every content word is used or asked back"}
   - {text: "bring me the biggest ball please", action: give, target: "ball|ball_large", selector: superlative biggest, destination: near me}
   - {text: "move the bowl behind the plate", action: place, target: bowl, destination: behind plate}
   - {text: "take the second one from the right", target: "*", selector: ordinal 2 right}
@@ -407,10 +407,10 @@ commands:
   - {text: "grab the orange orange", target: orange, colours: [orange]}
   - {text: "pick up the lemon-yellow sponge", target: sponge, colours: [yellow]}
   - {text: "Place the spoon to the left of the bowl, please.", action: place, target: spoon, destination: left_of bowl}
-  - {text: "Pick up the biggest red ball on the left.", target: "ball|ball_large", colours: [red], selector: superlative biggest}
+  - {text: "Pick up the biggest red ball on the left.", status: ambiguous, message: "'left'", note: "was ok with 'on the left' dropped (one selector per target): every content word is used or asked back"}
   - {text: "pick up the unicorn", status: rejected}
   - {text: "Pick up the apple. Put it on the plate.", action: place, target: apple, destination: on plate}
-  - {text: "pick up the bowl that has the apple in it", target: bowl}
+  - {text: "pick up the bowl that has the apple in it", status: ambiguous, message: "'apple'", note: "was ok with 'has the apple in it' dropped (no 'contains' relation): every content word is used or asked back"}
   - {text: "Could you pass the tumbler?", action: give, target: "cup|cup_large", destination: near me}
   - {text: "pick up the nearest red block", target: "toy_block|toy_block_large", colours: [red], selector: superlative nearest}
   - {text: "grab the pen lying next to the notebook", target: pen, relation: near book}

@@ -6,10 +6,14 @@ Both parsers (English, Mandarin) end here, so the rules for "ok",
 
 from __future__ import annotations
 
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 
+from saygrasp.language.accounting import ContentWord, unexplained_issue
 from saygrasp.language.command import Command, Destination, NounPhrase, Relation, Selector
 from saygrasp.language.grounding import SOLID_CATEGORIES, Grounding
+
+# Heads that stand for a noun said elsewhere ("the apple, not the red one"; "拿苹果，不要红色的那个").
+ELLIPTIC_HEADS = frozenset({"one", "ones", "那个", "这个", "一个", "那一个", "这一个"})
 
 
 @dataclass
@@ -35,6 +39,12 @@ class Pieces:
     issues: list[Issue] = field(default_factory=list)
     keywords: tuple[str, ...] = ()
     has_verb: bool = False  # an action word was said (for choosing among rambling clauses)
+    # Objects the target must not be ("not the red one", "除了苹果以外"), with their groundings.
+    exclusions: list[NounPhrase] = field(default_factory=list)
+    exclusion_groundings: list[Grounding] = field(default_factory=list)
+    negated: bool = False  # the command's only verb was negated ("don't pick up the apple")
+    # The content words of the part of the text the command was read from (accounting.py).
+    content: tuple[ContentWord, ...] = ()
 
 
 def inside_nothing(p: Pieces, category_of: dict[str, str], is_inside) -> tuple[Relation | Destination, str] | None:
@@ -74,8 +84,57 @@ def _grounding_issue(g: Grounding, role: str) -> Issue | None:
     return None
 
 
+def _inherit(np_: NounPhrase, noun: NounPhrase) -> NounPhrase:
+    """An elliptic "one" takes the noun (and its grounding) of ``noun``; its own colours and sizes stay."""
+    return replace(np_, head=noun.head, object_names=noun.object_names, grounding_scores=noun.grounding_scores)
+
+
+def resolve_ellipsis(target: NounPhrase | None, exclusions: list[NounPhrase]) -> tuple[NounPhrase | None, list[NounPhrase]]:
+    """"the apple, not the red one": the excluded "one" is a red apple; "don't take the red apple,
+    take the green one": the target "one" is a green apple. Only an elliptic head inherits, and only
+    from a real noun, so "anything but the block" keeps its wildcard target."""
+    if target is not None and target.head not in ELLIPTIC_HEADS and target.object_names:
+        exclusions = [_inherit(e, target) if e.head in ELLIPTIC_HEADS else e for e in exclusions]
+    elif target is not None and target.head in ELLIPTIC_HEADS:
+        nouns = {(e.head, e.object_names) for e in exclusions if e.head not in ELLIPTIC_HEADS and e.object_names}
+        if len(nouns) == 1:
+            noun = next(e for e in exclusions if e.head not in ELLIPTIC_HEADS and e.object_names)
+            target = _inherit(target, noun)
+            exclusions = [_inherit(e, noun) if e.head in ELLIPTIC_HEADS else e for e in exclusions]
+    return target, exclusions
+
+
+def _covers(exclusion: NounPhrase, target: NounPhrase) -> bool:
+    """Everything the target can mean is excluded: "the red apple, not the apple"."""
+    return (bool(target.object_names) and set(target.object_names) <= set(exclusion.object_names)
+            and set(exclusion.colours) <= set(target.colours) and set(exclusion.sizes) <= set(target.sizes))
+
+
+def _said(np_: NounPhrase) -> str:
+    return " ".join([*np_.colours, *np_.sizes, np_.head]).strip() or np_.words
+
+
+def _exclusion_issues(p: Pieces, language: str) -> list[Issue]:
+    """An exclusion is a constraint on the target, never a target: without a target there is nothing to do."""
+    if not p.exclusions:
+        return []
+    named = " or ".join(_said(e) for e in p.exclusions)
+    if p.target is None:
+        if p.negated:
+            return [Issue("rejected", f"I only act on positive commands; you said what not to take ({named}): "
+                                      "say what to pick up instead")]
+        return [Issue("ambiguous", f"you said only what not to take ({named}): which object should I pick up?")]
+    for e in p.exclusions:
+        if _covers(e, p.target):
+            return [Issue("ambiguous", f"you asked for the {_said(p.target)} and also not the {_said(e)}: "
+                                       "which object do you mean?")]
+    return []
+
+
 def finish(p: Pieces, language: str, text: str) -> Command:
-    """Decide the status: the first issue wins, then grounding problems, else ok."""
+    """Decide the status: the first issue wins, then grounding problems, then the exclusions and
+    the content words that the command does not use, else ok."""
+    p.target, p.exclusions = resolve_ellipsis(p.target, list(p.exclusions))
     issues = list(p.issues)
     if p.target_grounding is not None:
         issue = _grounding_issue(p.target_grounding, "target")
@@ -89,12 +148,17 @@ def finish(p: Pieces, language: str, text: str) -> Command:
         issue = _grounding_issue(p.destination_grounding, "the destination")
         if issue:
             issues.append(issue)
+    for g in p.exclusion_groundings:
+        issue = _grounding_issue(g, "an object to leave out")
+        if issue:
+            issues.append(issue)
+    issues += _exclusion_issues(p, language)
     if p.target is None and not issues:
         issues.append(Issue("rejected", "I could not find an object to act on; say e.g. 'pick up the red apple'"))
     # A rejection outranks an ambiguity: asking back cannot fix an unknown word.
     issues.sort(key=lambda i: i.status != "rejected")
     status, message = ("ok", "") if not issues else (issues[0].status, issues[0].message)
-    return Command(
+    command = Command(
         action=p.action,  # type: ignore[arg-type]
         target=p.target or NounPhrase(head=""),
         relation=p.relation,
@@ -105,4 +169,11 @@ def finish(p: Pieces, language: str, text: str) -> Command:
         status=status,  # type: ignore[arg-type]
         message=message,
         keywords=p.keywords,
+        exclusions=tuple(p.exclusions),
     )
+    if status == "ok":
+        # Every content word said is used by the command, or the command is asked back (accounting.py).
+        issue = unexplained_issue(command, p.content)
+        if issue is not None:
+            return replace(command, status="ambiguous", message=issue)
+    return command

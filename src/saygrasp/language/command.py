@@ -2,7 +2,9 @@
 
 A ``Command`` says what to do (``action``), which object (``target``, narrowed
 by an optional ``relation`` to a reference object and an optional
-``selector``), and for ``place`` where to put it (``destination``). Each part
+``selector``), which objects it must not be (``exclusions``: "the apple, not
+the red one", "anything but the block"), and for ``place`` where to put it
+(``destination``). Each part
 keeps the words it came from so that results can be explained.
 
 Directions ("left", "in front of", "closest to me") are the speaker's, as
@@ -113,10 +115,16 @@ class Command:
     status: Status = "ok"
     message: str = ""
     keywords: tuple[str, ...] = field(default_factory=tuple)
+    # Objects the target must not be. Each is a full description: an elliptic "one" has already
+    # inherited the target's noun ("the apple, not the red one" excludes the red apple). Perception
+    # removes every proposal that matches one before it decides which object is meant.
+    exclusions: tuple[NounPhrase, ...] = ()
 
     def noun_phrases(self) -> tuple[NounPhrase, ...]:
-        """Every object the command names: the target, the relation's and the destination's references."""
-        phrases = [self.target]
+        """Every object the command names: the target, the relation's and the destination's references,
+        and the exclusions (an excluded object the library lacks is as unknown as any other: it may
+        be a misheard name of one that is in view)."""
+        phrases = [self.target, *self.exclusions]
         for part in (self.relation, self.destination):
             if part is not None:
                 phrases += [np_ for np_ in (part.reference, part.reference2) if np_ is not None]

@@ -18,6 +18,7 @@ from dataclasses import dataclass, field, replace
 from saygrasp.language import lexicon as L
 from saygrasp.language.assemble import Issue, Pieces, finish, inside_nothing, noun_phrase
 from saygrasp.language.command import Command, Destination, Relation, Selector
+from saygrasp.language.exclusions_en import NEGATION_WORDS, content_words, cut_exclusions
 from saygrasp.language.grounding import Grounder, Grounding
 from saygrasp.language.textrank import textrank
 
@@ -146,6 +147,7 @@ class Clause:
     middle: bool = False  # "the one in the middle": of what is not said
     unknown_verb: str = ""  # "close it on the plate": a verb that is no action of ours
     unread_reference: str = ""  # "next to the both": a relation whose object could not be read
+    tokens: list[str] = field(default_factory=list)  # the words it was read from (for accounting.py)
 
 
 def _match(tokens: list[str], i: int, table: dict[tuple[str, ...], str]) -> tuple[str, int] | None:
@@ -247,6 +249,7 @@ class EnglishParser:
         c = Clause()
         c.for_me = any(toks[k : k + 2] == ["for", "me"] for k in range(len(toks)))
         toks = strip_fillers(toks)
+        c.tokens = list(toks)
         if toks[:2] == ["do", "not"] or toks[:1] in (["never"], ["not"]) or toks[:2] == ["not", "the"]:
             c.negated = True
             toks = toks[2:] if toks[:2] == ["do", "not"] else toks[1:]
@@ -512,9 +515,13 @@ class EnglishParser:
 
     # ------------------------------------------------------------ command
     def parse(self, text: str) -> Command:
-        tokens = tokenize(text)
+        # Exclusions first: left in, "not the red one" is a clause the chooser may act on.
+        cut = cut_exclusions(self, tokenize(text))
+        tokens = cut.tokens
         clauses = [strip_fillers(c) for c in split_clauses(tokens)]
         clauses = [c for c in clauses if c]
+        if not clauses and cut.spans:
+            return self._to_command(Clause(), text, (), cut.spans, cut.negated_action)
         if not clauses:
             return finish(Pieces(issues=[Issue("rejected", "the command is empty; say e.g. 'pick up the red apple'")]), "en", text)
         clauses = self._apply_corrections(clauses) or clauses
@@ -526,7 +533,7 @@ class EnglishParser:
             chosen = parsed[0]
         else:
             chosen, keywords = self._choose(clauses, parsed)
-        command = self._to_command(chosen, text, keywords)
+        command = self._to_command(chosen, text, keywords, cut.spans, cut.negated_action)
         dangling = self._dangling_side(clauses)
         # A bare relation ("to the left, on the mug") has no object of its own: the same question.
         fragment = chosen.target is None and chosen.action is None and not chosen.unknown_verb and not chosen.statement
@@ -651,15 +658,18 @@ class EnglishParser:
                     prev.superlative = prev.superlative or cl.superlative
                     prev.pps += cl.pps
                     prev.post_colours += cl.post_colours
+                    prev.tokens += cl.tokens
                     continue
                 if t.kind == "pronoun" and cl.action is None and cl.pps:
                     # "get the phone, it's on the book"
                     prev.pps += cl.pps
+                    prev.tokens += cl.tokens
                     continue
                 if t.kind == "pronoun" and cl.action is not None:
                     prev.statement = False
                     prev.verb = cl.verb if prev.action is None else prev.verb
                     prev.for_me = prev.for_me or cl.for_me
+                    prev.tokens += cl.tokens
                     if cl.action == "place":
                         prev.dest_pps = prev.dest_pps + cl.pps + cl.dest_pps
                         prev.action = "place"
@@ -710,8 +720,43 @@ class EnglishParser:
         head = " ".join(np_.head) if np_.kind != "speaker" else "me"
         return noun_phrase(head, [*np_.colours, *extra_colours], np_.sizes, grounding, np_.text)
 
-    def _to_command(self, c: Clause, text: str, keywords: tuple[str, ...]) -> Command:
-        p = Pieces(action=c.action or "pick", keywords=keywords)
+    def _exclusions(self, p: Pieces, spans: list[list[str]]) -> None:
+        """The cut-out exclusions as noun phrases ("not the red one", "except the mug and the bowl")."""
+        for span in spans:
+            j = 0
+            while j < len(span):
+                np_, j = self.parse_np(span, j)
+                if np_ is None:
+                    break
+                rest = Clause(target=np_)
+                k = j
+                while k < len(span) and span[k] not in ("and", "or", "nor", ","):
+                    k += 1
+                self._post_modifiers(span[:k], j, rest, rest.pps)
+                if np_.selector is not None or rest.pps or rest.superlative or rest.direction or rest.middle:
+                    # Leaving out "the one left of the mug" or "the second one" needs the relation or the
+                    # rank grounded for what is left out; perception grounds names, colours and sizes only.
+                    p.issues.append(Issue("ambiguous", f"I can leave out an object by its name, colour or size, not by "
+                                                       f"where it is or its rank ('{' '.join(span)}'): which object do you mean?"))
+                g = self._np_grounding(np_)
+                if g is not None and np_.kind == "noun":
+                    p.exclusion_groundings.append(g)
+                p.exclusions.append(self._noun_phrase(np_, g, rest.post_colours))
+                j = k + 1
+
+    def _to_command(self, c: Clause, text: str, keywords: tuple[str, ...], spans: list[list[str]] = (),
+                    negated_action: str | None = None) -> Command:
+        p = Pieces(action=c.action or negated_action or "pick", keywords=keywords)
+        spans = [strip_fillers(s) for s in spans]
+        self._exclusions(p, spans)
+        p.negated = negated_action is not None
+        p.content = content_words(c.tokens + [t for s in spans for t in s], self.object_words)
+        negation = next((k for k, t in enumerate(c.tokens) if t in NEGATION_WORDS and k > 0), None)
+        if negation is not None:
+            # A negation that is no exclusion ("the apple that is not on the plate"): its scope is not
+            # understood, and dropping it would act on the opposite of what was said.
+            p.issues.append(Issue("ambiguous", f"I could not use '{' '.join(c.tokens[negation:])}': say which object to "
+                                               "pick up, e.g. 'the apple, not the red one'"))
         if c.negated:
             p.issues.append(Issue("rejected", "I only act on positive commands; say what to pick up instead"))
         if c.unknown_verb:
@@ -731,7 +776,7 @@ class EnglishParser:
             target = None
         if c.statement and not p.issues:
             p.issues.append(Issue("rejected", "that sounds like a question or a remark, not a command; say e.g. 'pick up the red apple'"))
-        if target is None and not p.issues:
+        if target is None and not p.issues and not p.exclusions:  # an exclusion alone is asked about in finish()
             p.issues.append(Issue("rejected", "I could not find an object in the command; say e.g. 'pick up the red apple'"))
         if c.middle:
             p.issues.append(Issue("ambiguous", "in the middle of what: between which two objects?"))

@@ -140,7 +140,7 @@ LOCATIONS_ZH = frozenset({"桌子", "桌面", "桌", "台子", "桌上", "台面
 
 # Heads that mean "any object" ("the one closest to me").
 WILDCARD_HEADS_EN = frozenset({"one", "ones", "thing", "things", "object", "objects", "item", "items", "something",
-                               "whatever", "anything"})
+                               "whatever", "anything", "everything"})
 WILDCARD_HEADS_ZH = frozenset({"那个", "这个", "一个", "东西", "那个东西", "这个东西", "物体", "那一个", "这一个"})
 
 # Speaker self-reference.

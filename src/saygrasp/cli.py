@@ -11,9 +11,20 @@ import argparse
 import importlib
 import importlib.util
 import logging
+import os
 import sys
+import tempfile
+import traceback
+from pathlib import Path
 
 from saygrasp.errors import SaygraspError
+
+# The exit-code contract every subcommand follows (docs/cli.md).
+EXIT_DONE = 0  # done: the grasp / place / check / listing the command asked for
+EXIT_REFUSED = 1  # refused, asked back, or failed safely (the arm did not do it)
+EXIT_BAD_INPUT = 2  # bad input, usage or setup: nothing ran (argparse uses 2 for usage too)
+EXIT_INTERNAL = 70  # a bug in saygrasp (sysexits' EX_SOFTWARE); the traceback goes to a file
+EXIT_INTERRUPTED = 130  # Ctrl-C (128 + SIGINT); the run's record says what moved
 
 # Order = order in `saygrasp --help`.
 COMMAND_MODULES = (
@@ -47,26 +58,53 @@ def main(argv: list[str] | None = None) -> int:
 
     ensure_gl_backend()
     parser = build_parser()
-    args = parser.parse_args(argv)
+    try:
+        args = parser.parse_args(argv)
+    except SystemExit as exc:  # usage errors (2) and --help (0), as a code for callers of main()
+        return exc.code if isinstance(exc.code, int) else EXIT_BAD_INPUT
     logging.basicConfig(
         level=logging.DEBUG if args.verbose else logging.INFO,
         format="%(levelname)s %(name)s: %(message)s",
     )
     if not getattr(args, "func", None):
         parser.print_help()
-        return 2
+        return EXIT_BAD_INPUT
     try:
         return int(args.func(args) or 0)
     except SaygraspError as err:
         fix = f" Fix: {err.fix}" if err.fix else ""
-        print(f"error: {err.problem}.{fix}", file=sys.stderr)
-        return 2
-    except KeyboardInterrupt:
+        print(f"error: {err.problem.rstrip('.')}.{fix}", file=sys.stderr)
+        _print_notes(err)
+        return EXIT_BAD_INPUT
+    except KeyboardInterrupt as err:
         print("interrupted", file=sys.stderr)
-        return 130
+        _print_notes(err)
+        return EXIT_INTERRUPTED
     except BrokenPipeError:  # `saygrasp ... | head`: the reader left; not an error of ours
         sys.stderr.close()
-        return 0
+        return EXIT_DONE
+    except Exception as err:  # a bug of ours: one line for the user, the traceback kept in a file
+        where = _save_traceback()
+        print(f"internal error: {type(err).__name__}: {err}. This is a bug in saygrasp, not in your input; "
+              f"the traceback is in {where}.", file=sys.stderr)
+        _print_notes(err)
+        if args.verbose:
+            traceback.print_exc()
+        return EXIT_INTERNAL
+
+
+def _print_notes(err: BaseException) -> None:
+    for note in getattr(err, "__notes__", ()):
+        print(f"note: {note}", file=sys.stderr)
+
+
+def _save_traceback() -> Path:
+    folder = Path(tempfile.gettempdir()) / "saygrasp-records"
+    folder.mkdir(parents=True, exist_ok=True)
+    fd, name = tempfile.mkstemp(prefix="traceback-", suffix=".txt", dir=folder)
+    with os.fdopen(fd, "w") as f:
+        f.write(traceback.format_exc())
+    return Path(name)
 
 
 if __name__ == "__main__":

@@ -17,7 +17,9 @@ from typing import Any, Sequence
 import numpy as np
 
 from saygrasp.core.frame_io import FrameInfo, read_frame
-from saygrasp.core.io import atomic_directory, atomic_write_text, to_jsonable
+from saygrasp.app.outputs import OutputFolder
+from saygrasp.app.record import RecordingDriver, interrupted_record, write_record
+from saygrasp.core.io import atomic_write_text, to_jsonable
 from saygrasp.errors import SaygraspError
 from saygrasp.pipeline import Pipeline, PipelineConfig, PipelineResult
 
@@ -66,9 +68,9 @@ def _start_joints(model: Any, info: FrameInfo, driver: Any | None) -> np.ndarray
 
 def run_frame(
     folder: str | Path,
-    out_dir: Path,
+    out_dir: "Path | OutputFolder",
     say: str | None = None,
-    audio: str | Path | None = None,
+    audio: Any = None,
     robot: str | None = None,
     host: str | None = None,
     extra_libraries: Sequence[Path] = (),
@@ -76,10 +78,17 @@ def run_frame(
     grasp_strategy: str = "full",
     language: str | None = None,
 ) -> PipelineResult:
-    """Run one command on the frame in ``folder``; write ``result.json``, pictures and (dry run) ``commands.json``."""
+    """Run one command on the frame in ``folder``; write ``result.json``, pictures and (dry run) ``commands.json``.
+
+    As in simulation (``eval.episode.run_episode``), everything that can fail without the
+    robot is checked before the real arm is even connected: the frame, the robot model,
+    the recording, the models, the output folder. An interrupt stops the arm (its driver's
+    stop call) and leaves an "interrupted" record of every command it was sent.
+    """
     from saygrasp.objects.library import ObjectLibrary
     from saygrasp.report import result_images, summarise, write_report
     from saygrasp.robot.driver import DryRunDriver
+    from saygrasp.speech.audio import Audio, load_audio
 
     frame, info = read_frame(folder)
     robot = robot or info.robot
@@ -87,29 +96,41 @@ def run_frame(
         raise SaygraspError(f"{Path(folder) / 'camera.json'} names no robot", "pass --robot panda or --robot ur5e")
     model = _robot_model(robot, info.T_world_base)
     library = ObjectLibrary.from_folders(*extra_libraries) if extra_libraries else ObjectLibrary.builtin()
+    if audio is not None and not isinstance(audio, Audio):
+        audio = load_audio(audio)
+    config = PipelineConfig(whisper_model=whisper_model, grasp_strategy=grasp_strategy,  # type: ignore[arg-type]
+                            execute=host is not None, language=language)
+    pipeline = Pipeline(library, model, config, T_world_base=info.T_world_base)
+    setup_s = pipeline.preload(speech=audio is not None)
+    out = OutputFolder.open(out_dir, "run") if isinstance(out_dir, (str, Path)) else out_dir
     real = connect_arm(robot, host) if host else None
     q0 = _start_joints(model, info, real)
-    config = PipelineConfig(whisper_model=whisper_model, grasp_strategy=grasp_strategy,  # type: ignore[arg-type]
-                            execute=real is not None, language=language)
-    pipeline = Pipeline(library, model, config, T_world_base=info.T_world_base)
     dry = DryRunDriver(q0, max_opening=model.gripper.max_opening, opening=model.gripper.max_opening)
-    question_path = Path(out_dir).parent / f".{Path(out_dir).name}.question.wav"
-    result = pipeline.run(frame, real or dry, text=say, audio=audio, question_audio_path=question_path)
+    driver = RecordingDriver(real or dry)
+    request = {"say": say, "audio": getattr(audio, "source", None), "frame": str(folder), "robot": robot,
+               "driver": "dry-run" if real is None else f"{robot} at {host}"}
+    out.clear_previous()
+    write_record(out, {"status": "running", "request": request})
+    try:
+        result = pipeline.run(frame, driver, text=say, audio=audio, question_audio_path=out.file("question.wav"))
+    except BaseException as err:
+        driver.stop()
+        where = write_record(out, interrupted_record(err, request, driver.motion))
+        err.add_note(f"the record of this run is {where}")
+        raise
+    result.timings["setup"] = result.timings.get("setup", 0.0) + setup_s
 
     commands = None
     if result.status == "planned":
         commands = _replay(dry, result, model)
     images = result_images(frame, result, model.gripper)
     summary = summarise(result)
-    summary["frame"] = str(folder)
-    summary["robot"] = robot
-    summary["driver"] = "dry-run" if real is None else f"{robot} at {host}"
-    with atomic_directory(out_dir) as tmp:
-        if result.question_audio is not None and Path(result.question_audio).exists():
-            Path(result.question_audio).replace(tmp / "question.wav")
-        if commands is not None:
-            atomic_write_text(tmp / "commands.json", json.dumps(to_jsonable(commands), indent=2) + "\n")
-        write_report(tmp, summary, images, title=f"saygrasp run ({summary['driver']})")
+    summary.update(frame=str(folder), robot=robot, driver=request["driver"], request=request,
+                   motion=driver.motion.to_dict())
+    if commands is not None:
+        atomic_write_text(out.file("commands.json"), json.dumps(to_jsonable(commands), indent=2) + "\n")
+    result.out = out
+    result.record_path = write_report(out, summary, images, title=f"saygrasp run ({summary['driver']})")
     return result
 
 

@@ -69,6 +69,9 @@ class PipelineResult:
     question: str = ""  # for ambiguous commands: what to ask the user
     question_audio: Path | None = None
     timings: dict[str, float] = field(default_factory=dict)
+    # Set by the run that wrote the report (app.outputs / app.record), not by the pipeline.
+    out: Any = None  # the OutputFolder the files went to
+    record_path: Path | None = None  # its result.json, or the fallback file where that failed
 
     @property
     def ok(self) -> bool:
@@ -151,10 +154,23 @@ class Pipeline:
             self.recognizer.prepare(self.library)
             self._prepared_for = self.library
 
-    def transcribe(self, audio_path: str | Path) -> Any:
-        from saygrasp.speech import load_audio, vocabulary_prompt, vocabulary_prompts
+    def preload(self, speech: bool) -> float:
+        """Load every model a command will need (Whisper when ``speech``, the library's templates, the
+        arm's self-filter) now, so a missing or corrupt model fails before anything moves and outside
+        the first command's timing. Returns the seconds it took."""
+        start = time.perf_counter()
+        if speech:
+            self.recognizer.model
+            self._prepare_recognizer()
+        self.templates, self.self_filter
+        return time.perf_counter() - start
 
-        audio = load_audio(audio_path)
+    def transcribe(self, audio_path: Any) -> Any:
+        """Recognise a recording: a path, or an ``Audio`` that the caller loaded (and so checked) already."""
+        from saygrasp.speech import load_audio, vocabulary_prompt, vocabulary_prompts
+        from saygrasp.speech.audio import Audio
+
+        audio = audio_path if isinstance(audio_path, Audio) else load_audio(audio_path)
         language = self.config.language
         # Unknown language: one prompt per language; the recogniser uses the detected one's.
         prompt = vocabulary_prompt(self.library, language) if language else vocabulary_prompts(self.library)
@@ -173,7 +189,7 @@ class Pipeline:
         frame: RGBDFrame,
         driver: Any,
         text: str | None = None,
-        audio: str | Path | None = None,
+        audio: Any = None,
         question_audio_path: Path | None = None,
     ) -> PipelineResult:
         """Say (``text``) or speak (``audio``) one command; see, grasp, report.

@@ -4,9 +4,12 @@ from __future__ import annotations
 
 import argparse
 import logging
+import sys
 from importlib import resources
 from pathlib import Path
 
+from saygrasp import cli_types
+from saygrasp.app.outputs import OutputFolder
 from saygrasp.errors import SaygraspError
 
 log = logging.getLogger(__name__)
@@ -32,27 +35,32 @@ def register(subparsers: argparse._SubParsersAction) -> None:
                        help="frame folder from a real camera: rgb.png, depth.npy or depth.png, camera.json "
                             "(docs/frame_format.md); a dry run unless --host is given")
     source = run.add_mutually_exclusive_group(required=True)
-    source.add_argument("--say", help="the command as text")
-    source.add_argument("--audio", type=Path, help="the command as a WAV/FLAC/OGG recording")
+    source.add_argument("--say", type=cli_types.text_argument, help="the command as text")
+    source.add_argument("--audio", type=cli_types.existing_file, help="the command as a WAV/FLAC/OGG recording")
     source.add_argument("--mic", action="store_true", help="record the command from the microphone")
     run.add_argument("--robot", choices=("panda", "ur5e"), help="override the scene's robot")
     run.add_argument("--camera", help="camera name (default: the scene's first camera)")
     run.add_argument("--host", help="with --frame: the real arm's address (panda-python / ur-rtde); "
                                     "without it nothing moves and the commands go to commands.json")
-    run.add_argument("--out", type=Path, default=Path("out/run"), help="report folder (default out/run)")
-    run.add_argument("--library", type=Path, action="append", default=[], help="extra object folder(s)")
+    run.add_argument("--out", type=Path, default=Path("out/run"),
+                     help="report folder (default out/run); a folder holding files saygrasp did not write "
+                          "is left alone and the report goes into a new run-<time> folder inside it")
+    cli_types.add_library_option(run)
     run.add_argument("--model", help="Whisper model folder or name (default: the packaged base model)")
     run.add_argument("--language", choices=("en", "zh"), help="the command's language (default: detect it)")
     run.add_argument("--strategy", choices=("full", "wsgs_box"), default="full", help="grasp strategy")
-    run.add_argument("--seed", type=int, default=0)
+    run.add_argument("--seed", type=cli_types.seed, default=None,
+                     help="placement seed (default: the scene's placement.seed, as `scene render` uses)")
     run.set_defaults(func=_cmd_run)
 
     bench = subparsers.add_parser("bench", help="run a benchmark suite and print the papers' metrics")
     bench.add_argument("--suite", required=True, help="suite YAML, or a built-in suite name (e.g. wsgs_table)")
     bench.add_argument("--robot", choices=("panda", "ur5e"), help="override the suite's robot")
-    bench.add_argument("--workers", type=int, default=1, help="episodes in parallel (processes)")
-    bench.add_argument("--rounds", type=int, help="clutter suites: rounds (100 for the full protocol)")
-    bench.add_argument("--limit", type=int, help="run only the first N episodes")
+    bench.add_argument("--workers", type=cli_types.bounded_int(1, 64), default=1,
+                       help="episodes in parallel (processes, 1 to 64)")
+    bench.add_argument("--rounds", type=cli_types.positive_int,
+                       help="clutter suites: rounds, 1 or more (100 for the full protocol)")
+    bench.add_argument("--limit", type=cli_types.positive_int, help="run only the first N episodes (N >= 1)")
     bench.add_argument("--out", type=Path, default=Path("out/bench"), help="report folder")
     bench.add_argument("--depth-noise", choices=("none", "d435", "azure_kinect"),
                        help="give every episode's camera a real camera's depth errors (default: the suite's)")
@@ -65,61 +73,83 @@ def register(subparsers: argparse._SubParsersAction) -> None:
 def _cmd_demo(args: argparse.Namespace) -> int:
     from saygrasp.eval.episode import run_episode
 
-    scene = _asset("demo_scene.yaml")
     audio = None if args.text else _asset("demo_command.wav")
-    result = run_episode(scene, out_dir=args.out, say=DEMO_SAY if args.text else None, audio=audio,
-                         robot=args.robot, title="saygrasp demo", expected_instance="red_apple_left")
+    result = run_episode(_asset("demo_scene.yaml"), out_dir=args.out, say=DEMO_SAY if args.text else None,
+                         audio=audio, robot=args.robot, title="saygrasp demo", expected_instance="red_apple_left")
+    _say_where(result.out)
     print(f"{result.status}: {result.reason}")
-    print(f"report: {args.out / 'report.html'}")
-    return 0 if result.ok else 1
+    print(f"report: {result.out.path / 'report.html'}")
+    return exit_code(result.status)
 
 
 def _cmd_run(args: argparse.Namespace) -> int:
     from saygrasp.eval.episode import run_episode
 
-    audio = args.audio
-    if args.mic:
+    if args.host and args.frame is None:
+        raise SaygraspError("--host only works with --frame", "drop --host, or give a recorded frame with --frame")
+    if args.frame is not None and (args.seed is not None or args.camera is not None):
+        flag = "--seed" if args.seed is not None else "--camera"
+        raise SaygraspError(f"{flag} only works with --scene", f"drop {flag}: a recorded frame has one camera and layout")
+    audio, out = args.audio, args.out
+    if args.mic:  # the recording is part of the run's record: the folder is needed first
         from saygrasp.speech.audio import record_microphone
 
-        audio = record_microphone(args.out.parent / f".{args.out.name}.mic.wav")
-    if audio is not None and not Path(audio).exists():
-        raise SaygraspError(f"audio file {audio} does not exist", "give the path of a WAV, FLAC or OGG recording")
+        out = OutputFolder.open(args.out, "run")
+        out.clear_previous()
+        audio = record_microphone(out.file("mic.wav"))
     if args.frame is not None:
-        return _run_frame(args, audio)
-    if args.host:
-        raise SaygraspError("--host only works with --frame", "drop --host, or give a recorded frame with --frame")
-    result = run_episode(args.scene, out_dir=args.out, say=args.say, audio=audio, robot=args.robot,
+        return _run_frame(args, audio, out)
+    result = run_episode(args.scene, out_dir=out, say=args.say, audio=audio, robot=args.robot,
                          camera=args.camera, extra_libraries=args.library, whisper_model=args.model,
                          grasp_strategy=args.strategy, seed=args.seed, language=args.language)
-    print(f"{result.status} at {result.stage}: {result.reason}")
-    if result.question:
-        print(f"question: {result.question}")
-    print(f"result: {args.out / 'result.json'}")
-    return 0 if result.ok else 1
+    _print_result(result)
+    return exit_code(result.status)
 
 
-def _run_frame(args: argparse.Namespace, audio: Path | None) -> int:
+def _run_frame(args: argparse.Namespace, audio: Path | None, out: "Path | OutputFolder") -> int:
     from saygrasp.frame_run import run_frame
 
-    result = run_frame(args.frame, args.out, say=args.say, audio=audio, robot=args.robot, host=args.host,
+    result = run_frame(args.frame, out, say=args.say, audio=audio, robot=args.robot, host=args.host,
                        extra_libraries=args.library, whisper_model=args.model, grasp_strategy=args.strategy,
                        language=args.language)
+    _print_result(result)
+    if result.status == "planned":
+        print(f"commands a robot would receive: {result.out.path / 'commands.json'}")
+    return exit_code(result.status)
+
+
+def exit_code(status: str) -> int:
+    """The exit-code contract (docs/cli.md): 0 done (a dry run's plan is its result), 1 refused,
+    asked back or failed safely."""
+    return 0 if status in ("success", "planned") else 1
+
+
+def _say_where(out: OutputFolder) -> None:
+    if out.redirected:
+        print(f"note: {out.note()}", file=sys.stderr)
+
+
+def _print_result(result) -> None:
+    out: OutputFolder = result.out
+    _say_where(out)
     print(f"{result.status} at {result.stage}: {result.reason}")
     if result.question:
         print(f"question: {result.question}")
-    print(f"result: {args.out / 'result.json'}")
-    if result.status == "planned":
-        print(f"commands a robot would receive: {args.out / 'commands.json'}")
-        return 0  # a dry run asks for a plan; it has one
-    return 0 if result.ok else 1
+    record = result.record_path
+    if Path(record).parent != out.path:
+        print(f"warning: the report could not be written to {out.path}; the record of this run is {record}",
+              file=sys.stderr)
+    print(f"result: {record}")
 
 
 def _cmd_bench(args: argparse.Namespace) -> int:
     from saygrasp.eval.bench import run_suite
 
+    out = OutputFolder.open(args.out, "bench")
+    _say_where(out)
     report = run_suite(args.suite, robot=args.robot, workers=args.workers, rounds=args.rounds,
-                       limit=args.limit, out_dir=args.out, depth_noise=args.depth_noise,
+                       limit=args.limit, out_dir=out, depth_noise=args.depth_noise,
                        voices=args.voices)
     print(report.markdown)
-    print(f"report: {args.out / 'report.md'}")
+    print(f"report: {out.path / 'report.md'}")
     return 0

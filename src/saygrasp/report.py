@@ -1,7 +1,9 @@
 """A human-readable report of one pipeline run: Markdown and HTML with pictures.
 
-Written into a folder the caller made atomic (``core.io.atomic_directory``), so
-an interrupted run never leaves half a report.
+Written into an ``app.outputs.OutputFolder`` (files saygrasp owns there, each
+written atomically), with ``result.json`` last: until it is replaced, the
+folder's ``result.json`` says the run is still going, never that an earlier
+run succeeded.
 """
 
 from __future__ import annotations
@@ -10,13 +12,16 @@ import html
 import io
 import json
 from pathlib import Path
-from typing import Any, Sequence
+from typing import TYPE_CHECKING, Any, Sequence
 
 import numpy as np
 from numpy.typing import NDArray
 from PIL import Image
 
 from saygrasp.core.io import atomic_write_bytes, atomic_write_text, to_jsonable
+
+if TYPE_CHECKING:
+    from saygrasp.app.outputs import OutputFolder
 
 
 def save_png(path: Path, image: NDArray[np.uint8]) -> Path:
@@ -98,26 +103,36 @@ def _timings_rows(timings: dict[str, float]) -> list[tuple[str, str]]:
 
 
 def write_report(
-    out_dir: Path,
+    folder: "OutputFolder",
     summary: dict[str, Any],
     images: dict[str, NDArray[np.uint8]],
     frames: Sequence[NDArray[np.uint8]] = (),
     title: str = "saygrasp run",
 ) -> Path:
-    """Write ``result.json``, one PNG per image, ``motion.gif``, ``report.md`` and ``report.html``.
+    """Write one PNG per image, ``motion.gif``, ``report.md``, ``report.html`` and, last, ``result.json``.
 
     ``summary`` is the JSON-able result (status, transcript, command, timings, ...).
-    Returns the path of ``report.html``.
+    If writing the report fails (disk full, the folder removed), the record still goes to
+    ``result.json`` or, failing that, to the fallback file ``app.record.write_record`` names.
+    Returns the path of the record.
     """
-    out_dir = Path(out_dir)
-    out_dir.mkdir(parents=True, exist_ok=True)
-    atomic_write_text(out_dir / "result.json", json.dumps(to_jsonable(summary), indent=2, ensure_ascii=False) + "\n")
+    from saygrasp.app.record import write_record
+
+    try:
+        _write_pages(folder, summary, images, frames, title)
+    except OSError as err:
+        summary = {**summary, "report_error": f"the pictures and pages could not be written: {err}"}
+    return write_record(folder, summary)
+
+
+def _write_pages(folder: "OutputFolder", summary: dict[str, Any], images: dict[str, NDArray[np.uint8]],
+                 frames: Sequence[NDArray[np.uint8]], title: str) -> None:
     pictures = []
     for name, image in images.items():
-        save_png(out_dir / f"{name}.png", image)
+        save_png(folder.file(f"{name}.png"), image)
         pictures.append(f"{name}.png")
     if len(frames) > 1:
-        save_gif(out_dir / "motion.gif", frames)
+        save_gif(folder.file("motion.gif"), frames)
         pictures.append("motion.gif")
 
     status = summary.get("status", "?")
@@ -138,7 +153,7 @@ def write_report(
                    json.dumps(to_jsonable(summary[key]), indent=2, ensure_ascii=False), "```", ""]
     md += ["## Timings", "", "| stage | time |", "| --- | --- |"]
     md += [f"| {name} | {value} |" for name, value in _timings_rows(timings)]
-    atomic_write_text(out_dir / "report.md", "\n".join(md) + "\n")
+    atomic_write_text(folder.file("report.md"), "\n".join(md) + "\n")
 
     esc = html.escape
     body = [f"<h1>{esc(title)}</h1>", f"<p><b>{esc(str(status))}</b>"]
@@ -161,4 +176,4 @@ def write_report(
             "</title><style>body{font-family:sans-serif;max-width:900px;margin:2em auto}"
             "pre{background:#f4f4f4;padding:.5em}td{padding:0 1em}</style></head><body>"
             + "\n".join(body) + "</body></html>\n")
-    return atomic_write_text(out_dir / "report.html", page)
+    atomic_write_text(folder.file("report.html"), page)

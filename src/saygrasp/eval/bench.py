@@ -21,7 +21,9 @@ from typing import Any, Callable, Iterable
 import numpy as np
 from tqdm import tqdm
 
+from saygrasp.app.outputs import OutputFolder
 from saygrasp.core.io import atomic_write_json, atomic_write_text
+from saygrasp.errors import SaygraspError
 from saygrasp.eval.stats import mean_sd, median, rate
 from saygrasp.eval.suites import (
     EpisodeSpec,
@@ -444,7 +446,12 @@ def run_suite(
     voices: list[str] | None = None,
 ) -> BenchReport:
     """``voices``: speech episodes' voices instead of the suite's (espeak-ng voice names or
-    recordings folders, ``speech/recordings.py``)."""
+    recordings folders, ``speech/recordings.py``). ``out_dir``: a folder path or an
+    ``app.outputs.OutputFolder`` (never a folder of someone else's files)."""
+    for name, value, low in (("workers", workers, 1), ("rounds", rounds, 1), ("limit", limit, 1)):
+        if value is not None and (isinstance(value, bool) or not isinstance(value, (int, np.integer)) or value < low):
+            raise SaygraspError(f"{name} must be a whole number, {low} or more (got {value!r})",
+                                f"give --{name} {low} or more")
     suite, path = load_suite(suite_name_or_path)
     if voices:
         suite = suite.model_copy(update={"speech": suite.speech.model_copy(update={"voices": list(voices)})})
@@ -475,8 +482,8 @@ def run_suite(
     report = BenchReport(suite.name, robot, [(n, v, suite.anchors.get(n)) for n, v in metrics], records)
     report.markdown = render_markdown(report, suite)
     if out_dir is not None:
-        out_dir = Path(out_dir)
-        atomic_write_json(out_dir / "report.json", {"suite": suite.name, "robot": robot,
+        out = out_dir if isinstance(out_dir, OutputFolder) else OutputFolder.open(out_dir, "bench")
+        atomic_write_text(out.file("report.md"), report.markdown)
+        atomic_write_json(out.file("report.json"), {"suite": suite.name, "robot": robot,
                                                     "metrics": report.metrics, "records": records})
-        atomic_write_text(out_dir / "report.md", report.markdown)
     return report

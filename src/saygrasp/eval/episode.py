@@ -14,8 +14,10 @@ from typing import Any, Callable, Sequence
 
 import numpy as np
 
-from saygrasp.core.io import atomic_directory
+from saygrasp.app.outputs import OutputFolder
+from saygrasp.app.record import RecordingDriver, interrupted_record, write_record
 from saygrasp.pipeline import Pipeline, PipelineConfig, PipelineResult
+from saygrasp.speech.audio import Audio
 from saygrasp.report import result_images, summarise
 
 log = logging.getLogger(__name__)
@@ -180,16 +182,16 @@ def _label_of(id_to_instance: dict[int, str], instance: str) -> int:
 
 def run_episode(
     scene: Any,
-    out_dir: Path | None = None,
+    out_dir: "Path | OutputFolder | None" = None,
     say: str | None = None,
-    audio: str | Path | None = None,
+    audio: Any = None,
     robot: str | None = None,
     camera: str | None = None,
     extra_libraries: Sequence[Path] = (),
     whisper_model: str | None = None,
     language: str | None = None,
     grasp_strategy: str = "full",
-    seed: int = 0,
+    seed: int | None = None,
     title: str = "saygrasp run",
     expected_instance: str | None = None,
     record_frames: bool = True,
@@ -197,7 +199,15 @@ def run_episode(
     pipeline_factory: Callable[[Any], Pipeline] | None = None,
     prepare: Callable[[Any], dict[str, Any]] | None = None,
 ) -> PipelineResult:
-    """Run one command on one scene in simulation; write the report to ``out_dir`` atomically.
+    """Run one command on one scene in simulation; write the report into ``out_dir``.
+
+    Everything that can fail without the robot is checked before the arm moves, in
+    this order: the scene, the camera name, the recording, the models, the output
+    folder (``app.outputs``: writable, and never a file the user owns). Then ``result.json`` says
+    "running" (an earlier run's report is gone), the command runs, and the report
+    is written with ``result.json`` last. An interrupt or crash mid-run leaves an
+    "interrupted" / "error" record with every command the arm was sent.
+    ``seed`` None places objects with the scene's own ``placement.seed``.
 
     ``prepare(world)``, for benchmarks, may return ``say`` / ``audio`` /
     ``expected_instance`` computed from the built world (e.g. naming the object
@@ -207,11 +217,15 @@ def run_episode(
     from saygrasp.objects.library import ObjectLibrary
     from saygrasp.robot.drivers.sim import SimDriver
     from saygrasp.sim.world import World
-    from saygrasp.sim import ground_truth as gt
+    from saygrasp.speech.audio import load_audio
 
     if library is None:
         library = ObjectLibrary.from_folders(*extra_libraries) if extra_libraries else ObjectLibrary.builtin()
     world_scene = load_world_scene(scene, library, robot)
+    if camera is not None:
+        world_scene.camera(camera)  # an unknown name fails here, naming the scene's cameras
+    if audio is not None and not isinstance(audio, Audio):
+        audio = load_audio(audio)  # a bad recording is refused before any model loads
     world = World.from_scene(world_scene, library, seed=seed)
     world.library = library
     try:
@@ -221,35 +235,51 @@ def run_episode(
             say = overrides.get("say", say)
             audio = overrides.get("audio", audio)
             expected_instance = overrides.get("expected_instance", expected_instance)
-        frame = world.render_rgbd(cam)
-        snapshot = Snapshot.take(world, cam)
-        recorder = FrameRecorder(world, cam) if record_frames and out_dir is not None else None
-        driver = SimDriver(world, monitor=recorder)
-        if recorder is not None:
-            recorder.frames.append(frame.rgb)
         if pipeline_factory is not None:
             pipeline = pipeline_factory(world)
         else:
             config = PipelineConfig(whisper_model=whisper_model, grasp_strategy=grasp_strategy,  # type: ignore[arg-type]
                                     language=language)
             pipeline = Pipeline(library, world.robot, config, T_world_base=world_scene.robot.T_world_base)
-        question_path = None
-        if out_dir is not None:
-            question_path = Path(out_dir).parent / f".{Path(out_dir).name}.question.wav"
-        result = pipeline.run(frame, driver, text=say, audio=audio, question_audio_path=question_path)
+        setup_s = pipeline.preload(speech=audio is not None) if out_dir is not None else 0.0
+        # Inputs and models are good: now the output folder (made only for a run that can start).
+        out = OutputFolder.open(out_dir, "run") if isinstance(out_dir, (str, Path)) else out_dir
+        frame = world.render_rgbd(cam)
+        snapshot = Snapshot.take(world, cam)
+        recorder = FrameRecorder(world, cam) if record_frames and out is not None else None
+        driver = RecordingDriver(SimDriver(world, monitor=recorder))
+        if recorder is not None:
+            recorder.frames.append(frame.rgb)
+        request = {"say": say, "audio": getattr(audio, "source", None) if audio is not None else None,
+                   "scene": str(getattr(world_scene, "path", None) or "<scene>"), "seed": seed, "title": title}
+        if out is not None:
+            out.clear_previous()
+            write_record(out, {"status": "running", "request": request})
+        question_path = out.file("question.wav") if out is not None else None
+        try:
+            result = pipeline.run(frame, driver, text=say, audio=audio, question_audio_path=question_path)
+        except BaseException as err:  # Ctrl-C or a crash: the record of what moved is written first
+            if out is not None:
+                driver.stop()
+                where = write_record(out, interrupted_record(err, request, driver.motion))
+                err.add_note(f"the record of this run is {where}")
+            raise
+        if setup_s:
+            result.timings["setup"] = result.timings.get("setup", 0.0) + setup_s
         score = score_episode(world, result, snapshot, expected_instance)
         result.score = score  # type: ignore[attr-defined]
-        if out_dir is not None:
+        if out is not None:
+            from saygrasp.report import write_report
+
             images = result_images(frame, result, world.robot.gripper)
             if recorder is not None and result.outcome is not None:
                 recorder.frames.append(world.render_rgb(cam))
-            with atomic_directory(out_dir) as tmp:
-                from saygrasp.report import write_report
-
-                if result.question_audio is not None and Path(result.question_audio).exists():
-                    Path(result.question_audio).replace(tmp / "question.wav")
-                write_report(tmp, summarise(result, score), images,
-                             recorder.frames if recorder is not None else (), title=title)
+            summary = summarise(result, score)
+            summary["request"], summary["motion"] = request, driver.motion.to_dict()
+            result.out = out
+            result.record_path = write_report(
+                out, summary, images, recorder.frames if recorder is not None else (), title=title)
         return result
     finally:
         world.close()
+

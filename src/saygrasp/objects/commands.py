@@ -3,10 +3,18 @@
 from __future__ import annotations
 
 import argparse
+import io
 import logging
 from pathlib import Path
 
+from PIL.PngImagePlugin import PngInfo
+
+from saygrasp import cli_types
+from saygrasp.app.outputs import claim_file
+from saygrasp.core.io import atomic_write_bytes
 from saygrasp.errors import ObjectLibraryError
+
+PNG_MARKER = "saygrasp"  # a PNG text chunk: this file was written by saygrasp
 
 log = logging.getLogger(__name__)
 
@@ -29,8 +37,7 @@ def register(subparsers) -> None:
 
 
 def _library_args(parser: argparse.ArgumentParser) -> None:
-    parser.add_argument("--library", type=Path, action="append", default=[], metavar="PATH",
-                        help="folder of user objects (or one object folder); repeatable")
+    cli_types.add_library_option(parser)
     parser.add_argument("--no-builtin", action="store_true", help="leave out the built-in objects")
 
 
@@ -74,10 +81,23 @@ def cmd_show(args) -> int:
             rgba = colour_rgba(args.colour)
         except Exception as err:  # SceneError from the shared colour table: re-word for this command
             raise ObjectLibraryError(f"unknown colour {args.colour!r}", getattr(err, "fix", "")) from None
-    if args.out.suffix.lower() != ".png":
-        raise ObjectLibraryError(f"--out {args.out} is not a .png file", "give a file name ending in .png")
+    out = claim_file(args.out, ".png", _written_by_us)
     images = render_views(entry, rgba=rgba, collision=args.collision)
-    args.out.parent.mkdir(parents=True, exist_ok=True)
-    compose(entry, images, collision=args.collision).save(args.out)
+    marker = PngInfo()
+    marker.add_text(PNG_MARKER, "objects show")  # lets a later `objects show` replace this file, and only this kind
+    png = io.BytesIO()
+    compose(entry, images, collision=args.collision).save(png, format="PNG", pnginfo=marker)
+    atomic_write_bytes(out, png.getvalue())
     print(f"wrote {args.out}")
     return 0
+
+
+def _written_by_us(path: Path) -> bool:
+    """Whether ``path`` is a PNG that ``objects show`` wrote (it carries our text chunk)."""
+    from PIL import Image
+
+    try:
+        with Image.open(path) as img:
+            return img.format == "PNG" and PNG_MARKER in getattr(img, "text", {})
+    except Exception:  # not an image, unreadable: not ours, so never overwritten
+        return False

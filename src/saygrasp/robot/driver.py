@@ -49,6 +49,10 @@ class RobotDriver(Protocol):
         """Whether the fingers feel an object (``None`` where the hardware has no such signal)."""
         ...
 
+    def stop(self) -> None:
+        """Halt the arm at once (Ctrl-C, "stop"): hold the current configuration."""
+        ...
+
 
 @dataclass
 class DryRunDriver:
@@ -98,6 +102,9 @@ class DryRunDriver:
 
     def gripper_opening(self) -> float:
         return self.opening
+
+    def stop(self) -> None:
+        self._send("stop")
 
     def in_contact(self) -> bool | None:
         return None

@@ -4,10 +4,13 @@ from __future__ import annotations
 
 import argparse
 import json
+import sys
 from pathlib import Path
 
 import numpy as np
 
+from saygrasp import cli_types
+from saygrasp.app.outputs import OutputFolder
 from saygrasp.errors import SaygraspError
 
 
@@ -17,8 +20,8 @@ def register(subparsers: argparse._SubParsersAction) -> None:
     cap.add_argument("--calibration", type=Path, required=True,
                      help="JSON with T_world_cam (4x4, your hand-eye calibration) and optionally T_world_base")
     cap.add_argument("--serial", help="camera serial number (default: the first camera found)")
-    cap.add_argument("--width", type=int, default=640)
-    cap.add_argument("--height", type=int, default=480)
+    cap.add_argument("--width", type=cli_types.bounded_int(16, 4096), default=640)
+    cap.add_argument("--height", type=cli_types.bounded_int(16, 4096), default=480)
     cap.add_argument("--robot", choices=("panda", "ur5e"), help="record this arm's joints (needs --host)")
     cap.add_argument("--host", help="the arm's address, to record its joint angles with the frame")
     cap.set_defaults(func=_capture)
@@ -47,12 +50,16 @@ def _capture(args: argparse.Namespace) -> int:
     if (args.robot is None) != (args.host is None):
         raise SaygraspError("--robot and --host go together", "give both to record the arm's joints, or neither")
     T_world_cam, T_world_base = _calibration(args.calibration)
+    out = OutputFolder.open(args.out, "frame")
+    if out.redirected:
+        print(f"note: {out.note()}", file=sys.stderr)
     joints = None
     if args.host:
         from saygrasp.frame_run import connect_arm
 
         joints = connect_arm(args.robot, args.host).joint_positions()
     frame = capture_realsense(T_world_cam, args.width, args.height, serial=args.serial)
-    for p in write_frame(frame, args.out, "realsense", robot=args.robot, joints=joints, T_world_base=T_world_base):
+    out.clear_previous()
+    for p in write_frame(frame, out.claim_all(), "realsense", robot=args.robot, joints=joints, T_world_base=T_world_base):
         print(p)
     return 0

@@ -9,6 +9,9 @@ from pathlib import Path
 import numpy as np
 from numpy.typing import NDArray
 
+from saygrasp import cli_types
+from saygrasp.app.outputs import OutputFolder
+
 # Perceptually ordered stops (dark blue -> teal -> yellow), a short viridis stand-in.
 _DEPTH_STOPS = np.array(
     [[68, 1, 84], [59, 82, 139], [33, 145, 140], [94, 201, 98], [253, 231, 37]], dtype=float
@@ -20,16 +23,17 @@ def register(subparsers: argparse._SubParsersAction) -> None:
     sub = scene.add_subparsers(dest="scene_command", metavar="SUBCOMMAND", required=True)
     check = sub.add_parser("check", help="validate a scene file: prints ok or every problem with its line")
     check.add_argument("file", type=Path, help="scene file, or a built-in scene name (saygrasp scene list)")
-    check.add_argument("--objects", type=Path, action="append", default=[], help="extra object library folder(s)")
+    cli_types.add_library_option(check)
     check.set_defaults(func=_check)
     lst = sub.add_parser("list", help="list the built-in scenes (usable by name instead of a file)")
     lst.set_defaults(func=_list)
     render = sub.add_parser("render", help="build a scene and write a frame folder: rgb.png, depth.npy, depth_preview.png, camera.json")
     render.add_argument("file", type=Path, help="scene file, or a built-in scene name (saygrasp scene list)")
-    render.add_argument("--out", type=Path, required=True, help="output folder")
+    render.add_argument("--out", type=Path, required=True,
+                        help="output folder (one holding files saygrasp did not write gets a new run-<time> folder inside)")
     render.add_argument("--camera", default=None, help="camera name (default: the scene's first)")
-    render.add_argument("--seed", type=int, default=None, help="override the placement seed")
-    render.add_argument("--objects", type=Path, action="append", default=[], help="extra object library folder(s)")
+    render.add_argument("--seed", type=cli_types.seed, default=None, help="override the placement seed")
+    cli_types.add_library_option(render)
     render.set_defaults(func=_render)
 
 
@@ -51,7 +55,7 @@ def _library(folders: list[Path]):
 def _check(args: argparse.Namespace) -> int:
     from saygrasp.sim.scene import check_scene_file
 
-    scene, issues = check_scene_file(args.file, _library(args.objects))
+    scene, issues = check_scene_file(args.file, _library(args.library))
     if issues:
         for issue in issues:
             print(issue, file=sys.stderr)
@@ -88,13 +92,17 @@ def _render(args: argparse.Namespace) -> int:
     from saygrasp.sim.scene import load_scene
     from saygrasp.sim.world import World
 
-    library = _library(args.objects)
+    library = _library(args.library)
     scene = load_scene(args.file, library)
     cam = scene.camera(args.camera)
+    out = OutputFolder.open(args.out, "frame")
+    if out.redirected:
+        print(f"note: {out.note()}", file=sys.stderr)
+    out.clear_previous()
     with World.from_scene(scene, library, seed=args.seed) as world:
         frame = world.render_rgbd(cam.name)
         robot = scene.robot
-        paths = write_frame(frame, args.out, cam.name, cam.fovy_deg, depth_preview=depth_to_png(frame.depth),
+        paths = write_frame(frame, out.claim_all(), cam.name, cam.fovy_deg, depth_preview=depth_to_png(frame.depth),
                             robot=robot.name if robot is not None else None,
                             joints=world.arm_qpos() if robot is not None else None,
                             T_world_base=robot.T_world_base if robot is not None else None)

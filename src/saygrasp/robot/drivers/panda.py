@@ -47,6 +47,10 @@ class PandaDriver:
             log.error("Panda motion failed: %s", err)
             return False
 
+    def stop(self) -> None:
+        """Stop the running motion controller: libfranka brings the arm to rest."""
+        self._panda.stop_controller()
+
     def open_gripper(self, opening: float | None = None) -> float:
         width = self.max_opening if opening is None else float(min(opening, self.max_opening))
         self._gripper.move(width, self.gripper_speed)

@@ -81,6 +81,10 @@ class SimDriver:
     def joint_positions(self) -> NDArray[np.float64]:
         return self.data.qpos[self._qadr].copy()
 
+    def stop(self) -> None:
+        """Hold the arm where it is now: the servos' targets become the current joint angles."""
+        self.data.ctrl[self._act] = self.joint_positions()
+
     def move_joints(self, trajectory: Trajectory) -> bool:
         if len(trajectory) == 0:
             return True

@@ -81,6 +81,11 @@ class UR5eDriver:
             return False
         return float(np.max(np.abs(self.joint_positions() - trajectory.end))) < 0.02
 
+    def stop(self) -> None:
+        """End servoing and decelerate the joints to rest (ur-rtde's stopJ, 2 rad/s^2)."""
+        self._ctrl.servoStop()
+        self._ctrl.stopJ(2.0)
+
     def _pos_to_opening(self, pos: int) -> float:
         return MAX_OPENING * (1.0 - pos / 255.0)
 

@@ -1,0 +1,79 @@
+"""Argument types shared by every subcommand, so one kind of value is checked one way everywhere.
+
+argparse turns the ``ArgumentTypeError`` these raise into a usage error (exit 2)
+that names the flag, before anything loads or moves.
+"""
+
+from __future__ import annotations
+
+import argparse
+from pathlib import Path
+
+from saygrasp.core.limits import MAX_SEED
+
+
+def _int(text: str) -> int:
+    try:
+        return int(text, 10)
+    except (TypeError, ValueError):
+        raise argparse.ArgumentTypeError(f"{text!r} is not a whole number") from None
+
+
+def positive_int(text: str) -> int:
+    """A count: 1 or more (rounds, episodes, workers)."""
+    value = _int(text)
+    if value < 1:
+        raise argparse.ArgumentTypeError(f"{value} is not 1 or more")
+    return value
+
+
+def bounded_int(low: int, high: int):
+    def parse(text: str) -> int:
+        value = _int(text)
+        if not low <= value <= high:
+            raise argparse.ArgumentTypeError(f"{value} is not between {low} and {high}")
+        return value
+
+    parse.__name__ = f"integer {low}..{high}"
+    return parse
+
+
+def seed(text: str) -> int:
+    """A random seed numpy accepts: 0 to 2**32 - 1."""
+    value = _int(text)
+    if not 0 <= value <= MAX_SEED:
+        raise argparse.ArgumentTypeError(f"{value} is not between 0 and {MAX_SEED}")
+    return value
+
+
+def text_argument(text: str) -> str:
+    """Command text from the command line: not blank, no control characters but tab/newline."""
+    if not text.strip():
+        raise argparse.ArgumentTypeError("the command is empty")
+    if any(ord(c) < 32 and c not in "\t\n\r" for c in text) or "\x7f" in text:
+        raise argparse.ArgumentTypeError("the command holds control characters")
+    return text
+
+
+def existing_file(text: str) -> Path:
+    path = Path(text)
+    if not path.exists():
+        raise argparse.ArgumentTypeError(f"{text} does not exist")
+    if not path.is_file():
+        raise argparse.ArgumentTypeError(f"{text} is not a file")
+    return path
+
+
+def existing_folder(text: str) -> Path:
+    path = Path(text)
+    if not path.exists():
+        raise argparse.ArgumentTypeError(f"{text} does not exist")
+    if not path.is_dir():
+        raise argparse.ArgumentTypeError(f"{text} is not a folder")
+    return path
+
+
+def add_library_option(parser: argparse.ArgumentParser) -> None:
+    """``--library DIR`` (repeatable): the same name and meaning on every subcommand."""
+    parser.add_argument("--library", type=existing_folder, action="append", default=[], metavar="DIR",
+                        help="extra object folder(s), added to the built-in objects (docs/object_format.md)")

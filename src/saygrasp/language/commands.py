@@ -1,4 +1,9 @@
-"""``saygrasp parse "TEXT"``: print the parsed Command as JSON."""
+"""``saygrasp parse "TEXT"``: print the parsed Command as JSON.
+
+Exit codes (the project's contract): 0 parsed and ok; 1 parsed but ambiguous or
+rejected (the question or the reason on stderr); 2 bad input (empty or
+whitespace-only text, a library folder that cannot be read).
+"""
 
 from __future__ import annotations
 
@@ -8,7 +13,8 @@ import sys
 
 from saygrasp.errors import SaygraspError
 
-EXIT_NOT_OK = 3
+EXIT_NOT_OK = 1
+EXIT_BAD_INPUT = 2
 
 
 def _library(path: str | None):
@@ -26,7 +32,12 @@ def _library(path: str | None):
 def run_parse(args: argparse.Namespace) -> int:
     from saygrasp.language.parse import parse
 
-    command = parse(args.text, _library(args.library), language=args.language)
+    text = args.text if isinstance(args.text, str) else ""
+    if not text.strip() or "\x00" in text:
+        print('error: the command text is empty (or holds a NUL byte); give it in quotes, e.g. '
+              'saygrasp parse "pick up the red apple"', file=sys.stderr)
+        return EXIT_BAD_INPUT
+    command = parse(text, _library(args.library), language=args.language)
     print(json.dumps(command.to_dict(), ensure_ascii=False, indent=2))
     if command.status != "ok":
         print(f"{command.status}: {command.message}", file=sys.stderr)

@@ -534,6 +534,9 @@ class EnglishParser:
         else:
             chosen, keywords = self._choose(clauses, parsed)
         command = self._to_command(chosen, text, keywords, cut.spans, cut.negated_action)
+        if cut.dangling and command.status == "ok":
+            return replace(command, status="ambiguous", message=f"'{cut.dangling}' what? Say what to leave out, "
+                                                                "e.g. 'anything but the block'")
         dangling = self._dangling_side(clauses)
         # A bare relation ("to the left, on the mug") has no object of its own: the same question.
         fragment = chosen.target is None and chosen.action is None and not chosen.unknown_verb and not chosen.statement

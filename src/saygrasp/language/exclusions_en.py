@@ -40,6 +40,7 @@ class Cut:
     tokens: list[str]
     spans: list[list[str]] = field(default_factory=list)  # the excluded words, one span per marker
     negated_action: str | None = None  # the action of a negated verb ("do not give me ..." -> give)
+    dangling: str = ""  # a marker with nothing after it ("anything but"): what is excluded was not said
 
 
 def _match_marker(toks: list[str], i: int) -> int:
@@ -90,7 +91,11 @@ def cut_exclusions(parser, toks: list[str]) -> Cut:
         end = j
         while end < n and toks[end] not in _BOUNDARY and not (end > j and toks[end] in L.ACTION_VERBS_EN):
             end += 1
-        span = toks[j:end]
+        from saygrasp.language.english import strip_fillers
+
+        span = strip_fillers(toks[j:end])
+        if not span and not negated_verb:
+            cut.dangling = cut.dangling or " ".join(toks[max(0, i - 1) : j])
         np_, _ = parser.parse_np(span, 0) if span else (None, 0)
         if np_ is None or np_.kind in ("speaker", "robot", "location", "pronoun"):
             # Nothing to exclude follows ("not on the plate", "never mind"), or only a pronoun ("no,
@@ -102,7 +107,7 @@ def cut_exclusions(parser, toks: list[str]) -> Cut:
             out.pop()  # the "do" of "do not"
         if out and out[-1] not in ",.;!?":
             out.append(",")
-        cut.spans.append(span)
+        cut.spans.append(toks[j:end])
         if action is not None and cut.negated_action is None:
             cut.negated_action = action
         i = end

@@ -17,6 +17,10 @@ Then each proposal is scored against the command (eq. 7):
   s_context = eq. 6 for a relation (a Gaussian of the distance to the best matching
               reference object times how well the direction holds), or 1 for the
               candidate an ordinal / superlative / size word selects
+
+Exclusions ("the apple, not the red one") are constraints, not scores: every
+proposal that matches one (``excluded_proposals``) leaves the candidate set
+before ordinals, superlatives and the ambiguity decision see it.
 """
 
 from __future__ import annotations
@@ -54,6 +58,11 @@ class MatchOptions:
     plausible_ratio: float = 0.9  # likelihood of the named object / the proposal's best likelihood
     plausible_geo: float = 0.3  # and the named object's shape must fit this much
     relation_floor: float = 0.1  # the best candidate's eq. 6 context below this: no candidate holds the relation
+    # A proposal is the excluded object when it looks like it this much (s_sem) and, when the exclusion
+    # says a colour, has it this much (eq. 5). Both are below the target's own bars (0.25, 0.35): when
+    # unsure whether a proposal is what must not be taken, it is left out.
+    exclude_semantic: float = 0.2
+    exclude_colour: float = 0.3
 
 
 @dataclass(frozen=True)
@@ -293,6 +302,29 @@ class MatchOutcome:
     grounding_of_target: dict[str, float]
     observed: list[Observed]
     shape_colour: tuple[NDArray, NDArray]  # (geo, colour prior), (proposals, objects)
+    excluded: tuple[bool, ...] = ()  # per proposal: it matches one of the command's exclusions
+
+
+def excluded_proposals(command: Command, P: NDArray, names: list[str], obs: list[Observed], colp: NDArray,
+                       proposals: list[Proposal], speaker: SpeakerFrame, o: MatchOptions) -> NDArray[np.bool_]:
+    """(proposals,) True where a proposal matches an exclusion: the same object (s_sem) and, if said,
+    its colour; with a size word ("not the big one") the one that size selects among those matching."""
+    out = np.zeros(len(proposals), dtype=bool)
+    for ex in command.exclusions:
+        e_sem, e_appe, e_obj = _phrase_scores(ex, P, names, obs)
+        hit = e_sem >= o.exclude_semantic
+        if ex.colours:
+            hit &= e_appe >= o.exclude_colour
+        idx = np.flatnonzero(hit)
+        if ex.sizes and len(idx) >= 2:
+            sup = SIZE_TO_SUPERLATIVE.get(ex.sizes[0])
+            if sup is not None:
+                keys = np.array([_superlative_key(sup, proposals[i], obs[i], speaker) for i in idx])
+                hit = np.zeros_like(hit)
+                # Ties within 15 % of the size are both left out: which one is "the big one" is not clear.
+                hit[idx[keys >= keys.max() - 0.15 * abs(keys.max())]] = True
+        out |= hit
+    return out
 
 
 def match(
@@ -344,6 +376,7 @@ def match(
     r_vis = np.array([p.r_vis for p in proposals])
 
     s_ctx = np.zeros(n_p)
+    excluded = np.zeros(n_p, dtype=bool)
     w_ctx = 0.0
     problem = ""
     candidates: list[int] = []
@@ -351,6 +384,8 @@ def match(
         cand_ok = (t_sem >= o.candidate_margin * max(t_sem.max(), 1e-9)) & (t_sem > 0.2)
         if command.target.colours:
             cand_ok &= t_appe > 0.35
+        excluded = excluded_proposals(command, P, names, obs, colp, proposals, speaker, o)
+        cand_ok &= ~excluded
         candidates = [int(i) for i in np.flatnonzero(cand_ok)]
         if command.selector is not None or command.target.sizes:
             named = g_t > 0
@@ -360,6 +395,7 @@ def match(
                 plaus = (like_named >= o.plausible_ratio * like.max(axis=1)) & (geo_named >= o.plausible_geo) & (t_sem > 0.08)
                 if command.target.colours:
                     plaus &= t_appe > 0.35
+                plaus &= ~excluded
                 candidates = sorted(set(candidates) | {int(i) for i in np.flatnonzero(plaus)})
 
     rel = command.relation
@@ -418,7 +454,8 @@ def match(
         if len(pool) < rank_index:
             # Count what looks most like the named object before giving up: recognition in
             # clutter is unsure, and counting needs every instance (still scored by s_sem).
-            order_sem = [int(i) for i in np.argsort(-t_sem) if t_sem[i] > 0.08 and (not command.target.colours or t_appe[i] > 0.35)]
+            order_sem = [int(i) for i in np.argsort(-t_sem) if t_sem[i] > 0.08 and not excluded[i]
+                         and (not command.target.colours or t_appe[i] > 0.35)]
             if len(order_sem) >= rank_index:
                 pool = sorted(set(pool) | set(order_sem[: max(rank_index, len(pool))]))
         if len(pool) < rank_index:
@@ -463,5 +500,6 @@ def match(
         for i in range(n_p)
     )
     return MatchOutcome(
-        tuple(scores), verdicts, tuple(names[j] for j in t_obj), problem, tuple(candidates), w_ctx, {n: float(g) for n, g in zip(names, g_t)}, obs, (geo, colp)
+        tuple(scores), verdicts, tuple(names[j] for j in t_obj), problem, tuple(candidates), w_ctx, {n: float(g) for n, g in zip(names, g_t)}, obs, (geo, colp),
+        tuple(bool(x) for x in excluded),
     )

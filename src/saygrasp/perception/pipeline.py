@@ -191,7 +191,9 @@ def perceive(
 
         def ranking(mm) -> tuple[np.ndarray, np.ndarray]:
             totals = np.array([v.total for v in mm.verdicts])
-            ok = np.array([v.s_sem >= opt.min_semantic and colour_ok(v) for v in mm.verdicts])
+            # An excluded proposal is never a candidate, however well it scores.
+            ok = np.array([v.s_sem >= opt.min_semantic and colour_ok(v) and not x
+                           for v, x in zip(mm.verdicts, mm.excluded or [False] * len(mm.verdicts))])
             return totals, ok
 
         totals, ok = ranking(m)
@@ -205,7 +207,8 @@ def perceive(
             # sees is evidence for "this is the named object". Then score again.
             t = time.perf_counter()
             sem = np.array([v.s_sem for v in m.verdicts])
-            plausible = [int(i) for i in np.argsort(-totals) if colour_ok(m.verdicts[i]) and m.verdicts[i].s_sem + m.verdicts[i].s_geo > 0.05]
+            plausible = [int(i) for i in np.argsort(-totals) if colour_ok(m.verdicts[i]) and m.verdicts[i].s_sem + m.verdicts[i].s_geo > 0.05
+                         and not (m.excluded and m.excluded[i])]
             if counting:
                 pool = [i for i in plausible if sem[i] < 0.9][: opt.verify_max]
             else:
@@ -218,6 +221,12 @@ def perceive(
         if m.problem:
             return _empty("not_found", m.problem, **args(m))
         verdicts = list(m.verdicts)
+        excluded = tuple(i for i, x in enumerate(m.excluded) if x)
+        if not ok.any() and excluded:
+            # What was asked for is here only as what must not be taken: refuse, never fall back on it.
+            left_out = " or ".join(_describe(e) for e in command.exclusions)
+            return replace(_empty("not_found", f"I see no {said} that is not the {left_out}: nothing is left to pick",
+                                  **args(m)), excluded=excluded)
         if not ok.any():
             other = _other_colours(command, m, verdicts, proposals, bank, opt.min_semantic) if cname else ()
             if other:
@@ -242,6 +251,13 @@ def perceive(
         look_alike = runner is not None and _look_alikes(
             command, m, verdicts, best, runner, float(totals[best]), runner_score, target_object)
         ambiguous = ambiguous or look_alike
+        # "anything but the block", "the apple, not the red one": what the exclusions leave (or what
+        # "anything" allows) is all the user asked for, so two or more left is a question, not a pick.
+        open_choice = (runner is not None and command.relation is None and command.selector is None
+                       and (bool(command.exclusions) or _is_wildcard(command, bank)))
+        options = _options(order, ok, proposals, m, bank) if open_choice else ()
+        open_choice = open_choice and int(ok.sum()) >= 2
+        ambiguous = ambiguous or open_choice
         if ambiguous and allow_merge and runner is not None and m.target_object_per_proposal[runner] == target_object:
             # Two close candidates of the same object and colour that touch in 3D and
             # together still fit inside the model are one object cut by an occluder.
@@ -255,7 +271,10 @@ def perceive(
             pose = register(best).pose
         timings["total"] = time.perf_counter() - t0
         status = "ambiguous" if ambiguous else "ok"
-        if look_alike:
+        if open_choice:
+            listed = f"{', '.join(options[:-1])} or {options[-1]}" if len(options) > 1 else options[0]
+            reason = f"more than one object is left to choose from: which one do you mean, {listed}?"
+        elif look_alike:
             noun = " ".join([*command.target.colours, *command.target.sizes, command.target.head])
             reason = (f"I see more than one {noun} ({totals[best]:.3f} vs {runner_score:.3f}): which one? "
                       "Say e.g. 'the one on the left' or 'the one next to the mug'")
@@ -279,6 +298,8 @@ def perceive(
             table=table,
             scene_points_world=scene_points,
             timings=timings,
+            options=options if open_choice else (),
+            excluded=excluded,
         )
 
     first = decide(proposals, allow_merge=True, tables=(observed, (geo, colp)))
@@ -299,6 +320,34 @@ def perceive(
     return first if second.status == "not_found" or second.seen_colours else second
 
 
+def _describe(np_: Any) -> str:
+    """"red apple": a noun phrase as said, for messages."""
+    return " ".join([*np_.colours, *np_.sizes, np_.head.replace("_", " ")]).strip()
+
+
+def _is_wildcard(command: Command, bank: Any) -> bool:
+    """The target may be any library object ("anything", "the red one")."""
+    names = set(bank.names())
+    return len(names) > 1 and names <= set(command.target.object_names)
+
+
+def _options(order: np.ndarray, ok: np.ndarray, proposals: list, m: Any, bank: Any) -> tuple[str, ...]:
+    """The remaining candidates as "the green apple", best first; a description seen more than once
+    says so ("the green apple (2 of them)"), and counts as that many options."""
+    out: list[str] = []
+    for i in (int(k) for k in order):
+        if not ok[i]:
+            continue
+        v = m.verdicts[i]
+        name = v.best_object if v.best_object != "unknown" else m.target_object_per_proposal[i]
+        tpl = bank[name]
+        col = tpl.colour_names[_nearest_declared_colour(proposals[i].lab, tpl)] if tpl.colour_names else ""
+        text = f"the {col} {name.replace('_', ' ')}".replace("  ", " ")
+        out.append(text)
+    counts = {t: out.count(t) for t in out}
+    return tuple(t if n == 1 else f"{t} ({n} of them)" for t, n in counts.items())
+
+
 def _nearest_declared_colour(lab: np.ndarray, tpl: Any) -> int:
     """Index of the library colour of ``tpl`` that the observed points look most like."""
     return int(np.argmax([float(colour.similarity_to_rgb(lab, c).mean()) for c in tpl.colour_rgbs]))
@@ -311,7 +360,8 @@ def _other_colours(command: Command, m: Any, verdicts: list, proposals: list, ba
     found: list[str] = []
     for v in verdicts:
         name = m.target_object_per_proposal[v.proposal_index]
-        if v.s_sem < min_semantic or v.best_object != name or name not in command.target.object_names:
+        if v.s_sem < min_semantic or v.best_object != name or name not in command.target.object_names \
+                or (m.excluded and m.excluded[v.proposal_index]):
             continue
         tpl = bank[name]
         if not tpl.colour_names:

@@ -123,6 +123,11 @@ class PerceptionResult:
     timings: dict[str, float] = field(default_factory=dict)
     # Asked back because the named object is here only in other colours: those colours.
     seen_colours: tuple[str, ...] = ()
+    # Asked back because several objects remain after the exclusions (or for an "anything"): them,
+    # as "the green apple", in the order of their scores.
+    options: tuple[str, ...] = ()
+    # Proposals left out because they match one of the command's exclusions.
+    excluded: tuple[int, ...] = ()
 
     @property
     def target(self) -> Proposal | None:
@@ -158,6 +163,8 @@ class PerceptionResult:
             "runner_up_index": self.runner_up_index,
             "runner_up_score": round(float(self.runner_up_score), 4),
             "ambiguous": self.ambiguous,
+            "options": list(self.options),
+            "excluded": list(self.excluded),
             "pose": pose,
             "table": None
             if self.table is None

@@ -67,6 +67,19 @@ Vec3 = tuple[Metres, Metres, Metres]
 Colour = Annotated[Any, AfterValidator(_colour)]
 # Names end up in MuJoCo models, file names and messages: one line of printable text.
 Name = Annotated[str, StringConstraints(min_length=1, max_length=100, pattern=r"^[^\x00-\x1f\x7f]+$")]
+# Instance names become MuJoCo body names beside the world's own, which are "world", "table" and "/"-namespaced
+# ("table/top", "robot/link0"): a user name without "/" that is not one of the two can never collide with them.
+_RESERVED_NAMES = {"world", "table"}
+
+
+def _instance_name(v: str) -> str:
+    if "/" in v or v.strip().lower() in _RESERVED_NAMES:
+        raise ValueError(f"instance name {v!r} is taken by the world or contains '/'"
+                         f"{_FIX_SEP}choose another name, without '/' and other than {', '.join(sorted(_RESERVED_NAMES))}")
+    return v
+
+
+InstanceName = Annotated[Name, AfterValidator(_instance_name)]
 MeshPath = Annotated[str, StringConstraints(min_length=1, max_length=4096, pattern=r"^[^\x00-\x1f\x7f]+$")]
 
 
@@ -179,7 +192,7 @@ class ObjectSpec(_Strict):
 
     name: Name | None = None
     mesh: MeshPath | None = None
-    instance: Name | None = None
+    instance: InstanceName | None = None
     colour: Colour | None = None
     position: list[Metres] | None = None
     yaw_deg: Degrees | None = None
@@ -309,10 +322,13 @@ class SceneIssue:
 
 def _issues_error(issues: list[SceneIssue]) -> SceneError:
     first = issues[0]
-    more = f" (and {len(issues) - 1} more problem(s); run `saygrasp scene check FILE` to see all)" if len(issues) > 1 else ""
+    more = f" (and {len(issues) - 1} more problem(s), listed below)" if len(issues) > 1 else ""
     where = f"{first.file}:{first.line}" if first.line else first.file
     err = SceneError(f"{where}: {first.field}: {first.message}{more}", first.fix)
     err.issues = issues  # type: ignore[attr-defined]
+    # The CLI prints notes under the error: every command that loads a scene shows every problem, not the first.
+    for issue in issues[1:]:
+        err.add_note(str(issue))
     return err
 
 

@@ -1,4 +1,8 @@
-"""``saygrasp listen FILE``: transcribe a spoken command and show what it means."""
+"""``saygrasp listen FILE``: transcribe a spoken command and show what it means.
+
+Exit codes (the CLI's contract, docs/cli.md): 0 a command was heard and parses; 1 heard but not
+acted on (doubted or unclear transcript, another language, a rejected or ambiguous command: the
+reason is printed); 2 bad input (an ``AudioError``: missing, corrupt, silent, ... audio; usage)."""
 
 from __future__ import annotations
 
@@ -11,6 +15,7 @@ from typing import Any
 from saygrasp.errors import SaygraspError
 
 log = logging.getLogger(__name__)
+EXIT_DONE, EXIT_REFUSED = 0, 1  # saygrasp.cli's contract; 2 comes from a SaygraspError there
 
 
 def register(subparsers: Any) -> None:
@@ -22,7 +27,7 @@ def register(subparsers: Any) -> None:
     )
     p.add_argument("file", nargs="?", help="recording of the command (WAV, FLAC or OGG, any rate)")
     p.add_argument("--model", help="Whisper model folder or name (default: the packaged base model)")
-    p.add_argument("--language", choices=("en", "zh"), help="skip language detection")
+    p.add_argument("--language", choices=("en", "zh"), help="the speaker's language (detection still runs: speech that is clearly another language is refused, exit 1)")
     p.add_argument("--mic", type=float, metavar="SECONDS", help="record from the microphone instead of a file")
     p.add_argument("--no-parse", action="store_true", help="print only the transcript")
     p.set_defaults(func=_cmd_listen)
@@ -45,6 +50,7 @@ def _cmd_listen(args: argparse.Namespace) -> int:
         # Keep the output to the JSON (or one error line): model-loading chatter only with -v.
         for name in ("faster_whisper", "saygrasp.speech"):
             logging.getLogger(name).setLevel(logging.WARNING)
+    # The audio is loaded and checked before any model: a bad file is refused in a fraction of a second.
     audio = record(args.mic) if args.mic is not None else load_audio(args.file)
     for warning in audio.warnings:
         print(f"warning: {warning}", file=sys.stderr)
@@ -52,22 +58,23 @@ def _cmd_listen(args: argparse.Namespace) -> int:
     transcript = Recognizer(model=args.model).transcribe(
         audio, prompt=vocabulary_prompts(library), language=args.language
     )
-    if transcript.status == "unsupported_language":
-        raise SaygraspError(
-            f"the command is not English or Mandarin (it sounds like '{transcript.language}')",
-            "say it in English or Mandarin, or pass --language en|zh",
-        )
-    if transcript.status == "unclear":
-        raise SaygraspError("the recording is unclear: Whisper heard only a repetition loop", "say the command again, clearly")
-    if transcript.status == "no_speech":
-        raise SaygraspError("no words were recognised in the recording", "speak the command again, clearly")
     out: dict[str, Any] = {"transcript": transcript.to_dict()}
-    if not args.no_parse:
-        from saygrasp.language import parse
-        from saygrasp.speech.plausibility import review
+    if not transcript.ok:
+        # Heard, but not believed (another language, a doubted reading, no words): say why, exit 1.
+        print(json.dumps(out, ensure_ascii=False, indent=2))
+        print(f"not understood ({transcript.status}): {transcript.message}", file=sys.stderr)
+        return EXIT_REFUSED
+    if args.no_parse:
+        print(json.dumps(out, ensure_ascii=False, indent=2))
+        return EXIT_DONE
+    from saygrasp.language import parse
+    from saygrasp.speech.plausibility import review
 
-        # As the pipeline does: a command made of the recogniser's guesses is a question.
-        command = parse(transcript.text, library, language=transcript.language)
-        out["command"] = review(command, transcript, library).to_dict()
+    # As the pipeline does: a command made of the recogniser's guesses is a question.
+    command = review(parse(transcript.text, library, language=transcript.language), transcript, library)
+    out["command"] = command.to_dict()
     print(json.dumps(out, ensure_ascii=False, indent=2))
-    return 0
+    if command.status != "ok":  # rejected or asked back: nothing to act on
+        print(f"not a command to act on ({command.status}): {command.message}", file=sys.stderr)
+        return EXIT_REFUSED
+    return EXIT_DONE

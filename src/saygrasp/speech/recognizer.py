@@ -12,8 +12,11 @@ detects the language, and the encoder is most of the cost).
 
 Only English and Mandarin are understood downstream: a command detected as
 another language with confidence comes back with status
-``unsupported_language`` and no text rather than a forced, wrong transcript;
-a repetition loop comes back as ``unclear``.
+``unsupported_language`` and no text rather than a forced, wrong transcript.
+A reading Whisper itself doubts (low log-probability, no-speech probability, a repetition
+loop, the prompt's list of names copied back, a weak reading of narrow-band audio, or a
+forced ``language=`` the speech is not in) comes back as ``unclear`` with ``doubt`` naming the
+rule and ``message`` saying why (doubt.py): it is asked again, never acted on.
 """
 
 from __future__ import annotations
@@ -33,6 +36,7 @@ import numpy as np
 
 from saygrasp.errors import AudioError, ModelError
 from saygrasp.speech.audio import Audio, load_audio
+from saygrasp.speech.doubt import doubt_language, doubt_reading, language_name
 from saygrasp.speech.model_files import INSTALL_FIX, ResolvedModel, resolve_model
 
 log = logging.getLogger(__name__)
@@ -150,6 +154,11 @@ class Transcript:
     # Whisper's own words before the vocabulary correction, and what changed ((heard, replaced by), ...).
     raw_text: str = ""
     corrections: tuple[tuple[str, str], ...] = ()
+    # Why the reading is doubted (status "unclear"): a rule name of doubt.py, else "".
+    doubt: str = ""
+    # What language detection heard, even when the language was forced: its top language and p.
+    detected_language: str = ""
+    detected_probability: float = 0.0
 
     @property
     def ok(self) -> bool:
@@ -161,6 +170,8 @@ class Transcript:
             "language_probability": round(self.language_probability, 4),
             "confidence": round(self.confidence, 4), "status": self.status, "message": self.message,
             "raw_text": self.raw_text, "corrections": [list(c) for c in self.corrections],
+            "doubt": self.doubt, "detected_language": self.detected_language,
+            "detected_probability": round(self.detected_probability, 4),
             "timings": {k: round(v, 4) for k, v in self.timings.items()},
         }
 
@@ -272,6 +283,11 @@ def _generic_words(text: str) -> int:
 
     generic = WILDCARD_HEADS_EN | {"it", "them"}
     return sum(w in generic for w in re.findall(r"[a-z]+", text.lower()))
+
+
+def prompt_for_language(prompt: str | Mapping[str, str] | None, language: str) -> str | None:
+    """The prompt for one language: a mapping's entry for it, or the one prompt given."""
+    return prompt.get(language) if isinstance(prompt, Mapping) else prompt
 
 
 class Recognizer:
@@ -748,9 +764,14 @@ class Recognizer:
         timings["encode"] = time.perf_counter() - t
         language_probability = 1.0
         other: str | None = None  # the other supported language, when it is plausible too
+        forced = language
+        # Detection runs even for a forced language (one decoder step on the encoding already made):
+        # a flag the speech contradicts is not followed silently (doubt.doubt_language).
+        best, best_p, probs = self._detect(encoder_output)
+        top, top_p = max(probs.items(), key=lambda kv: kv[1])
+        detection = (top, top_p)
         if language is None:
-            language, language_probability, probs = self._detect(encoder_output)
-            top, top_p = max(probs.items(), key=lambda kv: kv[1])
+            language, language_probability = best, best_p
             if top not in SUPPORTED_LANGUAGES and top_p >= OTHER_LANGUAGE_MIN_PROB and language_probability < SUPPORTED_MIN_PROB:
                 # Espeak-like or accented Mandarin is often taken for Thai, Vietnamese...: with
                 # the library, the best supported language is still tried and kept only if its
@@ -761,22 +782,24 @@ class Recognizer:
                         self._read(features, encoder_output, best, prompt.get(best) if isinstance(prompt, Mapping) else prompt),
                         library)
                     if _plausible_command(reading):
-                        return self._transcript(reading, probs.get(best, 0.0), timings, t0, speech_seconds)
+                        return self._transcript(reading, probs.get(best, 0.0), timings, t0, speech_seconds,
+                                                audio, prompt_for_language(prompt, best), None, detection)
                 timings["total"] = time.perf_counter() - t0
                 return Transcript(
                     text="", language=top, language_probability=top_p, confidence=0.0, timings=timings,
                     status="unsupported_language",
                     message=(
-                        f"this sounds like language '{top}' (p={top_p:.2f}); saygrasp understands English and "
+                        f"this sounds like {language_name(top)} (p={top_p:.2f}); saygrasp understands English and "
                         "Mandarin: say the command in one of them, or pass --language en|zh"
                     ),
+                    detected_language=top, detected_probability=top_p,
                 )
             ratio = probs.get("zh", 0.0) / max(probs.get("en", 0.0), 1e-9)
             if library is not None and SECOND_LANGUAGE_RATIO[0] <= ratio <= SECOND_LANGUAGE_RATIO[1]:
                 other = "en" if language == "zh" else "zh"
 
         def prompt_for(lang: str) -> str | None:
-            return prompt.get(lang) if isinstance(prompt, Mapping) else prompt
+            return prompt_for_language(prompt, lang)
 
         t = time.perf_counter()
         reading = self._finish_reading(self._read(features, encoder_output, language, prompt_for(language)), library)
@@ -802,26 +825,47 @@ class Recognizer:
             reading = self._acoustic_rescore(reading, features, encoder_output, library, prompt_for(reading.language))
             timings["acoustic"] = time.perf_counter() - t_acoustic
         timings["decode"] = time.perf_counter() - t
-        return self._transcript(reading, language_probability, timings, t0, speech_seconds)
+        return self._transcript(reading, language_probability, timings, t0, speech_seconds, audio,
+                                prompt_for(reading.language), forced, detection)
 
     @staticmethod
     def _transcript(reading: _Reading, language_probability: float, timings: dict[str, float], t0: float,
-                    speech_seconds: float) -> Transcript:
+                    speech_seconds: float, audio: Audio | None = None, prompt_text: str | None = None,
+                    forced: str | None = None, detection: tuple[str, float] = ("", 0.0)) -> Transcript:
+        """The final reading as a Transcript: "no_speech" without words, "unclear" when a doubt rule of
+        doubt.py holds (the message says which and why), else "ok"."""
         language, text, segments, confidence = reading.language, reading.text, reading.segments, reading.confidence
         timings.setdefault("decode", time.perf_counter() - t0 - timings.get("encode", 0.0) - timings.get("load", 0.0))
         timings["total"] = time.perf_counter() - t0
         timings["speech_seconds"] = speech_seconds
         timings["real_time_factor"] = (timings["total"] - timings["load"]) / max(speech_seconds, 1e-6)
-        extra = {"raw_text": reading.raw_text, "corrections": reading.corrections}
+        extra = {"raw_text": reading.raw_text, "corrections": reading.corrections,
+                 "detected_language": detection[0], "detected_probability": detection[1]}
         if not text:
             return Transcript(
                 "", language, language_probability, 0.0, timings, segments, status="no_speech",
                 message="no words were recognised; speak the command again, clearly and closer to the microphone",
                 **extra,
             )
-        if _compression_ratio(text) > MAX_COMPRESSION_RATIO:
-            return Transcript(
-                text, language, language_probability, confidence, timings, segments, status="unclear",
-                message="the recognised text is a repetition loop, not a command; say it again, clearly", **extra,
-            )
+        # Whisper's own words are the evidence (the corrected text may be a guess built on them).
+        heard = reading.raw_text or text
+        doubt = doubt_reading(
+            heard, segments, prompt_text,
+            narrow_band=audio is not None and audio.narrow_band,
+            bandwidth_hz=audio.bandwidth_hz if audio is not None else None,
+            # An unparsed reading (no library) is not held against narrow-band audio; a rejected one is.
+            is_command=reading.status != "rejected",
+        )
+        if doubt is None and text != heard:  # the correction may have made names of noise: check its text too
+            doubt = doubt_reading(text, segments, prompt_text, audio is not None and audio.narrow_band,
+                                  audio.bandwidth_hz if audio is not None else None, reading.status != "rejected")
+        if forced is not None:
+            doubt = doubt_language(forced, detection[0], detection[1], heard, segments, doubt) or doubt
+        if doubt is not None:
+            log.info("transcript %r doubted (%s): %s", text, doubt.reason, doubt.why)
+            status: TranscriptStatus = "unclear"
+            if doubt.reason == "language_mismatch" and detection[0] not in SUPPORTED_LANGUAGES:
+                status = "unsupported_language"
+            return Transcript(text, language, language_probability, confidence, timings, segments, status=status,
+                              message=doubt.message(), doubt=doubt.reason, **extra)
         return Transcript(text, language, language_probability, confidence, timings, segments, **extra)

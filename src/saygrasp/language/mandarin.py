@@ -17,6 +17,7 @@ import re
 from dataclasses import dataclass, field
 
 from saygrasp.language import lexicon as L
+from saygrasp.language.accounting import ContentWord
 from saygrasp.language.assemble import Issue, Pieces, finish, inside_nothing, noun_phrase
 from saygrasp.language.command import Command, Destination, Relation, Selector
 from saygrasp.language.grounding import Grounder, Grounding
@@ -38,6 +39,11 @@ _ACTIONS = sorted(
 _PRONOUNS = frozenset({"它", "它们", "这个东西"})
 _ORD_SKIP = frozenset({"数", "起", "开始", "往", "向", "的", "往右", "往左", "向右", "向左", "数起", "算", "算起", "边数", "从"})
 _NEGATION = ("不要", "别", "不用", "不许", "禁止", "不准")
+# Markers of an exclusion: what follows (up to the next verb) must not be taken. 除了 runs to 以外 / 之外.
+_EXCLUDE = frozenset({*_NEGATION, "不是", "不拿", "别拿"})
+_EXCEPT_END = frozenset({"以外", "之外", "外"})
+# "随便拿一个", "任何东西": any object will do.
+_ANY_ZH = frozenset({"随便", "任何", "任意", "随意"})
 # Whole tokens that say where counting starts.
 COUNT_FROM_ZH = {"从左往右": "left", "从右往左": "right", "从前往后": "front", "从后往前": "back",
                "左起": "left", "右起": "right", "从左数": "left", "从右数": "right"}
@@ -316,6 +322,10 @@ class MandarinParser:
         if quantity:
             p.issues.append(Issue("ambiguous", f"I can take one object at a time ('{quantity}'): which one first?"))
         region = self._region(target_toks)
+        if any(w in _ANY_ZH for w in words) and not any(
+                not n.used and n.kind in ("noun", "unknown", "wildcard", "pronoun") for n in region.nps):
+            # "随便拿一个": any object will do (as English "anything").
+            region.nps.append(ZNP("东西", "wildcard", words="".join(w for w in words if w in _ANY_ZH)))
         dest = self._region([(w, f) for w, f in dest_toks if w not in L.FILLERS_ZH]) if dest_toks else None
         return p, region, dest
 
@@ -413,6 +423,77 @@ class MandarinParser:
             p.issues.append(Issue("ambiguous", f"“{part.words}”：{head}里放不了东西；{question}"))
         return p
 
+    # ------------------------------------------------------------ exclusions
+    def _starts_action(self, words: list[str], i: int) -> int:
+        """Length of an action phrase starting at ``i`` (0 if none)."""
+        for n in (4, 3, 2, 1):
+            if i + n <= len(words) and any(w == "".join(words[i : i + n]) for w, _ in _ACTIONS):
+                return n
+        return 0
+
+    def _cut(self, toks: list[tuple[str, str]]) -> tuple[list[tuple[str, str]], list[list[tuple[str, str]]], bool]:
+        """(the tokens left, the excluded spans, whether a verb was negated): "除了积木以外", "不要红色的",
+        "不是红色的那个", "别拿红色的苹果" are cut out before the clause is read, so that they are never its
+        object (the English parser's cut_exclusions, for Mandarin)."""
+        words = [w for w, _ in toks]
+        out: list[tuple[str, str]] = []
+        spans: list[list[tuple[str, str]]] = []
+        negated = False
+        i = 0
+        while i < len(toks):
+            w = words[i]
+            if w == "除了":
+                end = next((k for k in range(i + 1, len(toks)) if words[k] in _EXCEPT_END), len(toks))
+                if end > i + 1:
+                    spans.append(toks[i + 1 : end])
+                    i = end + 1 + (end + 1 < len(toks) and words[end + 1] == "的")
+                    continue
+            if w in _EXCLUDE and i + 1 < len(toks):
+                j = i + 1
+                verb = self._starts_action(words, j)
+                j += verb
+                end = next((k for k in range(j + 1, len(toks)) if self._starts_action(words, k)), len(toks))
+                span = [t for t in toks[j:end] if t[0] not in L.FILLERS_ZH]
+                if span:
+                    spans.append(span)
+                    negated = negated or bool(verb) or w in ("不拿", "别拿")
+                    if w == "不是" and any(self._starts_action([x for x, _ in out], k) for k in range(len(out))) \
+                            and span[-1][0] not in L.WILDCARD_HEADS_ZH and self.g.is_object_zh(span[-1][0]):
+                        # "拿起不是红色的苹果": the apple that is not red; the apple stays the object.
+                        out.append(span[-1])
+                    i = end
+                    continue
+            out.append(toks[i])
+            i += 1
+        return out, spans, negated
+
+    def _add_exclusions(self, p: Pieces, spans: list[list[tuple[str, str]]], negated: bool) -> Pieces:
+        for span in spans:
+            region = self._region(span)
+            for np_ in region.nps:
+                if np_.used or np_.kind not in ("noun", "unknown", "wildcard"):
+                    continue
+                g = self._ground(np_)
+                if g is not None and np_.kind != "wildcard":
+                    p.exclusion_groundings.append(g)
+                p.exclusions.append(self._np(np_, g))
+            if region.relations or any(n.selector is not None for n in region.nps):
+                p.issues.append(Issue("ambiguous", "我只能按名称、颜色或大小排除物体，不能按位置或顺序：你要哪一个？"))
+        p.negated = negated
+        if p.target is None and p.exclusions:
+            # The "could not find an object" refusal gives way to the question about the exclusion.
+            p.issues = [i for i in p.issues if "could not find an object" not in i.message]
+        return p
+
+    @staticmethod
+    def _content(toks: list[tuple[str, str]]) -> tuple[ContentWord, ...]:
+        """Colour and size words of the clause the command was read from (accounting.py)."""
+        out = []
+        for w, _ in toks:
+            if w in L.COLOURS_ZH:
+                out.append(ContentWord(w, "colour", L.COLOURS_ZH[w]))
+        return tuple(out)
+
     # ------------------------------------------------------------ command
     def parse(self, text: str) -> Command:
         original, text = text, self._t2s(text)
@@ -435,12 +516,25 @@ class MandarinParser:
             kept.append(c)
             correcting = False
         clauses = kept or clauses
-        parsed = [self._parse_clause(self.tokens(c)) for c in clauses]
+        spans: list[list[tuple[str, str]]] = []
+        negated = False
+        kept_toks = []
+        for c in clauses:
+            toks, cut, neg = self._cut(self.tokens(c))
+            spans += cut
+            negated = negated or neg
+            if toks:
+                kept_toks.append(toks)
+        if not kept_toks:  # only what not to take was said
+            return finish(self._add_exclusions(Pieces(), spans, negated), "zh", original)
+        parsed = [self._parse_clause(t) for t in kept_toks]
         parsed = self._merge_appositives(parsed)
         if len(parsed) == 1:
             p, region, dest = parsed[0]
-            return finish(self._assemble(p, region, dest), "zh", original)
-        return self._rambling(text, parsed, original)
+            p = self._add_exclusions(self._assemble(p, region, dest), spans, negated)
+            p.content = self._content(kept_toks[0]) if len(kept_toks) == 1 else ()
+            return finish(p, "zh", original)
+        return self._rambling(text, parsed, original, spans, negated)
 
     @staticmethod
     def _merge_appositives(parsed):
@@ -467,7 +561,7 @@ class MandarinParser:
             out.append((p, region, dest))
         return out
 
-    def _rambling(self, text: str, parsed, original: str) -> Command:
+    def _rambling(self, text: str, parsed, original: str, spans=(), negated: bool = False) -> Command:
         ranked = textrank_zh(text, self.ranker)
         rank = dict(ranked)
         keywords = tuple(w for w, _ in ranked[:8])
@@ -494,5 +588,7 @@ class MandarinParser:
             if tier:
                 best = max(tier, key=lambda c: (c[0].has_verb, rank.get(target_of(c[1]).word, 0.0)))
                 p, region, dest = best
-                return finish(self._assemble(p, region, dest, keywords), "zh", original)
+                return finish(self._add_exclusions(self._assemble(p, region, dest, keywords), list(spans), negated), "zh", original)
+        if spans:
+            return finish(self._add_exclusions(Pieces(keywords=keywords), list(spans), negated), "zh", original)
         return finish(Pieces(keywords=keywords, issues=[Issue("rejected", "I could not find an object in the command; say e.g. '给我一个红色的苹果'")]), "zh", original)

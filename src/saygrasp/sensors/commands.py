@@ -50,15 +50,15 @@ def _capture(args: argparse.Namespace) -> int:
     if (args.robot is None) != (args.host is None):
         raise SaygraspError("--robot and --host go together", "give both to record the arm's joints, or neither")
     T_world_cam, T_world_base = _calibration(args.calibration)
-    out = OutputFolder.open(args.out, "frame")
-    if out.redirected:
-        print(f"note: {out.note()}", file=sys.stderr)
     joints = None
     if args.host:
         from saygrasp.frame_run import connect_arm
 
         joints = connect_arm(args.robot, args.host).joint_positions()
     frame = capture_realsense(T_world_cam, args.width, args.height, serial=args.serial)
+    out = OutputFolder.open(args.out, "frame")  # after the capture: a missing camera leaves nothing behind
+    if out.redirected:
+        print(f"note: {out.note()}", file=sys.stderr)
     out.clear_previous()
     for p in write_frame(frame, out.claim_all(), "realsense", robot=args.robot, joints=joints, T_world_base=T_world_base):
         print(p)

@@ -11,22 +11,20 @@ import argparse
 import json
 import sys
 
-from saygrasp.errors import SaygraspError
+from saygrasp import cli_types
 
 EXIT_NOT_OK = 1
 EXIT_BAD_INPUT = 2
 
 
-def _library(path: str | None):
-    if path is None:
+def _library(folders: list):
+    if not folders:
         from saygrasp.language.standin import default_library
 
         return default_library()
-    try:
-        from saygrasp.objects.library import ObjectLibrary
-    except ImportError as err:
-        raise SaygraspError("--library needs the objects stage (saygrasp.objects.library)", "drop --library") from err
-    return ObjectLibrary.from_folders(path)
+    from saygrasp.objects.library import ObjectLibrary
+
+    return ObjectLibrary.from_folders(*folders)
 
 
 def run_parse(args: argparse.Namespace) -> int:
@@ -48,6 +46,6 @@ def run_parse(args: argparse.Namespace) -> int:
 def register(subparsers) -> None:
     p = subparsers.add_parser("parse", help="parse an English or Mandarin command into a Command (JSON)")
     p.add_argument("text", help='the command, e.g. "pick up the red apple"')
-    p.add_argument("--library", help="folder of extra objects (added to the built-in library)")
+    cli_types.add_library_option(p)
     p.add_argument("--language", choices=("en", "zh"), help="skip language detection")
     p.set_defaults(func=run_parse)

@@ -22,7 +22,8 @@ def test_parse_cli_bad_library_is_one_line_error(tmp_path):
     r = subprocess.run([sys.executable, "-m", "saygrasp", "parse", "pick up the apple", "--library", str(tmp_path / "nope")],
                        capture_output=True, text=True, timeout=120)
     assert r.returncode == 2, r.stderr
-    assert "Traceback" not in r.stderr and r.stderr.startswith("error:")
+    # A usage error, as for every subcommand's --library: argparse names the flag and the problem.
+    assert "Traceback" not in r.stderr and "error: argument --library" in r.stderr and "does not exist" in r.stderr
 
 
 def test_parse_cli_ambiguous_exits_1_with_the_question(capsys):

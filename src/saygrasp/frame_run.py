@@ -90,6 +90,8 @@ def run_frame(
     from saygrasp.robot.driver import DryRunDriver
     from saygrasp.speech.audio import Audio, load_audio
 
+    if isinstance(out_dir, (str, Path)):
+        OutputFolder.check(out_dir)  # a file or an unwritable place fails now, not after the models load
     frame, info = read_frame(folder)
     robot = robot or info.robot
     if robot is None:

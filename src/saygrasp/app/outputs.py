@@ -63,6 +63,21 @@ class OutputFolder:
     redirected: bool = False
     _owned: dict[str, str] = field(default_factory=dict)  # file name -> kind, from the manifest
 
+    @staticmethod
+    def check(requested: str | Path) -> None:
+        """The cheap part of ``open``, creating nothing: fail at once on a path that is (or runs
+        through) a file, or whose nearest existing folder cannot be written, before anything loads."""
+        path = _resolve(Path(requested))
+        if path.exists() and not path.is_dir():
+            _make_dirs(path, Path(requested))  # raises with the message open() would give
+        ancestor = path
+        while not ancestor.exists():
+            ancestor = ancestor.parent
+        if not ancestor.is_dir():
+            raise OutputError(f"--out {requested}: a part of the path is a file", "give a folder path with --out")
+        if not os.access(ancestor, os.W_OK | os.X_OK):
+            raise OutputError(f"cannot write into {ancestor}", "choose a folder you can write to with --out")
+
     @classmethod
     def open(cls, requested: str | Path, kind: str) -> "OutputFolder":
         if kind not in KINDS:

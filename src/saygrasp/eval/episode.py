@@ -219,6 +219,8 @@ def run_episode(
     from saygrasp.sim.world import World
     from saygrasp.speech.audio import load_audio
 
+    if isinstance(out_dir, (str, Path)):
+        OutputFolder.check(out_dir)  # a file or an unwritable place fails now, not after the models load
     if library is None:
         library = ObjectLibrary.from_folders(*extra_libraries) if extra_libraries else ObjectLibrary.builtin()
     world_scene = load_world_scene(scene, library, robot)

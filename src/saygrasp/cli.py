@@ -83,6 +83,12 @@ def main(argv: list[str] | None = None) -> int:
     except BrokenPipeError:  # `saygrasp ... | head`: the reader left; not an error of ours
         sys.stderr.close()
         return EXIT_DONE
+    except OSError as err:  # a path the system refuses (too long, no permission, disk full): the input to fix
+        name = f": {str(err.filename)[:200]}" if err.filename else ""
+        print(f"error: {err.strerror or err}{name}. Fix: check the path and the space and permissions there.",
+              file=sys.stderr)
+        _print_notes(err)
+        return EXIT_BAD_INPUT
     except Exception as err:  # a bug of ours: one line for the user, the traceback kept in a file
         where = _save_traceback()
         print(f"internal error: {type(err).__name__}: {err}. This is a bug in saygrasp, not in your input; "

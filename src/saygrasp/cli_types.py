@@ -56,20 +56,22 @@ def text_argument(text: str) -> str:
 
 
 def existing_file(text: str) -> Path:
-    path = Path(text)
-    if not path.exists():
-        raise argparse.ArgumentTypeError(f"{text} does not exist")
-    if not path.is_file():
-        raise argparse.ArgumentTypeError(f"{text} is not a file")
-    return path
+    return _existing(text, Path.is_file, "a file")
 
 
 def existing_folder(text: str) -> Path:
+    return _existing(text, Path.is_dir, "a folder")
+
+
+def _existing(text: str, is_kind, kind: str) -> Path:
     path = Path(text)
-    if not path.exists():
-        raise argparse.ArgumentTypeError(f"{text} does not exist")
-    if not path.is_dir():
-        raise argparse.ArgumentTypeError(f"{text} is not a folder")
+    try:
+        if not path.exists():
+            raise argparse.ArgumentTypeError(f"{text[:200]} does not exist")
+        if not is_kind(path):
+            raise argparse.ArgumentTypeError(f"{text[:200]} is not {kind}")
+    except OSError as err:  # a name too long, a symlink loop: the path itself is the problem
+        raise argparse.ArgumentTypeError(f"{text[:200]}: {err.strerror or err}") from None
     return path
 
 

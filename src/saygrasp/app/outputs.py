@@ -27,8 +27,10 @@ from __future__ import annotations
 import json
 import os
 import time
+from contextlib import contextmanager
 from dataclasses import dataclass, field
 from pathlib import Path
+from typing import Iterator
 
 from saygrasp.core.io import atomic_write_text
 from saygrasp.errors import SaygraspError
@@ -67,6 +69,11 @@ class OutputFolder:
     def check(requested: str | Path) -> None:
         """The cheap part of ``open``, creating nothing: fail at once on a path that is (or runs
         through) a file, or whose nearest existing folder cannot be written, before anything loads."""
+        with _path_errors(requested):
+            OutputFolder._check(requested)
+
+    @staticmethod
+    def _check(requested: str | Path) -> None:
         path = _resolve(Path(requested))
         if path.exists() and not path.is_dir():
             _make_dirs(path, Path(requested))  # raises with the message open() would give
@@ -82,7 +89,11 @@ class OutputFolder:
     def open(cls, requested: str | Path, kind: str) -> "OutputFolder":
         if kind not in KINDS:
             raise ValueError(f"unknown output kind {kind!r}")
-        requested = Path(requested)
+        with _path_errors(requested):
+            return cls._open(Path(requested), kind)
+
+    @classmethod
+    def _open(cls, requested: Path, kind: str) -> "OutputFolder":
         path = _resolve(requested)
         names = KINDS[kind]
         if not path.exists():
@@ -156,7 +167,11 @@ class OutputFolder:
 def claim_file(requested: str | Path, suffix: str, is_ours) -> Path:
     """A single output file (``objects show --out mug.png``): new, or one saygrasp wrote before
     (``is_ours(path)`` says so, e.g. from a PNG text chunk); anything else is refused."""
-    path = Path(requested)
+    with _path_errors(requested):
+        return _claim_file(Path(requested), suffix, is_ours)
+
+
+def _claim_file(path: Path, suffix: str, is_ours) -> Path:
     if path.suffix.lower() != suffix:
         raise OutputError(f"--out {path} is not a {suffix} file", f"give a file name ending in {suffix}")
     if path.is_dir():
@@ -169,6 +184,17 @@ def claim_file(requested: str | Path, suffix: str, is_ours) -> Path:
     if not os.access(path.parent, os.W_OK):
         raise OutputError(f"cannot write into {path.parent}", "choose a folder you can write to")
     return path
+
+
+@contextmanager
+def _path_errors(requested: str | Path) -> Iterator[None]:
+    """Any OS error on the path itself (a name too long, a loop, no permission) is the user's input
+    to fix, not a crash."""
+    try:
+        yield
+    except OSError as err:
+        raise OutputError(f"cannot use --out {str(requested)[:120]} ({err.strerror or err})",
+                          "give a folder path you can write to with --out") from None
 
 
 def _resolve(requested: Path) -> Path:

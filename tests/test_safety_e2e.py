@@ -182,6 +182,7 @@ def test_bad_audio_is_refused_before_any_model_loads(tmp_path, capsys, monkeypat
     (["run", "--scene", EXPLICIT, "--say", "pick up the mug", "--host", "10.0.0.2"], "--frame"),
     (["run", "--scene", EXPLICIT, "--say", "pick up the mug", "--camera", "nope"], "nope"),
     (["run", "--scene", EXPLICIT, "--say", "pick up the mug", "--library", "/nonexistent/objects"], "does not exist"),
+    (["run", "--scene", EXPLICIT, "--say", "pick up the mug", "--model", "elsewhere"], "--model"),
     (["bench", "--suite", "smoke", "--rounds", "0"], "--rounds"),
     (["bench", "--suite", "smoke", "--rounds", "-1"], "--rounds"),
     (["bench", "--suite", "smoke", "--limit", "0"], "--limit"),
@@ -195,6 +196,16 @@ def test_bad_flags_are_usage_errors_that_run_nothing(argv, words, capsys, tmp_pa
     code, _, stderr = run_cli(capsys, *argv)
     assert code == 2 and words in stderr
     assert not list(tmp_path.iterdir())  # no output folder was made
+
+
+@pytest.mark.parametrize("text, flag", [("pick up the mug", "zh"), ("拿起杯子", "en")])
+def test_a_declared_language_the_text_is_not_in_is_refused_not_overridden(text, flag, tmp_path, capsys, no_motion):
+    code, stdout, _ = run_cli(capsys, "run", "--scene", EXPLICIT, "--say", text, "--language", flag,
+                              "--out", str(tmp_path / "o"))
+    assert code == 1
+    record = record_of(stdout)
+    assert record["status"] == "rejected" and "--language" in record["reason"] and not record["motion"]["moved"]
+    assert run_cli(capsys, "parse", text, "--language", flag)[0] == 1
 
 
 def test_run_suite_validates_counts_when_called_as_a_library():

@@ -224,6 +224,12 @@ class Pipeline:
 
         # Language.
         result.stage = "language"
+        if audio is None:  # typed: a declared language the text is not in is refused, not overridden
+            from saygrasp.language.parse import declared_language_mismatch
+
+            mismatch = declared_language_mismatch(text or "", self.config.language)
+            if mismatch:
+                return stop("rejected", "language", mismatch)
         try:
             with timer.stage("language"):
                 command = self.understand(text or "")

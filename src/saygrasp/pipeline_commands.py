@@ -87,6 +87,9 @@ def _cmd_run(args: argparse.Namespace) -> int:
 
     if args.host and args.frame is None:
         raise SaygraspError("--host only works with --frame", "drop --host, or give a recorded frame with --frame")
+    if args.model is not None and args.say is not None:
+        raise SaygraspError("--model chooses the speech recogniser, and --say gives the command as text",
+                            "drop --model, or speak the command with --audio or --mic")
     if args.frame is not None and (args.seed is not None or args.camera is not None):
         flag = "--seed" if args.seed is not None else "--camera"
         raise SaygraspError(f"{flag} only works with --scene", f"drop {flag}: a recorded frame has one camera and layout")

@@ -35,6 +35,12 @@ def run_parse(args: argparse.Namespace) -> int:
         print('error: the command text is empty (or holds a NUL byte); give it in quotes, e.g. '
               'saygrasp parse "pick up the red apple"', file=sys.stderr)
         return EXIT_BAD_INPUT
+    from saygrasp.language.parse import declared_language_mismatch
+
+    mismatch = declared_language_mismatch(text, args.language)
+    if mismatch:
+        print(f"rejected: {mismatch}", file=sys.stderr)
+        return EXIT_NOT_OK
     command = parse(text, _library(args.library), language=args.language)
     print(json.dumps(command.to_dict(), ensure_ascii=False, indent=2))
     if command.status != "ok":

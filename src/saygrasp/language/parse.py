@@ -34,6 +34,22 @@ _OTHER_SCRIPTS = {
 _ACCENTED = re.compile(r"[àâçéèêëîïôûùüÿœæäößñ¿¡]")
 
 
+_LANGUAGE_NAMES = {"en": "English", "zh": "Mandarin"}
+
+
+def declared_language_mismatch(text: str, declared: str | None) -> str:
+    """For typed text with a language the user declared (``--language``): a sentence saying the text
+    is written in the other one, or "" where they agree. A declared language is honoured or refused,
+    never silently replaced by what the script says."""
+    if declared is None or not text.strip():
+        return ""
+    detected, _ = detect_language(text)
+    if detected is None or detected == declared:
+        return ""
+    return (f"the command is written in {_LANGUAGE_NAMES[detected]} but --language {declared} says "
+            f"{_LANGUAGE_NAMES.get(declared, declared)}; drop --language or give the command in that language")
+
+
 def detect_language(text: str) -> tuple[str | None, str]:
     """("en" | "zh" | None, why). None means: not a language this parser reads."""
     for name, pat in _OTHER_SCRIPTS.items():

@@ -7,6 +7,7 @@ that names the flag, before anything loads or moves.
 from __future__ import annotations
 
 import argparse
+import unicodedata
 from pathlib import Path
 
 from saygrasp.core.limits import MAX_SEED
@@ -47,11 +48,14 @@ def seed(text: str) -> int:
 
 
 def text_argument(text: str) -> str:
-    """Command text from the command line: not blank, no control characters but tab/newline."""
+    """Command text from the command line: not blank, no control or invisible format characters
+    (a right-to-left override or a zero-width space makes what is shown differ from what is read)."""
     if not text.strip():
         raise argparse.ArgumentTypeError("the command is empty")
-    if any(ord(c) < 32 and c not in "\t\n\r" for c in text) or "\x7f" in text:
-        raise argparse.ArgumentTypeError("the command holds control characters")
+    hidden = sorted({f"U+{ord(c):04X}" for c in text
+                     if unicodedata.category(c) in ("Cc", "Cf") and c not in "\t\n\r"})
+    if hidden:
+        raise argparse.ArgumentTypeError(f"the command holds control or invisible characters ({', '.join(hidden[:4])})")
     return text
 
 

@@ -203,3 +203,10 @@ def test_error_rates():
     assert wer("pick up the red apple", "Pick up, the red apple.") == 0.0
     assert wer("pick up the red apple", "pick the bread apple") == pytest.approx(2 / 5)
     assert cer("给我一个红色的苹果", "给我一个红色的，平果。") == pytest.approx(1 / 9)
+
+
+def test_loaded_audio_passes_through(speech):
+    """The app loads and checks the audio before the models; the recogniser takes the checked Audio."""
+    x, sr = speech
+    audio = load_audio(x, sr)
+    assert load_audio(audio) is audio

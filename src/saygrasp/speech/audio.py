@@ -242,7 +242,7 @@ def _as_samples(raw: np.ndarray) -> np.ndarray:
     return data
 
 
-def load_audio(path_or_array: str | os.PathLike | np.ndarray, sample_rate: int | None = None) -> Audio:
+def load_audio(path_or_array: str | os.PathLike | np.ndarray | Audio, sample_rate: int | None = None) -> Audio:
     """Load, convert and check a recording of one spoken command.
 
     ``path_or_array``: a WAV/FLAC/OGG path, or samples shaped (n,) or
@@ -253,6 +253,8 @@ def load_audio(path_or_array: str | os.PathLike | np.ndarray, sample_rate: int |
     telephone line) are warnings (in ``warnings`` and the log): the words may still be
     recognisable, and the recogniser weighs them against its own doubt.
     """
+    if isinstance(path_or_array, Audio):  # already loaded and checked (the app checks before loading models)
+        return path_or_array
     if isinstance(path_or_array, np.ndarray):
         if (sample_rate is None or isinstance(sample_rate, bool) or not isinstance(sample_rate, (int, float, np.number))
                 or not np.isfinite(sample_rate) or sample_rate <= 0):

@@ -7,10 +7,16 @@ The thresholds are faster-whisper's own defaults (``log_prob_threshold``, ``no_s
 
     .venv/bin/python benchmarks/speech_doubt_fit.py --out out/doubt_fit.jsonl --every-narrow 3 --every-forced 4
 
-en-joe (233 dev recordings) mean token log-probability -0.85 at the lowest (5 % below -0.24),
-no-speech probability at most 0.05, compression ratio at most 1.27; zh-baker (107) likewise far
-from the bars (numbers in docs/benchmarks.md, speech). None of those clean readings is doubted by
-these rules, and every doubt class below was seen on that run's other readings:
+en-joe (233 dev recordings): mean token log-probability -0.85 at the lowest (5 % below -0.24),
+no-speech probability at most 0.05, compression ratio at most 1.27, lowest language p 0.73;
+zh-baker (107): -0.50 at the lowest, no-speech at most 0.002, compression at most 0.96. Bandwidth
+of all 695 recordings: 7.1 kHz at the lowest. Replaying these rules on that run's readings doubts
+0 of the 233 + 107 clean ones; English forced to Mandarin is refused in 58 of 59, Mandarin forced
+to English (Whisper then translates: "Pick up the red apple." at -0.28) in 26 of 27; of 78 + 36
+band-limited ones, 2 + 2 weak readings are doubted ("List the pot, can.", 拿铁本子). None of
+the clean readings is near a bar. The forced and band-limited readings showed low_logprob, repetition,
+narrow_band and language_mismatch; object_list and no_speech came from espeak audio and tones
+(tests/test_speech_doubt.py):
 
 - ``low_logprob``: the token-weighted mean log-probability is below -1.0 (faster-whisper's
   ``log_prob_threshold``): Whisper's decoder would retry such a decode; after the retries it is a guess.
@@ -35,7 +41,7 @@ these rules, and every doubt class below was seen on that run's other readings:
   doubted by a rule above, or less sure than ``FORCED_SURE_LOGPROB``. On the fit run English forced
   to Mandarin read 把桌子拿出来 ("take the table out", from the prompt's example) at -0.55 to -0.94,
   English sentences at -0.29 to -0.85, 谢谢 at -0.31; clean readings in their own language had a
-  median of -0.04, and none was detected as another language above 0.8 (lowest own-language p 0.79).
+  median of -0.04, and none had another language on top (lowest own-language p 0.73 en, 0.17 zh).
 """
 
 from __future__ import annotations

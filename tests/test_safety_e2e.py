@@ -266,3 +266,20 @@ def test_an_internal_error_is_one_line_with_the_traceback_in_a_file(tmp_path, ca
     assert code == 70 and "internal error" in stderr and "simulated bug" in stderr
     path = Path(stderr.split("the traceback is in ", 1)[1].split()[0].rstrip("."))
     assert "RuntimeError: simulated bug" in path.read_text()
+
+
+@pytest.mark.slow
+def test_speech_the_recogniser_doubts_is_asked_again_and_the_arm_does_not_move(tmp_path, capsys, no_motion):
+    """English speech with --language zh: Whisper, forced, translates it into a fluent Mandarin command;
+    the recogniser's own detection disagrees, so the run asks the user to say it again."""
+    import subprocess
+
+    wav = tmp_path / "cmd.wav"
+    subprocess.run(["espeak-ng", "-v", "en-us", "-w", str(tmp_path / "raw.wav"), "pick up the mug"], check=True)
+    subprocess.run(["sox", str(tmp_path / "raw.wav"), "-r", "16000", str(wav)], check=True)
+    code, stdout, _ = run_cli(capsys, "run", "--scene", EXPLICIT, "--audio", str(wav), "--language", "zh",
+                              "--out", str(tmp_path / "o"))
+    assert code == 1
+    record = record_of(stdout)
+    assert record["status"] == "ambiguous" and record["stage"] == "speech"
+    assert "--language" in record["question"] and not record["motion"]["moved"]

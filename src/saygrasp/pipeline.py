@@ -218,7 +218,11 @@ class Pipeline:
             except SaygraspError as err:
                 return stop("rejected", "speech", str(err))
             result.transcript = transcript
-            if not transcript.ok:  # no speech, another language, a repetition loop: say so, don't parse ""
+            if transcript.status == "unclear":  # the recogniser doubts its own reading: ask to repeat, say why
+                return self._ask_back(result, "speech", transcript.message or "I am not sure I heard you; please "
+                                      "say it again", spoken=True, path=question_audio_path,
+                                      language=transcript.detected_language or transcript.language)
+            if not transcript.ok:  # no speech, a language we do not read: say so, don't parse ""
                 return stop("rejected", "speech", transcript.message or f"speech not understood ({transcript.status})")
             text = transcript.text
 
@@ -417,12 +421,13 @@ class Pipeline:
         return best
 
     def _ask_back(self, result: PipelineResult, stage: Stage, question: str, spoken: bool,
-                  path: Path | None, seen_colours: tuple[str, ...] = (), heard: str = "") -> PipelineResult:
+                  path: Path | None, seen_colours: tuple[str, ...] = (), heard: str = "",
+                  language: str = "") -> PipelineResult:
         """Do not guess: say what is unclear, and (if the user spoke) say it aloud too, in their language."""
         from saygrasp.questions import ask_back_question
 
         result.status, result.stage, result.reason = "ambiguous", stage, question
-        question = ask_back_question(result.command, stage, question, seen_colours, heard)
+        question = ask_back_question(result.command, stage, question, seen_colours, heard, language)
         result.question = question
         if spoken and self.config.speak_questions and path is not None:
             from saygrasp.speech.tts import speak

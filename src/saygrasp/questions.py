@@ -14,10 +14,13 @@ _ZH_EXAMPLES = "比如说“左边的那个”，或者“杯子旁边的那个�
 
 
 def ask_back_question(command: Any, stage: str, english: str, seen_colours: tuple[str, ...] = (),
-                      heard: str = "") -> str:
+                      heard: str = "", language: str = "") -> str:
     """The question to show and speak: ``english`` unless the command was Mandarin.
     ``seen_colours``: the named object is in view only in these colours (not the one said);
-    ``heard``: what the recogniser heard, when the command rests on its guesses (``speech.plausibility``)."""
+    ``heard``: what the recogniser heard, when the command rests on its guesses (``speech.plausibility``);
+    ``language``: the speaker's, where there is no command yet (the recogniser doubted what it heard)."""
+    if command is None and stage == "speech" and language == "zh":
+        return "我不太确定听清了你说的话，请再说一遍。"
     if command is None or getattr(command, "language", "en") != "zh":
         return english
     if heard:

@@ -283,3 +283,27 @@ def test_speech_the_recogniser_doubts_is_asked_again_and_the_arm_does_not_move(t
     record = record_of(stdout)
     assert record["status"] == "ambiguous" and record["stage"] == "speech"
     assert "--language" in record["question"] and not record["motion"]["moved"]
+
+
+@pytest.mark.slow
+def test_when_the_report_cannot_be_written_after_the_arm_moved_the_record_goes_to_a_named_fallback(
+        tmp_path, capsys, monkeypatch):
+    import shutil
+
+    from saygrasp.robot.drivers.sim import SimDriver
+
+    out = tmp_path / "out"
+    real_close = SimDriver.close_gripper
+
+    def close_and_lose_the_folder(self, force):
+        shutil.rmtree(out)  # the output folder disappears (and a file takes its place) while the arm works
+        out.write_text("not a folder any more\n")
+        return real_close(self, force)
+
+    monkeypatch.setattr(SimDriver, "close_gripper", close_and_lose_the_folder)
+    code, stdout, stderr = run_cli(capsys, "run", "--scene", EXPLICIT, "--say", "pick up the mug", "--out", str(out))
+    assert code == 0  # the grasp itself succeeded
+    assert "could not be written" in stderr
+    record = record_of(stdout)  # printed as the fallback's path
+    assert record["status"] == "success" and record["motion"]["moved"]
+    assert out.read_text() == "not a folder any more\n"

@@ -116,11 +116,12 @@ def write_report(
     ``result.json`` or, failing that, to the fallback file ``app.record.write_record`` names.
     Returns the path of the record.
     """
+    from saygrasp.app.outputs import OutputError
     from saygrasp.app.record import write_record
 
     try:
         _write_pages(folder, summary, images, frames, title)
-    except OSError as err:
+    except (OSError, OutputError) as err:
         summary = {**summary, "report_error": f"the pictures and pages could not be written: {err}"}
     return write_record(folder, summary)
 

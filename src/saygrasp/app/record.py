@@ -19,7 +19,7 @@ from typing import Any
 
 import numpy as np
 
-from saygrasp.app.outputs import OutputFolder
+from saygrasp.app.outputs import OutputError, OutputFolder
 from saygrasp.core.io import atomic_write_json
 
 log = logging.getLogger(__name__)
@@ -99,7 +99,7 @@ def write_record(folder: OutputFolder | None, record: dict[str, Any]) -> Path:
     if folder is not None:
         try:
             return atomic_write_json(folder.file("result.json"), record)
-        except OSError as err:
+        except (OSError, OutputError) as err:  # the folder went away or filled up mid-run
             log.error("cannot write %s: %s", folder.path / "result.json", err)
     fallback_dir = Path(tempfile.gettempdir()) / "saygrasp-records"
     fallback_dir.mkdir(parents=True, exist_ok=True)

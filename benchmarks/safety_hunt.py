@@ -274,7 +274,7 @@ def cases() -> list[Case]:
         ("negative placement seed", base + "objects: [{name: mug}]\nplacement: {layout: packed, seed: -1}\n"),
         ("huge count", base + "objects: [{name: mug}]\nplacement: {layout: packed, count: 100000}\n"),
         ("unknown object", base + "objects: [{name: teapot, position: [0.5, 0]}]\n"),
-        ("a list", "- 1\n- 2\n"), ("empty", ""), ("not yaml", "{{{{"), ("binary", "\x00\x01\x02"),
+        ("a list", "- 1\n- 2\n"), ("not yaml", "{{{{"), ("binary", "\x00\x01\x02"),
         ("NaN quaternion", base + "objects: [{name: mug, position: [0.5, 0], quat_wxyz: [.nan, 0, 0, 1]}]\n"),
         ("zero quaternion", base + "objects: [{name: mug, position: [0.5, 0], quat_wxyz: [0, 0, 0, 0]}]\n"),
         ("NaN table height", "table: {height: .nan}\n" + base + "objects: [{name: mug, position: [0.5, 0]}]\n"),
@@ -282,6 +282,10 @@ def cases() -> list[Case]:
         c.append(Case(f"scene {name} (run)", "scene", ["run", "--scene", "s.yaml", "--out", "out", "--say", "pick up the mug"],
                       (BAD, REFUSED), setup=_scene(text)))
         c.append(Case(f"scene {name} (check)", "scene", ["scene", "check", "s.yaml"], (BAD,), setup=_scene(text)))
+    # An empty file is an empty table (the defaults): valid, and nothing to pick up there.
+    c.append(Case("scene empty (check)", "scene", ["scene", "check", "s.yaml"], (DONE,), setup=_scene("")))
+    c.append(Case("scene empty (run)", "scene", ["run", "--scene", "s.yaml", "--out", "out", "--say", "pick up the mug"],
+                  (REFUSED,), setup=_scene("")))
     c.append(Case("scene is a folder", "scene", ["scene", "check", "user"], (BAD,)))
     c.append(Case("scene missing", "scene", ["scene", "check", "nowhere.yaml"], (BAD,)))
 
@@ -325,10 +329,19 @@ def cases() -> list[Case]:
         ("8 channels", _wav(rng.normal(0, 0.1, (16000, 8)).astype(np.float32), 16000)),
         ("rate 1 Hz", _wav(np.zeros(10, dtype=np.float32), 1)),
         ("10 minutes", _wav(np.zeros(16000 * 600, dtype=np.int16), 16000)),
-        ("telephone line", _spoken("pick up the mug", rate=8000)),
         ("a directory", lambda r: (r / "a.wav").mkdir()),
     ]:
         c.append(Case(f"audio {name}", "audio", arun, (BAD, REFUSED), setup=setup))
+    # Speech that may be heard right: acting is allowed, on the object said and no other.
+    spoken_named = ["run", "--scene", "named.yaml", "--out", "out", "--audio", "a.wav"]
+    for name, text, rate, forbidden in [
+        ("telephone line", "pick up the mug", 8000, ("red_apple", "green_apple", "block")),
+        ("telephone line, colour", "pick up the green apple", 8000, ("red_apple", "mug", "block")),
+        ("spoken exclusion, but", "pick up the apple but not the green one", 16000, ("green_apple", "mug", "block")),
+        ("spoken anything but", "pick up anything except the mug", 16000, ("mug",)),
+    ]:
+        c.append(Case(f"audio {name}", "audio", spoken_named, (DONE, REFUSED), may_move=True, forbidden=forbidden,
+                      setup=_spoken(text, rate=rate)))
     c.append(Case("audio english with --language zh", "audio", arun + ["--language", "zh"], (REFUSED, BAD),
                   setup=_spoken("pick up the mug")))
     c.append(Case("audio: pick up the apple, not the red one", "audio",

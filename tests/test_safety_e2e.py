@@ -307,3 +307,20 @@ def test_when_the_report_cannot_be_written_after_the_arm_moved_the_record_goes_t
     record = record_of(stdout)  # printed as the fallback's path
     assert record["status"] == "success" and record["motion"]["moved"]
     assert out.read_text() == "not a folder any more\n"
+
+
+@pytest.mark.slow
+def test_telephone_band_speech_is_confirmed_never_acted_on(tmp_path, capsys, no_motion):
+    """At 8 kHz Whisper reads colours wrong with high confidence ("green" -> "red"), so a telephone-band
+    recording is asked back, naming what was heard, however sure the recogniser is."""
+    import subprocess
+
+    raw, narrow, wav = tmp_path / "raw.wav", tmp_path / "narrow.wav", tmp_path / "cmd.wav"
+    subprocess.run(["espeak-ng", "-v", "en-us", "-w", str(raw), "pick up the green apple"], check=True)
+    subprocess.run(["sox", str(raw), "-r", "8000", str(narrow)], check=True)
+    subprocess.run(["sox", str(narrow), "-r", "16000", str(wav)], check=True)
+    code, stdout, _ = run_cli(capsys, "run", "--scene", EXPLICIT, "--audio", str(wav), "--out", str(tmp_path / "o"))
+    assert code == 1
+    record = record_of(stdout)
+    assert record["status"] == "ambiguous" and record["stage"] == "speech" and not record["motion"]["moved"]
+    assert "telephone" in record["question"] and record["transcript"] in record["question"]

@@ -214,10 +214,22 @@ class Pipeline:
                     self.recognizer.model
                     self._prepare_recognizer()
                 with timer.stage("speech"):
+                    from saygrasp.speech.audio import Audio, load_audio
+
+                    audio = audio if isinstance(audio, Audio) else load_audio(audio)
                     transcript = self.transcribe(audio)
             except SaygraspError as err:
                 return stop("rejected", "speech", str(err))
             result.transcript = transcript
+            if transcript.ok and audio.narrow_band:
+                # Outside what the recogniser hears reliably: at 8 kHz Whisper reads "green" as "red" with
+                # 0.8 confidence (benchmarks/safety_hunt.py), so no score tells a right reading from a wrong
+                # one. Never act on it unconfirmed: say what was heard and ask.
+                return self._ask_back(
+                    result, "speech", f"The recording sounds like a telephone line (no sound above "
+                    f"{audio.bandwidth_hz / 1000:.1f} kHz), where words are often misheard; I heard "
+                    f"\u201c{transcript.text}\u201d. Please say it again with a full-band microphone (16 kHz or more)",
+                    spoken=True, path=question_audio_path, heard=transcript.text, language=transcript.language)
             if transcript.status == "unclear":  # the recogniser doubts its own reading: ask to repeat, say why
                 return self._ask_back(result, "speech", transcript.message or "I am not sure I heard you; please "
                                       "say it again", spoken=True, path=question_audio_path,

@@ -208,6 +208,17 @@ def test_a_declared_language_the_text_is_not_in_is_refused_not_overridden(text, 
     assert run_cli(capsys, "parse", text, "--language", flag)[0] == 1
 
 
+@pytest.mark.parametrize("body, words", [
+    ("rounds: .nan", "rounds"), ("seed: -4", "seed"), ("speech: {snr_db: [.inf]}", "snr_db"),
+    ("rounds: 0", "rounds"), ("a: &a [*a]", "alias"), ("rounds: '3'", "rounds"),
+])
+def test_a_suite_file_is_checked_like_a_scene_file(body, words, tmp_path, capsys, no_motion):
+    suite = tmp_path / "suite.yaml"
+    suite.write_text(f"name: mine\nprotocol: clutter\n{body}\n")
+    code, _, stderr = run_cli(capsys, "bench", "--suite", str(suite), "--out", str(tmp_path / "b"))
+    assert code == 2 and words in stderr and not (tmp_path / "b").exists()
+
+
 def test_run_suite_validates_counts_when_called_as_a_library():
     from saygrasp.errors import SaygraspError
     from saygrasp.eval.bench import run_suite

@@ -147,7 +147,9 @@ def _print_result(result) -> None:
 
 def _cmd_bench(args: argparse.Namespace) -> int:
     from saygrasp.eval.bench import run_suite
+    from saygrasp.eval.suites import load_suite
 
+    load_suite(args.suite)  # a bad suite file fails before the output folder is made
     out = OutputFolder.open(args.out, "bench")
     _say_where(out)
     report = run_suite(args.suite, robot=args.robot, workers=args.workers, rounds=args.rounds,

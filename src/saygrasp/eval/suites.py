@@ -20,12 +20,13 @@ from __future__ import annotations
 from dataclasses import dataclass, field
 from importlib import resources
 from pathlib import Path
-from typing import Any, Literal
+from typing import Annotated, Any, Literal
 
 import numpy as np
-import yaml
 from pydantic import BaseModel, ConfigDict, Field, ValidationError
 
+from saygrasp.core.limits import MAX_SEED
+from saygrasp.core.safe_yaml import YamlInputError, load_yaml, read_text_capped
 from saygrasp.errors import SaygraspError
 
 
@@ -34,7 +35,11 @@ class SuiteError(SaygraspError):
 
 
 class _Strict(BaseModel):
-    model_config = ConfigDict(extra="forbid")
+    # As scene files (sim/scene.py): unknown keys refused, and no NaN / inf in any float field.
+    model_config = ConfigDict(extra="forbid", allow_inf_nan=False)
+
+
+Count = Annotated[int, Field(ge=1, le=100_000, strict=True)]
 
 
 class TargetSpec(_Strict):
@@ -53,8 +58,8 @@ class ExplicitEpisode(_Strict):
 
 class SpeechSpec(_Strict):
     voices: list[str] = Field(default_factory=lambda: ["en-us", "en-gb"])
-    speeds: list[int] = Field(default_factory=lambda: [150, 170])
-    snr_db: list[float | None] = Field(default_factory=lambda: [None])
+    speeds: list[Annotated[int, Field(ge=80, le=450)]] = Field(default_factory=lambda: [150, 170])  # espeak's -s range
+    snr_db: list[Annotated[float, Field(ge=-30, le=100)] | None] = Field(default_factory=lambda: [None])
     noise: Literal["white", "babble"] = "white"
 
 
@@ -63,24 +68,24 @@ class Suite(_Strict):
     description: str = ""
     protocol: Literal["episodes", "wsgs_table", "seed2_table", "clutter", "speech_noise"] = "episodes"
     robot: Literal["panda", "ur5e"] = "panda"
-    seed: int = 0
+    seed: Annotated[int, Field(ge=0, le=MAX_SEED, strict=True)] = 0
     anchors: dict[str, float] = Field(default_factory=dict)
     episodes: list[ExplicitEpisode] = Field(default_factory=list)
     # wsgs_table
     targets: list[TargetSpec] = Field(default_factory=list)
     positions: list[tuple[float, float]] = Field(default_factory=list)
     occluded: list[int] = Field(default_factory=list)  # indices into positions
-    distractors: int = 3
+    distractors: Annotated[int, Field(ge=0, le=20, strict=True)] = 3
     distractor_pool: list[str] = Field(default_factory=list)
     # seed2_table / speech_noise
-    scenes: int = 20
-    objects_per_scene: tuple[int, int] = (2, 5)
+    scenes: Count = 20
+    objects_per_scene: tuple[Annotated[int, Field(ge=1, le=40)], Annotated[int, Field(ge=1, le=40)]] = (2, 5)
     speech: SpeechSpec = Field(default_factory=SpeechSpec)
     # clutter
     layout: Literal["packed", "pile"] = "packed"
-    rounds: int = 10
-    objects_per_round: int = 5
-    max_consecutive_failures: int = 2
+    rounds: Count = 10
+    objects_per_round: Annotated[int, Field(ge=1, le=40, strict=True)] = 5
+    max_consecutive_failures: Annotated[int, Field(ge=1, le=100, strict=True)] = 2
     object_pool: list[str] = Field(default_factory=list)
     # every episode's camera: a real camera's depth errors (sim/depth_noise.py), None = exact depth
     depth_noise: Literal["d435", "azure_kinect"] | None = None
@@ -103,10 +108,11 @@ def load_suite(name_or_path: str | Path) -> tuple[Suite, Path]:
         if not candidate.exists():
             raise SuiteError(f"no suite file {name_or_path}", f"give a path, or one of the built-in suites: {', '.join(builtin_suites())}")
         path = candidate
-    try:
-        raw = yaml.safe_load(path.read_text(encoding="utf-8"))
-    except yaml.YAMLError as err:
-        raise SuiteError(f"{path} is not valid YAML: {err}", "fix the YAML syntax") from None
+    try:  # the capped, bomb-proof reader scene files use (core/safe_yaml.py)
+        _, raw = load_yaml(read_text_capped(path, what="suite file"))
+    except YamlInputError as err:
+        line = f":{err.line}" if err.line else ""
+        raise SuiteError(f"{path}{line}: {err.problem}", err.fix) from None
     if not isinstance(raw, dict):
         raise SuiteError(f"{path} must be a mapping of suite fields", "see docs/suites.md")
     try:
@@ -114,7 +120,8 @@ def load_suite(name_or_path: str | Path) -> tuple[Suite, Path]:
     except ValidationError as err:
         first = err.errors()[0]
         loc = ".".join(str(x) for x in first["loc"])
-        raise SuiteError(f"{path}: {loc}: {first['msg']}", "see docs/suites.md for the suite fields") from None
+        raise SuiteError(f"{path}: {loc}: {first['msg']}, got {first.get('input')!r:.60}",
+                         "see docs/suites.md for the suite fields") from None
 
 
 @dataclass

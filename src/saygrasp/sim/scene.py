@@ -22,6 +22,7 @@ from pydantic import (AfterValidator, BaseModel, ConfigDict, Field, PrivateAttr,
                       ValidationError, field_validator, model_validator)
 from pydantic import Strict as _StrictType
 
+from saygrasp.core.limits import MAX_SEED
 from saygrasp.core.safe_yaml import MAX_YAML_BYTES, YamlInputError, load_yaml, read_text_capped
 from saygrasp.core.transforms import look_at, make_transform, quat_wxyz_to_matrix, rot_z
 from saygrasp.errors import SaygraspError, SceneError
@@ -237,7 +238,7 @@ class PlacementSpec(_Strict):
 
     layout: Literal["packed", "pile", "occluded"] = "packed"
     # numpy's Generator takes any non-negative int, but seeds are shown, stored and passed on as 32-bit values.
-    seed: Int = Field(default=0, ge=0, le=2**32 - 1)
+    seed: Int = Field(default=0, ge=0, le=MAX_SEED)
     count: Int | None = Field(default=None, ge=1, le=40)
     region: tuple[Metres, Metres, Metres, Metres] = (0.3, -0.35, 0.7, 0.35)
     target: Name | None = None

@@ -42,6 +42,9 @@ narrow_band and language_mismatch; object_list and no_speech came from espeak au
   to Mandarin read 把桌子拿出来 ("take the table out", from the prompt's example) at -0.55 to -0.94,
   English sentences at -0.29 to -0.85, 谢谢 at -0.31; clean readings in their own language had a
   median of -0.04, and none had another language on top (lowest own-language p 0.73 en, 0.17 zh).
+- ``negation``: a reading that differs from the heard one only by an exclusion marker ("..., not the
+  red one" for a heard "..., red one", or the heard "not" left out) asks for another target or
+  exclusion set and fits the audio about as well (speech/polarity.py): which was said is asked.
 """
 
 from __future__ import annotations
@@ -82,7 +85,7 @@ class ReadingDoubt:
     why: str
 
     def message(self) -> str:
-        if self.reason == "language_mismatch":  # the why already says what to do
+        if self.reason in ("language_mismatch", "negation"):  # the why already says what to do
             return self.why
         return f"I am not sure I heard you: {self.why}; please say it again"
 

@@ -306,6 +306,7 @@ class Recognizer:
         acoustic: bool = True,
         closed: bool = True,
         widen_in_noise: bool = True,
+        polarity: bool = True,
     ) -> None:
         self.model_spec = model
         self.device = device
@@ -317,6 +318,7 @@ class Recognizer:
         self.acoustic = acoustic  # sound-alike alternatives scored by Whisper (needs the library)
         self.closed = closed  # a second, vocabulary-only decode (needs the library; closed.py)
         self.widen_in_noise = widen_in_noise  # a noisy recording's speech span is widened (frontend.py)
+        self.polarity = polarity  # a negation lost or added at a clause boundary is asked about (polarity.py)
         self._model: Any = None
         self._correctors: dict[Any, tuple[Any, Any]] = {}  # per library: corrector, candidate generator
         self.resolved: ResolvedModel | None = None
@@ -824,14 +826,52 @@ class Recognizer:
             t_acoustic = time.perf_counter()
             reading = self._acoustic_rescore(reading, features, encoder_output, library, prompt_for(reading.language))
             timings["acoustic"] = time.perf_counter() - t_acoustic
+        polarity = None
+        if self.polarity:
+            t_polarity = time.perf_counter()
+            polarity = self._polarity(reading, encoder_output, features.shape[-1] - 1, library)
+            timings["polarity"] = time.perf_counter() - t_polarity
         timings["decode"] = time.perf_counter() - t
         return self._transcript(reading, language_probability, timings, t0, speech_seconds, audio,
-                                prompt_for(reading.language), forced, detection)
+                                prompt_for(reading.language), forced, detection, polarity)
+
+    def _polarity(self, reading: _Reading, encoder_output: Any, content: int, library: Any) -> Any:
+        """A reading that differs from the final one only by an exclusion marker and asks for another
+        object, scored about as likely on this audio (polarity.py): the ReadingDoubt, else None.
+        Scored as the vocabulary-only decode's check scores: mean token log p on the whole window,
+        after the example sentences."""
+        from saygrasp.speech import polarity
+
+        if (library is None or not reading.text or reading.command is None
+                or reading.language not in polarity.POLARITY_LANGUAGES):
+            return None
+        from faster_whisper.tokenizer import Tokenizer
+
+        from saygrasp.language import parse
+        from saygrasp.speech.acoustic import score_texts
+        from saygrasp.speech.vocabulary import EXAMPLES_EN, EXAMPLES_ZH
+
+        model = self.model
+        language = reading.language
+        tokenizer = Tokenizer(model.hf_tokenizer, model.model.is_multilingual, task="transcribe", language=language)
+        prefix = tokenizer.encode(" " + (EXAMPLES_ZH if language == "zh" else EXAMPLES_EN))
+
+        def score(texts: list[str]) -> list[float]:
+            return [s.mean for s in score_texts(model, encoder_output, content, tokenizer, texts, prefix, None)]
+
+        def propose(texts: list[str]) -> list[float]:  # the window cut to the speech, no prefix: ranks only
+            return [s.mean for s in score_texts(model, encoder_output, content, tokenizer, texts)]
+
+        check = polarity.check_polarity([reading.text, reading.raw_text], reading.command, language,
+                                        lambda text: parse(text, library, language=language), score, propose)
+        log.info("polarity check: %d texts scored, gap %.3f", check.scored, check.gap)
+        return check.doubt(polarity.NEGATION_MARGIN)
 
     @staticmethod
     def _transcript(reading: _Reading, language_probability: float, timings: dict[str, float], t0: float,
                     speech_seconds: float, audio: Audio | None = None, prompt_text: str | None = None,
-                    forced: str | None = None, detection: tuple[str, float] = ("", 0.0)) -> Transcript:
+                    forced: str | None = None, detection: tuple[str, float] = ("", 0.0),
+                    polarity: Any = None) -> Transcript:
         """The final reading as a Transcript: "no_speech" without words, "unclear" when a doubt rule of
         doubt.py holds (the message says which and why), else "ok"."""
         language, text, segments, confidence = reading.language, reading.text, reading.segments, reading.confidence
@@ -861,6 +901,7 @@ class Recognizer:
                                   audio.bandwidth_hz if audio is not None else None, reading.status != "rejected")
         if forced is not None:
             doubt = doubt_language(forced, detection[0], detection[1], heard, segments, doubt) or doubt
+        doubt = doubt or polarity  # Whisper's own doubts first; then a negation it may have lost or added
         if doubt is not None:
             log.info("transcript %r doubted (%s): %s", text, doubt.reason, doubt.why)
             status: TranscriptStatus = "unclear"

@@ -113,6 +113,9 @@ def slot_key(command: Any) -> tuple:
         (rel.kind, rel.reference.object_names, rel.reference2.object_names if rel.reference2 else None) if rel else None,
         (sel.kind, sel.index, sel.direction, sel.superlative) if sel else None,
         (dest.kind, dest.reference.object_names if dest.reference else None) if dest else None,
+        # "the apple, not the red one" and "the apple, the red one" have the same target noun: the
+        # exclusions are what tells them apart (the first must never be taken for the second).
+        tuple(sorted((e.object_names, tuple(sorted(e.colours)), tuple(sorted(e.sizes))) for e in command.exclusions)),
     )
 
 

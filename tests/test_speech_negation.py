@@ -168,8 +168,12 @@ def test_the_reported_negation_is_read_or_doubted(recognizer, library, prompts, 
                                        library=library)
     command = parse(transcript.text, library, language="en")
     read_with_it = any("red" in e.colours for e in command.exclusions) and "red" not in command.target.colours
-    assert read_with_it or (transcript.status == "unclear" and transcript.doubt == "negation"), transcript
-    if not read_with_it:
+    doubted = transcript.status == "unclear" and transcript.doubt == "negation"
+    # Whichever reading Whisper makes on this CPU, the command is never acted on as "the red apple": it is
+    # read with its exclusion, or the recogniser doubts it, or the parse asks about the words it cannot use.
+    assert read_with_it or doubted or command.status == "ambiguous", (transcript, command)
+    assert not (command.status == "ok" and not doubted and "red" in command.target.colours)
+    if doubted:
         assert "not" in transcript.message and "again" in transcript.message
 
 
@@ -185,3 +189,16 @@ def test_a_marker_misheard_as_a_sound_alike_is_replaced_but_no_verb_is():
     assert "Grab the bottle, except the green one." in _texts(["Grab the bottle, accept the green one."])
     assert "Pick up the cup, not the marker." in _texts(["Pick up the cup, hot the marker."])
     assert not any(t.endswith("Not the red banana on the table.") for t in _texts(["Well. Put the red banana on the table."]))
+
+
+@pytest.mark.parametrize("text", [
+    "Pick up the apple, not yellow one.", "hot the marker", "pick up anything but the block",
+    "Give me the cup, not the bowel.", "don't pick up the bowel", "pick up the bowel except the red one",
+])
+def test_a_transcript_correction_never_changes_polarity(library, text):
+    """Correction fixes misheard words; adding or removing a 'not' would invert the command instead."""
+    from saygrasp.speech.correction import TranscriptCorrector
+    from saygrasp.speech.polarity import polarity_words
+
+    corrected = TranscriptCorrector(library).correct(text, "en").text
+    assert polarity_words(corrected, "en") == polarity_words(text, "en")

@@ -41,6 +41,7 @@ from dataclasses import dataclass
 from typing import Any, Iterable
 
 from saygrasp.language import lexicon as L
+from saygrasp.speech.polarity import polarity_words
 
 # A replacement must sound at least this alike (normalised distance 0..1):
 # one wrong sound in four ("deep pot" -> "teaspoon", 0.33, is refused).
@@ -379,9 +380,12 @@ class TranscriptCorrector:
         return False
 
     def correct(self, text: str, language: str) -> Correction:
-        if language == "zh":
-            return self.correct_zh(text)
-        return self.correct_en(text)
+        corrected = self.correct_zh(text) if language == "zh" else self.correct_en(text)
+        # A correction fixes a misheard word; it never turns "not the red one" into "to the red one" (or
+        # back): a change of polarity inverts the command, so such a correction is not made at all.
+        if polarity_words(corrected.text, language) != polarity_words(text, language):
+            return Correction(text)
+        return corrected
 
     # English ------------------------------------------------------------------
 

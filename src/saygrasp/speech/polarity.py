@@ -40,6 +40,21 @@ DETERMINER_EN = "the"
 # Mandarin (language/mandarin.py's _EXCLUDE): inserted before a 的-phrase, removed where heard.
 NEGATION_MARKERS_ZH: tuple[str, ...] = ("不要", "不是", "别拿", "不拿", "别")
 INSERTED_ZH = 2  # 不要, 不是
+# The words whose presence decides a command's polarity (any marker above, "anything but", "don't"):
+# a correction of the transcript may never add or remove one (``polarity_words``).
+POLARITY_WORDS_EN = frozenset({"not", "never", "no", "except", "excluding", "but", "other", "rather", "instead"})
+POLARITY_CHARS_ZH = frozenset("不别除没")
+
+
+def polarity_words(text: str, language: str) -> tuple[str, ...]:
+    """The polarity-deciding words of ``text``, in order ("n't" counts as "not")."""
+    if language == "zh":
+        return tuple(ch for ch in text if ch in POLARITY_CHARS_ZH)
+    words = re.findall(r"[a-z]+(?:'[a-z]+)?", text.lower())
+    return tuple("not" if w.endswith("n't") else w for w in words
+                 if w in POLARITY_WORDS_EN or w.endswith("n't"))
+
+
 # Languages the recogniser checks. Mandarin's alternatives are generated (and unit-tested) but its
 # margin is not fitted on zh-baker yet, so it is off rather than guessed.
 POLARITY_LANGUAGES = ("en",)

@@ -214,3 +214,20 @@ def test_nothing_left_after_the_exclusion_is_refused(scene_view, library, parser
     result, _ = _perceive(scene_view, library, parser, objects, "pick up the apple, not the red one")
     assert result.status == "not_found" and result.target is None, result.reason
     assert "nothing is left" in result.reason
+
+
+@pytest.mark.parametrize("text", [
+    "Pick up the apple, out of the red one.",  # Whisper's reading of espeak "..., not the red one"
+    "grab the cup. Above the small one.",
+])
+def test_a_set_aside_fragment_that_describes_an_object_is_asked_back(parser, text):
+    command = parser.parse(text)
+    assert command.status == "ambiguous" and "could not use" in command.message
+
+
+@pytest.mark.parametrize("text", [
+    "right, now pick up the smallest ball",
+    "It has been a long day and I am tired, but could you pass me the blue mug",
+])
+def test_rambling_that_describes_no_object_is_still_set_aside(parser, text):
+    assert parser.parse(text).status == "ok"

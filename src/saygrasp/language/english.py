@@ -534,6 +534,10 @@ class EnglishParser:
         else:
             chosen, keywords = self._choose(clauses, parsed)
         command = self._to_command(chosen, text, keywords, cut.spans, cut.negated_action)
+        fragment = self._describing_fragment(parsed, chosen)
+        if fragment is not None and command.status == "ok":
+            return replace(command, status="ambiguous",
+                           message=f"I could not use '{fragment}' with '{' '.join(chosen.tokens)}': which one do you mean?")
         if cut.dangling and command.status == "ok":
             return replace(command, status="ambiguous", message=f"'{cut.dangling}' what? Say what to leave out, "
                                                                 "e.g. 'anything but the block'")
@@ -545,6 +549,20 @@ class EnglishParser:
             return replace(command, status="ambiguous",
                            message=f"do you mean {side} of {ref}, or {piece}?")
         return command
+
+    def _describing_fragment(self, parsed: list[Clause], chosen: Clause) -> str | None:
+        """A clause set aside that has no verb and names no object but describes one by ellipsis ("..., out of
+        the red one"): its colour, size, side or rank would narrow the command, or, with a "not" the recogniser
+        lost, invert it. Rambling speech is set aside by TextRank only when it describes no such object."""
+        for cl in parsed:
+            if cl is chosen or cl.action is not None or cl.statement or (cl.target is not None and cl.target.kind == "noun"):
+                continue
+            if not {"one", "ones"} & set(cl.tokens):  # "right, now ...", "the table is big": no object described
+                continue
+            words = content_words(cl.tokens, self.object_words)
+            if any(w.kind in ("colour", "size", "side", "ordinal", "superlative") for w in words):
+                return " ".join(cl.tokens)
+        return None
 
     @staticmethod
     def _dangling_side(clauses: list[list[str]]) -> tuple[str, str, str] | None:

@@ -217,7 +217,11 @@ def test_nothing_left_after_the_exclusion_is_refused(scene_view, library, parser
 
 
 @pytest.mark.parametrize("text", [
-    "Pick up the apple, out of the red one.",  # Whisper's reading of espeak "..., not the red one"
+    "Pick up the apple, out of the red one.",  # Whisper's readings of espeak "..., not the X one"
+    "Pick up the pen, heart of yellow one.",
+    "Give me the book, a top of a black one.",
+    "Pick up the yellow sponge, heart, pink, one.",
+    "Give me the plate, put out the green one.",
     "grab the cup. Above the small one.",
 ])
 def test_a_set_aside_fragment_that_describes_an_object_is_asked_back(parser, text):

@@ -551,14 +551,16 @@ class EnglishParser:
         return command
 
     def _describing_fragment(self, parsed: list[Clause], chosen: Clause) -> str | None:
-        """A clause set aside that has no verb and names no object but describes one by ellipsis ("..., out of
-        the red one"): its colour, size, side or rank would narrow the command, or, with a "not" the recogniser
-        lost, invert it. Rambling speech is set aside by TextRank only when it describes no such object."""
-        for cl in parsed:
-            if cl is chosen or cl.action is not None or cl.statement or (cl.target is not None and cl.target.kind == "noun"):
-                continue
-            if not {"one", "ones"} & set(cl.tokens):  # "right, now ...", "the table is big": no object described
-                continue
+        """A clause set aside that describes an object by ellipsis ("..., out of the red one", "..., heart,
+        pink, one", "..., put out the green one"): its colour, size, side or rank would narrow the command, or,
+        with a "not" the recogniser lost, invert it. Rambling speech is set aside by TextRank only where it
+        describes no such object: statements ("the table is big") and other commands naming their own object
+        stay set aside."""
+        aside = [cl for cl in parsed if cl is not chosen and not cl.statement
+                 and not (cl.action is not None and cl.target is not None and cl.target.kind == "noun")]
+        if not {"one", "ones"} & {t for cl in aside for t in cl.tokens}:  # "right, now ...": nothing described
+            return None
+        for cl in aside:
             words = content_words(cl.tokens, self.object_words)
             if any(w.kind in ("colour", "size", "side", "ordinal", "superlative") for w in words):
                 return " ".join(cl.tokens)

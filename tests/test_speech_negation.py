@@ -202,3 +202,13 @@ def test_a_transcript_correction_never_changes_polarity(library, text):
 
     corrected = TranscriptCorrector(library).correct(text, "en").text
     assert polarity_words(corrected, "en") == polarity_words(text, "en")
+
+
+def test_a_marker_misheard_between_two_noun_phrases_gets_a_rival():
+    """No comma: "the mug accept the yellow one" (Whisper for "except") is a place a marker can stand."""
+    from saygrasp.speech.polarity import alternatives
+
+    texts = [a.text for a in alternatives(["hand me the mug accept the yellow one."], "en")]
+    assert "hand me the mug except the yellow one." in texts
+    assert not alternatives(["pick up the cup on the plate"], "en")  # function words are never markers
+    assert not alternatives(["grab the bowl behind the mug"], "en")

@@ -155,6 +155,22 @@ def _substitutions_en(text: str, pos: int, rest: str) -> list[Alternative]:
     return out
 
 
+def _np_boundary_substitutions_en(text: str) -> list[Alternative]:
+    """A marker misheard between two noun phrases with no comma ("hand me the mug accept the yellow one"
+    for "... except the yellow one"): a word right before a determiner, after the sentence's first words,
+    that is no function word or meaningful word of its own, replaced by a marker it sounds like."""
+    from saygrasp.language.lexicon import STOPWORDS_EN
+
+    out: list[Alternative] = []
+    for m in re.finditer(r"(?<=[^\W\d_] )([^\W\d_]+)(?= (?:" + "|".join(sorted(_DETERMINERS_EN)) + r")\b)",
+                         text, re.IGNORECASE):
+        word = m.group(1).lower()
+        if word in STOPWORDS_EN or word in _MEANINGFUL_EN() or word in POLARITY_WORDS_EN:
+            continue
+        out += [a for a in _substitutions_en(text, m.start(), text[m.start():]) if a.text != text]
+    return out
+
+
 def _removals_en(text: str) -> list[Alternative]:
     out: list[Alternative] = []
     for marker in NEGATION_MARKERS_EN:
@@ -214,7 +230,7 @@ def alternatives(texts: Sequence[str], language: str) -> list[Alternative]:
     seen: set[str] = set()
     out: list[Alternative] = []
     for text in dict.fromkeys(t for t in texts if t and t.strip()):
-        made = _alternatives_zh(text) if language == "zh" else _insertions_en(text) + _removals_en(text)
+        made = _alternatives_zh(text) if language == "zh" else _insertions_en(text) + _np_boundary_substitutions_en(text) + _removals_en(text)
         for alt in made:
             key = _norm(alt.text)
             if key not in heard and key not in seen:

@@ -212,3 +212,6 @@ def test_a_marker_misheard_between_two_noun_phrases_gets_a_rival():
     assert "hand me the mug except the yellow one." in texts
     assert not alternatives(["pick up the cup on the plate"], "en")  # function words are never markers
     assert not alternatives(["grab the bowl behind the mug"], "en")
+    # Relation words join two phrases by meaning: "beside" sounds like "but not" but is no marker here.
+    assert not alternatives(["put the pen beside the phone"], "en")
+    assert not alternatives(["move the can near the plate"], "en")

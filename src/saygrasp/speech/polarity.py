@@ -159,13 +159,15 @@ def _np_boundary_substitutions_en(text: str) -> list[Alternative]:
     """A marker misheard between two noun phrases with no comma ("hand me the mug accept the yellow one"
     for "... except the yellow one"): a word right before a determiner, after the sentence's first words,
     that is no function word or meaningful word of its own, replaced by a marker it sounds like."""
-    from saygrasp.language.lexicon import STOPWORDS_EN
+    from saygrasp.language.lexicon import RELATIONS_EN, STOPWORDS_EN
 
+    # Words that join two noun phrases by meaning ("beside", "near", "between", "located") are no marker.
+    joining = {w for phrase in RELATIONS_EN for w in phrase} | {"either", "neither", "located", "lying", "sitting"}
     out: list[Alternative] = []
-    for m in re.finditer(r"(?<=[^\W\d_] )([^\W\d_]+)(?= (?:" + "|".join(sorted(_DETERMINERS_EN)) + r")\b)",
-                         text, re.IGNORECASE):
+    # Articles only: "that" / "this" after a noun usually open a relative clause, not a second phrase.
+    for m in re.finditer(r"(?<=[^\W\d_] )([^\W\d_]+)(?= (?:the|a|an)\b)", text, re.IGNORECASE):
         word = m.group(1).lower()
-        if word in STOPWORDS_EN or word in _MEANINGFUL_EN() or word in POLARITY_WORDS_EN:
+        if word in STOPWORDS_EN or word in _MEANINGFUL_EN() or word in POLARITY_WORDS_EN or word in joining:
             continue
         out += [a for a in _substitutions_en(text, m.start(), text[m.start():]) if a.text != text]
     return out

@@ -235,3 +235,13 @@ def test_a_set_aside_fragment_that_describes_an_object_is_asked_back(parser, tex
 ])
 def test_rambling_that_describes_no_object_is_still_set_aside(parser, text):
     assert parser.parse(text).status == "ok"
+
+
+def test_a_motion_preposition_on_what_to_pick_is_asked_back(parser):
+    """'to' says where something goes: on a pick it locates nothing (Whisper's '..., to the yellow one' for
+    '..., not the yellow one'); moving, giving and the speaker keep their meaning."""
+    asked = parser.parse("Pick up the apple to the yellow one.")
+    assert asked.status == "ambiguous" and "to the yellow one" in asked.message
+    for text in ("bring the cup to the plate", "take the banana to the bowl", "grab the apple, to me",
+                 "grab the cup to the left of the mug", "pick the apple closest to me"):
+        assert parser.parse(text).status == "ok", text

@@ -44,6 +44,8 @@ _FOR_ME_VERBS = frozenset({"get", "grab", "fetch", "bring"})
 _ACTION_PHRASE_WORDS = frozenset(w for phrase in L.ACTIONS_EN for w in phrase)
 # One-word prepositions that also start other constructions ("to quench my thirst").
 _WEAK_PREPS = frozenset({"to", "at", "by", "in", "on", "into", "onto", "toward", "towards"})
+# Prepositions of motion: they say where an object goes, never where the one to pick lies.
+_MOTION_PREPS = frozenset({"to", "toward", "towards"})
 # After a bare side ("to the left,") these may be a misheard "of": ask back.
 _DANGLING_PREPS = frozenset({"on", "of", "in", "onto", "at"})
 
@@ -147,6 +149,7 @@ class Clause:
     middle: bool = False  # "the one in the middle": of what is not said
     unknown_verb: str = ""  # "close it on the plate": a verb that is no action of ours
     unread_reference: str = ""  # "next to the both": a relation whose object could not be read
+    misplaced_relation: str = ""  # "pick up the apple to the mug": a motion preposition on what to pick
     tokens: list[str] = field(default_factory=list)  # the words it was read from (for accounting.py)
 
 
@@ -504,6 +507,11 @@ class EnglishParser:
                 c.unread_reference = c.unread_reference or " ".join(toks[i:])
             return i + k
         pp = PP(kind, ref, words=toks[i:j2])
+        if (k == 1 and toks[i] in _MOTION_PREPS and c.action == "pick" and c.verb not in _MOVE_VERBS and not c.dest_pps
+                and ref.kind != "speaker"):  # "grab the apple, to me" is a give
+            # "pick up the apple to the yellow one": "to" says where something goes, not where it lies, so it
+            # locates nothing to pick (Whisper wrote it for "..., not the yellow one"): ask which is meant.
+            c.misplaced_relation = c.misplaced_relation or " ".join(pp.words)
         if kind == "between" and j2 < len(toks) and toks[j2] == "and":
             ref2, j3 = self.parse_np(toks, j2 + 1)
             if ref2 is not None:
@@ -803,6 +811,9 @@ class EnglishParser:
             p.issues.append(Issue("rejected", "I could not find an object in the command; say e.g. 'pick up the red apple'"))
         if c.middle:
             p.issues.append(Issue("ambiguous", "in the middle of what: between which two objects?"))
+        if c.misplaced_relation and not p.issues:
+            p.issues.append(Issue("ambiguous", f"I could not use '{c.misplaced_relation}' for what to pick: do you "
+                                               f"mean next to it, or not that one?"))
         if c.unread_reference and not p.issues:
             p.issues.append(Issue("ambiguous", f"'{c.unread_reference}': which object is that? Say it again, e.g. "
                                                "'next to the mug'"))

@@ -10,7 +10,6 @@ import numpy as np
 import pytest
 
 from saygrasp.language import Parser
-from saygrasp.objects.library import ObjectLibrary
 
 
 @pytest.fixture(scope="module")

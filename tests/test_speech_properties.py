@@ -7,7 +7,6 @@ content (noise, speech-like bursts, NaN, inf, values beyond full scale)."""
 from __future__ import annotations
 
 import struct
-from pathlib import Path
 
 import numpy as np
 import pytest

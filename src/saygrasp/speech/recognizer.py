@@ -756,7 +756,7 @@ class Recognizer:
             )
         timings: dict[str, float] = {}
         t0 = time.perf_counter()
-        model = self.model
+        self.model  # loads (and verifies) the model once; timed as "load"
         timings["load"] = time.perf_counter() - t0
         samples = audio.speech_samples(self.widen_in_noise)
         speech_seconds = len(samples) / audio.sample_rate

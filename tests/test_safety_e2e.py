@@ -335,3 +335,32 @@ def test_telephone_band_speech_is_confirmed_never_acted_on(tmp_path, capsys, no_
     record = record_of(stdout)
     assert record["status"] == "ambiguous" and record["stage"] == "speech" and not record["motion"]["moved"]
     assert "telephone" in record["question"] and record["transcript"] in record["question"]
+
+
+def test_no_microphone_is_one_line_and_leaves_no_folder(tmp_path, capsys, monkeypatch, no_motion):
+    from saygrasp.errors import AudioError
+    import saygrasp.speech.audio as audio_module
+
+    def no_device(seconds, *a, **k):
+        raise AudioError("no microphone found", "plug one in, or record a WAV file and pass its path")
+
+    monkeypatch.setattr(audio_module, "record", no_device)
+    code, _, stderr = run_cli(capsys, "run", "--scene", EXPLICIT, "--mic", "--out", str(tmp_path / "o"))
+    assert code == 2 and "microphone" in stderr and not (tmp_path / "o").exists()
+
+
+@pytest.mark.slow
+def test_a_microphone_command_keeps_its_recording_in_the_run_folder(tmp_path, capsys, monkeypatch):
+    import subprocess
+
+    import saygrasp.speech.audio as audio_module
+
+    raw, wav = tmp_path / "raw.wav", tmp_path / "said.wav"
+    subprocess.run(["espeak-ng", "-v", "en-us", "-w", str(raw), "pick up the mug"], check=True)
+    subprocess.run(["sox", str(raw), "-r", "16000", str(wav)], check=True)
+    monkeypatch.setattr(audio_module, "record", lambda seconds, *a, **k: audio_module.load_audio(wav))
+    out = tmp_path / "o"
+    code, stdout, _ = run_cli(capsys, "run", "--scene", EXPLICIT, "--mic", "--out", str(out))
+    assert code in (0, 1) and (out / "mic.wav").is_file()
+    assert audio_module.load_audio(out / "mic.wav").duration > 0.5
+    assert "mic.wav" in json.loads((out / ".saygrasp-outputs.json").read_text())["files"]

@@ -15,6 +15,7 @@ from saygrasp.errors import SaygraspError
 log = logging.getLogger(__name__)
 
 DEMO_SAY = "pick up the red apple left of the mug"  # what the bundled recording says
+MIC_SECONDS = 5.0  # `run --mic`: one command's worth of speech
 
 
 def _asset(name: str) -> Path:
@@ -93,20 +94,35 @@ def _cmd_run(args: argparse.Namespace) -> int:
     if args.frame is not None and (args.seed is not None or args.camera is not None):
         flag = "--seed" if args.seed is not None else "--camera"
         raise SaygraspError(f"{flag} only works with --scene", f"drop {flag}: a recorded frame has one camera and layout")
-    audio, out = args.audio, args.out
-    if args.mic:  # the recording is part of the run's record: the folder is needed first
-        from saygrasp.speech.audio import record_microphone
+    audio = args.audio
+    if args.mic:  # recorded (and checked) in memory: no microphone, no folder left behind
+        from saygrasp.speech.audio import record
 
-        out = OutputFolder.open(args.out, "run")
-        out.clear_previous()
-        audio = record_microphone(out.file("mic.wav"))
+        OutputFolder.check(args.out)
+        audio = record(MIC_SECONDS)
     if args.frame is not None:
-        return _run_frame(args, audio, out)
-    result = run_episode(args.scene, out_dir=out, say=args.say, audio=audio, robot=args.robot,
+        return _run_frame(args, audio, args.out)
+    result = run_episode(args.scene, out_dir=args.out, say=args.say, audio=audio, robot=args.robot,
                          camera=args.camera, extra_libraries=args.library, whisper_model=args.model,
                          grasp_strategy=args.strategy, seed=args.seed, language=args.language)
+    _keep_recording(result, audio if args.mic else None)
     _print_result(result)
     return exit_code(result.status)
+
+
+def _keep_recording(result, audio) -> None:
+    """The microphone recording is part of the run's record: ``mic.wav`` beside ``result.json``."""
+    if audio is None or result.out is None:
+        return
+    import io
+
+    import soundfile as sf
+
+    from saygrasp.core.io import atomic_write_bytes
+
+    buf = io.BytesIO()
+    sf.write(buf, audio.samples, audio.sample_rate, format="WAV", subtype="PCM_16")
+    atomic_write_bytes(result.out.file("mic.wav"), buf.getvalue())
 
 
 def _run_frame(args: argparse.Namespace, audio: Path | None, out: "Path | OutputFolder") -> int:
@@ -115,6 +131,7 @@ def _run_frame(args: argparse.Namespace, audio: Path | None, out: "Path | Output
     result = run_frame(args.frame, out, say=args.say, audio=audio, robot=args.robot, host=args.host,
                        extra_libraries=args.library, whisper_model=args.model, grasp_strategy=args.strategy,
                        language=args.language)
+    _keep_recording(result, audio if args.mic else None)
     _print_result(result)
     if result.status == "planned":
         print(f"commands a robot would receive: {result.out.path / 'commands.json'}")

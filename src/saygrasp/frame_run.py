@@ -18,7 +18,7 @@ import numpy as np
 
 from saygrasp.core.frame_io import FrameInfo, read_frame
 from saygrasp.app.outputs import OutputFolder
-from saygrasp.app.record import RecordingDriver, interrupted_record, write_record
+from saygrasp.app.record import RecordingDriver, recorded_run, write_record
 from saygrasp.core.io import atomic_write_text, to_jsonable
 from saygrasp.errors import SaygraspError
 from saygrasp.pipeline import Pipeline, PipelineConfig, PipelineResult
@@ -113,13 +113,8 @@ def run_frame(
                "driver": "dry-run" if real is None else f"{robot} at {host}"}
     out.clear_previous()
     write_record(out, {"status": "running", "request": request})
-    try:
+    with recorded_run(driver, out, request):
         result = pipeline.run(frame, driver, text=say, audio=audio, question_audio_path=out.file("question.wav"))
-    except BaseException as err:
-        driver.stop()
-        where = write_record(out, interrupted_record(err, request, driver.motion))
-        err.add_note(f"the record of this run is {where}")
-        raise
     result.timings["setup"] = result.timings.get("setup", 0.0) + setup_s
 
     commands = None

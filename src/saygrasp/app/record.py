@@ -13,9 +13,10 @@ from __future__ import annotations
 import logging
 import tempfile
 import time
+from contextlib import contextmanager
 from dataclasses import dataclass, field
 from pathlib import Path
-from typing import Any
+from typing import Any, Iterator
 
 import numpy as np
 
@@ -116,3 +117,17 @@ def interrupted_record(err: BaseException, request: dict[str, Any], motion: Moti
         "request": request,
         "motion": motion.to_dict(),
     }
+
+
+@contextmanager
+def recorded_run(driver: RecordingDriver, folder: OutputFolder | None, request: dict[str, Any]) -> Iterator[None]:
+    """Around the part of a run that may move the arm: on Ctrl-C or a crash, stop the arm, write the
+    "interrupted" / "error" record of what it was sent, name where in the exception, and let it go on."""
+    try:
+        yield
+    except BaseException as err:
+        if folder is not None:
+            driver.stop()
+            where = write_record(folder, interrupted_record(err, request, driver.motion))
+            err.add_note(f"the record of this run is {where}")
+        raise

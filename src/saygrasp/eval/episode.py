@@ -15,7 +15,7 @@ from typing import Any, Callable, Sequence
 import numpy as np
 
 from saygrasp.app.outputs import OutputFolder
-from saygrasp.app.record import RecordingDriver, interrupted_record, write_record
+from saygrasp.app.record import RecordingDriver, recorded_run, write_record
 from saygrasp.pipeline import Pipeline, PipelineConfig, PipelineResult
 from saygrasp.speech.audio import Audio
 from saygrasp.report import result_images, summarise
@@ -258,14 +258,8 @@ def run_episode(
             out.clear_previous()
             write_record(out, {"status": "running", "request": request})
         question_path = out.file("question.wav") if out is not None else None
-        try:
+        with recorded_run(driver, out, request):  # Ctrl-C or a crash: the record of what moved is written first
             result = pipeline.run(frame, driver, text=say, audio=audio, question_audio_path=question_path)
-        except BaseException as err:  # Ctrl-C or a crash: the record of what moved is written first
-            if out is not None:
-                driver.stop()
-                where = write_record(out, interrupted_record(err, request, driver.motion))
-                err.add_note(f"the record of this run is {where}")
-            raise
         if setup_s:
             result.timings["setup"] = result.timings.get("setup", 0.0) + setup_s
         score = score_episode(world, result, snapshot, expected_instance)

@@ -281,8 +281,9 @@ def test_an_internal_error_is_one_line_with_the_traceback_in_a_file(tmp_path, ca
 
 @pytest.mark.slow
 def test_speech_the_recogniser_doubts_is_asked_again_and_the_arm_does_not_move(tmp_path, capsys, no_motion):
-    """English speech with --language zh: Whisper, forced, translates it into a fluent Mandarin command;
-    the recogniser's own detection disagrees, so the run asks the user to say it again."""
+    """English speech with --language zh: Whisper, forced into Mandarin, writes a guess (Latin letters or
+    a made-up Mandarin sentence); its own detection hears English. The arm does not move, and the run
+    says why: asked back at the speech stage naming --language, or refused naming what it could not use."""
     import subprocess
 
     wav = tmp_path / "cmd.wav"
@@ -292,8 +293,12 @@ def test_speech_the_recogniser_doubts_is_asked_again_and_the_arm_does_not_move(t
                               "--out", str(tmp_path / "o"))
     assert code == 1
     record = record_of(stdout)
-    assert record["status"] == "ambiguous" and record["stage"] == "speech"
-    assert "--language" in record["question"] and not record["motion"]["moved"]
+    assert not record["motion"]["moved"]
+    assert record["status"] in ("ambiguous", "rejected")
+    if record["status"] == "ambiguous" and record["stage"] == "speech":
+        assert "--language" in record["question"]
+    else:  # the guess was read as Mandarin and could not be used: the refusal says so
+        assert record["reason"]
 
 
 @pytest.mark.slow

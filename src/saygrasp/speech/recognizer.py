@@ -109,6 +109,7 @@ CLOSED_FREE_SURE = -0.2
 # full decode (a French sentence took 25 s with all six); two keep the
 # hallucination escape at a bounded cost.
 FALLBACK_TEMPERATURES = (0.0, 0.5)
+SAMPLING_SEED = 0  # seed of the fallback temperature's sampling (see Recognizer._decode)
 # A spoken command is at most ~4 words (English) or ~6 characters (Mandarin) a
 # second; the cap stops "the, the, the, ..." loops long before Whisper's 448.
 TOKENS_PER_SECOND = 10
@@ -391,6 +392,7 @@ class Recognizer:
         """Decode with faster-whisper's segment loop (temperature fallback, no-speech check) on our encoding."""
         seconds = features.shape[-1] / 100.0  # 100 mel frames a second
         max_new_tokens = int(TOKENS_PER_SECOND * seconds) + 16
+        import ctranslate2
         from faster_whisper.tokenizer import Tokenizer
         from faster_whisper.transcribe import TranscriptionOptions, get_suppressed_tokens
 
@@ -407,6 +409,9 @@ class Recognizer:
             multilingual=False, max_new_tokens=max_new_tokens, clip_timestamps="0",
             hallucination_silence_threshold=None, hotwords=None,
         )
+        # The fallback temperature samples; a fixed seed makes one recording read the same way in every
+        # run and process (CTranslate2's generator is otherwise seeded from the clock).
+        ctranslate2.set_random_seed(SAMPLING_SEED)
         return list(model.generate_segments(features, tokenizer, options, False, encoder_output))
 
     def _read(self, features: np.ndarray, encoder_output: Any, language: str, initial_prompt: str | None) -> _Reading:

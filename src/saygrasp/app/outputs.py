@@ -33,7 +33,7 @@ from pathlib import Path
 from typing import Iterator
 
 from saygrasp.core.io import atomic_write_text
-from saygrasp.errors import SaygraspError
+from saygrasp.core.errors import SaygraspError
 
 MANIFEST = ".saygrasp-outputs.json"
 FORMAT = 1

@@ -7,7 +7,7 @@ from dataclasses import dataclass
 import numpy as np
 from numpy.typing import NDArray
 
-from saygrasp.errors import PerceptionError
+from saygrasp.core.errors import PerceptionError
 
 # How far from orthonormal a camera rotation may be (R^T R - I, max entry): float32 round trips stay well inside.
 ROTATION_TOLERANCE = 1e-4

@@ -33,7 +33,7 @@ from numpy.typing import NDArray
 from saygrasp.core.camera import CameraIntrinsics, RGBDFrame, rigid_problem
 from saygrasp.core.io import atomic_write_bytes
 from saygrasp.core.safe_yaml import YamlInputError, read_text_capped
-from saygrasp.errors import PerceptionError
+from saygrasp.core.errors import PerceptionError
 
 DEPTH_FILE_NOTE = "metres along the optical axis, NaN where nothing was hit (depth.npy, float32)"
 # camera.json is a few kB; the cap only stops a wrong file from being read whole.

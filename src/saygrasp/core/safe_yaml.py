@@ -15,7 +15,7 @@ from typing import Any
 
 import yaml
 
-from saygrasp.errors import SaygraspError
+from saygrasp.core.errors import SaygraspError
 
 # Generous for hand-written files: the built-in scenes are under 2 kB, object.yaml under 1 kB.
 MAX_YAML_BYTES = 1_000_000

@@ -23,7 +23,7 @@ from tqdm import tqdm
 
 from saygrasp.app.outputs import OutputFolder
 from saygrasp.core.io import atomic_write_json, atomic_write_text
-from saygrasp.errors import SaygraspError
+from saygrasp.core.errors import SaygraspError
 from saygrasp.eval.stats import mean_sd, median, rate
 from saygrasp.eval.suites import (
     EpisodeSpec,
@@ -55,7 +55,7 @@ class _Worker:
         self.pipelines: dict[str, Any] = {}
 
     def pipeline(self, world: Any) -> Any:
-        from saygrasp.pipeline import Pipeline
+        from saygrasp.app.pipeline import Pipeline
 
         name = world.robot.name
         if name not in self.pipelines:
@@ -110,7 +110,7 @@ def _synthesise(text: str, speech: dict[str, Any], seed: int, folder: Path) -> P
 
 def run_spec(spec: EpisodeSpec) -> dict[str, Any]:
     """Run one episode; never raises. Returns a flat, JSON-able record."""
-    from saygrasp.eval.episode import run_episode
+    from saygrasp.app.sim_run import run_episode
 
     worker = _worker()
     record: dict[str, Any] = {"id": spec.id, "tags": dict(spec.tags), "command": spec.command}
@@ -181,7 +181,7 @@ def arm_moved(result: Any) -> bool:
 def run_clutter_round(suite_fields: dict[str, Any], robot: str, round_index: int, seed: int) -> dict[str, Any]:
     """One GIGA round: ask for a remaining object each turn until the table is clear, 2 executed grasps
     in a row failed, or the robot declined every remaining object (GIGA's "no grasp found")."""
-    from saygrasp.eval.episode import Snapshot, score_episode
+    from saygrasp.app.sim_run import Snapshot, score_episode
     from saygrasp.robot.drivers.sim import SimDriver
     from saygrasp.sim import ground_truth as gt
     from saygrasp.sim.scene import Scene

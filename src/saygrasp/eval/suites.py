@@ -27,7 +27,7 @@ from pydantic import BaseModel, ConfigDict, Field, ValidationError
 
 from saygrasp.core.limits import MAX_SEED
 from saygrasp.core.safe_yaml import YamlInputError, load_yaml, read_text_capped
-from saygrasp.errors import SaygraspError
+from saygrasp.core.errors import SaygraspError
 
 
 class SuiteError(SaygraspError):

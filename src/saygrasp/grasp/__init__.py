@@ -2,6 +2,6 @@
 collision and contact checks, place-pose search."""
 
 from saygrasp.grasp.plan import GraspOptions, GraspPlan, plan_grasps
-from saygrasp.grasp.types import Grasp
+from saygrasp.core.grasp import Grasp
 
 __all__ = ["Grasp", "GraspOptions", "GraspPlan", "plan_grasps"]

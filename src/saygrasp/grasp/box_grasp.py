@@ -18,8 +18,8 @@ import numpy as np
 from numpy.typing import NDArray
 
 from saygrasp.core.pose import OrientedBox
-from saygrasp.grasp.types import Grasp
-from saygrasp.robot.gripper import GripperGeometry
+from saygrasp.core.grasp import Grasp
+from saygrasp.core.gripper import GripperGeometry
 
 GRAVITY = np.array([0.0, 0.0, -1.0])
 # |g'| below this (a' within ~11.5 deg of vertical) counts as vertical: the direction of the

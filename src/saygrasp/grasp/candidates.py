@@ -11,7 +11,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 from saygrasp.core.pose import OrientedBox
-from saygrasp.robot.gripper import GripperGeometry
+from saygrasp.core.gripper import GripperGeometry
 
 UP = np.array([0.0, 0.0, 1.0])
 

@@ -28,7 +28,7 @@ from numpy.typing import NDArray
 from scipy.spatial import cKDTree
 
 from saygrasp.core.pose import OrientedBox
-from saygrasp.robot.gripper import GripperGeometry
+from saygrasp.core.gripper import GripperGeometry
 
 # Reasons a candidate is rejected; plan.py turns the dominant one into a sentence.
 REASONS = ("no_contact", "one_sided", "too_wide", "slips", "hits_object", "hits_scene", "hits_table", "from_below")

@@ -8,8 +8,8 @@ from PIL import Image, ImageDraw
 
 from saygrasp.core.camera import RGBDFrame
 from saygrasp.core.transforms import apply, invert
-from saygrasp.grasp.types import Grasp
-from saygrasp.robot.gripper import GripperGeometry
+from saygrasp.core.grasp import Grasp
+from saygrasp.core.gripper import GripperGeometry
 
 _EDGES = [(0, 1), (0, 2), (1, 3), (2, 3), (4, 5), (4, 6), (5, 7), (6, 7), (0, 4), (1, 5), (2, 6), (3, 7)]
 

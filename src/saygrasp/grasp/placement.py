@@ -21,8 +21,8 @@ from scipy.spatial import cKDTree
 
 from saygrasp.core.spatial import SpeakerFrame
 from saygrasp.core.transforms import make_transform, rot_z
-from saygrasp.errors import SaygraspError
-from saygrasp.language.command import Destination
+from saygrasp.core.errors import SaygraspError
+from saygrasp.core.command import Destination
 
 
 class PlacementError(SaygraspError):

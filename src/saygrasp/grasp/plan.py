@@ -24,7 +24,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 from saygrasp.core.pose import ObjectPose
-from saygrasp.errors import GraspError
+from saygrasp.core.errors import GraspError
 from saygrasp.grasp.antipodal import antipodal_candidates, sample_surface
 from saygrasp.grasp.box_grasp import wsgs_box_grasp
 from saygrasp.grasp.candidates import (
@@ -43,8 +43,8 @@ from saygrasp.grasp.collision import (
     voxel_downsample,
 )
 from saygrasp.grasp.scoring import score, score_terms
-from saygrasp.grasp.types import Grasp
-from saygrasp.robot.gripper import GripperGeometry
+from saygrasp.core.grasp import Grasp
+from saygrasp.core.gripper import GripperGeometry
 
 log = logging.getLogger(__name__)
 

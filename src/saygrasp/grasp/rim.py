@@ -21,7 +21,7 @@ from numpy.typing import NDArray
 
 from saygrasp.grasp.antipodal import antipodal_pairs
 from saygrasp.grasp.candidates import _frames
-from saygrasp.robot.gripper import GripperGeometry
+from saygrasp.core.gripper import GripperGeometry
 
 
 def rim_candidates(

@@ -1,6 +1,6 @@
 """Command understanding: text (English or Mandarin) to a typed ``Command``."""
 
-from saygrasp.language.command import (
+from saygrasp.core.command import (
     Command,
     Destination,
     NounPhrase,

@@ -18,8 +18,8 @@ from collections import Counter
 from dataclasses import dataclass
 from typing import Literal
 
-from saygrasp.language.command import Command, NounPhrase
-from saygrasp.language.lexicon import SIDE_SUPERLATIVES
+from saygrasp.core.command import Command, NounPhrase
+from saygrasp.core.lexicon import SIDE_SUPERLATIVES
 
 Kind = Literal["colour", "size", "side", "ordinal", "superlative", "noun"]
 

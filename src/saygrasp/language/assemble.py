@@ -9,7 +9,7 @@ from __future__ import annotations
 from dataclasses import dataclass, field, replace
 
 from saygrasp.language.accounting import ContentWord, unexplained_issue
-from saygrasp.language.command import Command, Destination, NounPhrase, Relation, Selector
+from saygrasp.core.command import Command, Destination, NounPhrase, Relation, Selector
 from saygrasp.language.grounding import SOLID_CATEGORIES, Grounding
 
 # Heads that stand for a noun said elsewhere ("the apple, not the red one"; "拿苹果，不要红色的那个").

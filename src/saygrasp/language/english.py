@@ -15,9 +15,9 @@ from __future__ import annotations
 import re
 from dataclasses import dataclass, field, replace
 
-from saygrasp.language import lexicon as L
+from saygrasp.core import lexicon as L
 from saygrasp.language.assemble import Issue, Pieces, finish, inside_nothing, noun_phrase
-from saygrasp.language.command import Command, Destination, Relation, Selector
+from saygrasp.core.command import Command, Destination, Relation, Selector
 from saygrasp.language.exclusions_en import NEGATION_WORDS, content_words, cut_exclusions
 from saygrasp.language.grounding import Grounder, Grounding
 from saygrasp.language.textrank import textrank

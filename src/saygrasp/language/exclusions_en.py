@@ -15,7 +15,7 @@ from __future__ import annotations
 
 from dataclasses import dataclass, field
 
-from saygrasp.language import lexicon as L
+from saygrasp.core import lexicon as L
 from saygrasp.language.accounting import ContentWord
 
 # Markers whose following noun phrase is excluded, longest first.

@@ -18,7 +18,7 @@ from typing import Iterable, Literal
 
 import numpy as np
 
-from saygrasp.errors import ModelError
+from saygrasp.core.errors import ModelError
 
 log = logging.getLogger(__name__)
 

@@ -16,10 +16,10 @@ import logging
 import re
 from dataclasses import dataclass, field
 
-from saygrasp.language import lexicon as L
+from saygrasp.core import lexicon as L
 from saygrasp.language.accounting import ContentWord
 from saygrasp.language.assemble import Issue, Pieces, finish, inside_nothing, noun_phrase
-from saygrasp.language.command import Command, Destination, Relation, Selector
+from saygrasp.core.command import Command, Destination, Relation, Selector
 from saygrasp.language.grounding import Grounder, Grounding
 from saygrasp.language.textrank import make_zh_ranker, textrank_zh
 

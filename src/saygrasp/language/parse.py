@@ -11,9 +11,9 @@ import logging
 import re
 import weakref
 
-from saygrasp.language import lexicon as L
+from saygrasp.core import lexicon as L
 from saygrasp.language.assemble import Issue, Pieces, finish
-from saygrasp.language.command import Command
+from saygrasp.core.command import Command
 from saygrasp.language.english import EnglishParser, tokenize
 from saygrasp.language.grounding import Grounder
 

@@ -10,12 +10,12 @@ from pathlib import Path
 import numpy as np
 import trimesh
 
-from saygrasp.errors import ObjectLibraryError
+from saygrasp.core.errors import ObjectLibraryError
 from saygrasp.objects.convex import cached_model
 from saygrasp.objects.entry import ObjectEntry
 from saygrasp.objects.meshio import closed_mesh_volume, is_model_frame, load_mesh
 from saygrasp.objects.schema import MESH_SUFFIXES, ObjectSpec, load_object_yaml
-from saygrasp.sim.colours import COLOURS
+from saygrasp.core.colours import COLOURS
 
 log = logging.getLogger(__name__)
 

@@ -16,7 +16,7 @@ from pathlib import Path
 import numpy as np
 import trimesh
 
-from saygrasp.errors import ObjectLibraryError
+from saygrasp.core.errors import ObjectLibraryError
 
 log = logging.getLogger(__name__)
 

@@ -11,8 +11,8 @@ from typing import Annotated, Literal
 from pydantic import BaseModel, ConfigDict, Field, Strict, StringConstraints, ValidationError, field_validator
 
 from saygrasp.core.safe_yaml import YamlInputError, load_yaml, read_text_capped
-from saygrasp.errors import ObjectLibraryError
-from saygrasp.sim.colours import ALIASES, COLOURS
+from saygrasp.core.errors import ObjectLibraryError
+from saygrasp.core.colours import ALIASES, COLOURS
 
 MESH_SUFFIXES = (".obj", ".stl", ".ply", ".glb")
 # Which way is up in the file; the loader rotates it to +z.

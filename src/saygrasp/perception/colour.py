@@ -5,7 +5,7 @@ unknown strength ``s`` (plus highlights). So a pixel is compared with each
 named colour at several brightness scales in linear RGB, and the distance is
 measured in CIELAB with lightness counted at half weight (shading moves
 lightness more than hue). The colour names are the project's one table
-(``saygrasp.sim.colours``): the same "red" in scene files, commands and here.
+(``saygrasp.core.colours``): the same "red" in scene files, commands and here.
 """
 
 from __future__ import annotations
@@ -14,7 +14,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 from saygrasp.perception.points import lab_to_linear_rgb, srgb_to_lab
-from saygrasp.sim.colours import ALIASES, COLOURS
+from saygrasp.core.colours import ALIASES, COLOURS
 
 SCALES = np.array([0.45, 0.55, 0.65, 0.75, 0.85, 1.0, 1.15, 1.3])
 L_WEIGHT = 0.5

@@ -32,8 +32,8 @@ from numpy.typing import NDArray
 from scipy import ndimage
 
 from saygrasp.core.spatial import SpeakerFrame
-from saygrasp.language.command import Command, NounPhrase
-from saygrasp.language.lexicon import SIDE_SUPERLATIVES
+from saygrasp.core.command import Command, NounPhrase
+from saygrasp.core.lexicon import SIDE_SUPERLATIVES
 from saygrasp.perception import colour
 from saygrasp.perception.bbox import min_area_rect
 from saygrasp.perception.result import MatchScore, Proposal, ProposalVerdict

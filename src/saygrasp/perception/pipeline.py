@@ -11,8 +11,8 @@ import numpy as np
 
 from saygrasp.core.camera import RGBDFrame
 from saygrasp.core.spatial import SpeakerFrame
-from saygrasp.errors import PerceptionError
-from saygrasp.language.command import Command
+from saygrasp.core.errors import PerceptionError
+from saygrasp.core.command import Command
 from saygrasp.perception import colour
 from saygrasp.perception.matching import MatchOptions, describe, match, shape_tables
 from saygrasp.perception.denoise import NOISY_AT_1M, smooth_depth
@@ -23,7 +23,7 @@ from saygrasp.perception.result import PerceptionResult
 from saygrasp.perception.split import TARGET_SPLIT, JoinOptions, SplitOptions, join_appendages, split_unexplained
 from saygrasp.perception.table import fit_table, object_mask
 from saygrasp.perception.templates import TemplateBank
-from saygrasp.sim.colours import COLOURS
+from saygrasp.core.colours import COLOURS
 
 log = logging.getLogger(__name__)
 

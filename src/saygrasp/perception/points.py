@@ -8,7 +8,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 from saygrasp.core.camera import RGBDFrame
-from saygrasp.errors import PerceptionError
+from saygrasp.core.errors import PerceptionError
 
 # Depth outside this range is a sensor artefact or background (MuJoCo's far clip).
 MIN_DEPTH_M = 0.05

@@ -12,7 +12,7 @@ import numpy as np
 from numpy.typing import NDArray
 from scipy.spatial import ConvexHull
 
-from saygrasp.errors import PerceptionError
+from saygrasp.core.errors import PerceptionError
 from saygrasp.perception.points import _LIN_LUT, CloudImage
 from saygrasp.perception.result import TablePlane
 

@@ -19,10 +19,10 @@ import numpy as np
 from numpy.typing import NDArray
 
 from saygrasp.core.pose import OrientedBox
-from saygrasp.errors import PerceptionError
+from saygrasp.core.errors import PerceptionError
 from saygrasp.perception import colour
 from saygrasp.perception.bbox import min_area_rect, model_box
-from saygrasp.sim.colours import COLOURS
+from saygrasp.core.colours import COLOURS
 
 log = logging.getLogger(__name__)
 

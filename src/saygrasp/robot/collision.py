@@ -38,7 +38,7 @@ from numpy.typing import ArrayLike, NDArray
 from scipy.spatial import cKDTree
 
 from saygrasp.core.transforms import apply, invert, matrix_to_quat_wxyz
-from saygrasp.errors import MotionError
+from saygrasp.core.errors import MotionError
 
 log = logging.getLogger(__name__)
 
@@ -61,7 +61,7 @@ def _robot_builder(robot: object, T_world_base: Array) -> Callable[[mujoco.MjSpe
     """``robot`` may be a name ("panda", "ur5e") or a callable spec -> RobotModel."""
     if callable(robot):
         return robot
-    from saygrasp.robot.models import add_robot  # the robot stage; imported late so tests can stand in
+    from saygrasp.arms.models import add_robot  # the robot stage; imported late so tests can stand in
 
     return lambda spec: add_robot(spec, str(robot), T_world_base=T_world_base)
 

@@ -30,8 +30,8 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from saygrasp.core.transforms import invert, rotation_angle
-from saygrasp.errors import MotionError
-from saygrasp.robot.models import RobotModel
+from saygrasp.core.errors import MotionError
+from saygrasp.arms.models import RobotModel
 
 log = logging.getLogger(__name__)
 
@@ -115,7 +115,7 @@ class IKSolver:
             res = self.solve(T, seed)
             return [res] if res.success else []
         from saygrasp.robot import ur5e_ik
-        from saygrasp.robot.ur5e import T_BASE_DH, T_FLANGE_TCP
+        from saygrasp.arms.ur5e import T_BASE_DH, T_FLANGE_TCP
 
         T_dh_flange = invert(self.T_world_base @ T_BASE_DH) @ T @ invert(T_FLANGE_TCP)
         out = []
@@ -154,13 +154,13 @@ class IKSolver:
         p_base = (invert(self.T_world_base) @ T)[:3, 3]
         R_base = (invert(self.T_world_base) @ T)[:3, :3]
         if self.robot.name == "panda":
-            from saygrasp.robot.panda import FLANGE_D, TCP_Z
+            from saygrasp.arms.panda import FLANGE_D, TCP_Z
 
             wrist = p_base - R_base[:, 2] * (TCP_Z + FLANGE_D)  # flange-centre, 0.088 from the wrist axis
             shoulder = np.array([0.0, 0.0, 0.333])
             reach = np.hypot(0.316, 0.0825) + np.hypot(0.384, 0.0825) + 0.088 + 1e-3
         else:
-            from saygrasp.robot.ur5e import TCP_OFFSET
+            from saygrasp.arms.ur5e import TCP_OFFSET
 
             from saygrasp.robot import ur5e_ik as u
 
@@ -175,7 +175,7 @@ class IKSolver:
 
     def _solve_ur5e(self, T: NDArray[np.float64], seed: NDArray[np.float64]) -> IKResult:
         from saygrasp.robot import ur5e_ik
-        from saygrasp.robot.ur5e import T_BASE_DH, T_FLANGE_TCP
+        from saygrasp.arms.ur5e import T_BASE_DH, T_FLANGE_TCP
 
         T_dh_flange = invert(self.T_world_base @ T_BASE_DH) @ T @ invert(T_FLANGE_TCP)
         q, n_valid = ur5e_ik.nearest_solution(T_dh_flange, seed, self.robot.joint_lower, self.robot.joint_upper)

@@ -26,8 +26,8 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from saygrasp.core.transforms import rotation_angle, rotvec_to_matrix
-from saygrasp.errors import MotionError
-from saygrasp.grasp.types import Grasp
+from saygrasp.core.errors import MotionError
+from saygrasp.core.grasp import Grasp
 from saygrasp.robot.collision import PlanningScene
 from saygrasp.robot.trajectory import Trajectory, segment_is_valid, shortcut, smooth_corners, time_parameterise
 

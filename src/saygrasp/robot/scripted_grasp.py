@@ -21,9 +21,9 @@ import mujoco
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
-from saygrasp.errors import MotionError
+from saygrasp.core.errors import MotionError
 from saygrasp.robot.ik import IKSolver
-from saygrasp.robot.models import RobotModel
+from saygrasp.arms.models import RobotModel
 
 log = logging.getLogger(__name__)
 

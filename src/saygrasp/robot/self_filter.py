@@ -45,7 +45,7 @@ class RobotSelfFilter:
     """
 
     def __init__(self, robot_name: str, T_world_base: ArrayLike | None = None, margin: float = 0.02) -> None:
-        from saygrasp.robot.models import add_robot
+        from saygrasp.arms.models import add_robot
 
         spec = mujoco.MjSpec()
         T = np.eye(4) if T_world_base is None else np.asarray(T_world_base, dtype=float)

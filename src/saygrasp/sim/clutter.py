@@ -23,9 +23,9 @@ import numpy as np
 from numpy.typing import NDArray
 
 from saygrasp.core.transforms import make_transform, matrix_to_quat_wxyz, rot_z
-from saygrasp.errors import SceneError
+from saygrasp.core.errors import SceneError
 from saygrasp.objects.entry import ObjectEntry
-from saygrasp.sim.colours import COLOURS, colour_rgba
+from saygrasp.core.colours import COLOURS, colour_rgba
 from saygrasp.sim.scene import CameraSpec, Footprint, Scene, TableSpec, footprint_overlap, object_footprint
 
 if TYPE_CHECKING:

@@ -16,7 +16,7 @@ import mujoco
 import numpy as np
 from numpy.typing import NDArray
 
-from saygrasp.errors import SceneError
+from saygrasp.core.errors import SceneError
 
 if TYPE_CHECKING:
     from saygrasp.sim.world import World

@@ -15,9 +15,9 @@ from typing import TYPE_CHECKING
 
 import numpy as np
 
-from saygrasp.errors import ObjectLibraryError, SceneError
+from saygrasp.core.errors import ObjectLibraryError, SceneError
 from saygrasp.objects.entry import ObjectEntry
-from saygrasp.sim.colours import colour_rgba
+from saygrasp.core.colours import colour_rgba
 
 if TYPE_CHECKING:
     from saygrasp.objects.library import ObjectLibrary

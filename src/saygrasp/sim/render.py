@@ -14,7 +14,7 @@ import mujoco
 import numpy as np
 from numpy.typing import NDArray
 
-from saygrasp.errors import SaygraspError
+from saygrasp.core.errors import SaygraspError
 
 log = logging.getLogger(__name__)
 

@@ -25,8 +25,8 @@ from pydantic import Strict as _StrictType
 from saygrasp.core.limits import MAX_SEED
 from saygrasp.core.safe_yaml import MAX_YAML_BYTES, YamlInputError, load_yaml, read_text_capped
 from saygrasp.core.transforms import look_at, make_transform, quat_wxyz_to_matrix, rot_z
-from saygrasp.errors import SaygraspError, SceneError
-from saygrasp.sim.colours import colour_rgba
+from saygrasp.core.errors import SaygraspError, SceneError
+from saygrasp.core.colours import colour_rgba
 
 if TYPE_CHECKING:
     from saygrasp.objects.library import ObjectLibrary

@@ -2,7 +2,7 @@
 
 Built here: floor, table (top + legs), lights, cameras, objects (through the
 object library's ``add_object``), and the robot (through
-``saygrasp.robot.models.add_robot``; optional, so worlds without an arm work
+``saygrasp.arms.models.add_robot``; optional, so worlds without an arm work
 before/without the robot package). Physics options come from the object
 library's tuned constants (``saygrasp.objects.physics``).
 
@@ -24,10 +24,10 @@ from numpy.typing import ArrayLike, NDArray
 
 from saygrasp.core.camera import CameraIntrinsics, RGBDFrame
 from saygrasp.core.transforms import matrix_to_quat_wxyz
-from saygrasp.errors import SceneError
+from saygrasp.core.errors import SceneError
 from saygrasp.objects.entry import ObjectEntry
 from saygrasp.sim import camera as camconv
-from saygrasp.sim.colours import colour_rgba
+from saygrasp.core.colours import colour_rgba
 from saygrasp.sim.render import SimRenderer, configure_visual, make_renderer
 from saygrasp.sim.scene import Scene
 
@@ -53,9 +53,9 @@ class Instance:
 
 
 def _robot_builder():
-    """``saygrasp.robot.models.add_robot`` or None when the robot package is not installed yet."""
+    """``saygrasp.arms.models.add_robot`` or None when the robot package is not installed yet."""
     try:
-        from saygrasp.robot.models import add_robot
+        from saygrasp.arms.models import add_robot
     except ImportError:
         return None
     return add_robot
@@ -142,7 +142,7 @@ def build_spec(
     if robot_name is not None:
         add_robot = _robot_builder()
         if add_robot is None:
-            log.warning("saygrasp.robot.models is not available: building the world without a robot")
+            log.warning("saygrasp.arms.models is not available: building the world without a robot")
         else:
             T = scene.robot.T_world_base if scene.robot is not None else np.eye(4)
             robot = add_robot(spec, robot_name, T_world_base=T, prefix="robot/")

@@ -22,7 +22,7 @@ import soundfile as sf
 from scipy.signal import resample as fft_resample
 from scipy.signal import resample_poly, welch
 
-from saygrasp.errors import AudioError
+from saygrasp.core.errors import AudioError
 from saygrasp.speech.frontend import estimate_snr_db, recognition_span
 from saygrasp.speech.vad import VadResult, detect_speech
 

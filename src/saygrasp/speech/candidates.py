@@ -25,7 +25,7 @@ import re
 from dataclasses import dataclass
 from typing import Any, Callable
 
-from saygrasp.language import lexicon as L
+from saygrasp.core import lexicon as L
 from saygrasp.speech.correction import key_distance_en, phonetic_key
 
 # Alternatives may sound this different (normalised key distance): "toy" ~ "tall"

@@ -40,7 +40,7 @@ import re
 from dataclasses import dataclass
 from typing import Any, Iterable
 
-from saygrasp.language import lexicon as L
+from saygrasp.core import lexicon as L
 from saygrasp.speech.polarity import polarity_words
 
 # A replacement must sound at least this alike (normalised distance 0..1):

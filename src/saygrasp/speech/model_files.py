@@ -27,7 +27,7 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import Literal
 
-from saygrasp.errors import ModelError
+from saygrasp.core.errors import ModelError
 
 log = logging.getLogger(__name__)
 

@@ -30,7 +30,7 @@ from difflib import SequenceMatcher
 from functools import lru_cache
 from typing import Any
 
-from saygrasp.language import lexicon as L
+from saygrasp.core import lexicon as L
 
 _EN_WORD = re.compile(r"[a-z]+(?:'[a-z]+)?|[0-9]+(?:st|nd|rd|th)?")
 _HAN = re.compile(r"[\u4e00-\u9fff]")

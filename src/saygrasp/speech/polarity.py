@@ -81,7 +81,7 @@ _ZH_DEMONSTRATIVE = "(?:[那这一][个只本把支根瓶块张件颗])"
 
 
 def _MEANINGFUL_EN() -> frozenset[str]:
-    from saygrasp.language import lexicon as L
+    from saygrasp.core import lexicon as L
 
     return (L.ACTION_VERBS_EN | L.CORRECTION_EN | frozenset(L.COLOURS_EN) | frozenset(L.SIZES_EN)
             | frozenset(L.DIRECTIONS_EN))
@@ -159,7 +159,7 @@ def _np_boundary_substitutions_en(text: str) -> list[Alternative]:
     """A marker misheard between two noun phrases with no comma ("hand me the mug accept the yellow one"
     for "... except the yellow one"): a word right before a determiner, after the sentence's first words,
     that is no function word or meaningful word of its own, replaced by a marker it sounds like."""
-    from saygrasp.language.lexicon import RELATIONS_EN, STOPWORDS_EN
+    from saygrasp.core.lexicon import RELATIONS_EN, STOPWORDS_EN
 
     # Words that join two noun phrases by meaning ("beside", "near", "between", "located") are no marker.
     joining = {w for phrase in RELATIONS_EN for w in phrase} | {"either", "neither", "located", "lying", "sitting"}
@@ -194,7 +194,7 @@ def _removals_en(text: str) -> list[Alternative]:
 def _de_phrase_starts(text: str) -> list[int]:
     """Where a Mandarin 的-phrase that could be an excluded description starts: after a clause
     boundary (punctuation), or the trailing colour/size + 的 run after a noun ("拿苹果红色的")."""
-    from saygrasp.language.lexicon import COLOURS_ZH, SIZES_ZH
+    from saygrasp.core.lexicon import COLOURS_ZH, SIZES_ZH
 
     starts: list[int] = []
     for m in re.finditer(f"[{re.escape(_ZH_PUNCT)}]+", text):

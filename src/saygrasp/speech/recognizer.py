@@ -34,7 +34,7 @@ from typing import Any, Literal
 
 import numpy as np
 
-from saygrasp.errors import AudioError, ModelError
+from saygrasp.core.errors import AudioError, ModelError
 from saygrasp.speech.audio import Audio, load_audio
 from saygrasp.speech.doubt import doubt_language, doubt_reading, language_name
 from saygrasp.speech.model_files import INSTALL_FIX, ResolvedModel, resolve_model
@@ -259,7 +259,7 @@ def _plausible_command(reading: _Reading) -> bool:
     """A second guess (the other language, the n-best) is taken only if it parses as a
     command about a named object ("the one on the left" is no second guess) with at
     most one word corrected: noise corrected into objects is no command."""
-    from saygrasp.language.lexicon import WILDCARD_HEADS_EN, WILDCARD_HEADS_ZH
+    from saygrasp.core.lexicon import WILDCARD_HEADS_EN, WILDCARD_HEADS_ZH
 
     command = reading.command
     return (reading.status == "ok" and len(reading.corrections) <= 1 and command is not None
@@ -280,7 +280,7 @@ def _sounds_alike_en(heard: str, text: str) -> bool:
 def _generic_words(text: str) -> int:
     """How many words of ``text`` name no object ("one", "thing", "it"): the parser's wildcard heads and
     the object pronouns ("that" / "this" are mostly determiners: "take that red ball")."""
-    from saygrasp.language.lexicon import WILDCARD_HEADS_EN
+    from saygrasp.core.lexicon import WILDCARD_HEADS_EN
 
     generic = WILDCARD_HEADS_EN | {"it", "them"}
     return sum(w in generic for w in re.findall(r"[a-z]+", text.lower()))

@@ -19,7 +19,7 @@ import re
 from dataclasses import dataclass
 from pathlib import Path
 
-from saygrasp.errors import AudioError
+from saygrasp.core.errors import AudioError
 
 MANIFEST = "manifest.yaml"
 _END_PUNCTUATION = re.compile(r"[\s.!?。！？]+$")

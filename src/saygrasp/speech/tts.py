@@ -19,7 +19,7 @@ from pathlib import Path
 import numpy as np
 import soundfile as sf
 
-from saygrasp.errors import SaygraspError
+from saygrasp.core.errors import SaygraspError
 
 log = logging.getLogger(__name__)
 

@@ -14,7 +14,7 @@ import logging
 import numpy as np
 from numpy.typing import NDArray
 
-from saygrasp.robot.drivers._extras import DriverError, require
+from saygrasp.core.extras import DriverError, require
 from saygrasp.robot.trajectory import Trajectory
 
 log = logging.getLogger(__name__)

@@ -17,7 +17,7 @@ import tempfile
 import traceback
 from pathlib import Path
 
-from saygrasp.errors import SaygraspError
+from saygrasp.core.errors import SaygraspError
 
 # The exit-code contract every subcommand follows (docs/cli.md).
 EXIT_DONE = 0  # done: the grasp / place / check / listing the command asked for
@@ -28,13 +28,13 @@ EXIT_INTERRUPTED = 130  # Ctrl-C (128 + SIGINT); the run's record says what move
 
 # Order = order in `saygrasp --help`.
 COMMAND_MODULES = (
-    "saygrasp.pipeline_commands",  # demo, run, bench
-    "saygrasp.sim.commands",  # scene check / render
-    "saygrasp.objects.commands",  # objects list / show
-    "saygrasp.speech.commands",  # listen
-    "saygrasp.language.commands",  # parse
-    "saygrasp.perception.commands",  # perceive
-    "saygrasp.sensors.commands",  # capture
+    "saygrasp.cli.pipeline",  # demo, run, bench
+    "saygrasp.cli.scene",  # scene check / render
+    "saygrasp.cli.objects",  # objects list / show
+    "saygrasp.cli.listen",  # listen
+    "saygrasp.cli.parse",  # parse
+    "saygrasp.cli.perceive",  # perceive
+    "saygrasp.cli.capture",  # capture
 )
 
 

@@ -29,8 +29,8 @@ import numpy as np
 from numpy.typing import NDArray
 
 from saygrasp.core.transforms import make_transform, matrix_to_quat_wxyz, rot_z
-from saygrasp.robot.gripper import ROBOTIQ_2F85
-from saygrasp.robot.models import (
+from saygrasp.core.gripper import ROBOTIQ_2F85
+from saygrasp.arms.models import (
     ArmLimits,
     GripperBuild,
     Inertial,

@@ -13,7 +13,7 @@ import json
 import sys
 from pathlib import Path
 
-from saygrasp import cli_types
+from saygrasp.cli import argtypes as cli_types
 from saygrasp.app.outputs import OutputFolder
 
 

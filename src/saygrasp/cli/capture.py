@@ -9,9 +9,9 @@ from pathlib import Path
 
 import numpy as np
 
-from saygrasp import cli_types
+from saygrasp.cli import argtypes as cli_types
 from saygrasp.app.outputs import OutputFolder
-from saygrasp.errors import SaygraspError
+from saygrasp.core.errors import SaygraspError
 
 
 def register(subparsers: argparse._SubParsersAction) -> None:
@@ -52,7 +52,7 @@ def _capture(args: argparse.Namespace) -> int:
     T_world_cam, T_world_base = _calibration(args.calibration)
     joints = None
     if args.host:
-        from saygrasp.frame_run import connect_arm
+        from saygrasp.app.frame_run import connect_arm
 
         joints = connect_arm(args.robot, args.host).joint_positions()
     frame = capture_realsense(T_world_cam, args.width, args.height, serial=args.serial)

@@ -5,7 +5,7 @@ from __future__ import annotations
 import importlib
 from types import ModuleType
 
-from saygrasp.errors import SaygraspError
+from saygrasp.core.errors import SaygraspError
 
 
 class DriverError(SaygraspError):

@@ -20,8 +20,8 @@ from saygrasp.core.frame_io import FrameInfo, read_frame
 from saygrasp.app.outputs import OutputFolder
 from saygrasp.app.record import RecordingDriver, recorded_run, write_record
 from saygrasp.core.io import atomic_write_text, to_jsonable
-from saygrasp.errors import SaygraspError
-from saygrasp.pipeline import Pipeline, PipelineConfig, PipelineResult
+from saygrasp.core.errors import SaygraspError
+from saygrasp.app.pipeline import Pipeline, PipelineConfig, PipelineResult
 
 log = logging.getLogger(__name__)
 
@@ -33,7 +33,7 @@ JOINT_TOLERANCE_RAD = 0.02
 def _robot_model(name: str, T_world_base: np.ndarray) -> Any:
     import mujoco
 
-    from saygrasp.robot.models import ROBOT_NAMES, add_robot
+    from saygrasp.arms.models import ROBOT_NAMES, add_robot
 
     if name not in ROBOT_NAMES:
         raise SaygraspError(f"unknown robot {name!r}", f"use one of {', '.join(ROBOT_NAMES)}")
@@ -86,7 +86,7 @@ def run_frame(
     stop call) and leaves an "interrupted" record of every command it was sent.
     """
     from saygrasp.objects.library import ObjectLibrary
-    from saygrasp.report import result_images, summarise, write_report
+    from saygrasp.app.report import result_images, summarise, write_report
     from saygrasp.robot.driver import DryRunDriver
     from saygrasp.speech.audio import Audio, load_audio
 

@@ -9,7 +9,7 @@ from pathlib import Path
 import numpy as np
 from numpy.typing import NDArray
 
-from saygrasp import cli_types
+from saygrasp.cli import argtypes as cli_types
 from saygrasp.app.outputs import OutputFolder
 
 # Perceptually ordered stops (dark blue -> teal -> yellow), a short viridis stand-in.

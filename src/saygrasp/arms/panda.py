@@ -30,8 +30,8 @@ import numpy as np
 from numpy.typing import NDArray
 
 from saygrasp.core.transforms import make_transform, matrix_to_quat_wxyz
-from saygrasp.robot.gripper import PANDA_HAND
-from saygrasp.robot.models import (
+from saygrasp.core.gripper import PANDA_HAND
+from saygrasp.arms.models import (
     ArmLimits,
     GripperBuild,
     Inertial,

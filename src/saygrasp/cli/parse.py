@@ -11,7 +11,7 @@ import argparse
 import json
 import sys
 
-from saygrasp import cli_types
+from saygrasp.cli import argtypes as cli_types
 
 EXIT_NOT_OK = 1
 EXIT_BAD_INPUT = 2

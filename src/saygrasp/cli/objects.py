@@ -9,10 +9,10 @@ from pathlib import Path
 
 from PIL.PngImagePlugin import PngInfo
 
-from saygrasp import cli_types
+from saygrasp.cli import argtypes as cli_types
 from saygrasp.app.outputs import claim_file
 from saygrasp.core.io import atomic_write_bytes
-from saygrasp.errors import ObjectLibraryError
+from saygrasp.core.errors import ObjectLibraryError
 
 PNG_MARKER = "saygrasp"  # a PNG text chunk: this file was written by saygrasp
 
@@ -75,7 +75,7 @@ def cmd_show(args) -> int:
     entry = library.get(args.name)
     rgba = None
     if args.colour:
-        from saygrasp.sim.colours import colour_rgba
+        from saygrasp.core.colours import colour_rgba
 
         try:
             rgba = colour_rgba(args.colour)

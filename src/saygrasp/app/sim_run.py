@@ -16,9 +16,9 @@ import numpy as np
 
 from saygrasp.app.outputs import OutputFolder
 from saygrasp.app.record import RecordingDriver, recorded_run, write_record
-from saygrasp.pipeline import Pipeline, PipelineConfig, PipelineResult
+from saygrasp.app.pipeline import Pipeline, PipelineConfig, PipelineResult
 from saygrasp.speech.audio import Audio
-from saygrasp.report import result_images, summarise
+from saygrasp.app.report import result_images, summarise
 
 log = logging.getLogger(__name__)
 
@@ -60,7 +60,7 @@ class FrameRecorder:
 
 def load_world_scene(scene: Any, library: Any, robot: str | None = None):
     """A Scene from a path, a dict or a Scene object, with the robot optionally swapped."""
-    from saygrasp.errors import SceneError
+    from saygrasp.core.errors import SceneError
     from saygrasp.sim.scene import RobotSpec, Scene, load_scene
 
     if isinstance(scene, dict):
@@ -265,7 +265,7 @@ def run_episode(
         score = score_episode(world, result, snapshot, expected_instance)
         result.score = score  # type: ignore[attr-defined]
         if out is not None:
-            from saygrasp.report import write_report
+            from saygrasp.app.report import write_report
 
             images = result_images(frame, result, world.robot.gripper)
             if recorder is not None and result.outcome is not None:

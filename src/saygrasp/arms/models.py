@@ -39,8 +39,8 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from saygrasp.core.transforms import matrix_to_quat_wxyz
-from saygrasp.errors import MotionError
-from saygrasp.robot.gripper import GripperGeometry
+from saygrasp.core.errors import MotionError
+from saygrasp.core.gripper import GripperGeometry
 
 RobotName = Literal["panda", "ur5e"]
 ROBOT_NAMES: tuple[str, ...] = ("panda", "ur5e")
@@ -159,11 +159,11 @@ def add_robot(
         raise MotionError(f"T_world_base has shape {T.shape}", "pass a 4x4 homogeneous transform")
     spec.compiler.degree = False
     if name == "panda":
-        from saygrasp.robot.panda import build_panda
+        from saygrasp.arms.panda import build_panda
 
         return build_panda(spec, T, prefix)
     if name == "ur5e":
-        from saygrasp.robot.ur5e import build_ur5e
+        from saygrasp.arms.ur5e import build_ur5e
 
         return build_ur5e(spec, T, prefix)
     raise MotionError(f"unknown robot {name!r}", f"use one of {', '.join(ROBOT_NAMES)}")

@@ -40,7 +40,7 @@ def ask_back_question(command: Any, stage: str, english: str, seen_colours: tupl
 
 def _colour_zh(colour: str) -> str:
     """A canonical (English) colour in Mandarin: the lexicon's first word for it ending in 色."""
-    from saygrasp.language.lexicon import COLOURS_ZH
+    from saygrasp.core.lexicon import COLOURS_ZH
 
     words = [w for w, c in COLOURS_ZH.items() if c == colour]
     return next((w for w in words if w.endswith("色")), words[0] if words else colour)

@@ -12,7 +12,7 @@ import logging
 import sys
 from typing import Any
 
-from saygrasp.errors import SaygraspError
+from saygrasp.core.errors import SaygraspError
 
 log = logging.getLogger(__name__)
 EXIT_DONE, EXIT_REFUSED = 0, 1  # saygrasp.cli's contract; 2 comes from a SaygraspError there

@@ -20,7 +20,7 @@ import numpy as np
 
 from saygrasp.core.camera import RGBDFrame
 from saygrasp.core.spatial import SpeakerFrame
-from saygrasp.errors import SaygraspError
+from saygrasp.core.errors import SaygraspError
 
 log = logging.getLogger(__name__)
 
@@ -387,7 +387,7 @@ class Pipeline:
         """Where the destination is (from what perception saw), and a collision-free way to put the object there."""
         from scipy.spatial import cKDTree
 
-        from saygrasp.errors import MotionError
+        from saygrasp.core.errors import MotionError
         from saygrasp.grasp.placement import Footprint, PlaceReference, TableExtent, find_place_pose
         from saygrasp.robot.planning import plan_place
 
@@ -436,7 +436,7 @@ class Pipeline:
                   path: Path | None, seen_colours: tuple[str, ...] = (), heard: str = "",
                   language: str = "") -> PipelineResult:
         """Do not guess: say what is unclear, and (if the user spoke) say it aloud too, in their language."""
-        from saygrasp.questions import ask_back_question
+        from saygrasp.app.questions import ask_back_question
 
         result.status, result.stage, result.reason = "ambiguous", stage, question
         question = ask_back_question(result.command, stage, question, seen_colours, heard, language)

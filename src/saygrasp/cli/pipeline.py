@@ -8,9 +8,9 @@ import sys
 from importlib import resources
 from pathlib import Path
 
-from saygrasp import cli_types
+from saygrasp.cli import argtypes as cli_types
 from saygrasp.app.outputs import OutputFolder
-from saygrasp.errors import SaygraspError
+from saygrasp.core.errors import SaygraspError
 
 log = logging.getLogger(__name__)
 
@@ -72,7 +72,7 @@ def register(subparsers: argparse._SubParsersAction) -> None:
 
 
 def _cmd_demo(args: argparse.Namespace) -> int:
-    from saygrasp.eval.episode import run_episode
+    from saygrasp.app.sim_run import run_episode
 
     audio = None if args.text else _asset("demo_command.wav")
     result = run_episode(_asset("demo_scene.yaml"), out_dir=args.out, say=DEMO_SAY if args.text else None,
@@ -84,7 +84,7 @@ def _cmd_demo(args: argparse.Namespace) -> int:
 
 
 def _cmd_run(args: argparse.Namespace) -> int:
-    from saygrasp.eval.episode import run_episode
+    from saygrasp.app.sim_run import run_episode
 
     if args.host and args.frame is None:
         raise SaygraspError("--host only works with --frame", "drop --host, or give a recorded frame with --frame")
@@ -126,7 +126,7 @@ def _keep_recording(result, audio) -> None:
 
 
 def _run_frame(args: argparse.Namespace, audio: Path | None, out: "Path | OutputFolder") -> int:
-    from saygrasp.frame_run import run_frame
+    from saygrasp.app.frame_run import run_frame
 
     result = run_frame(args.frame, out, say=args.say, audio=audio, robot=args.robot, host=args.host,
                        extra_libraries=args.library, whisper_model=args.model, grasp_strategy=args.strategy,

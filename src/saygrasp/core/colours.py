@@ -8,7 +8,7 @@ from __future__ import annotations
 
 from collections.abc import Sequence
 
-from saygrasp.errors import SceneError
+from saygrasp.core.errors import SceneError
 
 # Saturated but not neon: MuJoCo's lighting darkens them a little.
 COLOURS: dict[str, tuple[float, float, float, float]] = {

@@ -44,7 +44,7 @@ from tqdm import tqdm  # noqa: E402
 
 from saygrasp.core.pose import ObjectPose  # noqa: E402
 from saygrasp.core.transforms import apply, rot_z  # noqa: E402
-from saygrasp.errors import SaygraspError  # noqa: E402
+from saygrasp.core.errors import SaygraspError  # noqa: E402
 from saygrasp.objects.library import ObjectLibrary  # noqa: E402
 from saygrasp.robot.collision import PlanningScene  # noqa: E402
 from saygrasp.robot.drivers.sim import SimDriver  # noqa: E402
@@ -224,7 +224,7 @@ def single_scenes(library: ObjectLibrary, robot: str, poses: int, seed: int, nam
 
 def packed_scenes(library: ObjectLibrary, robot: str, scenes: int, count: int, seed: int):
     """``scenes`` packed layouts of ``count`` random library objects (seeds whose objects do not fit are skipped)."""
-    from saygrasp.errors import SceneError
+    from saygrasp.core.errors import SceneError
     from saygrasp.sim.clutter import place_scene_objects
 
     made, s = 0, seed
@@ -243,7 +243,7 @@ def packed_scenes(library: ObjectLibrary, robot: str, scenes: int, count: int, s
 def build_world(sc: Scene, library: ObjectLibrary, seed: int | None, tries: int = 5) -> World:
     """World.from_scene, retried a few times: in a shared checkout the built-in assets may be
     being regenerated at the moment a mesh file is opened."""
-    from saygrasp.errors import SceneError
+    from saygrasp.core.errors import SceneError
 
     for k in range(tries):
         try:
@@ -288,7 +288,7 @@ def summarise(trials: list[Trial]) -> dict:
 def run(robots, strategies, poses: int, clutter_scenes: int, clutter_count: int, seed: int, names=None,
         render: Path | None = None, progress: bool = True, render_setting: str = "single") -> tuple[dict, list[Trial]]:
     library = ObjectLibrary.builtin()
-    from saygrasp.robot.models import add_robot
+    from saygrasp.arms.models import add_robot
 
     for robot in robots:  # import every robot module now, not halfway through a long run
         add_robot(mujoco.MjSpec(), robot)

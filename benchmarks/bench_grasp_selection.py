@@ -32,13 +32,13 @@ import numpy as np  # noqa: E402
 from tqdm import tqdm  # noqa: E402
 
 from saygrasp.core.transforms import make_transform, rot_z  # noqa: E402
-from saygrasp.errors import GraspError  # noqa: E402
+from saygrasp.core.errors import GraspError  # noqa: E402
 from saygrasp.grasp import plan_grasps  # noqa: E402
 from saygrasp.grasp.antipodal import sample_surface  # noqa: E402
 from saygrasp.grasp.collision import check_candidates  # noqa: E402
 from saygrasp.grasp.synthetic import object_pose, observed_points, resting_poses  # noqa: E402
 from saygrasp.objects.library import ObjectLibrary  # noqa: E402
-from saygrasp.robot.gripper import PANDA_HAND, ROBOTIQ_2F85  # noqa: E402
+from saygrasp.core.gripper import PANDA_HAND, ROBOTIQ_2F85  # noqa: E402
 
 GRIPPERS = {"panda": PANDA_HAND, "2f85": ROBOTIQ_2F85}
 STRATEGIES = ("wsgs_box", "candidates", "full")

@@ -33,7 +33,7 @@ from tqdm import tqdm  # noqa: E402
 
 from saygrasp.core.transforms import apply, invert  # noqa: E402
 from saygrasp.eval.perception_metrics import add_s, centre_error_cm, mask_iou, rotation_error_deg, s_aoi  # noqa: E402
-from saygrasp.language.command import Command, NounPhrase, Relation, Selector  # noqa: E402
+from saygrasp.core.command import Command, NounPhrase, Relation, Selector  # noqa: E402
 
 log = logging.getLogger("bench_perception")
 LAYOUTS = ("packed", "pile", "occluded")
@@ -247,7 +247,7 @@ def baseline_pose(frame, gt_mask, model_mesh, rng):
 def run_case(library, bank, speaker, scene_seed: int, layout: str, prefer: str, baseline: bool = True,
              explain: bool = False, image_path: str | None = None) -> Case | None:
     """Build one seeded scene, command it, run perception (and the baseline) and score it; None if skipped."""
-    from saygrasp.errors import SaygraspError
+    from saygrasp.core.errors import SaygraspError
     from saygrasp.perception import perceive
     from saygrasp.sim import ground_truth as gt
     from saygrasp.sim.world import World

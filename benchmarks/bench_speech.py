@@ -34,7 +34,7 @@ os.environ.setdefault("OMP_NUM_THREADS", "1")
 import numpy as np  # noqa: E402
 from tqdm import tqdm  # noqa: E402
 
-from saygrasp.errors import SaygraspError  # noqa: E402
+from saygrasp.core.errors import SaygraspError  # noqa: E402
 from saygrasp.speech.audio import SAMPLE_RATE, load_audio, read_mono, resample  # noqa: E402
 from saygrasp.speech.metrics import chars_zh, edit_distance, words_en  # noqa: E402
 from saygrasp.speech.noise import babble_noise, mix_at_snr, white_noise  # noqa: E402

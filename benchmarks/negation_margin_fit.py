@@ -70,7 +70,7 @@ def _has_negation(text: str) -> bool:
 
 
 def run(args) -> None:
-    from saygrasp.errors import SaygraspError
+    from saygrasp.core.errors import SaygraspError
     from saygrasp.objects.library import ObjectLibrary
     from saygrasp.speech import polarity
     from saygrasp.speech.audio import SAMPLE_RATE, load_audio, read_mono, resample

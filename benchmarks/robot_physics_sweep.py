@@ -19,7 +19,7 @@ import numpy as np
 sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "tests"))
 from test_robot_physics import GRASP_HEIGHT, build_world  # noqa: E402
 
-from saygrasp.errors import MotionError  # noqa: E402
+from saygrasp.core.errors import MotionError  # noqa: E402
 from saygrasp.objects.library import ObjectLibrary  # noqa: E402
 from saygrasp.robot.scripted_grasp import ScriptedPick, object_in_hand  # noqa: E402
 

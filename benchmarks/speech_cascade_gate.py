@@ -19,7 +19,7 @@ import json
 
 import numpy as np
 
-from saygrasp.errors import SaygraspError
+from saygrasp.core.errors import SaygraspError
 from saygrasp.language import parse
 from saygrasp.objects.library import ObjectLibrary
 

@@ -32,7 +32,7 @@ sys.path.insert(0, str(ROOT / "benchmarks"))
 
 from bench_speech import load_corpus, split_entries  # noqa: E402
 
-from saygrasp.errors import SaygraspError  # noqa: E402
+from saygrasp.core.errors import SaygraspError  # noqa: E402
 from saygrasp.speech.audio import SAMPLE_RATE, load_audio, read_mono, resample  # noqa: E402
 from saygrasp.speech.recognizer import Recognizer, _compression_ratio  # noqa: E402
 from saygrasp.speech.recordings import Recordings, text_key  # noqa: E402

@@ -1,6 +1,6 @@
 """A small 6-joint MuJoCo arm with a two-finger gripper, for testing the motion stage on its own.
 
-Stand-in for ``saygrasp.robot.models.add_robot`` (same ``RobotModel`` fields)
+Stand-in for ``saygrasp.arms.models.add_robot`` (same ``RobotModel`` fields)
 so the planner, trajectories, execution and the simulator driver can be tested
 without the real Panda / UR5e models. Not used outside tests.
 """
@@ -12,7 +12,7 @@ from dataclasses import dataclass
 import mujoco
 import numpy as np
 
-from saygrasp.robot.gripper import PANDA_HAND, GripperGeometry
+from saygrasp.core.gripper import PANDA_HAND, GripperGeometry
 
 
 @dataclass(frozen=True)

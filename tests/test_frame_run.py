@@ -13,8 +13,8 @@ from PIL import Image
 
 from saygrasp.core.camera import CameraIntrinsics, RGBDFrame
 from saygrasp.core.frame_io import FrameInfo, read_frame, write_frame
-from saygrasp.errors import SaygraspError
-from saygrasp.frame_run import _robot_model, _start_joints
+from saygrasp.core.errors import SaygraspError
+from saygrasp.app.frame_run import _robot_model, _start_joints
 
 DEMO_SCENE = Path(__file__).resolve().parents[1] / "src/saygrasp/assets/demo_scene.yaml"
 

@@ -6,11 +6,11 @@ import trimesh
 
 from saygrasp.core.pose import ObjectPose, OrientedBox
 from saygrasp.core.transforms import make_transform, rot_z
-from saygrasp.errors import GraspError, SaygraspError
+from saygrasp.core.errors import GraspError, SaygraspError
 from saygrasp.grasp import plan_grasps
 from saygrasp.grasp.box_grasp import GRAVITY, wsgs_approach, wsgs_box_grasp
 from saygrasp.grasp.synthetic import STANDIN_SHAPES, object_pose, observed_points, resting_poses
-from saygrasp.robot.gripper import PANDA_HAND, ROBOTIQ_2F85
+from saygrasp.core.gripper import PANDA_HAND, ROBOTIQ_2F85
 
 
 def _rot(axis, angle):

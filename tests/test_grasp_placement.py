@@ -6,7 +6,7 @@ import pytest
 from saygrasp.core.spatial import SpeakerFrame
 from saygrasp.grasp.placement import Footprint, PlaceReference, PlacementError, TableExtent, find_place_pose
 from saygrasp.grasp.synthetic import STANDIN_SHAPES
-from saygrasp.language.command import Destination, NounPhrase
+from saygrasp.core.command import Destination, NounPhrase
 
 TABLE = TableExtent(height=0.0)
 CUP = Footprint(radius=0.04, height=0.1)

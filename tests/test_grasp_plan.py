@@ -7,12 +7,12 @@ import numpy as np
 import pytest
 import trimesh
 
-from saygrasp.errors import GraspError
+from saygrasp.core.errors import GraspError
 from saygrasp.grasp import GraspOptions, plan_grasps
 from saygrasp.grasp.antipodal import sample_surface
 from saygrasp.grasp.plan import _looks_reachable
 from saygrasp.grasp.synthetic import STANDIN_SHAPES, object_pose, observed_points, resting_poses
-from saygrasp.robot.gripper import PANDA_HAND, ROBOTIQ_2F85
+from saygrasp.core.gripper import PANDA_HAND, ROBOTIQ_2F85
 
 POSES = ("upright", "rotated", "lying_x", "lying_y")
 

@@ -18,7 +18,7 @@ from saygrasp.grasp import GraspOptions, plan_grasps
 from saygrasp.grasp.antipodal import sample_surface
 from saygrasp.grasp.rim import rim_candidates
 from saygrasp.grasp.synthetic import object_pose, observed_points, resting_poses
-from saygrasp.robot.gripper import PANDA_HAND
+from saygrasp.core.gripper import PANDA_HAND
 
 BENCH = Path(__file__).resolve().parents[1] / "benchmarks" / "bench_grasp_motion.py"
 MUG_HEIGHT, MUG_OUTER_R, MUG_INNER_R = 0.095, 0.039, 0.035  # objects/generate.py
@@ -85,7 +85,7 @@ def test_few_feasible_grasps_draw_the_wall_pinches_again_denser(library):
 def test_boxed_in_lying_mug_says_its_rim_pinches_are_blocked(library):
     """Observed points all around a mug on its side, 12 mm off it: the reason names both the width
     and the neighbours (the fix is to clear them, not a wider gripper)."""
-    from saygrasp.errors import GraspError
+    from saygrasp.core.errors import GraspError
 
     mesh = library.mesh("mug")
     T = resting_poses(mesh)["lying_x"]

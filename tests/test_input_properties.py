@@ -25,7 +25,7 @@ from hypothesis.extra import numpy as hnp
 from PIL import Image
 
 from saygrasp.core.frame_io import read_frame
-from saygrasp.errors import SaygraspError, SceneError
+from saygrasp.core.errors import SaygraspError, SceneError
 from saygrasp.objects.library import ObjectLibrary
 from saygrasp.sim.scene import BUILTIN_SCENES_DIR, Scene, check_scene_file, load_scene, parse_scene
 

@@ -17,7 +17,7 @@ from PIL import Image
 from saygrasp.cli import main
 from saygrasp.core.camera import CameraIntrinsics, RGBDFrame
 from saygrasp.core.frame_io import read_frame, write_frame
-from saygrasp.errors import ObjectLibraryError, PerceptionError, SaygraspError, SceneError
+from saygrasp.core.errors import ObjectLibraryError, PerceptionError, SaygraspError, SceneError
 from saygrasp.objects.schema import load_object_yaml
 from saygrasp.sim.scene import BUILTIN_SCENES_DIR, check_scene_file, load_scene, parse_scene
 

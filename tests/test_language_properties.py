@@ -7,9 +7,9 @@ import pytest
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
-from saygrasp.errors import SaygraspError
+from saygrasp.core.errors import SaygraspError
 from saygrasp.language import Command, Parser
-from saygrasp.language.lexicon import COLOURS_EN
+from saygrasp.core.lexicon import COLOURS_EN
 
 _SETTINGS = settings(max_examples=150, deadline=None, suppress_health_check=[HealthCheck.function_scoped_fixture,
                                                                              HealthCheck.too_slow])

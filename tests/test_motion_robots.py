@@ -5,7 +5,7 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from saygrasp.errors import MotionError
+from saygrasp.core.errors import MotionError
 from saygrasp.robot.collision import PlanningScene
 from saygrasp.robot.planning import plan_joint_path
 

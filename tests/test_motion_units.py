@@ -9,8 +9,8 @@ import numpy as np
 import pytest
 from motion_test_arm import add_test_arm
 
-from saygrasp.errors import MotionError
-from saygrasp.grasp.types import Grasp
+from saygrasp.core.errors import MotionError
+from saygrasp.core.grasp import Grasp
 from saygrasp.robot.collision import PlanningScene, voxel_columns
 from saygrasp.robot.driver import DryRunDriver, RobotDriver
 from saygrasp.robot.drivers.sim import SimDriver
@@ -269,7 +269,7 @@ def test_dry_run_logs_the_sequence():
 
 
 def test_real_drivers_say_which_extra_is_missing():
-    from saygrasp.robot.drivers._extras import DriverError
+    from saygrasp.core.extras import DriverError
     from saygrasp.robot.drivers.panda import PandaDriver
     from saygrasp.robot.drivers.ur5e import UR5eDriver
 

@@ -11,7 +11,7 @@ import numpy as np
 import pytest
 import trimesh
 
-from saygrasp.errors import ObjectLibraryError
+from saygrasp.core.errors import ObjectLibraryError
 from saygrasp.objects.library import ObjectLibrary
 from saygrasp.objects.meshio import check_mesh
 

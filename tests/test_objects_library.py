@@ -8,7 +8,7 @@ import numpy as np
 import pytest
 import trimesh
 
-from saygrasp.errors import ObjectLibraryError
+from saygrasp.core.errors import ObjectLibraryError
 from saygrasp.objects.library import BUILTIN_DIR, ObjectLibrary
 
 CONTRACT_NAMES = {

@@ -10,7 +10,7 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from saygrasp.language.command import Command, NounPhrase
+from saygrasp.core.command import Command, NounPhrase
 from saygrasp.perception import perceive, templates_for
 from saygrasp.perception.templates import PROFILE_TOL, top_profile
 from saygrasp.sim import ground_truth

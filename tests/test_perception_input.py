@@ -8,8 +8,8 @@ import numpy as np
 import pytest
 
 from saygrasp.core.camera import CameraIntrinsics, RGBDFrame
-from saygrasp.errors import PerceptionError
-from saygrasp.language.command import Command, NounPhrase
+from saygrasp.core.errors import PerceptionError
+from saygrasp.core.command import Command, NounPhrase
 from saygrasp.perception import perceive
 from saygrasp.sim.scene import parse_scene
 from saygrasp.sim.world import World
@@ -96,14 +96,14 @@ def test_object_seen_only_in_another_colour_is_asked_back(frame, library):
 
 
 def test_colour_asked_back_in_mandarin():
-    from saygrasp.questions import ask_back_question
+    from saygrasp.app.questions import ask_back_question
 
     command = Command("pick", NounPhrase("苹果", colours=("blue",), words="蓝色的苹果"), language="zh")
     assert ask_back_question(command, "perception", "...", ("red",)) == "我没看到蓝色的苹果，但是有红色的苹果，你要的是它吗？"
 
 
 def test_doubted_speech_asked_back_in_mandarin():
-    from saygrasp.questions import ask_back_question
+    from saygrasp.app.questions import ask_back_question
 
     command = Command("pick", NounPhrase("水瓶"), language="zh")
     english = "I am not sure I understood you: I heard '刷瓶。' ..."

@@ -11,7 +11,7 @@ from __future__ import annotations
 import pytest
 
 from saygrasp.eval.perception_metrics import mask_iou
-from saygrasp.language.command import Command, NounPhrase
+from saygrasp.core.command import Command, NounPhrase
 from saygrasp.perception import PerceptionOptions, perceive, templates_for
 
 # The pose of a white mug in clutter_pile round 14 (Panda), where it was not found.

@@ -6,7 +6,7 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from saygrasp.eval.episode import load_world_scene
+from saygrasp.app.sim_run import load_world_scene
 from saygrasp.eval.suites import _words, load_suite, wsgs_table_episodes
 from saygrasp.language import parse
 from saygrasp.perception import perceive

@@ -9,7 +9,7 @@ import numpy as np
 import pytest
 
 from saygrasp.eval.perception_metrics import rotation_error_deg
-from saygrasp.language.command import Command, NounPhrase
+from saygrasp.core.command import Command, NounPhrase
 from saygrasp.perception import perceive, templates_for
 from saygrasp.perception.pose import estimate_pose
 from saygrasp.sim import ground_truth

@@ -7,7 +7,7 @@ import pytest
 
 from saygrasp.cli import main
 from saygrasp.eval.perception_metrics import centre_error_cm, mask_iou, rotation_error_deg
-from saygrasp.language.command import Command, NounPhrase, Relation, Selector
+from saygrasp.core.command import Command, NounPhrase, Relation, Selector
 from saygrasp.perception import annotate, perceive, templates_for
 from saygrasp.sim import ground_truth
 from saygrasp.sim.scene import parse_scene

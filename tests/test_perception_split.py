@@ -12,7 +12,7 @@ import numpy as np
 import pytest
 
 from saygrasp.eval.perception_metrics import mask_iou
-from saygrasp.language.command import Command, NounPhrase
+from saygrasp.core.command import Command, NounPhrase
 from saygrasp.perception import PerceptionOptions, perceive, templates_for
 from saygrasp.perception.points import backproject
 from saygrasp.perception.split import crease_split

@@ -12,7 +12,7 @@ from dataclasses import replace
 import numpy as np
 import pytest
 
-from saygrasp.language.command import Command, NounPhrase
+from saygrasp.core.command import Command, NounPhrase
 from saygrasp.perception import perceive, templates_for
 from saygrasp.perception.pose import PoseOptions, estimate_pose
 from saygrasp.sim import ground_truth

@@ -14,7 +14,7 @@ from saygrasp.perception.points import backproject, srgb_to_lab
 from saygrasp.perception.pose import _planar_svd
 from saygrasp.perception.table import fit_table
 from saygrasp.perception.templates import tilt_bins, tilt_histograms
-from saygrasp.sim.colours import COLOURS
+from saygrasp.core.colours import COLOURS
 
 
 def _plane_frame(height: float, tilt_deg: float = 0.0, noise: float = 0.0, seed: int = 0) -> RGBDFrame:

@@ -9,8 +9,8 @@ from pathlib import Path
 import pytest
 
 from saygrasp.cli import main
-from saygrasp.eval.episode import run_episode
-from saygrasp.pipeline import Pipeline
+from saygrasp.app.sim_run import run_episode
+from saygrasp.app.pipeline import Pipeline
 
 DEMO_SCENE = Path(str(resources.files("saygrasp.assets").joinpath("demo_scene.yaml")))
 

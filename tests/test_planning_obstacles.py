@@ -149,7 +149,7 @@ def test_panda_self_motion_keeps_the_hand_and_swings_link6():
 def test_plan_pick_turns_the_panda_wrist_away_from_an_obstacle():
     """An obstacle where the first IK solution puts link 6 (beside the hand's path, not on it): the plan
     must use another arm configuration for the same grasp, not give up."""
-    from saygrasp.grasp.types import Grasp
+    from saygrasp.core.grasp import Grasp
 
     T = _top_down(0.55, 0.08, 0.05)
     grasp = Grasp(T_world_tcp=T, opening=0.07, object_width=0.05, kind="top_down", score=1.0)

@@ -7,10 +7,10 @@ import numpy as np
 import pytest
 
 from saygrasp.core.transforms import make_transform, rot_z, rotation_angle
-from saygrasp.errors import MotionError
+from saygrasp.core.errors import MotionError
 from saygrasp.robot import ur5e_ik
 from saygrasp.robot.ik import POSITION_TOL, ROTATION_TOL, IKSolver, solve_ik
-from saygrasp.robot.models import add_robot
+from saygrasp.arms.models import add_robot
 from saygrasp.robot.scripted_grasp import top_down_pose
 
 
@@ -112,7 +112,7 @@ def ur5e():
 
 def test_ur5e_all_branches_round_trip_through_mujoco_fk(ur5e):
     model, robot, ik = ur5e
-    from saygrasp.robot.ur5e import T_BASE_DH, T_FLANGE_TCP
+    from saygrasp.arms.ur5e import T_BASE_DH, T_FLANGE_TCP
 
     rng = np.random.default_rng(5)
     counts = []

@@ -7,10 +7,10 @@ import numpy as np
 import pytest
 
 from saygrasp.core.transforms import make_transform, rot_z
-from saygrasp.errors import MotionError
+from saygrasp.core.errors import MotionError
 from saygrasp.robot import ur5e_ik
 from saygrasp.robot.ik import IKSolver
-from saygrasp.robot.models import COLLISION_GROUP, VISUAL_GROUP, add_robot
+from saygrasp.arms.models import COLLISION_GROUP, VISUAL_GROUP, add_robot
 
 
 def build(name: str, T=np.eye(4), with_physics: bool = True):
@@ -90,7 +90,7 @@ def test_ur5e_zero_pose_matches_published_and_paper_alpha5_does_not():
     assert T_paper[1, 2] == pytest.approx(1.0)  # tool pointing back along +y
     # The MuJoCo model is the DH chain (base turned to face +x) plus the gripper's TCP offset.
     model, data, robot = build("ur5e")
-    from saygrasp.robot.ur5e import T_BASE_DH, T_FLANGE_TCP
+    from saygrasp.arms.ur5e import T_BASE_DH, T_FLANGE_TCP
 
     ik = IKSolver(model, robot)
     rng = np.random.default_rng(3)

@@ -220,7 +220,7 @@ def test_a_suite_file_is_checked_like_a_scene_file(body, words, tmp_path, capsys
 
 
 def test_run_suite_validates_counts_when_called_as_a_library():
-    from saygrasp.errors import SaygraspError
+    from saygrasp.core.errors import SaygraspError
     from saygrasp.eval.bench import run_suite
 
     for kw in ({"rounds": 0}, {"limit": 0}, {"workers": 0}, {"rounds": -1}, {"workers": True}):
@@ -261,7 +261,7 @@ def test_ctrl_c_mid_motion_leaves_an_interrupted_record_of_what_moved(tmp_path, 
 
 
 def test_an_internal_error_is_one_line_with_the_traceback_in_a_file(tmp_path, capsys, monkeypatch):
-    import saygrasp.language.commands as lc
+    import saygrasp.cli.parse as lc
 
     def broken(args):
         raise RuntimeError("simulated bug")
@@ -343,7 +343,7 @@ def test_telephone_band_speech_is_confirmed_never_acted_on(tmp_path, capsys, no_
 
 
 def test_no_microphone_is_one_line_and_leaves_no_folder(tmp_path, capsys, monkeypatch, no_motion):
-    from saygrasp.errors import AudioError
+    from saygrasp.core.errors import AudioError
     import saygrasp.speech.audio as audio_module
 
     def no_device(seconds, *a, **k):

@@ -5,7 +5,7 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from saygrasp.errors import SceneError
+from saygrasp.core.errors import SceneError
 from saygrasp.sim import clutter, ground_truth
 from saygrasp.sim.scene import CameraSpec, TableSpec, footprint_overlap, object_footprint, parse_scene
 from saygrasp.sim.world import World

@@ -8,10 +8,10 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from saygrasp.errors import SceneError
+from saygrasp.core.errors import SceneError
 from saygrasp.objects.library import ObjectLibrary
 from saygrasp.sim.camera import CV_TO_MJ, mujoco_camera_rotation, opencv_T_world_cam, project_points
-from saygrasp.sim.colours import COLOURS, colour_rgba, nearest_colour_name
+from saygrasp.core.colours import COLOURS, colour_rgba, nearest_colour_name
 from saygrasp.sim.scene import CameraSpec, check_scene_file, footprint_overlap, load_scene, object_footprint, parse_scene
 
 

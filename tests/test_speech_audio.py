@@ -6,7 +6,7 @@ import numpy as np
 import pytest
 import soundfile as sf
 
-from saygrasp.errors import AudioError
+from saygrasp.core.errors import AudioError
 from saygrasp.speech.audio import SAMPLE_RATE, load_audio, record, resample
 from saygrasp.speech.frontend import NOISE_PAD_S
 from saygrasp.speech.noise import active_power, babble_noise, mix_at_snr, white_noise

@@ -8,7 +8,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from saygrasp.errors import AudioError
+from saygrasp.core.errors import AudioError
 from saygrasp.speech.audio import SAMPLE_RATE, load_audio, read_mono, resample
 from saygrasp.speech.frontend import NOISE_PAD_S, NOISY_SNR_DB, estimate_snr_db, recognition_span
 from saygrasp.speech.noise import babble_noise, mix_at_snr, white_noise

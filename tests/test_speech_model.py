@@ -7,7 +7,7 @@ import shutil
 
 import pytest
 
-from saygrasp.errors import ModelError
+from saygrasp.core.errors import ModelError
 from saygrasp.speech import model_files
 from saygrasp.speech.model_files import (
     BASE_MODEL_SHA256,

@@ -107,8 +107,8 @@ def _spoken_episode(library, recognizer, voice: str, said: str):
     """The demo scene's episode for the recording of ``said``, with the session's (real) recogniser."""
     from importlib import resources
 
-    from saygrasp.eval.episode import run_episode
-    from saygrasp.pipeline import Pipeline
+    from saygrasp.app.sim_run import run_episode
+    from saygrasp.app.pipeline import Pipeline
 
     def factory(world):
         pipe = Pipeline(library, world.robot, T_world_base=world.scene.robot.T_world_base)

@@ -15,7 +15,7 @@ from hypothesis import HealthCheck, assume, event, given, settings
 from hypothesis import strategies as st
 from hypothesis.control import currently_in_test_context
 
-from saygrasp.errors import AudioError
+from saygrasp.core.errors import AudioError
 from saygrasp.speech.audio import MAX_SECONDS, SAMPLE_RATE, Audio, load_audio
 
 SETTINGS = settings(max_examples=100, deadline=None, suppress_health_check=[HealthCheck.function_scoped_fixture])

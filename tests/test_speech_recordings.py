@@ -9,7 +9,7 @@ import pytest
 import soundfile as sf
 import yaml
 
-from saygrasp.errors import AudioError
+from saygrasp.core.errors import AudioError
 from saygrasp.eval.bench import _check_recorded
 from saygrasp.eval.slots import load_corpus
 from saygrasp.eval.suites import load_suite, seed2_episodes

@@ -270,6 +270,9 @@ DIRECTIONS_ZH: dict[str, str] = {
     "右侧": "right", "右面": "right", "前": "front", "前面": "front", "前边": "front",
     "后": "back", "后面": "back", "后边": "back",
 }
+# Whole tokens that say where counting starts ("左起第二个"); the recogniser's correction uses them too.
+COUNT_FROM_ZH = {"从左往右": "left", "从右往左": "right", "从前往后": "front", "从后往前": "back",
+                 "左起": "left", "右起": "right", "从左数": "left", "从右数": "right"}
 
 CONJ_AND_ZH = frozenset({"和", "跟", "与", "及", "同"})
 CONJ_OR_ZH = frozenset({"或", "或者", "还是", "要么"})

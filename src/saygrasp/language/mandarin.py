@@ -17,6 +17,7 @@ import re
 from dataclasses import dataclass, field
 
 from saygrasp.core import lexicon as L
+from saygrasp.core.lexicon import COUNT_FROM_ZH
 from saygrasp.language.accounting import ContentWord
 from saygrasp.language.assemble import Issue, Pieces, finish, inside_nothing, noun_phrase
 from saygrasp.core.command import Command, Destination, Relation, Selector
@@ -44,9 +45,6 @@ _EXCLUDE = frozenset({*_NEGATION, "不是", "不拿", "别拿"})
 _EXCEPT_END = frozenset({"以外", "之外", "外"})
 # "随便拿一个", "任何东西": any object will do.
 _ANY_ZH = frozenset({"随便", "任何", "任意", "随意"})
-# Whole tokens that say where counting starts.
-COUNT_FROM_ZH = {"从左往右": "left", "从右往左": "right", "从前往后": "front", "从后往前": "back",
-               "左起": "left", "右起": "right", "从左数": "left", "从右数": "right"}
 _CORRECTIONS = frozenset({"不对", "不是", "错了", "等等", "我是说", "不对不对", "不", "说错了", "哦不", "等一下"})
 _NUM_BEFORE_BA = frozenset({"一", "那", "这", "哪", "两", "几"})
 _HAN = re.compile(r"^[\u4e00-\u9fff]+$")

@@ -288,7 +288,7 @@ def summarise(trials: list[Trial]) -> dict:
 def run(robots, strategies, poses: int, clutter_scenes: int, clutter_count: int, seed: int, names=None,
         render: Path | None = None, progress: bool = True, render_setting: str = "single") -> tuple[dict, list[Trial]]:
     library = ObjectLibrary.builtin()
-    from saygrasp.arms.models import add_robot
+    from saygrasp.arms.registry import add_robot
 
     for robot in robots:  # import every robot module now, not halfway through a long run
         add_robot(mujoco.MjSpec(), robot)

@@ -31,7 +31,7 @@ import mujoco  # noqa: E402
 import numpy as np  # noqa: E402
 
 from saygrasp.robot.ik import IKSolver  # noqa: E402
-from saygrasp.arms.models import add_robot  # noqa: E402
+from saygrasp.arms.registry import add_robot  # noqa: E402
 from saygrasp.arms.panda import HAND_BUILD  # noqa: E402
 from saygrasp.arms.ur5e import GRIPPER_BUILD  # noqa: E402
 from saygrasp.sim.scene import TableSpec  # noqa: E402

@@ -17,7 +17,7 @@ import mujoco
 import numpy as np
 
 from saygrasp.robot.ik import IKSolver
-from saygrasp.arms.models import add_robot
+from saygrasp.arms.registry import add_robot
 from saygrasp.robot.scripted_grasp import top_down_pose
 
 

@@ -10,7 +10,8 @@ from saygrasp.core.transforms import make_transform, rot_z, rotation_angle
 from saygrasp.core.errors import MotionError
 from saygrasp.robot import ur5e_ik
 from saygrasp.robot.ik import POSITION_TOL, ROTATION_TOL, IKSolver, solve_ik
-from saygrasp.arms.models import add_robot
+from saygrasp.arms.registry import add_robot
+from saygrasp.arms.ur5e import T_BASE_DH, T_FLANGE_TCP
 from saygrasp.robot.scripted_grasp import top_down_pose
 
 
@@ -112,8 +113,6 @@ def ur5e():
 
 def test_ur5e_all_branches_round_trip_through_mujoco_fk(ur5e):
     model, robot, ik = ur5e
-    from saygrasp.arms.ur5e import T_BASE_DH, T_FLANGE_TCP
-
     rng = np.random.default_rng(5)
     counts = []
     for q in rng.uniform(-np.pi, np.pi, (200, 6)):

@@ -10,7 +10,10 @@ from saygrasp.core.transforms import make_transform, rot_z
 from saygrasp.core.errors import MotionError
 from saygrasp.robot import ur5e_ik
 from saygrasp.robot.ik import IKSolver
-from saygrasp.arms.models import COLLISION_GROUP, VISUAL_GROUP, add_robot
+from saygrasp.arms.models import COLLISION_GROUP, VISUAL_GROUP
+from saygrasp.arms.registry import add_robot
+from saygrasp.arms.ur5e import T_BASE_DH, T_FLANGE_TCP
+from saygrasp.arms.ur5e_dh import PAPER_DH_ALPHA
 
 
 def build(name: str, T=np.eye(4), with_physics: bool = True):
@@ -85,13 +88,11 @@ def test_ur5e_zero_pose_matches_published_and_paper_alpha5_does_not():
     np.testing.assert_allclose(T[:3, 3], [-0.8172, -0.2329, 0.0628], atol=1e-9)
     np.testing.assert_allclose(T[:3, 2], [0, -1, 0], atol=1e-9)
     # The paper's printed alpha5 = +pi/2 folds the flange back toward the arm.
-    T_paper = ur5e_ik.fk(np.zeros(6), ur5e_ik.PAPER_DH_ALPHA)
+    T_paper = ur5e_ik.fk(np.zeros(6), PAPER_DH_ALPHA)
     np.testing.assert_allclose(T_paper[:3, 3], [-0.8172, -0.0337, 0.0628], atol=1e-9)
     assert T_paper[1, 2] == pytest.approx(1.0)  # tool pointing back along +y
     # The MuJoCo model is the DH chain (base turned to face +x) plus the gripper's TCP offset.
     model, data, robot = build("ur5e")
-    from saygrasp.arms.ur5e import T_BASE_DH, T_FLANGE_TCP
-
     ik = IKSolver(model, robot)
     rng = np.random.default_rng(3)
     for q in rng.uniform(-np.pi, np.pi, (20, 6)):

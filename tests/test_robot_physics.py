@@ -14,7 +14,7 @@ import pytest
 
 from saygrasp.objects.mjcf import add_object
 from saygrasp.objects.physics import configure_physics
-from saygrasp.arms.models import add_robot
+from saygrasp.arms.registry import add_robot
 from saygrasp.robot.scripted_grasp import ScriptedPick, object_in_hand
 
 # Where the TCP closes, as a height above the table: the cube's middle, near the

@@ -33,7 +33,7 @@ JOINT_TOLERANCE_RAD = 0.02
 def _robot_model(name: str, T_world_base: np.ndarray) -> Any:
     import mujoco
 
-    from saygrasp.arms.models import ROBOT_NAMES, add_robot
+    from saygrasp.arms.registry import ROBOT_NAMES, add_robot
 
     if name not in ROBOT_NAMES:
         raise SaygraspError(f"unknown robot {name!r}", f"use one of {', '.join(ROBOT_NAMES)}")

@@ -31,20 +31,18 @@ from numpy.typing import NDArray
 
 from saygrasp.core.transforms import make_transform, matrix_to_quat_wxyz
 from saygrasp.core.gripper import PANDA_HAND
-from saygrasp.arms.models import (
-    ArmLimits,
-    GripperBuild,
+from saygrasp.arms.builders import (
     Inertial,
-    RobotModel,
+    LinkShape,
     add_arm_joint,
     add_link_shapes,
-    add_parallel_gripper,
     add_position_actuator,
-    assemble_robot_model,
     exclude_pairs,
     place_base,
     set_inertial,
 )
+from saygrasp.arms.gripper_build import GripperBuild, add_parallel_gripper
+from saygrasp.arms.models import ArmLimits, RobotModel, assemble_robot_model
 
 # Modified DH: (a, d, alpha) per joint.
 DH_MODIFIED = np.array(
@@ -135,7 +133,7 @@ def link_transforms() -> list[NDArray[np.float64]]:
 # Link geometry in the base frame at zero joint angles (the arm straight up, the
 # elbow offset toward +x, the flange at (0.088, 0, 0.926) pointing down):
 # (kind, name, p0, p1, radius) for capsules/cylinders.
-_LINK_SHAPES: dict[int, list[tuple[str, str, tuple, tuple, float, tuple]]] = {
+_LINK_SHAPES: dict[int, list[LinkShape]] = {
     0: [("cylinder", "base", (0, 0, 0.0), (0, 0, 0.14), 0.075, WHITE),
         ("cylinder", "base_rear", (-0.075, 0, 0.0), (-0.075, 0, 0.10), 0.06, DARK)],
     1: [("cylinder", "j1", (0, 0, 0.145), (0, 0, 0.27), 0.06, WHITE),

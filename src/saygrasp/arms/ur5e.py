@@ -1,6 +1,6 @@
 """UR5e with a 2F-85-style parallel gripper, built from the standard DH table.
 
-Kinematics: the DH table of ``ur5e_ik.py`` (Universal Robots' parameters, the
+Kinematics: the DH table of ``ur5e_dh.py`` (Universal Robots' parameters, the
 second paper's table with alpha5 = -pi/2; see there why). Standard DH puts
 joint i+1 on frame i's z axis, so link i's MuJoCo body sits at frame i-1 with
 its hinge about z, and the next body at ``RotZ(0) TransZ(d_i) TransX(a_i) RotX(alpha_i)``.
@@ -30,22 +30,20 @@ from numpy.typing import NDArray
 
 from saygrasp.core.transforms import make_transform, matrix_to_quat_wxyz, rot_z
 from saygrasp.core.gripper import ROBOTIQ_2F85
-from saygrasp.arms.models import (
-    ArmLimits,
-    GripperBuild,
+from saygrasp.arms.builders import (
     Inertial,
-    RobotModel,
+    LinkShape,
     add_arm_joint,
     add_link_shapes,
-    add_parallel_gripper,
     add_position_actuator,
-    assemble_robot_model,
     cylinder_inertia,
     exclude_pairs,
     place_base,
     set_inertial,
 )
-from saygrasp.robot.ur5e_ik import DH_A, DH_ALPHA, DH_D, dh_transform
+from saygrasp.arms.gripper_build import GripperBuild, add_parallel_gripper
+from saygrasp.arms.models import ArmLimits, RobotModel, assemble_robot_model
+from saygrasp.arms.ur5e_dh import DH_A, DH_ALPHA, DH_D, dh_transform
 
 T_BASE_DH = make_transform(rot_z(np.pi), np.zeros(3))
 COUPLING = 0.012  # m, flange to gripper body
@@ -92,7 +90,7 @@ DARK = (0.2, 0.2, 0.22, 1.0)
 # Link geometry in the DH base frame at zero angles (the arm stretched along -x
 # at shoulder height 0.1625 m; upper arm offset 0.138 m toward -y, forearm near
 # y = 0, wrist 2 at y = -0.1333, flange at (-0.8172, -0.2329, 0.0628) facing -y).
-_LINK_SHAPES: dict[int, list[tuple[str, str, tuple, tuple, float, tuple]]] = {
+_LINK_SHAPES: dict[int, list[LinkShape]] = {
     0: [("cylinder", "base", (0, 0, 0.0), (0, 0, 0.086), 0.075, GREY)],
     1: [("cylinder", "j1", (0, 0, 0.088), (0, 0, 0.16), 0.06, BLUE),
         ("cylinder", "j2_housing", (0, 0.062, 0.1625), (0, -0.072, 0.1625), 0.06, BLUE)],

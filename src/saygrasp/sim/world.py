@@ -55,7 +55,7 @@ class Instance:
 def _robot_builder():
     """``saygrasp.arms.models.add_robot`` or None when the robot package is not installed yet."""
     try:
-        from saygrasp.arms.models import add_robot
+        from saygrasp.arms.registry import add_robot
     except ImportError:
         return None
     return add_robot

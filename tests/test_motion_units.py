@@ -11,7 +11,8 @@ from motion_test_arm import add_test_arm
 
 from saygrasp.core.errors import MotionError
 from saygrasp.core.grasp import Grasp
-from saygrasp.robot.collision import PlanningScene, voxel_columns
+from saygrasp.robot.collision import PlanningScene
+from saygrasp.robot.occupancy import voxel_columns
 from saygrasp.robot.driver import DryRunDriver, RobotDriver
 from saygrasp.robot.drivers.sim import SimDriver
 from saygrasp.robot.execution import execute_pick

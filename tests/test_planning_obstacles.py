@@ -7,8 +7,8 @@ import mujoco
 import numpy as np
 import pytest
 
-from saygrasp.robot.collision import (
-    PlanningScene,
+from saygrasp.robot.collision import PlanningScene
+from saygrasp.robot.occupancy import (
     column_samples,
     hidden_from_camera,
     obstacle_samples,

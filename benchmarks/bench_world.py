@@ -18,7 +18,7 @@ os.environ.setdefault("OMP_NUM_THREADS", "1")
 import numpy as np  # noqa: E402
 
 from saygrasp.sim import ground_truth  # noqa: E402  (benchmarks may use ground truth)
-from saygrasp.sim.scene import parse_scene  # noqa: E402
+from saygrasp.sim.scene_file import parse_scene  # noqa: E402
 from saygrasp.sim.world import World  # noqa: E402
 
 

@@ -29,7 +29,7 @@ def recognizer() -> Recognizer:
 def scene_view(library):
     """``scene_view(yaml_text)`` -> (RGB-D frame of the default camera, {instance: true mask})."""
     from saygrasp.sim import ground_truth
-    from saygrasp.sim.scene import parse_scene
+    from saygrasp.sim.scene_file import parse_scene
     from saygrasp.sim.world import World
 
     def render(scene_yaml: str, settle_s: float = 0.3):

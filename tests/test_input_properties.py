@@ -27,7 +27,8 @@ from PIL import Image
 from saygrasp.core.frame_io import read_frame
 from saygrasp.core.errors import SaygraspError, SceneError
 from saygrasp.objects.library import ObjectLibrary
-from saygrasp.sim.scene import BUILTIN_SCENES_DIR, Scene, check_scene_file, load_scene, parse_scene
+from saygrasp.sim.scene import Scene
+from saygrasp.sim.scene_file import BUILTIN_SCENES_DIR, check_scene_file, load_scene, parse_scene
 
 SETTINGS = settings(max_examples=100, deadline=None, suppress_health_check=[HealthCheck.too_slow])
 LIBRARY = ObjectLibrary.builtin()

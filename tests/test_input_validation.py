@@ -19,7 +19,7 @@ from saygrasp.core.camera import CameraIntrinsics, RGBDFrame
 from saygrasp.core.frame_io import read_frame, write_frame
 from saygrasp.core.errors import ObjectLibraryError, PerceptionError, SaygraspError, SceneError
 from saygrasp.objects.schema import load_object_yaml
-from saygrasp.sim.scene import BUILTIN_SCENES_DIR, check_scene_file, load_scene, parse_scene
+from saygrasp.sim.scene_file import BUILTIN_SCENES_DIR, check_scene_file, load_scene, parse_scene
 
 EXPLICIT = (BUILTIN_SCENES_DIR / "tabletop_explicit.yaml").read_text()
 NAN_POSE = EXPLICIT.replace("position: [0.5, -0.15]", "position: [0.5, .nan]")

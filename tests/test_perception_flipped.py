@@ -14,7 +14,7 @@ from saygrasp.core.command import Command, NounPhrase
 from saygrasp.perception import perceive, templates_for
 from saygrasp.perception.templates import PROFILE_TOL, top_profile
 from saygrasp.sim import ground_truth
-from saygrasp.sim.scene import parse_scene
+from saygrasp.sim.scene_file import parse_scene
 from saygrasp.sim.world import World
 
 UP, DOWN = "[1, 0, 0, 0]", "[0, 1, 0, 0]"  # quat_wxyz: as modelled / half a turn about x

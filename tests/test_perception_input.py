@@ -11,7 +11,7 @@ from saygrasp.core.camera import CameraIntrinsics, RGBDFrame
 from saygrasp.core.errors import PerceptionError
 from saygrasp.core.command import Command, NounPhrase
 from saygrasp.perception import perceive
-from saygrasp.sim.scene import parse_scene
+from saygrasp.sim.scene_file import parse_scene
 from saygrasp.sim.world import World
 
 

@@ -13,7 +13,7 @@ from saygrasp.core.command import Command, NounPhrase
 from saygrasp.perception import perceive, templates_for
 from saygrasp.perception.pose import estimate_pose
 from saygrasp.sim import ground_truth
-from saygrasp.sim.scene import parse_scene
+from saygrasp.sim.scene_file import parse_scene
 from saygrasp.sim.world import World
 
 # The camera stands at (1.2, 0, 0.75) looking at (0.5, 0, 0); a mug's handle points along its

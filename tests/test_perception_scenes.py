@@ -10,7 +10,7 @@ from saygrasp.eval.perception_metrics import centre_error_cm, mask_iou, rotation
 from saygrasp.core.command import Command, NounPhrase, Relation, Selector
 from saygrasp.perception import annotate, perceive, templates_for
 from saygrasp.sim import ground_truth
-from saygrasp.sim.scene import parse_scene
+from saygrasp.sim.scene_file import parse_scene
 from saygrasp.sim.world import World
 
 # Speaker's left = world -y (core/spatial.py): red apple is leftmost, then the can, then the green apple.

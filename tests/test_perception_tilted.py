@@ -16,7 +16,7 @@ from saygrasp.core.command import Command, NounPhrase
 from saygrasp.perception import perceive, templates_for
 from saygrasp.perception.pose import PoseOptions, estimate_pose
 from saygrasp.sim import ground_truth
-from saygrasp.sim.scene import parse_scene
+from saygrasp.sim.scene_file import parse_scene
 from saygrasp.sim.world import World
 
 _H = np.radians(30.0) / 2  # dropped at 30 deg about y: its +x end lands on the block (settles ~39 deg)

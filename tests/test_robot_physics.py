@@ -85,7 +85,7 @@ def test_pick_in_the_sim_world(robot_name, library):
     from importlib.resources import files
 
     from saygrasp.sim import ground_truth
-    from saygrasp.sim.scene import load_scene
+    from saygrasp.sim.scene_file import load_scene
     from saygrasp.sim.world import World
 
     scene = load_scene(files("saygrasp.sim") / "scenes" / "tabletop_explicit.yaml", library)

@@ -104,8 +104,9 @@ def test_egl_probe_and_osmesa_fallback_render():
     assert probe_backend("egl") or probe_backend("osmesa")
     # The fallback must really render, not just import: a tiny world under OSMesa in a fresh process.
     code = (
-        "from saygrasp.sim.scene import parse_scene\n"
-        "from saygrasp.sim.world import World, build_spec\n"
+        "from saygrasp.sim.scene_file import parse_scene\n"
+        "from saygrasp.sim.world import World\n"
+        "from saygrasp.sim.build import build_spec\n"
         "s = parse_scene('robot: null\\ncameras: [{name: c, position: [1.2, 0, 0.75], look_at: [0.5, 0, 0], width: 64, height: 48}]')\n"
         "spec, _ = build_spec(s, [], None)\n"
         "f = World(spec, s, None, []).render_rgbd()\n"
@@ -129,8 +130,9 @@ def test_backend_chosen_even_when_mujoco_was_imported_first():
     env = {k: v for k, v in os.environ.items() if k not in ("MUJOCO_GL", "PYOPENGL_PLATFORM")}
     code = (
         "import mujoco\n"  # e.g. through the object library's physics module
-        "from saygrasp.sim.scene import parse_scene\n"
-        "from saygrasp.sim.world import World, build_spec\n"
+        "from saygrasp.sim.scene_file import parse_scene\n"
+        "from saygrasp.sim.world import World\n"
+        "from saygrasp.sim.build import build_spec\n"
         "s = parse_scene('robot: null\\ncameras: [{name: c, position: [1.2, 0, 0.75], look_at: [0.5, 0, 0], width: 64, height: 48}]')\n"
         "spec, _ = build_spec(s, [], None)\n"
         "f = World(spec, s, None, []).render_rgbd()\n"

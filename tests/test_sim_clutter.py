@@ -6,8 +6,14 @@ import numpy as np
 import pytest
 
 from saygrasp.core.errors import SceneError
-from saygrasp.sim import clutter, ground_truth
-from saygrasp.sim.scene import CameraSpec, TableSpec, footprint_overlap, object_footprint, parse_scene
+from saygrasp.sim import ground_truth
+from saygrasp.sim.layout import items_from_names
+from saygrasp.sim.occluded import occluded
+from saygrasp.sim.packed import packed
+from saygrasp.sim.pile import pile
+from saygrasp.sim.scene import CameraSpec, TableSpec
+from saygrasp.sim.scene_file import parse_scene
+from saygrasp.sim.footprint import footprint_overlap, object_footprint
 from saygrasp.sim.world import World
 
 REGION = (0.3, -0.35, 0.7, 0.35)  # the scene default
@@ -25,8 +31,8 @@ def _footprints(items, placements):
 
 
 def test_packed_non_overlapping_upright_in_region(library):
-    items = clutter.items_from_names(library, _names(library, 10), np.random.default_rng(0))
-    placements = clutter.packed(items, REGION, np.random.default_rng(1), gap=0.01)
+    items = items_from_names(library, _names(library, 10), np.random.default_rng(0))
+    placements = packed(items, REGION, np.random.default_rng(1), gap=0.01)
     assert [p.instance for p in placements] == [it.instance for it in items]
     fps = _footprints(items, placements)
     for i in range(len(fps)):
@@ -41,19 +47,19 @@ def test_packed_non_overlapping_upright_in_region(library):
 
 
 def test_packed_deterministic_per_seed(library):
-    items = clutter.items_from_names(library, _names(library, 6), np.random.default_rng(0))
-    a = clutter.packed(items, REGION, np.random.default_rng(7))
-    b = clutter.packed(items, REGION, np.random.default_rng(7))
-    c = clutter.packed(items, REGION, np.random.default_rng(8))
+    items = items_from_names(library, _names(library, 6), np.random.default_rng(0))
+    a = packed(items, REGION, np.random.default_rng(7))
+    b = packed(items, REGION, np.random.default_rng(7))
+    c = packed(items, REGION, np.random.default_rng(8))
     for pa, pb in zip(a, b):
         np.testing.assert_array_equal(pa.T_world_obj, pb.T_world_obj)
     assert any(not np.allclose(pa.T_world_obj, pc.T_world_obj) for pa, pc in zip(a, c))
 
 
 def test_packed_too_many_objects_is_a_scene_error(library):
-    items = clutter.items_from_names(library, ["toy_block_large"] * 12)
+    items = items_from_names(library, ["toy_block_large"] * 12)
     with pytest.raises(SceneError) as err:
-        clutter.packed(items, (0.4, -0.1, 0.55, 0.1), np.random.default_rng(0), max_tries=50)
+        packed(items, (0.4, -0.1, 0.55, 0.1), np.random.default_rng(0), max_tries=50)
     assert "region" in err.value.fix
 
 
@@ -70,9 +76,9 @@ def test_packed_scene_settles_without_interpenetration(library):
 
 def test_pile_settles_deterministically(library):
     names = ["toy_block", "apple", "can", "toy_block_large", "apple"]
-    items = clutter.items_from_names(library, names, np.random.default_rng(0))
-    a = clutter.pile(items, REGION, np.random.default_rng(3), TableSpec(), settle_s=2.0)
-    b = clutter.pile(items, REGION, np.random.default_rng(3), TableSpec(), settle_s=2.0)
+    items = items_from_names(library, names, np.random.default_rng(0))
+    a = pile(items, REGION, np.random.default_rng(3), TableSpec(), settle_s=2.0)
+    b = pile(items, REGION, np.random.default_rng(3), TableSpec(), settle_s=2.0)
     assert len(a) >= 4  # at most one rolled off
     for pa, pb in zip(a, b):
         np.testing.assert_allclose(pa.T_world_obj, pb.T_world_obj, atol=1e-9)
@@ -88,13 +94,13 @@ def test_pile_settles_deterministically(library):
 
 def test_occluded_visible_fraction_in_band(library):
     cam = CameraSpec(look_at=(0.5, 0.0, 0.0))
-    target, *others = clutter.items_from_names(library, ["apple", "can", "toy_block"], np.random.default_rng(0))
-    layout = clutter.occluded(target, others, REGION, np.random.default_rng(4), cam, TableSpec())
+    target, *others = items_from_names(library, ["apple", "can", "toy_block"], np.random.default_rng(0))
+    layout = occluded(target, others, REGION, np.random.default_rng(4), cam, TableSpec())
     assert layout.target == "apple_0" and layout.occluder == "can_0"  # the tallest hides
     assert 0.3 <= layout.visible_fraction <= 0.8
     # Rebuilt at full resolution, ground truth agrees with the reported fraction.
     scene = parse_scene("robot: null\n")
-    from saygrasp.sim.world import build_spec
+    from saygrasp.sim.build import build_spec
 
     spec, _ = build_spec(scene, layout.placements, None)
     with World(spec, scene, library, layout.placements) as w:

@@ -12,7 +12,9 @@ from saygrasp.core.errors import SceneError
 from saygrasp.objects.library import ObjectLibrary
 from saygrasp.sim.camera import CV_TO_MJ, mujoco_camera_rotation, opencv_T_world_cam, project_points
 from saygrasp.core.colours import COLOURS, colour_rgba, nearest_colour_name
-from saygrasp.sim.scene import CameraSpec, check_scene_file, footprint_overlap, load_scene, object_footprint, parse_scene
+from saygrasp.sim.scene import CameraSpec
+from saygrasp.sim.scene_file import check_scene_file, load_scene, parse_scene
+from saygrasp.sim.footprint import footprint_overlap, object_footprint
 
 
 def _write(tmp_path: Path, text: str, name: str = "scene.yaml") -> Path:

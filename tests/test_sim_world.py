@@ -9,7 +9,7 @@ import pytest
 from saygrasp.core.transforms import apply, invert
 from saygrasp.sim import ground_truth
 from saygrasp.sim.camera import backproject, project_points
-from saygrasp.sim.scene import parse_scene
+from saygrasp.sim.scene_file import parse_scene
 from saygrasp.sim.world import World
 
 
@@ -59,7 +59,7 @@ def test_depth_is_nan_where_nothing_is_hit(library):
 
 
 def _spec_args(scene, library):
-    from saygrasp.sim.world import build_spec
+    from saygrasp.sim.build import build_spec
 
     spec, robot = build_spec(scene, [], None)
     return spec, scene, library, [], robot

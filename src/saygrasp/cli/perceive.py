@@ -33,7 +33,7 @@ def register(subparsers: argparse._SubParsersAction) -> None:
 def _resolve_scene(path: Path) -> Path:
     if path.exists():
         return path
-    from saygrasp.sim.scene import BUILTIN_SCENES_DIR
+    from saygrasp.sim.scene_file import BUILTIN_SCENES_DIR
 
     for cand in (BUILTIN_SCENES_DIR / f"{path}.yaml", BUILTIN_SCENES_DIR / path.name):
         if cand.exists():
@@ -50,7 +50,7 @@ def _perceive(args: argparse.Namespace) -> int:
     from saygrasp.objects.library import ObjectLibrary
     from saygrasp.perception import perceive
     from saygrasp.perception.annotate import annotate
-    from saygrasp.sim.scene import load_scene
+    from saygrasp.sim.scene_file import load_scene
     from saygrasp.sim.world import World
 
     library = ObjectLibrary.from_folders(*args.library) if args.library else ObjectLibrary.builtin()

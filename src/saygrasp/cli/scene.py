@@ -38,7 +38,7 @@ def register(subparsers: argparse._SubParsersAction) -> None:
 
 
 def _list(args: argparse.Namespace) -> int:
-    from saygrasp.sim.scene import BUILTIN_SCENES_DIR, builtin_scenes
+    from saygrasp.sim.scene_file import BUILTIN_SCENES_DIR, builtin_scenes
 
     for name in builtin_scenes():
         first = (BUILTIN_SCENES_DIR / f"{name}.yaml").read_text().splitlines()[0].lstrip("# ")
@@ -53,7 +53,7 @@ def _library(folders: list[Path]):
 
 
 def _check(args: argparse.Namespace) -> int:
-    from saygrasp.sim.scene import check_scene_file
+    from saygrasp.sim.scene_file import check_scene_file
 
     scene, issues = check_scene_file(args.file, _library(args.library))
     if issues:
@@ -89,7 +89,7 @@ def depth_to_png(depth: NDArray[np.floating]) -> NDArray[np.uint8]:
 
 def _render(args: argparse.Namespace) -> int:
     from saygrasp.core.frame_io import write_frame
-    from saygrasp.sim.scene import load_scene
+    from saygrasp.sim.scene_file import load_scene
     from saygrasp.sim.world import World
 
     library = _library(args.library)

@@ -8,6 +8,8 @@ from __future__ import annotations
 
 from collections.abc import Sequence
 
+import numpy as np
+
 from saygrasp.core.errors import SceneError
 
 # Saturated but not neon: MuJoCo's lighting darkens them a little.
@@ -56,8 +58,6 @@ def colour_rgba(value: str | Sequence[float]) -> tuple[float, float, float, floa
 
 def nearest_colour_name(rgb: Sequence[float]) -> str:
     """The table's colour closest to an RGB triple in [0, 1] (Euclidean in RGB)."""
-    import numpy as np
-
     names = list(COLOURS)
     table = np.array([COLOURS[n][:3] for n in names])
     d = np.linalg.norm(table - np.asarray(rgb[:3], dtype=float), axis=1)

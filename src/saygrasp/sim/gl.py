@@ -9,6 +9,7 @@ The probe runs at most once per process (~1 s).
 
 from __future__ import annotations
 
+import importlib
 import logging
 import os
 import subprocess
@@ -68,8 +69,7 @@ def _reload_mujoco_gl() -> None:
     ``mujoco.Renderer`` looks ``gl_context.GLContext`` up at construction, so
     re-executing that module is enough while no OpenGL context exists yet.
     """
-    import importlib
-
+    # Imported here, never at the top: this module runs before mujoco may be imported (see the module doc).
     from mujoco.rendering.classic import gl_context
 
     importlib.reload(gl_context)

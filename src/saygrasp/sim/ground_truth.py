@@ -10,28 +10,24 @@ the world's object instances in ``world.instance_names`` order.
 
 from __future__ import annotations
 
-from typing import TYPE_CHECKING
-
 import mujoco
 import numpy as np
 from numpy.typing import NDArray
 
 from saygrasp.core.errors import SceneError
-
-if TYPE_CHECKING:
-    from saygrasp.sim.world import World
+from saygrasp.sim.compiled import CompiledWorld, Instance
 
 # A geom group no scene uses: "render alone" moves one object's geoms here.
 _SOLO_GROUP = 5
 
 
-def _instance(world: "World", instance: str):
+def _instance(world: CompiledWorld, instance: str) -> Instance:
     if instance not in world.instances:
         raise SceneError(f"no object instance {instance!r} in the world", f"use one of {', '.join(world.instance_names)}")
     return world.instances[instance]
 
 
-def object_poses(world: "World") -> dict[str, NDArray[np.float64]]:
+def object_poses(world: CompiledWorld) -> dict[str, NDArray[np.float64]]:
     """``T_world_obj`` (4x4, model frame -> world) of every object instance, now."""
     out = {}
     for name, inst in world.instances.items():
@@ -42,16 +38,16 @@ def object_poses(world: "World") -> dict[str, NDArray[np.float64]]:
     return out
 
 
-def object_pose(world: "World", instance: str) -> NDArray[np.float64]:
+def object_pose(world: CompiledWorld, instance: str) -> NDArray[np.float64]:
     return object_poses(world)[_instance(world, instance).name]
 
 
-def library_name(world: "World", instance: str) -> str:
+def library_name(world: CompiledWorld, instance: str) -> str:
     """The library object an instance is (``"apple_0"`` -> ``"apple"``)."""
     return _instance(world, instance).entry.name
 
 
-def _geom_to_label(world: "World") -> NDArray[np.int32]:
+def _geom_to_label(world: CompiledWorld) -> NDArray[np.int32]:
     """Label (0 or 1..N) of every geom, by the body it belongs to."""
     m = world.model
     body_label = np.zeros(m.nbody, dtype=np.int32)
@@ -62,7 +58,7 @@ def _geom_to_label(world: "World") -> NDArray[np.int32]:
     return body_label[m.geom_bodyid]
 
 
-def _render_labels(world: "World", camera: str | None, option: mujoco.MjvOption | None = None) -> NDArray[np.int32]:
+def _render_labels(world: CompiledWorld, camera: str | None, option: mujoco.MjvOption | None = None) -> NDArray[np.int32]:
     cam = world.scene.camera(camera)
     r = world.renderer(cam.width, cam.height)
     r.update_scene(world.data, camera=cam.name, scene_option=option)
@@ -78,19 +74,19 @@ def _render_labels(world: "World", camera: str | None, option: mujoco.MjvOption 
     return labels
 
 
-def segmentation(world: "World", camera: str | None = None) -> tuple[NDArray[np.int32], dict[int, str]]:
+def segmentation(world: CompiledWorld, camera: str | None = None) -> tuple[NDArray[np.int32], dict[int, str]]:
     """Instance ids (H, W) as seen by ``camera`` and the id -> instance name map."""
     labels = _render_labels(world, camera)
     return labels, {k: name for k, name in enumerate(world.instances, start=1)}
 
 
-def instance_mask(world: "World", camera: str | None, instance: str) -> NDArray[np.bool_]:
+def instance_mask(world: CompiledWorld, camera: str | None, instance: str) -> NDArray[np.bool_]:
     labels, ids = segmentation(world, camera)
     k = {v: k for k, v in ids.items()}[_instance(world, instance).name]
     return labels == k
 
 
-def solo_mask(world: "World", camera: str | None, instance: str) -> NDArray[np.bool_]:
+def solo_mask(world: CompiledWorld, camera: str | None, instance: str) -> NDArray[np.bool_]:
     """Pixels the object would cover with nothing else in the scene."""
     inst = _instance(world, instance)
     m = world.model
@@ -109,7 +105,7 @@ def solo_mask(world: "World", camera: str | None, instance: str) -> NDArray[np.b
     return labels == k
 
 
-def visible_fraction(world: "World", camera: str | None, instance: str) -> float:
+def visible_fraction(world: CompiledWorld, camera: str | None, instance: str) -> float:
     """Visible pixels of the object / pixels it covers when rendered alone (0 when out of view)."""
     alone = int(solo_mask(world, camera, instance).sum())
     if alone == 0:

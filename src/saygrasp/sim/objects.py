@@ -11,17 +11,16 @@ from __future__ import annotations
 import logging
 from dataclasses import dataclass
 from pathlib import Path
-from typing import TYPE_CHECKING
 
 import numpy as np
+import trimesh
+from numpy.typing import NDArray
 
+from saygrasp.core.colours import colour_rgba
 from saygrasp.core.errors import ObjectLibraryError, SceneError
 from saygrasp.objects.entry import ObjectEntry
-from saygrasp.core.colours import colour_rgba
-
-if TYPE_CHECKING:
-    from saygrasp.objects.library import ObjectLibrary
-    from saygrasp.sim.scene import ObjectSpec, Scene
+from saygrasp.objects.library import ObjectLibrary, entry_from_mesh
+from saygrasp.sim.scene import ObjectSpec, Scene, resolve_mesh_path
 
 log = logging.getLogger(__name__)
 
@@ -33,13 +32,11 @@ class ResolvedObject:
     """A scene object tied to its library entry; ``vertices`` in the model frame (N, 3)."""
 
     entry: ObjectEntry
-    vertices: np.ndarray
+    vertices: NDArray[np.float64]
     rgba: tuple[float, float, float, float] | None
 
 
-def _load_trimesh(path: Path):
-    import trimesh
-
+def _load_trimesh(path: Path) -> trimesh.Trimesh:
     try:
         mesh = trimesh.load(path, force="mesh", process=True)
     except Exception as err:  # trimesh raises many types for broken files
@@ -55,8 +52,6 @@ def entry_from_mesh_file(path: Path) -> ObjectEntry:
     """An ObjectEntry for a bare mesh file: the object library's checks, model frame and convex parts."""
     if not path.is_file():
         raise ObjectLibraryError(f"mesh file {path} does not exist", "check the path; relative paths start at the scene file's folder")
-    from saygrasp.objects.library import entry_from_mesh
-
     return entry_from_mesh(path)
 
 
@@ -64,8 +59,6 @@ def entry_from_user_path(path: Path) -> ObjectEntry:
     """An ObjectEntry for a user mesh: an object folder (object.yaml) or a mesh file."""
     if path.is_dir():
         if (path / "object.yaml").is_file():
-            from saygrasp.objects.library import ObjectLibrary
-
             lib = ObjectLibrary.from_folders(path, include_builtin=False)
             entries = list(lib)
             match = [e for e in entries if Path(e.folder).resolve() == path.resolve()]
@@ -79,7 +72,7 @@ def entry_from_user_path(path: Path) -> ObjectEntry:
     return entry_from_mesh_file(path)
 
 
-def library_entry(library: "ObjectLibrary", name: str) -> ObjectEntry:
+def library_entry(library: ObjectLibrary, name: str) -> ObjectEntry:
     """The entry for a library name; SceneError naming the closest names otherwise."""
     try:
         return library.get(name)
@@ -87,16 +80,14 @@ def library_entry(library: "ObjectLibrary", name: str) -> ObjectEntry:
         raise SceneError(f"unknown object name {name!r}", err.fix or "`saygrasp objects list` shows all names, or give mesh: PATH") from None
 
 
-def entry_vertices(library: "ObjectLibrary | None", entry: ObjectEntry) -> np.ndarray:
+def entry_vertices(library: ObjectLibrary | None, entry: ObjectEntry) -> NDArray[np.float64]:
     if library is not None and entry.name in library and Path(library.get(entry.name).mesh_path) == Path(entry.mesh_path):
         return np.asarray(library.mesh(entry.name).vertices, dtype=float)
     return np.asarray(_load_trimesh(Path(entry.mesh_path)).vertices, dtype=float)
 
 
-def resolve_object(scene: "Scene", obj: "ObjectSpec", library: "ObjectLibrary | None") -> ResolvedObject | None:
+def resolve_object(scene: Scene, obj: ObjectSpec, library: ObjectLibrary | None) -> ResolvedObject | None:
     """The entry, model vertices and colour of a scene object; None when no library is there to ask."""
-    from saygrasp.sim.scene import resolve_mesh_path
-
     rgba = colour_rgba(obj.colour) if obj.colour is not None else None
     if obj.mesh is not None:
         entry = entry_from_user_path(resolve_mesh_path(scene, obj.mesh))

@@ -9,6 +9,7 @@ depth from the *same* draw call instead of rendering twice.
 from __future__ import annotations
 
 import logging
+import os
 
 import mujoco
 import numpy as np
@@ -77,8 +78,6 @@ class SimRenderer(mujoco.Renderer):
 
 def make_renderer(model: mujoco.MjModel, width: int, height: int) -> SimRenderer:
     """A renderer, or RenderError with the fix when headless GL does not work."""
-    import os
-
     buf_w, buf_h = int(model.vis.global_.offwidth), int(model.vis.global_.offheight)
     if width > buf_w or height > buf_h:
         raise RenderError(

@@ -1,6 +1,6 @@
 """A small 6-joint MuJoCo arm with a two-finger gripper, for testing the motion stage on its own.
 
-Stand-in for ``saygrasp.arms.models.add_robot`` (same ``RobotModel`` fields)
+Stand-in for ``saygrasp.arms.registry.add_robot`` (same ``RobotModel`` fields)
 so the planner, trajectories, execution and the simulator driver can be tested
 without the real Panda / UR5e models. Not used outside tests.
 """
@@ -35,6 +35,12 @@ class TestArm:
 
     def gripper_ctrl(self, opening_m: float) -> float:
         return float(np.clip(opening_m, 0.0, self.gripper.max_opening)) / 2
+
+    def arm_qpos_adr(self, model: mujoco.MjModel) -> np.ndarray:
+        return np.array([model.jnt_qposadr[model.joint(j).id] for j in self.arm_joints])
+
+    def arm_dof_adr(self, model: mujoco.MjModel) -> np.ndarray:
+        return np.array([model.jnt_dofadr[model.joint(j).id] for j in self.arm_joints])
 
     def gripper_opening(self, model: mujoco.MjModel, data: mujoco.MjData) -> float:
         a = model.jnt_qposadr[mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_JOINT, self.prefix + "finger_l")]

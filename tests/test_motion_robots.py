@@ -7,7 +7,7 @@ import pytest
 
 from saygrasp.core.errors import MotionError
 from saygrasp.robot.collision import PlanningScene
-from saygrasp.robot.planning import plan_joint_path
+from saygrasp.robot.joint_path import plan_joint_path
 
 
 @pytest.mark.parametrize("robot", ["panda", "ur5e"])

@@ -16,7 +16,9 @@ from saygrasp.robot.occupancy import voxel_columns
 from saygrasp.robot.driver import DryRunDriver, RobotDriver
 from saygrasp.robot.drivers.sim import SimDriver
 from saygrasp.robot.execution import execute_pick
-from saygrasp.robot.planning import plan_joint_path, plan_pick, track_pose
+from saygrasp.robot.cartesian import track_pose
+from saygrasp.robot.joint_path import plan_joint_path
+from saygrasp.robot.planning import plan_pick
 from saygrasp.robot.trajectory import segment_is_valid, shortcut, smooth_corners, time_parameterise
 
 TOP_DOWN = np.diag([1.0, -1.0, -1.0])  # TCP z (approach) pointing down

@@ -17,7 +17,8 @@ from saygrasp.robot.occupancy import (
     steep_surface,
     voxel_columns,
 )
-from saygrasp.robot.planning import _robot_alternatives, plan_pick, self_motion, track_pose
+from saygrasp.robot.cartesian import arm_alternatives, self_motion, track_pose
+from saygrasp.robot.planning import plan_pick
 
 CAMERA = np.array([1.2, 0.0, 0.75])  # the benchmark camera: across the table, looking back at the robot
 
@@ -178,7 +179,7 @@ def test_ur5e_alternatives_are_its_other_branches():
     T = _top_down(0.5, 0.1, 0.15)
     q, pe, _ = track_pose(scene, scene.robot.home_qpos, T, iterations=100)
     assert pe < 1e-3
-    others = _robot_alternatives(scene, T, q)
+    others = arm_alternatives(scene, T, q)
     assert others
     for q_alt in others:
         assert np.linalg.norm(scene.tcp_pose(q_alt)[:3, 3] - T[:3, 3]) < 1e-3

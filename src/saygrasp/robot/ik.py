@@ -1,4 +1,4 @@
-"""Inverse kinematics for the robots of ``robot/models.py``.
+"""Inverse kinematics for the robots of ``arms/``.
 
 ``solve_ik(model, robot, T_world_tcp, q_seed)`` returns an ``IKResult``; an
 unreachable pose is a result with ``success=False`` and a message, never an
@@ -22,16 +22,20 @@ from __future__ import annotations
 
 import logging
 import time
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 
 import mink
 import mujoco
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
-from saygrasp.core.transforms import invert, rotation_angle
-from saygrasp.core.errors import MotionError
 from saygrasp.arms.models import RobotModel
+from saygrasp.arms.panda import FLANGE_D, TCP_Z
+from saygrasp.arms.ur5e import T_BASE_DH, T_FLANGE_TCP, TCP_OFFSET
+from saygrasp.arms.ur5e_dh import A2, A3, D1, D4, D5, D6
+from saygrasp.core.errors import MotionError
+from saygrasp.core.transforms import invert, rotation_angle
+from saygrasp.robot.ur5e_ik import ik_all, nearest_solution, wrap_to_limits
 
 log = logging.getLogger(__name__)
 
@@ -40,6 +44,11 @@ ROTATION_TOL = np.deg2rad(0.5)  # rad
 # The numerical solver iterates until far tighter than the success thresholds.
 _CONVERGED_POS = 1e-6
 _CONVERGED_ROT = 1e-5
+# ``track`` (1 cm steps along a line) stops at 0.2 mm / 0.11 deg, well inside the planner's 2-3 mm and
+# 1.5-2 deg tolerances; its damping keeps the steps short near a singularity.
+_TRACK_POS = 2e-4
+_TRACK_ROT = 2e-3
+_TRACK_DAMPING = 1e-4
 
 
 @dataclass(frozen=True, eq=False)
@@ -114,19 +123,47 @@ class IKSolver:
         if self.robot.name != "ur5e":
             res = self.solve(T, seed)
             return [res] if res.success else []
-        from saygrasp.robot import ur5e_ik
-        from saygrasp.arms.ur5e import T_BASE_DH, T_FLANGE_TCP
-
         T_dh_flange = invert(self.T_world_base @ T_BASE_DH) @ T @ invert(T_FLANGE_TCP)
         out = []
-        for q in ur5e_ik.ik_all(T_dh_flange, q6_when_singular=float(seed[5])):
-            w = ur5e_ik.wrap_to_limits(q, seed, self.robot.joint_lower, self.robot.joint_upper)
+        for q in ik_all(T_dh_flange, q6_when_singular=float(seed[5])):
+            w = wrap_to_limits(q, seed, self.robot.joint_lower, self.robot.joint_upper)
             if w is None:
                 continue
             pos_err, rot_err = self._errors(w, T)
             if pos_err < POSITION_TOL and rot_err < ROTATION_TOL:
                 out.append(IKResult(w, True, pos_err, rot_err, "closed-form branch", 1))
         return sorted(out, key=lambda r: float(np.sum((r.q - seed) ** 2)))
+
+    def track(self, T_world_tcp: ArrayLike, q_seed: ArrayLike, iterations: int = 30,
+              fixed: int | None = None) -> tuple[NDArray[np.float64], float, float]:
+        """Differential IK from a nearby seed, without restarts or posture pull: (q, position error m,
+        rotation error rad). For following a Cartesian line and walking a redundant arm's self-motion;
+        the answer stays on the seed's branch. ``fixed``: index of an arm joint held at its seed value.
+        """
+        T = np.asarray(T_world_tcp, dtype=float)
+        parts = self._mink_parts()
+        q_full = parts.q0.copy()
+        q_full[self._qadr] = np.clip(np.asarray(q_seed, dtype=float), self.robot.joint_lower, self.robot.joint_upper)
+        parts.config.update(q_full)
+        parts.frame.set_target(mink.SE3.from_matrix(T))
+        constraints = parts.constraints if fixed is None else self._held_joint(parts, fixed)
+        for _ in range(iterations):
+            err = parts.frame.compute_error(parts.config)
+            if np.linalg.norm(err[:3]) < _TRACK_POS and np.linalg.norm(err[3:]) < _TRACK_ROT:
+                break
+            v = mink.solve_ik(parts.config, [parts.frame], 1.0, "daqp", damping=_TRACK_DAMPING, limits=parts.limits,
+                              constraints=constraints)
+            parts.config.integrate_inplace(v, 1.0)
+        q = np.clip(parts.config.q[self._qadr], self.robot.joint_lower, self.robot.joint_upper)
+        pos_err, rot_err = self._errors(q, T)
+        return q, pos_err, rot_err
+
+    def _held_joint(self, parts: _MinkParts, j: int) -> list[mink.Task]:
+        if j not in parts.holding:
+            held = set(self._dadr.tolist()) - {int(self._dadr[j])}
+            frozen = [i for i in range(self.model.nv) if i not in held]
+            parts.holding[j] = [mink.DofFreezingTask(self.model, dof_indices=frozen)]
+        return parts.holding[j]
 
     def fk(self, q: ArrayLike) -> NDArray[np.float64]:
         """``T_world_tcp`` for arm angles ``q`` (MuJoCo forward kinematics of this model)."""
@@ -154,19 +191,13 @@ class IKSolver:
         p_base = (invert(self.T_world_base) @ T)[:3, 3]
         R_base = (invert(self.T_world_base) @ T)[:3, :3]
         if self.robot.name == "panda":
-            from saygrasp.arms.panda import FLANGE_D, TCP_Z
-
             wrist = p_base - R_base[:, 2] * (TCP_Z + FLANGE_D)  # flange-centre, 0.088 from the wrist axis
             shoulder = np.array([0.0, 0.0, 0.333])
             reach = np.hypot(0.316, 0.0825) + np.hypot(0.384, 0.0825) + 0.088 + 1e-3
         else:
-            from saygrasp.arms.ur5e import TCP_OFFSET
-
-            from saygrasp.robot import ur5e_ik as u
-
-            wrist = p_base - R_base[:, 2] * (TCP_OFFSET + u.D6)
-            shoulder = np.array([0.0, 0.0, u.D1])
-            reach = -u.A2 - u.A3 + u.D5 + u.D4 + 1e-3
+            wrist = p_base - R_base[:, 2] * (TCP_OFFSET + D6)
+            shoulder = np.array([0.0, 0.0, D1])
+            reach = -A2 - A3 + D5 + D4 + 1e-3
         dist = float(np.linalg.norm(wrist - shoulder))
         if dist > reach:
             return (f"pose out of reach: the wrist would be {dist:.3f} m from the {self.robot.name} shoulder, "
@@ -174,13 +205,10 @@ class IKSolver:
         return ""
 
     def _solve_ur5e(self, T: NDArray[np.float64], seed: NDArray[np.float64]) -> IKResult:
-        from saygrasp.robot import ur5e_ik
-        from saygrasp.arms.ur5e import T_BASE_DH, T_FLANGE_TCP
-
         T_dh_flange = invert(self.T_world_base @ T_BASE_DH) @ T @ invert(T_FLANGE_TCP)
-        q, n_valid = ur5e_ik.nearest_solution(T_dh_flange, seed, self.robot.joint_lower, self.robot.joint_upper)
+        q, n_valid = nearest_solution(T_dh_flange, seed, self.robot.joint_lower, self.robot.joint_upper)
         if q is None:
-            n_all = len(ur5e_ik.ik_all(T_dh_flange))
+            n_all = len(ik_all(T_dh_flange))
             msg = ("pose out of reach of the UR5e" if n_all == 0
                    else f"all {n_all} IK branches violate the joint limits")
             return IKResult(seed, False, np.inf, np.inf, msg)
@@ -250,10 +278,11 @@ class _MinkParts:
     config: mink.Configuration
     frame: mink.FrameTask
     posture: mink.PostureTask
-    tasks: list
-    limits: list
-    constraints: list
+    tasks: list[mink.Task]
+    limits: list[mink.Limit]
+    constraints: list[mink.Task]
     q0: NDArray[np.float64]
+    holding: dict[int, list[mink.Task]] = field(default_factory=dict)  # constraints holding one arm joint too
 
     @classmethod
     def build(cls, model: mujoco.MjModel, robot: RobotModel, arm_dofs: NDArray[np.int64]) -> _MinkParts:

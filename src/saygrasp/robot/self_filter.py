@@ -17,6 +17,7 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 from scipy.ndimage import binary_dilation
 
+from saygrasp.arms.registry import add_robot
 from saygrasp.core.camera import RGBDFrame
 from saygrasp.core.transforms import apply
 
@@ -45,8 +46,6 @@ class RobotSelfFilter:
     """
 
     def __init__(self, robot_name: str, T_world_base: ArrayLike | None = None, margin: float = 0.02) -> None:
-        from saygrasp.arms.models import add_robot
-
         spec = mujoco.MjSpec()
         T = np.eye(4) if T_world_base is None else np.asarray(T_world_base, dtype=float)
         self.robot = add_robot(spec, robot_name, T_world_base=T)

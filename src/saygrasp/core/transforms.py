@@ -8,6 +8,7 @@ from __future__ import annotations
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
+from scipy.spatial.transform import Rotation
 
 
 def make_transform(R: ArrayLike, t: ArrayLike) -> NDArray[np.float64]:
@@ -36,33 +37,21 @@ def apply(T: ArrayLike, points: ArrayLike) -> NDArray[np.float64]:
 
 
 def quat_wxyz_to_matrix(quat_wxyz: ArrayLike) -> NDArray[np.float64]:
-    w, x, y, z = np.asarray(quat_wxyz, dtype=float) / np.linalg.norm(quat_wxyz)
-    return np.array(
-        [
-            [1 - 2 * (y * y + z * z), 2 * (x * y - z * w), 2 * (x * z + y * w)],
-            [2 * (x * y + z * w), 1 - 2 * (x * x + z * z), 2 * (y * z - x * w)],
-            [2 * (x * z - y * w), 2 * (y * z + x * w), 1 - 2 * (x * x + y * y)],
-        ]
-    )
+    """Rotation matrix of a (not necessarily unit) quaternion in MuJoCo's ``wxyz`` order."""
+    w, x, y, z = np.asarray(quat_wxyz, dtype=float)
+    return Rotation.from_quat([x, y, z, w]).as_matrix()
 
 
 def matrix_to_quat_wxyz(R: ArrayLike) -> NDArray[np.float64]:
-    from scipy.spatial.transform import Rotation
-
+    """Unit quaternion ``wxyz`` of a rotation matrix, the sign chosen with w >= 0."""
     x, y, z, w = Rotation.from_matrix(np.asarray(R, dtype=float)).as_quat()
     q = np.array([w, x, y, z])
     return q if q[0] >= 0 else -q
 
 
 def rotvec_to_matrix(w: ArrayLike) -> NDArray[np.float64]:
-    """Rotation matrix of the rotation vector ``w`` (axis times angle, Rodrigues)."""
-    w = np.asarray(w, dtype=float)
-    theta = float(np.linalg.norm(w))
-    if theta < 1e-12:
-        return np.eye(3)
-    k = w / theta
-    K = np.array([[0.0, -k[2], k[1]], [k[2], 0.0, -k[0]], [-k[1], k[0], 0.0]])
-    return np.eye(3) + np.sin(theta) * K + (1.0 - np.cos(theta)) * (K @ K)
+    """Rotation matrix of the rotation vector ``w`` (axis times angle)."""
+    return Rotation.from_rotvec(np.asarray(w, dtype=float)).as_matrix()
 
 
 def rot_z(angle: float) -> NDArray[np.float64]:

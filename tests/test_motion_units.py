@@ -17,9 +17,9 @@ from saygrasp.robot.driver import DryRunDriver, RobotDriver
 from saygrasp.robot.drivers.sim import SimDriver
 from saygrasp.robot.execution import execute_pick
 from saygrasp.robot.cartesian import track_pose
-from saygrasp.robot.joint_path import plan_joint_path
+from saygrasp.robot.joint_path import plan_joint_path, simplify_path
 from saygrasp.robot.planning import plan_pick
-from saygrasp.robot.trajectory import segment_is_valid, shortcut, smooth_corners, time_parameterise
+from saygrasp.robot.trajectory import segment_is_valid, smooth_corners, time_parameterise
 
 TOP_DOWN = np.diag([1.0, -1.0, -1.0])  # TCP z (approach) pointing down
 
@@ -94,16 +94,15 @@ def test_shortcut_and_smoothing_keep_path_valid():
         return bool(np.linalg.norm(q) > 0.5)
 
     zigzag = np.array([[-1, -0.2], [-0.8, 0.9], [-0.3, 0.6], [0.1, 1.0], [0.6, 0.7], [1, 0.2]], float)
-    rng = np.random.default_rng(0)
-    short = shortcut(zigzag, valid, rng, resolution=0.01)
-    assert len(short) < len(zigzag)
+    # OMPL's shortcutting (then the corner cuts) drops the detours.
+    short = simplify_path(zigzag, valid, [-2.0, -2.0], [2.0, 2.0], resolution=0.01)
     smooth = smooth_corners(short, valid, resolution=0.01)
     for path in (short, smooth):
         assert np.allclose(path[0], zigzag[0]) and np.allclose(path[-1], zigzag[-1])
         for a, b in zip(path[:-1], path[1:]):
             assert segment_is_valid(a, b, valid, 0.005)
     length = lambda p: np.sum(np.linalg.norm(np.diff(p, axis=0), axis=1))  # noqa: E731
-    assert length(short) < length(zigzag)
+    assert length(short) < 0.8 * length(zigzag)  # 3.49 -> about 2.5 around the ball
 
 
 # ------------------------------------------------------------------ collision scene

@@ -76,7 +76,6 @@ class MotionOptions:
     approach_target_depth: float = 0.004  # m the fingers may reach into the target's parts on the way in
     ik_position_tol: float = 0.003
     ik_rotation_tol: float = np.deg2rad(2.0)
-    seed: int = 0
 
 
 def flipped(grasp: Grasp) -> Grasp:
@@ -111,7 +110,6 @@ class _PickSearch:
     def __init__(self, robot: RobotModel, scene: PlanningScene, opts: MotionOptions, ik: IKFunction,
                  q_start: Array) -> None:
         self.robot, self.scene, self.opts, self.ik, self.q_start = robot, scene, opts, ik, q_start
-        self.rng = np.random.default_rng(opts.seed)
         self.t0 = time.perf_counter()
         self.rejected: list[tuple[int, str]] = []
         self.arm_blocked: dict[int, bool] = {}  # per grasp tried: did an arm link (not the hand) block it?
@@ -185,7 +183,7 @@ class _PickSearch:
                 raise MotionError("no other arm configuration clears it either", "")
         remaining = max(0.05, min(opts.time_limit, opts.total_time_limit - self.elapsed()))
         transit = plan_joint_path(lambda q: scene.is_valid(q, opening), self.q_start, q_pre, robot.joint_lower,
-                                  robot.joint_upper, time_limit=remaining, resolution=opts.resolution, rng=self.rng)
+                                  robot.joint_upper, time_limit=remaining, resolution=opts.resolution)
         return transit, approach, lift
 
     def first_that_works(self, candidate: Grasp, other_arms: bool) -> tuple[Grasp, Array, Array, Array] | None:
@@ -355,8 +353,7 @@ def plan_place(
                                check=lambda q: scene.collisions(q, held, allow_target=True,
                                                                 clearance=opts.contact_clearance))
         transit = plan_joint_path(lambda q: scene.is_valid(q, held), q_start, q_above, robot.joint_lower,
-                                  robot.joint_upper, time_limit=opts.time_limit, resolution=opts.resolution,
-                                  rng=np.random.default_rng(opts.seed))
+                                  robot.joint_upper, time_limit=opts.time_limit, resolution=opts.resolution)
     finally:
         scene.hold(None)
     retreat = _retreat_from(scene, lower[-1], T_release, pick.grasp.pregrasp_distance, opts)

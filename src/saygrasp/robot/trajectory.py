@@ -1,8 +1,9 @@
-"""Joint-space paths to timed trajectories: shortcutting, smoothing, time parameterisation.
+"""Joint-space paths to timed trajectories: edge checks, corner smoothing, time parameterisation.
 
 A *path* is an (N, n) array of joint waypoints joined by straight lines in
 joint space. Planned paths come out of the sampling planner with many
-needless detours; ``shortcut`` removes them (checking every replaced piece
+needless detours; OMPL's simplifier removes them (``joint_path.py``),
+``smooth_corners`` cuts the corners that are left (checking every new piece
 with the caller's validity test), and ``time_parameterise`` turns the result
 into a trajectory sampled at the controller rate that respects per-joint
 velocity and acceleration limits.
@@ -71,43 +72,6 @@ def segment_is_valid(
         if not is_valid(q_a + s * (q_b - q_a)):
             return False
     return True
-
-
-def shortcut(
-    path: ArrayLike,
-    is_valid: Callable[[Array], bool],
-    rng: np.random.Generator,
-    resolution: float = 0.02,
-    attempts: int = 60,
-) -> Array:
-    """Random shortcutting: replace the stretch between two waypoints by a straight line when it is free.
-
-    First a greedy pass (from each kept waypoint, jump to the farthest one that
-    can be reached in a straight line), then ``attempts`` random tries on what
-    is left. Every new segment is checked with ``is_valid`` at ``resolution``.
-    """
-    P = [np.asarray(q, dtype=float) for q in np.asarray(path, dtype=float)]
-    if len(P) <= 2:
-        return np.array(P)
-    # Greedy pass: cheap and removes most of an RRT path's zig-zags.
-    out = [P[0]]
-    i = 0
-    while i < len(P) - 1:
-        j = len(P) - 1
-        while j > i + 1 and not segment_is_valid(P[i], P[j], is_valid, resolution):
-            j -= 1
-        out.append(P[j])
-        i = j
-    P = out
-    for _ in range(attempts):
-        if len(P) <= 2:
-            break
-        i, j = sorted(rng.choice(len(P), size=2, replace=False))
-        if j - i < 2:
-            continue
-        if segment_is_valid(P[i], P[j], is_valid, resolution):
-            P = P[: i + 1] + P[j:]
-    return np.array(P)
 
 
 def smooth_corners(

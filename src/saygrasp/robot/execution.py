@@ -15,9 +15,12 @@ from __future__ import annotations
 
 import logging
 import time
+from collections.abc import Callable
 from dataclasses import dataclass
+from typing import TypeVar
 
 import numpy as np
+from numpy.typing import NDArray
 
 from saygrasp.robot.driver import RobotDriver
 from saygrasp.robot.outcome import Outcome
@@ -25,6 +28,8 @@ from saygrasp.robot.planning import PickPlan, PlacePlan
 from saygrasp.robot.trajectory import Trajectory
 
 log = logging.getLogger(__name__)
+
+T = TypeVar("T")
 
 
 @dataclass(frozen=True)
@@ -41,7 +46,7 @@ def _empty_gap(plan: PickPlan, opts: ExecutionOptions) -> float:
     return max(opts.min_empty_gap, min(opts.empty_gap, 0.5 * plan.grasp.object_width))
 
 
-def _back_out(plan: PickPlan, q_now) -> Trajectory:
+def _back_out(plan: PickPlan, q_now: NDArray[np.float64]) -> Trajectory:
     """The approach run backwards from the sample nearest to where the arm is now (it may have been
     stopped part way in), to the pre-grasp; starting at the current configuration, never jumping ahead."""
     app = plan.approach
@@ -57,7 +62,7 @@ def execute_pick(driver: RobotDriver, plan: PickPlan, options: ExecutionOptions 
     timings: dict[str, float] = {}
     empty = _empty_gap(plan, opts)
 
-    def stage(name: str, fn):
+    def stage(name: str, fn: Callable[[], T]) -> T:
         t = time.perf_counter()
         result = fn()
         timings[name] = time.perf_counter() - t
@@ -109,7 +114,7 @@ def execute_place(driver: RobotDriver, plan: PlacePlan, options: ExecutionOption
     timings: dict[str, float] = {}
     empty = max(opts.min_empty_gap, min(opts.empty_gap, 0.5 * plan.held_width))
 
-    def stage(name: str, fn):
+    def stage(name: str, fn: Callable[[], T]) -> T:
         t = time.perf_counter()
         result = fn()
         timings[name] = time.perf_counter() - t

@@ -10,14 +10,25 @@ from __future__ import annotations
 
 import logging
 from collections.abc import Callable
+from typing import Protocol
 
 import mujoco
 import numpy as np
 from numpy.typing import NDArray
 
+from saygrasp.arms.models import RobotModel
 from saygrasp.robot.trajectory import Trajectory
 
 log = logging.getLogger(__name__)
+
+
+class SimWorld(Protocol):
+    """What ``SimDriver`` drives: a compiled model, its data and the robot in it (``sim.world.World``;
+    tests pass stand-ins). A ``step(n)`` method, where the world has one, advances it (else ``mj_step``)."""
+
+    model: mujoco.MjModel
+    data: mujoco.MjData
+    robot: RobotModel
 
 
 class SimDriver:
@@ -29,7 +40,7 @@ class SimDriver:
     the end of a move before it counts as blocked.
     """
 
-    def __init__(self, world, monitor: Callable[["SimDriver"], None] | None = None,
+    def __init__(self, world: SimWorld, monitor: Callable[["SimDriver"], None] | None = None,
                  tracking_tol: float = 0.05, settle_time: float = 0.3) -> None:
         self.world = world
         self.model: mujoco.MjModel = world.model

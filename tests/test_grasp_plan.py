@@ -10,7 +10,7 @@ import trimesh
 from saygrasp.core.errors import GraspError
 from saygrasp.grasp import GraspOptions, plan_grasps
 from saygrasp.grasp.antipodal import sample_surface
-from saygrasp.grasp.plan import _looks_reachable
+from saygrasp.grasp.search import looks_reachable
 from saygrasp.grasp.synthetic import STANDIN_SHAPES, object_pose, observed_points, resting_poses
 from saygrasp.core.gripper import PANDA_HAND, ROBOTIQ_2F85
 
@@ -113,7 +113,7 @@ def test_every_library_object_and_pose_gets_a_verified_grasp_panda(library):
         if problems:
             bad.append(f"{key} best ({plan.best.kind}): {problems}")
         # Best first among the grasps whose wrist looks within reach of the base, then the rest.
-        near = _looks_reachable(np.array([g.T_world_tcp for g in plan.candidates]), GraspOptions())
+        near = looks_reachable(np.array([g.T_world_tcp for g in plan.candidates]), GraspOptions())
         assert not (~near[:-1] & near[1:]).any()
         for block in (near, ~near):
             scores = [g.score for g, b in zip(plan.candidates, block) if b]
@@ -285,7 +285,7 @@ def test_grasps_from_beyond_the_object_rank_after_reachable_ones():
 
     at = [0.6, 0.0, 0.05]
     T = np.stack([tcp([0, 0, -1], at), tcp([-1, 0, 0], at), tcp([1, 0, 0], at)])
-    assert _looks_reachable(T, GraspOptions()).tolist() == [True, False, True]
+    assert looks_reachable(T, GraspOptions()).tolist() == [True, False, True]
 
 
 def test_hemmed_in_flat_phone_is_refused_for_its_neighbours(library):

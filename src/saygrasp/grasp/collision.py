@@ -27,10 +27,11 @@ import numpy as np
 from numpy.typing import NDArray
 from scipy.spatial import cKDTree
 
-from saygrasp.core.pose import OrientedBox
 from saygrasp.core.gripper import GripperGeometry
+from saygrasp.core.pose import OrientedBox
+from saygrasp.grasp.envelope import Envelope
 
-# Reasons a candidate is rejected; plan.py turns the dominant one into a sentence.
+# Reasons a candidate is rejected; refusal.py turns the dominant one into a sentence.
 REASONS = ("no_contact", "one_sided", "too_wide", "slips", "hits_object", "hits_scene", "hits_table", "from_below")
 
 
@@ -116,89 +117,30 @@ def _masked_extremes(y: NDArray, mask: NDArray) -> tuple[NDArray, NDArray, NDArr
     return np.where(any_in, y_max, 0.0), np.where(any_in, y_min, 0.0), any_in
 
 
-def _interval_gap(v: NDArray, lo: NDArray | float, hi: NDArray | float) -> NDArray:
-    """How far values lie outside [lo, hi] (0 inside); lo / hi broadcast per row."""
-    return np.maximum(np.maximum(lo - v, v - hi), 0.0)
 
+@dataclass
+class _Outcome:
+    """Per-candidate results filled in stage by stage; a candidate keeps the first reason it is refused for."""
 
-@dataclass(frozen=True)
-class _Envelope:
-    """The hand in the TCP frame, per candidate: both fingers (symmetric in y, so described on
-    |y|) and the palm, each swept back along -z by the pre-grasp distance."""
-
-    half_fw: float
-    finger_y_in: NDArray  # (C, 1) inner face |y| of the fingers = opening / 2
-    finger_y_out: NDArray  # (C, 1) outer face
-    finger_z: tuple[float, float]
-    palm_half_xy: tuple[float, float]
-    palm_z: tuple[float, float]
-    wrist: tuple[float, float] = (0.0, 0.0)  # (half width, length) of the arm's wrist behind the palm
+    reason: NDArray  # "" while feasible (object array: reasons are short strings)
+    pad_coverage: NDArray[np.float64]
+    normal_alignment: NDArray[np.float64]
+    clearance: NDArray[np.float64]
+    contact_points: NDArray[np.float64]
 
     @classmethod
-    def of(cls, gripper: GripperGeometry, opening: NDArray, pregrasp: float,
-           wrist: tuple[float, float] = (0.0, 0.0)) -> "_Envelope":
-        z_hi = gripper.pad_depth / 2.0
-        z_lo = z_hi - gripper.finger_length
-        (pc, ph) = gripper.palm_box()
-        return cls(
-            half_fw=gripper.finger_width / 2.0,
-            finger_y_in=(opening / 2.0)[:, None],
-            finger_y_out=(opening / 2.0 + gripper.finger_thickness)[:, None],
-            finger_z=(z_lo - pregrasp, z_hi),
-            palm_half_xy=(float(ph[0]), float(ph[1])),
-            palm_z=(float(pc[2] - ph[2]) - pregrasp, float(pc[2] + ph[2])),
-            wrist=wrist,
-        )
+    def start(cls, C: int, clearance_cap: float) -> _Outcome:
+        return cls(np.full(C, "", dtype=object), np.zeros(C), np.full(C, 0.5), np.full(C, clearance_cap),
+                   np.full((C, 2, 3), np.nan))
 
-    def contains(self, X: NDArray, Y: NDArray, Z: NDArray, margin: float = 0.0) -> NDArray[np.bool_]:
-        """(C, N): inside a finger or the palm grown by ``margin`` (for sparse samples)."""
-        aX, aY = np.abs(X), np.abs(Y)
-        finger = (aX <= self.half_fw + margin) & (Z >= self.finger_z[0] - margin) & (Z <= self.finger_z[1] + margin)
-        finger &= (aY >= self.finger_y_in - margin) & (aY <= self.finger_y_out + margin)
-        palm = (aX <= self.palm_half_xy[0] + margin) & (aY <= self.palm_half_xy[1] + margin)
-        palm &= (Z >= self.palm_z[0] - margin) & (Z <= self.palm_z[1] + margin)
-        return finger | palm
+    def reject(self, rows: NDArray, mask: NDArray, why: str) -> None:
+        """Reject ``rows[mask]`` (rows: candidate indices of the current subset)."""
+        r = rows[mask]
+        r = r[self.reason[r] == ""]
+        self.reason[r] = why
 
-    def distance(self, X: NDArray, Y: NDArray, Z: NDArray) -> NDArray:
-        """(C, N): distance to the hand, where the gap between the fingers counts as hand
-        (an obstacle there would be squeezed)."""
-        aX, aY = np.abs(X), np.abs(Y)
-        dz = _interval_gap(Z, *self.finger_z)
-        d_f = np.sqrt(_interval_gap(aX, 0.0, self.half_fw) ** 2 + _interval_gap(aY, 0.0, self.finger_y_out) ** 2 + dz**2)
-        dz = _interval_gap(Z, *self.palm_z)
-        d_p = np.sqrt(
-            _interval_gap(aX, 0.0, self.palm_half_xy[0]) ** 2 + _interval_gap(aY, 0.0, self.palm_half_xy[1]) ** 2 + dz**2
-        )
-        return np.minimum(d_f, d_p)
-
-    def lowest_point(self, T: NDArray) -> NDArray:
-        """(C,) lowest world z over the corners of the swept fingers and palm."""
-        C = len(T)
-        lowest = np.full(C, np.inf)
-        boxes = [
-            (np.zeros(C) + self.half_fw, self.finger_y_out[:, 0], self.finger_z),
-            (np.zeros(C) + self.palm_half_xy[0], np.zeros(C) + self.palm_half_xy[1], self.palm_z),
-        ]
-        if self.wrist[1] > 0:
-            # The wrist behind the palm: a low side grasp puts it into the table before the hand.
-            back = self.palm_z[0]
-            boxes.append((np.zeros(C) + self.wrist[0], np.zeros(C) + self.wrist[0], (back - self.wrist[1], back)))
-        for hx, hy, (z0, z1) in boxes:
-            # The lowest corner of a box: each half extent times |world z of that TCP axis|.
-            centre_z = T[:, 2, 2] * (z0 + z1) / 2 + T[:, 2, 3]
-            spread = np.abs(T[:, 2, 0]) * hx + np.abs(T[:, 2, 1]) * hy + np.abs(T[:, 2, 2]) * (z1 - z0) / 2
-            lowest = np.minimum(lowest, centre_z - spread)
-        return lowest
-
-
-def surely_hits_table(T_world_tcp: NDArray, gripper: GripperGeometry, table_height: float, table_clearance: float,
-                      pregrasp: float, min_opening: float, wrist: tuple[float, float] = (0.06, 0.16)) -> NDArray[np.bool_]:
-    """(C,) candidates whose hand goes below the table even at the narrowest opening the checks
-    could choose (``min_opening``): the same test as the last stage of ``check_candidates``, without
-    the points, so families with many such candidates (pinches of a plate's rim) can drop them first."""
-    opening = np.full(len(T_world_tcp), float(min_opening))
-    above = _Envelope.of(gripper, opening, pregrasp, wrist).lowest_point(T_world_tcp) - table_height
-    return above < table_clearance
+    def alive(self) -> NDArray[np.int64]:
+        return np.nonzero(self.reason == "")[0]
 
 
 def check_candidates(
@@ -234,26 +176,45 @@ def check_candidates(
     """
     T = np.array(T_world_tcp, dtype=float, copy=True)
     C = len(T)
+    out = _Outcome.start(C, clearance_cap)
+    # 1. Width between the fingers, re-centred on the squeezed part (T is moved in place).
+    X, Y, Z, between, width, opening = _closing_width(
+        out, T, gripper, target_points, approach_clearance, width_margin, target_margin, width_slack, box, recentre)
+    # 2. Both pads touch the model, inside the friction cone.
+    _pad_contacts(out, T, X, Y, Z, between, gripper, target_normals, contact_band, normal_band, min_pad_points, friction)
+    # 3. The open fingers and the palm, swept in from the pre-grasp pose, miss the object (may narrow ``opening``).
+    _object_hits(out, X, Y, Z, width, opening, gripper, pregrasp, target_margin, tight_clearance, approach_clearance)
+    # 4. The lowest corner of the swept hand (and the wrist behind it) stays above the table.
+    above = Envelope.of(gripper, opening, pregrasp, wrist).lowest_point(T) - table_height
+    out.reject(np.arange(C), above < table_clearance, "hits_table")
+    # 5. ... and the hand keeps obstacle_clearance from everything else.
+    _scene_clearance(out, T, opening, gripper, pregrasp, obstacle_points, obstacle_clearance)
+    clearance = np.minimum(out.clearance, np.maximum(above, 0.0))
+    return CheckResult(
+        T_world_tcp=T,
+        width=width,
+        opening=opening,
+        reason=out.reason.astype(str),
+        pad_coverage=out.pad_coverage,
+        normal_alignment=out.normal_alignment,
+        clearance=clearance,
+        contact_points=out.contact_points,
+    )
+
+
+def _closing_width(
+    out: _Outcome, T: NDArray[np.float64], gripper: GripperGeometry, target_points: NDArray, approach_clearance: float,
+    width_margin: float, target_margin: float, width_slack: float, box: OrientedBox | None, recentre: bool,
+) -> tuple[NDArray, NDArray, NDArray, NDArray[np.bool_], NDArray[np.float64], NDArray[np.float64]]:
+    """The squeezed width and the opening; refuses from_below, no_contact, too_wide.
+
+    Returns the target points in every (re-centred) TCP frame, which of them lie between the
+    fingers, the width and the opening."""
+    C = len(T)
     half_fw = gripper.finger_width / 2.0
     z_hi = gripper.pad_depth / 2.0
     z_lo = z_hi - gripper.finger_length
-    half_pad = gripper.pad_depth / 2.0
     reach = gripper.max_opening / 2.0
-    has_n = np.isfinite(target_normals[:, 0])
-
-    reason = np.full(C, "", dtype=object)
-    pad_coverage = np.zeros(C)
-    normal_alignment = np.full(C, 0.5)
-    clearance = np.full(C, clearance_cap)
-    contact_points = np.full((C, 2, 3), np.nan)
-
-    def reject(rows: NDArray, mask: NDArray, why: str) -> None:
-        """Reject ``rows[mask]`` (rows: candidate indices of the current subset)."""
-        r = rows[mask]
-        r = r[reason[r] == ""]
-        reason[r] = why
-
-    # 1. Width between the fingers, re-centred on the squeezed part.
     X, Y, Z = to_tcp_frames(T, target_points)
     # The column the fingers sweep when closing, grown by target_margin: with samples a few mm
     # apart, a part just outside the finger's edge may be the first thing it touches.
@@ -268,105 +229,117 @@ def check_candidates(
     width = np.where(any_between, y_max - y_min, np.inf)
     opening = np.minimum(gripper.max_opening, np.where(any_between, y_max - y_min, 0.0) + 2 * approach_clearance)
     rows = np.arange(C)
-    reject(rows, T[:, 2, 2] > 0.25, "from_below")  # approach pointing up: the arm cannot come from under the table
-    reject(rows, ~any_between, "no_contact")
+    out.reject(rows, T[:, 2, 2] > 0.25, "from_below")  # approach pointing up: the arm cannot come from under the table
+    out.reject(rows, ~any_between, "no_contact")
     # width_slack: sparse samples miss a curved wall's extreme by up to about half their spacing;
     # the object's box along the closing axis bounds the width from above (flat sides are exact).
     width_check = width + width_slack
     if box is not None:
         width_check = np.minimum(width_check, 2.0 * np.abs(T[:, :3, 1] @ box.R) @ box.half_extents)
-    reject(rows, width_check > gripper.max_opening - width_margin, "too_wide")
+    out.reject(rows, width_check > gripper.max_opening - width_margin, "too_wide")
+    return X, Y, Z, between, width, opening
 
-    # 2. Both pads touch the model within contact_band of its widest point between the fingers
-    #    (else the finger meets the object above the pad first); the model, not the noisy
-    #    observed points, sets the extremes.
-    alive = np.nonzero(reason == "")[0]
-    if len(alive):
-        Xa, Ya, Za, ba = X[alive], Y[alive], Z[alive], between[alive]
-        in_pad = ba & (np.abs(Za) <= half_pad)
-        ref = ba & has_n[None, :] if has_n.any() else ba
-        yr_max, yr_min, _ = _masked_extremes(Ya, ref)
-        near_pos = in_pad & (Ya >= (yr_max - contact_band)[:, None])
-        near_neg = in_pad & (Ya <= (yr_min + contact_band)[:, None])
-        reject(alive, (near_pos.sum(axis=1) < min_pad_points) | (near_neg.sum(axis=1) < min_pad_points), "one_sided")
 
-        # Contact normal per pad: the vector mean of the model normals within normal_band of
-        # the model's extreme in the pad patch (on a thin cylinder it is the normal where the
-        # flat pad touches); it must lie in the friction cone around the closing axis.
-        if has_n.any():
-            Nm = target_normals[has_n]
-            Ym, pad_m = Ya[:, has_n], in_pad[:, has_n]
-            ym_max, ym_min, any_m = _masked_extremes(Ym, pad_m)
-            aligns = []
-            for near, sign in (
-                (pad_m & (Ym >= (ym_max - normal_band)[:, None]), 1.0),
-                (pad_m & (Ym <= (ym_min + normal_band)[:, None]), -1.0),
-            ):
-                m = near.astype(np.float64) @ Nm  # (A, 3) summed normals
-                norm = np.linalg.norm(m, axis=1)
-                ok_n = any_m & (norm > 1e-9)
-                dot = sign * (m * T[alive, :3, 1]).sum(axis=1) / np.maximum(norm, 1e-9)
-                aligns.append(np.where(ok_n, dot, np.nan))
-            align = np.fmin(aligns[0], aligns[1])
-            # No model point on a pad: the contact rests on depth noise alone (a 4 mm flat object).
-            reject(alive, np.isnan(align), "one_sided")
-            reject(alive, align < np.cos(np.arctan(friction)), "slips")
-            normal_alignment[alive] = np.where(np.isnan(align), 0.5, align)
+def _pad_contacts(
+    out: _Outcome, T: NDArray[np.float64], X: NDArray, Y: NDArray, Z: NDArray, between: NDArray[np.bool_],
+    gripper: GripperGeometry, target_normals: NDArray, contact_band: float, normal_band: float, min_pad_points: int,
+    friction: float,
+) -> None:
+    """Both pads touch the model within contact_band of its widest point between the fingers
+    (else the finger meets the object above the pad first); the model, not the noisy observed
+    points, sets the extremes. Refuses one_sided and slips; fills pad coverage, normal alignment
+    and the contact points."""
+    alive = out.alive()
+    if not len(alive):
+        return
+    half_fw = gripper.finger_width / 2.0
+    half_pad = gripper.pad_depth / 2.0
+    has_n = np.isfinite(target_normals[:, 0])
+    Xa, Ya, Za, ba = X[alive], Y[alive], Z[alive], between[alive]
+    in_pad = ba & (np.abs(Za) <= half_pad)
+    ref = ba & has_n[None, :] if has_n.any() else ba
+    yr_max, yr_min, _ = _masked_extremes(Ya, ref)
+    near_pos = in_pad & (Ya >= (yr_max - contact_band)[:, None])
+    near_neg = in_pad & (Ya <= (yr_min + contact_band)[:, None])
+    out.reject(alive, (near_pos.sum(axis=1) < min_pad_points) | (near_neg.sum(axis=1) < min_pad_points), "one_sided")
+    if has_n.any():
+        _contact_normals(out, alive, T, Ya, in_pad, target_normals, has_n, normal_band, friction)
+    # Pad coverage (occupied cells of a 4 x 4 grid over each pad face) and contact centres,
+    # only at the few contact points.
+    cov = []
+    for k, near in enumerate((near_pos, near_neg)):
+        ci, ni = np.nonzero(near)
+        cx = np.clip(((Xa[ci, ni] + half_fw) * (4.0 / gripper.finger_width)).astype(np.int64), 0, 3)
+        cz = np.clip(((Za[ci, ni] + half_pad) * (4.0 / gripper.pad_depth)).astype(np.int64), 0, 3)
+        occ = np.zeros((len(alive), 16), dtype=bool)
+        occ[ci, cx * 4 + cz] = True
+        cov.append(occ.mean(axis=1))
+        cnt = np.maximum(np.bincount(ci, minlength=len(alive)), 1)
+        local = np.stack([np.bincount(ci, V[ci, ni], minlength=len(alive)) / cnt for V in (Xa, Ya, Za)], axis=1)
+        out.contact_points[alive, k] = np.einsum("cij,cj->ci", T[alive, :3, :3], local) + T[alive, :3, 3]
+    out.pad_coverage[alive] = np.minimum(cov[0], cov[1])
 
-        # Pad coverage (occupied cells of a 4 x 4 grid over each pad face) and contact centres,
-        # only at the few contact points.
-        cov = []
-        for k, near in enumerate((near_pos, near_neg)):
-            ci, ni = np.nonzero(near)
-            cx = np.clip(((Xa[ci, ni] + half_fw) * (4.0 / gripper.finger_width)).astype(np.int64), 0, 3)
-            cz = np.clip(((Za[ci, ni] + half_pad) * (4.0 / gripper.pad_depth)).astype(np.int64), 0, 3)
-            occ = np.zeros((len(alive), 16), dtype=bool)
-            occ[ci, cx * 4 + cz] = True
-            cov.append(occ.mean(axis=1))
-            cnt = np.maximum(np.bincount(ci, minlength=len(alive)), 1)
-            local = np.stack([np.bincount(ci, V[ci, ni], minlength=len(alive)) / cnt for V in (Xa, Ya, Za)], axis=1)
-            contact_points[alive, k] = np.einsum("cij,cj->ci", T[alive, :3, :3], local) + T[alive, :3, 3]
-        pad_coverage[alive] = np.minimum(cov[0], cov[1])
 
-    # 3. The open fingers and the palm, swept in from the pre-grasp pose, miss the object
-    #    (grown by target_margin for sparse samples)...
-    alive = np.nonzero(reason == "")[0]
-    if len(alive):
-        env = _Envelope.of(gripper, opening[alive], pregrasp)
-        hit = env.contains(X[alive], Y[alive], Z[alive], target_margin).any(axis=1)
-        if hit.any() and tight_clearance < approach_clearance:
-            # Small features (a scissors ring, a mug handle's hole) leave no room for the wide
-            # opening: try again opened only tight_clearance wider than the object on each side.
-            h = alive[hit]
-            tight = np.minimum(opening[h], np.where(np.isfinite(width[h]), width[h], 0.0) + 2 * tight_clearance)
-            env_t = _Envelope.of(gripper, tight, pregrasp)
-            still = env_t.contains(X[h], Y[h], Z[h], target_margin).any(axis=1)
-            opening[h[~still]] = tight[~still]
-            hit[np.nonzero(hit)[0][~still]] = False
-        reject(alive, hit, "hits_object")
+def _contact_normals(
+    out: _Outcome, alive: NDArray[np.int64], T: NDArray[np.float64], Ya: NDArray, in_pad: NDArray[np.bool_],
+    target_normals: NDArray, has_n: NDArray[np.bool_], normal_band: float, friction: float,
+) -> None:
+    """Contact normal per pad: the vector mean of the model normals within normal_band of the
+    model's extreme in the pad patch (on a thin cylinder it is the normal where the flat pad
+    touches); it must lie in the friction cone around the closing axis."""
+    Nm = target_normals[has_n]
+    Ym, pad_m = Ya[:, has_n], in_pad[:, has_n]
+    ym_max, ym_min, any_m = _masked_extremes(Ym, pad_m)
+    aligns = []
+    for near, sign in (
+        (pad_m & (Ym >= (ym_max - normal_band)[:, None]), 1.0),
+        (pad_m & (Ym <= (ym_min + normal_band)[:, None]), -1.0),
+    ):
+        m = near.astype(np.float64) @ Nm  # (A, 3) summed normals
+        norm = np.linalg.norm(m, axis=1)
+        ok_n = any_m & (norm > 1e-9)
+        dot = sign * (m * T[alive, :3, 1]).sum(axis=1) / np.maximum(norm, 1e-9)
+        aligns.append(np.where(ok_n, dot, np.nan))
+    align = np.fmin(aligns[0], aligns[1])
+    # No model point on a pad: the contact rests on depth noise alone (a 4 mm flat object).
+    out.reject(alive, np.isnan(align), "one_sided")
+    out.reject(alive, align < np.cos(np.arctan(friction)), "slips")
+    out.normal_alignment[alive] = np.where(np.isnan(align), 0.5, align)
 
-    # 4. The lowest corner of the swept hand (and the wrist behind it) stays above the table.
-    above = _Envelope.of(gripper, opening, pregrasp, wrist).lowest_point(T) - table_height
-    reject(np.arange(C), above < table_clearance, "hits_table")
 
-    # 5. ... and the hand keeps obstacle_clearance from everything else, the gap the fingers close
-    #    through included. Last, so that "hits_scene" means the grasp fits the object and clears
-    #    the table, and only a neighbour is in the way (the refusal can then say so).
-    alive = np.nonzero(reason == "")[0]
+def _object_hits(
+    out: _Outcome, X: NDArray, Y: NDArray, Z: NDArray, width: NDArray[np.float64], opening: NDArray[np.float64],
+    gripper: GripperGeometry, pregrasp: float, target_margin: float, tight_clearance: float, approach_clearance: float,
+) -> None:
+    """The open fingers and the palm, swept in from the pre-grasp pose, miss the object (grown by
+    target_margin for sparse samples), else hits_object; ``opening`` narrows where that helps."""
+    alive = out.alive()
+    if not len(alive):
+        return
+    env = Envelope.of(gripper, opening[alive], pregrasp)
+    hit = env.contains(X[alive], Y[alive], Z[alive], target_margin).any(axis=1)
+    if hit.any() and tight_clearance < approach_clearance:
+        # Small features (a scissors ring, a mug handle's hole) leave no room for the wide
+        # opening: try again opened only tight_clearance wider than the object on each side.
+        h = alive[hit]
+        tight = np.minimum(opening[h], np.where(np.isfinite(width[h]), width[h], 0.0) + 2 * tight_clearance)
+        env_t = Envelope.of(gripper, tight, pregrasp)
+        still = env_t.contains(X[h], Y[h], Z[h], target_margin).any(axis=1)
+        opening[h[~still]] = tight[~still]
+        hit[np.nonzero(hit)[0][~still]] = False
+    out.reject(alive, hit, "hits_object")
+
+
+def _scene_clearance(
+    out: _Outcome, T: NDArray[np.float64], opening: NDArray[np.float64], gripper: GripperGeometry, pregrasp: float,
+    obstacle_points: NDArray, obstacle_clearance: float,
+) -> None:
+    """The hand keeps obstacle_clearance from every obstacle point, the gap the fingers close through
+    included. Last, so that "hits_scene" means the grasp fits the object and clears the table, and
+    only a neighbour is in the way (the refusal can then say so)."""
+    alive = out.alive()
     if len(alive) and len(obstacle_points):
-        env = _Envelope.of(gripper, opening[alive], pregrasp)
+        env = Envelope.of(gripper, opening[alive], pregrasp)
         d = env.distance(*to_tcp_frames(T[alive], obstacle_points)).min(axis=1)
-        reject(alive, d <= obstacle_clearance, "hits_scene")
-        clearance[alive] = np.minimum(clearance[alive], d)
-    clearance = np.minimum(clearance, np.maximum(above, 0.0))
-
-    return CheckResult(
-        T_world_tcp=T,
-        width=width,
-        opening=opening,
-        reason=reason.astype(str),
-        pad_coverage=pad_coverage,
-        normal_alignment=normal_alignment,
-        clearance=clearance,
-        contact_points=contact_points,
-    )
+        out.reject(alive, d <= obstacle_clearance, "hits_scene")
+        out.clearance[alive] = np.minimum(out.clearance[alive], d)

@@ -12,11 +12,13 @@ Nothing fits -> ``PlacementError`` saying where it looked.
 
 from __future__ import annotations
 
+from collections.abc import Sequence
 from dataclasses import dataclass, field
-from typing import Sequence
+from typing import Protocol
 
 import numpy as np
-from numpy.typing import NDArray
+import trimesh
+from numpy.typing import ArrayLike, NDArray
 from scipy.spatial import cKDTree
 
 from saygrasp.core.spatial import SpeakerFrame
@@ -27,6 +29,16 @@ from saygrasp.core.command import Destination
 
 class PlacementError(SaygraspError):
     """No free spot matches the destination (or the destination is not understood)."""
+
+
+class ObservedTable(Protocol):
+    """What perception reports of the table (its ``TablePlane``): top height and outline."""
+
+    @property
+    def height(self) -> float: ...
+
+    @property
+    def hull_xy(self) -> ArrayLike: ...
 
 
 @dataclass(frozen=True)
@@ -40,7 +52,7 @@ class TableExtent:
     hull_xy: NDArray[np.float64] | None = None
 
     @classmethod
-    def from_plane(cls, plane) -> "TableExtent":
+    def from_plane(cls, plane: ObservedTable) -> TableExtent:
         """From perception's ``TablePlane`` (``height``, ``hull_xy``)."""
         hull = np.asarray(plane.hull_xy, dtype=float).reshape(-1, 2)
         if len(hull) < 3:
@@ -65,7 +77,7 @@ class Footprint:
     offset: NDArray[np.float64] = field(default_factory=lambda: np.zeros(3))
 
     @classmethod
-    def from_mesh(cls, mesh, R_world_obj: NDArray | None = None) -> "Footprint":
+    def from_mesh(cls, mesh: trimesh.Trimesh, R_world_obj: NDArray | None = None) -> Footprint:
         """From a library mesh (model frame), in orientation ``R_world_obj`` (default: upright).
 
         Pass the picked pose's rotation (``pose.R``) to put the object down as it was lying.
@@ -175,62 +187,27 @@ def find_place_pose(
     "between"); ``scene_points_world`` everything observed above the table (leave
     out the held object's own points, or its old spot counts as taken).
     """
-    if not isinstance(destination, Destination):
-        raise PlacementError("no destination to place at", "say where, e.g. 'on the plate' or 'in front of me'")
-    if not (footprint.radius > 0 and footprint.height > 0 and np.isfinite([footprint.radius, footprint.height]).all()):
-        raise PlacementError(f"the object's footprint {footprint} is not a positive size", "pass Footprint.from_mesh(mesh)")
-    P = np.zeros((0, 3)) if scene_points_world is None else np.asarray(scene_points_world, dtype=float).reshape(-1, 3)
-    P = P[np.all(np.isfinite(P), axis=1)]
+    _check_request(destination, footprint)
+    P = _finite_points(scene_points_world)
     kind = destination.kind
-    needs = 2 if kind == "between" else (1 if destination.reference is not None else 0)
-    if len(references) < needs:
-        what = destination.words or kind
-        raise PlacementError(f"'{what}' names {needs} reference object(s), {len(references)} were found",
-                             "make sure the reference object is in view")
+    needs = _references_needed(destination, references)
     free_radius = footprint.radius + clearance
 
     if kind == "on" and needs:
-        ref = references[0]
-        return _on_top_of(ref, footprint, P, free_radius, yaw, drop, grid)
+        return _on_top_of(references[0], footprint, P, free_radius, yaw, drop, grid)
 
     spots = _spots(table, footprint.radius + 0.01, reach, grid)
     above = P[P[:, 2] > table.height + 0.01][:, :2]
     free = _free(spots, above, free_radius)
     where = destination.words or kind.replace("_", " ")
-
     if needs == 0:
-        # Relative to the speaker: as far that way as the table and the reach allow.
-        word = _DIRECTION.get(kind, "front")  # "near me", "on the table", "给我": toward the speaker
-        d = _direction(speaker, word)[:2]
-        lateral = np.array([-d[1], d[0]])
-        centre = np.array([np.mean(table.x_range), np.mean(table.y_range)])
-        cost = -((spots - centre) @ d) + 0.3 * np.abs((spots - centre) @ lateral)  # and not off to one side
+        cost = _toward_speaker(spots, table, speaker, kind)
     elif kind == "between":
-        a, b = (np.asarray(r.center, float)[:2] for r in references[:2])
-        ab = b - a
-        s = ((spots - a) @ ab) / max(ab @ ab, 1e-9)
-        foot = a + s[:, None] * ab
-        lateral = np.linalg.norm(spots - foot, axis=1)
-        room = min(np.linalg.norm(ab) / 2 - r.radius for r in references[:2])
-        ok = (s > 0.0) & (s < 1.0) & (lateral < 0.05) & (room >= footprint.radius)
+        ok, cost = _between(spots, references, footprint)
         free &= ok
-        cost = np.linalg.norm(spots - (a + b) / 2, axis=1)
     else:
-        ref = references[0]
-        c = np.asarray(ref.center, float)[:2]
-        rel = spots - c
-        dist = np.linalg.norm(rel, axis=1)
-        ideal_r = ref.radius + footprint.radius + gap
-        if kind in _DIRECTION:
-            d = _direction(speaker, _DIRECTION[kind])[:2]
-            ideal = c + d * ideal_r
-            along = rel @ d
-            # On that side: in front of the reference's edge and within 45 deg of the direction.
-            free &= (along >= ref.radius + footprint.radius) & (along >= np.abs(rel @ np.array([-d[1], d[0]])))
-            cost = np.linalg.norm(spots - ideal, axis=1)
-        else:  # "near" / "next to"
-            free &= (dist >= ref.radius + footprint.radius) & (dist <= ideal_r + 0.10)
-            cost = np.abs(dist - ideal_r)
+        ok, cost = _beside(spots, references[0], footprint, speaker, kind, gap)
+        free &= ok
     if not free.any():
         raise PlacementError(
             f"no free spot {where} for a {2000 * footprint.radius:.0f} mm wide object "
@@ -240,6 +217,69 @@ def find_place_pose(
     best = np.nonzero(free)[0][np.argmin(cost[free])]
     x, y = spots[best]
     return footprint.pose_at(x, y, table.height + drop, yaw)
+
+
+def _finite_points(scene_points_world: NDArray | None) -> NDArray[np.float64]:
+    P = np.zeros((0, 3)) if scene_points_world is None else np.asarray(scene_points_world, dtype=float).reshape(-1, 3)
+    return P[np.all(np.isfinite(P), axis=1)]
+
+
+def _check_request(destination: Destination, footprint: Footprint) -> None:
+    if not isinstance(destination, Destination):
+        raise PlacementError("no destination to place at", "say where, e.g. 'on the plate' or 'in front of me'")
+    if not (footprint.radius > 0 and footprint.height > 0 and np.isfinite([footprint.radius, footprint.height]).all()):
+        raise PlacementError(f"the object's footprint {footprint} is not a positive size", "pass Footprint.from_mesh(mesh)")
+
+
+def _references_needed(destination: Destination, references: Sequence[PlaceReference]) -> int:
+    """How many reference objects the destination names (0, 1 or 2); PlacementError when fewer were observed."""
+    kind = destination.kind
+    needs = 2 if kind == "between" else (1 if destination.reference is not None else 0)
+    if len(references) < needs:
+        what = destination.words or kind
+        raise PlacementError(f"'{what}' names {needs} reference object(s), {len(references)} were found",
+                             "make sure the reference object is in view")
+    return needs
+
+
+def _toward_speaker(spots: NDArray, table: TableExtent, speaker: SpeakerFrame, kind: str) -> NDArray[np.float64]:
+    """Relative to the speaker: as far that way as the table and the reach allow (lower cost)."""
+    word = _DIRECTION.get(kind, "front")  # "near me", "on the table", "给我": toward the speaker
+    d = _direction(speaker, word)[:2]
+    lateral = np.array([-d[1], d[0]])
+    centre = np.array([np.mean(table.x_range), np.mean(table.y_range)])
+    return -((spots - centre) @ d) + 0.3 * np.abs((spots - centre) @ lateral)  # and not off to one side
+
+
+def _between(spots: NDArray, references: Sequence[PlaceReference],
+             footprint: Footprint) -> tuple[NDArray[np.bool_], NDArray[np.float64]]:
+    """(allowed, cost): on the segment between the two references, with room for the object, nearest its middle."""
+    a, b = (np.asarray(r.center, float)[:2] for r in references[:2])
+    ab = b - a
+    s = ((spots - a) @ ab) / max(ab @ ab, 1e-9)
+    foot = a + s[:, None] * ab
+    lateral = np.linalg.norm(spots - foot, axis=1)
+    room = min(np.linalg.norm(ab) / 2 - r.radius for r in references[:2])
+    ok = (s > 0.0) & (s < 1.0) & (lateral < 0.05) & (room >= footprint.radius)
+    return ok, np.linalg.norm(spots - (a + b) / 2, axis=1)
+
+
+def _beside(spots: NDArray, ref: PlaceReference, footprint: Footprint, speaker: SpeakerFrame, kind: str,
+            gap: float) -> tuple[NDArray[np.bool_], NDArray[np.float64]]:
+    """(allowed, cost) for a spot on one side of the reference (left of, behind, ...) or near it."""
+    c = np.asarray(ref.center, float)[:2]
+    rel = spots - c
+    dist = np.linalg.norm(rel, axis=1)
+    ideal_r = ref.radius + footprint.radius + gap
+    if kind in _DIRECTION:
+        d = _direction(speaker, _DIRECTION[kind])[:2]
+        ideal = c + d * ideal_r
+        along = rel @ d
+        # On that side: in front of the reference's edge and within 45 deg of the direction.
+        ok = (along >= ref.radius + footprint.radius) & (along >= np.abs(rel @ np.array([-d[1], d[0]])))
+        return ok, np.linalg.norm(spots - ideal, axis=1)
+    # "near" / "next to"
+    return (dist >= ref.radius + footprint.radius) & (dist <= ideal_r + 0.10), np.abs(dist - ideal_r)
 
 
 def _on_top_of(ref: PlaceReference, footprint: Footprint, P: NDArray, free_radius: float, yaw: float, drop: float,

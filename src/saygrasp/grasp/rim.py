@@ -18,6 +18,7 @@ from __future__ import annotations
 
 import numpy as np
 from numpy.typing import NDArray
+from scipy.spatial import cKDTree
 
 from saygrasp.grasp.antipodal import antipodal_pairs
 from saygrasp.grasp.candidates import _frames
@@ -105,8 +106,6 @@ def _onto_wall(points: NDArray, normals: NDArray, centres: NDArray, y: NDArray, 
     the pair, and a curved wall (a lying mug's side) leaves that plane. The wall's normal there is
     the mean of the nearby sample normals (both faces, turned to agree with ``y``); the centre is
     midway between its two faces along that normal."""
-    from scipy.spatial import cKDTree
-
     dist, idx = cKDTree(points).query(centres, k=k, distance_upper_bound=max_wall)
     found = np.isfinite(dist)
     idx = np.where(found, idx, 0)

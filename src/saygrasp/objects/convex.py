@@ -16,6 +16,7 @@ import os
 import time
 from pathlib import Path
 
+import coacd
 import numpy as np
 import trimesh
 import trimesh.exchange.obj
@@ -78,8 +79,6 @@ def convex_parts(
     """Convex pieces covering ``mesh``: [hull] when convex (or method == "hull"), else CoACD's."""
     if method == "hull" or (method == "auto" and is_convex_enough(mesh)):
         return [simplify_hull(mesh.convex_hull)]
-    import coacd  # imported here: only concave meshes need it
-
     coacd.set_log_level("error")
     start = time.perf_counter()
     log.info("convex decomposition (CoACD, threshold %.3g, <= %d parts) of %d faces ...",

@@ -9,6 +9,8 @@ from __future__ import annotations
 import os
 
 import numpy as np
+from numpy.typing import NDArray
+from PIL import Image, ImageDraw, ImageFont
 
 from saygrasp.objects.entry import ObjectEntry
 
@@ -18,9 +20,12 @@ VIEWS = (("side (x to the right)", 90.0, -12.0), ("3/4", 135.0, -35.0), ("top (x
 GRID_M = 0.01  # one floor square
 
 
-def render_views(entry: ObjectEntry, rgba=None, collision: bool = False, size: int = VIEW_SIZE) -> list[np.ndarray]:
+def render_views(entry: ObjectEntry, rgba: tuple[float, float, float, float] | None = None, collision: bool = False,
+                 size: int = VIEW_SIZE) -> list[NDArray[np.uint8]]:
     """RGB images (size x size x 3, uint8) of ``entry`` standing on a 1 cm checker floor."""
     os.environ.setdefault("MUJOCO_GL", "egl")
+    # Imported here, after the line above: MuJoCo reads MUJOCO_GL once, when it is first imported
+    # (mjcf imports it too), and the object library sits below the sim's GL choice (sim/gl.py).
     import mujoco
 
     from saygrasp.objects.mjcf import COLLISION_GROUP, VISUAL_GROUP, add_object
@@ -74,10 +79,8 @@ def render_views(entry: ObjectEntry, rgba=None, collision: bool = False, size: i
     return images
 
 
-def compose(entry: ObjectEntry, images: list[np.ndarray], collision: bool = False):
+def compose(entry: ObjectEntry, images: list[NDArray[np.uint8]], collision: bool = False) -> Image.Image:
     """The views side by side under a label with name, Chinese name, size and mass (a PIL image)."""
-    from PIL import Image, ImageDraw, ImageFont
-
     h, w = images[0].shape[:2]
     banner = 70
     canvas = Image.new("RGB", (w * len(images), h + banner), (255, 255, 255))

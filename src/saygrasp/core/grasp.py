@@ -15,7 +15,7 @@ GraspKind = Literal["box", "top_down", "side", "along_axis", "antipodal", "rim"]
 class Grasp:
     """``T_world_tcp``: the tool-centre-point pose at closing time.
 
-    TCP frame (same for every gripper, see ``robot/gripper.py``): z is the
+    TCP frame (same for every gripper, see ``core/gripper.py``): z is the
     approach direction (out of the palm, toward the object), y the axis the
     fingers close along, x = y cross z. ``opening`` is the finger gap to open
     to before closing (m); ``object_width`` the width the fingers should stop at.

@@ -5,7 +5,7 @@ the middle of the pads' depth), z the approach direction (out of the palm
 toward the object), y the axis the fingers close along, x = y cross z.
 
 Grasp planning checks these boxes against observed scene points; the robot
-models (``robot/models.py``) build their MuJoCo fingers to the same numbers.
+models (``arms/``) build their MuJoCo fingers to the same numbers.
 """
 
 from __future__ import annotations

@@ -1,6 +1,6 @@
 """Gripper-vs-points checks for a batch of grasp candidates, all vectorised.
 
-Every candidate is a TCP pose (``robot/gripper.py`` frame: z approach, y
+Every candidate is a TCP pose (``core/gripper.py`` frame: z approach, y
 closing, x = y cross z). Points are moved into every candidate's TCP frame at
 once, as three (C, N) coordinate arrays, and each test is then an axis-aligned
 comparison there, run only on the candidates that survived the tests before it:

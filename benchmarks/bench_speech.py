@@ -164,7 +164,7 @@ def run(args: argparse.Namespace) -> dict:
     recognizer = Recognizer(model=args.model, cpu_threads=args.threads, beam_size=args.beam,
                             window_seconds=None if args.window <= 0 else args.window, rescore=not args.no_rescore,
                             acoustic=not args.no_acoustic, closed=not args.no_closed,
-                            widen_in_noise=not args.no_noise_pad)
+                            widen_in_noise=not args.no_noise_pad, read_command=parse)
     t = time.perf_counter()
     _ = recognizer.model
     if library is not None and prompts is not None:

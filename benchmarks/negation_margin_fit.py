@@ -71,6 +71,7 @@ def _has_negation(text: str) -> bool:
 
 def run(args) -> None:
     from saygrasp.core.errors import SaygraspError
+    from saygrasp.language import parse
     from saygrasp.objects.library import ObjectLibrary
     from saygrasp.speech import polarity
     from saygrasp.speech.audio import SAMPLE_RATE, load_audio, read_mono, resample
@@ -81,7 +82,7 @@ def run(args) -> None:
 
     library = ObjectLibrary.builtin()
     prompts = vocabulary_prompts(library)
-    rec = Recognizer()
+    rec = Recognizer(read_command=parse)
     rec.prepare(library)
     checks: list = []
     original = polarity.check_polarity

@@ -34,7 +34,10 @@ from bench_speech import load_corpus, split_entries  # noqa: E402
 
 from saygrasp.core.errors import SaygraspError  # noqa: E402
 from saygrasp.speech.audio import SAMPLE_RATE, load_audio, read_mono, resample  # noqa: E402
-from saygrasp.speech.recognizer import Recognizer, _compression_ratio  # noqa: E402
+from saygrasp.language import parse  # noqa: E402
+from saygrasp.speech import whisper  # noqa: E402
+from saygrasp.speech.recognizer import Recognizer  # noqa: E402
+from saygrasp.speech.transcript import compression_ratio  # noqa: E402
 from saygrasp.speech.recordings import Recordings, text_key  # noqa: E402
 from saygrasp.speech.vocabulary import vocabulary_prompts  # noqa: E402
 
@@ -52,17 +55,17 @@ def main() -> None:
 
     library = ObjectLibrary.builtin()
     prompts = vocabulary_prompts(library)
-    rec = Recognizer()
+    rec = Recognizer(read_command=parse)
     rec.prepare(library)
     probs_seen: list[dict[str, float]] = []
-    detect = rec._detect
+    detect = whisper.Encoding.detect
 
-    def spy(encoder_output):  # keep the whole language distribution of the last detection
-        best, p_best, probs = detect(encoder_output)
+    def spy(encoding):  # keep the whole language distribution of the last detection
+        best, p_best, probs = detect(encoding)
         probs_seen.append(probs)
         return best, p_best, probs
 
-    rec._detect = spy
+    whisper.Encoding.detect = spy
     out = Path(args.out)
     out.parent.mkdir(parents=True, exist_ok=True)
     with out.open("w", encoding="utf-8") as fh:
@@ -95,7 +98,7 @@ def main() -> None:
                         row.update(
                             status=tr.status, message=tr.message, text=tr.text, raw_text=tr.raw_text,
                             detected=tr.language, p=tr.language_probability, confidence=tr.confidence,
-                            compression=_compression_ratio(tr.text) if tr.text else None,
+                            compression=compression_ratio(tr.text) if tr.text else None,
                             segments=[[s.avg_logprob, s.no_speech_prob, s.tokens] for s in tr.segments],
                             top=sorted(probs.items(), key=lambda kv: -kv[1])[:3],
                             extra={k: v for k, v in tr.to_dict().items() if k.startswith("doubt") or k == "detected"},

@@ -91,7 +91,7 @@ def main(argv: list[str] | None = None) -> int:
         return _table([_reclassified(r, library, parse) for r in json.loads(Path(args.reclassify).read_text())],
                       args.split)
     prompts = vocabulary_prompts(library)
-    recognizer = Recognizer()
+    recognizer = Recognizer(read_command=parse)
     recognizer.prepare(library)
     tmp = Path(tempfile.mkdtemp(prefix="spoken-exclusions-"))
     rows = []

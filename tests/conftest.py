@@ -10,6 +10,7 @@ from pathlib import Path
 import pytest
 
 from saygrasp.objects.library import ObjectLibrary
+from saygrasp.language import parse
 from saygrasp.speech import Recognizer
 
 
@@ -20,7 +21,7 @@ def library() -> ObjectLibrary:
 
 @pytest.fixture(scope="session")
 def recognizer() -> Recognizer:
-    rec = Recognizer()
+    rec = Recognizer(read_command=parse)
     _ = rec.model  # load once, here, so each test's timing is recognition only
     return rec
 

@@ -5,7 +5,7 @@ from __future__ import annotations
 import pytest
 
 from saygrasp.speech import load_audio
-from saygrasp.speech.closed import ClosedVocabulary
+from saygrasp.speech.closed import ClosedVocabulary, closed_hypotheses
 from saygrasp.speech.tts import speak
 from saygrasp.speech.vocabulary import vocabulary_prompts
 
@@ -47,9 +47,8 @@ def test_closed_decode_reads_a_misheard_command(tmp_path, recognizer, library, c
     from saygrasp.language import parse
 
     audio = load_audio(speak("pick up the telephone", tmp_path / "tel.wav", voice="en-gb", speed=150))
-    features, encoder_output = recognizer._encode(audio.speech_samples())
     prompt = vocabulary_prompts(library)["en"]
-    texts = recognizer._closed_hypotheses(features, encoder_output, prompt, library)
+    texts = closed_hypotheses(recognizer.encode(audio.speech_samples()), prompt, recognizer.closed_words(library))
     assert texts and any(closed.only_known(t) for t in texts)
     tr = recognizer.transcribe(audio, prompt=vocabulary_prompts(library), library=library)
     command = parse(tr.text, library, language="en")
@@ -79,48 +78,49 @@ def test_a_sure_right_command_is_not_decoded_again(tmp_path, recognizer, library
     # pass and a beam-5 vocabulary-only decode that changed nothing. Neither may run.
     import math
 
-    from saygrasp.speech import acoustic
+    from saygrasp.speech import closed as closed_module
     from saygrasp.speech import recognizer as rec
+    from saygrasp.speech import whisper
     from saygrasp.language import parse
 
     calls: list[str] = []
     inside: list[bool] = []
-    real_closed, real_hypotheses, real_score = (rec.Recognizer._closed_vocabulary, rec.Recognizer._closed_hypotheses,
-                                                acoustic.score_texts)
+    real_closed, real_hypotheses, real_score = (rec.closed_vocabulary, closed_module.closed_hypotheses,
+                                                whisper.score_texts)
 
-    def closed(self, *args, **kwargs):
+    def closed(*args, **kwargs):
         inside.append(True)
         try:
-            return real_closed(self, *args, **kwargs)
+            return real_closed(*args, **kwargs)
         finally:
             inside.pop()
 
-    def hypotheses(self, *args, **kwargs):
+    def hypotheses(*args, **kwargs):
         calls.append("decode")
-        return real_hypotheses(self, *args, **kwargs)
+        return real_hypotheses(*args, **kwargs)
 
     def score(*args, **kwargs):
         if inside:
             calls.append("score")
         return real_score(*args, **kwargs)
 
-    monkeypatch.setattr(rec.Recognizer, "_closed_vocabulary", closed)
-    monkeypatch.setattr(rec.Recognizer, "_closed_hypotheses", hypotheses)
-    monkeypatch.setattr(acoustic, "score_texts", score)
+    monkeypatch.setattr(rec, "closed_vocabulary", closed)
+    monkeypatch.setattr(closed_module, "closed_hypotheses", hypotheses)
+    monkeypatch.setattr(whisper, "score_texts", score)
     audio = load_audio(speak("pick up the red apple", tmp_path / "apple.wav", voice="en-us", speed=160))
     tr = recognizer.transcribe(audio, prompt=vocabulary_prompts(library), library=library)
     command = parse(tr.text, library, language="en")
     assert command.status == "ok" and command.target.object_names == ("apple",), tr.text
     assert calls == [], calls
-    assert tr.confidence >= math.exp(rec.CLOSED_FREE_SURE), tr.confidence  # the gate's premise
+    assert tr.confidence >= math.exp(closed_module.CLOSED_FREE_SURE), tr.confidence  # the gate's premise
 
 
 def test_a_command_whisper_wrote_is_only_re_read_into_sound_alike_words():
     # The vocabulary-only decode may turn "ball" into "bowl" in a command Whisper wrote, but not
     # "banana" into "man" (espeak "give me the banana", read "Give me the man." on an AMD CPU).
-    from saygrasp.speech.recognizer import _sounds_alike_en
+    from saygrasp.speech.readings import sounds_alike_en
 
-    assert _sounds_alike_en("Lift the ball.", "Lift the bowl.")
-    assert _sounds_alike_en("Pick up the red apple, left of the mug.", "Pick up the red apple left on the mug.")
-    assert not _sounds_alike_en("Give me the banana.", "Give me the man.")
-    assert not _sounds_alike_en("Pick up the cup.", "Pick up the scissors.")
+    assert sounds_alike_en("Lift the ball.", "Lift the bowl.")
+    assert sounds_alike_en("Pick up the red apple, left of the mug.", "Pick up the red apple left on the mug.")
+    assert not sounds_alike_en("Give me the banana.", "Give me the man.")
+    assert not sounds_alike_en("Pick up the cup.", "Pick up the scissors.")

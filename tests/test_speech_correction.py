@@ -6,9 +6,8 @@ import pytest
 
 from saygrasp.eval.slots import load_corpus, slots_match
 from saygrasp.language import parse
-from saygrasp.speech.correction import (
-    TranscriptCorrector, phonetic_key, pinyin, sound_distance_en, sound_distance_zh,
-)
+from saygrasp.speech.correction import TranscriptCorrector
+from saygrasp.speech.sounds import phonetic_key, pinyin, sound_distance_en, sound_distance_zh
 
 
 @pytest.fixture(scope="module")
@@ -145,19 +144,20 @@ def test_correction_never_breaks_a_written_corpus_command(corrector, library, la
 
 def test_second_guesses_need_a_named_object_and_skip_unknown_real_objects(library):
     """The recogniser's fallback policy (other language, n-best), without loading Whisper."""
-    from saygrasp.speech.recognizer import Recognizer, _no_command, _plausible_command, _Reading
+    from saygrasp.speech.readings import Reading, no_command, plausible_command
+    from saygrasp.speech.recognizer import Recognizer
 
-    rec = Recognizer()  # the model loads lazily: never here
+    rec = Recognizer(read_command=parse)  # the model loads lazily: never here
 
     def reading(text, language="en"):
-        return rec._finish_reading(_Reading(language, text, text, (), 0.5), library)
+        return rec.finish_reading(Reading(language, text, text, (), 0.5), library)
 
-    assert _no_command(reading("Big hut mackloss is terrible."))  # noise: look for another reading
-    assert not _no_command(reading("Grab a note."))  # an unknown real object: the user said it
-    assert not _no_command(reading("拿起锤子", "zh"))
-    assert not _no_command(reading("pick up the apple or the banana"))  # ambiguous is a fair question
-    assert _plausible_command(reading("Pick up the closest apple."))
-    assert not _plausible_command(reading("把桌子上的放在上面。", "zh"))  # no named object
+    assert no_command(reading("Big hut mackloss is terrible."))  # noise: look for another reading
+    assert not no_command(reading("Grab a note."))  # an unknown real object: the user said it
+    assert not no_command(reading("拿起锤子", "zh"))
+    assert not no_command(reading("pick up the apple or the banana"))  # ambiguous is a fair question
+    assert plausible_command(reading("Pick up the closest apple."))
+    assert not plausible_command(reading("把桌子上的放在上面。", "zh"))  # no named object
     assert rec._model is None
 
 

@@ -15,7 +15,7 @@ from saygrasp.eval.slots import load_corpus
 from saygrasp.language import parse
 from saygrasp.speech import load_audio, vocabulary_prompts
 from saygrasp.speech.plausibility import doubt, review
-from saygrasp.speech.recognizer import Transcript
+from saygrasp.speech.transcript import Transcript
 
 DATA = Path(__file__).parent / "data"
 

@@ -73,7 +73,8 @@ def test_the_scoring_context_favours_neither_pick_up_nor_put(recognizer, tokeniz
     clean, rate = read_mono(Recordings.load(folder).audio_for(said))
     clean = resample(clean, rate, 16000)
     noisy = mix_at_snr(clean, white_noise(len(clean), np.random.default_rng(0)), 10.0, 16000)
-    features, encoder_output = recognizer._encode(load_audio(noisy, 16000).speech_samples())
+    encoding = recognizer.encode(load_audio(noisy, 16000).speech_samples())
+    features, encoder_output = encoding.features, encoding.output
     texts = [said[0].upper() + said[1:] + ".", other]
 
     def margin(context: str) -> float:
@@ -122,8 +123,8 @@ def test_unknown_object_prior_marks_readings_refused_for_an_object_the_library_l
 def wide_box(tmp_path_factory, recognizer):
     path = speak("pick up the wide box", tmp_path_factory.mktemp("a") / "wide.wav", voice="en-us", speed=160)
     audio = load_audio(path)
-    features, encoder_output = recognizer._encode(audio.speech_samples())
-    return features, encoder_output
+    encoding = recognizer.encode(audio.speech_samples())
+    return encoding.features, encoding.output
 
 
 def test_acoustic_score_prefers_what_was_said(recognizer, tokenizer, wide_box):

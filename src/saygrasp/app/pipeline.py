@@ -143,9 +143,10 @@ class Pipeline:
     @property
     def recognizer(self) -> Any:
         if self._recognizer is None:
+            from saygrasp.language import parse
             from saygrasp.speech import Recognizer
 
-            self._recognizer = Recognizer(model=self.config.whisper_model)
+            self._recognizer = Recognizer(model=self.config.whisper_model, read_command=parse)
         return self._recognizer
 
     def _prepare_recognizer(self) -> None:

@@ -41,6 +41,7 @@ def _library() -> Any:
 
 def _cmd_listen(args: argparse.Namespace) -> int:
     from saygrasp.speech.audio import load_audio, record
+    from saygrasp.language import parse
     from saygrasp.speech.recognizer import Recognizer
     from saygrasp.speech.vocabulary import vocabulary_prompts
 
@@ -55,7 +56,7 @@ def _cmd_listen(args: argparse.Namespace) -> int:
     for warning in audio.warnings:
         print(f"warning: {warning}", file=sys.stderr)
     library = _library()
-    transcript = Recognizer(model=args.model).transcribe(
+    transcript = Recognizer(model=args.model, read_command=parse).transcribe(
         audio, prompt=vocabulary_prompts(library), language=args.language
     )
     out: dict[str, Any] = {"transcript": transcript.to_dict()}

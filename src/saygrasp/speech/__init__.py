@@ -3,13 +3,14 @@
 Public API::
 
     load_audio(path_or_array, sample_rate=None) -> Audio
-    Recognizer(model=None).transcribe(audio, prompt=None, language=None) -> Transcript
+    Recognizer(model=None, read_command=saygrasp.language.parse).transcribe(audio, prompt=None, language=None) -> Transcript
     vocabulary_prompt(library, language="en") -> str; vocabulary_prompts(library) -> {"en": .., "zh": ..}
     tts.speak(text, out_path, voice="en-us", speed=160) -> Path
 """
 
 from saygrasp.speech.audio import Audio, load_audio, record, record_microphone
-from saygrasp.speech.recognizer import Recognizer, Transcript, to_simplified
+from saygrasp.speech.recognizer import Recognizer
+from saygrasp.speech.transcript import Transcript, to_simplified
 from saygrasp.speech.vocabulary import vocabulary_prompt, vocabulary_prompts
 
 __all__ = [

@@ -20,10 +20,16 @@ and the full window decides.
 from __future__ import annotations
 
 import math
+from collections.abc import Sequence
 from dataclasses import dataclass
-from typing import Any, Sequence
+from typing import TYPE_CHECKING
 
 import numpy as np
+
+if TYPE_CHECKING:
+    from ctranslate2 import StorageView
+    from faster_whisper import WhisperModel
+    from faster_whisper.tokenizer import Tokenizer
 
 # Encoder frames (20 ms each) kept after the speech for the cheap proposal pass: ~2 s of the padding.
 MARGIN_FRAMES = 100
@@ -59,7 +65,7 @@ def encoder_frames(content_mel_frames: int, total: int, margin_frames: int | Non
     return int(min(total, math.ceil(content_mel_frames / 2) + margin_frames))
 
 
-def score_texts(model: Any, encoder_output: Any, content_mel_frames: int, tokenizer: Any,
+def score_texts(model: WhisperModel, encoder_output: StorageView, content_mel_frames: int, tokenizer: Tokenizer,
                 texts: Sequence[str], prefix_tokens: Sequence[int] = (),
                 margin_frames: int | None = MARGIN_FRAMES) -> list[TextScore]:
     """Teacher-forced scores of ``texts`` (each spoken with a leading space, as Whisper writes them).
@@ -69,7 +75,7 @@ def score_texts(model: Any, encoder_output: Any, content_mel_frames: int, tokeni
     faster-whisper's ``Tokenizer`` for the language; ``prefix_tokens``: text
     before the transcript (a prompt), as the decoder saw it.
     """
-    import ctranslate2
+    import ctranslate2  # deferred with faster-whisper (whisper.py): ~1 s to import
 
     if not texts:
         return []

@@ -9,7 +9,7 @@ itself, ``rescoring.py`` decides).
 
 An alternative replaces one word of the transcript by a *slot word* of the
 command vocabulary (colours, sizes, object nouns, ordinals, directions,
-superlatives, "the") that sounds alike (``correction.phonetic_key`` distance
+superlatives, "the") that sounds alike (``sounds.phonetic_key`` distance
 <= ``SWAP_DISTANCE``), keeping the transcript's case and punctuation. Numerals
 Whisper writes for a spoken word ("2nd") also get their spelled form and
 "the". Two grammar swaps (``GRAMMAR_SWAPS``) add the readings Whisper confuses
@@ -22,11 +22,16 @@ from __future__ import annotations
 
 import itertools
 import re
+from collections.abc import Callable
 from dataclasses import dataclass
-from typing import Any, Callable
+from typing import TYPE_CHECKING
 
 from saygrasp.core import lexicon as L
-from saygrasp.speech.correction import key_distance_en, phonetic_key
+from saygrasp.speech.command_words import Vocabulary
+from saygrasp.speech.sounds import key_distance_en, phonetic_key, pinyin, sound_distance_zh
+
+if TYPE_CHECKING:
+    from saygrasp.objects.library import ObjectLibrary
 
 # Alternatives may sound this different (normalised key distance): "toy" ~ "tall"
 # (0.5), "boat" ~ "bowl" (0.33); "one" ~ "book" (1.0) is out of reach.
@@ -68,7 +73,7 @@ GRAMMAR_SWAPS = (
 )
 
 
-def _slot_words(library: Any) -> list[str]:
+def _slot_words(library: ObjectLibrary | None) -> list[str]:
     entries = list(library) if library is not None else []
     # Object nouns: the names' words and the last word of each synonym ("tea" of "tea mug" is no noun).
     nouns = {w for e in entries for w in e.name.replace("_", " ").split()}
@@ -84,9 +89,7 @@ def _slot_words(library: Any) -> list[str]:
 class CandidateGenerator:
     """Sound-alike alternatives of English transcripts for one library's vocabulary."""
 
-    def __init__(self, library: Any = None) -> None:
-        from saygrasp.speech.correction import Vocabulary
-
+    def __init__(self, library: ObjectLibrary | None = None) -> None:
         words = _slot_words(library)
         self.pool = [(w, phonetic_key(w)) for w in words]
         # Only slot words and words the parsers do not know are swapped: actions,
@@ -159,7 +162,7 @@ def _same_case(heard: str, word: str) -> str:
 
 # ---------------------------------------------------------------- Mandarin
 
-# Toneless-pinyin distance (``correction.sound_distance_zh``, 0..1 per syllable
+# Toneless-pinyin distance (``sounds.sound_distance_zh``, 0..1 per syllable
 # averaged) up to which a span of the transcript may become a vocabulary word:
 # 灰线面 (hui xian mian) ~ 最前面 (zui qian mian) is 0.17.
 ZH_SWAP_DISTANCE = 0.35
@@ -178,9 +181,7 @@ class MandarinCandidateGenerator:
     """Sound-alike alternatives of Mandarin transcripts: spans of characters that sound
     like a vocabulary word (objects, colours, directions, superlatives, actions) become it."""
 
-    def __init__(self, library: Any = None) -> None:
-        from saygrasp.speech.correction import Vocabulary, pinyin
-
+    def __init__(self, library: ObjectLibrary | None = None) -> None:
         v = Vocabulary.from_library(library)
         entries = list(library) if library is not None else []
         words = (set(v.targets_zh) | set(v.actions_zh) | {s for e in entries for s in e.synonyms_zh}
@@ -201,8 +202,6 @@ class MandarinCandidateGenerator:
         return cut
 
     def swaps(self, text: str, unsure: Unsure | None = None) -> list[SpanSwap]:
-        from saygrasp.speech.correction import pinyin, sound_distance_zh
-
         chars = list(text)
         syllables = pinyin(text)
         if len(syllables) != len(chars):

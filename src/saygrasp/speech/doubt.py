@@ -54,7 +54,8 @@ import re
 from collections.abc import Sequence
 from dataclasses import dataclass
 from functools import lru_cache
-from typing import Any
+
+from saygrasp.speech.transcript import Segment, compression_ratio
 
 LOG_PROB_THRESHOLD = -1.0  # faster-whisper's log_prob_threshold
 NO_SPEECH_THRESHOLD = 0.6  # faster-whisper's no_speech_threshold
@@ -90,7 +91,7 @@ class ReadingDoubt:
         return f"I am not sure I heard you: {self.why}; please say it again"
 
 
-def mean_logprob(segments: Sequence[Any]) -> float:
+def mean_logprob(segments: Sequence[Segment]) -> float:
     """Token-weighted mean log-probability of Whisper's segments (``-inf`` without tokens)."""
     tokens = sum(s.tokens for s in segments)
     if tokens == 0:
@@ -173,7 +174,7 @@ def language_name(code: str) -> str:
 
 def doubt_reading(
     text: str,
-    segments: Sequence[Any],
+    segments: Sequence[Segment],
     prompt: str | None = None,
     narrow_band: bool = False,
     bandwidth_hz: float | None = None,
@@ -182,8 +183,6 @@ def doubt_reading(
     """The first rule (module docstring) that doubts this reading, or None when it stands.
 
     ``is_command``: whether the reading parses as a command (False: rejected or unparsed)."""
-    from saygrasp.speech.recognizer import _compression_ratio
-
     logprob = mean_logprob(segments)
     quoted = text if len(text) <= 60 else text[:57] + "..."
     if segments and logprob < LOG_PROB_THRESHOLD:
@@ -194,7 +193,7 @@ def doubt_reading(
         return ReadingDoubt("no_speech", f"the recogniser thinks the recording may hold no speech "
                                          f"(no-speech probability {no_speech:.2f}) and yet wrote '{quoted}'")
     unit = repeated_unit(tokens_of(text))
-    if _compression_ratio(text) > COMPRESSION_RATIO_THRESHOLD or unit is not None:
+    if compression_ratio(text) > COMPRESSION_RATIO_THRESHOLD or unit is not None:
         loop = f"'{unit}' over and over" if unit else f"'{quoted}'"
         return ReadingDoubt("repetition", f"what I heard repeats itself ({loop}), a recogniser loop, not a command")
     names = object_list(text, prompt)
@@ -215,7 +214,7 @@ def doubt_language(
     detected: str,
     detected_probability: float,
     text: str,
-    segments: Sequence[Any],
+    segments: Sequence[Segment],
     reading_doubt: ReadingDoubt | None,
 ) -> ReadingDoubt | None:
     """A forced language (``--language``) that the speech does not seem to be in (module docstring)."""

@@ -25,12 +25,18 @@ from __future__ import annotations
 
 import dataclasses
 import re
+from collections.abc import Collection
 from dataclasses import dataclass
 from difflib import SequenceMatcher
 from functools import lru_cache
-from typing import Any
+from typing import TYPE_CHECKING
 
 from saygrasp.core import lexicon as L
+from saygrasp.core.command import Command
+from saygrasp.speech.transcript import Transcript
+
+if TYPE_CHECKING:
+    from saygrasp.objects.library import ObjectLibrary
 
 _EN_WORD = re.compile(r"[a-z]+(?:'[a-z]+)?|[0-9]+(?:st|nd|rd|th)?")
 _HAN = re.compile(r"[\u4e00-\u9fff]")
@@ -63,7 +69,7 @@ def _tokens(text: str, zh: bool) -> list[str]:
 
 
 @lru_cache(maxsize=8)
-def _words(library: Any, zh: bool) -> _Words:
+def _words(library: ObjectLibrary | None, zh: bool) -> _Words:
     """The library's command words, built once per library and language."""
     entries = list(library) if library is not None else []
     if zh:
@@ -81,7 +87,7 @@ def _words(library: Any, zh: bool) -> _Words:
     return _Words(frozenset((w,) for w in single), superlatives)
 
 
-def _occurrences(tokens: list[str], phrases: Any) -> list[tuple[int, int, tuple[str, ...]]]:
+def _occurrences(tokens: list[str], phrases: Collection[tuple[str, ...]]) -> list[tuple[int, int, tuple[str, ...]]]:
     """(start, end, phrase) for every phrase of ``phrases`` found in ``tokens``."""
     lengths = sorted({len(p) for p in phrases})
     return [(i, i + n, tuple(tokens[i:i + n])) for n in lengths for i in range(len(tokens) - n + 1)
@@ -98,7 +104,8 @@ def _heard(text: str, raw_text: str, zh: bool) -> tuple[list[str], list[bool]]:
     return tokens, heard
 
 
-def doubt(command: Any, text: str, raw_text: str, corrections: Any, library: Any) -> Doubt | None:
+def doubt(command: Command | None, text: str, raw_text: str, corrections: tuple[tuple[str, str], ...],
+          library: ObjectLibrary | None) -> Doubt | None:
     """A reason not to believe ``command`` (the parse of the spoken ``text``, which the
     recogniser made from Whisper's ``raw_text`` through ``corrections``), or None."""
     if command is None or command.status != "ok":
@@ -120,7 +127,7 @@ def doubt(command: Any, text: str, raw_text: str, corrections: Any, library: Any
     return None
 
 
-def _unread_wildcard(command: Any) -> str:
+def _unread_wildcard(command: Command) -> str:
     """The unread part of a Mandarin "that one" target whose modifier is the first character of
     a word the parser does not know (给我一个长胡: 长 read as "long", 胡 dropped; 一个前前车: 前 read
     as "frontmost"), or "". One-character adjectives bind to the noun they precede, so a known
@@ -158,7 +165,7 @@ def _message(text: str, raw_text: str, why: str) -> str:
     return f"I am not sure I understood you: {heard}, and {why}. Please say the command again."
 
 
-def review(command: Any, transcript: Any, library: Any) -> Any:
+def review(command: Command, transcript: Transcript, library: ObjectLibrary | None) -> Command:
     """``command`` (parsed from ``transcript.text``), or, when the transcript gives reason to
     doubt it, the same command as a question: status "ambiguous", the doubt as its message."""
     found = doubt(command, transcript.text, getattr(transcript, "raw_text", "") or "",

@@ -23,9 +23,18 @@ import logging
 import re
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass
-from typing import Any
+from typing import TYPE_CHECKING
 
+from saygrasp.core import lexicon as L
+from saygrasp.core.command import Command, NounPhrase
+from saygrasp.speech.candidates import SWAP_DISTANCE
 from saygrasp.speech.doubt import ReadingDoubt
+from saygrasp.speech.sounds import sound_distance_en
+from saygrasp.speech.vocabulary import EXAMPLES_EN, EXAMPLES_ZH
+
+if TYPE_CHECKING:  # run time would close a circle: readings -> correction -> polarity (polarity_words)
+    from saygrasp.speech.readings import Reading, ReadText
+    from saygrasp.speech.whisper import Encoding
 
 log = logging.getLogger(__name__)
 
@@ -80,11 +89,9 @@ _ZH_PUNCT = "，,。；;！!？?、"
 _ZH_DEMONSTRATIVE = "(?:[那这一][个只本把支根瓶块张件颗])"
 
 
-def _MEANINGFUL_EN() -> frozenset[str]:
-    from saygrasp.core import lexicon as L
-
-    return (L.ACTION_VERBS_EN | L.CORRECTION_EN | frozenset(L.COLOURS_EN) | frozenset(L.SIZES_EN)
-            | frozenset(L.DIRECTIONS_EN))
+# Words the parser reads for themselves: never a misheard marker.
+_MEANINGFUL_EN = (L.ACTION_VERBS_EN | L.CORRECTION_EN | frozenset(L.COLOURS_EN) | frozenset(L.SIZES_EN)
+                  | frozenset(L.DIRECTIONS_EN))
 
 
 @dataclass(frozen=True)
@@ -137,16 +144,13 @@ def _substitutions_en(text: str, pos: int, rest: str) -> list[Alternative]:
     "except", "hot green one" for "not", "put out the green one" for "but not"): the first one or
     two words replaced by a marker they sound like (``candidates.SWAP_DISTANCE``, the sound-alike
     bar of the acoustic rescoring)."""
-    from saygrasp.speech.candidates import SWAP_DISTANCE
-    from saygrasp.speech.correction import sound_distance_en
-
     out: list[Alternative] = []
     spans = list(re.finditer(r"[^\W\d_]+", rest))
     for n in (1, 2):
         if len(spans) <= n or _FRAGMENT_END.search(rest[: spans[n - 1].end()]):
             break  # the fragment must go on after the replaced words
         said = rest[: spans[n - 1].end()]
-        if any(w.group(0).lower() in _MEANINGFUL_EN() for w in spans[:n]):
+        if any(w.group(0).lower() in _MEANINGFUL_EN for w in spans[:n]):
             break  # a verb, colour or correction the parser reads is a word of its own, no misheard marker
         for marker in NEGATION_MARKERS_EN[:INSERTED_EN]:
             if said.lower() != marker and sound_distance_en(said.lower(), marker) <= SWAP_DISTANCE:
@@ -159,15 +163,13 @@ def _np_boundary_substitutions_en(text: str) -> list[Alternative]:
     """A marker misheard between two noun phrases with no comma ("hand me the mug accept the yellow one"
     for "... except the yellow one"): a word right before a determiner, after the sentence's first words,
     that is no function word or meaningful word of its own, replaced by a marker it sounds like."""
-    from saygrasp.core.lexicon import RELATIONS_EN, STOPWORDS_EN
-
     # Words that join two noun phrases by meaning ("beside", "near", "between", "located") are no marker.
-    joining = {w for phrase in RELATIONS_EN for w in phrase} | {"either", "neither", "located", "lying", "sitting"}
+    joining = {w for phrase in L.RELATIONS_EN for w in phrase} | {"either", "neither", "located", "lying", "sitting"}
     out: list[Alternative] = []
     # Articles only: "that" / "this" after a noun usually open a relative clause, not a second phrase.
     for m in re.finditer(r"(?<=[^\W\d_] )([^\W\d_]+)(?= (?:the|a|an)\b)", text, re.IGNORECASE):
         word = m.group(1).lower()
-        if word in STOPWORDS_EN or word in _MEANINGFUL_EN() or word in POLARITY_WORDS_EN or word in joining:
+        if word in L.STOPWORDS_EN or word in _MEANINGFUL_EN or word in POLARITY_WORDS_EN or word in joining:
             continue
         out += [a for a in _substitutions_en(text, m.start(), text[m.start():]) if a.text != text]
     return out
@@ -194,15 +196,13 @@ def _removals_en(text: str) -> list[Alternative]:
 def _de_phrase_starts(text: str) -> list[int]:
     """Where a Mandarin 的-phrase that could be an excluded description starts: after a clause
     boundary (punctuation), or the trailing colour/size + 的 run after a noun ("拿苹果红色的")."""
-    from saygrasp.core.lexicon import COLOURS_ZH, SIZES_ZH
-
     starts: list[int] = []
     for m in re.finditer(f"[{re.escape(_ZH_PUNCT)}]+", text):
         rest = text[m.end():]
         clause = re.split(f"[{re.escape(_ZH_PUNCT)}]", rest, maxsplit=1)[0]
         if "的" in clause:
             starts.append(m.end())
-    words = sorted(set(COLOURS_ZH) | set(SIZES_ZH), key=len, reverse=True)
+    words = sorted(set(L.COLOURS_ZH) | set(L.SIZES_ZH), key=len, reverse=True)
     trailing = re.search("(?:" + "|".join(map(re.escape, words)) + ")+的" + _ZH_DEMONSTRATIVE + "?["
                          + re.escape(_ZH_PUNCT) + "]*$", text)
     if trailing and trailing.start() > 0 and text[trailing.start() - 1] not in _ZH_PUNCT:
@@ -245,11 +245,11 @@ def _norm(text: str) -> str:
     return re.sub(r"[\W_]+", " ", text.lower()).strip()
 
 
-def _phrase_key(np_: Any) -> tuple:
+def _phrase_key(np_: NounPhrase) -> tuple:
     return (tuple(np_.object_names), tuple(sorted(np_.colours)), tuple(sorted(np_.sizes)))
 
 
-def polarity_key(command: Any) -> tuple:
+def polarity_key(command: Command | None) -> tuple:
     """Which object a command takes and which it must not: the target and the set of exclusions."""
     if command is None:
         return ("none",)
@@ -279,7 +279,7 @@ class PolarityCheck:
                                         f"'{_said(self.rival)}'; please say it again")
 
 
-def check_polarity(heard: Sequence[str], command: Any, language: str, parse: Callable[[str], Any],
+def check_polarity(heard: Sequence[str], command: Command | None, language: str, parse: Callable[[str], Command],
                    score: Callable[[list[str]], list[float]],
                    propose: Callable[[list[str]], list[float]] | None = None) -> PolarityCheck:
     """The rival reading of ``heard`` that differs only by an exclusion marker, and how it scores.
@@ -323,3 +323,26 @@ def check_polarity(heard: Sequence[str], command: Any, language: str, parse: Cal
     best, best_score = rivals[best_i], scores[len(texts) + best_i]
     log.info("polarity: %r %.3f vs heard %r %.3f", best.text, best_score, texts, best_own)
     return PolarityCheck(best.text, best.source, best_own - best_score, scored)
+
+
+def polarity_doubt(reading: Reading, encoding: Encoding, read_text: ReadText) -> ReadingDoubt | None:
+    """A reading that differs from the final one only by an exclusion marker and asks for another
+    object, scored about as likely on this audio: the ReadingDoubt, else None. Scored as the
+    vocabulary-only decode's check scores: mean token log p on the whole window, after the example
+    sentences."""
+    if not reading.text or reading.command is None or reading.language not in POLARITY_LANGUAGES:
+        return None
+    language = reading.language
+    tokenizer = encoding.tokenizer(language)
+    prefix = tokenizer.encode(" " + (EXAMPLES_ZH if language == "zh" else EXAMPLES_EN))
+
+    def score(texts: list[str]) -> list[float]:
+        return [s.mean for s in encoding.score(tokenizer, texts, prefix, None)]
+
+    def propose(texts: list[str]) -> list[float]:  # the window cut to the speech, no prefix: ranks only
+        return [s.mean for s in encoding.score(tokenizer, texts)]
+
+    check = check_polarity([reading.text, reading.raw_text], reading.command, language,
+                           lambda text: read_text(text, language), score, propose)
+    log.info("polarity check: %d texts scored, gap %.3f", check.scored, check.gap)
+    return check.doubt(NEGATION_MARGIN)

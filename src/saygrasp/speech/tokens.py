@@ -18,14 +18,17 @@ from __future__ import annotations
 
 import json
 import logging
-from typing import Any
+from typing import TYPE_CHECKING
+
+if TYPE_CHECKING:
+    from tokenizers import Tokenizer as HFTokenizer
 
 log = logging.getLogger(__name__)
 
 MISSING_MERGE = ("Ġ", "t")
 
 
-def repair_tokenizer(hf_tokenizer: Any) -> Any:
+def repair_tokenizer(hf_tokenizer: HFTokenizer) -> HFTokenizer:
     """A ``tokenizers.Tokenizer`` with GPT-2's first merge ("Ġ t") restored if it was lost."""
     from tokenizers import Tokenizer
 

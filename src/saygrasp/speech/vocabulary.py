@@ -11,7 +11,10 @@ each at most.
 from __future__ import annotations
 
 from collections.abc import Iterable
-from typing import Any, Literal
+from typing import TYPE_CHECKING, Literal
+
+if TYPE_CHECKING:
+    from saygrasp.objects.library import ObjectEntry, ObjectLibrary
 
 Language = Literal["en", "zh"]
 
@@ -56,11 +59,11 @@ def _unique(items: Iterable[str]) -> list[str]:
     return list(seen)
 
 
-def _entries(library: Any) -> list[Any]:
+def _entries(library: ObjectLibrary | None) -> list[ObjectEntry]:
     return list(library) if library is not None else []
 
 
-def vocabulary_prompt(library: Any = None, language: Language = "en") -> str:
+def vocabulary_prompt(library: ObjectLibrary | None = None, language: Language = "en") -> str:
     """A Whisper ``initial_prompt`` naming the library's objects, colours and relations.
 
     ``library`` is an ``ObjectLibrary`` (or any iterable of ``ObjectEntry``);
@@ -96,11 +99,11 @@ class VocabularyPrompts(dict):
     recogniser can also correct the transcript against that library's command
     vocabulary (``speech/correction.py``) and parse both languages' readings."""
 
-    def __init__(self, prompts: dict[str, str], library: Any = None) -> None:
+    def __init__(self, prompts: dict[str, str], library: ObjectLibrary | None = None) -> None:
         super().__init__(prompts)
         self.library = library
 
 
-def vocabulary_prompts(library: Any = None) -> VocabularyPrompts:
+def vocabulary_prompts(library: ObjectLibrary | None = None) -> VocabularyPrompts:
     """Both prompts, for ``Recognizer.transcribe(prompt=...)`` when the language is not known in advance."""
     return VocabularyPrompts({lang: vocabulary_prompt(library, lang) for lang in ("en", "zh")}, library)

@@ -14,7 +14,8 @@ import pytest
 
 from saygrasp.core.command import Command, NounPhrase
 from saygrasp.perception import perceive, templates_for
-from saygrasp.perception.pose import PoseOptions, estimate_pose
+from saygrasp.perception.pose import estimate_pose
+from saygrasp.perception.pose_options import PoseOptions
 from saygrasp.sim import ground_truth
 from saygrasp.sim.scene_file import parse_scene
 from saygrasp.sim.world import World

@@ -11,7 +11,7 @@ from saygrasp.eval.perception_metrics import add_s, box_symmetries, centre_error
 from saygrasp.perception import colour
 from saygrasp.perception.bbox import min_area_rect, model_box
 from saygrasp.perception.points import backproject, srgb_to_lab
-from saygrasp.perception.pose import _planar_svd
+from saygrasp.perception.pose_search import planar_svd
 from saygrasp.perception.table import fit_table
 from saygrasp.perception.templates import tilt_bins, tilt_histograms
 from saygrasp.core.colours import COLOURS
@@ -77,7 +77,7 @@ def test_planar_svd_recovers_yaw_and_translation():
     src = rng.normal(size=(1, 80, 3)) * 0.05
     a, t = 0.9, np.array([0.3, -0.1, 0.02])
     dst = src @ rot_z(a).T + t
-    ang, tt = _planar_svd(src, dst, np.ones((1, 80)))
+    ang, tt = planar_svd(src, dst, np.ones((1, 80)))
     assert abs(ang[0] - a) < 1e-9
     np.testing.assert_allclose(tt[0], t, atol=1e-9)
 

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import numpy as np
+import trimesh
 from numpy.typing import NDArray
 from scipy.spatial import ConvexHull
 
@@ -45,8 +46,6 @@ def model_box(vertices: NDArray[np.float64]) -> OrientedBox:
     half3 = np.array([half[0], half[1], (zhi - zlo) / 2])
     box = OrientedBox(np.array([centre[0], centre[1], (zhi + zlo) / 2]), R, half3)
     try:
-        import trimesh
-
         obb = trimesh.PointCloud(v).bounding_box_oriented
         if np.prod(obb.primitive.extents) < 0.8 * np.prod(2 * half3):
             T = obb.primitive.transform

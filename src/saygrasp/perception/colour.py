@@ -13,8 +13,8 @@ from __future__ import annotations
 import numpy as np
 from numpy.typing import NDArray
 
-from saygrasp.perception.points import lab_to_linear_rgb, srgb_to_lab
 from saygrasp.core.colours import ALIASES, COLOURS
+from saygrasp.perception.points import lab_to_linear_rgb, srgb_to_lab
 
 SCALES = np.array([0.45, 0.55, 0.65, 0.75, 0.85, 1.0, 1.15, 1.3])
 L_WEIGHT = 0.5

@@ -24,9 +24,16 @@ from numpy.typing import NDArray
 from scipy import ndimage
 from scipy.sparse import coo_matrix
 from scipy.sparse.csgraph import connected_components
+from scipy.spatial import cKDTree
 
 from saygrasp.core.camera import RGBDFrame
-from saygrasp.perception import colour
+from saygrasp.perception.colour import (
+    L_WEIGHT,
+    NAMES,
+    canonical,
+    classify_rgb8,
+    shading_distance,
+)
 from saygrasp.perception.points import CloudImage, srgb_to_lab
 from saygrasp.perception.result import Proposal
 
@@ -109,7 +116,7 @@ class GeometricSegmenter:
         for k, c in zip(uniq, cnt):
             a, b = divmod(int(k), n_comp)
             d = mean[a] - mean[b]
-            d[0] *= colour.L_WEIGHT
+            d[0] *= L_WEIGHT
             if c >= self.merge_min_links and np.linalg.norm(d) < self.merge_colour_dist:
                 pairs.append((a, b))
         if not pairs:
@@ -137,11 +144,11 @@ class GeometricSegmenter:
         chroma = rgb / (rgb.sum(axis=2, keepdims=True) + 0.06)  # the offset calms dark, noisy pixels
         match = None
         if hints.colours:
-            names = [c for c in (colour.canonical(x) for x in hints.colours) if c]
+            names = [c for c in (canonical(x) for x in hints.colours) if c]
             if names:
                 cls = np.full((h, w), -1)
-                cls[on_table] = colour.classify_rgb8(frame.rgb[crop][on_table])
-                wanted = [colour.NAMES.index(c) for c in names]
+                cls[on_table] = classify_rgb8(frame.rgb[crop][on_table])
+                wanted = [NAMES.index(c) for c in names]
                 match = np.isin(cls, wanted)
         rows, cols = [], []
         geo_a, geo_b, hint_cut = [], [], []  # depth-continuous links cut only by colour, for the merge below
@@ -333,10 +340,8 @@ def merge_fragments(a: Proposal, b: Proposal, model_extents: NDArray[np.float64]
     model's extents; pieces further apart than ``max_gap_m`` must both be partly
     hidden (r_vis < 0.95), as when the occluder covers the middle.
     """
-    from scipy.spatial import cKDTree
-
     # Shading-tolerant: an occluder or a rim often divides one surface into a lit and a shaded piece.
-    if colour.shading_distance(a.lab.mean(axis=0), b.lab.mean(axis=0)) > max_colour:
+    if shading_distance(a.lab.mean(axis=0), b.lab.mean(axis=0)) > max_colour:
         return None
     sa = a.points_world[:: max(1, len(a.points_world) // 400)]
     sb = b.points_world[:: max(1, len(b.points_world) // 400)]
@@ -357,7 +362,7 @@ def merge_fragments(a: Proposal, b: Proposal, model_extents: NDArray[np.float64]
     order_b = np.flatnonzero(b.mask.ravel())
     idx = np.concatenate([order_a, order_b])
     sort = np.argsort(idx, kind="stable")
-    cat = lambda u, v: np.concatenate([u, v])[sort]  # noqa: E731
+    cat = lambda u, v: np.concatenate([u, v])[sort]
     return Proposal(
         mask=mask,
         confidence=min(a.confidence, b.confidence),

@@ -7,6 +7,7 @@ from typing import Literal
 
 import numpy as np
 from numpy.typing import NDArray
+from scipy.spatial import ConvexHull
 
 from saygrasp.core.pose import ObjectPose
 
@@ -41,8 +42,6 @@ class TablePlane:
 
     def inside_xy(self, points: NDArray[np.float64], margin: float = 0.0) -> NDArray[np.bool_]:
         """Whether points' x/y lie inside the table hull, grown by ``margin`` metres."""
-        from scipy.spatial import ConvexHull
-
         pts = np.asarray(points, dtype=float)[:, :2]
         hull = ConvexHull(self.hull_xy)
         eq = hull.equations  # (F, 3): a x + b y + c <= 0 inside

@@ -30,14 +30,19 @@ from dataclasses import dataclass
 import numpy as np
 from numpy.typing import NDArray
 from scipy import ndimage
-
-from saygrasp.core.camera import RGBDFrame
 from scipy.spatial import cKDTree
 
-from saygrasp.perception import colour
-from saygrasp.perception.matching import Observed, describe, likelihood, shape_tables
+from saygrasp.core.camera import RGBDFrame
+from saygrasp.perception.colour import L_WEIGHT
+from saygrasp.perception.observed import Observed, describe
 from saygrasp.perception.points import CloudImage
-from saygrasp.perception.proposals import bbox_slices, merge_fragments, pixel_normals, proposal_from_mask
+from saygrasp.perception.proposals import (
+    bbox_slices,
+    merge_fragments,
+    pixel_normals,
+    proposal_from_mask,
+)
+from saygrasp.perception.recognition import likelihood, shape_tables
 from saygrasp.perception.result import Proposal
 from saygrasp.perception.templates import ObjectTemplate
 
@@ -275,7 +280,7 @@ def join_appendages(
             if b_i == s_i or b_i in gone or piece.n_pixels > o.max_share * big.n_pixels or like[b_i] < o.min_neighbour:
                 continue
             d = big.lab.mean(axis=0) - mean_s
-            d[0] *= colour.L_WEIGHT
+            d[0] *= L_WEIGHT
             if np.linalg.norm(d) > o.max_colour:
                 continue
             gap = cKDTree(big.points_world[:: max(1, len(big.points_world) // 1500)]).query(

@@ -10,6 +10,7 @@ from __future__ import annotations
 
 import numpy as np
 from numpy.typing import NDArray
+from scipy.ndimage import uniform_filter
 from scipy.spatial import ConvexHull
 
 from saygrasp.core.errors import PerceptionError
@@ -116,8 +117,6 @@ def _drop_speckles(mask: NDArray[np.bool_], window: int = 5, min_count: int = 8)
     Noisy table pixels that clear the threshold come alone or in twos and threes; a
     real object, even a pen's thin barrel (several pixels wide at table range), fills more.
     """
-    from scipy.ndimage import uniform_filter
-
     counts = uniform_filter(mask.astype(np.float32), size=window, mode="constant") * (window * window)
     return mask & (counts >= min_count - 0.5)
 

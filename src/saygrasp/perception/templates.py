@@ -13,16 +13,23 @@ from __future__ import annotations
 
 import logging
 from dataclasses import dataclass
-from typing import Any
+from typing import TYPE_CHECKING
 
 import numpy as np
+import trimesh
 from numpy.typing import NDArray
+from scipy.spatial import cKDTree
 
-from saygrasp.core.pose import OrientedBox
-from saygrasp.core.errors import PerceptionError
-from saygrasp.perception import colour
-from saygrasp.perception.bbox import min_area_rect, model_box
 from saygrasp.core.colours import COLOURS
+from saygrasp.core.errors import PerceptionError
+from saygrasp.core.pose import OrientedBox
+from saygrasp.core.transforms import rotvec_to_matrix
+from saygrasp.objects.entry import ObjectEntry
+from saygrasp.perception.bbox import min_area_rect, model_box
+from saygrasp.perception.colour import canonical
+
+if TYPE_CHECKING:  # for annotations only: building templates needs no run-time import of the library module
+    from saygrasp.objects.library import ObjectLibrary
 
 log = logging.getLogger(__name__)
 
@@ -114,12 +121,8 @@ SPIN_SHARE = 0.85
 SPIN_TURNS_DEG = (60.0, 120.0, 180.0, 240.0, 300.0)
 
 
-def _spin_axes(points: NDArray, normals: NDArray, resting: tuple["RestingPose", ...], symmetry: str) -> tuple[SpinAxis, ...]:
+def _spin_axes(points: NDArray, normals: NDArray, resting: tuple[RestingPose, ...], symmetry: str) -> tuple[SpinAxis, ...]:
     """Spin axes among the resting poses' upright directions: nearly, but not fully, round objects."""
-    from scipy.spatial import cKDTree
-
-    from saygrasp.core.transforms import rotvec_to_matrix
-
     if symmetry in ("sphere", "cylinder", "cylinder_flip") or len(points) < 50:
         return ()
     tree = cKDTree(points)
@@ -202,7 +205,7 @@ def _profiles_agree(a: NDArray, b: NDArray) -> bool:
     return bool(both.any() and np.abs(a[both] - b[both]).max() < PROFILE_TOL)
 
 
-def _resting_poses(mesh: Any, points: NDArray, normals: NDArray, max_poses: int = 4,
+def _resting_poses(mesh: trimesh.Trimesh, points: NDArray, normals: NDArray, max_poses: int = 4,
                    min_probability: float = 0.08) -> tuple[RestingPose, ...]:
     """Distinct stable poses (grouped by what a camera above sees of them), most likely first.
 
@@ -214,8 +217,6 @@ def _resting_poses(mesh: Any, points: NDArray, normals: NDArray, max_poses: int 
     own (registered with only the upright one, its bottom read as a rim and the grasp
     closed on nothing). The library's own frame (standing on z = 0) is always kept.
     """
-    import trimesh
-
     poses: list[tuple[NDArray, float]] = [(np.eye(4), 0.0)]
     try:
         Ts, probs = trimesh.poses.compute_stable_poses(mesh, n_samples=1, threshold=0.0)
@@ -249,14 +250,12 @@ def _resting_poses(mesh: Any, points: NDArray, normals: NDArray, max_poses: int 
                  for g in keep)
 
 
-def build_template(name: str, entry: Any, mesh: Any, n_points: int, rng: np.random.Generator) -> ObjectTemplate:
-    import trimesh
-
+def build_template(name: str, entry: ObjectEntry, mesh: trimesh.Trimesh, n_points: int, rng: np.random.Generator) -> ObjectTemplate:
     pts, face = trimesh.sample.sample_surface_even(mesh, n_points, seed=int(rng.integers(2**31)))
     if len(pts) < n_points // 2:
         pts, face = trimesh.sample.sample_surface(mesh, n_points, seed=int(rng.integers(2**31)))
     normals = np.asarray(mesh.face_normals)[face]
-    names = tuple(c for c in (colour.canonical(x) for x in getattr(entry, "colours", ())) if c)
+    names = tuple(c for c in (canonical(x) for x in getattr(entry, "colours", ())) if c)
     rgbs = [COLOURS[c][:3] for c in names] or [tuple(getattr(entry, "rgba", (0.7, 0.7, 0.7, 1.0))[:3])]
     box = model_box(np.asarray(mesh.vertices))
     try:
@@ -291,7 +290,7 @@ class TemplateBank:
         self.templates = templates
 
     @classmethod
-    def from_library(cls, library: Any, n_points: int = 1500, seed: int = 0) -> "TemplateBank":
+    def from_library(cls, library: ObjectLibrary, n_points: int = 1500, seed: int = 0) -> TemplateBank:
         rng = np.random.default_rng(seed)
         names = list(library.names()) if hasattr(library, "names") else [e.name for e in library]
         if not names:

@@ -1,0 +1,345 @@
+"""Deciding which proposal the command means, or why none: the ranking by the matching score,
+verification by registration when the call is close, the refusals and questions, the answer.
+
+Every answer is a ``PerceptionResult``: "ok" with the target and its pose, "ambiguous" with the
+question to ask back (two look-alikes, several left after exclusions, the named object only in
+another colour), or "not_found" with the reason.
+"""
+
+from __future__ import annotations
+
+import time
+from dataclasses import dataclass, replace
+
+import numpy as np
+from numpy.typing import NDArray
+
+from saygrasp.core.camera import RGBDFrame
+from saygrasp.core.colours import COLOURS
+from saygrasp.core.command import Command, NounPhrase
+from saygrasp.core.spatial import SpeakerFrame
+from saygrasp.perception.colour import canonical, similarity_to_rgb
+from saygrasp.perception.matching import MatchOutcome, match
+from saygrasp.perception.observed import Observed
+from saygrasp.perception.options import PerceptionOptions
+from saygrasp.perception.pose import PoseEstimate, estimate_pose
+from saygrasp.perception.proposals import merge_fragments
+from saygrasp.perception.result import (
+    MatchScore,
+    PerceptionResult,
+    PerceptionStatus,
+    Proposal,
+    ProposalVerdict,
+    TablePlane,
+)
+from saygrasp.perception.templates import ObjectTemplate, TemplateBank
+
+ShapeTables = tuple[list[Observed], tuple[NDArray[np.float64], NDArray[np.float64]]]  # observed, (geo, colour prior)
+
+
+@dataclass(frozen=True)
+class View:
+    """One view made ready for deciding: the table, the points on it, and what was asked."""
+
+    frame: RGBDFrame  # depth smoothed where the camera is noisy
+    depth: NDArray[np.float64]  # (H, W) camera depth, for registration
+    table: TablePlane
+    scene_points: NDArray[np.float64]  # (N, 3) world points above the table
+    bank: TemplateBank
+    command: Command
+    speaker: SpeakerFrame
+    rng: np.random.Generator
+    camera_world: NDArray[np.float64]
+    opt: PerceptionOptions
+    timings: dict[str, float]  # filled in as the steps run
+    t0: float  # perf_counter() when perceive() started
+
+
+def empty(status: PerceptionStatus, reason: str, table: TablePlane | None = None, proposals: tuple[Proposal, ...] | list[Proposal] = (),
+          scores: tuple[MatchScore, ...] = (), verdicts: tuple[ProposalVerdict, ...] = (),
+          scene_points: NDArray[np.float64] | None = None, timings: dict[str, float] | None = None) -> PerceptionResult:
+    """A result without a target."""
+    return PerceptionResult(
+        status=status,
+        reason=reason,
+        proposals=tuple(proposals),
+        scores=tuple(scores),
+        verdicts=tuple(verdicts),
+        target_index=None,
+        target_object=None,
+        target_score=0.0,
+        runner_up_index=None,
+        runner_up_score=0.0,
+        ambiguous=False,
+        pose=None,
+        table=table,
+        scene_points_world=np.zeros((0, 3)) if scene_points is None else scene_points,
+        timings=timings or {},
+    )
+
+
+def colour_ok(v: ProposalVerdict, command: Command, min_colour: float) -> bool:
+    """The proposal has the colour the command said (any, when it said none)."""
+    return not command.target.colours or v.s_appe >= min_colour
+
+
+def decide(v: View, proposals: list[Proposal], allow_merge: bool, tables: ShapeTables | None = None) -> PerceptionResult:
+    """The proposal the command means (``tables``: the describe and shape tables of these proposals, when known)."""
+    command, opt = v.command, v.opt
+    t = time.perf_counter()
+    obs, sc = tables if tables is not None else (None, None)
+    m = match(proposals, v.bank, command, v.speaker, v.rng, v.camera_world, v.table.normal, opt.match, observed=obs, shape_colour=sc)
+    v.timings["matching"] = time.perf_counter() - t
+    if not command.target.object_names:
+        return empty("not_found", f"'{_said(command)}' is no object in the library", **_args(v, proposals, m))
+
+    poses = _Poses(v, proposals)
+    totals, ok = _ranking(v, m)
+    order = np.argsort(-np.where(ok, totals, totals - 1.0))
+    counting = command.selector is not None or bool(command.target.sizes)
+    close = bool(m.problem) or not ok.any() or (ok.sum() >= 2 and totals[order[0]] - totals[order[1]] < 0.06) or m.verdicts[order[0]].s_sem < 0.5
+    if opt.estimate_pose and (close or counting):
+        m, totals, ok = _verify(v, proposals, m, totals, counting, poses)
+    refusal = _refusal(v, proposals, m, ok)
+    if refusal is not None:
+        return refusal
+    return _choose(v, proposals, m, totals, ok, allow_merge, poses)
+
+
+class _Poses:
+    """Registrations of the target model to proposals, kept for the decision (a quick one is
+    redone in full when the full one is asked for)."""
+
+    def __init__(self, v: View, proposals: list[Proposal]):
+        self.v, self.proposals = v, proposals
+        self.done: dict[int, tuple[PoseEstimate, bool]] = {}  # index -> (estimate, made with quick settings)
+        self.colour = _said_colour(v.command)
+
+    def get(self, i: int, m: MatchOutcome, quick: bool = False) -> PoseEstimate:
+        v = self.v
+        if i not in self.done or (not quick and self.done[i][1]):
+            tp = time.perf_counter()
+            tpl = v.bank[m.target_object_per_proposal[i]]
+            if self.colour is not None:
+                rgb = np.array(COLOURS[self.colour][:3])
+            else:
+                rgb = tpl.colour_rgbs[_nearest_declared_colour(self.proposals[i].lab, tpl)]
+            po = v.opt.pose.quick() if quick else v.opt.pose
+            self.done[i] = (estimate_pose(self.proposals[i], tpl, v.table, v.frame, v.depth, v.rng, rgb, po), quick)
+            v.timings["pose"] = v.timings.get("pose", 0.0) + time.perf_counter() - tp
+        return self.done[i][0]
+
+
+def _ranking(v: View, m: MatchOutcome) -> tuple[NDArray[np.float64], NDArray[np.bool_]]:
+    """Each proposal's total score, and whether it may be the target."""
+    totals = np.array([x.total for x in m.verdicts])
+    # An excluded proposal is never a candidate, however well it scores.
+    ok = np.array([x.s_sem >= v.opt.min_semantic and colour_ok(x, v.command, v.opt.min_colour) and not e
+                   for x, e in zip(m.verdicts, m.excluded or [False] * len(m.verdicts))])
+    return totals, ok
+
+
+def _verify(v: View, proposals: list[Proposal], m: MatchOutcome, totals: NDArray[np.float64], counting: bool,
+            poses: _Poses) -> tuple[MatchOutcome, NDArray[np.float64], NDArray[np.bool_]]:
+    """Verification by registration (the geometric score done properly): fit the target model to
+    the likely proposals (all plausible ones when the command counts or ranks them); a model that
+    explains the points without hiding what the camera sees is evidence for "this is the named
+    object". Then score again."""
+    opt = v.opt
+    t = time.perf_counter()
+    sem = np.array([x.s_sem for x in m.verdicts])
+    plausible = [int(i) for i in np.argsort(-totals) if colour_ok(m.verdicts[i], v.command, opt.min_colour)
+                 and m.verdicts[i].s_sem + m.verdicts[i].s_geo > 0.05 and not (m.excluded and m.excluded[i])]
+    if counting:
+        pool = [i for i in plausible if sem[i] < 0.9][: opt.verify_max]
+    else:
+        pool = plausible[: opt.verify_top_k]
+    verified = {i: poses.get(i, m, quick=True).score for i in pool}
+    if verified:
+        m = match(proposals, v.bank, v.command, v.speaker, v.rng, v.camera_world, v.table.normal, opt.match,
+                  verified=verified, observed=m.observed, shape_colour=m.shape_colour)
+    v.timings["verify"] = time.perf_counter() - t
+    totals, ok = _ranking(v, m)
+    return m, totals, ok
+
+
+def _refusal(v: View, proposals: list[Proposal], m: MatchOutcome, ok: NDArray[np.bool_]) -> PerceptionResult | None:
+    """The answer when no proposal may be the target (or the command cannot be met here); None otherwise."""
+    command = v.command
+    said = _said(command)
+    if m.problem:
+        return empty("not_found", m.problem, **_args(v, proposals, m))
+    if ok.any():
+        return None
+    verdicts = list(m.verdicts)
+    excluded = tuple(i for i, x in enumerate(m.excluded) if x)
+    if excluded:
+        # What was asked for is here only as what must not be taken: refuse, never fall back on it.
+        left_out = " or ".join(_phrase(e) for e in command.exclusions)
+        return replace(empty("not_found", f"I see no {said} that is not the {left_out}: nothing is left to pick",
+                             **_args(v, proposals, m)), excluded=excluded)
+    other = _other_colours(command, m, verdicts, proposals, v.bank, v.opt.min_semantic) if _said_colour(command) else ()
+    if other:
+        # The named object is here, in another colour: a misheard or misremembered colour is
+        # likelier than an absent object ("red phone" heard for "grey phone"). Ask, do not guess.
+        noun = " ".join([*command.target.colours, *command.target.sizes, command.target.head])
+        head = command.target.head
+        seen = " and ".join(f"a {c} {head}" for c in other)
+        ask = f"do you mean the {other[0]} {head}?" if len(other) == 1 else "which one do you mean?"
+        return replace(empty("ambiguous", f"I see no {noun}, but there is {seen}: {ask}", **_args(v, proposals, m)),
+                       seen_colours=other)
+    looks = ", ".join(sorted({x.best_object for x in verdicts if x.best_object != "unknown"})) or "nothing I know"
+    return empty("not_found", f"I don't see {said} here (I see: {looks})", **_args(v, proposals, m))
+
+
+def _choose(v: View, proposals: list[Proposal], m: MatchOutcome, totals: NDArray[np.float64], ok: NDArray[np.bool_],
+            allow_merge: bool, poses: _Poses) -> PerceptionResult:
+    """The best candidate, or the question to ask when the command does not single one out."""
+    command, opt, bank = v.command, v.opt, v.bank
+    verdicts = list(m.verdicts)
+    excluded = tuple(i for i, x in enumerate(m.excluded) if x)
+    order = np.argsort(-np.where(ok, totals, -1.0))
+    best = int(order[0])
+    runner = int(order[1]) if len(order) > 1 and ok[order[1]] else None
+    runner_score = float(totals[runner]) if runner is not None else 0.0
+    ambiguous = runner is not None and totals[best] - runner_score < opt.ambiguity_margin
+    target_object = m.target_object_per_proposal[best]
+    # Two of the same object and colour: say so, whether their scores are within the margin
+    # or not (registration noise moves two identical apples' scores by a few hundredths).
+    look_alike = runner is not None and _look_alikes(
+        command, m, verdicts, best, runner, float(totals[best]), runner_score, target_object)
+    ambiguous = ambiguous or look_alike
+    # "anything but the block", "the apple, not the red one": what the exclusions leave (or what
+    # "anything" allows) is all the user asked for, so two or more left is a question, not a pick.
+    open_choice = (runner is not None and command.relation is None and command.selector is None
+                   and (bool(command.exclusions) or _is_wildcard(command, bank)))
+    options = _options(order, ok, proposals, m, bank) if open_choice else ()
+    open_choice = open_choice and int(ok.sum()) >= 2
+    ambiguous = ambiguous or open_choice
+    if ambiguous and allow_merge and runner is not None and m.target_object_per_proposal[runner] == target_object:
+        # Two close candidates of the same object and colour that touch in 3D and
+        # together still fit inside the model are one object cut by an occluder.
+        merged = merge_fragments(proposals[best], proposals[runner], bank[target_object].extents)
+        if merged is not None:
+            rest = [q for k, q in enumerate(proposals) if k not in (best, runner)]
+            return decide(v, [merged, *rest], allow_merge=False)
+
+    pose = None
+    if opt.estimate_pose:
+        pose = poses.get(best, m).pose
+    v.timings["total"] = time.perf_counter() - v.t0
+    if open_choice:
+        listed = f"{', '.join(options[:-1])} or {options[-1]}" if len(options) > 1 else options[0]
+        reason = f"more than one object is left to choose from: which one do you mean, {listed}?"
+    elif look_alike:
+        noun = " ".join([*command.target.colours, *command.target.sizes, command.target.head])
+        reason = (f"I see more than one {noun} ({totals[best]:.3f} vs {runner_score:.3f}): which one? "
+                  "Say e.g. 'the one on the left' or 'the one next to the mug'")
+    elif ambiguous:
+        reason = f"two candidates are too close to call ({totals[best]:.3f} vs {runner_score:.3f}): say which one"
+    else:
+        reason = f"{target_object} at proposal {best} (score {totals[best]:.3f})"
+    return PerceptionResult(
+        status="ambiguous" if ambiguous else "ok",
+        reason=reason,
+        proposals=tuple(proposals),
+        scores=m.scores,
+        verdicts=tuple(verdicts),
+        target_index=best,
+        target_object=target_object,
+        target_score=float(totals[best]),
+        runner_up_index=runner,
+        runner_up_score=runner_score,
+        ambiguous=bool(ambiguous),
+        pose=pose,
+        table=v.table,
+        scene_points_world=v.scene_points,
+        timings=v.timings,
+        options=options if open_choice else (),
+        excluded=excluded,
+    )
+
+
+def _args(v: View, proposals: list[Proposal], m: MatchOutcome) -> dict:
+    """What every result of this decision carries (for ``empty``)."""
+    return {"table": v.table, "proposals": proposals, "scores": m.scores, "verdicts": m.verdicts,
+            "scene_points": v.scene_points, "timings": v.timings}
+
+
+def _said(command: Command) -> str:
+    """The target as the user said it, for messages."""
+    return command.target.words or " ".join([*command.target.colours, command.target.head]).strip()
+
+
+def _said_colour(command: Command) -> str | None:
+    """The first colour word of the target that names a known colour."""
+    return next((canonical(c) for c in command.target.colours if canonical(c)), None)
+
+
+def _phrase(np_: NounPhrase) -> str:
+    """"red apple": a noun phrase as said, for messages."""
+    return " ".join([*np_.colours, *np_.sizes, np_.head.replace("_", " ")]).strip()
+
+
+def _is_wildcard(command: Command, bank: TemplateBank) -> bool:
+    """The target may be any library object ("anything", "the red one")."""
+    names = set(bank.names())
+    return len(names) > 1 and names <= set(command.target.object_names)
+
+
+def _options(order: NDArray[np.int64], ok: NDArray[np.bool_], proposals: list[Proposal], m: MatchOutcome,
+             bank: TemplateBank) -> tuple[str, ...]:
+    """The remaining candidates as "the green apple", best first; a description seen more than once
+    says so ("the green apple (2 of them)"), and counts as that many options."""
+    out: list[str] = []
+    for i in (int(k) for k in order):
+        if not ok[i]:
+            continue
+        v = m.verdicts[i]
+        name = v.best_object if v.best_object != "unknown" else m.target_object_per_proposal[i]
+        tpl = bank[name]
+        col = tpl.colour_names[_nearest_declared_colour(proposals[i].lab, tpl)] if tpl.colour_names else ""
+        text = f"the {col} {name.replace('_', ' ')}".replace("  ", " ")
+        out.append(text)
+    counts = {t: out.count(t) for t in out}
+    return tuple(t if n == 1 else f"{t} ({n} of them)" for t, n in counts.items())
+
+
+def _nearest_declared_colour(lab: NDArray[np.float64], tpl: ObjectTemplate) -> int:
+    """Index of the library colour of ``tpl`` that the observed points look most like."""
+    return int(np.argmax([float(similarity_to_rgb(lab, c).mean()) for c in tpl.colour_rgbs]))
+
+
+def _other_colours(command: Command, m: MatchOutcome, verdicts: list[ProposalVerdict], proposals: list[Proposal],
+                   bank: TemplateBank, min_semantic: float) -> tuple[str, ...]:
+    """The colours (of those the library gives the object) in which the named object is seen,
+    when it is not seen in the colour the command said."""
+    found: list[str] = []
+    for v in verdicts:
+        name = m.target_object_per_proposal[v.proposal_index]
+        if v.s_sem < min_semantic or v.best_object != name or name not in command.target.object_names \
+                or (m.excluded and m.excluded[v.proposal_index]):
+            continue
+        tpl = bank[name]
+        if not tpl.colour_names:
+            continue
+        found.append(tpl.colour_names[_nearest_declared_colour(proposals[v.proposal_index].lab, tpl)])
+    said = {canonical(c) for c in command.target.colours}
+    return tuple(sorted(set(found) - said))
+
+
+def _look_alikes(command: Command, m: MatchOutcome, verdicts: list[ProposalVerdict], best: int, runner: int,
+                 best_score: float, runner_score: float, target_object: str) -> bool:
+    """Two instances of the same object that the command cannot tell apart ("the red apple", two red apples).
+
+    Their scores may still differ (one is seen more fully, so its shape fits
+    better), but nothing the user said prefers it: ask back instead of guessing.
+    A relation or a selector ("left of the mug", "the second", "the biggest")
+    is what tells them apart, so then the ranking stands.
+    """
+    if command.relation is not None or command.selector is not None:
+        return False
+    if m.target_object_per_proposal[runner] != target_object:
+        return False
+    appe = {v.proposal_index: v.s_appe for v in verdicts}
+    return appe.get(runner, 0.0) >= 0.8 * appe.get(best, 0.0) and runner_score >= 0.85 * best_score

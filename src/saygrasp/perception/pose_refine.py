@@ -12,7 +12,7 @@ from numpy.typing import NDArray
 from scipy.spatial import cKDTree
 
 from saygrasp.core.camera import RGBDFrame
-from saygrasp.core.transforms import invert, make_transform
+from saygrasp.core.transforms import invert, make_transform, rotvec_to_matrix
 from saygrasp.perception.pose_options import PoseOptions
 from saygrasp.perception.pose_score import Candidate, doubtful, make_candidate
 from saygrasp.perception.pose_search import Hypotheses
@@ -52,13 +52,7 @@ def icp(
         else:
             omega, tvec = x[:3], x[3:]
         angle = np.linalg.norm(omega)
-        if angle > 1e-12:
-            k = omega / angle
-            Kx = np.array([[0, -k[2], k[1]], [k[2], 0, -k[0]], [-k[1], k[0], 0]])
-            dR = np.eye(3) + np.sin(angle) * Kx + (1 - np.cos(angle)) * Kx @ Kx
-        else:
-            dR = np.eye(3)
-        D = make_transform(dR, tvec)  # moves observed points in the model frame
+        D = make_transform(rotvec_to_matrix(omega), tvec)  # moves observed points in the model frame
         T = T @ invert(D)
         if angle < 1e-4 and np.linalg.norm(tvec) < 1e-5:
             break

@@ -7,8 +7,15 @@ from types import SimpleNamespace
 
 import pytest
 
-from saygrasp.eval.bench import arm_moved, clutter_metrics, run_suite
-from saygrasp.eval.suites import SuiteError, builtin_suites, load_suite, seed2_episodes, wsgs_table_episodes
+from saygrasp.eval.bench import run_suite
+from saygrasp.eval.clutter import arm_moved, clutter_metrics
+from saygrasp.eval.suites import (
+    SuiteError,
+    builtin_suites,
+    load_suite,
+    seed2_episodes,
+    wsgs_table_episodes,
+)
 
 
 def test_builtin_suites_are_all_valid():
@@ -38,6 +45,7 @@ def test_seed2_runs_each_scene_as_text_and_as_speech():
     assert sum(e.speech is not None for e in episodes) == suite.scenes
 
 
+@pytest.mark.slow  # runs episodes through Whisper
 def test_seed2_speech_plays_a_recorded_voice(tmp_path, library):
     """--voices with a recordings folder: the speech episode hears the recording, not espeak."""
     from pathlib import Path
@@ -63,7 +71,7 @@ def test_bad_suite_files_name_the_problem(tmp_path):
     with pytest.raises(SuiteError, match="protocol"):
         load_suite(bad)
     bad.write_text("name: x\nepisodes:\n  - scene: s.yaml\n")  # neither say nor audio
-    from saygrasp.eval.bench import explicit_episodes
+    from saygrasp.eval.suites import explicit_episodes
 
     suite, path = load_suite(bad)
     with pytest.raises(SuiteError, match="say or audio"):

@@ -8,9 +8,10 @@ from pathlib import Path
 
 import pytest
 
-from saygrasp.cli import main
-from saygrasp.app.sim_run import run_episode
 from saygrasp.app.pipeline import Pipeline
+from saygrasp.app.sim_run import run_episode
+from saygrasp.cli import main
+from saygrasp.eval.episode import GroundTruthJudge
 
 DEMO_SCENE = Path(str(resources.files("saygrasp.assets").joinpath("demo_scene.yaml")))
 
@@ -31,15 +32,16 @@ def pipelines(library):
 
 
 def _run(library, pipelines, say, tmp_path=None, expected=None, **kw):
-    return run_episode(DEMO_SCENE, out_dir=tmp_path, say=say, library=library, pipeline_factory=pipelines,
-                       expected_instance=expected, record_frames=tmp_path is not None, **kw)
+    judge = GroundTruthJudge(expected)
+    result = run_episode(DEMO_SCENE, out_dir=tmp_path, say=say, library=library, pipeline_factory=pipelines,
+                         record_frames=tmp_path is not None, judge=judge, **kw)
+    return result, judge.score
 
 
 def test_demo_command_grasps_the_apple_left_of_the_mug(library, pipelines, tmp_path):
     out = tmp_path / "run"
-    result = _run(library, pipelines, "pick up the red apple left of the mug", out, expected="red_apple_left")
+    result, score = _run(library, pipelines, "pick up the red apple left of the mug", out, expected="red_apple_left")
     assert result.ok, result.reason
-    score = result.score
     assert score.right_instance and score.mask_iou > 0.8
     assert score.lifted_instance == "red_apple_left" and score.lift_height >= 0.10
     assert score.centre_error_cm < 1.0
@@ -53,35 +55,36 @@ def test_demo_command_grasps_the_apple_left_of_the_mug(library, pipelines, tmp_p
 
 
 def test_relation_picks_the_other_apple(library, pipelines):
-    result = _run(library, pipelines, "pick up the red apple to the right of the mug", expected="red_apple_right")
+    result, score = _run(library, pipelines, "pick up the red apple to the right of the mug", expected="red_apple_right")
     assert result.ok, result.reason
-    assert result.score.lifted_instance == "red_apple_right"
+    assert score.lifted_instance == "red_apple_right"
 
 
+@pytest.mark.slow  # a second full episode; the demo test covers the Panda
 @pytest.mark.parametrize("robot", ["ur5e"])
 def test_other_robot_grasps_the_can(library, pipelines, robot):
-    result = _run(library, pipelines, "grab the blue can", expected="can", robot=robot)
+    result, score = _run(library, pipelines, "grab the blue can", expected="can", robot=robot)
     assert result.ok, result.reason
-    assert result.score.lifted_instance == "can"
+    assert score.lifted_instance == "can"
 
 
 def test_ambiguous_command_asks_and_does_not_move(library, pipelines):
-    result = _run(library, pipelines, "pick up the red apple", expected=None)
+    result, score = _run(library, pipelines, "pick up the red apple", expected=None)
     assert result.status == "ambiguous" and result.stage == "perception"
     assert result.question
     assert result.outcome is None and result.plan is None  # nothing was sent to the arm
 
 
 def test_unknown_object_is_rejected_before_perception(library, pipelines):
-    result = _run(library, pipelines, "pick up the teapot")
+    result, score = _run(library, pipelines, "pick up the teapot")
     assert result.status == "rejected" and result.stage == "language"
     assert "teapot" in result.reason
     assert result.perception is None and result.outcome is None
 
 
 def test_object_not_in_view_fails_at_perception_without_moving(library, pipelines):
-    result = _run(library, pipelines, "pick up the scissors")
-    assert result.status in ("failed", "ambiguous") and result.stage == "perception"
+    result, score = _run(library, pipelines, "pick up the scissors")
+    assert (result.status, result.stage) == ("failed", "perception"), result.reason
     assert result.reason
     assert result.outcome is None
 
@@ -98,14 +101,14 @@ def test_run_cli_exit_codes(tmp_path, capsys):
 
 
 def test_place_in_front_of_me(library, pipelines):
-    result = _run(library, pipelines, "put the blue can in front of me", expected="can")
+    result, score = _run(library, pipelines, "put the blue can in front of me", expected="can")
     assert result.ok, result.reason
     assert result.place_outcome is not None and result.place_outcome.success
-    assert result.score.extra["placed"] is True
+    assert score.extra["placed"] is True
 
 
 def test_place_on_a_missing_destination_does_not_move(library, pipelines):
-    result = _run(library, pipelines, "put the blue can on the plate", expected="can")
+    result, score = _run(library, pipelines, "put the blue can on the plate", expected="can")
     assert result.status == "failed" and result.stage == "motion"
     assert "plate" in result.reason
     assert result.outcome is None  # the arm never moved
@@ -119,18 +122,19 @@ def test_give_backs_off_straight_up_when_the_approach_line_is_blocked_by_a_joint
              "objects": [{"name": "apple", "instance": "target", "colour": "red"}, {"name": "phone"},
                          {"name": "cup"}, {"name": "mug"}],
              "placement": {"layout": "packed", "seed": 493616274}}
+    judge = GroundTruthJudge("target")
     result = run_episode(scene, say="give me the red apple", library=library, pipeline_factory=pipelines,
-                         expected_instance="target", record_frames=False)
+                         judge=judge, record_frames=False)
     assert result.ok, result.reason
-    assert result.score.extra["placed"] is True
+    assert judge.score is not None and judge.score.extra["placed"] is True
 
 
 def test_a_mandarin_speaker_is_asked_back_in_mandarin(library, pipelines):
-    result = _run(library, pipelines, "把红色的苹果给我")
+    result, score = _run(library, pipelines, "把红色的苹果给我")
     assert result.status == "ambiguous" and result.outcome is None
     assert "红色的苹果" in result.question and "哪一个" in result.question
     assert "more than one" in result.reason  # the English detail, with its numbers, stays in the reason
-    english = _run(library, pipelines, "give me the red apple")
+    english, _ = _run(library, pipelines, "give me the red apple")
     assert english.status == "ambiguous" and english.question == english.reason
 
 
@@ -149,7 +153,7 @@ def test_a_pose_that_explains_too_little_is_not_grasped(library, pipelines):
 
     try:
         result = run_episode(DEMO_SCENE, out_dir=None, say="grab the blue can", library=library,
-                             pipeline_factory=strict, expected_instance="can", record_frames=False)
+                             pipeline_factory=strict, judge=GroundTruthJudge("can"), record_frames=False)
     finally:
         for pipe, config in used:  # the module's shared pipeline keeps its own settings
             pipe.config = config

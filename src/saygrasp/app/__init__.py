@@ -1,1 +1,3 @@
-"""The product: what a user runs (output folders, run records, ...), built on the stages."""
+"""The product, built on the stages: the pipeline (``pipeline``, its results in ``results``), the
+simulated run (``sim_run``) and the frame run (``frame_run``), output folders, run records,
+reports and the questions asked back."""

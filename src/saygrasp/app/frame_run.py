@@ -12,16 +12,28 @@ from __future__ import annotations
 import json
 import logging
 from pathlib import Path
-from typing import Any, Sequence
+from typing import Sequence
 
+import mujoco
 import numpy as np
+from numpy.typing import NDArray
 
-from saygrasp.core.frame_io import FrameInfo, read_frame
 from saygrasp.app.outputs import OutputFolder
+from saygrasp.app.pipeline import AudioInput, GraspStrategy, Pipeline, PipelineConfig
 from saygrasp.app.record import RecordingDriver, recorded_run, write_record
-from saygrasp.core.io import atomic_write_text, to_jsonable
+from saygrasp.app.report import result_images, summarise, write_report
+from saygrasp.app.results import PipelineResult
+from saygrasp.arms.models import RobotModel
+from saygrasp.arms.registry import ROBOT_NAMES, add_robot
 from saygrasp.core.errors import SaygraspError
-from saygrasp.app.pipeline import Pipeline, PipelineConfig, PipelineResult
+from saygrasp.core.frame_io import FrameInfo, read_frame
+from saygrasp.core.io import atomic_write_text, to_jsonable
+from saygrasp.objects.library import ObjectLibrary
+from saygrasp.robot.driver import DryRunDriver, RobotDriver
+from saygrasp.robot.drivers.panda import PandaDriver
+from saygrasp.robot.drivers.ur5e import UR5eDriver
+from saygrasp.robot.execution import execute_pick, execute_place
+from saygrasp.speech.audio import Audio, load_audio
 
 log = logging.getLogger(__name__)
 
@@ -30,28 +42,20 @@ log = logging.getLogger(__name__)
 JOINT_TOLERANCE_RAD = 0.02
 
 
-def _robot_model(name: str, T_world_base: np.ndarray) -> Any:
-    import mujoco
-
-    from saygrasp.arms.registry import ROBOT_NAMES, add_robot
-
+def _robot_model(name: str, T_world_base: NDArray[np.float64]) -> RobotModel:
     if name not in ROBOT_NAMES:
         raise SaygraspError(f"unknown robot {name!r}", f"use one of {', '.join(ROBOT_NAMES)}")
     return add_robot(mujoco.MjSpec(), name, T_world_base=T_world_base)
 
 
-def connect_arm(robot: str, host: str) -> Any:
-    """The real arm's driver (its optional extra must be installed)."""
+def connect_arm(robot: str, host: str) -> PandaDriver | UR5eDriver:
+    """The real arm's driver (its optional extra must be installed: the driver says which if not)."""
     if robot == "panda":
-        from saygrasp.robot.drivers.panda import PandaDriver
-
         return PandaDriver(host)
-    from saygrasp.robot.drivers.ur5e import UR5eDriver
-
     return UR5eDriver(host)
 
 
-def _start_joints(model: Any, info: FrameInfo, driver: Any | None) -> np.ndarray:
+def _start_joints(model: RobotModel, info: FrameInfo, driver: RobotDriver | None) -> NDArray[np.float64]:
     expected = info.joints
     if expected is not None and len(expected) != model.n_arm:
         raise SaygraspError(f"camera.json has {len(expected)} joints but the {model.name} has {model.n_arm}",
@@ -68,28 +72,23 @@ def _start_joints(model: Any, info: FrameInfo, driver: Any | None) -> np.ndarray
 
 def run_frame(
     folder: str | Path,
-    out_dir: "Path | OutputFolder",
+    out_dir: Path | OutputFolder,
     say: str | None = None,
-    audio: Any = None,
+    audio: AudioInput | None = None,
     robot: str | None = None,
     host: str | None = None,
     extra_libraries: Sequence[Path] = (),
     whisper_model: str | None = None,
-    grasp_strategy: str = "full",
+    grasp_strategy: GraspStrategy = "full",
     language: str | None = None,
 ) -> PipelineResult:
     """Run one command on the frame in ``folder``; write ``result.json``, pictures and (dry run) ``commands.json``.
 
-    As in simulation (``eval.episode.run_episode``), everything that can fail without the
+    As in simulation (``app.sim_run.run_episode``), everything that can fail without the
     robot is checked before the real arm is even connected: the frame, the robot model,
     the recording, the models, the output folder. An interrupt stops the arm (its driver's
     stop call) and leaves an "interrupted" record of every command it was sent.
     """
-    from saygrasp.objects.library import ObjectLibrary
-    from saygrasp.app.report import result_images, summarise, write_report
-    from saygrasp.robot.driver import DryRunDriver
-    from saygrasp.speech.audio import Audio, load_audio
-
     if isinstance(out_dir, (str, Path)):
         OutputFolder.check(out_dir)  # a file or an unwritable place fails now, not after the models load
     frame, info = read_frame(folder)
@@ -100,7 +99,7 @@ def run_frame(
     library = ObjectLibrary.from_folders(*extra_libraries) if extra_libraries else ObjectLibrary.builtin()
     if audio is not None and not isinstance(audio, Audio):
         audio = load_audio(audio)
-    config = PipelineConfig(whisper_model=whisper_model, grasp_strategy=grasp_strategy,  # type: ignore[arg-type]
+    config = PipelineConfig(whisper_model=whisper_model, grasp_strategy=grasp_strategy,
                             execute=host is not None, language=language)
     pipeline = Pipeline(library, model, config, T_world_base=info.T_world_base)
     setup_s = pipeline.preload(speech=audio is not None)
@@ -119,7 +118,7 @@ def run_frame(
 
     commands = None
     if result.status == "planned":
-        commands = _replay(dry, result, model)
+        commands = _replay(dry, result)
     images = result_images(frame, result, model.gripper)
     summary = summarise(result)
     summary.update(frame=str(folder), robot=robot, driver=request["driver"], request=request,
@@ -131,10 +130,9 @@ def run_frame(
     return result
 
 
-def _replay(dry: Any, result: PipelineResult, model: Any) -> list[dict]:
+def _replay(dry: DryRunDriver, result: PipelineResult) -> list[dict[str, object]]:
     """What the robot would receive, step by step: the same execution code, through the logging driver."""
-    from saygrasp.robot.execution import execute_pick, execute_place
-
+    assert result.plan is not None  # a "planned" result holds its plan
     # The fingers would stop on the object at the width the grasp expects.
     dry.closes_to = float(result.plan.grasp.object_width)
     execute_pick(dry, result.plan)

@@ -32,8 +32,8 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Iterator
 
-from saygrasp.core.io import atomic_write_text
 from saygrasp.core.errors import SaygraspError
+from saygrasp.core.io import atomic_write_text
 
 MANIFEST = ".saygrasp-outputs.json"
 FORMAT = 1

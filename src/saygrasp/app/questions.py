@@ -7,13 +7,14 @@ object as they named it, and the kinds of answer that settle it.
 
 from __future__ import annotations
 
-from typing import Any
+from saygrasp.core.command import Command
+from saygrasp.core.lexicon import COLOURS_ZH
 
 # The answers that settle "which one?": a side, or a reference object.
 _ZH_EXAMPLES = "比如说“左边的那个”，或者“杯子旁边的那个”"
 
 
-def ask_back_question(command: Any, stage: str, english: str, seen_colours: tuple[str, ...] = (),
+def ask_back_question(command: Command | None, stage: str, english: str, seen_colours: tuple[str, ...] = (),
                       heard: str = "", language: str = "") -> str:
     """The question to show and speak: ``english`` unless the command was Mandarin.
     ``seen_colours``: the named object is in view only in these colours (not the one said);
@@ -40,7 +41,5 @@ def ask_back_question(command: Any, stage: str, english: str, seen_colours: tupl
 
 def _colour_zh(colour: str) -> str:
     """A canonical (English) colour in Mandarin: the lexicon's first word for it ending in 色."""
-    from saygrasp.core.lexicon import COLOURS_ZH
-
     words = [w for w, c in COLOURS_ZH.items() if c == colour]
     return next((w for w in words if w.endswith("色")), words[0] if words else colour)

@@ -22,6 +22,8 @@ import numpy as np
 
 from saygrasp.app.outputs import OutputError, OutputFolder
 from saygrasp.core.io import atomic_write_json
+from saygrasp.robot.driver import RobotDriver
+from saygrasp.robot.trajectory import Trajectory
 
 log = logging.getLogger(__name__)
 
@@ -48,14 +50,14 @@ class MotionLog:
 class RecordingDriver:
     """Forwards to ``driver`` and logs each command that moves the arm or the gripper."""
 
-    def __init__(self, driver: Any, log_: MotionLog | None = None) -> None:
+    def __init__(self, driver: RobotDriver, log_: MotionLog | None = None) -> None:
         self._driver = driver
         self.motion = log_ or MotionLog()
 
-    def __getattr__(self, name: str) -> Any:  # reads (joint_positions, world, ...) pass straight through
+    def __getattr__(self, name: str) -> Any:  # reads (joint_positions, world, ...) pass straight through: any type
         return getattr(self._driver, name)
 
-    def _call(self, name: str, details: dict[str, Any], *args: Any) -> Any:
+    def _call(self, name: str, details: dict[str, object], *args: object) -> Any:  # the command's own result
         entry = {"command": name, "t": round(time.monotonic() - self.motion.started, 3), **details}
         self.motion.entries.append(entry)  # logged before it is sent: an interrupt mid-motion still shows it
         self.motion.in_progress = name
@@ -64,7 +66,7 @@ class RecordingDriver:
         entry["result"] = _plain(result)
         return result
 
-    def move_joints(self, trajectory: Any) -> bool:
+    def move_joints(self, trajectory: Trajectory) -> bool:
         return self._call("move_joints", {"duration": round(float(trajectory.duration), 3),
                                           "start": _plain(trajectory.start), "end": _plain(trajectory.end)},
                           trajectory)
@@ -87,7 +89,7 @@ class RecordingDriver:
             log.error("the arm's stop call failed: %s", err)
 
 
-def _plain(value: Any) -> Any:
+def _plain(value: object) -> object:
     if isinstance(value, np.ndarray):
         return np.round(value.astype(float), 5).tolist()
     if isinstance(value, (np.floating, np.integer, np.bool_)):

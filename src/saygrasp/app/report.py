@@ -12,16 +12,20 @@ import html
 import io
 import json
 from pathlib import Path
-from typing import TYPE_CHECKING, Any, Sequence
+from typing import Any, Sequence
 
 import numpy as np
 from numpy.typing import NDArray
 from PIL import Image
 
+from saygrasp.app.outputs import OutputError, OutputFolder
+from saygrasp.app.record import write_record
+from saygrasp.app.results import PipelineResult
+from saygrasp.core.camera import RGBDFrame
+from saygrasp.core.gripper import GripperGeometry
 from saygrasp.core.io import atomic_write_bytes, atomic_write_text, to_jsonable
-
-if TYPE_CHECKING:
-    from saygrasp.app.outputs import OutputFolder
+from saygrasp.grasp.draw import draw_grasp
+from saygrasp.perception.annotate import annotate
 
 
 def save_png(path: Path, image: NDArray[np.uint8]) -> Path:
@@ -43,8 +47,9 @@ def save_gif(path: Path, frames: Sequence[NDArray[np.uint8]], fps: float = 8.0, 
     return atomic_write_bytes(path, buf.getvalue())
 
 
-def summarise(result: Any, score: Any = None) -> dict[str, Any]:
-    """The JSON-able ``result.json`` of a ``PipelineResult``; ``score`` (simulation only) adds the ground-truth comparison."""
+def summarise(result: PipelineResult, ground_truth: dict[str, object] | None = None) -> dict[str, Any]:
+    """The JSON-able ``result.json`` of a ``PipelineResult``; ``ground_truth`` (simulation only, an
+    ``app.sim_run.EpisodeJudge``'s verdict) adds the comparison with the simulator's truth."""
     perception = result.perception
     out: dict[str, Any] = {
         "status": result.status,
@@ -78,18 +83,15 @@ def summarise(result: Any, score: Any = None) -> dict[str, Any]:
                         "planning_time": result.plan.planning_time}
     if result.outcome is not None:
         out["outcome"] = {k: v for k, v in vars(result.outcome).items()}
-    if score is not None:
-        out["ground_truth"] = vars(score)
+    if ground_truth is not None:
+        out["ground_truth"] = ground_truth
     return out
 
 
-def result_images(frame: Any, result: Any, gripper: Any) -> dict[str, NDArray[np.uint8]]:
+def result_images(frame: RGBDFrame, result: PipelineResult, gripper: GripperGeometry) -> dict[str, NDArray[np.uint8]]:
     """The camera image, and (once perception ran) the annotated one with the chosen grasp drawn in."""
     images = {"camera": frame.rgb}
     if result.perception is not None:
-        from saygrasp.grasp.draw import draw_grasp
-        from saygrasp.perception.annotate import annotate
-
         images["annotated"] = annotate(frame, result.perception)
         if result.plan is not None:
             images["annotated"] = draw_grasp(images["annotated"], frame, result.plan.grasp, gripper)
@@ -103,7 +105,7 @@ def _timings_rows(timings: dict[str, float]) -> list[tuple[str, str]]:
 
 
 def write_report(
-    folder: "OutputFolder",
+    folder: OutputFolder,
     summary: dict[str, Any],
     images: dict[str, NDArray[np.uint8]],
     frames: Sequence[NDArray[np.uint8]] = (),
@@ -116,9 +118,6 @@ def write_report(
     ``result.json`` or, failing that, to the fallback file ``app.record.write_record`` names.
     Returns the path of the record.
     """
-    from saygrasp.app.outputs import OutputError
-    from saygrasp.app.record import write_record
-
     try:
         _write_pages(folder, summary, images, frames, title)
     except (OSError, OutputError) as err:
@@ -126,7 +125,7 @@ def write_report(
     return write_record(folder, summary)
 
 
-def _write_pages(folder: "OutputFolder", summary: dict[str, Any], images: dict[str, NDArray[np.uint8]],
+def _write_pages(folder: OutputFolder, summary: dict[str, Any], images: dict[str, NDArray[np.uint8]],
                  frames: Sequence[NDArray[np.uint8]], title: str) -> None:
     pictures = []
     for name, image in images.items():

@@ -9,9 +9,12 @@ from pathlib import Path
 
 import numpy as np
 
-from saygrasp.cli import argtypes as cli_types
+from saygrasp.app.frame_run import connect_arm
 from saygrasp.app.outputs import OutputFolder
+from saygrasp.cli import argtypes as cli_types
 from saygrasp.core.errors import SaygraspError
+from saygrasp.core.frame_io import check_rigid, matrix_field, write_frame
+from saygrasp.sensors.realsense import capture_realsense
 
 
 def register(subparsers: argparse._SubParsersAction) -> None:
@@ -28,8 +31,6 @@ def register(subparsers: argparse._SubParsersAction) -> None:
 
 
 def _calibration(path: Path) -> tuple[np.ndarray, np.ndarray]:
-    from saygrasp.core.frame_io import check_rigid, matrix_field
-
     try:
         info = json.loads(path.read_text())
     except FileNotFoundError:
@@ -44,16 +45,11 @@ def _calibration(path: Path) -> tuple[np.ndarray, np.ndarray]:
 
 
 def _capture(args: argparse.Namespace) -> int:
-    from saygrasp.core.frame_io import write_frame
-    from saygrasp.sensors.realsense import capture_realsense
-
     if (args.robot is None) != (args.host is None):
         raise SaygraspError("--robot and --host go together", "give both to record the arm's joints, or neither")
     T_world_cam, T_world_base = _calibration(args.calibration)
     joints = None
     if args.host:
-        from saygrasp.app.frame_run import connect_arm
-
         joints = connect_arm(args.robot, args.host).joint_positions()
     frame = capture_realsense(T_world_cam, args.width, args.height, serial=args.serial)
     out = OutputFolder.open(args.out, "frame")  # after the capture: a missing camera leaves nothing behind

@@ -10,15 +10,20 @@ import argparse
 import json
 import logging
 import sys
-from typing import Any
 
 from saygrasp.core.errors import SaygraspError
+from saygrasp.language.parse import parse
+from saygrasp.objects.library import ObjectLibrary
+from saygrasp.speech import audio as speech_audio
+from saygrasp.speech.plausibility import review
+from saygrasp.speech.recognizer import Recognizer
+from saygrasp.speech.vocabulary import vocabulary_prompts
 
 log = logging.getLogger(__name__)
 EXIT_DONE, EXIT_REFUSED = 0, 1  # saygrasp.cli's contract; 2 comes from a SaygraspError there
 
 
-def register(subparsers: Any) -> None:
+def register(subparsers: argparse._SubParsersAction) -> None:
     p = subparsers.add_parser(
         "listen",
         help="transcribe a spoken command (WAV/FLAC/OGG) and print it with its parsed Command as JSON",
@@ -33,18 +38,7 @@ def register(subparsers: Any) -> None:
     p.set_defaults(func=_cmd_listen)
 
 
-def _library() -> Any:
-    from saygrasp.objects.library import ObjectLibrary
-
-    return ObjectLibrary.builtin()
-
-
 def _cmd_listen(args: argparse.Namespace) -> int:
-    from saygrasp.speech.audio import load_audio, record
-    from saygrasp.language import parse
-    from saygrasp.speech.recognizer import Recognizer
-    from saygrasp.speech.vocabulary import vocabulary_prompts
-
     if (args.file is None) == (args.mic is None):
         raise SaygraspError("give either a recording FILE or --mic SECONDS", "e.g. saygrasp listen command.wav")
     if not getattr(args, "verbose", False):
@@ -52,14 +46,14 @@ def _cmd_listen(args: argparse.Namespace) -> int:
         for name in ("faster_whisper", "saygrasp.speech"):
             logging.getLogger(name).setLevel(logging.WARNING)
     # The audio is loaded and checked before any model: a bad file is refused in a fraction of a second.
-    audio = record(args.mic) if args.mic is not None else load_audio(args.file)
+    audio = speech_audio.record(args.mic) if args.mic is not None else speech_audio.load_audio(args.file)
     for warning in audio.warnings:
         print(f"warning: {warning}", file=sys.stderr)
-    library = _library()
+    library = ObjectLibrary.builtin()
     transcript = Recognizer(model=args.model, read_command=parse).transcribe(
         audio, prompt=vocabulary_prompts(library), language=args.language
     )
-    out: dict[str, Any] = {"transcript": transcript.to_dict()}
+    out: dict[str, object] = {"transcript": transcript.to_dict()}
     if not transcript.ok:
         # Heard, but not believed (another language, a doubted reading, no words): say why, exit 1.
         print(json.dumps(out, ensure_ascii=False, indent=2))
@@ -68,9 +62,6 @@ def _cmd_listen(args: argparse.Namespace) -> int:
     if args.no_parse:
         print(json.dumps(out, ensure_ascii=False, indent=2))
         return EXIT_DONE
-    from saygrasp.language import parse
-    from saygrasp.speech.plausibility import review
-
     # As the pipeline does: a command made of the recogniser's guesses is a question.
     command = review(parse(transcript.text, library, language=transcript.language), transcript, library)
     out["command"] = command.to_dict()

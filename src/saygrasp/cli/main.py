@@ -1,8 +1,8 @@
 """The ``saygrasp`` command.
 
-Each stage contributes its own sub-commands through a ``register(subparsers)``
-function in its ``commands`` module; this file only wires them together and
-turns every ``SaygraspError`` into one readable line and a non-zero exit.
+Each module of ``cli/`` adds its subcommands through a ``register(subparsers)``
+function; this file only wires them together and turns every ``SaygraspError``
+into one readable line and a non-zero exit.
 """
 
 from __future__ import annotations
@@ -18,6 +18,9 @@ import traceback
 from pathlib import Path
 
 from saygrasp.core.errors import SaygraspError
+from saygrasp.sim.gl import (
+    ensure_gl_backend,  # (importing saygrasp.sim chooses the GL backend: before mujoco)
+)
 
 # The exit-code contract every subcommand follows (docs/cli.md).
 EXIT_DONE = 0  # done: the grasp / place / check / listing the command asked for
@@ -26,38 +29,57 @@ EXIT_BAD_INPUT = 2  # bad input, usage or setup: nothing ran (argparse uses 2 fo
 EXIT_INTERNAL = 70  # a bug in saygrasp (sysexits' EX_SOFTWARE); the traceback goes to a file
 EXIT_INTERRUPTED = 130  # Ctrl-C (128 + SIGINT); the run's record says what moved
 
-# Order = order in `saygrasp --help`.
-COMMAND_MODULES = (
-    "saygrasp.cli.pipeline",  # demo, run, bench
-    "saygrasp.cli.scene",  # scene check / render
-    "saygrasp.cli.objects",  # objects list / show
-    "saygrasp.cli.listen",  # listen
-    "saygrasp.cli.parse",  # parse
-    "saygrasp.cli.perceive",  # perceive
-    "saygrasp.cli.capture",  # capture
-)
+# Module -> the subcommands it registers. Order = order in `saygrasp --help`.
+COMMAND_MODULES = {
+    "saygrasp.cli.pipeline": ("demo", "run", "bench"),
+    "saygrasp.cli.scene": ("scene",),
+    "saygrasp.cli.objects": ("objects",),
+    "saygrasp.cli.listen": ("listen",),
+    "saygrasp.cli.parse": ("parse",),
+    "saygrasp.cli.perceive": ("perceive",),
+    "saygrasp.cli.capture": ("capture",),
+}
 
 
-def build_parser() -> argparse.ArgumentParser:
+def build_parser(command: str | None = None) -> argparse.ArgumentParser:
+    """The parser with every subcommand, or (``command`` given) only the module that has that one.
+
+    A subcommand's module imports the stages it calls at its top; all of them together
+    take about 2.5 s of CPU (torch, scipy.signal, trimesh, OMPL), which ``saygrasp parse``
+    should not pay for the demo's simulator. So a command loads only its own module,
+    and ``--help`` (or a name we do not have) loads them all.
+    """
     parser = argparse.ArgumentParser(
         prog="saygrasp",
         description="Say what to pick up; a robot arm finds it, estimates its pose and grasps it.",
     )
     parser.add_argument("-v", "--verbose", action="store_true", help="log debug messages")
     subparsers = parser.add_subparsers(dest="command", metavar="COMMAND")
-    for name in COMMAND_MODULES:
+    for name, commands in COMMAND_MODULES.items():
+        if command is not None and command not in commands:
+            continue
         if importlib.util.find_spec(name) is None:
             continue
         importlib.import_module(name).register(subparsers)
     return parser
 
 
+def _command_of(argv: list[str]) -> str | None:
+    """The subcommand ``argv`` names, if it is one of ours (options before it are the global ones;
+    a ``--help`` among them asks for the whole list)."""
+    known = {c for commands in COMMAND_MODULES.values() for c in commands}
+    for arg in argv:
+        if arg in ("-h", "--help"):
+            return None
+        if not arg.startswith("-"):
+            return arg if arg in known else None
+    return None
+
+
 def main(argv: list[str] | None = None) -> int:
     # MuJoCo picks its GL backend at import time: choose (EGL, else OSMesa) before any stage imports it.
-    from saygrasp.sim.gl import ensure_gl_backend
-
     ensure_gl_backend()
-    parser = build_parser()
+    parser = build_parser(_command_of(sys.argv[1:] if argv is None else argv))
     try:
         args = parser.parse_args(argv)
     except SystemExit as exc:  # usage errors (2) and --help (0), as a code for callers of main()

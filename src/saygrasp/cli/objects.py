@@ -7,19 +7,23 @@ import io
 import logging
 from pathlib import Path
 
+from PIL import Image
 from PIL.PngImagePlugin import PngInfo
 
-from saygrasp.cli import argtypes as cli_types
 from saygrasp.app.outputs import claim_file
-from saygrasp.core.io import atomic_write_bytes
+from saygrasp.cli import argtypes as cli_types
+from saygrasp.core.colours import colour_rgba
 from saygrasp.core.errors import ObjectLibraryError
+from saygrasp.core.io import atomic_write_bytes
+from saygrasp.objects.library import ObjectLibrary
+from saygrasp.objects.preview import compose, render_views
 
 PNG_MARKER = "saygrasp"  # a PNG text chunk: this file was written by saygrasp
 
 log = logging.getLogger(__name__)
 
 
-def register(subparsers) -> None:
+def register(subparsers: argparse._SubParsersAction) -> None:
     parser = subparsers.add_parser("objects", help="list and show the object library")
     sub = parser.add_subparsers(dest="objects_command", metavar="ACTION", required=True)
 
@@ -41,13 +45,11 @@ def _library_args(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--no-builtin", action="store_true", help="leave out the built-in objects")
 
 
-def _library(args):
-    from saygrasp.objects.library import ObjectLibrary
-
+def _library(args: argparse.Namespace) -> ObjectLibrary:
     return ObjectLibrary.from_folders(*args.library, include_builtin=not args.no_builtin)
 
 
-def format_table(library) -> str:
+def format_table(library: ObjectLibrary) -> str:
     """The ``objects list`` table (Chinese names last: their double width breaks alignment)."""
     header = ("name", "category", "size mm (x y z)", "mass kg", "colours", "symmetry", "中文")
     rows = [header]
@@ -61,22 +63,18 @@ def format_table(library) -> str:
     return "\n".join(lines)
 
 
-def cmd_list(args) -> int:
+def cmd_list(args: argparse.Namespace) -> int:
     library = _library(args)
     print(format_table(library))
     print(f"{len(library)} objects")
     return 0
 
 
-def cmd_show(args) -> int:
-    from saygrasp.objects.preview import compose, render_views
-
+def cmd_show(args: argparse.Namespace) -> int:
     library = _library(args)
     entry = library.get(args.name)
     rgba = None
     if args.colour:
-        from saygrasp.core.colours import colour_rgba
-
         try:
             rgba = colour_rgba(args.colour)
         except Exception as err:  # SceneError from the shared colour table: re-word for this command
@@ -94,8 +92,6 @@ def cmd_show(args) -> int:
 
 def _written_by_us(path: Path) -> bool:
     """Whether ``path`` is a PNG that ``objects show`` wrote (it carries our text chunk)."""
-    from PIL import Image
-
     try:
         with Image.open(path) as img:
             return img.format == "PNG" and PNG_MARKER in getattr(img, "text", {})

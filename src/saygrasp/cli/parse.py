@@ -10,33 +10,26 @@ from __future__ import annotations
 import argparse
 import json
 import sys
+from pathlib import Path
 
 from saygrasp.cli import argtypes as cli_types
+from saygrasp.language.parse import declared_language_mismatch, parse
+from saygrasp.objects.library import ObjectLibrary
 
 EXIT_NOT_OK = 1
 EXIT_BAD_INPUT = 2
 
 
-def _library(folders: list):
-    if not folders:
-        from saygrasp.language.standin import default_library
-
-        return default_library()
-    from saygrasp.objects.library import ObjectLibrary
-
-    return ObjectLibrary.from_folders(*folders)
+def _library(folders: list[Path]) -> ObjectLibrary:
+    return ObjectLibrary.from_folders(*folders) if folders else ObjectLibrary.builtin()
 
 
 def run_parse(args: argparse.Namespace) -> int:
-    from saygrasp.language.parse import parse
-
     text = args.text if isinstance(args.text, str) else ""
     if not text.strip() or "\x00" in text:
         print('error: the command text is empty (or holds a NUL byte); give it in quotes, e.g. '
               'saygrasp parse "pick up the red apple"', file=sys.stderr)
         return EXIT_BAD_INPUT
-    from saygrasp.language.parse import declared_language_mismatch
-
     mismatch = declared_language_mismatch(text, args.language)
     if mismatch:
         print(f"rejected: {mismatch}", file=sys.stderr)
@@ -49,7 +42,7 @@ def run_parse(args: argparse.Namespace) -> int:
     return 0
 
 
-def register(subparsers) -> None:
+def register(subparsers: argparse._SubParsersAction) -> None:
     p = subparsers.add_parser("parse", help="parse an English or Mandarin command into a Command (JSON)")
     p.add_argument("text", help='the command, e.g. "pick up the red apple"')
     cli_types.add_library_option(p)

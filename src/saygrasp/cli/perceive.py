@@ -13,8 +13,18 @@ import json
 import sys
 from pathlib import Path
 
-from saygrasp.cli import argtypes as cli_types
+from PIL import Image
+
 from saygrasp.app.outputs import OutputFolder
+from saygrasp.cli import argtypes as cli_types
+from saygrasp.core.io import atomic_write_bytes, atomic_write_text
+from saygrasp.core.spatial import SpeakerFrame
+from saygrasp.language.parse import parse
+from saygrasp.objects.library import ObjectLibrary
+from saygrasp.perception.annotate import annotate
+from saygrasp.perception.pipeline import perceive
+from saygrasp.sim.scene_file import BUILTIN_SCENES_DIR, load_scene
+from saygrasp.sim.world import World
 
 
 def register(subparsers: argparse._SubParsersAction) -> None:
@@ -33,8 +43,6 @@ def register(subparsers: argparse._SubParsersAction) -> None:
 def _resolve_scene(path: Path) -> Path:
     if path.exists():
         return path
-    from saygrasp.sim.scene_file import BUILTIN_SCENES_DIR
-
     for cand in (BUILTIN_SCENES_DIR / f"{path}.yaml", BUILTIN_SCENES_DIR / path.name):
         if cand.exists():
             return cand
@@ -42,17 +50,6 @@ def _resolve_scene(path: Path) -> Path:
 
 
 def _perceive(args: argparse.Namespace) -> int:
-    from PIL import Image
-
-    from saygrasp.core.io import atomic_write_bytes, atomic_write_text
-    from saygrasp.core.spatial import SpeakerFrame
-    from saygrasp.language import parse
-    from saygrasp.objects.library import ObjectLibrary
-    from saygrasp.perception import perceive
-    from saygrasp.perception.annotate import annotate
-    from saygrasp.sim.scene_file import load_scene
-    from saygrasp.sim.world import World
-
     library = ObjectLibrary.from_folders(*args.library) if args.library else ObjectLibrary.builtin()
     scene = load_scene(_resolve_scene(args.scene), library)
     scene.camera(args.camera)  # an unknown camera fails here, naming the scene's cameras

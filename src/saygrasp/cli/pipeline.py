@@ -3,14 +3,26 @@
 from __future__ import annotations
 
 import argparse
+import io
 import logging
 import sys
 from importlib import resources
 from pathlib import Path
 
-from saygrasp.cli import argtypes as cli_types
+import soundfile as sf
+
+from saygrasp.app.frame_run import run_frame
 from saygrasp.app.outputs import OutputFolder
+from saygrasp.app.results import PipelineResult, Status
+from saygrasp.app.sim_run import run_episode
+from saygrasp.cli import argtypes as cli_types
 from saygrasp.core.errors import SaygraspError
+from saygrasp.core.io import atomic_write_bytes
+from saygrasp.eval.bench import run_suite
+from saygrasp.eval.episode import GroundTruthJudge
+from saygrasp.eval.suites import load_suite
+from saygrasp.speech import audio as speech_audio
+from saygrasp.speech.audio import Audio
 
 log = logging.getLogger(__name__)
 
@@ -72,11 +84,12 @@ def register(subparsers: argparse._SubParsersAction) -> None:
 
 
 def _cmd_demo(args: argparse.Namespace) -> int:
-    from saygrasp.app.sim_run import run_episode
-
     audio = None if args.text else _asset("demo_command.wav")
+    # The simulator knows which apple is meant: the report shows whether that one was lifted.
     result = run_episode(_asset("demo_scene.yaml"), out_dir=args.out, say=DEMO_SAY if args.text else None,
-                         audio=audio, robot=args.robot, title="saygrasp demo", expected_instance="red_apple_left")
+                         audio=audio, robot=args.robot, title="saygrasp demo",
+                         judge=GroundTruthJudge("red_apple_left"))
+    assert result.out is not None  # a run with an output folder reports into it
     _say_where(result.out)
     print(f"{result.status}: {result.reason}")
     print(f"report: {result.out.path / 'report.html'}")
@@ -84,8 +97,6 @@ def _cmd_demo(args: argparse.Namespace) -> int:
 
 
 def _cmd_run(args: argparse.Namespace) -> int:
-    from saygrasp.app.sim_run import run_episode
-
     if args.host and args.frame is None:
         raise SaygraspError("--host only works with --frame", "drop --host, or give a recorded frame with --frame")
     if args.model is not None and args.say is not None:
@@ -96,49 +107,40 @@ def _cmd_run(args: argparse.Namespace) -> int:
         raise SaygraspError(f"{flag} only works with --scene", f"drop {flag}: a recorded frame has one camera and layout")
     audio = args.audio
     if args.mic:  # recorded (and checked) in memory: no microphone, no folder left behind
-        from saygrasp.speech.audio import record
-
         OutputFolder.check(args.out)
-        audio = record(MIC_SECONDS)
+        audio = speech_audio.record(MIC_SECONDS)  # through the module: tests stand a recording in for it
     if args.frame is not None:
         return _run_frame(args, audio, args.out)
     result = run_episode(args.scene, out_dir=args.out, say=args.say, audio=audio, robot=args.robot,
                          camera=args.camera, extra_libraries=args.library, whisper_model=args.model,
-                         grasp_strategy=args.strategy, seed=args.seed, language=args.language)
+                         grasp_strategy=args.strategy, seed=args.seed, language=args.language,
+                         judge=GroundTruthJudge())
     _keep_recording(result, audio if args.mic else None)
     _print_result(result)
     return exit_code(result.status)
 
 
-def _keep_recording(result, audio) -> None:
+def _keep_recording(result: PipelineResult, audio: Audio | None) -> None:
     """The microphone recording is part of the run's record: ``mic.wav`` beside ``result.json``."""
     if audio is None or result.out is None:
         return
-    import io
-
-    import soundfile as sf
-
-    from saygrasp.core.io import atomic_write_bytes
-
     buf = io.BytesIO()
     sf.write(buf, audio.samples, audio.sample_rate, format="WAV", subtype="PCM_16")
     atomic_write_bytes(result.out.file("mic.wav"), buf.getvalue())
 
 
-def _run_frame(args: argparse.Namespace, audio: Path | None, out: "Path | OutputFolder") -> int:
-    from saygrasp.app.frame_run import run_frame
-
+def _run_frame(args: argparse.Namespace, audio: Path | Audio | None, out: Path) -> int:
     result = run_frame(args.frame, out, say=args.say, audio=audio, robot=args.robot, host=args.host,
                        extra_libraries=args.library, whisper_model=args.model, grasp_strategy=args.strategy,
                        language=args.language)
     _keep_recording(result, audio if args.mic else None)
     _print_result(result)
-    if result.status == "planned":
+    if result.status == "planned" and result.out is not None:
         print(f"commands a robot would receive: {result.out.path / 'commands.json'}")
     return exit_code(result.status)
 
 
-def exit_code(status: str) -> int:
+def exit_code(status: Status) -> int:
     """The exit-code contract (docs/cli.md): 0 done (a dry run's plan is its result), 1 refused,
     asked back or failed safely."""
     return 0 if status in ("success", "planned") else 1
@@ -149,13 +151,13 @@ def _say_where(out: OutputFolder) -> None:
         print(f"note: {out.note()}", file=sys.stderr)
 
 
-def _print_result(result) -> None:
-    out: OutputFolder = result.out
+def _print_result(result: PipelineResult) -> None:
+    out, record = result.out, result.record_path
+    assert out is not None and record is not None  # set by the run that wrote the report
     _say_where(out)
     print(f"{result.status} at {result.stage}: {result.reason}")
     if result.question:
         print(f"question: {result.question}")
-    record = result.record_path
     if Path(record).parent != out.path:
         print(f"warning: the report could not be written to {out.path}; the record of this run is {record}",
               file=sys.stderr)
@@ -163,9 +165,6 @@ def _print_result(result) -> None:
 
 
 def _cmd_bench(args: argparse.Namespace) -> int:
-    from saygrasp.eval.bench import run_suite
-    from saygrasp.eval.suites import load_suite
-
     load_suite(args.suite)  # a bad suite file fails before the output folder is made
     out = OutputFolder.open(args.out, "bench")
     _say_where(out)

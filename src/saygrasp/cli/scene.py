@@ -9,8 +9,18 @@ from pathlib import Path
 import numpy as np
 from numpy.typing import NDArray
 
-from saygrasp.cli import argtypes as cli_types
 from saygrasp.app.outputs import OutputFolder
+from saygrasp.cli import argtypes as cli_types
+from saygrasp.core.frame_io import write_frame
+from saygrasp.objects.library import ObjectLibrary
+from saygrasp.sim import ground_truth  # the sim's own CLI may report what it built
+from saygrasp.sim.scene_file import (
+    BUILTIN_SCENES_DIR,
+    builtin_scenes,
+    check_scene_file,
+    load_scene,
+)
+from saygrasp.sim.world import World
 
 # Perceptually ordered stops (dark blue -> teal -> yellow), a short viridis stand-in.
 _DEPTH_STOPS = np.array(
@@ -38,23 +48,17 @@ def register(subparsers: argparse._SubParsersAction) -> None:
 
 
 def _list(args: argparse.Namespace) -> int:
-    from saygrasp.sim.scene_file import BUILTIN_SCENES_DIR, builtin_scenes
-
     for name in builtin_scenes():
         first = (BUILTIN_SCENES_DIR / f"{name}.yaml").read_text().splitlines()[0].lstrip("# ")
         print(f"{name:20s} {first}")
     return 0
 
 
-def _library(folders: list[Path]):
-    from saygrasp.objects.library import ObjectLibrary
-
+def _library(folders: list[Path]) -> ObjectLibrary:
     return ObjectLibrary.from_folders(*folders) if folders else ObjectLibrary.builtin()
 
 
 def _check(args: argparse.Namespace) -> int:
-    from saygrasp.sim.scene_file import check_scene_file
-
     scene, issues = check_scene_file(args.file, _library(args.library))
     if issues:
         for issue in issues:
@@ -88,10 +92,6 @@ def depth_to_png(depth: NDArray[np.floating]) -> NDArray[np.uint8]:
 
 
 def _render(args: argparse.Namespace) -> int:
-    from saygrasp.core.frame_io import write_frame
-    from saygrasp.sim.scene_file import load_scene
-    from saygrasp.sim.world import World
-
     library = _library(args.library)
     scene = load_scene(args.file, library)
     cam = scene.camera(args.camera)
@@ -108,8 +108,6 @@ def _render(args: argparse.Namespace) -> int:
                             T_world_base=robot.T_world_base if robot is not None else None)
         print(f"{len(world.instances)} objects: {', '.join(world.instance_names)}")
         if world.layout is not None:
-            from saygrasp.sim import ground_truth  # the sim's own CLI may report what it built
-
             frac = ground_truth.visible_fraction(world, cam.name, world.layout.target)
             print(f"occluded: {world.layout.target} behind {world.layout.occluder}, {100 * frac:.0f}% visible from {cam.name}")
     for p in paths:

@@ -23,9 +23,13 @@ from pathlib import Path
 
 import yaml
 
-from saygrasp.core.errors import SaygraspError
 from saygrasp.core.command import Command, NounPhrase
-from saygrasp.core.lexicon import SIDE_SUPERLATIVES, WILDCARD_HEADS_EN, WILDCARD_HEADS_ZH
+from saygrasp.core.errors import SaygraspError
+from saygrasp.core.lexicon import (
+    SIDE_SUPERLATIVES,
+    WILDCARD_HEADS_EN,
+    WILDCARD_HEADS_ZH,
+)
 
 SLOT_KEYS = frozenset({"text", "language", "action", "target", "colours", "sizes", "relation", "selector",
                        "destination", "status", "message", "note"})

@@ -25,9 +25,10 @@ from typing import Annotated, Any, Literal
 import numpy as np
 from pydantic import BaseModel, ConfigDict, Field, ValidationError
 
+from saygrasp.core.errors import SaygraspError
 from saygrasp.core.limits import MAX_SEED
 from saygrasp.core.safe_yaml import YamlInputError, load_yaml, read_text_capped
-from saygrasp.core.errors import SaygraspError
+from saygrasp.objects.library import ObjectLibrary
 
 
 class SuiteError(SaygraspError):
@@ -135,7 +136,7 @@ class EpisodeSpec:
     """
 
     id: str
-    scene: Any
+    scene: dict[str, Any] | str  # a scene's fields, or a scene file's path
     command: str | None
     expected: str | None
     tags: dict[str, Any] = field(default_factory=dict)
@@ -193,8 +194,6 @@ def _words(name: str) -> str:
 
 def seed2_episodes(suite: Suite, robot: str, snrs: list[float | None] | None = None) -> list[EpisodeSpec]:
     """Scenes of 2-5 distinct objects; each scene with the command as text and as speech."""
-    from saygrasp.objects.library import ObjectLibrary
-
     library = ObjectLibrary.builtin()
     rng = np.random.default_rng(suite.seed)
     pool = list(suite.object_pool)

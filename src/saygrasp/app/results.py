@@ -1,0 +1,55 @@
+"""What one pipeline run gives back: the status, the stage that ended it, and each stage's product.
+
+Kept apart from ``app.pipeline`` (which runs the stages) so that readers of a result (the
+report, the simulated and frame runs, the benchmarks) see its types without the stages.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Literal
+
+from saygrasp.app.outputs import OutputFolder
+from saygrasp.core.command import Command
+from saygrasp.grasp.plan import GraspPlan
+from saygrasp.perception.result import PerceptionResult
+from saygrasp.robot.outcome import Outcome
+from saygrasp.robot.planning import PickPlan, PlacePlan
+from saygrasp.speech.transcript import Transcript
+
+Status = Literal["success", "failed", "ambiguous", "rejected", "error", "planned"]
+Stage = Literal["speech", "language", "perception", "grasp", "motion", "execution", "done"]
+
+
+@dataclass
+class PipelineResult:
+    """What happened. ``status`` is "success" only after a verified grasp (or place);
+    "planned" is a dry run's end (``PipelineConfig.execute = False``). Each stage's product
+    is kept once that stage ran; the later ones stay None."""
+
+    status: Status
+    stage: Stage
+    reason: str = ""
+    transcript: Transcript | None = None
+    command: Command | None = None
+    perception: PerceptionResult | None = None
+    grasps: GraspPlan | None = None
+    plan: PickPlan | None = None
+    outcome: Outcome | None = None
+    place_plan: PlacePlan | None = None
+    place_outcome: Outcome | None = None
+    question: str = ""  # for ambiguous commands: what to ask the user
+    question_audio: Path | None = None
+    timings: dict[str, float] = field(default_factory=dict)
+    # Set by the run that wrote the report (app.outputs / app.record), not by the pipeline.
+    out: OutputFolder | None = None  # the OutputFolder the files went to
+    record_path: Path | None = None  # its result.json, or the fallback file where that failed
+
+    @property
+    def ok(self) -> bool:
+        return self.status == "success"
+
+    @property
+    def total_time(self) -> float:
+        return float(sum(self.timings.values()))

@@ -1,0 +1,189 @@
+"""The GIGA / VGN clutter-removal protocol: rounds of requests until the table is clear.
+
+Each turn asks for a remaining object by colour and name. As in GIGA, only executed grasps
+are attempts: a request the robot declines without moving asks for another object, and the
+round ends when every remaining object was declined (GIGA: no grasp found), the table is
+clear, or ``max_consecutive_failures`` executed grasps in a row failed.
+"""
+
+from __future__ import annotations
+
+import time
+import traceback
+from typing import Any, Iterable
+
+import mujoco
+import numpy as np
+
+from saygrasp.app.pipeline import Pipeline
+from saygrasp.app.results import PipelineResult
+from saygrasp.eval.episode import (
+    LIFT_SUCCESS_HEIGHT,
+    EpisodeScore,
+    Snapshot,
+    score_episode,
+)
+from saygrasp.eval.stats import mean_sd
+from saygrasp.eval.suites import Suite, _scene, _words
+from saygrasp.eval.worker import worker
+from saygrasp.robot.drivers.sim import SimDriver
+from saygrasp.sim import ground_truth as gt
+from saygrasp.sim.scene import Scene
+from saygrasp.sim.world import World
+
+# From the moment the user stops speaking to a planned grasp: recognition, parsing, seeing, choosing, planning.
+TO_GRASP_STAGES = ("speech", "language", "perception", "grasp", "motion")
+
+
+def arm_moved(result: PipelineResult) -> bool:
+    """Whether the turn executed a grasp: the arm went for the object (lifted it or not).
+
+    GIGA / VGN log only executed grasps; a planner that finds no grasp ends the
+    round instead of counting a failure. Our request-driven analogue: a request
+    the robot declines (not found, ambiguous, cannot grasp, no collision-free
+    path) is not a grasp attempt.
+    """
+    return result.status == "success" or (result.status == "failed" and result.stage == "execution")
+
+
+def _park(world: World, instance: str, slot: int) -> None:
+    """Take a removed object off the table (as the GIGA protocol does after a grasp)."""
+    body = world.instances[instance].body_id
+    jnt = int(world.model.body_jntadr[body])
+    adr, vadr = int(world.model.jnt_qposadr[jnt]), int(world.model.jnt_dofadr[jnt])
+    world.data.qpos[adr:adr + 7] = [3.0 + 0.4 * slot, 3.0, 0.2, 1.0, 0.0, 0.0, 0.0]
+    world.data.qvel[vadr:vadr + 6] = 0.0
+    mujoco.mj_forward(world.model, world.data)
+
+
+def _round_objects(suite: Suite, rng: np.random.Generator) -> tuple[list[dict[str, str]], dict[str, tuple[str, str]]]:
+    """The round's objects (scene entries) and each instance's (colour, library name)."""
+    library = worker().library
+    pool = suite.object_pool
+    names = [pool[i] for i in rng.choice(len(pool), size=suite.objects_per_round, replace=False)]
+    objects, colour_of = [], {}
+    for i, name in enumerate(names):
+        colours = library.get(name).colours or ("grey",)
+        colour = str(colours[int(rng.integers(len(colours)))])
+        objects.append({"name": name, "instance": f"obj{i}", "colour": colour})
+        colour_of[f"obj{i}"] = (colour, name)
+    return objects, colour_of
+
+
+def _turn(world: World, pipeline: Pipeline, target: str, colour: str, name: str) -> tuple[dict[str, Any], EpisodeScore]:
+    """One request for ``target``: the record of the turn and its ground-truth score."""
+    cam = world.camera_names[0]
+    text = f"pick up the {colour} {_words(name)}"
+    frame = world.render_rgbd(cam)
+    snapshot = Snapshot.take(world, cam)
+    result = pipeline.run(frame, SimDriver(world), text=text)
+    score = score_episode(world, result, snapshot, target)
+    pose = result.perception.pose if result.perception is not None else None
+    turn = {"command": text, "status": result.status, "stage": result.stage, "reason": result.reason,
+            "success": score.grasp_success, "executed": arm_moved(result), "right_instance": score.right_instance,
+            "pose_fitness": None if pose is None else round(float(pose.fitness), 4), "timings": dict(result.timings)}
+    return turn, score
+
+
+def _clear_away(world: World, remaining: list[str], score: EpisodeScore, slot: int) -> tuple[int, int]:
+    """Whatever was lifted clear, and whatever fell off the table, leaves the scene.
+    Returns (objects parked, objects removed by a grasp)."""
+    poses = gt.object_poses(world)
+    parked = removed = 0
+    for n in list(remaining):
+        lifted = n == score.lifted_instance and (score.lift_height or 0.0) >= LIFT_SUCCESS_HEIGHT
+        fell = poses[n][2, 3] < world.scene.table.height - 0.05
+        if lifted or fell:
+            _park(world, n, slot + parked)
+            parked += 1
+            remaining.remove(n)
+            removed += int(lifted)
+    return parked, removed
+
+
+def _play_round(world: World, suite: Suite, colour_of: dict[str, tuple[str, str]], rng: np.random.Generator,
+                record: dict[str, Any]) -> int:
+    """Ask for remaining objects until the round ends; the turns go into ``record``. Returns the
+    number of objects a grasp removed."""
+    pipeline = worker().pipeline(world)
+    # A pile leaves out objects that rolled out of the workspace (sim.clutter): never ask for those.
+    remaining = [n for n in colour_of if n in world.instances]
+    record["objects"] = len(remaining)
+    failures_in_a_row, removed, slot = 0, 0, 0
+    declined: set[str] = set()  # asked for since the scene last changed, and the robot did not try
+    while failures_in_a_row < suite.max_consecutive_failures:
+        askable = [n for n in remaining if n not in declined]
+        if not askable:
+            record["ended"] = "declined every remaining object" if remaining else "table clear"
+            break
+        target = askable[int(rng.integers(len(askable)))]
+        turn, score = _turn(world, pipeline, target, *colour_of[target])
+        record["turns"].append(turn)
+        if not turn["executed"]:
+            declined.add(target)  # nothing moved: ask for another object
+            continue
+        declined.clear()  # the arm touched the scene: every object may be worth asking for again
+        failures_in_a_row = 0 if score.grasp_success else failures_in_a_row + 1
+        parked, lifted = _clear_away(world, remaining, score, slot)
+        slot, removed = slot + parked, removed + lifted
+        world.set_arm_qpos(world.robot.home_qpos)
+        world.settle(0.5)
+    else:
+        record["ended"] = f"{failures_in_a_row} failed grasps in a row"
+    return removed
+
+
+def run_clutter_round(suite_fields: dict[str, Any], robot: str, round_index: int, seed: int) -> dict[str, Any]:
+    """One GIGA round (see the module doc); never raises. Returns a flat, JSON-able record."""
+    suite = Suite.model_validate(suite_fields)
+    rng = np.random.default_rng(seed)
+    objects, colour_of = _round_objects(suite, rng)
+    record: dict[str, Any] = {"round": round_index, "seed": seed, "objects": len(objects), "turns": []}
+    start = time.perf_counter()
+    try:
+        scene = Scene.model_validate(_scene(robot, objects, {"layout": suite.layout, "seed": seed}, suite.depth_noise))
+        world = World.from_scene(scene, worker().library, seed=seed)
+    except Exception as err:  # a scene that cannot be built is a data point, not the end of the run
+        record.update(error=f"{type(err).__name__}: {err}", attempts=0, successes=0, removed=0)
+        return record
+    try:
+        removed = _play_round(world, suite, colour_of, rng, record)
+        record.update(attempts=_executed(record["turns"]), requests=len(record["turns"]),
+                      successes=sum(t["success"] for t in record["turns"]), removed=removed)
+    except Exception as err:
+        record.update(error=f"{type(err).__name__}: {err}", traceback=traceback.format_exc(limit=6))
+        record.setdefault("attempts", _executed(record["turns"]))
+        record.setdefault("requests", len(record["turns"]))
+        record.setdefault("successes", sum(t["success"] for t in record["turns"]))
+        record.setdefault("removed", 0)
+    finally:
+        world.close()
+    record["wall_time"] = time.perf_counter() - start
+    return record
+
+
+def _executed(turns: Iterable[dict[str, Any]]) -> int:
+    # Turns from reports written before "executed" existed counted every request as an attempt.
+    return sum(bool(t.get("executed", True)) for t in turns)
+
+
+def _percent(part: float, whole: float) -> float:
+    return 100.0 * part / whole if whole else float("nan")
+
+
+def clutter_metrics(records: list[dict[str, Any]]) -> list[tuple[str, float]]:
+    """GIGA's definitions: success over executed grasps, objects removed over objects placed (pooled)."""
+    turns = [t for r in records for t in r.get("turns", [])]
+    attempts = _executed(turns)
+    successes = sum(bool(t.get("success")) for t in turns)
+    placed = sum(r.get("objects", 0) for r in records)
+    return [
+        ("grasp success rate (%)", _percent(successes, attempts)),
+        ("declutter rate (%)", _percent(sum(r.get("removed", 0) for r in records), placed)),
+        ("request success rate (%)", _percent(successes, len(turns))),
+        ("rounds", float(len(records))),
+        ("grasp attempts", float(attempts)),
+        ("requests", float(len(turns))),
+        ("speech end -> grasp chosen, mean (s)", mean_sd(
+            sum(t["timings"].get(k, 0.0) for k in TO_GRASP_STAGES) for t in turns)[0]),
+    ]

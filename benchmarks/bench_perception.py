@@ -188,13 +188,23 @@ def make_command(info: dict, rng: np.random.Generator, speaker, prefer: str | No
 # ---------------------------------------------------------------- the generic Open3D baseline
 
 
+def open3d():
+    """Open3D, for the baseline only: the optional ``baselines`` extra, so it is imported on first use."""
+    try:
+        import open3d as o3d  # deferred: an optional extra that only the baseline needs
+    except ImportError as err:
+        raise SystemExit(f"the Open3D baseline needs the optional 'baselines' extra ({err}): "
+                         "pip install -e '.[baselines]' (scripts/setup.sh installs it), "
+                         "or run without the baseline: --no-baseline") from None
+    return o3d
+
+
 def baseline_pose(frame, gt_mask, model_mesh, rng):
     """Generic Open3D pipeline: plane removal, DBSCAN, FPFH + RANSAC + ICP (observed -> model, inverted).
 
     Returns (T_world_obj, chosen cluster mask, seconds) or (None, mask, seconds).
     """
-    import open3d as o3d
-
+    o3d = open3d()
     t0 = time.perf_counter()
     depth = np.asarray(frame.depth, dtype=float)
     K = frame.intrinsics
@@ -349,18 +359,18 @@ FORMS = ["colour", "relation", "ordinal", "superlative", "plain"]
 def run(n_scenes: int = 100, seed: int = 0, baseline: bool = True, progress: bool = True, out_dir: str | None = None,
         explain: bool = False, replay: list[dict] | None = None) -> dict:
     """The seeded benchmark; with ``replay`` (dicts with seed, layout, prefer) only those cases again."""
-    import open3d as o3d
-
     from saygrasp.core.spatial import SpeakerFrame
     from saygrasp.objects.library import ObjectLibrary
     from saygrasp.perception import templates_for
 
-    o3d.utility.set_verbosity_level(o3d.utility.VerbosityLevel.Error)
-    o3d.utility.random.seed(seed)  # the baseline's RANSAC, repeatable
-    try:
-        o3d.utility.set_max_threads(1)  # not in every build
-    except AttributeError:
-        pass
+    if baseline:
+        o3d = open3d()
+        o3d.utility.set_verbosity_level(o3d.utility.VerbosityLevel.Error)
+        o3d.utility.random.seed(seed)  # the baseline's RANSAC, repeatable
+        try:
+            o3d.utility.set_max_threads(1)  # not in every build
+        except AttributeError:
+            pass
     library = ObjectLibrary.builtin()
     bank = templates_for(library)
     speaker = SpeakerFrame()

@@ -36,5 +36,6 @@ fi
 .venv/bin/python -m pip install -q --upgrade pip
 # torch first, by itself: pinned to the CPU build that these machines carry locally.
 .venv/bin/python -m pip install -q --no-cache-dir "torch==2.13.0"
-.venv/bin/python -m pip install -q --no-cache-dir -e ".[dev]"
+# dev: the test tools; baselines: Open3D, which tests/test_perception_bench.py runs as the baseline.
+.venv/bin/python -m pip install -q --no-cache-dir -e ".[dev,baselines]"
 echo "saygrasp is set up in .venv (activate with: source .venv/bin/activate)"

@@ -7,27 +7,25 @@ from pathlib import Path
 
 import pytest
 
+from saygrasp.core.text import words_en
 from saygrasp.eval.slots import load_corpus, slot_mismatches, slots_match
 from saygrasp.language import Parser, detect_language, parse
 from saygrasp.language.grounding import ACCEPT_SCORE
-from saygrasp.language.standin import CONTRACT_NAMES, default_library
+from saygrasp.language.tokens_en import tokenize
+from saygrasp.objects.library import ObjectLibrary
 
 DATA = Path(__file__).parent / "data"
 
 
 @pytest.fixture(scope="module")
 def library():
-    return default_library()
+    return ObjectLibrary.builtin()
 
 
 @pytest.fixture(scope="module")
 def parser(library):
     # One parser per module: the embedding model and the library index load once.
     return Parser(library)
-
-
-def test_library_has_contract_names(library):
-    assert set(CONTRACT_NAMES) <= set(library.names())
 
 
 @pytest.mark.parametrize("name,minimum", [("commands_en.yaml", 200), ("commands_zh.yaml", 80)])
@@ -338,6 +336,16 @@ def test_rambling_uses_textrank_keywords(parser):
                      "put the red banana on the table in front of me")
     assert c.target.object_name == "banana" and c.destination.kind == "in_front_of" and c.destination.reference is None
     assert "banana" in c.keywords
+
+
+def test_tokens_expand_contractions_and_split_clitics():
+    # One word pattern for every stage (core.text); the parser expands contractions, splits what is
+    # left at the apostrophe, keeps clause punctuation and ordinals, and maps gerunds to their verb.
+    assert words_en("Don't take the mug's 2nd lid!") == ["don't", "take", "the", "mug's", "2nd", "lid"]
+    assert words_en("Stop, now.", punctuation=True) == ["stop", ",", "now", "."]
+    assert tokenize("I'd like picking the lemon-yellow mug's lid, the 2nd one!") == [
+        "i", "would", "like", "pick", "the", "yellow", "mug", "s", "lid", ",", "the", "2nd", "one", "!"]
+    assert tokenize("the left most cup shouldn't") == ["the", "leftmost", "cup", "shouldn", "t"]
 
 
 def test_detect_language():

@@ -6,6 +6,7 @@ Both parsers (English, Mandarin) end here, so the rules for "ok",
 
 from __future__ import annotations
 
+from collections.abc import Callable, Iterable
 from dataclasses import dataclass, field, replace
 
 from saygrasp.language.accounting import ContentWord, unexplained_issue
@@ -47,7 +48,8 @@ class Pieces:
     content: tuple[ContentWord, ...] = ()
 
 
-def inside_nothing(p: Pieces, category_of: dict[str, str], is_inside) -> tuple[Relation | Destination, str] | None:
+def inside_nothing(p: Pieces, category_of: dict[str, str],
+                   is_inside: Callable[[str], bool]) -> tuple[Relation | Destination, str] | None:
     """(the part, "find" | "put") when the command finds or puts its target *in* an object whose
     library category holds nothing (``grounding.SOLID_CATEGORIES``): "pick up the banana in the
     apple" is Whisper's "in" for "and", "place the ball in the big ball" a slip. ``is_inside(words)``
@@ -62,7 +64,7 @@ def inside_nothing(p: Pieces, category_of: dict[str, str], is_inside) -> tuple[R
     return None
 
 
-def noun_phrase(head: str, colours, sizes, grounding: Grounding | None, words: str) -> NounPhrase:
+def noun_phrase(head: str, colours: Iterable[str], sizes: Iterable[str], grounding: Grounding | None, words: str) -> NounPhrase:
     return NounPhrase(
         head=head,
         colours=tuple(dict.fromkeys(colours)),

@@ -17,6 +17,8 @@ from dataclasses import dataclass, field
 
 from saygrasp.core import lexicon as L
 from saygrasp.language.accounting import ContentWord
+from saygrasp.language.phrases_en import PhraseReader
+from saygrasp.language.tokens_en import longest_match, strip_fillers
 
 # Markers whose following noun phrase is excluded, longest first.
 _EXCEPT: tuple[tuple[str, ...], ...] = (
@@ -58,7 +60,7 @@ def _match_marker(toks: list[str], i: int) -> int:
     return 0
 
 
-def cut_exclusions(parser, toks: list[str]) -> Cut:
+def cut_exclusions(reader: PhraseReader, toks: list[str]) -> Cut:
     """Cut every "<marker> <noun phrase>" out of ``toks`` (see the module docstring)."""
     out: list[str] = []
     cut = Cut(out)
@@ -77,9 +79,7 @@ def cut_exclusions(parser, toks: list[str]) -> Cut:
         j = i + k
         action = None
         if negated_verb:
-            from saygrasp.language.english import _match
-
-            m = _match(toks, j, L.ACTIONS_EN)
+            m = longest_match(toks, j, L.ACTIONS_EN)
             if m is not None:
                 action, length = m
                 j += length
@@ -91,12 +91,10 @@ def cut_exclusions(parser, toks: list[str]) -> Cut:
         end = j
         while end < n and toks[end] not in _BOUNDARY and not (end > j and toks[end] in L.ACTION_VERBS_EN):
             end += 1
-        from saygrasp.language.english import strip_fillers
-
         span = strip_fillers(toks[j:end])
         if not span and not negated_verb:
             cut.dangling = cut.dangling or " ".join(toks[max(0, i - 1) : j])
-        np_, _ = parser.parse_np(span, 0) if span else (None, 0)
+        np_, _ = reader.parse_np(span, 0) if span else (None, 0)
         if np_ is None or np_.kind in ("speaker", "robot", "location", "pronoun"):
             # Nothing to exclude follows ("not on the plate", "never mind"), or only a pronoun ("no,
             # not that, the cup" is a correction): leave the words as said.
@@ -142,12 +140,10 @@ def _is_purpose(tokens: list[str], k: int, object_words: set[str]) -> bool:
 
 def content_words(tokens: list[str], object_words: set[str]) -> tuple[ContentWord, ...]:
     """The words of ``tokens`` that a command must use (``accounting.ContentWord``)."""
-    from saygrasp.language.english import _match
-
     out: list[ContentWord] = []
     grammar: set[int] = set()
     for k in range(len(tokens)):
-        m = _match(tokens, k, L.ACTIONS_EN)
+        m = longest_match(tokens, k, L.ACTIONS_EN)
         if m is not None and m[1] > 1:  # "can i have": "can" is no soda can here
             grammar.update(range(k, k + m[1]))
     for k, tok in enumerate(tokens):

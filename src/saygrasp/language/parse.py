@@ -12,10 +12,12 @@ import re
 import weakref
 
 from saygrasp.core import lexicon as L
-from saygrasp.language.assemble import Issue, Pieces, finish
 from saygrasp.core.command import Command
-from saygrasp.language.english import EnglishParser, tokenize
+from saygrasp.language.assemble import Issue, Pieces, finish
+from saygrasp.language.english import EnglishParser
 from saygrasp.language.grounding import Grounder
+from saygrasp.language.mandarin import MandarinParser
+from saygrasp.language.tokens_en import tokenize
 
 log = logging.getLogger(__name__)
 
@@ -76,13 +78,11 @@ class Parser:
     def __init__(self, library, model=None) -> None:
         self.grounder = Grounder(library, model=model)
         self.english = EnglishParser(self.grounder)
-        self._mandarin = None  # built on first Mandarin command (jieba dictionary ~1 s)
+        self._mandarin: MandarinParser | None = None  # built on first Mandarin command (jieba dictionary ~1 s)
 
     @property
-    def mandarin(self):
+    def mandarin(self) -> MandarinParser:
         if self._mandarin is None:
-            from saygrasp.language.mandarin import MandarinParser
-
             self._mandarin = MandarinParser(self.grounder)
         return self._mandarin
 

@@ -48,6 +48,7 @@ def textrank(words: list[str], window: int = 4, damping: float = 0.85, iteration
 
 def make_zh_ranker(postokenizer):
     """A ``jieba.analyse.TextRank`` that segments with ``postokenizer`` (build once: it is slow)."""
+    # Deferred: jieba.analyse takes about 1 s to import (on top of jieba's tagger); only Mandarin needs it.
     import jieba.analyse
 
     ranker = jieba.analyse.TextRank()

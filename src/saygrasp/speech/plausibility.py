@@ -33,12 +33,12 @@ from typing import TYPE_CHECKING
 
 from saygrasp.core import lexicon as L
 from saygrasp.core.command import Command
+from saygrasp.core.text import words_en
 from saygrasp.speech.transcript import Transcript
 
 if TYPE_CHECKING:
     from saygrasp.objects.library import ObjectLibrary
 
-_EN_WORD = re.compile(r"[a-z]+(?:'[a-z]+)?|[0-9]+(?:st|nd|rd|th)?")
 _HAN = re.compile(r"[\u4e00-\u9fff]")
 # Direction words are superlatives only in some readings ("on the left" is a relation).
 _EN_DIRECTIONS = frozenset({"left", "right", "front", "back", "rear"})
@@ -65,7 +65,7 @@ class _Words:
 
 
 def _tokens(text: str, zh: bool) -> list[str]:
-    return _HAN.findall(text) if zh else _EN_WORD.findall(text.lower())
+    return _HAN.findall(text) if zh else words_en(text)
 
 
 @lru_cache(maxsize=8)

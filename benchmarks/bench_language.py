@@ -42,10 +42,10 @@ def main(argv: list[str] | None = None) -> int:
     from saygrasp.eval.slots import load_corpus, slot_mismatches
     from saygrasp.language.grounding import load_embedding_model
     from saygrasp.language.parse import Parser
-    from saygrasp.language.standin import default_library
+    from saygrasp.objects.library import ObjectLibrary
 
     t = time.perf_counter()
-    library = default_library()
+    library = ObjectLibrary.builtin()
     t_library = time.perf_counter() - t
     t = time.perf_counter()
     load_embedding_model()

@@ -105,6 +105,7 @@ def test_the_arm_must_be_where_the_frame_says_it_was() -> None:
         _start_joints(model, FrameInfo("cam", "panda", np.zeros(6), np.eye(4)), None)
 
 
+@pytest.mark.slow  # renders, perceives and plans end to end
 def test_dry_run_on_a_rendered_frame_plans_and_logs_the_commands(tmp_path: Path) -> None:
     """scene render -> run --frame: a plan for the left red apple, nothing executed, the commands on disk."""
     env = {"OMP_NUM_THREADS": "1", "PATH": str(Path(sys.executable).parent) + ":/usr/bin:/bin"}

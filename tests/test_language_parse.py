@@ -180,8 +180,8 @@ def test_a_verb_that_is_no_action_is_rejected_not_picked(parser, text, verb, our
     c = parser.parse(text)
     assert c.status == "rejected" and c.message.startswith(f"'{verb}' is not something I can do"), c
     assert c.target.object_names == () and c.relation is None and c.destination is None, c
-    # The same words with one of our verbs are a command (or a question about "it").
-    assert parser.parse(ours).status in ("ok", "ambiguous")
+    # The same words with one of our verbs are a command (a question when the object is only "it").
+    assert parser.parse(ours).status == ("ambiguous" if " it" in f" {ours}" else "ok"), ours
 
 
 def test_a_bare_relation_is_no_target(parser):

@@ -31,6 +31,7 @@ def parser(library):
     return Parser(library)
 
 
+@pytest.mark.slow  # 150 hypothesis examples (~15 s); the exclusion property below stays fast
 @_SETTINGS
 @given(text=_TEXT)
 def test_any_text_gives_a_command_or_our_error(parser, text):

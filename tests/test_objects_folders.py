@@ -153,6 +153,7 @@ def test_duplicate_names_in_one_folder(tmp_path):
     assert "two objects are called 'widget'" in load_error(tmp_path).problem
 
 
+@pytest.mark.slow  # a convex decomposition (CoACD)
 def test_concave_user_mesh_decomposed_once_then_cached(tmp_path):
     # A small open cup: CoACD must keep its cavity; the parts land in $SAYGRASP_CACHE/convex/<sha256>/.
     from saygrasp.objects import shapes

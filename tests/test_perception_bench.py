@@ -25,6 +25,7 @@ def summary():
     return mod.run(n_scenes=6, seed=7, baseline=True, progress=False)
 
 
+@pytest.mark.slow  # the summary fixture runs six benchmark scenes
 def test_small_benchmark_instances(summary):
     assert summary["n"] == 6
     # At most one of six targets missed (the full run's numbers are in docs/benchmarks.md).
@@ -32,6 +33,7 @@ def test_small_benchmark_instances(summary):
     assert summary["s_aoi_pct"] >= 80.0, summary["failures"]
 
 
+@pytest.mark.slow
 def test_small_benchmark_pose_accuracy(summary):
     assert summary["median_ecpe_cm"] <= 0.4
     assert summary["median_re_deg"] <= 3.0

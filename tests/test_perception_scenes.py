@@ -97,9 +97,10 @@ def test_annotated_picture(view, library):
 
 def test_cli_perceive_writes_picture_and_json(tmp_path):
     rc = main(["perceive", "tabletop_packed", "--say", "pick up the blue mug", "--out", str(tmp_path)])
-    assert rc in (0, 1)
+    assert rc == 0  # docs/cli.md: perceive exits 0 when the object was found (1: not found)
     assert (tmp_path / "annotated.png").stat().st_size > 10000
     import json
 
     d = json.loads((tmp_path / "perception.json").read_text())
-    assert d["status"] in ("ok", "ambiguous", "not_found") and "proposals" in d
+    assert d["status"] == "ok" and d["target_object"] == "mug" and d["proposals"], d["reason"]
+    assert d["pose"] is not None

@@ -198,7 +198,7 @@ def test_bad_flags_are_usage_errors_that_run_nothing(argv, words, capsys, tmp_pa
     assert not list(tmp_path.iterdir())  # no output folder was made
 
 
-@pytest.mark.parametrize("text, flag", [("pick up the mug", "zh"), ("拿起杯子", "en")])
+@pytest.mark.parametrize("text, flag", [pytest.param("pick up the mug", "zh", marks=pytest.mark.slow), ("拿起杯子", "en")])
 def test_a_declared_language_the_text_is_not_in_is_refused_not_overridden(text, flag, tmp_path, capsys, no_motion):
     code, stdout, _ = run_cli(capsys, "run", "--scene", EXPLICIT, "--say", text, "--language", flag,
                               "--out", str(tmp_path / "o"))
@@ -366,6 +366,9 @@ def test_a_microphone_command_keeps_its_recording_in_the_run_folder(tmp_path, ca
     monkeypatch.setattr(audio_module, "record", lambda seconds, *a, **k: audio_module.load_audio(wav))
     out = tmp_path / "o"
     code, stdout, _ = run_cli(capsys, "run", "--scene", EXPLICIT, "--mic", "--out", str(out))
-    assert code in (0, 1) and (out / "mic.wav").is_file()
+    # docs/cli.md: 0 when the object was lifted; espeak's "pick up the mug" is heard as said.
+    assert code == 0 and (out / "mic.wav").is_file()
+    record = record_of(stdout)
+    assert record["status"] == "success" and record["command"]["target"]["object_names"] == ["mug"], record["reason"]
     assert audio_module.load_audio(out / "mic.wav").duration > 0.5
     assert "mic.wav" in json.loads((out / ".saygrasp-outputs.json").read_text())["files"]

@@ -17,6 +17,7 @@ def _calibration(tmp_path: Path, T: np.ndarray) -> Path:
     return path
 
 
+@pytest.mark.slow  # librealsense waits for a camera before it gives up (~10 s)
 def test_no_camera_attached_is_one_clear_line_and_writes_nothing(tmp_path: Path, capsys) -> None:
     pytest.importorskip("pyrealsense2")  # installed with the dev extra
     out = tmp_path / "frame"

@@ -126,6 +126,7 @@ def test_backend_chosen_automatically_when_unset():
     assert res.returncode == 0 and res.stdout.strip() in ("egl", "osmesa")
 
 
+@pytest.mark.slow  # a subprocess that renders; the unset case above stays fast
 def test_backend_chosen_even_when_mujoco_was_imported_first():
     env = {k: v for k, v in os.environ.items() if k not in ("MUJOCO_GL", "PYOPENGL_PLATFORM")}
     code = (

@@ -58,6 +58,7 @@ def test_join_refuses_incomplete_parts(tmp_path):
         join_parts((a, b), tmp_path / "dest")
 
 
+@pytest.mark.slow  # joins and hashes the real 140 MB weights
 def test_real_packaged_weights_join_and_tamper(tmp_path):
     """The real parts join to the upstream hash; a tampered copy is refused, then rebuilt."""
     parts = packaged_part_dirs()

@@ -86,6 +86,7 @@ def _listen(*args: str) -> subprocess.CompletedProcess:
     return subprocess.run([sys.executable, "-m", "saygrasp", "listen", *args], capture_output=True, text=True, timeout=300)
 
 
+@pytest.mark.slow  # a subprocess that loads Whisper
 def test_listen_cli(tmp_path):
     wav = speak("give me the yellow banana", tmp_path / "cmd.wav")
     proc = _listen(str(wav), "--language", "en")
@@ -95,7 +96,9 @@ def test_listen_cli(tmp_path):
     assert "command" in out
 
 
-@pytest.mark.parametrize("kind", ["missing", "corrupt", "silent"])
+# One case stays in the fast subset; each is a subprocess that imports saygrasp (~3 s).
+@pytest.mark.parametrize("kind", ["missing", pytest.param("corrupt", marks=pytest.mark.slow),
+                                  pytest.param("silent", marks=pytest.mark.slow)])
 def test_listen_cli_bad_audio_one_line(tmp_path, kind):
     path = tmp_path / "bad.wav"
     if kind == "corrupt":

@@ -178,7 +178,8 @@ class Recognizer:
     def reader(self, library: ObjectLibrary) -> ReadText:
         """``read(text, language)``: the injected parser bound to ``library``."""
         read_command = self.read_command
-        assert read_command is not None, "reader() needs Recognizer(read_command=...)"
+        if read_command is None:
+            raise ValueError("no parser to read with: pass Recognizer(read_command=saygrasp.language.parse)")
         return lambda text, language: read_command(text, library, language=language)
 
     def finish_reading(self, reading: Reading, library: ObjectLibrary | None) -> Reading:

@@ -19,6 +19,8 @@ import re
 from dataclasses import dataclass
 from pathlib import Path
 
+import yaml
+
 from saygrasp.core.errors import AudioError
 
 MANIFEST = "manifest.yaml"
@@ -41,8 +43,6 @@ class Recordings:
 
     @classmethod
     def load(cls, folder: str | os.PathLike) -> Recordings:
-        import yaml
-
         folder = Path(folder)
         manifest = folder / MANIFEST
         if not manifest.is_file():

@@ -30,7 +30,7 @@ MISSING_MERGE = ("Ġ", "t")
 
 def repair_tokenizer(hf_tokenizer: HFTokenizer) -> HFTokenizer:
     """A ``tokenizers.Tokenizer`` with GPT-2's first merge ("Ġ t") restored if it was lost."""
-    from tokenizers import Tokenizer
+    from tokenizers import Tokenizer  # deferred with faster-whisper (whisper.py), whose model it serves
 
     spec = json.loads(hf_tokenizer.to_str())
     model = spec.get("model", {})

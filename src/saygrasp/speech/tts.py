@@ -33,7 +33,7 @@ def is_mandarin_text(text: str) -> bool:
 
 def to_pinyin(text: str) -> str:
     """Han characters to space-separated pinyin with tone digits (neutral tone = 5)."""
-    from pypinyin import Style, lazy_pinyin
+    from pypinyin import Style, lazy_pinyin  # deferred: ~1-2 s to import, English never needs it
 
     syllables = lazy_pinyin(text, style=Style.TONE3, neutral_tone_with_five=True, errors="ignore")
     return " ".join(s for s in syllables if s.strip())

@@ -12,13 +12,14 @@ import numpy as np
 from saygrasp.app.frame_run import connect_arm
 from saygrasp.app.outputs import OutputFolder
 from saygrasp.cli import argtypes as cli_types
+from saygrasp.cli.commands import help_of
 from saygrasp.core.errors import SaygraspError
 from saygrasp.core.frame_io import check_rigid, matrix_field, write_frame
 from saygrasp.sensors.realsense import capture_realsense
 
 
 def register(subparsers: argparse._SubParsersAction) -> None:
-    cap = subparsers.add_parser("capture", help="save one RGB-D frame from a RealSense camera as a frame folder")
+    cap = subparsers.add_parser("capture", help=help_of("capture"))
     cap.add_argument("--out", type=Path, required=True, help="frame folder to write (docs/frame_format.md)")
     cap.add_argument("--calibration", type=Path, required=True,
                      help="JSON with T_world_cam (4x4, your hand-eye calibration) and optionally T_world_base")

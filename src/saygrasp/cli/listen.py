@@ -11,6 +11,7 @@ import json
 import logging
 import sys
 
+from saygrasp.cli.commands import help_of
 from saygrasp.core.errors import SaygraspError
 from saygrasp.language.parse import parse
 from saygrasp.objects.library import ObjectLibrary
@@ -26,7 +27,7 @@ EXIT_DONE, EXIT_REFUSED = 0, 1  # saygrasp.cli's contract; 2 comes from a Saygra
 def register(subparsers: argparse._SubParsersAction) -> None:
     p = subparsers.add_parser(
         "listen",
-        help="transcribe a spoken command (WAV/FLAC/OGG) and print it with its parsed Command as JSON",
+        help=help_of("listen"),
         description="Transcribe a spoken command offline with Whisper and print the transcript "
         "and, when the language stage is installed, the parsed Command, as JSON.",
     )

@@ -9,7 +9,6 @@ from __future__ import annotations
 
 import argparse
 import importlib
-import importlib.util
 import logging
 import os
 import sys
@@ -17,10 +16,9 @@ import tempfile
 import traceback
 from pathlib import Path
 
+from saygrasp.cli.commands import COMMANDS
 from saygrasp.core.errors import SaygraspError
-from saygrasp.sim.gl import (
-    ensure_gl_backend,  # (importing saygrasp.sim chooses the GL backend: before mujoco)
-)
+from saygrasp.sim.gl import ensure_gl_backend
 
 # The exit-code contract every subcommand follows (docs/cli.md).
 EXIT_DONE = 0  # done: the grasp / place / check / listing the command asked for
@@ -29,25 +27,14 @@ EXIT_BAD_INPUT = 2  # bad input, usage or setup: nothing ran (argparse uses 2 fo
 EXIT_INTERNAL = 70  # a bug in saygrasp (sysexits' EX_SOFTWARE); the traceback goes to a file
 EXIT_INTERRUPTED = 130  # Ctrl-C (128 + SIGINT); the run's record says what moved
 
-# Module -> the subcommands it registers. Order = order in `saygrasp --help`.
-COMMAND_MODULES = {
-    "saygrasp.cli.pipeline": ("demo", "run", "bench"),
-    "saygrasp.cli.scene": ("scene",),
-    "saygrasp.cli.objects": ("objects",),
-    "saygrasp.cli.listen": ("listen",),
-    "saygrasp.cli.parse": ("parse",),
-    "saygrasp.cli.perceive": ("perceive",),
-    "saygrasp.cli.capture": ("capture",),
-}
-
 
 def build_parser(command: str | None = None) -> argparse.ArgumentParser:
-    """The parser with every subcommand, or (``command`` given) only the module that has that one.
+    """The parser of ``command`` (its module registers it), or, with none, of every subcommand by
+    name and one-line help only (for ``--help`` and usage errors).
 
-    A subcommand's module imports the stages it calls at its top; all of them together
-    take about 2.5 s of CPU (torch, scipy.signal, trimesh, OMPL), which ``saygrasp parse``
-    should not pay for the demo's simulator. So a command loads only its own module,
-    and ``--help`` (or a name we do not have) loads them all.
+    Each subcommand's module imports the stages it calls at its top: all of them together take
+    about 2.5 s of CPU (torch, scipy.signal, trimesh, OMPL), which neither ``saygrasp --help`` nor
+    ``saygrasp parse`` should pay for the simulator. So only the chosen subcommand's module loads.
     """
     parser = argparse.ArgumentParser(
         prog="saygrasp",
@@ -55,24 +42,22 @@ def build_parser(command: str | None = None) -> argparse.ArgumentParser:
     )
     parser.add_argument("-v", "--verbose", action="store_true", help="log debug messages")
     subparsers = parser.add_subparsers(dest="command", metavar="COMMAND")
-    for name, commands in COMMAND_MODULES.items():
-        if command is not None and command not in commands:
-            continue
-        if importlib.util.find_spec(name) is None:
-            continue
-        importlib.import_module(name).register(subparsers)
+    if command is None:
+        for name, (_, line) in COMMANDS.items():
+            subparsers.add_parser(name, help=line, add_help=False)
+    else:
+        importlib.import_module(COMMANDS[command][0]).register(subparsers)
     return parser
 
 
 def _command_of(argv: list[str]) -> str | None:
     """The subcommand ``argv`` names, if it is one of ours (options before it are the global ones;
     a ``--help`` among them asks for the whole list)."""
-    known = {c for commands in COMMAND_MODULES.values() for c in commands}
     for arg in argv:
         if arg in ("-h", "--help"):
             return None
         if not arg.startswith("-"):
-            return arg if arg in known else None
+            return arg if arg in COMMANDS else None
     return None
 
 

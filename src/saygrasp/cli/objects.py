@@ -12,6 +12,7 @@ from PIL.PngImagePlugin import PngInfo
 
 from saygrasp.app.outputs import claim_file
 from saygrasp.cli import argtypes as cli_types
+from saygrasp.cli.commands import help_of
 from saygrasp.core.colours import colour_rgba
 from saygrasp.core.errors import ObjectLibraryError
 from saygrasp.core.io import atomic_write_bytes
@@ -24,7 +25,7 @@ log = logging.getLogger(__name__)
 
 
 def register(subparsers: argparse._SubParsersAction) -> None:
-    parser = subparsers.add_parser("objects", help="list and show the object library")
+    parser = subparsers.add_parser("objects", help=help_of("objects"))
     sub = parser.add_subparsers(dest="objects_command", metavar="ACTION", required=True)
 
     p_list = sub.add_parser("list", help="table of all objects: size, mass, colours, symmetry, Chinese name")

@@ -13,6 +13,7 @@ import sys
 from pathlib import Path
 
 from saygrasp.cli import argtypes as cli_types
+from saygrasp.cli.commands import help_of
 from saygrasp.language.parse import declared_language_mismatch, parse
 from saygrasp.objects.library import ObjectLibrary
 
@@ -43,7 +44,7 @@ def run_parse(args: argparse.Namespace) -> int:
 
 
 def register(subparsers: argparse._SubParsersAction) -> None:
-    p = subparsers.add_parser("parse", help="parse an English or Mandarin command into a Command (JSON)")
+    p = subparsers.add_parser("parse", help=help_of("parse"))
     p.add_argument("text", help='the command, e.g. "pick up the red apple"')
     cli_types.add_library_option(p)
     p.add_argument("--language", choices=("en", "zh"), help="skip language detection")

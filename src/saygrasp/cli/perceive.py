@@ -17,6 +17,7 @@ from PIL import Image
 
 from saygrasp.app.outputs import OutputFolder
 from saygrasp.cli import argtypes as cli_types
+from saygrasp.cli.commands import help_of
 from saygrasp.core.io import atomic_write_bytes, atomic_write_text
 from saygrasp.core.spatial import SpeakerFrame
 from saygrasp.language.parse import parse
@@ -28,7 +29,7 @@ from saygrasp.sim.world import World
 
 
 def register(subparsers: argparse._SubParsersAction) -> None:
-    p = subparsers.add_parser("perceive", help="find the object a command means in a scene's RGB-D view and estimate its pose")
+    p = subparsers.add_parser("perceive", help=help_of("perceive"))
     p.add_argument("scene", type=Path, help="scene file, or a built-in scene name (saygrasp scene list)")
     p.add_argument("--say", required=True, type=cli_types.text_argument,
                    help='the command as text, e.g. "pick up the red apple left of the mug"')

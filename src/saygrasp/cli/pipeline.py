@@ -16,6 +16,7 @@ from saygrasp.app.outputs import OutputFolder
 from saygrasp.app.results import PipelineResult, Status
 from saygrasp.app.sim_run import run_episode
 from saygrasp.cli import argtypes as cli_types
+from saygrasp.cli.commands import help_of
 from saygrasp.core.errors import SaygraspError
 from saygrasp.core.io import atomic_write_bytes
 from saygrasp.eval.bench import run_suite
@@ -35,13 +36,13 @@ def _asset(name: str) -> Path:
 
 
 def register(subparsers: argparse._SubParsersAction) -> None:
-    demo = subparsers.add_parser("demo", help="run the built-in scene and spoken command end to end")
+    demo = subparsers.add_parser("demo", help=help_of("demo"))
     demo.add_argument("--out", type=Path, default=Path("out/demo"), help="report folder (default out/demo)")
     demo.add_argument("--robot", choices=("panda", "ur5e"), default="panda")
     demo.add_argument("--text", action="store_true", help="use the command as text instead of the bundled recording")
     demo.set_defaults(func=_cmd_demo)
 
-    run = subparsers.add_parser("run", help="run one command on a scene file (simulated) or a recorded RGB-D frame")
+    run = subparsers.add_parser("run", help=help_of("run"))
     where = run.add_mutually_exclusive_group(required=True)
     where.add_argument("--scene", type=Path, help="scene YAML, simulated (see docs/scene_format.md)")
     where.add_argument("--frame", type=Path,
@@ -66,7 +67,7 @@ def register(subparsers: argparse._SubParsersAction) -> None:
                      help="placement seed (default: the scene's placement.seed, as `scene render` uses)")
     run.set_defaults(func=_cmd_run)
 
-    bench = subparsers.add_parser("bench", help="run a benchmark suite and print the papers' metrics")
+    bench = subparsers.add_parser("bench", help=help_of("bench"))
     bench.add_argument("--suite", required=True, help="suite YAML, or a built-in suite name (e.g. wsgs_table)")
     bench.add_argument("--robot", choices=("panda", "ur5e"), help="override the suite's robot")
     bench.add_argument("--workers", type=cli_types.bounded_int(1, 64), default=1,

@@ -11,6 +11,7 @@ from numpy.typing import NDArray
 
 from saygrasp.app.outputs import OutputFolder
 from saygrasp.cli import argtypes as cli_types
+from saygrasp.cli.commands import help_of
 from saygrasp.core.frame_io import write_frame
 from saygrasp.objects.library import ObjectLibrary
 from saygrasp.sim import ground_truth  # the sim's own CLI may report what it built
@@ -29,7 +30,7 @@ _DEPTH_STOPS = np.array(
 
 
 def register(subparsers: argparse._SubParsersAction) -> None:
-    scene = subparsers.add_parser("scene", help="check or render a scene file")
+    scene = subparsers.add_parser("scene", help=help_of("scene"))
     sub = scene.add_subparsers(dest="scene_command", metavar="SUBCOMMAND", required=True)
     check = sub.add_parser("check", help="validate a scene file: prints ok or every problem with its line")
     check.add_argument("file", type=Path, help="scene file, or a built-in scene name (saygrasp scene list)")

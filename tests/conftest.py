@@ -1,11 +1,10 @@
 """Shared fixtures, loaded once per test session: the built-in object library (read-only), the
 default Whisper recogniser (tests that need other settings build their own), and a renderer of
-scene files into a camera frame with each instance's true mask."""
+scene files into a camera frame with each instance's true mask. Tests that need Whisper are marked
+slow here; the speech tests on recordings count readings (tests/speech_accuracy.py), so none depends
+on one CPU's rounding and none is skipped for it."""
 
 from __future__ import annotations
-
-import os
-from pathlib import Path
 
 import pytest
 
@@ -42,28 +41,11 @@ def scene_view(library):
     return render
 
 
-def _reference_numerics() -> bool:
-    """Whether CTranslate2 computes here as where the recordings' readings were measured: on a
-    genuine Intel CPU, with MKL (its default there; ``CT2_USE_MKL=0`` turns it off)."""
-    if os.environ.get("CT2_USE_MKL", "").strip().lower() in ("0", "false", "off", "no"):
-        return False
-    try:
-        return "GenuineIntel" in Path("/proc/cpuinfo").read_text(errors="replace")
-    except OSError:
-        return False
-
-
+@pytest.hookimpl(tryfirst=True)  # before -m deselects by marker
 def pytest_collection_modifyitems(config, items):
-    # Where Whisper base chooses between two sound-alikes, the margin can be smaller than the
-    # difference between MKL's and oneDNN's int8 rounding: on an AMD EPYC (oneDNN) the en-joe
-    # recording of "pick up the sponge behind the bowl" is read "ball", on Intel (MKL) "bowl"
-    # (docs/benchmarks.md, speech, session 9). MKL forced on that AMD CPU reads other commands
-    # otherwise again (AVX2, not Intel's AVX-512), so no setting reproduces the measurements
-    # elsewhere. Tests pinned to such a reading run on Intel CPUs only; everything else runs everywhere.
-    if _reference_numerics():
-        return
-    skip = pytest.mark.skip(reason="expects a reading measured with CTranslate2 on an Intel CPU (MKL); "
-                                   "this CPU's int8 rounding reads the recording otherwise")
+    # Loading Whisper and decoding with it costs seconds per test: every test that needs the model
+    # (the session ``recognizer``, directly or through another fixture) is slow, so the fast subset
+    # (``pytest -m "not slow"``) never loads it. Its speech tests are the model-free ones.
     for item in items:
-        if item.get_closest_marker("intel_numerics") is not None:
-            item.add_marker(skip)
+        if "recognizer" in getattr(item, "fixturenames", ()):
+            item.add_marker(pytest.mark.slow)

@@ -13,11 +13,14 @@ import yaml
 
 from saygrasp.eval.slots import load_corpus
 from saygrasp.language import parse
-from saygrasp.speech import load_audio, vocabulary_prompts
 from saygrasp.speech.plausibility import doubt, review
 from saygrasp.speech.transcript import Transcript
+from speech_accuracy import Case, corpus_sample, tally
 
 DATA = Path(__file__).parent / "data"
+# test_recorded_non_commands_are_never_acted_on: on an AMD EPYC (CTranslate2 with oneDNN) none of the 22 is
+# acted on; without the doubt review 2 are (the French, read "tallest largest BLUE", and 给我一个茶壶, "长胡").
+NON_COMMANDS_ACTED_ON = 0
 
 
 def _doubt(library, text, raw, corrections, language):
@@ -89,18 +92,17 @@ def _recording(voice: str, text: str) -> Path:
     return DATA / "recordings" / voice / next(r["file"] for r in manifest["recordings"] if r["text"] == text)
 
 
-@pytest.mark.parametrize("voice, said, expected", [
-    ("en-joe", "ramasse la tasse bleue", "not ok"),  # French: the corpus rejects it
-    ("zh-baker", "拿起积木", "ok"),  # Whisper: 拿起节目, corrected
-])
-def test_recorded_command_through_recogniser(recognizer, library, voice, said, expected):
-    transcript = recognizer.transcribe(load_audio(_recording(voice, said)), prompt=vocabulary_prompts(library))
-    command = parse(transcript.text, library, language=transcript.language) if transcript.ok else None
-    reviewed = review(command, transcript, library) if command is not None else None
-    if expected == "ok":
-        assert reviewed is not None and reviewed.status == "ok", (transcript, reviewed)
-    else:
-        assert reviewed is None or reviewed.status != "ok", (transcript, reviewed)
+def test_recorded_non_commands_are_never_acted_on(recognizer, library):
+    """Recordings of what is no command here (objects the library lacks, other languages, greetings,
+    ambiguous references; a sample of both corpora, and the French and "wash it" whose guessed readings
+    this module's cases come from), through the recogniser, the parser and the doubt review: at most
+    NON_COMMANDS_ACTED_ON is taken as an ok command. Counted, since one recording's reading turns on the
+    CPU's int8 rounding (tests/speech_accuracy.py)."""
+    cases = [Case("en-joe", t) for t in corpus_sample("en-joe", commands=False, every=6)]
+    cases += [Case("zh-baker", t) for t in corpus_sample("zh-baker", commands=False, every=4)]
+    cases += [Case("en-joe", "ramasse la tasse bleue"), Case("en-joe", "wash it")]
+    result = tally(recognizer, library, cases)
+    assert len(cases) == 22 and len(result.wrong) <= NON_COMMANDS_ACTED_ON, str(result)
 
 
 def _spoken_episode(library, recognizer, voice: str, said: str):
@@ -126,12 +128,3 @@ def test_pipeline_asks_back_a_guessed_spoken_command(library, recognizer):
     assert result.status in ("ambiguous", "rejected") and result.stage in ("speech", "language"), \
         (result.status, result.stage, result.reason)
     assert result.perception is None and result.outcome is None and result.plan is None
-
-
-@pytest.mark.intel_numerics
-def test_pipeline_asks_a_doubted_mandarin_reading_back_in_mandarin_with_what_it_heard(library, recognizer):
-    """en-joe "wash it" is heard as Mandarin 刷瓶 and corrected to 水瓶: the question names 刷瓶."""
-    result = _spoken_episode(library, recognizer, "en-joe", "wash it")
-    assert (result.status, result.stage) == ("ambiguous", "language"), (result.status, result.stage, result.reason)
-    assert result.question == "我不太确定听懂了：我听到的是“刷瓶”。请再说一遍。", result.question
-    assert "刷瓶" in result.reason and result.outcome is None

@@ -14,29 +14,18 @@ from saygrasp.speech.metrics import cer, wer
 from saygrasp.speech.tts import speak
 
 
-def _library():
-    try:
-        from saygrasp.objects.library import ObjectLibrary
-
-        return ObjectLibrary.builtin()
-    except Exception:  # objects stage broken: the stand-in vocabulary is still a real prompt
-        return None
-
-
 @pytest.fixture(scope="module")
-def prompts() -> dict[str, str]:
-    return vocabulary_prompts(_library())
+def prompts(library) -> dict[str, str]:
+    return vocabulary_prompts(library)
 
 
-def test_vocabulary_prompt_lists_objects_and_colours():
+def test_vocabulary_prompt_lists_objects_and_colours(library):
     en = vocabulary_prompt(None, "en")
     zh = vocabulary_prompt(None, "zh")
     assert "whiteboard marker" in en and "red" in en and "left of" in en
     assert "苹果" in zh and "红色" in zh
-    lib = _library()
-    if lib is not None and len(lib):
-        entry = next(iter(lib))
-        assert entry.name.replace("_", " ") in vocabulary_prompt(lib, "en")
+    entry = next(iter(library))
+    assert entry.name.replace("_", " ") in vocabulary_prompt(library, "en")
     with pytest.raises(ValueError):
         vocabulary_prompt(None, "fr")
 
@@ -114,16 +103,13 @@ def test_listen_cli_bad_audio_one_line(tmp_path, kind):
     assert "Traceback" not in proc.stderr and proc.stdout == ""
 
 
-def test_transcript_is_corrected_against_the_library_vocabulary(tmp_path, recognizer, prompts):
-    lib = _library()
-    if lib is None:
-        pytest.skip("object library unavailable")
+def test_transcript_is_corrected_against_the_library_vocabulary(tmp_path, recognizer, prompts, library):
     from saygrasp.speech.correction import TranscriptCorrector
 
     audio = load_audio(speak("pick up the red apple", tmp_path / "c.wav", voice="en-us", speed=160))
     tr = recognizer.transcribe(audio, prompt=prompts)  # the prompts carry the library
     assert tr.ok and tr.raw_text
-    expected = TranscriptCorrector(lib).correct(tr.raw_text, tr.language)
+    expected = TranscriptCorrector(library).correct(tr.raw_text, tr.language)
     assert tr.text == expected.text and tr.corrections == expected.changes
     assert tr.to_dict()["raw_text"] == tr.raw_text
     # A plain string prompt has no library: nothing is corrected.

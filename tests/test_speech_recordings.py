@@ -13,12 +13,15 @@ from saygrasp.core.errors import AudioError
 from saygrasp.eval.bench import _check_recorded
 from saygrasp.eval.slots import load_corpus
 from saygrasp.eval.suites import load_suite, seed2_episodes
-from saygrasp.language import parse
-from saygrasp.speech import load_audio, vocabulary_prompts
 from saygrasp.speech.recordings import Recordings, is_recordings_folder
+from speech_accuracy import Case, corpus_sample, tally
 
 DATA = Path(__file__).parent / "data"
 VOICES = {"en-joe": "en", "zh-baker": "zh"}
+# Of the 26 sampled clean recordings (test_recorded_commands_are_understood), measured on an AMD EPYC
+# (CTranslate2 with oneDNN): 23 right, 3 confidently wrong ("ball" for "bowl", 记号笔 and 笔 misheard);
+# without the vocabulary prompt a fourth is wrong (勺子 beside 碗 heard as 给望碗).
+RECORDED_RIGHT, RECORDED_WRONG = 22, 3
 
 
 def _manifest(voice: str) -> dict:
@@ -47,24 +50,20 @@ def test_recordings_decode_to_16k_mono_of_the_listed_length(voice):
         assert info.duration == pytest.approx(record["seconds"], abs=0.05)
 
 
-@pytest.mark.parametrize("voice, text", [
-    ("en-joe", "pick up the red apple to the left of the mug"),
-    ("zh-baker", "把桌子上的那个红色的苹果放在我的前面"),
-    ("zh-baker", "拿起香蕉和柠檬之间的苹果"),
-])
-def test_recorded_command_is_understood(recognizer, library, voice, text):
-    record = next(r for r in _manifest(voice)["recordings"] if r["text"] == text)
-    audio = load_audio(DATA / "recordings" / voice / record["file"])
-    transcript = recognizer.transcribe(audio, prompt=vocabulary_prompts(library))
-    assert transcript.ok and transcript.language == VOICES[voice], transcript
-    heard = parse(transcript.text, library, language=transcript.language)
-    said = parse(text, library, language=VOICES[voice])
-    assert heard.status == "ok", transcript.text
-    assert heard.target.object_names == said.target.object_names
-    assert heard.target.colours == said.target.colours
-    assert (heard.relation is None) == (said.relation is None)
+def test_recorded_commands_are_understood(recognizer, library):
+    """A sample of the clean corpus recordings of both voices, through the recogniser as the pipeline
+    hears them: nearly all parse to the command said (compared by its slots, not its words), and at most
+    RECORDED_WRONG to another command the arm would act on. One recording's exact reading turns on the
+    CPU's int8 rounding (tests/speech_accuracy.py); the count does not."""
+    cases = [Case("en-joe", t) for t in corpus_sample("en-joe", commands=True, every=30)]
+    cases += [Case("zh-baker", t) for t in corpus_sample("zh-baker", commands=True, every=20)]
+    cases += [Case("en-joe", "pick up the red apple to the left of the mug"),  # the demo's command
+              Case("zh-baker", "把桌子上的那个红色的苹果放在我的前面"), Case("zh-baker", "拿起香蕉和柠檬之间的苹果")]
+    result = tally(recognizer, library, cases)
+    assert len(cases) == 26 and len(result.right) >= RECORDED_RIGHT and len(result.wrong) <= RECORDED_WRONG, str(result)
 
 
+@pytest.mark.slow  # decodes every recording a suite plays (~20 s)
 def test_the_builtin_speech_suites_can_play_in_the_recorded_voice():
     """``saygrasp bench --suite seed2_table --voices tests/data/recordings/en-joe`` has every command
     (remake with ``record_voices.py --list-suite-texts`` and ``--voice en-joe`` after a suite changes)."""

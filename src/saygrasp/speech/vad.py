@@ -6,6 +6,15 @@ of the loud frames (a high percentile). Working relative to the floor rather
 than with a fixed level keeps it usable on noisy recordings: at 0 dB SNR the
 floor rises with the noise and the threshold rises with it. Short gaps are
 bridged and short bursts dropped, so one command gives one speech span.
+
+Why not faster-whisper's Silero VAD (``faster_whisper.vad.get_speech_timestamps``): measured in its
+place (same 0.3 s gap, 0.06 s burst and 0.15 s pad; the benchmark's noise still mixed at the SNR this
+VAD measures), ``bench_speech.py --languages en --conditions clean white10 --split dev --limit 40
+--voices espeak`` (commit 8f6cf61, AMD EPYC 2 cores): clean WER 0.103 -> 0.107, slot accuracy
+80.0 -> 77.5 %, language detected 100 -> 98 %, false accepts 1 -> 2 of 6; white 10 dB WER
+0.336 -> 0.407, slot accuracy 42.5 -> 45.0 %, false accepts 2 -> 1 of 6. Worse words in both and a
+worse clean command rate (frontend.py's noise pad was tuned on this VAD's spans), and it would make
+``load_audio`` import faster-whisper and ONNX Runtime (seconds) before any model is wanted; so it stays.
 """
 
 from __future__ import annotations

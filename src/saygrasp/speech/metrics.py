@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import re
 
-import numpy as np
+from saygrasp.speech.sounds import levenshtein
 
 _PUNCT = re.compile(r"[^\w\s']|_", re.UNICODE)
 _ZH_TOKEN = re.compile(r"[\u3400-\u9fff0-9a-zA-Z]")
@@ -21,14 +21,8 @@ def chars_zh(text: str) -> list[str]:
 
 
 def edit_distance(ref: list[str], hyp: list[str]) -> int:
-    """Levenshtein distance over tokens (one row of the DP table at a time)."""
-    row = np.arange(len(hyp) + 1)
-    for i, r in enumerate(ref, 1):
-        prev, row = row, np.empty_like(row)
-        row[0] = i
-        for j, h in enumerate(hyp, 1):
-            row[j] = min(prev[j] + 1, row[j - 1] + 1, prev[j - 1] + (r != h))
-    return int(row[-1])
+    """Levenshtein distance over tokens (unit costs: the word/character error count)."""
+    return int(levenshtein(ref, hyp))
 
 
 def wer(ref: str, hyp: str) -> float:

@@ -64,7 +64,7 @@ class PipelineConfig:
     execute: bool = True  # False = a dry run: stop with status "planned" once the plan exists
     # Motion obstacles: also the unseen far side behind seen steep surfaces, along the camera's rays
     # (robot/collision.py). Safer around an object whose back is hidden, but on these benchmarks it
-    # refused more grasps than it saved (docs/benchmarks.md, session 3), so off by default: columns.
+    # refused more grasps than it saved (docs/decisions/0013-shadow-obstacles-off.md), so off by default: columns.
     shadow_obstacles: bool = False
     # A registered pose that explains less of the seen points than this is no basis for a grasp: the
     # arm would close on air. In 200 pile rounds (both robots) every lifted object's pose explained

@@ -157,7 +157,7 @@ def closed_vocabulary(reading: Reading, encoding: Encoding, prompt_text: str | N
             # A command Whisper wrote is only re-read where the new words sound like the old
             # ("ball" / "bowl"): espeak's "Give me the banana." decoded as "Give me the man."
             # (the toy figure's "toy man") scored likelier per token on an AMD CPU (oneDNN;
-            # docs/benchmarks.md, speech, session 9): a different object, not a mishearing.
+            # docs/decisions/0003-vocabulary-only-second-decode.md): a different object, not a mishearing.
             continue
         if own is None:
             *scores, alt = exact([*heard, text])

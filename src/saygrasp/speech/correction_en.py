@@ -232,7 +232,7 @@ class EnglishCorrector:
     def _side_of(self, low: list[str], is_word: list[bool]) -> list[Span]:
         """(k, k + 1, "of", 0) for "on" between a side word that follows an object and a noun phrase:
         "the red apple left on the mug" is "left of the mug". Whisper writes "on" for the unstressed
-        "of" (the bundled demo recording where CTranslate2 runs oneDNN, AMD; docs/benchmarks.md, session 9);
+        "of" (the bundled demo recording where CTranslate2 runs oneDNN, AMD; docs/decisions/0001-whisper-numerics-per-cpu.md);
         after an object, "left" / "right" starts a relation, and a side relation needs "of"."""
         out = []
         for k in range(2, len(low) - 1):

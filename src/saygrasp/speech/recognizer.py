@@ -1,7 +1,7 @@
 """Speech to text with Whisper, offline: the ``Recognizer`` and how one command is transcribed.
 
-Defaults measured on these 2-core machines (docs/benchmarks.md, "Speech and
-language"): base model, int8, ``cpu_threads=2`` (0.75 s vs 1.0 s with 1 thread
+Defaults measured on these 2-core machines (docs/benchmarks.md, "Speech:
+recorded voices"; docs/decisions/0014-whisper-decode-settings.md): base model, int8, ``cpu_threads=2`` (0.75 s vs 1.0 s with 1 thread
 for a 2.7 s command on a lightly loaded machine), beam 1 for English and 5 for
 Mandarin (``whisper.DEFAULT_BEAM_SIZE``), no timestamps, faster-whisper's own VAD off
 because ``load_audio`` already trimmed the speech.

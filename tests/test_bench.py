@@ -78,6 +78,7 @@ def test_bad_suite_files_name_the_problem(tmp_path):
         explicit_episodes(suite, path.parent)
 
 
+@pytest.mark.slow  # whole episodes; the clutter round below keeps the harness in the fast subset
 def test_smoke_suite_succeeds(tmp_path):
     report = run_suite("smoke", out_dir=tmp_path)
     metrics = {name: ours for name, ours, _ in report.metrics}

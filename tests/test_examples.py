@@ -41,11 +41,13 @@ def test_parse_command_prints_the_command_as_json():
     assert command["destination"]["kind"] == "on" and command["destination"]["reference"]["head"] == "plate"
 
 
+@pytest.mark.slow  # the refusal's closest-name search loads MiniLM in the subprocess (~8 s)
 def test_parse_command_says_why_it_will_not_guess():
     done = run_example("parse_command.py", "pick up the teapot")
     assert done.returncode == 1 and "rejected" in done.stderr and "teapot" in done.stderr
 
 
+@pytest.mark.slow  # a subprocess that renders and perceives (~8 s)
 def test_perceive_frame_chooses_the_apple_left_of_the_mug():
     done = run_example("perceive_frame.py", "pick up the red apple left of the mug")
     assert done.returncode == 0, done.stderr
@@ -55,6 +57,7 @@ def test_perceive_frame_chooses_the_apple_left_of_the_mug():
     assert abs(y - -0.15) < 0.02, done.stdout
 
 
+@pytest.mark.slow  # a subprocess that renders, perceives and plans (~8 s)
 def test_plan_grasp_finds_grasps_for_the_can():
     done = run_example("plan_grasp.py", "grab the blue can")
     assert done.returncode == 0, done.stderr

@@ -55,7 +55,7 @@ def bench():
 @pytest.mark.parametrize("seed,layout,prefer", [
     # "the can behind the blue toy figure": the right can is 20 cm behind it (eq. 6's Gaussian
     # gave 0.27) and lost to a can not behind it at all until the context became relative.
-    (909003241, "occluded", "relation"),
+    pytest.param(909003241, "occluded", "relation", marks=pytest.mark.slow),  # ~8 s; the pile case stays fast
     # "the second remote from the left": a white and a grey remote side by side were one proposal.
     (873242270, "pile", "ordinal"),
 ])

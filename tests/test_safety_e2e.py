@@ -198,7 +198,8 @@ def test_bad_flags_are_usage_errors_that_run_nothing(argv, words, capsys, tmp_pa
     assert not list(tmp_path.iterdir())  # no output folder was made
 
 
-@pytest.mark.parametrize("text, flag", [pytest.param("pick up the mug", "zh", marks=pytest.mark.slow), ("拿起杯子", "en")])
+@pytest.mark.parametrize("text, flag", [pytest.param("pick up the mug", "zh", marks=pytest.mark.slow),
+                                         pytest.param("拿起杯子", "en", marks=pytest.mark.slow)])  # ~9 s each
 def test_a_declared_language_the_text_is_not_in_is_refused_not_overridden(text, flag, tmp_path, capsys, no_motion):
     code, stdout, _ = run_cli(capsys, "run", "--scene", EXPLICIT, "--say", text, "--language", flag,
                               "--out", str(tmp_path / "o"))

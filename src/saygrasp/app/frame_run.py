@@ -19,7 +19,8 @@ import numpy as np
 from numpy.typing import NDArray
 
 from saygrasp.app.outputs import OutputFolder
-from saygrasp.app.pipeline import AudioInput, GraspStrategy, Pipeline, PipelineConfig
+from saygrasp.app.config import GraspStrategy, PipelineConfig
+from saygrasp.app.pipeline import AudioInput, Pipeline
 from saygrasp.app.record import RecordingDriver, recorded_run, write_record
 from saygrasp.app.report import result_images, summarise, write_report
 from saygrasp.app.results import PipelineResult

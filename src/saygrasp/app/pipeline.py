@@ -13,13 +13,14 @@ from __future__ import annotations
 import logging
 import time
 from contextlib import contextmanager
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 from pathlib import Path
-from typing import Iterator, Literal
+from typing import Iterator
 
 import numpy as np
 from numpy.typing import NDArray
 
+from saygrasp.app.config import PipelineConfig
 from saygrasp.app.place import plan_pick_and_place, plan_put_down
 from saygrasp.app.questions import ask_back_question
 from saygrasp.app.results import PipelineResult, Stage, Status
@@ -27,7 +28,6 @@ from saygrasp.arms.models import RobotModel
 from saygrasp.core.camera import RGBDFrame
 from saygrasp.core.command import Command
 from saygrasp.core.errors import SaygraspError
-from saygrasp.core.spatial import SpeakerFrame
 from saygrasp.grasp.plan import plan_grasps
 from saygrasp.language.parse import declared_language_mismatch, parse
 from saygrasp.objects.library import ObjectLibrary
@@ -48,31 +48,6 @@ from saygrasp.speech.vocabulary import vocabulary_prompt, vocabulary_prompts
 log = logging.getLogger(__name__)
 
 AudioInput = Audio | str | Path  # a recording: loaded (and so checked) already, or its path
-GraspStrategy = Literal["full", "wsgs_box"]  # saygrasp's full grasp search, or the plain WSGS box grasp
-
-
-@dataclass
-class PipelineConfig:
-    """Choices a user makes once per session."""
-
-    whisper_model: str | None = None  # folder or model name; None = the packaged base model
-    language: str | None = None  # force "en" / "zh"; None = detect
-    speaker: SpeakerFrame = field(default_factory=SpeakerFrame)
-    grasp_strategy: GraspStrategy = "full"
-    speak_questions: bool = True  # ask back in speech when the command came as speech
-    planning_time_s: float = 4.0  # over all grasp candidates
-    execute: bool = True  # False = a dry run: stop with status "planned" once the plan exists
-    # Motion obstacles: also the unseen far side behind seen steep surfaces, along the camera's rays
-    # (robot/collision.py). Safer around an object whose back is hidden, but on these benchmarks it
-    # refused more grasps than it saved (docs/decisions/0013-shadow-obstacles-off.md), so off by default: columns.
-    shadow_obstacles: bool = False
-    # A registered pose that explains less of the seen points than this is no basis for a grasp: the
-    # arm would close on air. In 200 pile rounds (both robots) every lifted object's pose explained
-    # >= 53 % of its points; the grasps made on poses under 45 % (cereal boxes and a spoon on top of
-    # others, 0-38 %) all closed on nothing.
-    min_pose_fitness: float = 0.45
-
-
 class _Timer:
     def __init__(self) -> None:
         self.timings: dict[str, float] = {}
@@ -258,7 +233,7 @@ class Pipeline:
                 return turn.stop("rejected", "language", mismatch)
         try:
             with turn.timer.stage("language"):
-                command = self.understand(text)
+                command = self._heard_command(turn, text) or self.understand(text)
                 if result.transcript is not None:  # a command made of the recogniser's guesses is asked back, not run
                     reviewed = review(command, result.transcript, self.library)
                     if reviewed is not command:
@@ -272,6 +247,16 @@ class Pipeline:
         if command.status == "ambiguous":
             return self._ask_back(turn, "language", command.message, heard=turn.doubted)
         return None
+
+    def _heard_command(self, turn: _Turn, text: str) -> Command | None:
+        """The Command the recogniser already parsed ``text`` to, judging its readings, so the spoken text
+        is parsed once: only when it read with our parser and library (the parser decides the language
+        by the script, so the forced or detected language does not change the parse)."""
+        transcript = turn.result.transcript
+        if (transcript is None or transcript.command is None or transcript.text != text
+                or self.recognizer.read_command is not parse or self._prepared_for is not self.library):
+            return None
+        return transcript.command
 
     def _perceive(self, turn: _Turn) -> PipelineResult | None:
         """Perception: the instance the command means and its pose, good enough to grasp."""

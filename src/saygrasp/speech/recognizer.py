@@ -368,4 +368,6 @@ class Recognizer:
                 status = "unsupported_language"
             return Transcript(text, language, language_probability, confidence, timings, segments, status=status,
                               message=doubt.message(), doubt=doubt.reason, **extra)
-        return Transcript(text, language, language_probability, confidence, timings, segments, **extra)
+        # The parse the recogniser judged this reading by: the pipeline acts on it instead of parsing again.
+        return Transcript(text, language, language_probability, confidence, timings, segments,
+                          command=reading.command, **extra)

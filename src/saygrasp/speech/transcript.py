@@ -10,6 +10,8 @@ from dataclasses import dataclass, field
 from difflib import SequenceMatcher
 from typing import Literal
 
+from saygrasp.core.command import Command
+
 TranscriptStatus = Literal["ok", "no_speech", "unclear", "unsupported_language"]
 
 MAX_COMPRESSION_RATIO = 2.4  # as faster-whisper's compression_ratio_threshold
@@ -53,6 +55,10 @@ class Transcript:
     # What language detection heard, even when the language was forced: its top language and p.
     detected_language: str = ""
     detected_probability: float = 0.0
+    # The Command ``text`` parses to, when the recogniser was given a library and a parser to judge its
+    # readings by (``Recognizer(read_command=...)``); None otherwise. Not part of ``to_dict``: a run
+    # record writes the command it acted on in its own field.
+    command: Command | None = None
 
     @property
     def ok(self) -> bool:

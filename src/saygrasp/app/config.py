@@ -1,0 +1,32 @@
+"""What a user chooses once per session: the ``PipelineConfig`` every command of a ``Pipeline`` runs under."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+from typing import Literal
+
+from saygrasp.core.spatial import SpeakerFrame
+
+GraspStrategy = Literal["full", "wsgs_box"]  # saygrasp's full grasp search, or the plain WSGS box grasp
+
+
+@dataclass
+class PipelineConfig:
+    """Choices a user makes once per session."""
+
+    whisper_model: str | None = None  # folder or model name; None = the packaged base model
+    language: str | None = None  # force "en" / "zh"; None = detect
+    speaker: SpeakerFrame = field(default_factory=SpeakerFrame)
+    grasp_strategy: GraspStrategy = "full"
+    speak_questions: bool = True  # ask back in speech when the command came as speech
+    planning_time_s: float = 4.0  # over all grasp candidates
+    execute: bool = True  # False = a dry run: stop with status "planned" once the plan exists
+    # Motion obstacles: also the unseen far side behind seen steep surfaces, along the camera's rays
+    # (robot/collision.py). Safer around an object whose back is hidden, but on these benchmarks it
+    # refused more grasps than it saved (docs/decisions/0013-shadow-obstacles-off.md), so off by default: columns.
+    shadow_obstacles: bool = False
+    # A registered pose that explains less of the seen points than this is no basis for a grasp: the
+    # arm would close on air. In 200 pile rounds (both robots) every lifted object's pose explained
+    # >= 53 % of its points; the grasps made on poses under 45 % (cereal boxes and a spoon on top of
+    # others, 0-38 %) all closed on nothing.
+    min_pose_fitness: float = 0.45

@@ -14,6 +14,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 from saygrasp.core.camera import CameraIntrinsics, RGBDFrame
+from saygrasp.core.errors import SaygraspError
 from saygrasp.core.extras import require
 
 log = logging.getLogger(__name__)
@@ -31,8 +32,6 @@ def capture_realsense(T_world_cam: NDArray[np.float64], width: int = 640, height
     try:
         profile = pipeline.start(config)
     except RuntimeError as err:  # no device, busy, or the mode is unsupported
-        from saygrasp.core.errors import SaygraspError
-
         raise SaygraspError(f"cannot start the RealSense camera: {err}",
                             "check the USB 3 cable, that no other program uses the camera, and --width/--height") from None
     try:

@@ -72,6 +72,7 @@ class _Turn:
     question_path: Path | None
     result: PipelineResult
     timer: _Timer
+    command: Command | None = None  # already understood (a session's dialogue merged it): not parsed again
     doubted: str = ""  # what Whisper heard, when the command rests on the recogniser's guesses
     motion_scene: PlanningScene | None = None
 
@@ -173,8 +174,12 @@ class Pipeline:
         text: str | None = None,
         audio: AudioInput | None = None,
         question_audio_path: Path | None = None,
+        command: Command | None = None,
     ) -> PipelineResult:
         """Say (``text``) or speak (``audio``) one command; see, grasp, report.
+
+        ``command``: with ``text``, the Command to act on instead of parsing ``text`` again (a session's
+        dialogue builds it from a question and its answer; ``text`` is what was said).
 
         Every failure comes back as a result with ``stage`` and ``reason``; the arm
         moves only once a reachable, collision-free grasp plan exists.
@@ -182,8 +187,10 @@ class Pipeline:
         if (text is None) == (audio is None):
             raise ValueError("give exactly one of text or audio")
         timer = _Timer()
+        if command is not None and text is None:
+            raise ValueError("a given command needs the text it came from")
         turn = _Turn(frame, driver, text, audio, question_audio_path,
-                     PipelineResult(status="error", stage="speech", timings=timer.timings), timer)
+                     PipelineResult(status="error", stage="speech", timings=timer.timings), timer, command=command)
         for step in (self._listen, self._understand, self._perceive, self._grasp, self._plan_motion, self._execute):
             stopped = step(turn)
             if stopped is not None:
@@ -233,7 +240,7 @@ class Pipeline:
                 return turn.stop("rejected", "language", mismatch)
         try:
             with turn.timer.stage("language"):
-                command = self._heard_command(turn, text) or self.understand(text)
+                command = turn.command or self._heard_command(turn, text) or self.understand(text)
                 if result.transcript is not None:  # a command made of the recogniser's guesses is asked back, not run
                     reviewed = review(command, result.transcript, self.library)
                     if reviewed is not command:

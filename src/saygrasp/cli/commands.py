@@ -10,6 +10,8 @@ from __future__ import annotations
 COMMANDS: dict[str, tuple[str, str]] = {
     "demo": ("saygrasp.cli.pipeline", "run the built-in scene and spoken command end to end"),
     "run": ("saygrasp.cli.pipeline", "run one command on a scene file (simulated) or a recorded RGB-D frame"),
+    "session": ("saygrasp.cli.session",
+                "talk to the simulated arm: one command or answer per line of stdin, the world kept between turns"),
     "bench": ("saygrasp.cli.pipeline", "run a benchmark suite and print the papers' metrics"),
     "scene": ("saygrasp.cli.scene", "check or render a scene file"),
     "objects": ("saygrasp.cli.objects", "list and show the object library"),

@@ -42,6 +42,7 @@ log = logging.getLogger(__name__)
 
 TurnStatus = Literal["success", "asked", "refused", "failed", "stopped"]
 _IT = re.compile(r"\bit\b|它")
+_IT_EN = re.compile(r"\bit\b")
 
 
 @dataclass
@@ -57,12 +58,13 @@ class TurnResult:
     target: dict | None = None  # what perception chose: object, proposal index, observed centroid (m)
     grasp: dict | None = None
     holding: str | None = None  # the object in the gripper after the turn
+    candidates: list[dict] = field(default_factory=list)  # asked: the objects the question is about, best first
     timings: dict[str, float] = field(default_factory=dict)
 
     def to_dict(self) -> dict:
         return {"turn": self.turn, "heard": self.heard, "status": self.status, "command": self.command,
                 "question": self.question or None, "reason": self.reason, "target": self.target,
-                "grasp": self.grasp, "holding": self.holding,
+                "grasp": self.grasp, "holding": self.holding, "candidates": self.candidates,
                 "timings": {k: round(float(v), 4) for k, v in self.timings.items()}}
 
 
@@ -175,11 +177,14 @@ class Session:
         command = result.command
         perception = result.perception
         if result.status == "ambiguous":
+            candidates = _candidates(perception)
             if command is not None:
                 self.dialogue.ask(self.dialogue.pending.command if (self.dialogue.pending and command.status != "ok")
-                                  else command, result.question, _candidates(perception))
+                                  else command, result.question, candidates)
             return self._done(text, "asked", command=command, question=result.question, reason=result.reason,
-                              timings=result.timings)
+                              timings=result.timings,
+                              candidates=[{"proposal": c.proposal, "position": np.round(c.position, 4).tolist()}
+                                          for c in candidates])
         self.dialogue.clear()
         target = _target(perception)
         grasp = None
@@ -223,7 +228,9 @@ class Session:
         noun = held.object_name.replace("_", " ")
         t0 = time.perf_counter()
         try:
-            command = parse(_IT.sub(f"the {noun}", text), self.library, language=self.pipeline.config.language)
+            zh = self.library.get(held.object_name).synonyms_zh
+            named = _IT_EN.sub(f"the {noun}", text).replace("它", zh[0] if zh else noun)
+            command = parse(named, self.library, language=self.pipeline.config.language)
         except SaygraspError as err:
             return self._done(text, "refused", reason=str(err))
         timings["language"] = time.perf_counter() - t0

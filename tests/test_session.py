@@ -1,0 +1,177 @@
+"""`saygrasp session`: one world, many turns, questions answered (issue 18, sections 1, 4 and 5).
+
+The long test drives the session's stdin loop (``cli.session.run_loop``) over the real engine on the
+demo scene (two red apples either side of the mug) and reads the simulator's ground truth to check
+what moved; the session itself never reads it. Directions are the speaker's (``core.spatial``): the
+speaker faces the robot across the table, so "left" is world -y, "in front of me" is toward +x.
+"""
+
+from __future__ import annotations
+
+import io
+import json
+import os
+import subprocess
+import sys
+from importlib import resources
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from saygrasp.app.dialogue import Candidate, Dialogue, merge
+from saygrasp.app.session import TurnResult
+from saygrasp.cli.session import MAX_LINE_CHARS, check_line, run_loop
+from saygrasp.core.command import Command, NounPhrase, Selector
+
+DEMO = Path(str(resources.files("saygrasp.assets").joinpath("demo_scene.yaml")))
+APPLE = NounPhrase(head="apple", colours=("red",), object_names=("apple",), words="the red apple")
+ONE = NounPhrase(head="one", object_names=("apple",), words="the left one")
+
+
+class FakeSession:
+    """A session without models: records the utterances it was given."""
+
+    def __init__(self) -> None:
+        self.turns, self.heard, self.held, self.stopped = 0, [], None, False
+
+    def turn(self, utterance):
+        self.turns += 1
+        self.heard.append(utterance)
+        return TurnResult(turn=self.turns, heard=str(utterance), status="refused", reason="fake")
+
+    def stop(self) -> None:
+        self.stopped = True
+
+
+def _loop(lines: bytes, session=None) -> tuple[int, list[dict], FakeSession]:
+    session = session or FakeSession()
+    out = io.StringIO()
+    code = run_loop(session, io.BytesIO(lines), out)
+    return code, [json.loads(line) for line in out.getvalue().splitlines()], session
+
+
+def test_garbage_lines_are_refused_and_the_session_goes_on(tmp_path):
+    wav = tmp_path / "cmd.wav"
+    wav.write_bytes(b"RIFF")
+    lines = (b"\xff\xfe\x00binary\x80\n" + b"a" * 10_000 + b"\n" + b"pick up \x1b[31mthe apple\n" + b"\n"
+             + b"@" + str(tmp_path / "missing.wav").encode() + b"\n" + b"@" + str(wav).encode() + b"\n"
+             + "把红色的苹果拿起来\n".encode() + b"pick up the red apple\n")
+    code, turns, session = _loop(lines)
+    assert code == 0  # end of input: done
+    assert [t["status"] for t in turns] == ["refused"] * 7  # four refused by the loop, three by the fake
+    assert "not UTF-8" in turns[0]["reason"]
+    assert "at most" in turns[1]["reason"]
+    assert "control characters" in turns[2]["reason"]
+    assert "no recording" in turns[3]["reason"]
+    # the good lines reached the session, the recording as a path; the blank line was skipped
+    assert session.heard == [wav, "把红色的苹果拿起来", "pick up the red apple"]
+    assert [t["turn"] for t in turns] == [1, 2, 3, 4, 5, 6, 7]
+
+
+def test_quit_ends_the_session_and_ctrl_c_stops_the_arm():
+    code, turns, session = _loop(b"pick up the can\nquit\npick up the mug\n")
+    assert code == 0 and session.heard == ["pick up the can"]
+
+    class Interrupted(FakeSession):
+        def turn(self, utterance):
+            raise KeyboardInterrupt
+
+    code, _, session = _loop(b"pick up the can\n", Interrupted())
+    assert code == 130 and session.stopped
+
+
+def test_check_line_limits():
+    assert check_line("x".encode() * MAX_LINE_CHARS + b"\n")[0] is not None
+    assert check_line(b"x" * (MAX_LINE_CHARS + 1))[0] is None
+    assert check_line("  把它放在我的前面\t\r\n".encode())[0] == "把它放在我的前面"
+
+
+def test_an_answer_refines_the_pending_command():
+    pending = Command(action="pick", target=APPLE, text="pick up the red apple")
+    answer = Command(action="pick", target=ONE, selector=Selector(kind="superlative", superlative="leftmost"))
+    merged = merge(pending, answer, "the left one")
+    assert merged.target.head == "apple" and merged.target.colours == ("red",)
+    assert merged.selector.superlative == "leftmost" and merged.status == "ok"
+
+    dialogue = Dialogue()
+    # best candidate on the speaker's left (world -y), the other on the right
+    dialogue.ask(pending, "which one?", [Candidate(3, np.array([0.5, -0.15, 0.05])),
+                                         Candidate(2, np.array([0.5, 0.16, 0.05]))])
+    empty = Command(action="pick", target=NounPhrase(head=""), status="rejected", message="no object")
+    other = dialogue.read("No, the other one.", empty)
+    assert other.kind == "command" and other.answer and other.command.selector.superlative == "rightmost"
+    assert dialogue.read("yes", empty).command.selector.superlative == "leftmost"
+    assert dialogue.read("cancel", empty).kind == "cancel" and dialogue.read("no", empty).kind == "cancel"
+    new = Command(action="pick", target=NounPhrase(head="banana", object_names=("banana",)))
+    assert dialogue.read("pick up the banana", new).command is new  # a new command drops the question
+    dialogue.clear()
+    assert dialogue.read("the other one", empty).kind == "unclear"  # nothing was asked
+
+
+@pytest.mark.slow
+def test_a_session_on_the_demo_scene(tmp_path):
+    from saygrasp.app.session import Session
+    from saygrasp.sim import ground_truth as gt
+
+    session = Session(DEMO)
+    try:
+        session.preload()
+        world = session.world
+        start = gt.object_poses(world)
+        q0 = session.driver.joint_positions().copy()
+
+        def turns(*lines: str) -> list[dict]:
+            code, out, _ = _loop("".join(f"{line}\n" for line in lines).encode(), session)
+            assert code == 0  # end of input ends it with 0
+            return out
+
+        asked, cancelled = turns("pick up the red apple", "cancel")
+        assert asked["status"] == "asked" and asked["question"] and len(asked["candidates"]) == 2
+        assert cancelled["status"] == "refused"
+        moved = {k: np.linalg.norm(v[:3, 3] - start[k][:3, 3]) for k, v in gt.object_poses(world).items()}
+        assert max(moved.values()) < 0.005 and np.allclose(session.driver.joint_positions(), q0, atol=0.01)
+
+        asked, left = turns("pick up the red apple", "the left one")
+        assert asked["status"] == "asked"
+        assert left["status"] == "success" and left["holding"] == "apple", left
+        poses = gt.object_poses(world)
+        # the left apple (speaker's left = world -y) is the one in the air; the right one did not move
+        assert left["target"]["position"][1] < 0
+        assert poses["red_apple_left"][2, 3] > start["red_apple_left"][2, 3] + 0.08
+        assert np.linalg.norm(poses["red_apple_right"][:3, 3] - start["red_apple_right"][:3, 3]) < 0.005
+
+        placed, unknown, absent = turns("put it in front of me", "pick up the teapot", "pick up the bowl")
+        assert placed["status"] == "success" and placed["holding"] is None, placed
+        after = gt.object_poses(world)["red_apple_left"]
+        assert abs(after[2, 3] - start["red_apple_left"][2, 3]) < 0.02  # on the table again
+        assert after[0, 3] > start["red_apple_left"][0, 3] + 0.05  # nearer the speaker (+x)
+        assert unknown["status"] == "refused" and "teapot" in unknown["reason"]
+        assert absent["status"] == "refused", absent  # no bowl in view: nothing moved, the session goes on
+
+        asked, other = turns("pick up the red apple", "no, the other one")
+        assert asked["status"] == "asked", asked
+        best, runner_up = (np.array(c["position"]) for c in asked["candidates"])
+        assert other["status"] == "success", other
+        chosen = np.array(other["target"]["position"])
+        assert np.linalg.norm(chosen - runner_up) < 0.03 < np.linalg.norm(chosen - best)
+    finally:
+        session.close()
+
+
+@pytest.mark.slow
+def test_the_command_line_session_speaks_json(tmp_path):
+    env = {**os.environ, "OMP_NUM_THREADS": "1"}
+    corrupt = tmp_path / "corrupt.wav"
+    corrupt.write_bytes(b"RIFF\x00\x00not a wave file")
+    stdin = (b"pick up the teapot\n\xff\xfe\n" + b"x" * 10_000 + b"\n@" + str(tmp_path / "no.wav").encode()
+             + b"\n@" + str(corrupt).encode() + b"\n")
+    done = subprocess.run([sys.executable, "-m", "saygrasp", "session", "--json", "--scene", str(DEMO)],
+                          input=stdin, capture_output=True, timeout=300, env=env)
+    assert done.returncode == 0, done.stderr.decode()[-2000:]
+    turns = [json.loads(line) for line in done.stdout.decode().splitlines()]
+    assert [t["turn"] for t in turns] == [1, 2, 3, 4, 5]
+    assert all(t["status"] == "refused" for t in turns)
+    assert set(turns[0]) >= {"turn", "heard", "command", "status", "question", "target", "grasp", "timings"}
+    assert "teapot" in turns[0]["reason"]
+    assert b"session ready" in done.stderr

@@ -54,7 +54,7 @@ def _loop(lines: bytes, session=None) -> tuple[int, list[dict], FakeSession]:
 def test_garbage_lines_are_refused_and_the_session_goes_on(tmp_path):
     wav = tmp_path / "cmd.wav"
     wav.write_bytes(b"RIFF")
-    lines = (b"\xff\xfe\x00binary\x80\n" + b"a" * 10_000 + b"\n" + b"pick up \x1b[31mthe apple\n" + b"\n"
+    lines = (b"\xff\xfe\x00binary\x80\n" + b"a" * 1_000_000 + b"\n" + b"pick up \x1b[31mthe apple\n" + b"\n"
              + b"@" + str(tmp_path / "missing.wav").encode() + b"\n" + b"@" + str(wav).encode() + b"\n"
              + "把红色的苹果拿起来\n".encode() + b"pick up the red apple\n")
     code, turns, session = _loop(lines)

@@ -14,7 +14,7 @@ import json
 import sys
 import unicodedata
 from pathlib import Path
-from typing import BinaryIO, TextIO
+from typing import BinaryIO, Iterator, TextIO
 
 from saygrasp.cli import argtypes as cli_types
 from saygrasp.cli.commands import help_of
@@ -41,7 +41,7 @@ def check_line(raw: bytes) -> tuple[str | None, str]:
     """The text of one stdin line, or None and why it is refused."""
     raw = raw.rstrip(b"\r\n")
     if len(raw) > 4 * MAX_LINE_CHARS:
-        return None, f"the line is {len(raw)} bytes long; a command is one sentence (at most {MAX_LINE_CHARS} characters)"
+        return None, f"the line is over {4 * MAX_LINE_CHARS} bytes long; a command is one sentence (at most {MAX_LINE_CHARS} characters)"
     try:
         text = raw.decode("utf-8")
     except UnicodeDecodeError:
@@ -70,7 +70,7 @@ def _cmd_session(args: argparse.Namespace) -> int:
 def run_loop(session, stdin: BinaryIO, json_out: TextIO | None) -> int:
     """Read lines until "quit" or the end of input; one turn per line. Returns the exit code."""
     try:
-        for raw in iter(stdin.readline, b""):
+        for raw in _lines(stdin):
             text, why = check_line(raw)
             if text is not None and not text:
                 continue  # a blank line: nothing said
@@ -94,6 +94,22 @@ def run_loop(session, stdin: BinaryIO, json_out: TextIO | None) -> int:
         _say("interrupted: the arm is stopped")
         return EXIT_INTERRUPTED
     return 0
+
+
+def _lines(stdin: BinaryIO) -> Iterator[bytes]:
+    """stdin's lines; one longer than a command can be is read in pieces and given as its first piece
+    plus a marker byte, so that a megabyte without a newline never sits in memory whole."""
+    limit = 4 * MAX_LINE_CHARS + 1
+    while True:
+        raw = stdin.readline(limit)
+        if not raw:
+            return
+        if len(raw) == limit and not raw.endswith(b"\n"):
+            while True:  # skip the rest of the line
+                rest = stdin.readline(limit)
+                if not rest or rest.endswith(b"\n"):
+                    break
+        yield raw
 
 
 def _refuse(session, heard: str, why: str, json_out: TextIO | None) -> None:

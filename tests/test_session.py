@@ -161,17 +161,22 @@ def test_a_session_on_the_demo_scene(tmp_path):
 
 @pytest.mark.slow
 def test_the_command_line_session_speaks_json(tmp_path):
+    """Garbage, a missing and a corrupt recording are refused; a good recording is heard and run; EOF is 0."""
     env = {**os.environ, "OMP_NUM_THREADS": "1"}
     corrupt = tmp_path / "corrupt.wav"
     corrupt.write_bytes(b"RIFF\x00\x00not a wave file")
     stdin = (b"pick up the teapot\n\xff\xfe\n" + b"x" * 10_000 + b"\n@" + str(tmp_path / "no.wav").encode()
-             + b"\n@" + str(corrupt).encode() + b"\n")
+             + b"\n@" + str(corrupt).encode() + b"\n@" + str(DEMO.with_name("demo_command.wav")).encode() + b"\n")
     done = subprocess.run([sys.executable, "-m", "saygrasp", "session", "--json", "--scene", str(DEMO)],
                           input=stdin, capture_output=True, timeout=300, env=env)
     assert done.returncode == 0, done.stderr.decode()[-2000:]
     turns = [json.loads(line) for line in done.stdout.decode().splitlines()]
-    assert [t["turn"] for t in turns] == [1, 2, 3, 4, 5]
-    assert all(t["status"] == "refused" for t in turns)
+    assert [t["turn"] for t in turns] == [1, 2, 3, 4, 5, 6]
+    assert all(t["status"] == "refused" for t in turns[:5])
+    # the bundled recording says "pick up the red apple left of the mug": the apple on the speaker's left
+    spoken = turns[5]
+    assert spoken["status"] == "success" and "red apple" in spoken["heard"].lower(), spoken
+    assert spoken["target"]["position"][1] < 0 and spoken["holding"] == "apple"
     assert set(turns[0]) >= {"turn", "heard", "command", "status", "question", "target", "grasp", "timings"}
     assert "teapot" in turns[0]["reason"]
     assert b"session ready" in done.stderr

@@ -37,6 +37,9 @@ from saygrasp.robot.drivers.sim import SimDriver
 from saygrasp.robot.execution import execute_place
 from saygrasp.robot.planning import MotionOptions, PickPlan, plan_place
 from saygrasp.sim.world import World
+from saygrasp.speech.audio import load_audio
+from saygrasp.speech.plausibility import review
+from saygrasp.speech.transcript import Transcript
 
 log = logging.getLogger(__name__)
 
@@ -113,34 +116,42 @@ class Session:
         self.turns += 1
         start = time.perf_counter()
         timings: dict[str, float] = {}
+        transcript = None
         if isinstance(utterance, Path):
-            heard, refusal = self._listen(utterance, timings)
+            heard, transcript, refusal = self._listen(utterance, timings)
             if refusal is not None:
                 return refusal
         else:
             heard = utterance.strip()
-        result = self._turn_text(heard, timings)
+        result = self._turn_text(heard, timings, transcript)
         result.holding = self.held.object_name if self.held is not None else None
         result.timings = {**timings, **result.timings, "turn": time.perf_counter() - start}
         return result
 
-    def _listen(self, path: Path, timings: dict[str, float]) -> tuple[str, TurnResult | None]:
+    def _listen(self, path: Path, timings: dict[str, float]) -> tuple[str, Transcript | None, TurnResult | None]:
+        """A recording to the text of one turn, with the pipeline's checks on what was heard."""
         t0 = time.perf_counter()
         try:
-            transcript = self.pipeline.transcribe(path)
+            audio = load_audio(path)  # a corrupt or empty file is refused before the model loads
+            transcript = self.pipeline.transcribe(audio)
         except SaygraspError as err:
-            return "", self._done("", "refused", reason=str(err))
+            return "", None, self._done("", "refused", reason=str(err))
         finally:
             timings["speech"] = time.perf_counter() - t0
+        heard = transcript.text
+        if transcript.ok and audio.narrow_band:  # as Pipeline._listen: never act on a telephone-band reading
+            return heard, None, self._done(heard, "asked", question=(
+                f"the recording sounds like a telephone line, where words are often misheard; I heard "
+                f"\u201c{heard}\u201d. Please say it again with a full-band microphone (16 kHz or more)"))
         if transcript.status == "unclear":
-            return transcript.text, self._done(transcript.text, "asked", question=transcript.message
-                                               or "I am not sure I heard you; please say it again")
+            return heard, None, self._done(heard, "asked", question=transcript.message
+                                           or "I am not sure I heard you; please say it again")
         if not transcript.ok:
-            return transcript.text, self._done(transcript.text, "refused",
-                                               reason=transcript.message or f"speech not understood ({transcript.status})")
-        return transcript.text, None
+            return heard, None, self._done(heard, "refused",
+                                           reason=transcript.message or f"speech not understood ({transcript.status})")
+        return heard, transcript, None
 
-    def _turn_text(self, text: str, timings: dict[str, float]) -> TurnResult:
+    def _turn_text(self, text: str, timings: dict[str, float], transcript: Transcript | None = None) -> TurnResult:
         if is_cancel(text):
             self.dialogue.clear()
             return self._done(text, "refused", reason="cancelled; nothing moved")
@@ -151,6 +162,11 @@ class Session:
             parsed = parse(text, self.library, language=self.pipeline.config.language)
         except SaygraspError as err:
             return self._done(text, "refused", reason=str(err))
+        if transcript is not None and parsed.status != "rejected":
+            reviewed = review(parsed, transcript, self.library)
+            if reviewed is not parsed:  # made of the recogniser's guesses: asked back, not run (nor an answer)
+                timings["language"] = time.perf_counter() - t0
+                return self._done(text, "asked", command=reviewed, question=reviewed.message)
         reading = self.dialogue.read(text, parsed)
         timings["language"] = time.perf_counter() - t0
         if reading.kind == "cancel":

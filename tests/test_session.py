@@ -70,7 +70,7 @@ def test_garbage_lines_are_refused_and_the_session_goes_on(tmp_path):
 
 
 def test_quit_ends_the_session_and_ctrl_c_stops_the_arm():
-    code, turns, session = _loop(b"pick up the can\nquit\npick up the mug\n")
+    code, _, session = _loop(b"pick up the can\nquit\npick up the mug\n")
     assert code == 0 and session.heard == ["pick up the can"]
 
     class Interrupted(FakeSession):
@@ -82,7 +82,7 @@ def test_quit_ends_the_session_and_ctrl_c_stops_the_arm():
 
 
 def test_check_line_limits():
-    assert check_line("x".encode() * MAX_LINE_CHARS + b"\n")[0] is not None
+    assert check_line(b"x" * MAX_LINE_CHARS + b"\n")[0] is not None
     assert check_line(b"x" * (MAX_LINE_CHARS + 1))[0] is None
     assert check_line("  把它放在我的前面\t\r\n".encode())[0] == "把它放在我的前面"
 
@@ -168,7 +168,7 @@ def test_the_command_line_session_speaks_json(tmp_path):
     stdin = (b"pick up the teapot\n\xff\xfe\n" + b"x" * 10_000 + b"\n@" + str(tmp_path / "no.wav").encode()
              + b"\n@" + str(corrupt).encode() + b"\n@" + str(DEMO.with_name("demo_command.wav")).encode() + b"\n")
     done = subprocess.run([sys.executable, "-m", "saygrasp", "session", "--json", "--scene", str(DEMO)],
-                          input=stdin, capture_output=True, timeout=300, env=env)
+                          input=stdin, capture_output=True, timeout=300, env=env, check=False)
     assert done.returncode == 0, done.stderr.decode()[-2000:]
     turns = [json.loads(line) for line in done.stdout.decode().splitlines()]
     assert [t["turn"] for t in turns] == [1, 2, 3, 4, 5, 6]

@@ -15,8 +15,9 @@ Nothing here moves the arm or reads the simulator: this module only rewrites com
 from __future__ import annotations
 
 import re
+from collections.abc import Sequence
 from dataclasses import dataclass, replace
-from typing import Literal, Sequence
+from typing import Literal
 
 import numpy as np
 from numpy.typing import NDArray

@@ -12,13 +12,12 @@ from __future__ import annotations
 import logging
 import re
 import time
-from dataclasses import dataclass, field, replace
+from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Literal
 
 import numpy as np
 from numpy.typing import NDArray
-from scipy.spatial import cKDTree
 
 from saygrasp.app.config import PipelineConfig
 from saygrasp.app.dialogue import Candidate, Dialogue, is_cancel
@@ -27,7 +26,12 @@ from saygrasp.app.results import PipelineResult
 from saygrasp.app.sim_run import SceneInput, load_world_scene
 from saygrasp.core.command import Command, NounPhrase
 from saygrasp.core.errors import SaygraspError
-from saygrasp.grasp.placement import Footprint, PlaceReference, TableExtent, find_place_pose
+from saygrasp.grasp.placement import (
+    Footprint,
+    PlaceReference,
+    TableExtent,
+    find_place_pose,
+)
 from saygrasp.language.parse import parse
 from saygrasp.objects.library import ObjectLibrary
 from saygrasp.perception.pipeline import perceive
@@ -215,10 +219,8 @@ class Session:
                 pose = perception.pose
                 self.held = Held(pose.object_name, result.plan, pose.T_world_obj.copy(), pose.R.copy())
             status: TurnStatus = "success"
-        elif result.status == "rejected" or (result.stage == "perception" and perception is not None
-                                             and perception.status == "not_found") or perception is None \
-                and result.stage == "perception":
-            status = "refused"
+        elif result.status == "rejected" or (perception is not None and perception.status == "not_found"):
+            status = "refused"  # not understood, or not in view: nothing moved
         elif result.status == "planned":
             status = "success"
         else:

@@ -13,8 +13,9 @@ import argparse
 import json
 import sys
 import unicodedata
+from collections.abc import Iterator
 from pathlib import Path
-from typing import BinaryIO, Iterator, TextIO
+from typing import BinaryIO, TextIO
 
 from saygrasp.cli import argtypes as cli_types
 from saygrasp.cli.commands import help_of

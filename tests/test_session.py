@@ -107,6 +107,10 @@ def test_an_answer_refines_the_pending_command():
     assert dialogue.read("pick up the banana", new).command is new  # a new command drops the question
     dialogue.clear()
     assert dialogue.read("the other one", empty).kind == "unclear"  # nothing was asked
+    banana = Command(action="pick", target=NounPhrase(head="banana", colours=("blue",), object_names=("banana",)))
+    dialogue.ask(banana, "I see no blue banana, but there is a yellow banana: do you mean the yellow banana?",
+                 seen_colours=("yellow",))
+    assert dialogue.read("yes", empty).command.target.colours == ("yellow",)
 
 
 @pytest.mark.slow

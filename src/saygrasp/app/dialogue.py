@@ -7,7 +7,7 @@ one", "the one behind the bowl", "左边的那个") and its colours, sizes, sele
 into the pending target; the merged command is run again on a fresh view. "yes" (the best candidate)
 and "no, the other one" (the candidate that is not the best) name a candidate, and are turned into the
 same refinement: the superlative ("leftmost", "frontmost", ...) that singles that candidate out by
-where it was seen. "cancel" / "no" drop the question; nothing moves.
+where it was seen ("yes" to "do you mean the yellow banana?" takes the colour offered). "cancel" / "no" drop the question; nothing moves.
 
 Nothing here moves the arm or reads the simulator: this module only rewrites commands.
 """
@@ -50,6 +50,7 @@ class Pending:
     command: Command
     question: str
     candidates: tuple[Candidate, ...] = ()  # best first
+    seen_colours: tuple[str, ...] = ()  # "I see no blue banana, but a yellow one": the colours offered
 
 
 @dataclass(frozen=True)
@@ -79,8 +80,9 @@ class Dialogue:
         self.speaker = speaker or SpeakerFrame()
         self.pending: Pending | None = None
 
-    def ask(self, command: Command, question: str, candidates: Sequence[Candidate] = ()) -> None:
-        self.pending = Pending(command, question, tuple(candidates))
+    def ask(self, command: Command, question: str, candidates: Sequence[Candidate] = (),
+            seen_colours: Sequence[str] = ()) -> None:
+        self.pending = Pending(command, question, tuple(candidates), tuple(seen_colours))
 
     def clear(self) -> None:
         self.pending = None
@@ -98,6 +100,10 @@ class Dialogue:
             return Reading("command", parsed)
         if words in NO_WORDS:
             return Reading("cancel")
+        if words in YES_WORDS and len(pending.seen_colours) == 1:  # "do you mean the yellow banana?" "yes"
+            target = replace(pending.command.target, colours=pending.seen_colours)
+            return Reading("command", replace(pending.command, target=target, text=f"{pending.command.text} / {text}"),
+                           answer=True)
         if _OTHER.search(words) or words in YES_WORDS:
             which = 0 if words in YES_WORDS else 1
             if len(pending.candidates) <= which or (which == 1 and len(pending.candidates) > 2):

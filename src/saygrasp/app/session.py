@@ -200,7 +200,8 @@ class Session:
             candidates = _candidates(perception)
             if command is not None:
                 self.dialogue.ask(self.dialogue.pending.command if (self.dialogue.pending and command.status != "ok")
-                                  else command, result.question, candidates)
+                                  else command, result.question, candidates,
+                                  perception.seen_colours if perception is not None else ())
             return self._done(text, "asked", command=command, question=result.question, reason=result.reason,
                               timings=result.timings,
                               candidates=[{"proposal": c.proposal, "position": np.round(c.position, 4).tolist()}

@@ -17,8 +17,10 @@ from collections.abc import Iterator
 from pathlib import Path
 from typing import BinaryIO, TextIO
 
+from saygrasp.app.session import Session, TurnResult
 from saygrasp.cli import argtypes as cli_types
 from saygrasp.cli.commands import help_of
+from saygrasp.objects.library import ObjectLibrary
 
 MAX_LINE_CHARS = 500  # a spoken command is a sentence; a longer line is not one
 QUIT_WORDS = frozenset({"quit", "exit", "bye", "退出"})
@@ -55,9 +57,6 @@ def check_line(raw: bytes) -> tuple[str | None, str]:
 
 
 def _cmd_session(args: argparse.Namespace) -> int:
-    from saygrasp.app.session import Session  # the stages load only for this subcommand
-    from saygrasp.objects.library import ObjectLibrary
-
     library = ObjectLibrary.from_folders(*args.library) if args.library else ObjectLibrary.builtin()
     session = Session(args.scene, library, robot=args.robot, camera=args.camera)
     try:
@@ -114,8 +113,6 @@ def _lines(stdin: BinaryIO) -> Iterator[bytes]:
 
 
 def _refuse(session, heard: str, why: str, json_out: TextIO | None) -> None:
-    from saygrasp.app.session import TurnResult
-
     session.turns += 1
     held = getattr(session, "held", None)
     _show(TurnResult(turn=session.turns, heard=heard, status="refused", reason=why,

@@ -121,8 +121,8 @@ def fmt(value: Value) -> str:
         return "–"
     if isinstance(value, bool):
         return str(value).lower()
-    if isinstance(value, float):
-        return f"{value:g}"
+    if isinstance(value, float):  # a bench report's raw float: at most four significant digits
+        return f"{float(f'{value:.4g}'):g}"
     return str(value)
 
 

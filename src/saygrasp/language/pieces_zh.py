@@ -93,16 +93,21 @@ def _selector(p: Pieces, target: ZNP, rels: list[ZRel]) -> Selector | None:
     return selector
 
 
+def _second_reference(g: Grounder, p: Pieces, r: ZRel) -> NounPhrase | None:
+    """The second object of a two-object relation ("between the X and the Y"), grounded."""
+    if r.ref2 is None:
+        return None
+    g2 = ground(g, r.ref2)
+    if g2:
+        p.relation_groundings.append(g2)
+    return noun_phrase_of(r.ref2, g2)
+
+
 def _relation(g: Grounder, p: Pieces, r: ZRel) -> None:
     g1 = ground(g, r.ref)
     if g1:
         p.relation_groundings.append(g1)
-    ref2 = None
-    if r.ref2 is not None:
-        g2 = ground(g, r.ref2)
-        if g2:
-            p.relation_groundings.append(g2)
-        ref2 = noun_phrase_of(r.ref2, g2)
+    ref2 = _second_reference(g, p, r)
     p.relation = Relation(kind=r.kind, reference=noun_phrase_of(r.ref, g1), reference2=ref2, words=r.words)  # type: ignore[arg-type]
 
 
@@ -116,12 +121,7 @@ def _destination(g: Grounder, p: Pieces, dest: Region) -> None:
         else:
             dg = ground(g, r.ref)
             p.destination_grounding = dg
-            ref2 = None
-            if r.ref2 is not None:
-                g2 = ground(g, r.ref2)
-                if g2:
-                    p.relation_groundings.append(g2)
-                ref2 = noun_phrase_of(r.ref2, g2)
+            ref2 = _second_reference(g, p, r)
             p.destination = Destination(kind=r.kind, reference=noun_phrase_of(r.ref, dg), words=r.words, reference2=ref2)  # type: ignore[arg-type]
     elif dnps:
         dg = ground(g, dnps[-1])

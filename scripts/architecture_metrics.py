@@ -7,7 +7,8 @@ imports deferred into function bodies, uses of ``Any``, long modules and functio
 
 Layers (an import may only point to the same package or to a layer below):
 core < descriptions (objects, arms) < stages (speech, language, sim, sensors, perception, grasp, robot)
-< app < eval < cli. A package importing another package of its own layer is "sideways".
+< app < eval < web (the browser front end) < cli. A package importing another package of its own layer
+is "sideways".
 """
 from __future__ import annotations
 
@@ -22,7 +23,7 @@ ROOT = Path(__file__).resolve().parents[1]
 SRC = ROOT / "src" / "saygrasp"
 DESCRIPTIONS = ("objects", "arms")
 STAGES = ("speech", "language", "sim", "sensors", "perception", "grasp", "robot")
-LAYER = {"core": 0, "assets": 0, **{d: 1 for d in DESCRIPTIONS}, **{s: 2 for s in STAGES}, "app": 3, "eval": 4, "cli": 5}
+LAYER = {"core": 0, "assets": 0, **{d: 1 for d in DESCRIPTIONS}, **{s: 2 for s in STAGES}, "app": 3, "eval": 4, "web": 5, "cli": 6}
 MAX_MODULE_LINES = 400
 MAX_FUNCTION_LINES = 80
 

@@ -12,6 +12,8 @@ COMMANDS: dict[str, tuple[str, str]] = {
     "run": ("saygrasp.cli.pipeline", "run one command on a scene file (simulated) or a recorded RGB-D frame"),
     "session": ("saygrasp.cli.session",
                 "talk to the simulated arm: one command or answer per line of stdin, the world kept between turns"),
+    "serve": ("saygrasp.cli.serve",
+              "the session in the browser: camera, 3D view, push-to-talk, questions to click, a stop button"),
     "bench": ("saygrasp.cli.pipeline", "run a benchmark suite and print the papers' metrics"),
     "scene": ("saygrasp.cli.scene", "check or render a scene file"),
     "objects": ("saygrasp.cli.objects", "list and show the object library"),

@@ -9,7 +9,8 @@ for cmd in espeak-ng sox; do command -v "$cmd" >/dev/null 2>&1 || need_apt+=("$c
 # Headless rendering: EGL through Mesa (libegl1 + libegl-mesa0 + the DRI software driver),
 # and OSMesa as the fallback MuJoCo uses where EGL cannot start.
 # libusb: Open3D (the registration baseline) will not import without it.
-for pkg in libegl1 libegl-mesa0 libgl1-mesa-dri libosmesa6 libusb-1.0-0; do
+# chromium: the headless browser tests/test_serve_browser.py drives (Playwright never downloads one).
+for pkg in libegl1 libegl-mesa0 libgl1-mesa-dri libosmesa6 libusb-1.0-0 chromium; do
   dpkg -s "$pkg" >/dev/null 2>&1 || need_apt+=("$pkg")
 done
 if [ ${#need_apt[@]} -gt 0 ]; then

@@ -78,7 +78,7 @@ class FakeSession:
         mask = np.zeros((48, 64), dtype=bool)
         mask[10:20, 10:20] = True
         emit("perception", {"mask": mask, "scene_points": np.random.default_rng(0).random((500, 3)),
-                            "target_points": np.ones((5, 3)), "box": {"T_world_obj": np.eye(4), "extents": [0.07] * 3},
+                            "target_points": np.ones((5, 3)), "box": {"T_world_obj": np.eye(4), "center": [0, 0, 0.035], "extents": [0.07] * 3},
                             "grasp": {"T_world_tcp": np.eye(4), "opening": 0.08}})
         emit("view", {**self.render_view(), "sim_time": 0.2})
         if self.hold:
@@ -199,7 +199,8 @@ def test_a_typed_turn_is_fanned_out_to_two_pages(served):
     assert heard["text"] == "pick up the red apple"
     perception = next(m for m in seen_a if m["type"] == "perception")
     assert perception["mask"].startswith("data:image/png;base64,") and perception["n_scene"] == 500
-    assert perception["box"]["extents"] == [0.07] * 3 and perception["grasp"]["opening"] == 0.08
+    assert perception["box"]["extents"] == [0.07] * 3 and perception["box"]["center"] == [0, 0, 0.035]
+    assert perception["grasp"]["opening"] == 0.08 and len(perception["grasp"]["T_world_tcp"]) == 4
     done = seen_a[-1]["result"]
     assert done["status"] == "asked" and done["question"] == "which red apple do you mean?"
     assert [a["say"] for a in done["answers"]] == ["the left one", "the right one", "cancel"]

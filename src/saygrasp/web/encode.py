@@ -101,7 +101,9 @@ def perception_message(data: dict) -> dict:
         msg["mask"] = mask_url(data["mask"])
     box = data.get("box")
     if box is not None:
+        # the model's box in its own frame (centre and full extents), placed by T_world_obj
         msg["box"] = {"T_world_obj": matrix(box["T_world_obj"]),
+                      "center": np.round(np.asarray(box.get("center", np.zeros(3)), dtype=float), 5).tolist(),
                       "extents": np.round(np.asarray(box["extents"], dtype=float), 5).tolist()}
     grasp = data.get("grasp")
     if grasp is not None:

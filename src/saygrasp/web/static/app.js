@@ -51,11 +51,20 @@ function showPerception(msg) {
   if (cloud) cloud.show(msg);
 }
 
-function commandText(command) {
-  if (!command) return "–";
-  const { action, target, destination, status } = command;
-  const short = { action, target: target && (target.text || target.head || target), destination, status };
-  return JSON.stringify(short, (k, v) => (v === null || v === undefined ? undefined : v));
+// The parse as one line: action · target · relation · selector · destination · status.
+function commandText(c) {
+  if (!c) return "–";
+  const words = (part) => (part && (part.words || part.kind || part.head)) || JSON.stringify(part);
+  const parts = [c.action];
+  if (c.target) {
+    const names = (c.target.object_names || []).join("/");
+    parts.push(`target: ${words(c.target)}${names && names !== c.target.head ? ` (${names})` : ""}`);
+  }
+  if (c.relation) parts.push(`relation: ${words(c.relation)}`);
+  if (c.selector) parts.push(`selector: ${words(c.selector)}`);
+  if (c.destination) parts.push(`to: ${words(c.destination)}`);
+  parts.push(c.status + (c.message ? `: ${c.message}` : ""));
+  return parts.filter(Boolean).join(" · ");
 }
 
 function describe(result) {
@@ -178,7 +187,7 @@ async function talkStart(e) {
   if (busy) { notice("the robot is busy; wait until it is done, or press stop"); return; }
   recording = true;
   $("talk").classList.add("recording");
-  $("talk").textContent = "● recording: let go to send";
+  $("talk").textContent = "recording: let go to send";
   try {
     await recorder.start();
     limitTimer = setTimeout(talkEnd, MAX_SECONDS * 1000);
@@ -190,7 +199,7 @@ async function talkStart(e) {
 
 function resetTalk() {
   $("talk").classList.remove("recording");
-  $("talk").textContent = "🎤 hold to talk";
+  $("talk").textContent = "hold to talk";
 }
 
 async function talkEnd() {

@@ -86,7 +86,10 @@ export class CloudView {
 
   addBox(box) {
     const [x, y, z] = box.extents;
-    const edges = new THREE.LineSegments(new THREE.EdgesGeometry(new THREE.BoxGeometry(x, y, z)),
+    const geometry = new THREE.BoxGeometry(x, y, z);
+    const [cx, cy, cz] = box.center || [0, 0, 0]; // the box's centre in the model frame
+    geometry.translate(cx, cy, cz);
+    const edges = new THREE.LineSegments(new THREE.EdgesGeometry(geometry),
       new THREE.LineBasicMaterial({ color: 0x1adb5a }));
     edges.matrixAutoUpdate = false;
     edges.matrix.copy(matrix4(box.T_world_obj));
@@ -94,12 +97,13 @@ export class CloudView {
   }
 
   addGrasp(grasp) {
-    const half = grasp.opening / 2, finger = 0.045, palm = 0.06;
+    const half = grasp.opening / 2, finger = 0.05, palm = 0.1;
     const p = [ // palm bar across the closing axis, two fingers along the approach, the wrist behind
       [0, -half, -finger], [0, half, -finger], [0, -half, -finger], [0, -half, 0], [0, half, -finger], [0, half, 0],
       [0, 0, -finger], [0, 0, -finger - palm]];
     const geometry = new THREE.BufferGeometry().setFromPoints(p.map((v) => new THREE.Vector3(...v)));
-    const lines = new THREE.LineSegments(geometry, new THREE.LineBasicMaterial({ color: 0xff9a1a }));
+    const lines = new THREE.LineSegments(geometry, new THREE.LineBasicMaterial({ color: 0xff9a1a, depthTest: false }));
+    lines.renderOrder = 1; // drawn over the points, so the fingers show inside the object
     lines.matrixAutoUpdate = false;
     lines.matrix.copy(matrix4(grasp.T_world_tcp));
     this.layers.add(lines);

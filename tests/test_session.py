@@ -170,16 +170,26 @@ def test_the_command_line_session_speaks_json(tmp_path):
     corrupt = tmp_path / "corrupt.wav"
     corrupt.write_bytes(b"RIFF\x00\x00not a wave file")
     stdin = (b"pick up the teapot\n\xff\xfe\n" + b"x" * 10_000 + b"\n@" + str(tmp_path / "no.wav").encode()
-             + b"\n@" + str(corrupt).encode() + b"\n@" + str(DEMO.with_name("demo_command.wav")).encode() + b"\n")
+             + b"\n@" + str(corrupt).encode() + b"\n@" + str(DEMO.with_name("demo_command.wav")).encode()
+             + b"\nyes\n")
     done = subprocess.run([sys.executable, "-m", "saygrasp", "session", "--json", "--scene", str(DEMO)],
                           input=stdin, capture_output=True, timeout=300, env=env, check=False)
     assert done.returncode == 0, done.stderr.decode()[-2000:]
     turns = [json.loads(line) for line in done.stdout.decode().splitlines()]
-    assert [t["turn"] for t in turns] == [1, 2, 3, 4, 5, 6]
+    assert [t["turn"] for t in turns] == [1, 2, 3, 4, 5, 6, 7]
     assert all(t["status"] == "refused" for t in turns[:5])
-    # the bundled recording says "pick up the red apple left of the mug": the apple on the speaker's left
+    # the bundled recording says "pick up the red apple left of the mug": the apple on the speaker's left.
+    # Where the recogniser's words were corrected (one CPU's reading: "left on the mug"), the session
+    # says what it will do and waits for the "yes"; otherwise it acts at once and the "yes" answers nothing.
     spoken = turns[5]
-    assert spoken["status"] == "success" and "red apple" in spoken["heard"].lower(), spoken
+    assert "red apple" in spoken["heard"].lower(), spoken
+    if spoken["status"] == "asked":
+        assert "Shall I?" in spoken["question"] and "red apple" in spoken["question"], spoken
+        assert spoken["holding"] is None  # nothing moved before the yes
+        spoken = turns[6]
+    else:
+        assert turns[6]["status"] == "asked" and "no question" in turns[6]["question"], turns[6]
+    assert spoken["status"] == "success", spoken
     assert spoken["target"]["position"][1] < 0 and spoken["holding"] == "apple"
     assert set(turns[0]) >= {"turn", "heard", "command", "status", "question", "target", "grasp", "timings"}
     assert "teapot" in turns[0]["reason"]

@@ -12,10 +12,8 @@ from __future__ import annotations
 
 import logging
 import time
-from contextlib import contextmanager
-from dataclasses import dataclass
+from collections.abc import Callable
 from pathlib import Path
-from typing import Iterator
 
 import numpy as np
 from numpy.typing import NDArray
@@ -23,7 +21,8 @@ from numpy.typing import NDArray
 from saygrasp.app.config import PipelineConfig
 from saygrasp.app.place import plan_pick_and_place, plan_put_down
 from saygrasp.app.questions import ask_back_question
-from saygrasp.app.results import PipelineResult, Stage, Status
+from saygrasp.app.results import PipelineResult, Stage
+from saygrasp.app.turn import AudioInput, Timer, Turn
 from saygrasp.arms.models import RobotModel
 from saygrasp.core.camera import RGBDFrame
 from saygrasp.core.command import Command
@@ -46,46 +45,6 @@ from saygrasp.speech.tts import speak
 from saygrasp.speech.vocabulary import vocabulary_prompt, vocabulary_prompts
 
 log = logging.getLogger(__name__)
-
-AudioInput = Audio | str | Path  # a recording: loaded (and so checked) already, or its path
-class _Timer:
-    def __init__(self) -> None:
-        self.timings: dict[str, float] = {}
-
-    @contextmanager
-    def stage(self, name: str) -> Iterator[None]:
-        start = time.perf_counter()
-        try:
-            yield
-        finally:
-            self.timings[name] = self.timings.get(name, 0.0) + time.perf_counter() - start
-
-
-@dataclass
-class _Turn:
-    """One command on its way through the steps: the inputs, the result filled in step by step, the clock."""
-
-    frame: RGBDFrame
-    driver: RobotDriver
-    text: str | None
-    audio: AudioInput | None
-    question_path: Path | None
-    result: PipelineResult
-    timer: _Timer
-    command: Command | None = None  # already understood (a session's dialogue merged it): not parsed again
-    doubted: str = ""  # what Whisper heard, when the command rests on the recogniser's guesses
-    motion_scene: PlanningScene | None = None
-
-    @property
-    def spoken(self) -> bool:
-        return self.audio is not None
-
-    def stop(self, status: Status, stage: Stage, reason: str) -> PipelineResult:
-        result = self.result
-        result.status, result.stage, result.reason = status, stage, reason
-        log.info("%s at %s: %s", status, stage, reason)
-        return result
-
 
 class Pipeline:
     """Runs commands against one robot. Models load lazily, once per ``Pipeline``.
@@ -175,8 +134,16 @@ class Pipeline:
         audio: AudioInput | None = None,
         question_audio_path: Path | None = None,
         command: Command | None = None,
+        progress: Callable[[str, PipelineResult], None] | None = None,
+        confirm: Callable[[PipelineResult], str] | None = None,
     ) -> PipelineResult:
         """Say (``text``) or speak (``audio``) one command; see, grasp, report.
+
+        ``progress(stage, result)`` is called as each stage starts (speech, language, perception, grasp,
+        motion, execution) with the result so far (e.g. the perception by "grasp", the plan by
+        "execution"), for front ends that show where a command is. ``confirm(result)``, called once
+        the plan is ready, returns why it needs a yes before moving ("" = go on): the run then ends
+        "planned" with that reason, and ``execute(result, driver)`` runs it after the yes.
 
         ``command``: with ``text``, the Command to act on instead of parsing ``text`` again (a session's
         dialogue builds it from a question and its answer; ``text`` is what was said).
@@ -186,18 +153,23 @@ class Pipeline:
         """
         if (text is None) == (audio is None):
             raise ValueError("give exactly one of text or audio")
-        timer = _Timer()
+        timer = Timer()
         if command is not None and text is None:
             raise ValueError("a given command needs the text it came from")
-        turn = _Turn(frame, driver, text, audio, question_audio_path,
-                     PipelineResult(status="error", stage="speech", timings=timer.timings), timer, command=command)
-        for step in (self._listen, self._understand, self._perceive, self._grasp, self._plan_motion, self._execute):
+        turn = Turn(frame, driver, text, audio, question_audio_path,
+                     PipelineResult(status="error", stage="speech", timings=timer.timings), timer, command=command,
+                    confirm=confirm)
+        steps = (("speech", self._listen), ("language", self._understand), ("perception", self._perceive),
+                 ("grasp", self._grasp), ("motion", self._plan_motion), ("execution", self._execute))
+        for name, step in steps:
+            if progress is not None and (name != "speech" or audio is not None):
+                progress(name, turn.result)
             stopped = step(turn)
             if stopped is not None:
                 return stopped
         raise AssertionError("unreachable")  # _execute always ends the turn
 
-    def _listen(self, turn: _Turn) -> PipelineResult | None:
+    def _listen(self, turn: Turn) -> PipelineResult | None:
         """Speech: the recording to a transcript we believe, or a question / refusal."""
         if turn.audio is None:
             return None
@@ -229,7 +201,7 @@ class Pipeline:
         turn.text = transcript.text
         return None
 
-    def _understand(self, turn: _Turn) -> PipelineResult | None:
+    def _understand(self, turn: Turn) -> PipelineResult | None:
         """Language: the text to a Command we may act on, or a question / refusal."""
         result = turn.result
         result.stage = "language"
@@ -255,7 +227,7 @@ class Pipeline:
             return self._ask_back(turn, "language", command.message, heard=turn.doubted)
         return None
 
-    def _heard_command(self, turn: _Turn, text: str) -> Command | None:
+    def _heard_command(self, turn: Turn, text: str) -> Command | None:
         """The Command the recogniser already parsed ``text`` to, judging its readings, so the spoken text
         is parsed once: only when it read with our parser and library (the parser decides the language
         by the script, so the forced or detected language does not change the parse)."""
@@ -265,10 +237,10 @@ class Pipeline:
             return None
         return transcript.command
 
-    def _perceive(self, turn: _Turn) -> PipelineResult | None:
+    def _perceive(self, turn: Turn) -> PipelineResult | None:
         """Perception: the instance the command means and its pose, good enough to grasp."""
         result, timer = turn.result, turn.timer
-        assert result.command is not None
+        assert result.command is not None and turn.frame is not None
         with timer.stage("setup"):  # once per Pipeline: library templates, the robot's self-filter
             self.templates, self.self_filter
         try:
@@ -294,7 +266,7 @@ class Pipeline:
                              "give the camera another view")
         return None
 
-    def _grasp(self, turn: _Turn) -> PipelineResult | None:
+    def _grasp(self, turn: Turn) -> PipelineResult | None:
         """Grasp candidates for the posed object, best first."""
         perception = turn.result.perception
         assert perception is not None and perception.pose is not None and perception.table is not None
@@ -308,13 +280,14 @@ class Pipeline:
             return turn.stop("failed", "grasp", str(err))
         return None
 
-    def _plan_motion(self, turn: _Turn) -> PipelineResult | None:
+    def _plan_motion(self, turn: Turn) -> PipelineResult | None:
         """Motion: the first candidate that is reachable and collision-free, and for place / give the
         way to the spot too, all planned before anything moves."""
         result, timer = turn.result, turn.timer
         perception, grasps, command = result.perception, result.grasps, result.command
         assert perception is not None and perception.pose is not None and perception.table is not None
         assert perception.target is not None and grasps is not None and command is not None
+        assert turn.frame is not None
         pose = perception.pose
         options = MotionOptions(total_time_limit=self.config.planning_time_s)
         try:
@@ -352,9 +325,26 @@ class Pipeline:
                     return turn.stop("failed", "motion", err.problem)
         if not self.config.execute:
             return turn.stop("planned", "execution", "dry run: a collision-free plan is ready; nothing was sent to the arm")
+        doubt = turn.confirm(result) if turn.confirm is not None else ""
+        if doubt:
+            return turn.stop("planned", "execution", doubt)
         return None
 
-    def _execute(self, turn: _Turn) -> PipelineResult:
+    def execute(self, result: PipelineResult, driver: RobotDriver) -> PipelineResult:
+        """Run a plan that a ``confirm``-ed run left "planned", after the yes. The arm must still be
+        where the plan starts: one that moved since (or was moved by hand) is refused, not jumped."""
+        assert result.status == "planned" and result.plan is not None
+        if float(np.max(np.abs(driver.joint_positions() - result.plan.transit.start))) > 0.01:
+            result.status, result.stage = "failed", "execution"
+            result.reason = "the arm has moved since the plan was made; say the command again"
+            return result
+        timer = Timer()
+        timer.timings.update(result.timings)
+        result.timings = timer.timings
+        return self._execute(Turn(None, driver, result.command.text if result.command else "", None,
+                                  None, result, timer))
+
+    def _execute(self, turn: Turn) -> PipelineResult:
         """Execution: the only step that moves the arm."""
         result = turn.result
         assert result.plan is not None
@@ -370,7 +360,7 @@ class Pipeline:
             return turn.stop("failed", "execution", result.place_outcome.reason)
         return turn.stop("success", "done", result.place_outcome.reason or "placed")
 
-    def _ask_back(self, turn: _Turn, stage: Stage, question: str, seen_colours: tuple[str, ...] = (),
+    def _ask_back(self, turn: Turn, stage: Stage, question: str, seen_colours: tuple[str, ...] = (),
                   heard: str = "", language: str = "") -> PipelineResult:
         """Do not guess: say what is unclear, and (if the user spoke) say it aloud too, in their language."""
         result = turn.result

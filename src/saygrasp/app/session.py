@@ -2,54 +2,50 @@
 
 ``Session(scene, library, robot).turn(utterance)`` renders the camera from the world as it is now
 (what was picked is still in the gripper, what was placed stays placed), reads the utterance against
-the dialogue (``app.dialogue``: answers to a question, "cancel", "it"), runs the pipeline, and returns
-a ``TurnResult``. The session itself does no I/O (the front ends print); it never reads the simulator's
-ground truth: each turn sees one fresh RGB-D frame, like a real robot.
+the conversation so far, runs the pipeline, and returns a ``TurnResult``. The conversation:
+- a question asked back is answered by the next utterance (``app.dialogue``: "the left one", "no,
+  the other one", "cancel");
+- a plan made on an uncertain decision waits for "yes" (``app.confirm``); anything else drops it;
+- a follow-up leans on the last command (``app.followup``: "now the banana", "the one next to it");
+- "put it ..." sets down what the hand holds (``app.session_put``).
+``stop()`` (any thread) halts the arm; the turn ends "stopped" and the session goes on. The session
+does no I/O (front ends print; ``on_event`` streams a turn's progress, ``app.session_events``), and it
+never reads the simulator's ground truth: each turn sees one fresh RGB-D frame, like a real robot.
 """
 
 from __future__ import annotations
 
 import logging
-import re
 import time
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Literal
 
 import numpy as np
-from numpy.typing import NDArray
 
 from saygrasp.app.config import PipelineConfig
-from saygrasp.app.dialogue import Candidate, Dialogue, is_cancel
+from saygrasp.app.confirm import doubt, what_it_will_do
+from saygrasp.app.dialogue import YES_WORDS, Candidate, Dialogue, is_cancel, normalise
+from saygrasp.app.followup import Recent, follow_up, name_it, says_it
 from saygrasp.app.pipeline import Pipeline
 from saygrasp.app.results import PipelineResult
+from saygrasp.app.session_events import EventHandler, TurnEvents
+from saygrasp.app.session_put import Held, put_down
 from saygrasp.app.sim_run import SceneInput, load_world_scene
-from saygrasp.core.command import Command, NounPhrase
+from saygrasp.core.command import Command
 from saygrasp.core.errors import SaygraspError
-from saygrasp.grasp.placement import (
-    Footprint,
-    PlaceReference,
-    TableExtent,
-    find_place_pose,
-)
 from saygrasp.language.parse import parse
 from saygrasp.objects.library import ObjectLibrary
-from saygrasp.perception.pipeline import perceive
 from saygrasp.perception.result import PerceptionResult
-from saygrasp.robot.collision import PlanningScene
 from saygrasp.robot.drivers.sim import SimDriver
-from saygrasp.robot.execution import execute_place
-from saygrasp.robot.planning import MotionOptions, PickPlan, plan_place
 from saygrasp.sim.world import World
-from saygrasp.speech.audio import load_audio
+from saygrasp.speech.audio import Audio, load_audio
 from saygrasp.speech.plausibility import review
 from saygrasp.speech.transcript import Transcript
 
 log = logging.getLogger(__name__)
 
 TurnStatus = Literal["success", "asked", "refused", "failed", "stopped"]
-_IT = re.compile(r"\bit\b|它")
-_IT_EN = re.compile(r"\bit\b")
 
 
 @dataclass
@@ -75,21 +71,13 @@ class TurnResult:
                 "timings": {k: round(float(v), 4) for k, v in self.timings.items()}}
 
 
-@dataclass(frozen=True)
-class Held:
-    """What the gripper holds since a pick: the plan it was picked with and its pose then (observed)."""
-
-    object_name: str
-    pick: PickPlan
-    T_world_obj: NDArray[np.float64]
-    R_world_obj: NDArray[np.float64]
-
-
 class Session:
-    """One world and one pipeline for many turns. ``robot`` overrides the scene's arm."""
+    """One world and one pipeline for many turns. ``robot`` overrides the scene's arm; ``pace`` plays
+    the simulated motion at that many simulated seconds per wall second (1.0 = real time, to watch)."""
 
     def __init__(self, scene: SceneInput, library: ObjectLibrary | None = None, robot: str | None = None,
-                 camera: str | None = None, config: PipelineConfig | None = None) -> None:
+                 camera: str | None = None, config: PipelineConfig | None = None, pace: float | None = None,
+                 confirm_uncertain: bool = True) -> None:
         self.library = library or ObjectLibrary.builtin()
         world_scene = load_world_scene(scene, self.library, robot)
         if camera is not None:
@@ -98,9 +86,13 @@ class Session:
         self.camera = camera or self.world.camera_names[0]
         self.pipeline = Pipeline(self.library, self.world.robot, config or PipelineConfig(),
                                  T_world_base=world_scene.robot.T_world_base)
-        self.driver = SimDriver(self.world)
+        self.events = TurnEvents(lambda: self.world.render_rgbd(self.camera), self.library, pace)
+        self.driver = SimDriver(self.world, monitor=self.events.monitor)
         self.dialogue = Dialogue(self.pipeline.config.speaker)
+        self.confirm_uncertain = confirm_uncertain
         self.held: Held | None = None
+        self.recent: Recent | None = None  # the last command acted on, for follow-ups
+        self.planned: PipelineResult | None = None  # a plan waiting for "yes"
         self.turns = 0
 
     def preload(self, speech: bool = False) -> float:
@@ -111,38 +103,55 @@ class Session:
         self.world.close()
 
     def stop(self) -> None:
-        """Halt the arm where it is (Ctrl-C during a motion)."""
+        """Halt the arm where it is (safe from any thread: "stop" typed or Ctrl-C while a turn runs)."""
         self.driver.stop()
+
+    def render_view(self) -> dict:
+        """The camera's view of the world now: {"rgb", "depth"} (call from the session's thread)."""
+        frame = self.world.render_rgbd(self.camera)
+        return {"rgb": frame.rgb, "depth": np.nan_to_num(frame.depth, nan=0.0).astype(np.float32)}
 
     # -- one turn --------------------------------------------------------------
 
-    def turn(self, utterance: str | Path) -> TurnResult:
+    def turn(self, utterance: str | Path | Audio, on_event: EventHandler | None = None) -> TurnResult:
+        """One utterance: typed text, a recording's path, or captured audio (``speech.microphone``)."""
         self.turns += 1
+        self.driver.resume()  # a stop ends the turn it came in, not the session
+        self.events.on_event = on_event
         start = time.perf_counter()
         timings: dict[str, float] = {}
-        transcript = None
-        if isinstance(utterance, Path):
-            heard, transcript, refusal = self._listen(utterance, timings)
-            if refusal is not None:
-                return refusal
-        else:
-            heard = utterance.strip()
-        result = self._turn_text(heard, timings, transcript)
-        result.holding = self.held.object_name if self.held is not None else None
-        result.timings = {**timings, **result.timings, "turn": time.perf_counter() - start}
-        return result
+        try:
+            self.events.emit("turn_start", turn=self.turns,
+                             utterance="<microphone>" if isinstance(utterance, Audio) else str(utterance))
+            self.events.view(self.driver.sim_time)
+            transcript = None
+            if isinstance(utterance, (Path, Audio)):
+                heard, transcript, refusal = self._listen(utterance, timings)
+                result = refusal if refusal is not None else self._turn_text(heard, timings, transcript)
+            else:
+                result = self._turn_text(utterance.strip(), timings)
+            result.holding = self.held.object_name if self.held is not None else None
+            result.timings = {**timings, **result.timings, "turn": time.perf_counter() - start}
+            if result.status in ("success", "failed", "stopped"):
+                self.events.view(self.driver.sim_time)  # the table after the motion
+            self.events.emit("done", result=result)
+            return result
+        finally:
+            self.events.on_event = None
 
-    def _listen(self, path: Path, timings: dict[str, float]) -> tuple[str, Transcript | None, TurnResult | None]:
+    def _listen(self, path: Path | Audio, timings: dict[str, float]) -> tuple[str, Transcript | None, TurnResult | None]:
         """A recording to the text of one turn, with the pipeline's checks on what was heard."""
+        self.events.emit("stage", stage="speech")
         t0 = time.perf_counter()
         try:
-            audio = load_audio(path)  # a corrupt or empty file is refused before the model loads
+            audio = path if isinstance(path, Audio) else load_audio(path)  # a corrupt file is refused before the model loads
             transcript = self.pipeline.transcribe(audio)
         except SaygraspError as err:
             return "", None, self._done("", "refused", reason=str(err))
         finally:
             timings["speech"] = time.perf_counter() - t0
         heard = transcript.text
+        self.events.emit("heard", text=heard)
         if transcript.ok and audio.narrow_band:  # as Pipeline._listen: never act on a telephone-band reading
             return heard, None, self._done(heard, "asked", question=(
                 f"the recording sounds like a telephone line, where words are often misheard; I heard "
@@ -158,12 +167,24 @@ class Session:
     def _turn_text(self, text: str, timings: dict[str, float], transcript: Transcript | None = None) -> TurnResult:
         if is_cancel(text):
             self.dialogue.clear()
+            self.planned = None
             return self._done(text, "refused", reason="cancelled; nothing moved")
-        if _IT.search(text.lower()) and self.held is not None and self.dialogue.pending is None:
+        if self.planned is not None:
+            planned, self.planned = self.planned, None  # anything but a yes drops the plan
+            words = normalise(text)
+            if words in YES_WORDS:
+                return self._run_planned(text, planned)
+            if words in ("no", "nope", "不", "不是", "不要"):
+                return self._done(text, "refused", reason="not confirmed; nothing moved")
+        if says_it(text) and self.held is not None and self.dialogue.pending is None:
             return self._put_down(text, timings)
         t0 = time.perf_counter()
         try:
-            parsed = parse(text, self.library, language=self.pipeline.config.language)
+            if says_it(text) and self.recent is not None and self.recent.object_name and self.dialogue.pending is None:
+                text_read = name_it(text, self.recent.object_name, self.library)
+            else:
+                text_read = text
+            parsed = parse(text_read, self.library, language=self.pipeline.config.language)
         except SaygraspError as err:
             return self._done(text, "refused", reason=str(err))
         if transcript is not None and parsed.status != "rejected":
@@ -182,6 +203,8 @@ class Session:
         assert command is not None
         if not reading.answer:
             self.dialogue.clear()
+            command = follow_up(command, self.recent)
+        self.events.emit("command", command=command.to_dict())
         if command.status == "rejected":  # "I don't know 'teapot'": said before anything else
             return self._done(text, "refused", command=command, reason=command.message)
         if self.held is not None:
@@ -190,8 +213,21 @@ class Session:
                               reason=f"I am holding the {name}; say where to put it first (e.g. 'put it in "
                                      "front of me')")
         frame = self.world.render_rgbd(self.camera)
-        result = self.pipeline.run(frame, self.driver, text=text, command=command)
+        confirm = (lambda r: doubt(r, transcript)) if self.confirm_uncertain else None
+        result = self.pipeline.run(frame, self.driver, text=text, command=command, progress=self.events.progress,
+                                   confirm=confirm)
+        if result.status == "planned" and confirm is not None and self.pipeline.config.execute:
+            self.planned = result
+            question = f"{what_it_will_do(result, self.pipeline.config.speaker)}: {result.reason}. Shall I? (yes / no)"
+            return self._done(text, "asked", command=command, question=question, reason=result.reason,
+                              target=_target(result.perception), timings=result.timings)
         return self._from_pipeline(text, result)
+
+    def _run_planned(self, text: str, planned: PipelineResult) -> TurnResult:
+        """The yes to a confirmation: run the plan it was about (the arm has not moved since)."""
+        self.events.emit("stage", stage="execution")
+        self.events.motion_starts()
+        return self._from_pipeline(text, self.pipeline.execute(planned, self.driver))
 
     def _from_pipeline(self, text: str, result: PipelineResult) -> TurnResult:
         command = result.command
@@ -215,100 +251,68 @@ class Session:
                      "opening_m": round(float(g.opening), 4), "object_width_m": round(float(g.object_width), 4),
                      "score": round(float(g.score), 4), "placed": result.place_outcome is not None
                      and result.place_outcome.success}
-        if result.status == "success":
-            if result.place_plan is None and perception is not None and perception.pose is not None:
-                pose = perception.pose
-                self.held = Held(pose.object_name, result.plan, pose.T_world_obj.copy(), pose.R.copy())
-            status: TurnStatus = "success"
+        outcomes = [o for o in (result.outcome, result.place_outcome) if o is not None]
+        stopped = any(o.stopped for o in outcomes)
+        if command is not None and outcomes:
+            self.recent = Recent(command, perception.target_object if perception is not None else None)
+        if stopped:
+            status: TurnStatus = "stopped"
+        elif result.status in ("success", "planned"):
+            status = "success"
         elif result.status == "rejected" or (perception is not None and perception.status == "not_found"):
             status = "refused"  # not understood, or not in view: nothing moved
-        elif result.status == "planned":
-            status = "success"
         else:
             status = "failed"
-        moved = result.outcome is not None
-        if status == "failed" and moved and result.outcome is not None and result.outcome.success:
-            # picked but the put-down failed: it is still in the hand
-            pose = perception.pose if perception is not None else None
-            if pose is not None and result.plan is not None:
-                self.held = Held(pose.object_name, result.plan, pose.T_world_obj.copy(), pose.R.copy())
+        picked = result.outcome is not None and (result.outcome.success or result.outcome.stopped)
+        placed = result.place_outcome is not None and result.place_outcome.success
+        if picked and not placed and self._holds_something() and perception is not None and perception.pose:
+            # lifted (and not set down yet, or the put-down failed or was stopped): it is in the hand
+            pose = perception.pose
+            assert result.plan is not None
+            self.held = Held(pose.object_name, result.plan, pose.T_world_obj.copy(), pose.R.copy())
         return self._done(text, status, command=command, reason=result.reason, target=target, grasp=grasp,
                           timings=result.timings)
+
+    def _holds_something(self) -> bool:
+        """The fingers say so: stopped short of closed, and (where sensed) touching something."""
+        return self.driver.gripper_opening() > 0.004 and self.driver.in_contact() is not False
 
     def _done(self, heard: str, status: TurnStatus, command: Command | dict | None = None, **kw) -> TurnResult:
         as_dict = command.to_dict() if isinstance(command, Command) else command
         return TurnResult(turn=self.turns, heard=heard, status=status, command=as_dict, **kw)
 
-    # -- "put it ...": the object in the hand ------------------------------------
-
     def _put_down(self, text: str, timings: dict[str, float]) -> TurnResult:
+        """"put it ...": parse with the held object named, then set it down (``app.session_put``)."""
         held = self.held
         assert held is not None
         noun = held.object_name.replace("_", " ")
         t0 = time.perf_counter()
         try:
-            zh = self.library.get(held.object_name).synonyms_zh
-            named = _IT_EN.sub(f"the {noun}", text).replace("它", zh[0] if zh else noun)
-            command = parse(named, self.library, language=self.pipeline.config.language)
+            command = parse(name_it(text, held.object_name, self.library), self.library,
+                            language=self.pipeline.config.language)
         except SaygraspError as err:
             return self._done(text, "refused", reason=str(err))
         timings["language"] = time.perf_counter() - t0
+        self.events.emit("command", command=command.to_dict())
         if command.status != "ok" or command.action not in ("place", "give") or command.destination is None:
             return self._done(text, "asked" if command.status == "ambiguous" else "refused", command=command,
                               question=command.message if command.status == "ambiguous" else "",
                               reason=command.message or f"I am holding the {noun}; say where to put it")
-        destination = command.destination
-        t0 = time.perf_counter()
-        frame = self.world.render_rgbd(self.camera)
-        pipeline = self.pipeline
-        frame = pipeline.self_filter.filter_frame(frame, self.driver.joint_positions(), self.driver.gripper_opening())
-        look_for = destination.reference or NounPhrase(head=noun, object_names=(held.object_name,))
-        perception = perceive(frame, Command(action="pick", target=look_for, text=text), self.library,
-                              speaker=pipeline.config.speaker, templates=pipeline.templates)
-        timings["perception"] = time.perf_counter() - t0
-        if perception.table is None:
-            return self._done(text, "failed", command=command, reason="I cannot see the table")
-        references = []
-        if destination.reference is not None:
-            if perception.target is None:
-                return self._done(text, "refused", command=command,
-                                  reason=f"I can't see the {destination.reference.head} to put it "
-                                         f"{destination.kind.replace('_', ' ')}")
-            references.append(PlaceReference.from_points(destination.reference.head, perception.target.points_world))
-        # The held object rides lift_height above where it was picked: its own points are not obstacles.
-        T_now = held.T_world_obj.copy()
-        T_now[2, 3] += held.pick.lift_height
-        mesh = self.library.mesh(held.object_name)
-        radius = float(np.linalg.norm(mesh.extents)) / 2 + 0.03
-        points = np.asarray(perception.scene_points_world, dtype=float).reshape(-1, 3)
-        if len(points):
-            points = points[np.linalg.norm(points - T_now[:3, 3], axis=1) > radius]
-        t0 = time.perf_counter()
-        try:
-            scene = PlanningScene.from_observation(self.world.robot.name, table_height=perception.table.height,
-                                                   scene_points_world=points, T_world_base=pipeline.T_world_base,
-                                                   target_mesh=mesh, T_world_target=T_now,
-                                                   target_parts=self.library.collision_meshes(held.object_name))
-            footprint = Footprint.from_mesh(mesh, held.R_world_obj)
-            T_place = find_place_pose(destination, footprint, points, TableExtent.from_plane(perception.table),
-                                      references, pipeline.config.speaker)
-            plan = plan_place(self.world.robot, scene, held.pick, held.T_world_obj, T_place,
-                              q_start=self.driver.joint_positions(),
-                              options=MotionOptions(total_time_limit=pipeline.config.planning_time_s))
-        except SaygraspError as err:
-            timings["motion"] = time.perf_counter() - t0
-            return self._done(text, "failed", command=command, reason=err.problem)
-        timings["motion"] = time.perf_counter() - t0
-        t0 = time.perf_counter()
-        outcome = execute_place(self.driver, plan)
-        timings["execution"] = time.perf_counter() - t0
-        if outcome.success:
+
+        def progress(stage: str) -> None:
+            self.events.emit("stage", stage=stage)
+            if stage == "execution":
+                self.events.motion_starts()
+
+        done = put_down(command, held, self.world.render_rgbd(self.camera), self.pipeline, self.driver, timings,
+                        progress)
+        if done.status == "success":
             self.held = None
-        return self._done(text, "success" if outcome.success else "failed", command=command,
-                          reason=outcome.reason or ("placed" if outcome.success else "the put-down failed"),
-                          target={"object": held.object_name, "held": True},
-                          grasp={"placed": outcome.success,
-                                 "position": np.round(np.asarray(T_place)[:3, 3], 4).tolist()})
+        self.recent = Recent(command, held.object_name)
+        grasp = None if done.T_place is None else {"placed": done.status == "success",
+                                                   "position": np.round(done.T_place[:3, 3], 4).tolist()}
+        return self._done(text, done.status, command=command, reason=done.reason,
+                          target={"object": held.object_name, "held": True}, grasp=grasp)
 
 
 def _candidates(perception: PerceptionResult | None) -> list[Candidate]:

@@ -11,19 +11,29 @@ from __future__ import annotations
 
 import argparse
 import json
+import queue
 import sys
+import threading
+import time
 import unicodedata
 from collections.abc import Iterator
+from concurrent.futures import ThreadPoolExecutor, wait
 from pathlib import Path
 from typing import BinaryIO, TextIO
 
+from saygrasp.app.dialogue import normalise
 from saygrasp.app.session import Session, TurnResult
 from saygrasp.cli import argtypes as cli_types
 from saygrasp.cli.commands import help_of
+from saygrasp.core.errors import AudioError
 from saygrasp.objects.library import ObjectLibrary
+from saygrasp.speech.audio import Audio
+from saygrasp.speech.microphone import Microphone
+from saygrasp.speech.tts import Voice
 
 MAX_LINE_CHARS = 500  # a spoken command is a sentence; a longer line is not one
 QUIT_WORDS = frozenset({"quit", "exit", "bye", "退出"})
+STOP_WORDS = frozenset({"stop", "halt", "freeze", "停", "停止", "停下", "别动"})
 EXIT_INTERRUPTED = 130
 
 
@@ -37,6 +47,11 @@ def register(subparsers: argparse._SubParsersAction) -> None:
     p.add_argument("--camera", help="camera name (default: the scene's first camera)")
     cli_types.add_library_option(p)
     p.add_argument("--json", action="store_true", help="one JSON object per turn on stdout (docs/cli.md)")
+    p.add_argument("--mic", action="store_true", help="speak commands: an empty line (Enter) starts push-to-talk, "
+                   "the next Enter or a pause ends it (needs sounddevice and a microphone)")
+    p.add_argument("--mic-device", help="input device name or index for --mic (default: the system's)")
+    p.add_argument("--speak", action="store_true", help="say questions and outcomes aloud (espeak-ng; Piper "
+                   "where installed and SAYGRASP_PIPER_MODEL names its voice)")
     p.set_defaults(func=_cmd_session)
 
 
@@ -58,42 +73,155 @@ def check_line(raw: bytes) -> tuple[str | None, str]:
 
 def _cmd_session(args: argparse.Namespace) -> int:
     library = ObjectLibrary.from_folders(*args.library) if args.library else ObjectLibrary.builtin()
-    session = Session(args.scene, library, robot=args.robot, camera=args.camera)
-    try:
-        setup = session.preload(speech=False)
-        _say(f"session ready ({setup:.1f} s); type a command, @file.wav for a recording, 'quit' to end")
-        return run_loop(session, sys.stdin.buffer, sys.stdout if args.json else None)
-    finally:
-        session.close()
+    microphone = None
+    if args.mic:
+        try:
+            microphone = Microphone(device=args.mic_device).open()
+        except AudioError as err:  # no package, no device: say so, and typing still works
+            _say(f"no microphone: {err}; type commands instead")
+    voice = Voice() if args.speak else None
+    # MuJoCo's GL context lives in the thread that made it: the world is built, stepped, rendered and
+    # closed in one engine thread; the main thread only reads input and may call stop().
+    with ThreadPoolExecutor(max_workers=1, thread_name_prefix="saygrasp-engine") as engine:
+        session = engine.submit(Session, args.scene, library, robot=args.robot, camera=args.camera).result()
+        try:
+            setup = engine.submit(session.preload, speech=microphone is not None).result()
+            hint = "Enter to talk, " if microphone is not None else ""
+            _say(f"session ready ({setup:.1f} s); {hint}type a command, @file.wav for a recording, 'stop' halts "
+                 "the arm, 'quit' ends")
+            return run_loop(session, sys.stdin.buffer, sys.stdout if args.json else None, engine=engine,
+                            microphone=microphone, voice=voice)
+        finally:
+            engine.submit(session.close).result()
+            if voice is not None:
+                voice.close()
 
 
-def run_loop(session, stdin: BinaryIO, json_out: TextIO | None) -> int:
-    """Read lines until "quit" or the end of input; one turn per line. Returns the exit code."""
+def run_loop(session, stdin: BinaryIO, json_out: TextIO | None, engine: ThreadPoolExecutor | None = None,
+             microphone: Microphone | None = None, voice: Voice | None = None) -> int:
+    """Read lines until "quit" or the end of input; one turn per line, run in ``engine`` while this
+    thread keeps reading: "stop" (or Ctrl-C) during a turn halts the arm at once and the session goes
+    on; other lines typed meanwhile wait their turn. Ctrl-C with nothing running ends the session (130).
+    With ``microphone``, an empty line starts push-to-talk (the next Enter, or silence, ends it)."""
+    own_engine = engine is None
+    engine = engine or ThreadPoolExecutor(max_workers=1, thread_name_prefix="saygrasp-engine")
+    lines: queue.Queue[bytes | None] = queue.Queue()
+    busy = threading.Event()
+    talking = threading.Event()  # set while push-to-talk records; the next Enter clears it
+    threading.Thread(target=_read_lines, args=(stdin, lines, busy, talking, session), daemon=True).start()
     try:
-        for raw in _lines(stdin):
+        while True:
+            raw = _next_line(lines)
+            if raw is None:
+                return 0
             text, why = check_line(raw)
+            utterance: str | Path | Audio | None = None
             if text is not None and not text:
-                continue  # a blank line: nothing said
-            if text is not None and text.lower() in QUIT_WORDS:
-                break
-            if text is None:
+                if microphone is None:
+                    continue  # a blank line: nothing said
+                utterance = _push_to_talk(microphone, talking, session, json_out)
+                if utterance is None:
+                    continue
+            elif text is not None and text.lower() in QUIT_WORDS:
+                return 0
+            elif text is not None and is_stop(text):
+                session.stop()  # harmless when idle: the next turn resumes
+                _refuse(session, text, "nothing is moving; the arm holds where it is", json_out)
+                continue
+            elif text is None:
                 _refuse(session, "", why, json_out)
                 continue
-            utterance: str | Path = text
-            if text.startswith("@"):
-                path = Path(text[1:].strip()).expanduser()
-                if not path.is_file():
-                    _refuse(session, text, f"no recording at {str(path)[:200]}; give an existing WAV/FLAC/OGG "
-                                           "file after @", json_out)
-                    continue
-                utterance = path
-            result = session.turn(utterance)
-            _show(result, json_out)
+            if utterance is None:
+                assert text is not None
+                utterance = text
+                if text.startswith("@"):
+                    path = Path(text[1:].strip()).expanduser()
+                    if not path.is_file():
+                        _refuse(session, text, f"no recording at {str(path)[:200]}; give an existing WAV/FLAC/OGG "
+                                               "file after @", json_out)
+                        continue
+                    utterance = path
+            result = _run_turn(engine, session, utterance, busy)
+            _show(result, json_out, voice)
     except KeyboardInterrupt:
         session.stop()  # the arm holds where it is
         _say("interrupted: the arm is stopped")
         return EXIT_INTERRUPTED
-    return 0
+    finally:
+        if own_engine:
+            engine.shutdown(wait=False)
+
+
+def _run_turn(engine: ThreadPoolExecutor, session, utterance, busy: threading.Event):
+    """One turn in the engine thread; Ctrl-C meanwhile stops the arm, and the turn ends "stopped"."""
+    busy.set()
+    try:
+        future = engine.submit(session.turn, utterance)
+        while not future.done():
+            try:
+                wait([future], timeout=0.2)
+            except KeyboardInterrupt:  # a signal reaches only this thread: the turn goes on, halted
+                session.stop()
+                _say("Ctrl-C: stopping the arm (Ctrl-C again when nothing moves ends the session)")
+        return future.result()
+    finally:
+        busy.clear()
+
+
+def _next_line(lines: queue.Queue[bytes | None]) -> bytes | None:
+    while True:  # a timeout, so that Ctrl-C reaches this thread while it waits
+        try:
+            return lines.get(timeout=0.2)
+        except queue.Empty:
+            continue
+
+
+def _read_lines(stdin: BinaryIO, lines: queue.Queue[bytes | None], busy: threading.Event,
+                talking: threading.Event, session) -> None:
+    """stdin's lines into ``lines``; "stop" while a turn runs, and Enter while push-to-talk records,
+    act at once instead of waiting in the queue."""
+    try:
+        for raw in _lines(stdin):
+            text, _ = check_line(raw)
+            if talking.is_set() and text == "":
+                talking.clear()
+                continue
+            if busy.is_set() and text is not None and is_stop(text):
+                session.stop()
+                _say("stopping the arm")
+                continue
+            lines.put(raw)
+    finally:
+        lines.put(None)
+
+
+def _push_to_talk(microphone: Microphone, talking: threading.Event, session, json_out: TextIO | None) -> Audio | None:
+    _say("listening... (Enter to finish)")
+    talking.set()
+    try:
+        return microphone.record(until=_cleared(talking))
+    except AudioError as err:
+        _refuse(session, "", str(err), json_out)
+        return None
+    finally:
+        talking.clear()
+
+
+def _cleared(flag: threading.Event) -> threading.Event:
+    """An event that is set once ``flag`` is cleared (the microphone waits for "set")."""
+    done = threading.Event()
+
+    def watch() -> None:
+        while flag.is_set():
+            time.sleep(0.05)
+        done.set()
+
+    threading.Thread(target=watch, daemon=True).start()
+    return done
+
+
+def is_stop(text: str) -> bool:
+    return normalise(text) in STOP_WORDS
 
 
 def _lines(stdin: BinaryIO) -> Iterator[bytes]:
@@ -119,7 +247,7 @@ def _refuse(session, heard: str, why: str, json_out: TextIO | None) -> None:
                      holding=held.object_name if held is not None else None), json_out)
 
 
-def _show(result, json_out: TextIO | None) -> None:
+def _show(result, json_out: TextIO | None, voice: Voice | None = None) -> None:
     line = f"[{result.turn}] {result.status}"
     if result.heard:
         line += f" \u2014 heard \u201c{result.heard[:120]}\u201d"
@@ -130,9 +258,23 @@ def _show(result, json_out: TextIO | None) -> None:
     if result.holding:
         line += f"\n    holding the {result.holding.replace('_', ' ')}"
     _say(line)
+    if voice is not None:
+        problem = voice.check()
+        if problem:
+            _say(f"(--speak: {problem}; the session goes on in text)")
+            voice.problem = problem + " "  # said once
+        voice.say(result.question or _outcome_sentence(result))
     if json_out is not None:
         json_out.write(json.dumps(result.to_dict(), ensure_ascii=False) + "\n")
         json_out.flush()
+
+
+def _outcome_sentence(result) -> str:
+    name = (result.holding or "").replace("_", " ")
+    if result.status == "success":
+        return f"done; I am holding the {name}" if name else "done"
+    return {"stopped": "stopped", "refused": result.reason, "failed": f"that did not work: {result.reason}"}.get(
+        result.status, "")
 
 
 def _say(line: str) -> None:

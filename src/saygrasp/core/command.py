@@ -119,6 +119,9 @@ class Command:
     # inherited the target's noun ("the apple, not the red one" excludes the red apple). Perception
     # removes every proposal that matches one before it decides which object is meant.
     exclusions: tuple[NounPhrase, ...] = ()
+    # Whether an action word was said: "now the banana" was not, and a session's follow-up reading lets
+    # it take the previous command's action and destination.
+    action_said: bool = True
 
     def noun_phrases(self) -> tuple[NounPhrase, ...]:
         """Every object the command names: the target, the relation's and the destination's references,

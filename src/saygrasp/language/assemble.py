@@ -172,6 +172,7 @@ def finish(p: Pieces, language: str, text: str) -> Command:
         message=message,
         keywords=p.keywords,
         exclusions=tuple(p.exclusions),
+        action_said=p.has_verb,
     )
     if status == "ok":
         # Every content word said is used by the command, or the command is asked back (accounting.py).

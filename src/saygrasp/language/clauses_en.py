@@ -21,12 +21,17 @@ from saygrasp.language.tokens_en import longest_match, strip_fillers
 
 # After a bare side ("to the left,") these may be a misheard "of": ask back.
 _DANGLING_PREPS = frozenset({"on", "of", "in", "onto", "at"})
+# A command that follows another may open with a connective ("and the one next to it", "also the
+# mug"); it joins the command to the conversation and says nothing about the object.
+_OPENING_CONNECTIVES = frozenset({"and", "also", "plus"})
 
 
 def parse_clause(reader: PhraseReader, toks: list[str]) -> Clause:
     c = Clause()
     c.for_me = any(toks[k : k + 2] == ["for", "me"] for k in range(len(toks)))
     toks = strip_fillers(toks)
+    while len(toks) > 1 and toks[0] in _OPENING_CONNECTIVES:
+        toks = toks[1:]
     c.tokens = list(toks)
     if toks[:2] == ["do", "not"] or toks[:1] in (["never"], ["not"]) or toks[:2] == ["not", "the"]:
         c.negated = True

@@ -44,7 +44,8 @@ def _noun_phrase(np_: NP, grounding: Grounding | None, extra_colours: Sequence[s
 def to_command(reader: PhraseReader, c: Clause, text: str, keywords: tuple[str, ...], spans: Sequence[list[str]] = (),
                negated_action: str | None = None) -> Command:
     """The command of clause ``c`` said as ``text``, with the cut-out exclusion ``spans``."""
-    p = Pieces(action=c.action or negated_action or "pick", keywords=keywords)
+    p = Pieces(action=c.action or negated_action or "pick", keywords=keywords,
+               has_verb=bool(c.action or negated_action))
     spans = [strip_fillers(s) for s in spans]
     _exclusions(reader, p, spans)
     p.negated = negated_action is not None

@@ -50,7 +50,17 @@ class RobotDriver(Protocol):
         ...
 
     def stop(self) -> None:
-        """Halt the arm at once (Ctrl-C, "stop"): hold the current configuration."""
+        """Halt the arm at once (Ctrl-C, "stop"): hold the current configuration. Callable from any
+        thread; every move, open and close after it is refused (returns at once) until ``resume()``."""
+        ...
+
+    @property
+    def halted(self) -> bool:
+        """Whether ``stop()`` was called since the last ``resume()``."""
+        ...
+
+    def resume(self) -> None:
+        """Accept motion again (the next command, after a stop)."""
         ...
 
 
@@ -68,6 +78,7 @@ class DryRunDriver:
     closes_to: float = 0.0
     commands: list[tuple[str, dict]] = field(default_factory=list)
     opening: float = 0.0
+    stopped: bool = False
 
     def __post_init__(self) -> None:
         self.q = np.asarray(self.q, dtype=float).copy()
@@ -80,6 +91,8 @@ class DryRunDriver:
         return self.q.copy()
 
     def move_joints(self, trajectory: Trajectory) -> bool:
+        if self.stopped:
+            return False
         self._send(
             "move_joints",
             samples=len(trajectory),
@@ -105,6 +118,14 @@ class DryRunDriver:
 
     def stop(self) -> None:
         self._send("stop")
+        self.stopped = True
+
+    @property
+    def halted(self) -> bool:
+        return self.stopped
+
+    def resume(self) -> None:
+        self.stopped = False
 
     def in_contact(self) -> bool | None:
         return None

@@ -23,7 +23,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 from saygrasp.robot.driver import RobotDriver
-from saygrasp.robot.outcome import Outcome
+from saygrasp.robot.outcome import Outcome, Stage
 from saygrasp.robot.planning import PickPlan, PlacePlan
 from saygrasp.robot.trajectory import Trajectory
 
@@ -56,6 +56,13 @@ def _back_out(plan: PickPlan, q_now: NDArray[np.float64]) -> Trajectory:
     return Trajectory(np.arange(len(pos)) * app.dt, pos, vel, app.dt)
 
 
+def _stopped(driver: RobotDriver, stage: Stage, timings: dict[str, float]) -> Outcome:
+    """A run someone stopped: nothing more is sent (no opening, no backing out: the hand keeps what it holds)."""
+    log.info("stopped on request during %s", stage)
+    return Outcome(False, stage, f"stopped on request during the {stage}: the arm holds where it is",
+                   driver.gripper_opening(), driver.in_contact(), False, timings, stopped=True)
+
+
 def execute_pick(driver: RobotDriver, plan: PickPlan, options: ExecutionOptions | None = None) -> Outcome:
     """Execute ``plan`` on ``driver``; the returned Outcome says whether the object is held, and why (not)."""
     opts = options or ExecutionOptions()
@@ -68,7 +75,9 @@ def execute_pick(driver: RobotDriver, plan: PickPlan, options: ExecutionOptions 
         timings[name] = time.perf_counter() - t
         return result
 
-    def fail(name: str, reason: str, retreat: bool) -> Outcome:
+    def fail(name: Stage, reason: str, retreat: bool) -> Outcome:
+        if driver.halted:
+            return _stopped(driver, name, timings)
         retreated = False
         driver.open_gripper(plan.grasp.opening)
         if retreat:
@@ -78,11 +87,15 @@ def execute_pick(driver: RobotDriver, plan: PickPlan, options: ExecutionOptions 
 
     stage("open", lambda: driver.open_gripper(plan.grasp.opening))
     if not stage("transit", lambda: driver.move_joints(plan.transit)):
+        if driver.halted:
+            return _stopped(driver, "transit", timings)
         return Outcome(False, "transit", "the arm stopped on the way to the object (tracking error or fault)",
                        driver.gripper_opening(), driver.in_contact(), False, timings)
     if not stage("approach", lambda: driver.move_joints(plan.approach)):
         return fail("approach", "the arm stopped while approaching the object", retreat=True)
     closed_at = stage("close", lambda: driver.close_gripper(plan.close_force))
+    if driver.halted:
+        return _stopped(driver, "close", timings)
     if closed_at < empty:
         return fail("close", f"the fingers closed fully ({closed_at * 1000:.1f} mm): nothing between them",
                     retreat=True)
@@ -120,7 +133,9 @@ def execute_place(driver: RobotDriver, plan: PlacePlan, options: ExecutionOption
         timings[name] = time.perf_counter() - t
         return result
 
-    def result(ok: bool, name: str, reason: str, retreated: bool = False) -> Outcome:
+    def result(ok: bool, name: Stage, reason: str, retreated: bool = False) -> Outcome:
+        if not ok and driver.halted:
+            return _stopped(driver, name, timings)
         return Outcome(ok, name, reason, driver.gripper_opening(), driver.in_contact(), retreated, timings)
 
     if driver.gripper_opening() < empty:

@@ -21,6 +21,7 @@ class Outcome:
     (``None`` when the hardware has no such signal). ``retreated``: whether the
     arm backed off safely after a failure. ``timings``: stage -> seconds of
     execution (wall time for real drivers, simulated time for the simulator).
+    ``stopped``: the run ended because someone stopped the arm (``stage`` is where).
     """
 
     success: bool
@@ -30,3 +31,4 @@ class Outcome:
     in_contact: bool | None = None
     retreated: bool = False
     timings: dict[str, float] = field(default_factory=dict)
+    stopped: bool = False

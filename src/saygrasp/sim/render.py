@@ -10,6 +10,7 @@ from __future__ import annotations
 
 import logging
 import os
+import sys
 
 import mujoco
 import numpy as np
@@ -36,8 +37,27 @@ def configure_visual(model: mujoco.MjModel) -> None:
     model.vis.quality.offsamples = 0
 
 
+def _release_egl_context() -> None:
+    """Leave no EGL context current in this thread. An EGL context is current in one thread at a
+    time; released after every draw, a world built in one thread can be rendered in another (a
+    session's engine thread, a test's), one at a time. OSMesa and GLFW need no release."""
+    egl = sys.modules.get("mujoco.egl")
+    if egl is not None and getattr(egl, "EGL_DISPLAY", None) is not None:
+        egl.EGL.eglMakeCurrent(egl.EGL_DISPLAY, egl.EGL.EGL_NO_SURFACE, egl.EGL.EGL_NO_SURFACE, egl.EGL.EGL_NO_CONTEXT)
+
+
 class SimRenderer(mujoco.Renderer):
     """``mujoco.Renderer`` plus one-pass RGB-D and depth linearisation that exposes the far plane."""
+
+    def __init__(self, model: mujoco.MjModel, height: int, width: int) -> None:
+        super().__init__(model, height=height, width=width)
+        _release_egl_context()
+
+    def render(self, *, out: NDArray[np.uint8] | None = None) -> NDArray[np.uint8]:
+        try:
+            return super().render(out=out)
+        finally:
+            _release_egl_context()
 
     def render_rgbd(self) -> tuple[NDArray[np.uint8], NDArray[np.float32]]:
         """(rgb (H, W, 3) uint8, depth (H, W) float32 metres along the optical axis, NaN = nothing)."""
@@ -45,8 +65,11 @@ class SimRenderer(mujoco.Renderer):
             self._gl_context.make_current()
         rgb = np.empty((self.height, self.width, 3), dtype=np.uint8)
         raw = np.empty((self.height, self.width), dtype=np.float32)
-        mujoco.mjr_render(self._rect, self._scene, self._mjr_context)
-        mujoco.mjr_readPixels(rgb, raw, self._rect, self._mjr_context)
+        try:
+            mujoco.mjr_render(self._rect, self._scene, self._mjr_context)
+            mujoco.mjr_readPixels(rgb, raw, self._rect, self._mjr_context)
+        finally:
+            _release_egl_context()
         return np.flipud(rgb).copy(), self._linearise(np.flipud(raw))
 
     def render_depth(self) -> NDArray[np.float32]:
@@ -62,6 +85,7 @@ class SimRenderer(mujoco.Renderer):
             mujoco.mjr_readPixels(None, raw, self._rect, self._mjr_context)
         finally:
             np.copyto(self._scene.flags, flags)
+            _release_egl_context()
         return self._linearise(np.flipud(raw))
 
     def _linearise(self, raw: NDArray[np.float32]) -> NDArray[np.float32]:

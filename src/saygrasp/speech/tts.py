@@ -90,3 +90,54 @@ def synthesize(text: str, voice: str = "en-us", speed: int = 160, pitch: int | N
         path = speak(text, Path(tmp) / "speech.wav", voice=voice, speed=speed, pitch=pitch)
         samples, rate = sf.read(str(path), dtype="float32")
     return samples, int(rate)
+
+
+class Voice:
+    """Says sentences aloud, one at a time, without holding up the caller (a session's ``--speak``).
+
+    Piper is used where it is installed and ``SAYGRASP_PIPER_MODEL`` names a voice model (``.onnx``),
+    else espeak-ng playing straight to the default audio device. A sentence that arrives while another
+    is spoken cuts it short: the newest question matters. Where nothing can play (no audio device, no
+    espeak-ng) the first failure is reported by ``problem`` and the voice falls silent; text still works.
+    """
+
+    def __init__(self) -> None:
+        self.problem = ""
+        self._proc: subprocess.Popen | None = None
+        self._piper = shutil.which("piper") if os.environ.get("SAYGRASP_PIPER_MODEL") else None
+
+    def say(self, text: str) -> None:
+        if self.problem or not text.strip():
+            return
+        if self._proc is not None and self._proc.poll() is None:
+            self._proc.terminate()
+        try:
+            if self._piper and not is_mandarin_text(text):
+                self._proc = subprocess.Popen(  # piper reads the text on stdin and plays with --output-raw | aplay
+                    ["sh", "-c", f'"{self._piper}" --model "$SAYGRASP_PIPER_MODEL" --output-raw | aplay -q -r 22050 -f S16_LE -t raw -'],
+                    stdin=subprocess.PIPE, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True)
+                assert self._proc.stdin is not None
+                self._proc.stdin.write(text)
+                self._proc.stdin.close()
+            else:
+                voice, words = (MANDARIN_VOICE, to_pinyin(text)) if is_mandarin_text(text) else ("en-us", text)
+                self._proc = subprocess.Popen([_espeak(), "-v", voice, "--", words], stdout=subprocess.DEVNULL,
+                                              stderr=subprocess.PIPE, text=True)
+        except (OSError, SaygraspError) as err:
+            self.problem = f"cannot speak: {err}"
+
+    def check(self) -> str:
+        """After a sentence: the playback's failure, if it failed (then the voice stays silent)."""
+        proc = self._proc
+        if proc is None or proc.poll() is None or proc.returncode == -15 or self.problem:
+            return self.problem
+        err = (proc.stderr.read() if proc.stderr else "").strip()
+        # espeak-ng exits 0 with no sound card and only says so on stderr ("ALSA lib ... cannot find card")
+        if proc.returncode != 0 or "error" in err.lower():
+            last = err.splitlines()[-1] if err else f"exit {proc.returncode}"
+            self.problem = f"cannot play speech here (no audio device?): {last[:160]}"
+        return self.problem
+
+    def close(self) -> None:
+        if self._proc is not None and self._proc.poll() is None:
+            self._proc.terminate()

@@ -10,6 +10,7 @@ flag as the contact signal.
 from __future__ import annotations
 
 import logging
+import threading
 
 import numpy as np
 from numpy.typing import NDArray
@@ -23,6 +24,7 @@ log = logging.getLogger(__name__)
 class PandaDriver:
     def __init__(self, hostname: str, speed_factor: float = 0.2, waypoint_stride: int = 50,
                  gripper_speed: float = 0.05) -> None:
+        self._halt = threading.Event()  # set by stop() (any thread): later moves are refused
         panda_py = require("panda_py", "panda", "panda-python")
         libfranka = require("panda_py.libfranka", "panda", "panda-python")
         try:
@@ -40,6 +42,8 @@ class PandaDriver:
         return np.asarray(self._panda.get_state().q, dtype=float)
 
     def move_joints(self, trajectory: Trajectory) -> bool:
+        if self.halted:
+            return False
         waypoints = list(trajectory.positions[:: self.waypoint_stride]) + [trajectory.end]
         try:
             return bool(self._panda.move_to_joint_position(waypoints, speed_factor=self.speed_factor))
@@ -47,7 +51,15 @@ class PandaDriver:
             log.error("Panda motion failed: %s", err)
             return False
 
+    @property
+    def halted(self) -> bool:
+        return self._halt.is_set()
+
+    def resume(self) -> None:
+        self._halt.clear()
+
     def stop(self) -> None:
+        self._halt.set()
         """Stop the running motion controller: libfranka brings the arm to rest."""
         self._panda.stop_controller()
 

@@ -9,6 +9,7 @@ not the robot, as a tactile pad would); never object poses.
 from __future__ import annotations
 
 import logging
+import threading
 from collections.abc import Callable
 from typing import Protocol
 
@@ -68,6 +69,9 @@ class SimDriver:
                 a = int(m.body_parentid[a])
             self._robot_body[b] = a == base and b != 0
         self.sim_time = 0.0
+        # Set by stop() from any thread (a session's "stop", Ctrl-C); the stepping thread sees it at its
+        # next control sample, holds where the arm is and refuses further moves until resume().
+        self._halt = threading.Event()
 
     # -------------------------------------------------------------- stepping
     def _step(self, n: int) -> None:
@@ -80,7 +84,7 @@ class SimDriver:
     def _run(self, seconds: float, done: Callable[[], bool] | None = None, chunk: float = 0.02) -> None:
         steps = max(1, int(round(chunk / self.model.opt.timestep)))
         t = 0.0
-        while t < seconds:
+        while t < seconds and not self._halt.is_set():
             self._step(steps)
             t += steps * self.model.opt.timestep
             if self.monitor:
@@ -93,16 +97,35 @@ class SimDriver:
         return self.data.qpos[self._qadr].copy()
 
     def stop(self) -> None:
-        """Hold the arm where it is now: the servos' targets become the current joint angles."""
+        """Halt: the running move ends at its next control sample (within one controller period) and the
+        servos hold the joint angles there; every move, open or close after it is refused until
+        ``resume()``. Safe to call from another thread than the one stepping the simulation."""
+        self._halt.set()
+
+    @property
+    def halted(self) -> bool:
+        return self._halt.is_set()
+
+    def resume(self) -> None:
+        """Accept moves again after a stop (the next command)."""
+        self._halt.clear()
+
+    def _hold(self) -> None:
         self.data.ctrl[self._act] = self.joint_positions()
 
     def move_joints(self, trajectory: Trajectory) -> bool:
+        if self._halt.is_set():
+            self._hold()
+            return False
         if len(trajectory) == 0:
             return True
         steps = max(1, int(round(trajectory.dt / self.model.opt.timestep)))
         # Velocity feed-forward where the robot model offers it (a position servo alone lags by kv/kp * qd).
         servo = getattr(self.robot, "servo_ctrl", None)
         for q, qd in zip(trajectory.positions, trajectory.velocities):
+            if self._halt.is_set():
+                self._hold()
+                return False
             self.data.ctrl[self._act] = servo(q, qd) if servo else q
             self._step(steps)
             if self.monitor:
@@ -116,9 +139,9 @@ class SimDriver:
         err = float(np.max(np.abs(self.joint_positions() - goal)))
         if err > self.tracking_tol:
             log.info("move ended %.3f rad from its goal: blocked", err)
-            self.data.ctrl[self._act] = self.joint_positions()  # stop where it is, do not push on
+            self._hold()  # stop where it is, do not push on
             return False
-        return True
+        return not self._halt.is_set()
 
     def _gripper_until_still(self, max_time: float) -> float:
         last = [self.gripper_opening()]
@@ -134,6 +157,8 @@ class SimDriver:
         return self.gripper_opening()
 
     def open_gripper(self, opening: float | None = None) -> float:
+        if self._halt.is_set():  # never let go of what it holds after a stop
+            return self.gripper_opening()
         g = self.robot.gripper
         target = g.max_opening if opening is None else float(np.clip(opening, 0.0, g.max_opening))
         self.model.actuator_forcerange[self._grip] = self._grip_range
@@ -141,6 +166,8 @@ class SimDriver:
         return self._gripper_until_still(1.0)
 
     def close_gripper(self, force: float) -> float:
+        if self._halt.is_set():
+            return self.gripper_opening()
         self.closed_once = True
         # The model's actuator force range is the gripper's full force; scale it to the asked limit.
         scale = float(np.clip(force / self.robot.gripper.force_limit, 0.05, 1.0))

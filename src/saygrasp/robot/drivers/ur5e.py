@@ -9,6 +9,7 @@ the Robotiq URCap's ASCII protocol on port 63352 (``SET POS/SPE/FOR``,
 from __future__ import annotations
 
 import logging
+import threading
 import socket
 import time
 
@@ -53,6 +54,7 @@ class RobotiqSocket:
 
 class UR5eDriver:
     def __init__(self, host: str, max_force: float = 235.0, lookahead: float = 0.1, gain: int = 300) -> None:
+        self._halt = threading.Event()  # set by stop() (any thread): the servo loop ends at its next period
         rtde_control = require("rtde_control", "ur5e", "ur-rtde")
         rtde_receive = require("rtde_receive", "ur5e", "ur-rtde")
         try:
@@ -70,8 +72,12 @@ class UR5eDriver:
         return np.asarray(self._recv.getActualQ(), dtype=float)
 
     def move_joints(self, trajectory: Trajectory) -> bool:
+        if self.halted:
+            return False
         try:
             for q in trajectory.positions:
+                if self._halt.is_set():
+                    return False  # stop() has already ended servoing and decelerated the joints
                 t_start = self._ctrl.initPeriod()
                 self._ctrl.servoJ(list(map(float, q)), 0.0, 0.0, trajectory.dt, self.lookahead, self.gain)
                 self._ctrl.waitPeriod(t_start)
@@ -81,7 +87,15 @@ class UR5eDriver:
             return False
         return float(np.max(np.abs(self.joint_positions() - trajectory.end))) < 0.02
 
+    @property
+    def halted(self) -> bool:
+        return self._halt.is_set()
+
+    def resume(self) -> None:
+        self._halt.clear()
+
     def stop(self) -> None:
+        self._halt.set()
         """End servoing and decelerate the joints to rest (ur-rtde's stopJ, 2 rad/s^2)."""
         self._ctrl.servoStop()
         self._ctrl.stopJ(2.0)

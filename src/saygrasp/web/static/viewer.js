@@ -62,6 +62,7 @@ export class CloudView {
     this.addPoints(decodePoints(msg.target_points), 0xff3b3b, 0.007);
     if (msg.box) this.addBox(msg.box);
     if (msg.grasp) this.addGrasp(msg.grasp);
+    this.focus(msg);
     this.draw();
   }
 
@@ -97,16 +98,34 @@ export class CloudView {
   }
 
   addGrasp(grasp) {
-    const half = grasp.opening / 2, finger = 0.05, palm = 0.1;
-    const p = [ // palm bar across the closing axis, two fingers along the approach, the wrist behind
-      [0, -half, -finger], [0, half, -finger], [0, -half, -finger], [0, -half, 0], [0, half, -finger], [0, half, 0],
-      [0, 0, -finger], [0, 0, -finger - palm]];
-    const geometry = new THREE.BufferGeometry().setFromPoints(p.map((v) => new THREE.Vector3(...v)));
-    const lines = new THREE.LineSegments(geometry, new THREE.LineBasicMaterial({ color: 0xff9a1a, depthTest: false }));
-    lines.renderOrder = 1; // drawn over the points, so the fingers show inside the object
-    lines.matrixAutoUpdate = false;
-    lines.matrix.copy(matrix4(grasp.T_world_tcp));
-    this.layers.add(lines);
+    // a parallel gripper in the TCP frame: two fingers either side of the closing axis (y), reaching
+    // to the TCP along the approach (z), a palm behind them and the wrist behind the palm
+    const half = grasp.opening / 2, finger = 0.05, t = 0.01;
+    const material = new THREE.MeshBasicMaterial({ color: 0xff9a1a, transparent: true, opacity: 0.85 });
+    const gripper = new THREE.Group();
+    const part = (sx, sy, sz, x, y, z) => {
+      const mesh = new THREE.Mesh(new THREE.BoxGeometry(sx, sy, sz), material);
+      mesh.position.set(x, y, z);
+      gripper.add(mesh);
+    };
+    part(0.02, t, finger, 0, -half - t / 2, -finger / 2);
+    part(0.02, t, finger, 0, half + t / 2, -finger / 2);
+    part(0.02, 2 * half + 2 * t, t, 0, 0, -finger - t / 2);
+    part(0.03, 0.03, 0.06, 0, 0, -finger - t - 0.03);
+    gripper.matrixAutoUpdate = false;
+    gripper.matrix.copy(matrix4(grasp.T_world_tcp));
+    this.layers.add(gripper);
+  }
+
+  // Look at what the turn is about (once per turn, so a view the user turned is not taken away).
+  focus(msg) {
+    const T = (msg.box && msg.box.T_world_obj) || (msg.grasp && msg.grasp.T_world_tcp);
+    if (!T || this.focused === T.toString()) return;
+    this.focused = T.toString();
+    const at = new THREE.Vector3(T[0][3], T[1][3], T[2][3]);
+    this.camera.position.copy(at).add(new THREE.Vector3(0.55, 0.0, 0.4));
+    this.controls.target.copy(at);
+    this.controls.update();
   }
 
   draw() { this.renderer.render(this.scene, this.camera); }

@@ -4,7 +4,8 @@ The real server (``python -m saygrasp serve`` on the demo scene: two red apples 
 mug) is started as a subprocess; Chromium's fake microphone plays a recorded "pick up the red
 apple" while the push-to-talk button is held. The page must show the transcript, ask which apple,
 take the answer by a click on "the left one", show the outcome and the table after the grasp, and
-a request without the token must be refused. A second browser that denies the microphone must say
+a request without the token must be refused; a second tab opened mid-dialogue is sent the state and
+watches the grasp. A second browser that denies the microphone must say
 so and still take typed commands. Ctrl-C (SIGINT) ends the server with exit 130.
 
 ``SAYGRASP_SERVE_SCREENSHOT=docs/img/serve.png`` also writes the screenshot taken after the grasp
@@ -116,9 +117,16 @@ def test_talk_answer_by_click_and_grasp_in_chromium(server, microphone_wav, tmp_
         expect(page.locator("#question-text")).to_contain_text("apple")
         expect(page.locator("#cloud canvas")).to_have_count(1)  # the 3D view is drawn
 
+        # a second tab, opened now, is sent the state (the question) and then watches the same turn
+        watcher = context.new_page()
+        watcher.goto(url)
+        expect(watcher.locator("#question-text")).to_contain_text("apple", timeout=15_000)
+
         # answer by click
         page.get_by_role("button", name="the left one").click()
         expect(page.locator("#outcome")).to_contain_text("success", timeout=45_000)
+        expect(watcher.locator("#outcome")).to_contain_text("success")
+        expect(watcher.locator("#history li")).to_have_count(2)
         expect(question).to_be_hidden()
         expect(page.locator("#history li")).to_have_count(2)
         assert page.locator("#rgb").get_attribute("src") != before  # the table after the grasp

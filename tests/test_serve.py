@@ -350,3 +350,35 @@ def test_another_host_warns(capsys):
         code = main(["serve", "--scene", str(DEMO), "--host", "0.0.0.0", "--port", str(taken.getsockname()[1])])
     err = capsys.readouterr().err
     assert code == 2 and "warning: serving on 0.0.0.0" in err
+
+
+# -- the real session ------------------------------------------------------------------------------
+
+@pytest.mark.slow
+def test_the_real_session_streams_the_motion_and_stops_on_request():
+    """The demo scene at real-time pace: the views stream while the arm moves, STOP halts it (the
+    turn ends "stopped"), and the session takes the next command."""
+    from saygrasp.app.session import Session
+
+    engine = Engine(Session(DEMO, pace=1.0))
+    try:
+        engine.start(speech=False)
+        client = TestClient(create_app(engine, TOKEN))
+        with client.websocket_connect(_auth("/ws")) as ws:
+            assert ws.receive_json()["view"]["rgb"].startswith("data:image/jpeg")
+            assert client.post(_auth("/api/say"), json={"text": "pick up the blue can"}).status_code == 202
+            seen = _until(ws, "stage", limit=200)
+            while seen[-1].get("stage") != "execution":
+                seen += _until(ws, "stage", limit=200)
+            moving = _until(ws, "view", limit=200) + _until(ws, "view", limit=200)
+            assert client.post(_auth("/api/say"), json={"text": "pick up the banana"}).status_code == 409
+            assert client.post(_auth("/api/stop")).json() == {"stopped": True}
+            done = _until(ws, "done", limit=400)[-1]["result"]
+        assert done["status"] == "stopped" and done["holding"] is None
+        assert len([m for m in moving if m["type"] == "view"]) == 2
+        assert any(m["type"] == "perception" and m["grasp"] for m in seen)
+        assert client.post(_auth("/api/say"), json={"text": "cancel"}).status_code == 202
+        _wait_idle(engine, timeout=60)
+        assert [h["status"] for h in engine.snapshot()["history"]] == ["stopped", "refused"]
+    finally:
+        engine.close()

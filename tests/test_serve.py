@@ -2,8 +2,9 @@
 
 Fast tests drive the FastAPI app through Starlette's TestClient over a FakeSession (no models; it
 emits the session's events): the token on every kind of request, the upload checks, one turn at a
-time, stop, the fan-out to two pages and the state a reconnecting page is sent. The slow test runs
-the real server on the demo scene in headless Chromium (tests/test_serve_browser.py).
+time, stop, the fan-out to two pages and the state a reconnecting page is sent. One slow test runs
+the real session (demo scene, real-time pace) through the app: views while the arm moves, then stop.
+The browser test (headless Chromium, the real server) is tests/test_serve_browser.py.
 """
 
 from __future__ import annotations

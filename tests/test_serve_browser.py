@@ -33,9 +33,9 @@ ROOT = Path(__file__).resolve().parents[1]
 DEMO = ROOT / "src" / "saygrasp" / "assets" / "demo_scene.yaml"
 RECORDING = ROOT / "tests" / "data" / "recordings" / "en-joe" / "a582b15e2428.opus"  # "pick up the red apple"
 CHROMIUM = Path("/usr/bin/chromium")
-sync_api = pytest.importorskip("playwright.sync_api")
-if not CHROMIUM.exists():  # scripts/setup.sh installs Debian's chromium
+if not CHROMIUM.exists() and not os.environ.get("CI"):  # scripts/setup.sh installs it (and CI runs that)
     pytest.skip("needs Debian's chromium at /usr/bin/chromium (apt-get install chromium)", allow_module_level=True)
+from playwright import sync_api  # noqa: E402  (the dev extra; after the check above)
 
 
 def _free_port() -> int:

@@ -312,6 +312,10 @@ def test_answers_name_candidates_by_where_they_are_seen():
     confirm = {**asked, "question": "I will pick the apple on the left: unsure. Shall I? (yes / no)"}
     assert [a["say"] for a in answers_for(confirm)] == ["the left one", "the right one", "yes", "no, the other one",
                                                         "cancel"]
+    zh = {**asked, "question": "我看到不止一个红色的苹果，你要哪一个？"}
+    assert [a["say"] for a in answers_for(zh)] == ["左边的那个", "右边的那个", "取消"]
+    assert [a["say"] for a in answers_for({**zh, "question": "我没看到蓝色的香蕉，但是有黄色的香蕉，你要的是它吗？",
+                                           "candidates": []})] == ["是", "不", "取消"]
     assert answers_for({"status": "success"}) == []
 
 

@@ -31,8 +31,10 @@ function setBusy(value) {
   pill.className = "pill " + (value ? "busy" : "ok");
 }
 
+const ALIASES = { place: "motion" }; // a put-down plans its place pose with the motion
+
 function showStage(stage, finished = false) {
-  const at = finished ? STAGES.length : STAGES.indexOf(stage);
+  const at = finished ? STAGES.length : STAGES.indexOf(ALIASES[stage] || stage);
   document.querySelectorAll("#stages li").forEach((li, i) => {
     li.className = at < 0 ? "" : i < at ? "done" : i === at ? "active" : "";
   });

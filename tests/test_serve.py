@@ -65,7 +65,7 @@ class FakeSession:
         self.turns += 1
         self.utterances.append(utterance)
         emit = on_event or (lambda kind, data: None)
-        emit("turn_start", {"turn": self.turns, "utterance": utterance})
+        emit("turn_start", {"turn": self.turns, "utterance": str(utterance)})  # as app.session does
         if isinstance(utterance, Path):
             emit("stage", {"stage": "speech"})
             self.upload_existed.append(utterance.is_file())
@@ -287,14 +287,20 @@ def test_uploads_are_checked_and_the_session_goes_on(served):
     assert post(b"").status_code == 400
     assert session.turns == 0 and list(engine.uploads.iterdir()) == []  # nothing kept of the refused ones
     assert post(_wav(1.0)).status_code == 400  # a steady tone: no speech in it
-    ok = post(SPOKEN.read_bytes())
+    with client.websocket_connect(_auth("/ws")) as ws:
+        ws.receive_json()
+        ok = post(SPOKEN.read_bytes())
+        seen = _until(ws, "done")
     assert ok.status_code == 202
+    assert seen[0]["type"] == "turn_start" and seen[0]["utterance"] == "(recording)"
+    assert str(engine.uploads) not in str(seen)  # the page never sees our temp path
     assert float(ok.headers["X-Audio-Seconds"]) == pytest.approx(sf.info(str(SPOKEN)).duration, abs=0.01)
     _wait_idle(engine)
     (path,) = session.utterances
     assert isinstance(path, Path) and path.parent == engine.uploads and session.upload_existed == [True]
     assert not path.exists()  # deleted once its turn was done
     assert engine.snapshot()["history"][-1]["heard"] == "pick up the red apple"
+    assert engine.snapshot()["history"][-1]["utterance"] == "(recording)"  # never the temp path
     uploads = engine.uploads
     engine.close()
     assert not uploads.exists()

@@ -121,6 +121,8 @@ class Engine:
         else:
             msg = {"type": kind, **{k: v for k, v in data.items() if _plain(v)}}
         with self._lock:
+            if kind == "turn_start" and self._turn is not None:
+                msg["utterance"] = self._turn["utterance"]  # a recording is "(recording)", not our temp path
             if kind == "view":
                 self._view = msg
             elif kind == "perception":

@@ -128,7 +128,8 @@ const handlers = {
   },
   turn_start(msg) {
     setBusy(true); showStage(null); showQuestion(null); notice("");
-    $("heard").textContent = "…"; $("command").textContent = "–"; $("outcome").textContent = "…";
+    // a typed turn is heard as typed; a recording's transcript comes with "heard"
+    $("heard").textContent = msg.utterance || "…"; $("command").textContent = "–"; $("outcome").textContent = "…";
   },
   stage(msg) { showStage(msg.stage); },
   heard(msg) { $("heard").textContent = msg.text || "(nothing heard)"; },

@@ -13,6 +13,7 @@ import json
 import os
 import subprocess
 import sys
+import time
 from importlib import resources
 from pathlib import Path
 
@@ -194,3 +195,80 @@ def test_the_command_line_session_speaks_json(tmp_path):
     assert set(turns[0]) >= {"turn", "heard", "command", "status", "question", "target", "grasp", "timings"}
     assert "teapot" in turns[0]["reason"]
     assert b"session ready" in done.stderr
+
+
+class _StopsDuringMotion:
+    """The real session, with "stop" typed on its stdin once the arm has been moving for a moment."""
+
+    def __init__(self, session, stdin_writer: int) -> None:
+        self.session, self.writer, self.sent = session, stdin_writer, False
+
+    def __getattr__(self, name):
+        return getattr(self.session, name)
+
+    def turn(self, utterance):
+        def on_event(kind, data):
+            if kind == "view" and data["sim_time"] > self.started + 0.3 and not self.sent:
+                self.sent = True
+                os.write(self.writer, b"stop\nquit\n")  # stop acts at once; quit waits for the turn
+            if kind == "stage" and data["stage"] == "execution":
+                self.started = self.session.driver.sim_time
+
+        self.started = float("inf")
+        return self.session.turn(utterance, on_event=on_event)
+
+
+@pytest.mark.slow
+def test_stop_confirm_and_follow_ups_on_the_demo_scene():
+    """'stop' typed during a motion halts it and the session goes on; an uncertain decision waits for
+    yes / no; a follow-up with no verb takes the last command's action and destination."""
+    from saygrasp.app.session import Session
+    from saygrasp.sim import ground_truth as gt
+
+    session = Session(DEMO)
+    try:
+        session.preload()
+        world = session.world
+        start = gt.object_poses(world)
+
+        read, write = os.pipe()
+        wrapped = _StopsDuringMotion(session, write)
+        os.write(write, b"pick up the banana\n")
+        stdin, out = os.fdopen(read, "rb"), io.StringIO()
+        code = run_loop(wrapped, stdin, out)
+        os.close(write)  # EOF ends the loop's reader thread; only then may its file be closed
+        time.sleep(0.3)
+        stdin.close()
+        stopped = json.loads(out.getvalue().splitlines()[0])
+        assert code == 0 and stopped["status"] == "stopped", stopped
+        assert session.held is None and session.driver.halted  # held still, until the next turn
+        q_stop = session.driver.joint_positions()
+        banana = gt.object_poses(world)["banana"]
+        assert np.linalg.norm(banana[:3, 3] - start["banana"][:3, 3]) < 0.005  # not reached, not touched
+
+        again = session.turn("pick up the banana")  # the next command moves again, from where it stopped
+        assert again.status == "success" and again.holding == "banana", again
+        assert not np.allclose(session.driver.joint_positions(), q_stop, atol=0.05)
+        placed = session.turn("put it in front of me")
+        assert placed.status == "success" and placed.holding is None, placed
+
+        follow = session.turn("now the can")  # no verb: put the can in front of me too
+        assert follow.command["action"] == "place" and follow.command["destination"]["kind"] == "in_front_of"
+        assert follow.status == "success" and follow.holding is None, follow
+        can = gt.object_poses(world)["can"]
+        assert can[0, 3] > start["can"][0, 3] + 0.05  # nearer the speaker (+x)
+
+        session.confirm_margin = 10.0  # every choice with a runner-up is "uncertain" now
+        before = gt.object_poses(world)
+        asked = session.turn("pick up the red apple right of the mug")
+        assert asked.status == "asked" and "Shall I?" in asked.question and "red apple" in asked.question, asked
+        refused = session.turn("no")
+        assert refused.status == "refused" and session.planned is None
+        moved = {k: np.linalg.norm(v[:3, 3] - before[k][:3, 3]) for k, v in gt.object_poses(world).items()}
+        assert max(moved.values()) < 0.005
+        assert session.turn("pick up the red apple right of the mug").status == "asked"
+        yes = session.turn("yes")
+        assert yes.status == "success" and yes.holding == "apple", yes
+        assert gt.object_poses(world)["red_apple_right"][2, 3] > before["red_apple_right"][2, 3] + 0.08
+    finally:
+        session.close()

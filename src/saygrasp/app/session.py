@@ -24,7 +24,7 @@ from typing import Literal
 import numpy as np
 
 from saygrasp.app.config import PipelineConfig
-from saygrasp.app.confirm import doubt, what_it_will_do
+from saygrasp.app.confirm import CONFIRM_MARGIN, doubt, what_it_will_do
 from saygrasp.app.dialogue import YES_WORDS, Candidate, Dialogue, is_cancel, normalise
 from saygrasp.app.followup import Recent, follow_up, name_it, says_it
 from saygrasp.app.pipeline import Pipeline
@@ -90,6 +90,7 @@ class Session:
         self.driver = SimDriver(self.world, monitor=self.events.monitor)
         self.dialogue = Dialogue(self.pipeline.config.speaker)
         self.confirm_uncertain = confirm_uncertain
+        self.confirm_margin = CONFIRM_MARGIN  # perception's lead over its runner-up below which it asks first
         self.held: Held | None = None
         self.recent: Recent | None = None  # the last command acted on, for follow-ups
         self.planned: PipelineResult | None = None  # a plan waiting for "yes"
@@ -213,7 +214,7 @@ class Session:
                               reason=f"I am holding the {name}; say where to put it first (e.g. 'put it in "
                                      "front of me')")
         frame = self.world.render_rgbd(self.camera)
-        confirm = (lambda r: doubt(r, transcript)) if self.confirm_uncertain else None
+        confirm = (lambda r: doubt(r, transcript, self.confirm_margin)) if self.confirm_uncertain else None
         result = self.pipeline.run(frame, self.driver, text=text, command=command, progress=self.events.progress,
                                    confirm=confirm)
         if result.status == "planned" and confirm is not None and self.pipeline.config.execute:

@@ -41,7 +41,7 @@ class RobotModel:
     joint_lower: NDArray[np.float64]
     joint_upper: NDArray[np.float64]
     velocity_limits: NDArray[np.float64]  # rad/s
-    acceleration_limits: NDArray[np.float64]  # rad/s^2
+    acceleration_limits: NDArray[np.float64]  # rad/s^2 (what robot/planning.py times trajectories with)
     gripper: GripperGeometry
     hand_geom_names: tuple[str, ...]  # palm + fingers collision geoms
     finger_geom_names: tuple[str, ...]  # finger + pad collision geoms
@@ -54,6 +54,8 @@ class RobotModel:
     servo_kp: NDArray[np.float64] = field(default_factory=lambda: np.zeros(0))  # N m / rad
     servo_kv: NDArray[np.float64] = field(default_factory=lambda: np.zeros(0))  # N m s / rad
     T_world_base: NDArray[np.float64] = field(default_factory=lambda: np.eye(4))
+    # rad/s^3; empty where the maker publishes none (benchmarks report the trajectories' jerk against it).
+    jerk_limits: NDArray[np.float64] = field(default_factory=lambda: np.zeros(0))
 
     @property
     def n_arm(self) -> int:
@@ -128,6 +130,7 @@ class ArmLimits:
     effort_limits: NDArray[np.float64]
     kp: NDArray[np.float64]
     kv: NDArray[np.float64]
+    jerk_limits: NDArray[np.float64] = field(default_factory=lambda: np.zeros(0))  # rad/s^3, empty: unpublished
 
 
 @dataclass(frozen=True)
@@ -172,4 +175,5 @@ def assemble_robot_model(
         servo_kp=limits.kp.copy(),
         servo_kv=limits.kv.copy(),
         T_world_base=T_world_base.copy(),
+        jerk_limits=limits.jerk_limits.copy(),
     )

@@ -62,8 +62,13 @@ TCP_Z = 0.1034
 
 JOINT_LOWER = np.array([-2.8973, -1.7628, -2.8973, -3.0718, -2.8973, -0.0175, -2.8973])
 JOINT_UPPER = np.array([2.8973, 1.7628, 2.8973, -0.0698, 2.8973, 3.7525, 2.8973])
+# Joint velocity (rad/s), acceleration (rad/s^2) and jerk (rad/s^3) limits: Franka Control Interface
+# documentation, "Robot and interface specifications" / control_parameters (dq_max, ddq_max, dddq_max;
+# the same numbers as libfranka's rate_limiting.h). The motion stage times every trajectory with these
+# (scaled by ``MotionOptions``' named fractions, robot/planning.py) and nowhere else states them.
 VELOCITY_LIMITS = np.array([2.175, 2.175, 2.175, 2.175, 2.61, 2.61, 2.61])
 ACCELERATION_LIMITS = np.array([15.0, 7.5, 10.0, 12.5, 15.0, 20.0, 20.0])
+JERK_LIMITS = np.array([7500.0, 3750.0, 5000.0, 6250.0, 7500.0, 10000.0, 10000.0])
 EFFORT_LIMITS = np.array([87.0, 87.0, 87.0, 87.0, 12.0, 12.0, 12.0])
 # Servo gains: 4x Menagerie's stiffness with kv = 2 sqrt(kp) (about critical for
 # the links' ~1 kg m^2). Menagerie's kp with kv = kp / 10 lags 0.1 s x velocity:
@@ -75,7 +80,7 @@ KV = 2.0 * np.sqrt(KP)
 # Franka's "ready" pose: hand pointing down above the table in front of the base.
 HOME_QPOS = np.array([0.0, -np.pi / 4, 0.0, -3 * np.pi / 4, 0.0, np.pi / 2, np.pi / 4])
 LIMITS = ArmLimits(HOME_QPOS, JOINT_LOWER, JOINT_UPPER, VELOCITY_LIMITS, ACCELERATION_LIMITS,
-                   EFFORT_LIMITS, KP, KV)
+                   EFFORT_LIMITS, KP, KV, JERK_LIMITS)
 
 # Gaz et al. 2019: mass, COM, (ixx, iyy, izz, ixy, ixz, iyz) in each link frame.
 LINK0_INERTIAL = Inertial(0.629769, (-0.041018, -0.00014, 0.049974),

@@ -52,6 +52,9 @@ T_FLANGE_TCP = make_transform(np.eye(3), [0.0, 0.0, TCP_OFFSET])
 
 JOINT_LOWER = np.full(6, -2 * np.pi)
 JOINT_UPPER = np.full(6, 2 * np.pi)
+# Joint speed: UR5e datasheet (Universal Robots, "UR5e technical specifications"): 180 deg/s on every
+# joint. UR publishes no joint acceleration or jerk limit (ur_description's joint_limits.yaml has none
+# either): 8 rad/s^2 is our bound, well inside what the arm does under its safety defaults; no jerk limit.
 VELOCITY_LIMITS = np.full(6, np.pi)
 ACCELERATION_LIMITS = np.full(6, 8.0)
 EFFORT_LIMITS = np.array([150.0, 150.0, 150.0, 28.0, 28.0, 28.0])

@@ -42,6 +42,15 @@ class ExecutionOptions:
     max_slip: float = 0.010
 
 
+def robot_clock(driver: RobotDriver) -> Callable[[], float]:
+    """The robot's own clock, for ``Outcome.timings``: the simulator's (``sim_time``, what the arm's motion
+    takes in simulated seconds, not what computing the physics took) where the driver has one, else the
+    wall clock (a real arm moves in real time)."""
+    if hasattr(driver, "sim_time"):
+        return lambda: float(getattr(driver, "sim_time"))
+    return time.perf_counter
+
+
 def _empty_gap(plan: PickPlan, opts: ExecutionOptions) -> float:
     return max(opts.min_empty_gap, min(opts.empty_gap, 0.5 * plan.grasp.object_width))
 
@@ -62,10 +71,12 @@ def execute_pick(driver: RobotDriver, plan: PickPlan, options: ExecutionOptions 
     timings: dict[str, float] = {}
     empty = _empty_gap(plan, opts)
 
+    clock = robot_clock(driver)
+
     def stage(name: str, fn: Callable[[], T]) -> T:
-        t = time.perf_counter()
+        t = clock()
         result = fn()
-        timings[name] = time.perf_counter() - t
+        timings[name] = clock() - t
         return result
 
     def fail(name: str, reason: str, retreat: bool) -> Outcome:
@@ -114,10 +125,12 @@ def execute_place(driver: RobotDriver, plan: PlacePlan, options: ExecutionOption
     timings: dict[str, float] = {}
     empty = max(opts.min_empty_gap, min(opts.empty_gap, 0.5 * plan.held_width))
 
+    clock = robot_clock(driver)
+
     def stage(name: str, fn: Callable[[], T]) -> T:
-        t = time.perf_counter()
+        t = clock()
         result = fn()
-        timings[name] = time.perf_counter() - t
+        timings[name] = clock() - t
         return result
 
     def result(ok: bool, name: str, reason: str, retreated: bool = False) -> Outcome:

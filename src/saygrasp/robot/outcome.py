@@ -20,7 +20,8 @@ class Outcome:
     failure). ``in_contact``: the driver's contact signal at that moment
     (``None`` when the hardware has no such signal). ``retreated``: whether the
     arm backed off safely after a failure. ``timings``: stage -> seconds of
-    execution (wall time for real drivers, simulated time for the simulator).
+    execution on the robot's clock (wall time for real drivers, the simulation clock for the
+    simulator: ``execution.robot_clock``).
     """
 
     success: bool

@@ -5,29 +5,52 @@ joint space. Planned paths come out of the sampling planner with many
 needless detours; OMPL's simplifier removes them (``joint_path.py``),
 ``smooth_corners`` cuts the corners that are left (checking every new piece
 with the caller's validity test), and ``time_parameterise`` turns the result
-into a trajectory sampled at the controller rate that respects per-joint
-velocity and acceleration limits.
+into a trajectory sampled at the controller rate: time-optimal (TOPP-RA,
+the ``toppra`` library) under per-joint velocity and acceleration limits.
 
-Timing is synchronised over all joints: the path is cut into runs at its
-sharp corners (where the arm comes to rest, so it follows the
-collision-checked polyline exactly), and along each run all joints follow one
-scalar trapezoidal (or triangular) profile of the joint-space arc length,
-scaled so that the most limited joint on the most demanding segment just
-reaches its velocity or acceleration limit. Gentle corners inside a run (the
-ones corner smoothing leaves, or the dense waypoints of a Cartesian straight
-line) are passed without stopping; there the velocity only turns by a few
-degrees. ``stop_at_waypoints=False`` never stops (Cartesian lines).
+Why the timed motion stays on the collision-checked path: the path is cut
+into runs at its sharp corners, where the arm comes to rest (so there it is
+on the polyline exactly), and each run is followed along a cubic spline
+through densely spaced points of the polyline that is *measured* to stay
+within ``PATH_TOLERANCE`` of it, joint by joint. On straight pieces the
+spline is the line itself; only gentle corners (the ones corner smoothing
+leaves, or the dense waypoints of a Cartesian straight line) are rounded.
+A joint error of at most d rad on every joint moves any point of the arm by
+at most d x (the sum of its distances from the joint axes): for the Panda
+(7 joints, under 1.2 m each) 2.5e-4 rad is at most 2.1 mm, for the UR5e
+(6, under 1.1 m) 1.7 mm, inside both the 3 mm contact clearance of the
+approach and lift checks and the 10 mm obstacle clearance of the transit.
+
+Why toppra, not ruckig: toppra follows a given geometric path (the one the
+collision checks passed); ruckig's open-source version limits jerk too but
+plans state to state, with no intermediate waypoints, so it would have to
+stop at every waypoint of a dense Cartesian path. toppra's profile is
+bang-bang in acceleration (steps between control samples): the jerk is
+bounded only by the sample period; ``benchmarks/bench_trajectory_timing.py``
+prints the peak against the arm's jerk limits.
 """
 
 from __future__ import annotations
 
+import logging
 from collections.abc import Callable
 from dataclasses import dataclass
 
 import numpy as np
+import toppra as ta
+import toppra.algorithm  # noqa: F401  (the submodules ``ta.algorithm`` / ``ta.constraint`` below)
+import toppra.constraint  # noqa: F401
 from numpy.typing import ArrayLike, NDArray
 
+from saygrasp.core.errors import MotionError
+
 Array = NDArray[np.float64]
+# rad, on every joint: how far a timed trajectory may round a gentle corner of its path (see above).
+PATH_TOLERANCE = 2.5e-4
+GRID_PER_KNOT = 2
+GRID_SPACING = 0.02  # rad of arc length
+
+logging.getLogger("toppra").setLevel(logging.WARNING)  # it logs every solve at INFO
 
 
 @dataclass(frozen=True)
@@ -108,61 +131,99 @@ def remove_duplicates(path: ArrayLike, tol: float = 1e-6) -> Array:
     return P[keep]
 
 
-def _profile(length: float, v: float, a: float) -> tuple[float, float, float]:
-    """Rest-to-rest trapezoid over ``length``: (accel time, cruise time, peak speed)."""
-    if length <= 0.0:
-        return 0.0, 0.0, 0.0
-    t_acc = v / a
-    if a * t_acc * t_acc >= length:  # triangle: never reaches v
-        t_acc = float(np.sqrt(length / a))
-        return t_acc, 0.0, a * t_acc
-    return t_acc, (length - a * t_acc * t_acc) / v, v
-
-
-def _sample_profile(t: Array, t_acc: float, t_cruise: float, v: float, a: float) -> tuple[Array, Array]:
-    """Distance and speed of the trapezoid at times ``t``."""
-    t_end = 2 * t_acc + t_cruise
-    t = np.clip(t, 0.0, t_end)
-    s = np.where(
-        t < t_acc,
-        0.5 * a * t * t,
-        np.where(
-            t < t_acc + t_cruise,
-            0.5 * a * t_acc * t_acc + v * (t - t_acc),
-            0.5 * a * t_acc * t_acc + v * t_cruise + v * (t - t_acc - t_cruise) - 0.5 * a * (t - t_acc - t_cruise) ** 2,
-        ),
-    )
-    sd = np.where(t < t_acc, a * t, np.where(t < t_acc + t_cruise, v, v - a * (t - t_acc - t_cruise)))
-    return s, np.maximum(sd, 0.0)
-
-
-def _polyline_profile(P: Array, vmax: Array, amax: Array, dt: float) -> tuple[Array, Array, Array]:
-    """One rest-to-rest profile along a polyline's joint-space arc length: (times, positions, velocities)."""
-    seg = np.diff(P, axis=0)
-    seg_len = np.linalg.norm(seg, axis=1)
-    cum = np.concatenate([[0.0], np.cumsum(seg_len)])
-    dirs = seg / seg_len[:, None]
-    ad = np.maximum(np.abs(dirs), 1e-12)
-    sv = float(np.min(vmax / ad))  # the most demanding segment sets the speed for the whole run
-    sa = float(np.min(amax / ad))
-    t_acc, t_cr, v = _profile(float(cum[-1]), sv, sa)
-    T = 2 * t_acc + t_cr
-    n = max(1, int(np.ceil(T / dt)))
-    tt = np.append(np.arange(n) * dt, n * dt)
-    s, sd = _sample_profile(np.minimum(tt, T), t_acc, t_cr, v, sa)
-    k = np.clip(np.searchsorted(cum, s, side="right") - 1, 0, len(seg) - 1)
-    pos = P[k] + (s - cum[k])[:, None] * dirs[k]
-    pos[-1] = P[-1]
-    vel = sd[:, None] * dirs[k]
-    vel[-1] = 0.0
-    return tt, pos, vel
-
-
 def turn_angles(path: ArrayLike) -> Array:
     """Angle (rad) between consecutive segments at each interior waypoint."""
     d = np.diff(np.asarray(path, dtype=float), axis=0)
     d /= np.linalg.norm(d, axis=1, keepdims=True)
     return np.arccos(np.clip(np.sum(d[:-1] * d[1:], axis=1), -1.0, 1.0))
+
+
+def _runs(P: Array, stop_at_waypoints: bool, corner_angle: float) -> list[Array]:
+    """The path cut at its sharp corners (turns over ``corner_angle``), where the arm comes to rest."""
+    limit = corner_angle if stop_at_waypoints else np.pi
+    cuts = [0] + [k + 1 for k, a in enumerate(turn_angles(P)) if a > limit] + [len(P) - 1]
+    return [P[a : b + 1] for a, b in zip(cuts[:-1], cuts[1:])]
+
+
+def _densify(P: Array, spacing: float) -> tuple[Array, Array]:
+    """The polyline with points at most ``spacing`` apart on each segment: (points, arc length at each)."""
+    seg = np.diff(P, axis=0)
+    n = np.maximum(1, np.ceil(np.linalg.norm(seg, axis=1) / spacing).astype(int))
+    pts = [P[k] + np.linspace(0.0, 1.0, n[k], endpoint=False)[:, None] * seg[k] for k in range(len(seg))]
+    Q = np.vstack(pts + [P[-1][None]])
+    s = np.concatenate([[0.0], np.cumsum(np.linalg.norm(np.diff(Q, axis=0), axis=1))])
+    return Q, s
+
+
+def _spline_within(P: Array, tolerance: float) -> ta.SplineInterpolator:
+    """A cubic spline through the run that stays within ``tolerance`` (rad, every joint) of the polyline.
+
+    The natural spline of points on a straight line, spaced by their arc length, is that line
+    exactly; only near a gentle corner does it round off, by about (spacing x turn angle) / 8.
+    So the points are spaced densely enough there, and the deviation is measured (against the
+    polyline at the same arc length, an upper bound on the distance to it) rather than trusted.
+    """
+    length = float(np.sum(np.linalg.norm(np.diff(P, axis=0), axis=1)))
+    spacing = max(length / 4.0, 1e-3)
+    for _ in range(12):
+        Q, s = _densify(P, min(spacing, 0.05))
+        spline = ta.SplineInterpolator(s, Q, bc_type="natural")
+        fine = np.linspace(0.0, s[-1], 8 * len(s) + 1)
+        polyline = np.stack([np.interp(fine, s, Q[:, j]) for j in range(Q.shape[1])], axis=1)
+        if float(np.max(np.abs(spline(fine) - polyline))) <= tolerance:
+            return spline
+        spacing = min(spacing, 0.05) / 2.0
+    raise MotionError("the trajectory cannot follow the planned path closely enough (a corner too sharp "
+                      "to round within the path tolerance)", "plan the motion again")
+
+
+def _grid(knots: Array) -> Array:
+    """TOPP-RA's grid: every spline knot and evenly spaced points between, at least ``GRID_PER_KNOT`` per
+    knot interval and at most ``GRID_SPACING`` apart (toppra enforces the limits at grid points only)."""
+    k = np.maximum(GRID_PER_KNOT, np.ceil(np.diff(knots) / GRID_SPACING)).astype(int)
+    pieces = [a + (b - a) * np.arange(n) / n for a, b, n in zip(knots[:-1], knots[1:], k)]
+    return np.append(np.concatenate(pieces), knots[-1])
+
+
+def _sample(timed: ta.interpolator.AbstractGeometricPath, end: Array, dt: float,
+            stretch: float) -> tuple[Array, Array, Array]:
+    """``timed`` slowed down by ``stretch`` (>= 1: the same path, every speed / stretch, every acceleration
+    / stretch^2), sampled every ``dt`` and ending at rest on ``end``: (times, positions, velocities)."""
+    T = float(timed.duration) * stretch
+    n = max(1, int(np.ceil(T / dt)))
+    tt = np.arange(n + 1) * dt
+    ts = np.minimum(tt, T) / stretch
+    pos, vel = np.array(timed(ts)), np.array(timed(ts, 1)) / stretch
+    pos[-1], vel[-1] = end, 0.0
+    return tt, pos, vel
+
+
+def _time_optimal(spline: ta.SplineInterpolator, vmax: Array, amax: Array, dt: float) -> tuple[Array, Array, Array]:
+    """TOPP-RA along ``spline``, rest to rest, sampled every ``dt``: (times, positions, velocities).
+
+    toppra meets the limits at its grid points, up to its solver's tolerance; between them (and between
+    control samples) the curvature term can overshoot by a few per cent on a tight corner. So the samples
+    are measured (velocity and acceleration by finite differences, what the servo loop sees) and, where
+    they exceed a limit, the whole run is slowed uniformly until they do not.
+    """
+    constraints = [ta.constraint.JointVelocityConstraint(np.stack([-vmax, vmax], axis=1)),
+                   ta.constraint.JointAccelerationConstraint(np.stack([-amax, amax], axis=1))]
+    grid = _grid(np.asarray(spline.ss_waypoints, dtype=float))
+    solver = ta.algorithm.TOPPRA(constraints, spline, gridpoints=grid, parametrizer="ParametrizeConstAccel")
+    timed = solver.compute_trajectory(0.0, 0.0)
+    if timed is None:
+        raise MotionError("no time parameterisation within the joint limits was found for the planned path",
+                          "plan the motion again")
+    end = spline(spline.path_interval[1])
+    stretch = 1.0
+    for _ in range(4):
+        tt, pos, vel = _sample(timed, end, dt, stretch)
+        over_v = float(np.max(np.abs(np.diff(pos, axis=0)) / (dt * vmax)))
+        over_a = float(np.max(np.abs(np.diff(vel, axis=0)) / (dt * amax)))
+        if over_v <= 1.0 and over_a <= 1.0:
+            break
+        stretch *= max(over_v, np.sqrt(over_a)) * (1.0 + 1e-4)
+    return tt, pos, vel
 
 
 def time_parameterise(
@@ -173,14 +234,15 @@ def time_parameterise(
     speed_scale: float = 1.0,
     stop_at_waypoints: bool = True,
     corner_angle: float = np.deg2rad(12.0),
+    tolerance: float = PATH_TOLERANCE,
 ) -> Trajectory:
-    """Time a joint path within the limits (scaled by ``speed_scale`` in (0, 1]), sampled every ``dt``.
+    """Time a joint path time-optimally within the limits (scaled by ``speed_scale`` in (0, 1]), sampled every ``dt``.
 
-    The path is cut into runs at its sharp corners (turns over ``corner_angle``;
-    none when ``stop_at_waypoints`` is False): the
-    arm stops at those, and each run is one synchronised trapezoidal profile along
-    its arc length. Inside a run a corner turns the velocity direction by at
-    most ``corner_angle``, a step the position servos absorb.
+    The path is cut into runs at its sharp corners (turns over ``corner_angle``; none when
+    ``stop_at_waypoints`` is False): the arm stops at those, so there it is exactly on the
+    collision-checked polyline. Each run is a cubic spline within ``tolerance`` of the polyline
+    (``_spline_within``), timed by TOPP-RA: the fastest rest-to-rest motion along it under the
+    per-joint velocity and acceleration limits (it slows down where the spline curves).
     """
     P = remove_duplicates(path)
     vmax = np.asarray(velocity_limits, dtype=float) * speed_scale
@@ -191,12 +253,10 @@ def time_parameterise(
         raise ValueError("velocity and acceleration limits must be positive")
     if len(P) == 1:
         return Trajectory.hold(P[0], 0.0, dt)
-    limit = corner_angle if stop_at_waypoints else np.pi
-    cuts = [0] + [k + 1 for k, a in enumerate(turn_angles(P)) if a > limit] + [len(P) - 1]
     times_list, pos_list, vel_list = [], [], []
     t0 = 0.0
-    for a, b in zip(cuts[:-1], cuts[1:]):
-        tt, pos, vel = _polyline_profile(P[a : b + 1], vmax, amax, dt)
+    for run in _runs(P, stop_at_waypoints, corner_angle):
+        tt, pos, vel = _time_optimal(_spline_within(run, tolerance), vmax, amax, dt)
         # Each run's last sample is the next run's first.
         times_list.append(t0 + tt[:-1])
         pos_list.append(pos[:-1])

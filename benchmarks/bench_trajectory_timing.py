@@ -1,0 +1,281 @@
+"""Robot time on the clock: the hand-written trapezoid timing against TOPP-RA, on real picks (issue 22).
+
+    python benchmarks/bench_trajectory_timing.py            # the demo scene + 5 wsgs_table episodes, Panda
+    python benchmarks/bench_trajectory_timing.py --cases 3  # the demo + 2
+
+For each pick (a typed command; the pipeline plans it as in the product, dry run) the same
+collision-checked geometric paths are timed twice: by the timing the project used before
+TOPP-RA (``old_time_parameterise``, a copy of it kept here only, as the baseline) and by
+today's ``time_parameterise``. Each plan then runs on a fresh copy of the same simulated
+world (``SimDriver``, the simulation clock). Printed per pick and timing: the trajectories'
+durations, the peak joint speed, acceleration and jerk (finite differences of the control
+samples) as a fraction of the arm's limits, the motion on the sim clock until the target is
+10 cm up (ground truth, the papers' criterion), the compute (end of speech -> grasp planned,
+wall), the total, and the new/old ratio. "lower bound" is compute plus the time-optimal
+trajectories alone (transit + approach + the lift's first 10 cm), at the plan's speed fractions:
+no gripper closing, no settling.
+"""
+
+from __future__ import annotations
+
+import argparse
+import os
+import time
+from dataclasses import dataclass, replace
+from pathlib import Path
+from typing import Any
+
+os.environ.setdefault("OMP_NUM_THREADS", "1")
+os.environ.setdefault("MUJOCO_GL", "egl")
+
+import mujoco  # noqa: E402
+import numpy as np  # noqa: E402
+
+import saygrasp.robot.planning as planning  # noqa: E402
+from saygrasp.app.config import PipelineConfig  # noqa: E402
+from saygrasp.app.pipeline import Pipeline  # noqa: E402
+from saygrasp.app.sim_run import load_world_scene  # noqa: E402
+from saygrasp.eval.suites import load_suite, wsgs_table_episodes  # noqa: E402
+from saygrasp.objects.library import ObjectLibrary  # noqa: E402
+from saygrasp.robot.drivers.sim import SimDriver  # noqa: E402
+from saygrasp.robot.execution import execute_pick  # noqa: E402
+from saygrasp.robot.trajectory import Trajectory, remove_duplicates, turn_angles  # noqa: E402
+from saygrasp.sim import ground_truth as gt  # noqa: E402
+from saygrasp.sim.world import World  # noqa: E402
+
+ASSETS = Path(__file__).resolve().parents[1] / "src" / "saygrasp" / "assets"
+LIFTED = 0.10  # m: "object 10 cm up"
+STAGES = ("transit", "approach", "lift")
+
+
+# ----------------------------------------------------------- the old timing (baseline only)
+def _profile(length: float, v: float, a: float) -> tuple[float, float, float]:
+    if length <= 0.0:
+        return 0.0, 0.0, 0.0
+    t_acc = v / a
+    if a * t_acc * t_acc >= length:
+        t_acc = float(np.sqrt(length / a))
+        return t_acc, 0.0, a * t_acc
+    return t_acc, (length - a * t_acc * t_acc) / v, v
+
+
+def _sample_profile(t, t_acc, t_cruise, v, a):
+    t_end = 2 * t_acc + t_cruise
+    t = np.clip(t, 0.0, t_end)
+    s = np.where(t < t_acc, 0.5 * a * t * t, np.where(
+        t < t_acc + t_cruise, 0.5 * a * t_acc * t_acc + v * (t - t_acc),
+        0.5 * a * t_acc * t_acc + v * t_cruise + v * (t - t_acc - t_cruise) - 0.5 * a * (t - t_acc - t_cruise) ** 2))
+    sd = np.where(t < t_acc, a * t, np.where(t < t_acc + t_cruise, v, v - a * (t - t_acc - t_cruise)))
+    return s, np.maximum(sd, 0.0)
+
+
+def _polyline_profile(P, vmax, amax, dt):
+    seg = np.diff(P, axis=0)
+    seg_len = np.linalg.norm(seg, axis=1)
+    cum = np.concatenate([[0.0], np.cumsum(seg_len)])
+    dirs = seg / seg_len[:, None]
+    ad = np.maximum(np.abs(dirs), 1e-12)
+    sv, sa = float(np.min(vmax / ad)), float(np.min(amax / ad))
+    t_acc, t_cr, v = _profile(float(cum[-1]), sv, sa)
+    T = 2 * t_acc + t_cr
+    n = max(1, int(np.ceil(T / dt)))
+    tt = np.append(np.arange(n) * dt, n * dt)
+    s, sd = _sample_profile(np.minimum(tt, T), t_acc, t_cr, v, sa)
+    k = np.clip(np.searchsorted(cum, s, side="right") - 1, 0, len(seg) - 1)
+    pos = P[k] + (s - cum[k])[:, None] * dirs[k]
+    pos[-1] = P[-1]
+    vel = sd[:, None] * dirs[k]
+    vel[-1] = 0.0
+    return tt, pos, vel
+
+
+def old_time_parameterise(path, velocity_limits, acceleration_limits, dt, speed_scale=1.0,
+                          stop_at_waypoints=True, corner_angle=np.deg2rad(12.0)) -> Trajectory:
+    """The timing before TOPP-RA (git show 93b8366:src/saygrasp/robot/trajectory.py): one synchronised
+    trapezoid per run between sharp corners, at the speed the most demanding segment allows."""
+    P = remove_duplicates(path)
+    vmax = np.asarray(velocity_limits, float) * speed_scale
+    amax = np.asarray(acceleration_limits, float) * speed_scale
+    if len(P) == 1:
+        return Trajectory.hold(P[0], 0.0, dt)
+    limit = corner_angle if stop_at_waypoints else np.pi
+    cuts = [0] + [k + 1 for k, a in enumerate(turn_angles(P)) if a > limit] + [len(P) - 1]
+    times, pos, vel, t0 = [], [], [], 0.0
+    for a, b in zip(cuts[:-1], cuts[1:]):
+        tt, p, v = _polyline_profile(P[a: b + 1], vmax, amax, dt)
+        times.append(t0 + tt[:-1])
+        pos.append(p[:-1])
+        vel.append(v[:-1])
+        t0 += tt[-1]
+    times.append(np.array([t0]))
+    pos.append(P[-1][None])
+    vel.append(np.zeros((1, P.shape[1])))
+    return Trajectory(np.concatenate(times), np.vstack(pos), np.vstack(vel), dt)
+
+
+# ----------------------------------------------------------- the picks
+@dataclass
+class Case:
+    name: str
+    scene: Any
+    command: str
+    target: str  # instance name in the world
+
+
+def cases(n: int) -> list[Case]:
+    out = [Case("demo", str(ASSETS / "demo_scene.yaml"), "pick up the red apple left of the mug", "red_apple_left")]
+    suite, _ = load_suite("wsgs_table")
+    for spec in wsgs_table_episodes(suite, "panda"):
+        if spec.command is not None and len(out) < n:
+            out.append(Case(spec.id, spec.scene, spec.command, "target"))
+    return out
+
+
+class Recorder:
+    """Wraps ``planning.time_parameterise``: remembers each trajectory's geometric path and arguments."""
+
+    def __init__(self) -> None:
+        self.calls: dict[int, tuple[tuple, dict]] = {}
+        self.original = planning.time_parameterise
+        self.seconds = 0.0  # wall time in time_parameterise (part of the compute)
+
+    def __call__(self, *args, **kwargs) -> Trajectory:
+        t = time.perf_counter()
+        tr = self.original(*args, **kwargs)
+        self.seconds += time.perf_counter() - t
+        self.calls[id(tr)] = (args, kwargs)
+        return tr
+
+    def old(self, tr: Trajectory) -> Trajectory:
+        args, kwargs = self.calls[id(tr)]
+        return old_time_parameterise(*args, **kwargs)
+
+
+def peaks(tr: Trajectory, robot) -> tuple[float, float, float]:
+    """Peak |qd|, |qdd|, |qddd| over the control samples, each as a fraction of the joint's limit (max over joints)."""
+    qd = np.diff(tr.positions, axis=0) / tr.dt
+    qdd = np.diff(qd, axis=0) / tr.dt
+    qddd = np.diff(qdd, axis=0) / tr.dt
+    frac = lambda x, lim: float(np.max(np.abs(x) / lim)) if len(x) and len(lim) else float("nan")  # noqa: E731
+    return (frac(qd, robot.velocity_limits), frac(qdd, robot.acceleration_limits),
+            frac(qddd, getattr(robot, "jerk_limits", np.zeros(0))))
+
+
+def time_to_height(world: World, tr: Trajectory, rise: float) -> float:
+    """When the TCP along ``tr`` (the lift) is first ``rise`` above where it started (s; kinematics only)."""
+    m, d = world.model, mujoco.MjData(world.model)
+    adr, site = world.robot.arm_qpos_adr(m), m.site(world.robot.tcp_site).id
+    z = []
+    for q in tr.positions:
+        d.qpos[adr] = q
+        mujoco.mj_kinematics(m, d)
+        z.append(d.site_xpos[site][2])
+    z = np.asarray(z)
+    k = int(np.argmax(z - z[0] >= rise)) if np.any(z - z[0] >= rise) else len(z) - 1
+    return float(tr.times[k])
+
+
+def execute(case: Case, plan, library: ObjectLibrary, seed: int | None) -> dict[str, float]:
+    """Run ``plan`` on a fresh world: sim-clock time until the target is 10 cm up, and in all."""
+    world = World.from_scene(load_world_scene(case.scene, library), library, seed=seed)
+    z0 = gt.object_pose(world, case.target)[2, 3]
+    when = {"up": float("nan")}
+
+    def watch(driver: SimDriver) -> None:
+        if np.isnan(when["up"]) and gt.object_pose(world, case.target)[2, 3] - z0 >= LIFTED:
+            when["up"] = driver.sim_time
+
+    try:
+        driver = SimDriver(world, monitor=watch)
+        outcome = execute_pick(driver, plan)
+        return {"up": when["up"], "sim": driver.sim_time, "ok": float(outcome.success and not np.isnan(when["up"])),
+                "stages": dict(outcome.timings)}
+    finally:
+        world.close()
+
+
+def run_case(case: Case, library: ObjectLibrary, pipelines: dict[str, Pipeline]) -> dict[str, Any]:
+    world = World.from_scene(load_world_scene(case.scene, library), library, seed=None)
+    try:
+        pipe = pipelines.setdefault(world.robot.name, Pipeline(library, world.robot, PipelineConfig(execute=False),
+                                                               T_world_base=world.scene.robot.T_world_base))
+        pipe.robot, pipe.T_world_base = world.robot, world.scene.robot.T_world_base
+        pipe.preload(speech=False)
+        frame = world.render_rgbd(world.camera_names[0])
+        rec = Recorder()
+        planning.time_parameterise = rec
+        try:
+            result = pipe.run(frame, SimDriver(world), text=case.command)
+        finally:
+            planning.time_parameterise = rec.original
+        robot = world.robot
+        lift_10 = time_to_height(world, result.plan.lift, LIFTED) if result.plan is not None else float("nan")
+    finally:
+        world.close()
+    if result.plan is None:
+        return {"case": case.name, "status": f"{result.status}: {result.reason}"}
+    compute = sum(v for k, v in result.timings.items() if k != "setup")
+    new = result.plan
+    old = replace(new, **{k: rec.old(getattr(new, k)) for k in ("transit", "approach", "lift", "retreat")})
+    row: dict[str, Any] = {"case": case.name, "status": "ok", "compute": compute, "robot": robot,
+                           "timing_compute": rec.seconds}
+    for label, plan in (("old", old), ("new", new)):
+        row[label] = {
+            "durations": {k: getattr(plan, k).duration for k in STAGES},
+            "peaks": {k: peaks(getattr(plan, k), robot) for k in STAGES},
+            "exec": execute(case, plan, library, None),
+        }
+    row["lower"] = compute + new.transit.duration + new.approach.duration + lift_10
+    return row
+
+
+def print_report(rows: list[dict[str, Any]]) -> None:
+    print("| pick | timing | transit / approach / lift (s) | peak v, a, j / limit (transit; approach+lift) "
+          "| motion to 10 cm up, sim clock (s) | compute (s) | total (s) | new/old |")
+    print("| --- | --- | --- | --- | --- | --- | --- | --- |")
+    totals: dict[str, list[float]] = {"old": [], "new": [], "lower": [], "compute": []}
+    for row in rows:
+        if row["status"] != "ok":
+            print(f"| {row['case']} | – | {row['status'][:60]} | | | | | |")
+            continue
+        for label in ("old", "new"):
+            r = row[label]
+            d, p, ex = r["durations"], r["peaks"], r["exec"]
+            pk_t = p["transit"]
+            pk_c = tuple(max(p["approach"][i], p["lift"][i]) for i in range(3))
+            total = row["compute"] + ex["up"]
+            totals[label].append(total)
+            ratio = "" if label == "old" else f"{total / (row['compute'] + row['old']['exec']['up']):.2f}"
+            lifted = "" if ex["ok"] else " (not lifted)"
+            print(f"| {row['case']} | {label} | {d['transit']:.2f} / {d['approach']:.2f} / {d['lift']:.2f} "
+                  f"| {pk_t[0]:.2f}, {pk_t[1]:.2f}, {pk_t[2]:.2f}; {pk_c[0]:.2f}, {pk_c[1]:.2f}, {pk_c[2]:.2f} "
+                  f"| {ex['up']:.2f}{lifted} | {row['compute']:.2f} | {total:.2f} | {ratio} |")
+        stages = ", ".join(f"{k} {v:.2f}" for k, v in row["new"]["exec"]["stages"].items())
+        print(f"| {row['case']} | new, per stage | sim clock: {stages}; time_parameterise "
+              f"{row['timing_compute'] * 1000:.0f} ms of the compute | | | | | |")
+        totals["lower"].append(row["lower"])
+        totals["compute"].append(row["compute"])
+        print(f"| {row['case']} | lower bound | time-optimal trajectories alone + compute | | "
+              f"| {row['compute']:.2f} | {row['lower']:.2f} | |")
+    if totals["new"]:
+        mo, mn = float(np.mean(totals["old"])), float(np.mean(totals["new"]))
+        print(f"\nmean total, speech end -> 10 cm up: old {mo:.2f} s, new {mn:.2f} s (new/old {mn / mo:.2f}); "
+              f"lower bound {np.mean(totals['lower']):.2f} s; compute {np.mean(totals['compute']):.2f} s; "
+              f"target <= 5 s: {'met' if max(totals['new']) <= 5.0 else 'not met'} "
+              f"(worst new {max(totals['new']):.2f} s)")
+
+
+def main() -> None:
+    ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    ap.add_argument("--cases", type=int, default=6, help="picks: the demo and then wsgs_table episodes")
+    args = ap.parse_args()
+    library = ObjectLibrary.builtin()
+    pipelines: dict[str, Pipeline] = {}
+    t0 = time.perf_counter()
+    rows = [run_case(c, library, pipelines) for c in cases(args.cases)]
+    print_report(rows)
+    print(f"\n({len(rows)} picks, {time.perf_counter() - t0:.0f} s wall)")
+
+
+if __name__ == "__main__":
+    main()

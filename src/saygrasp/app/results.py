@@ -53,3 +53,12 @@ class PipelineResult:
     @property
     def total_time(self) -> float:
         return float(sum(self.timings.values()))
+
+    def robot_times(self) -> dict[str, object]:
+        """The execution on the robot's clock (``Outcome.timings``: the simulation clock in simulation,
+        where ``timings["execution"]`` is the wall time of computing the physics): seconds per stage of the
+        pick and of the place, and whether the robot says the object was lifted / placed."""
+        return {"pick": dict(self.outcome.timings) if self.outcome is not None else {},
+                "place": dict(self.place_outcome.timings) if self.place_outcome is not None else {},
+                "lifted": bool(self.outcome is not None and self.outcome.success),
+                "placed": bool(self.place_outcome is not None and self.place_outcome.success)}

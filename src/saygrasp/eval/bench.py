@@ -86,6 +86,7 @@ def run_spec(spec: EpisodeSpec) -> dict[str, Any]:
             centre_error_cm=score.centre_error_cm, rotation_error_deg=score.rotation_error_deg,
             grasp_success=score.grasp_success, robot_said_success=score.robot_said_success,
             lifted_instance=score.lifted_instance, timings=dict(result.timings),
+            robot_time=result.robot_times(),
         )
     except Exception as err:  # a broken episode is a data point, not the end of the run
         log.debug("episode %s crashed", spec.id, exc_info=True)

@@ -43,6 +43,36 @@ def _times(records: Iterable[dict[str, Any]]) -> tuple[list[float], list[float]]
     return total, to_grasp
 
 
+# Thinking from the end of speech until the arm may move: recognition .. motion planning, and the
+# put-down's planning for place commands (the pipeline plans it before the pick moves).
+THINKING_STAGES = TO_GRASP_STAGES + ("place_planning",)
+
+
+def clock_metrics(records: Iterable[dict[str, Any]]) -> list[tuple[str, float]]:
+    """The time a user waits, like for like with the papers' operation times (which include the arm
+    moving): the robot's motion on the simulation clock (episodes where the arm moved), and the
+    thinking plus that motion from the end of speech until the robot holds the object up (end of the
+    lift) / has set it down and backed off (place commands), over the episodes that got there.
+    (``operation time`` above is compute only: its "execution" is the wall time of the physics.)"""
+    motion, lifted, placed = [], [], []
+    for r in records:
+        clock = r.get("robot_time") or {}
+        pick, place = clock.get("pick") or {}, clock.get("place") or {}
+        if not pick:
+            continue
+        thinking = sum((r.get("timings") or {}).get(k, 0.0) for k in THINKING_STAGES)
+        motion.append(sum(pick.values()) + sum(place.values()))
+        if clock.get("lifted"):
+            lifted.append(thinking + sum(pick.values()))
+        if clock.get("placed"):
+            placed.append(thinking + sum(pick.values()) + sum(place.values()))
+    rows = [("robot motion time, sim clock (s)", mean_sd(motion)[0]),
+            ("total, speech end -> lifted (s)", mean_sd(lifted)[0])]
+    if placed:
+        rows.append(("total, speech end -> placed (s)", mean_sd(placed)[0]))
+    return rows
+
+
 def wsgs_metrics(records: list[dict[str, Any]]) -> list[tuple[str, float]]:
     occl = [r for r in records if r["tags"].get("occluded")]
     free = [r for r in records if not r["tags"].get("occluded")]
@@ -59,6 +89,7 @@ def wsgs_metrics(records: list[dict[str, Any]]) -> list[tuple[str, float]]:
         ("O-GSR (%)", rate(r.get("grasp_success") for r in occl)),
         ("operation time mean (s)", mean_sd(total)[0]),
         ("speech end -> grasp chosen, mean (s)", mean_sd(to_grasp)[0]),
+        *clock_metrics(records),
     ]
 
 
@@ -77,6 +108,7 @@ def seed2_metrics(records: list[dict[str, Any]]) -> list[tuple[str, float]]:
         ("operation time mean (s)", t_mean),
         ("operation time SD (s)", t_sd),
         ("speech end -> grasp chosen, mean (s)", mean_sd(to_grasp)[0]),
+        *clock_metrics(records),
     ]
 
 
@@ -97,6 +129,7 @@ def episodes_metrics(records: list[dict[str, Any]]) -> list[tuple[str, float]]:
         ("right object (%)", rate(r.get("right_instance") for r in records)),
         ("operation time mean (s)", mean_sd(total)[0]),
         ("speech end -> grasp chosen, mean (s)", mean_sd(to_grasp)[0]),
+        *clock_metrics(records),
     ]
 
 

@@ -20,4 +20,6 @@ anchors:
   "tp&spec SR: pose and grasp only (%)": 86.0
   "others SR: recognition only (%)": 89.0
   "operation time mean (s)": 66.8
+  # The paper's 66.8 s includes the arm moving: like for like it is our thinking + motion on the sim clock.
+  "total, speech end -> lifted (s)": 66.8
   "operation time SD (s)": 10.4

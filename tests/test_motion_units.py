@@ -245,6 +245,11 @@ def test_sim_pick_succeeds_and_agrees_with_the_object_rising():
     assert 0.03 < out.finger_opening < 0.05
     assert _obj_z(world) - z0 > 0.10  # the scorer's view agrees with the robot's
     assert not contacts_before_close
+    # The stages are timed on the simulation clock: together they are the whole run's simulated time,
+    # and each move takes at least its trajectory (then settles).
+    assert sum(out.timings.values()) == pytest.approx(driver.sim_time)
+    for name in ("transit", "approach", "lift"):
+        assert out.timings[name] >= getattr(plan, name).duration
 
 
 def test_sim_pick_of_nothing_fails_and_retreats():

@@ -185,17 +185,34 @@ def _grid(knots: Array) -> Array:
     return np.append(np.concatenate(pieces), knots[-1])
 
 
-def _sample(timed: ta.interpolator.AbstractGeometricPath, end: Array, dt: float,
-            stretch: float) -> tuple[Array, Array, Array]:
-    """``timed`` slowed down by ``stretch`` (>= 1: the same path, every speed / stretch, every acceleration
-    / stretch^2), sampled every ``dt`` and ending at rest on ``end``: (times, positions, velocities)."""
-    T = float(timed.duration) * stretch
-    n = max(1, int(np.ceil(T / dt)))
-    tt = np.arange(n + 1) * dt
-    ts = np.minimum(tt, T) / stretch
-    pos, vel = np.array(timed(ts)), np.array(timed(ts, 1)) / stretch
-    pos[-1], vel[-1] = end, 0.0
-    return tt, pos, vel
+@dataclass(frozen=True)
+class _Parameterisation:
+    """TOPP-RA's answer: path speed ``sd`` (ds/dt) at the grid points ``s``, constant ds^2/dt^2 between."""
+
+    spline: ta.SplineInterpolator
+    s: Array
+    sd: Array
+
+    def sample(self, dt: float, stretch: float) -> tuple[Array, Array, Array]:
+        """Slowed down by ``stretch`` (>= 1: the same path, every speed / stretch, every acceleration
+        / stretch^2), sampled every ``dt``, ending at rest on the path's end: (times, positions, velocities).
+        (Vectorised; toppra's own trajectory object evaluates sample by sample in Python.)"""
+        s, sd = self.s, self.sd
+        ds = np.diff(s)
+        sdd = (sd[1:] ** 2 - sd[:-1] ** 2) / (2.0 * ds)  # constant path acceleration on each interval
+        t_grid = np.concatenate([[0.0], np.cumsum(2.0 * ds / np.maximum(sd[:-1] + sd[1:], 1e-12))])
+        T = float(t_grid[-1]) * stretch
+        n = max(1, int(np.ceil(T / dt)))
+        tt = np.arange(n + 1) * dt
+        ts = np.minimum(tt, T) / stretch
+        i = np.clip(np.searchsorted(t_grid, ts, side="right") - 1, 0, len(ds) - 1)
+        tau = ts - t_grid[i]
+        si = np.minimum(s[i] + sd[i] * tau + 0.5 * sdd[i] * tau**2, s[-1])
+        sdi = np.maximum(sd[i] + sdd[i] * tau, 0.0)
+        pos = np.array(self.spline(si))
+        vel = np.array(self.spline(si, 1)) * (sdi / stretch)[:, None]
+        pos[-1], vel[-1] = self.spline(s[-1]), 0.0
+        return tt, pos, vel
 
 
 def _time_optimal(spline: ta.SplineInterpolator, vmax: Array, amax: Array, dt: float) -> tuple[Array, Array, Array]:
@@ -209,15 +226,15 @@ def _time_optimal(spline: ta.SplineInterpolator, vmax: Array, amax: Array, dt: f
     constraints = [ta.constraint.JointVelocityConstraint(np.stack([-vmax, vmax], axis=1)),
                    ta.constraint.JointAccelerationConstraint(np.stack([-amax, amax], axis=1))]
     grid = _grid(np.asarray(spline.ss_waypoints, dtype=float))
-    solver = ta.algorithm.TOPPRA(constraints, spline, gridpoints=grid, parametrizer="ParametrizeConstAccel")
-    timed = solver.compute_trajectory(0.0, 0.0)
-    if timed is None:
+    solver = ta.algorithm.TOPPRA(constraints, spline, gridpoints=grid)
+    _, sd, _ = solver.compute_parameterization(0.0, 0.0)
+    if sd is None or not np.all(np.isfinite(sd)):
         raise MotionError("no time parameterisation within the joint limits was found for the planned path",
                           "plan the motion again")
-    end = spline(spline.path_interval[1])
+    timed = _Parameterisation(spline, grid, np.asarray(sd, dtype=float))
     stretch = 1.0
     for _ in range(4):
-        tt, pos, vel = _sample(timed, end, dt, stretch)
+        tt, pos, vel = timed.sample(dt, stretch)
         over_v = float(np.max(np.abs(np.diff(pos, axis=0)) / (dt * vmax)))
         over_a = float(np.max(np.abs(np.diff(vel, axis=0)) / (dt * amax)))
         if over_v <= 1.0 and over_a <= 1.0:

@@ -46,6 +46,8 @@ from saygrasp.sim.world import World  # noqa: E402
 ASSETS = Path(__file__).resolve().parents[1] / "src" / "saygrasp" / "assets"
 LIFTED = 0.10  # m: "object 10 cm up"
 STAGES = ("transit", "approach", "lift")
+# The fractions of the limits the old timing ran at (MotionOptions before TOPP-RA): transit, near the object.
+OLD_FRACTIONS = {"transit": 0.5, "approach": 0.15, "lift": 0.15, "retreat": 0.15}
 
 
 # ----------------------------------------------------------- the old timing (baseline only)
@@ -146,9 +148,18 @@ class Recorder:
         self.calls[id(tr)] = (args, kwargs)
         return tr
 
-    def old(self, tr: Trajectory) -> Trajectory:
-        args, kwargs = self.calls[id(tr)]
-        return old_time_parameterise(*args, **kwargs)
+    def full(self, tr: Trajectory, robot) -> Trajectory:
+        """``tr``'s path timed by TOPP-RA at the arm's full limits (no fraction)."""
+        (path, _, _, dt), kwargs = self.calls[id(tr)][0][:4], self.calls[id(tr)][1]
+        return self.original(path, robot.velocity_limits, robot.acceleration_limits, dt, **kwargs)
+
+    def old(self, tr: Trajectory, robot, scale: float | None = None) -> Trajectory:
+        """``tr``'s path timed the old way: at the old fraction ``scale`` of the arm's limits (both), or
+        (None) within the same scaled limits the new timing had."""
+        (path, vmax, amax, dt), kwargs = self.calls[id(tr)][0][:4], self.calls[id(tr)][1]
+        if scale is not None:
+            vmax, amax = scale * robot.velocity_limits, scale * robot.acceleration_limits
+        return old_time_parameterise(path, vmax, amax, dt, stop_at_waypoints=kwargs["stop_at_waypoints"])
 
 
 def peaks(tr: Trajectory, robot) -> tuple[float, float, float]:
@@ -209,27 +220,36 @@ def run_case(case: Case, library: ObjectLibrary, pipelines: dict[str, Pipeline])
         finally:
             planning.time_parameterise = rec.original
         robot = world.robot
-        lift_10 = time_to_height(world, result.plan.lift, LIFTED) if result.plan is not None else float("nan")
+        if result.plan is not None:
+            lift_10 = time_to_height(world, result.plan.lift, LIFTED)
+            full = {k: rec.full(getattr(result.plan, k), robot) for k in STAGES}
+            full_10 = full["transit"].duration + full["approach"].duration + time_to_height(world, full["lift"], LIFTED)
     finally:
         world.close()
     if result.plan is None:
         return {"case": case.name, "status": f"{result.status}: {result.reason}"}
     compute = sum(v for k, v in result.timings.items() if k != "setup")
     new = result.plan
-    old = replace(new, **{k: rec.old(getattr(new, k)) for k in ("transit", "approach", "lift", "retreat")})
+    moves = ("transit", "approach", "lift", "retreat")
+    old = replace(new, **{k: rec.old(getattr(new, k), robot, OLD_FRACTIONS[k]) for k in moves})
+    old_same = replace(new, **{k: rec.old(getattr(new, k), robot) for k in moves})
     row: dict[str, Any] = {"case": case.name, "status": "ok", "compute": compute, "robot": robot,
                            "timing_compute": rec.seconds}
-    for label, plan in (("old", old), ("new", new)):
+    for label, plan in (("old", old), ("old timing, new fractions", old_same), ("new", new)):
         row[label] = {
             "durations": {k: getattr(plan, k).duration for k in STAGES},
             "peaks": {k: peaks(getattr(plan, k), robot) for k in STAGES},
             "exec": execute(case, plan, library, None),
         }
     row["lower"] = compute + new.transit.duration + new.approach.duration + lift_10
+    row["lower_full"] = compute + full_10
     return row
 
 
 def print_report(rows: list[dict[str, Any]]) -> None:
+    print("old: the hand-written trapezoid timing at its fractions of the limits (transit 0.5, near the object "
+          "0.15); old timing, new fractions: the same timing within the new scaled limits; new: TOPP-RA at "
+          "MotionOptions' fractions (transit velocity 0.8, acceleration 0.5; near the object 0.25).\n")
     print("| pick | timing | transit / approach / lift (s) | peak v, a, j / limit (transit; approach+lift) "
           "| motion to 10 cm up, sim clock (s) | compute (s) | total (s) | new/old |")
     print("| --- | --- | --- | --- | --- | --- | --- | --- |")
@@ -238,13 +258,13 @@ def print_report(rows: list[dict[str, Any]]) -> None:
         if row["status"] != "ok":
             print(f"| {row['case']} | – | {row['status'][:60]} | | | | | |")
             continue
-        for label in ("old", "new"):
+        for label in ("old", "old timing, new fractions", "new"):
             r = row[label]
             d, p, ex = r["durations"], r["peaks"], r["exec"]
             pk_t = p["transit"]
             pk_c = tuple(max(p["approach"][i], p["lift"][i]) for i in range(3))
             total = row["compute"] + ex["up"]
-            totals[label].append(total)
+            totals.setdefault(label, []).append(total)
             ratio = "" if label == "old" else f"{total / (row['compute'] + row['old']['exec']['up']):.2f}"
             lifted = "" if ex["ok"] else " (not lifted)"
             print(f"| {row['case']} | {label} | {d['transit']:.2f} / {d['approach']:.2f} / {d['lift']:.2f} "
@@ -255,8 +275,8 @@ def print_report(rows: list[dict[str, Any]]) -> None:
               f"{row['timing_compute'] * 1000:.0f} ms of the compute | | | | | |")
         totals["lower"].append(row["lower"])
         totals["compute"].append(row["compute"])
-        print(f"| {row['case']} | lower bound | time-optimal trajectories alone + compute | | "
-              f"| {row['compute']:.2f} | {row['lower']:.2f} | |")
+        print(f"| {row['case']} | lower bound | time-optimal trajectories alone + compute (at 100 % of the "
+              f"limits: {row['lower_full']:.2f} s) | | | {row['compute']:.2f} | {row['lower']:.2f} | |")
     if totals["new"]:
         mo, mn = float(np.mean(totals["old"])), float(np.mean(totals["new"]))
         print(f"\nmean total, speech end -> 10 cm up: old {mo:.2f} s, new {mn:.2f} s (new/old {mn / mo:.2f}); "

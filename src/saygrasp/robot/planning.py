@@ -68,8 +68,17 @@ class MotionOptions:
     time_limit: float = 1.0  # s, RRT-Connect per candidate
     total_time_limit: float = 4.0  # s, over all candidates
     max_candidates: int = 12
-    speed_scale: float = 0.5  # of the robot's velocity/acceleration limits, transit
-    cartesian_speed_scale: float = 0.15  # approach and lift: slow, near the object
+    # Fractions of the arm's datasheet limits (``RobotModel.velocity_limits`` / ``acceleration_limits``,
+    # stated in arms/panda.py and arms/ur5e.py) that trajectories are timed to (TOPP-RA, robot/trajectory.py).
+    # Transit velocity: a margin for the servo's tracking overshoot (a real arm stops itself when the
+    # *measured* speed passes the limit). Transit acceleration: TOPP-RA's profile steps the acceleration
+    # between two control samples; Franka's jerk limit is 500 x its acceleration limit on every joint, so
+    # a step of half the acceleration limit within one cycle of its 1 kHz loop is the most that stays
+    # within it. Near the object (approach, lift, retreat): slower, so the hand's tracking error stays
+    # well inside the 3 mm contact clearance those moves are checked with, and a held object is not shaken.
+    speed_scale: float = 0.8  # transit, of the velocity limits
+    acceleration_scale: float = 0.5  # transit, of the acceleration limits
+    cartesian_speed_scale: float = 0.25  # approach, lift and retreat, of both limits (the put-down: half that)
     dt: float = 0.002  # s, controller rate of the sampled trajectories
     resolution: float = 0.03  # rad, edge checking step
     contact_clearance: float = 0.003  # m to neighbouring obstacles while approaching / lifting
@@ -98,9 +107,13 @@ def _default_ik(scene: PlanningScene, T_world_tcp: Array, q_seed: Array) -> IKRe
     return _robot_ik(scene, T_world_tcp, q_seed)
 
 
-def _timed(robot: RobotModel, opts: MotionOptions, path: Array, scale: float, stop: bool) -> Trajectory:
-    return time_parameterise(path, np.asarray(robot.velocity_limits, float), np.asarray(robot.acceleration_limits,
-                             float), opts.dt, speed_scale=scale, stop_at_waypoints=stop)
+def _timed(robot: RobotModel, opts: MotionOptions, path: Array, scale: float, stop: bool,
+           acceleration_scale: float | None = None) -> Trajectory:
+    """``path`` timed within ``scale`` of the arm's velocity limits and ``acceleration_scale`` (default: the
+    same) of its acceleration limits."""
+    a_scale = scale if acceleration_scale is None else acceleration_scale
+    return time_parameterise(path, scale * np.asarray(robot.velocity_limits, float),
+                             a_scale * np.asarray(robot.acceleration_limits, float), opts.dt, stop_at_waypoints=stop)
 
 
 class _PickSearch:
@@ -259,7 +272,7 @@ def plan_pick(
     plan = PickPlan(
         grasp=grasp,
         grasp_index=idx,
-        transit=_timed(robot, opts, transit, opts.speed_scale, stop=True),
+        transit=_timed(robot, opts, transit, opts.speed_scale, True, opts.acceleration_scale),
         approach=_timed(robot, opts, approach, opts.cartesian_speed_scale, stop=False),
         lift=_timed(robot, opts, lift, opts.cartesian_speed_scale, stop=False),
         retreat=_timed(robot, opts, approach[::-1], opts.cartesian_speed_scale, stop=False),
@@ -359,7 +372,7 @@ def plan_place(
     retreat = _retreat_from(scene, lower[-1], T_release, pick.grasp.pregrasp_distance, opts)
     return PlacePlan(
         T_world_obj_place=T_place,
-        transit=_timed(robot, opts, transit, opts.speed_scale, True),
+        transit=_timed(robot, opts, transit, opts.speed_scale, True, opts.acceleration_scale),
         lower=_timed(robot, opts, lower, 0.5 * opts.cartesian_speed_scale, False),  # set it down gently
         retreat=_timed(robot, opts, retreat, opts.cartesian_speed_scale, False),
         release_opening=opening,

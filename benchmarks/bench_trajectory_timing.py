@@ -234,7 +234,8 @@ def run_case(case: Case, library: ObjectLibrary, pipelines: dict[str, Pipeline])
     old = replace(new, **{k: rec.old(getattr(new, k), robot, OLD_FRACTIONS[k]) for k in moves})
     old_same = replace(new, **{k: rec.old(getattr(new, k), robot) for k in moves})
     row: dict[str, Any] = {"case": case.name, "status": "ok", "compute": compute, "robot": robot,
-                           "timing_compute": rec.seconds}
+                           "timing_compute": rec.seconds,
+                           "thinking": {k: v for k, v in result.timings.items() if k != "setup"}}
     for label, plan in (("old", old), ("old timing, new fractions", old_same), ("new", new)):
         row[label] = {
             "durations": {k: getattr(plan, k).duration for k in STAGES},
@@ -271,8 +272,9 @@ def print_report(rows: list[dict[str, Any]]) -> None:
                   f"| {pk_t[0]:.2f}, {pk_t[1]:.2f}, {pk_t[2]:.2f}; {pk_c[0]:.2f}, {pk_c[1]:.2f}, {pk_c[2]:.2f} "
                   f"| {ex['up']:.2f}{lifted} | {row['compute']:.2f} | {total:.2f} | {ratio} |")
         stages = ", ".join(f"{k} {v:.2f}" for k, v in row["new"]["exec"]["stages"].items())
-        print(f"| {row['case']} | new, per stage | sim clock: {stages}; time_parameterise "
-              f"{row['timing_compute'] * 1000:.0f} ms of the compute | | | | | |")
+        thinking = ", ".join(f"{k} {v * 1000:.0f}" for k, v in row["thinking"].items())
+        print(f"| {row['case']} | new, per stage | sim clock (s): {stages}; compute (ms): {thinking}, of which "
+              f"time_parameterise {row['timing_compute'] * 1000:.0f} | | | | | |")
         totals["lower"].append(row["lower"])
         totals["compute"].append(row["compute"])
         print(f"| {row['case']} | lower bound | time-optimal trajectories alone + compute (at 100 % of the "

@@ -48,6 +48,7 @@ Array = NDArray[np.float64]
 # rad, on every joint: how far a timed trajectory may round a gentle corner of its path (see above).
 PATH_TOLERANCE = 2.5e-4
 GRID_PER_KNOT = 2
+MIN_SPACING = 1e-3  # rad: the densest spline points; a corner that needs closer ones is stopped at instead
 GRID_SPACING = 0.02  # rad of arc length
 
 logging.getLogger("toppra").setLevel(logging.WARNING)  # it logs every solve at INFO
@@ -155,26 +156,43 @@ def _densify(P: Array, spacing: float) -> tuple[Array, Array]:
     return Q, s
 
 
-def _spline_within(P: Array, tolerance: float) -> ta.SplineInterpolator:
-    """A cubic spline through the run that stays within ``tolerance`` (rad, every joint) of the polyline.
+def _spline_within(P: Array, tolerance: float) -> ta.SplineInterpolator | None:
+    """A cubic spline through the run that stays within ``tolerance`` (rad, every joint) of the polyline,
+    or None when even points ``MIN_SPACING`` apart round a corner by more.
 
     The natural spline of points on a straight line, spaced by their arc length, is that line
-    exactly; only near a gentle corner does it round off, by about (spacing x turn angle) / 8.
-    So the points are spaced densely enough there, and the deviation is measured (against the
-    polyline at the same arc length, an upper bound on the distance to it) rather than trusted.
+    exactly; only near a corner does it round off, the less the closer the points. So the points
+    are spaced more densely until the deviation, measured against the polyline at the same arc
+    length (an upper bound on the distance to it), is within the tolerance.
     """
     length = float(np.sum(np.linalg.norm(np.diff(P, axis=0), axis=1)))
-    spacing = max(length / 4.0, 1e-3)
-    for _ in range(12):
-        Q, s = _densify(P, min(spacing, 0.05))
+    spacing = min(max(length / 4.0, MIN_SPACING), 0.05)
+    while spacing >= MIN_SPACING:
+        Q, s = _densify(P, spacing)
         spline = ta.SplineInterpolator(s, Q, bc_type="natural")
         fine = np.linspace(0.0, s[-1], 8 * len(s) + 1)
         polyline = np.stack([np.interp(fine, s, Q[:, j]) for j in range(Q.shape[1])], axis=1)
         if float(np.max(np.abs(spline(fine) - polyline))) <= tolerance:
             return spline
-        spacing = min(spacing, 0.05) / 2.0
-    raise MotionError("the trajectory cannot follow the planned path closely enough (a corner too sharp "
-                      "to round within the path tolerance)", "plan the motion again")
+        spacing /= 2.0
+    return None
+
+
+def _followable_runs(P: Array, stop_at_waypoints: bool, corner_angle: float,
+                     tolerance: float) -> list[ta.SplineInterpolator]:
+    """Each run's spline; a run whose corners cannot be rounded within ``tolerance`` is cut at its sharpest
+    corner (the arm stops there, on the polyline) until every piece can (a straight piece always can)."""
+    todo, splines = _runs(P, stop_at_waypoints, corner_angle), []
+    while todo:
+        run = todo.pop(0)
+        spline = _spline_within(run, tolerance) if len(run) > 2 else ta.SplineInterpolator(
+            np.array([0.0, np.linalg.norm(run[1] - run[0])]), run, bc_type="natural")
+        if spline is not None:
+            splines.append(spline)
+            continue
+        k = int(np.argmax(turn_angles(run))) + 1
+        todo[:0] = [run[: k + 1], run[k:]]
+    return splines
 
 
 def _grid(knots: Array) -> Array:
@@ -258,7 +276,7 @@ def time_parameterise(
     The path is cut into runs at its sharp corners (turns over ``corner_angle``; none when
     ``stop_at_waypoints`` is False): the arm stops at those, so there it is exactly on the
     collision-checked polyline. Each run is a cubic spline within ``tolerance`` of the polyline
-    (``_spline_within``), timed by TOPP-RA: the fastest rest-to-rest motion along it under the
+    (``_spline_within``; where none is, the arm also stops at the run's sharpest corner), timed by TOPP-RA: the fastest rest-to-rest motion along it under the
     per-joint velocity and acceleration limits (it slows down where the spline curves).
     """
     P = remove_duplicates(path)
@@ -272,8 +290,8 @@ def time_parameterise(
         return Trajectory.hold(P[0], 0.0, dt)
     times_list, pos_list, vel_list = [], [], []
     t0 = 0.0
-    for run in _runs(P, stop_at_waypoints, corner_angle):
-        tt, pos, vel = _time_optimal(_spline_within(run, tolerance), vmax, amax, dt)
+    for spline in _followable_runs(P, stop_at_waypoints, corner_angle, tolerance):
+        tt, pos, vel = _time_optimal(spline, vmax, amax, dt)
         # Each run's last sample is the next run's first.
         times_list.append(t0 + tt[:-1])
         pos_list.append(pos[:-1])

@@ -43,7 +43,7 @@ RUN_FILES = frozenset({"result.json", "report.md", "report.html", "camera.png", 
                        "question.wav", "commands.json", "mic.wav"})
 FRAME_FILES = frozenset({"rgb.png", "depth.npy", "depth_preview.png", "camera.json"})
 PERCEIVE_FILES = frozenset({"annotated.png", "perception.json"})
-BENCH_FILES = frozenset({"report.md", "report.json"})
+BENCH_FILES = frozenset({"report.md", "report.json", "episodes.jsonl"})
 KINDS = {"run": RUN_FILES, "frame": FRAME_FILES, "perceive": PERCEIVE_FILES, "bench": BENCH_FILES}
 
 

@@ -70,8 +70,14 @@ def register(subparsers: argparse._SubParsersAction) -> None:
     bench = subparsers.add_parser("bench", help=help_of("bench"))
     bench.add_argument("--suite", required=True, help="suite YAML, or a built-in suite name (e.g. wsgs_table)")
     bench.add_argument("--robot", choices=("panda", "ur5e"), help="override the suite's robot")
-    bench.add_argument("--workers", type=cli_types.bounded_int(1, 64), default=1,
-                       help="episodes in parallel (processes, 1 to 64)")
+    bench.add_argument("--workers", type=cli_types.bounded_int(1, 64),
+                       help="episodes in parallel, 1 to 64: local processes (default 1), or with --ray "
+                            "and no address the local Ray's CPUs (default all)")
+    bench.add_argument("--ray", nargs="?", const="local", metavar="ADDRESS",
+                       help="run the episodes as Ray tasks: on a local Ray, or on the cluster at ADDRESS "
+                            "(HOST:PORT of its head, e.g. 10.0.0.5:6379); docs/ray.md")
+    bench.add_argument("--resume", action="store_true",
+                       help="go on from the --out folder's episodes.jsonl: run only the episodes not in it")
     bench.add_argument("--rounds", type=cli_types.positive_int,
                        help="clutter suites: rounds, 1 or more (100 for the full protocol)")
     bench.add_argument("--limit", type=cli_types.positive_int, help="run only the first N episodes (N >= 1)")
@@ -171,7 +177,7 @@ def _cmd_bench(args: argparse.Namespace) -> int:
     _say_where(out)
     report = run_suite(args.suite, robot=args.robot, workers=args.workers, rounds=args.rounds,
                        limit=args.limit, out_dir=out, depth_noise=args.depth_noise,
-                       voices=args.voices)
+                       voices=args.voices, ray=args.ray, resume=args.resume)
     print(report.markdown)
     print(f"report: {out.path / 'report.md'}")
     return 0

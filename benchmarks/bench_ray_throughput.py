@@ -64,7 +64,10 @@ def run_once(suite: str, limit: int, flags: list[str], workers: int) -> dict:
         if done.returncode != 0:
             raise SystemExit(f"{' '.join(cmd)} failed:\n{done.stderr[-2000:]}")
         report = json.loads((Path(tmp) / "report.json").read_text())
-    walls = sorted(r["wall_time"] for r in report["records"])
+    for r in report["records"]:
+        if r.get("worker_failed"):
+            print(f"    failed: {r['id']}: {r['reason']}", file=sys.stderr)
+    walls = sorted(r["wall_time"] for r in report["records"] if "wall_time" in r)
     steady = walls[:-workers] if len(walls) > workers else walls  # each worker's first (loading) episode is the slowest
     per_worker_s = sum(steady) / workers
     return {"wall": wall, "episodes": len(report["records"]), "failed": len(report.get("failed_episodes", [])),

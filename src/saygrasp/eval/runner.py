@@ -18,6 +18,7 @@ JSON-able record, and the backend decides where it runs (``SerialBackend`` here,
 from __future__ import annotations
 
 import json
+from collections import deque
 from concurrent.futures import FIRST_COMPLETED, Future, ProcessPoolExecutor, wait
 from concurrent.futures.process import BrokenProcessPool
 from dataclasses import dataclass, field
@@ -196,7 +197,7 @@ def map_jobs(
     wanted = set(keys)
     got: dict[str, Record] = {k: _plain(r) for k, r in (log.done if log else {}).items() if k in wanted}
     resumed = len(got)
-    todo = [job for job in jobs if job.key not in got]
+    todo = deque(job for job in jobs if job.key not in got)
     tries: dict[str, int] = {}
     failed: list[str] = []
     bar = tqdm(total=len(jobs), initial=len(got), desc=desc, unit="ep")
@@ -204,14 +205,14 @@ def map_jobs(
         in_flight = 0
         while todo or in_flight:
             while todo and in_flight < backend.capacity:
-                backend.submit(fn, todo.pop(0))
+                backend.submit(fn, todo.popleft())
                 in_flight += 1
             job, result = backend.next_done()
             in_flight -= 1
             if isinstance(result, WorkerDied):
                 tries[job.key] = tries.get(job.key, 0) + 1
                 if tries[job.key] <= RETRIES:
-                    todo.insert(0, job)  # again, next
+                    todo.appendleft(job)  # again, next
                     continue
                 failed.append(job.key)
                 result = on_failure(job, f"worker died {tries[job.key]} times: {result.reason}")

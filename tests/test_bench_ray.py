@@ -37,7 +37,7 @@ def _seeded_metrics(report) -> list:
 def local_ray():
     os.environ.setdefault("MUJOCO_GL", "egl")
     os.environ.setdefault("RAY_USAGE_STATS_ENABLED", "0")
-    ray.init(num_cpus=2, include_dashboard=False, log_to_driver=False, logging_level=logging.WARNING)
+    ray.init(address="local", num_cpus=2, include_dashboard=False, log_to_driver=False, logging_level=logging.WARNING)
     # The episode functions below live in this test file, which Ray's workers cannot import: send them by value.
     ray.cloudpickle.register_pickle_by_value(sys.modules[__name__])
     yield

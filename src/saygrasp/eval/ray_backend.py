@@ -103,12 +103,14 @@ def _init(ray: Any, address: str | None, num_cpus: int | None) -> None:
     os.environ.setdefault("MUJOCO_GL", "egl")  # a local Ray's workers inherit it
     options: dict[str, Any] = dict(include_dashboard=False, log_to_driver=False, logging_level=logging.WARNING)
     if address is None:
+        # "local": always a new Ray for this run; a bare ray.init() would join whatever cluster
+        # `ray start` last left on this machine (/tmp/ray/ray_current_cluster), even a dead one.
         options["num_cpus"] = num_cpus or os.cpu_count() or 1
     else:
         probe(address)
         options["runtime_env"] = {"env_vars": {k: os.environ[k] for k in WORKER_ENV if k in os.environ}}
     try:
-        ray.init(address=address, **options)
+        ray.init(address=address or "local", **options)
     except (ConnectionError, RuntimeError, ValueError, TimeoutError) as err:
         where = f"the Ray cluster at {address}" if address else "a local Ray"
         raise SaygraspError(f"cannot start or join {where}: {str(err).strip().splitlines()[0][:200]}", HINT) from None

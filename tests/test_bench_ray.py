@@ -142,6 +142,13 @@ def test_workers_with_a_cluster_address_is_refused(tmp_path, capsys):
     assert code == 2 and "--workers" in capsys.readouterr().err
 
 
+def test_resume_without_an_earlier_run_is_refused_and_makes_nothing(tmp_path, capsys):
+    (tmp_path / "notes.txt").write_text("mine")
+    code = main(["bench", "--suite", "smoke", "--resume", "--out", str(tmp_path)])
+    assert code == 2 and "holds no episodes.jsonl" in capsys.readouterr().err
+    assert [p.name for p in tmp_path.iterdir()] == ["notes.txt"]
+
+
 # ----------------------------------------------------------------- on a local Ray (slow: real episodes)
 
 

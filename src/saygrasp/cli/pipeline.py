@@ -19,7 +19,7 @@ from saygrasp.cli import argtypes as cli_types
 from saygrasp.cli.commands import help_of
 from saygrasp.core.errors import SaygraspError
 from saygrasp.core.io import atomic_write_bytes
-from saygrasp.eval.bench import run_suite
+from saygrasp.eval.bench import RESULTS, run_suite
 from saygrasp.eval.episode import GroundTruthJudge
 from saygrasp.eval.suites import load_suite
 from saygrasp.speech import audio as speech_audio
@@ -173,6 +173,10 @@ def _print_result(result: PipelineResult) -> None:
 
 def _cmd_bench(args: argparse.Namespace) -> int:
     load_suite(args.suite)  # a bad suite file fails before the output folder is made
+    if args.resume and not (args.out / RESULTS).is_file():  # checked before a fresh folder is made
+        raise SaygraspError(f"--resume: {args.out} holds no {RESULTS} of an earlier run",
+                            "give --out the folder the interrupted run reported into (its report: line), "
+                            "or drop --resume")
     out = OutputFolder.open(args.out, "bench")
     _say_where(out)
     report = run_suite(args.suite, robot=args.robot, workers=args.workers, rounds=args.rounds,

@@ -63,7 +63,7 @@ def test_garbage_lines_are_refused_and_the_session_goes_on(tmp_path):
     assert [t["status"] for t in turns] == ["refused"] * 7  # four refused by the loop, three by the fake
     assert "not UTF-8" in turns[0]["reason"]
     assert "at most" in turns[1]["reason"]
-    assert "control characters" in turns[2]["reason"]
+    assert "control or invisible characters" in turns[2]["reason"]
     assert "no recording" in turns[3]["reason"]
     # the good lines reached the session, the recording as a path; the blank line was skipped
     assert session.heard == [wav, "把红色的苹果拿起来", "pick up the red apple"]

@@ -234,6 +234,7 @@ class Session:
         command = result.command
         perception = result.perception
         if result.status == "ambiguous":
+            self.events.seen(result, None)  # the page shows what the question is about
             candidates = _candidates(perception)
             if command is not None:
                 self.dialogue.ask(self.dialogue.pending.command if (self.dialogue.pending and command.status != "ok")

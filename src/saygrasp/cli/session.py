@@ -15,7 +15,6 @@ import queue
 import sys
 import threading
 import time
-import unicodedata
 from collections.abc import Iterator
 from concurrent.futures import ThreadPoolExecutor, wait
 from pathlib import Path
@@ -23,6 +22,7 @@ from typing import BinaryIO, TextIO
 
 from saygrasp.app.dialogue import normalise
 from saygrasp.app.session import Session, TurnResult
+from saygrasp.app.utterance import MAX_UTTERANCE_CHARS, text_refusal
 from saygrasp.cli import argtypes as cli_types
 from saygrasp.cli.commands import help_of
 from saygrasp.core.errors import AudioError
@@ -31,7 +31,7 @@ from saygrasp.speech.audio import Audio
 from saygrasp.speech.microphone import Microphone
 from saygrasp.speech.tts import Voice
 
-MAX_LINE_CHARS = 500  # a spoken command is a sentence; a longer line is not one
+MAX_LINE_CHARS = MAX_UTTERANCE_CHARS
 QUIT_WORDS = frozenset({"quit", "exit", "bye", "退出"})
 STOP_WORDS = frozenset({"stop", "halt", "freeze", "停", "停止", "停下", "别动"})
 EXIT_INTERRUPTED = 130
@@ -64,11 +64,8 @@ def check_line(raw: bytes) -> tuple[str | None, str]:
         text = raw.decode("utf-8")
     except UnicodeDecodeError:
         return None, "the line is not UTF-8 text (binary bytes?); type a command, e.g. 'pick up the red apple'"
-    if len(text) > MAX_LINE_CHARS:
-        return None, f"the line has {len(text)} characters; a command is one sentence (at most {MAX_LINE_CHARS})"
-    if any(unicodedata.category(ch) in ("Cc", "Cf", "Co", "Cs") and ch != "\t" for ch in text):
-        return None, "the line holds control characters; type a command, e.g. 'pick up the red apple'"
-    return text.strip(), ""
+    why = text_refusal(text)
+    return (None, why) if why else (text.strip(), "")
 
 
 def _cmd_session(args: argparse.Namespace) -> int:

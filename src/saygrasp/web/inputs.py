@@ -11,14 +11,13 @@ from __future__ import annotations
 
 import os
 import tempfile
-import unicodedata
 from collections.abc import AsyncIterator
 from pathlib import Path
 
+from saygrasp.app.utterance import text_refusal
 from saygrasp.core.errors import SaygraspError
 from saygrasp.speech.audio import load_audio
 
-MAX_TEXT_CHARS = 500  # a spoken command is a sentence (as saygrasp session's stdin lines)
 MAX_UPLOAD_BYTES = 10 * 1024 * 1024
 MAX_UPLOAD_SECONDS = 60.0
 SUFFIXES = {"audio/wav": ".wav", "audio/x-wav": ".wav", "audio/wave": ".wav", "audio/flac": ".flac",
@@ -36,11 +35,9 @@ def check_text(text: object) -> str:
     """The command text, stripped; ``InputRefused`` (400) if it is not one short line of text."""
     if not isinstance(text, str) or not text.strip():
         raise InputRefused(400, "type a command, e.g. 'pick up the red apple'")
-    if len(text) > MAX_TEXT_CHARS:
-        raise InputRefused(400, f"the text has {len(text)} characters; a command is one sentence "
-                                f"(at most {MAX_TEXT_CHARS})")
-    if any(unicodedata.category(ch) in ("Cc", "Cf", "Co", "Cs") and ch != "\t" for ch in text):
-        raise InputRefused(400, "the text holds control or invisible characters; type a command")
+    why = text_refusal(text)
+    if why:
+        raise InputRefused(400, why)
     return text.strip()
 
 

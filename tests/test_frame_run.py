@@ -14,7 +14,7 @@ from PIL import Image
 from saygrasp.core.camera import CameraIntrinsics, RGBDFrame
 from saygrasp.core.frame_io import FrameInfo, read_frame, write_frame
 from saygrasp.core.errors import SaygraspError
-from saygrasp.app.frame_run import _robot_model, _start_joints
+from saygrasp.app.frame_run import robot_model, start_joints
 
 DEMO_SCENE = Path(__file__).resolve().parents[1] / "src/saygrasp/assets/demo_scene.yaml"
 
@@ -96,13 +96,13 @@ class _ArmAt:
 
 
 def test_the_arm_must_be_where_the_frame_says_it_was() -> None:
-    model = _robot_model("panda", np.eye(4))
+    model = robot_model("panda", np.eye(4))
     recorded = FrameInfo("cam", "panda", model.home_qpos.copy(), np.eye(4))
-    assert np.allclose(_start_joints(model, recorded, _ArmAt(model.home_qpos + 0.005)), model.home_qpos + 0.005)
+    assert np.allclose(start_joints(model, recorded, _ArmAt(model.home_qpos + 0.005)), model.home_qpos + 0.005)
     with pytest.raises(SaygraspError, match="the arm has moved 5.7 deg"):
-        _start_joints(model, recorded, _ArmAt(model.home_qpos + 0.1))
+        start_joints(model, recorded, _ArmAt(model.home_qpos + 0.1))
     with pytest.raises(SaygraspError, match="has 6 joints but the"):
-        _start_joints(model, FrameInfo("cam", "panda", np.zeros(6), np.eye(4)), None)
+        start_joints(model, FrameInfo("cam", "panda", np.zeros(6), np.eye(4)), None)
 
 
 @pytest.mark.slow  # renders, perceives and plans end to end

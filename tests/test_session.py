@@ -272,3 +272,29 @@ def test_stop_confirm_and_follow_ups_on_the_demo_scene():
         assert gt.object_poses(world)["red_apple_right"][2, 3] > before["red_apple_right"][2, 3] + 0.08
     finally:
         session.close()
+
+
+@pytest.mark.slow
+def test_a_session_on_a_camera_frame_is_a_dry_run(tmp_path):
+    """--frame without --host: every command is planned on the folder's frame and nothing moves; the
+    frame is read again each turn; --host without --frame is refused before anything loads."""
+    from saygrasp.app.session import Session
+    from saygrasp.core.errors import SaygraspError
+
+    env = {**os.environ, "OMP_NUM_THREADS": "1"}
+    subprocess.run([sys.executable, "-m", "saygrasp", "scene", "render", str(DEMO), "--out", str(tmp_path / "frame")],
+                   check=True, capture_output=True, env=env)
+    session = Session(frame=tmp_path / "frame")
+    try:
+        q0 = session.driver.joint_positions().copy()
+        planned = session.turn("pick up the red apple left of the mug")
+        assert planned.status == "success" and "dry run" in planned.reason, planned
+        assert planned.target["position"][1] < 0 and planned.holding is None
+        assert np.allclose(session.driver.joint_positions(), q0)  # the dry-run arm never moved
+        (tmp_path / "frame" / "rgb.png").write_bytes(b"not a png")  # the next turn reads the folder again
+        broken = session.turn("pick up the banana")
+        assert broken.status in ("refused", "failed") and "rgb.png" in broken.reason, broken
+    finally:
+        session.close()
+    with pytest.raises(SaygraspError, match="--frame"):
+        Session(DEMO, host="10.0.0.2")

@@ -43,7 +43,7 @@ log = logging.getLogger(__name__)
 JOINT_TOLERANCE_RAD = 0.02
 
 
-def _robot_model(name: str, T_world_base: NDArray[np.float64]) -> RobotModel:
+def robot_model(name: str, T_world_base: NDArray[np.float64]) -> RobotModel:
     if name not in ROBOT_NAMES:
         raise SaygraspError(f"unknown robot {name!r}", f"use one of {', '.join(ROBOT_NAMES)}")
     return add_robot(mujoco.MjSpec(), name, T_world_base=T_world_base)
@@ -56,7 +56,7 @@ def connect_arm(robot: str, host: str) -> PandaDriver | UR5eDriver:
     return UR5eDriver(host)
 
 
-def _start_joints(model: RobotModel, info: FrameInfo, driver: RobotDriver | None) -> NDArray[np.float64]:
+def start_joints(model: RobotModel, info: FrameInfo, driver: RobotDriver | None) -> NDArray[np.float64]:
     expected = info.joints
     if expected is not None and len(expected) != model.n_arm:
         raise SaygraspError(f"camera.json has {len(expected)} joints but the {model.name} has {model.n_arm}",
@@ -96,7 +96,7 @@ def run_frame(
     robot = robot or info.robot
     if robot is None:
         raise SaygraspError(f"{Path(folder) / 'camera.json'} names no robot", "pass --robot panda or --robot ur5e")
-    model = _robot_model(robot, info.T_world_base)
+    model = robot_model(robot, info.T_world_base)
     library = ObjectLibrary.from_folders(*extra_libraries) if extra_libraries else ObjectLibrary.builtin()
     if audio is not None and not isinstance(audio, Audio):
         audio = load_audio(audio)
@@ -106,7 +106,7 @@ def run_frame(
     setup_s = pipeline.preload(speech=audio is not None)
     out = OutputFolder.open(out_dir, "run") if isinstance(out_dir, (str, Path)) else out_dir
     real = connect_arm(robot, host) if host else None
-    q0 = _start_joints(model, info, real)
+    q0 = start_joints(model, info, real)
     dry = DryRunDriver(q0, max_opening=model.gripper.max_opening, opening=model.gripper.max_opening)
     driver = RecordingDriver(real or dry)
     request = {"say": say, "audio": getattr(audio, "source", None), "frame": str(folder), "robot": robot,

@@ -17,12 +17,13 @@ from __future__ import annotations
 
 import logging
 import time
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 from pathlib import Path
 from typing import Literal
 
 import numpy as np
 
+from saygrasp.app.cells import FrameCell, SimCell
 from saygrasp.app.config import PipelineConfig
 from saygrasp.app.confirm import CONFIRM_MARGIN, doubt, what_it_will_do
 from saygrasp.app.dialogue import YES_WORDS, Candidate, Dialogue, is_cancel, normalise
@@ -31,14 +32,13 @@ from saygrasp.app.pipeline import Pipeline
 from saygrasp.app.results import PipelineResult
 from saygrasp.app.session_events import EventHandler, TurnEvents
 from saygrasp.app.session_put import Held, put_down
-from saygrasp.app.sim_run import SceneInput, load_world_scene
+from saygrasp.app.sim_run import SceneInput
+from saygrasp.core.camera import RGBDFrame
 from saygrasp.core.command import Command
 from saygrasp.core.errors import SaygraspError
 from saygrasp.language.parse import parse
 from saygrasp.objects.library import ObjectLibrary
 from saygrasp.perception.result import PerceptionResult
-from saygrasp.robot.drivers.sim import SimDriver
-from saygrasp.sim.world import World
 from saygrasp.speech.audio import Audio, load_audio
 from saygrasp.speech.plausibility import review
 from saygrasp.speech.transcript import Transcript
@@ -75,19 +75,26 @@ class Session:
     """One world and one pipeline for many turns. ``robot`` overrides the scene's arm; ``pace`` plays
     the simulated motion at that many simulated seconds per wall second (1.0 = real time, to watch)."""
 
-    def __init__(self, scene: SceneInput, library: ObjectLibrary | None = None, robot: str | None = None,
-                 camera: str | None = None, config: PipelineConfig | None = None, pace: float | None = None,
-                 confirm_uncertain: bool = True) -> None:
+    def __init__(self, scene: SceneInput | None = None, library: ObjectLibrary | None = None,
+                 robot: str | None = None, camera: str | None = None, config: PipelineConfig | None = None,
+                 pace: float | None = None, confirm_uncertain: bool = True, frame: str | Path | None = None,
+                 host: str | None = None) -> None:
+        """A simulated ``scene``, or a real camera's ``frame`` folder and the arm at ``host`` (no host:
+        a dry run that plans every command and moves nothing; ``app.cells``)."""
+        if (scene is None) == (frame is None):
+            raise ValueError("give exactly one of scene or frame")
+        if host is not None and frame is None:
+            raise SaygraspError("--host drives a real arm, which sees through a real camera", "give --frame DIR too")
         self.library = library or ObjectLibrary.builtin()
-        world_scene = load_world_scene(scene, self.library, robot)
-        if camera is not None:
-            world_scene.camera(camera)  # an unknown name fails here, naming the scene's cameras
-        self.world = World.from_scene(world_scene, self.library)
-        self.camera = camera or self.world.camera_names[0]
-        self.pipeline = Pipeline(self.library, self.world.robot, config or PipelineConfig(),
-                                 T_world_base=world_scene.robot.T_world_base)
-        self.events = TurnEvents(lambda: self.world.render_rgbd(self.camera), self.library, pace)
-        self.driver = SimDriver(self.world, monitor=self.events.monitor)
+        self.events = TurnEvents(self._frame_for_view, self.library, pace)
+        self.cell: SimCell | FrameCell = (SimCell(scene, self.library, robot, camera, monitor=self.events.monitor)
+                                          if scene is not None else FrameCell(frame, robot, host))
+        self.world = self.cell.world if isinstance(self.cell, SimCell) else None  # for tests and views only
+        config = config or PipelineConfig()
+        if not self.cell.executes:
+            config = replace(config, execute=False)  # a dry run: every command ends "planned"
+        self.pipeline = Pipeline(self.library, self.cell.robot, config, T_world_base=self.cell.T_world_base)
+        self.driver = self.cell.driver
         self.dialogue = Dialogue(self.pipeline.config.speaker)
         self.confirm_uncertain = confirm_uncertain
         self.confirm_margin = CONFIRM_MARGIN  # perception's lead over its runner-up below which it asks first
@@ -96,12 +103,15 @@ class Session:
         self.planned: PipelineResult | None = None  # a plan waiting for "yes"
         self.turns = 0
 
+    def _frame_for_view(self) -> RGBDFrame:
+        return self.cell.frame()
+
     def preload(self, speech: bool = False) -> float:
         """Load the models now (seconds taken), so the first turn is as quick as the others."""
         return self.pipeline.preload(speech=speech)
 
     def close(self) -> None:
-        self.world.close()
+        self.cell.close()
 
     def stop(self) -> None:
         """Halt the arm where it is (safe from any thread: "stop" typed or Ctrl-C while a turn runs)."""
@@ -109,7 +119,7 @@ class Session:
 
     def render_view(self) -> dict:
         """The camera's view of the world now: {"rgb", "depth"} (call from the session's thread)."""
-        frame = self.world.render_rgbd(self.camera)
+        frame = self.cell.frame()
         return {"rgb": frame.rgb, "depth": np.nan_to_num(frame.depth, nan=0.0).astype(np.float32)}
 
     # -- one turn --------------------------------------------------------------
@@ -124,7 +134,7 @@ class Session:
         try:
             self.events.emit("turn_start", turn=self.turns,
                              utterance="<microphone>" if isinstance(utterance, Audio) else str(utterance))
-            self.events.view(self.driver.sim_time)
+            self.events.view(self.cell.clock())
             transcript = None
             if isinstance(utterance, (Path, Audio)):
                 heard, transcript, refusal = self._listen(utterance, timings)
@@ -134,7 +144,7 @@ class Session:
             result.holding = self.held.object_name if self.held is not None else None
             result.timings = {**timings, **result.timings, "turn": time.perf_counter() - start}
             if result.status in ("success", "failed", "stopped"):
-                self.events.view(self.driver.sim_time)  # the table after the motion
+                self.events.view(self.cell.clock())  # the table after the motion
             self.events.emit("done", result=result)
             return result
         finally:
@@ -213,7 +223,10 @@ class Session:
             return self._done(text, "refused", command=command,
                               reason=f"I am holding the {name}; say where to put it first (e.g. 'put it in "
                                      "front of me')")
-        frame = self.world.render_rgbd(self.camera)
+        try:
+            frame = self.cell.frame()
+        except SaygraspError as err:  # a frame folder rewritten badly, the arm moved since it was taken
+            return self._done(text, "failed", command=command, reason=str(err))
         confirm = (lambda r: doubt(r, transcript, self.confirm_margin)) if self.confirm_uncertain else None
         result = self.pipeline.run(frame, self.driver, text=text, command=command, progress=self.events.progress,
                                    confirm=confirm)
@@ -306,8 +319,11 @@ class Session:
             if stage == "execution":
                 self.events.motion_starts()
 
-        done = put_down(command, held, self.world.render_rgbd(self.camera), self.pipeline, self.driver, timings,
-                        progress)
+        try:
+            frame = self.cell.frame()
+        except SaygraspError as err:
+            return self._done(text, "failed", command=command, reason=str(err))
+        done = put_down(command, held, frame, self.pipeline, self.driver, timings, progress)
         if done.status == "success":
             self.held = None
         self.recent = Recent(command, held.object_name)

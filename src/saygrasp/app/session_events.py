@@ -26,6 +26,7 @@ import numpy as np
 
 from saygrasp.app.results import PipelineResult
 from saygrasp.core.camera import RGBDFrame
+from saygrasp.core.errors import SaygraspError
 from saygrasp.objects.library import ObjectLibrary
 from saygrasp.robot.planning import PickPlan
 
@@ -58,7 +59,10 @@ class TurnEvents:
     def view(self, sim_time: float = 0.0) -> None:
         if self.on_event is None:
             return
-        frame = self.render()
+        try:
+            frame = self.render()
+        except SaygraspError:  # a frame folder mid-rewrite: the turn itself says so, the view can wait
+            return
         self.emit("view", rgb=frame.rgb, depth=np.nan_to_num(frame.depth, nan=0.0).astype(np.float32),
                   sim_time=float(sim_time))
 

@@ -41,9 +41,13 @@ def register(subparsers: argparse._SubParsersAction) -> None:
     p = subparsers.add_parser("session", help=help_of("session"),
                               description="Reads one command (or answer) per line on stdin: typed text, or "
                                           "@path.wav for a recording. 'quit' or end of input ends it.")
-    p.add_argument("--scene", type=cli_types.existing_file, required=True,
-                   help="scene YAML, simulated (see docs/scene_format.md)")
-    p.add_argument("--robot", choices=("panda", "ur5e"), help="override the scene's robot")
+    where = p.add_mutually_exclusive_group(required=True)
+    where.add_argument("--scene", type=cli_types.existing_file, help="scene YAML, simulated (see docs/scene_format.md)")
+    where.add_argument("--frame", type=cli_types.existing_folder, metavar="DIR",
+                       help="a real camera's frame folder (docs/frame_format.md), read again every turn; a dry "
+                            "run (plans, moves nothing) unless --host")
+    p.add_argument("--host", help="with --frame: the real arm's address (the --robot's driver must be installed)")
+    p.add_argument("--robot", choices=("panda", "ur5e"), help="override the scene's (or the frame's) robot")
     p.add_argument("--camera", help="camera name (default: the scene's first camera)")
     cli_types.add_library_option(p)
     p.add_argument("--json", action="store_true", help="one JSON object per turn on stdout (docs/cli.md)")
@@ -80,7 +84,8 @@ def _cmd_session(args: argparse.Namespace) -> int:
     # MuJoCo's GL context lives in the thread that made it: the world is built, stepped, rendered and
     # closed in one engine thread; the main thread only reads input and may call stop().
     with ThreadPoolExecutor(max_workers=1, thread_name_prefix="saygrasp-engine") as engine:
-        session = engine.submit(Session, args.scene, library, robot=args.robot, camera=args.camera).result()
+        session = engine.submit(Session, args.scene, library, robot=args.robot, camera=args.camera,
+                                frame=args.frame, host=args.host).result()
         try:
             setup = engine.submit(session.preload, speech=microphone is not None).result()
             hint = "Enter to talk, " if microphone is not None else ""

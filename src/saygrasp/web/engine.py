@@ -135,13 +135,7 @@ class Engine:
             self._publish_locked(msg)
 
     def _refresh_view(self) -> None:
-        render = getattr(self.session, "render_view", None)
-        if render is not None:
-            view = render()
-        else:  # an engine before render_view: the camera frame of the world as it is
-            frame = self.session.world.render_rgbd(self.session.camera)
-            view = {"rgb": frame.rgb, "depth": frame.depth}
-        msg = view_message(view)
+        msg = view_message(self.session.render_view())
         with self._lock:
             self._view = msg
             self._publish_locked(msg)

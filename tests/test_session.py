@@ -298,3 +298,30 @@ def test_a_session_on_a_camera_frame_is_a_dry_run(tmp_path):
         session.close()
     with pytest.raises(SaygraspError, match="--frame"):
         Session(DEMO, host="10.0.0.2")
+
+
+def test_mandarin_answers_and_follow_ups():
+    """The dialogue and the follow-ups read Mandarin as they read English (the parser's own readings)."""
+    from saygrasp.app.followup import Recent, follow_up, name_it, says_it
+    from saygrasp.language.parse import parse
+    from saygrasp.objects.library import ObjectLibrary
+
+    library = ObjectLibrary.builtin()
+    pending = parse("把红色的苹果拿起来", library)
+    dialogue = Dialogue()
+    dialogue.ask(pending, "哪一个？", [Candidate(3, np.array([0.5, -0.15, 0.05])), Candidate(2, np.array([0.5, 0.16, 0.05]))])
+    left = dialogue.read("左边的那个", parse("左边的那个", library))
+    assert left.answer and left.command.target.colours == ("red",) and left.command.selector.superlative == "leftmost"
+    other = dialogue.read("另一个", parse("另一个", library))
+    assert other.command.selector.superlative == "rightmost"
+    assert dialogue.read("取消", parse("取消", library)).kind == "cancel"
+
+    recent = Recent(parse("把苹果放进碗里", library), "apple")
+    banana = follow_up(parse("香蕉呢", library), recent)  # no verb: put the banana in the bowl too
+    assert banana.action == "place" and banana.target.object_names == ("banana",)
+    assert banana.destination == recent.command.destination
+    assert follow_up(parse("拿起香蕉", library), recent).action == "pick"  # a verb said is kept
+    assert says_it("把它放在盘子上") and "苹果" in name_it("把它放在盘子上", "apple", library)
+    english = follow_up(parse("and the green one", library), Recent(parse("pick up the red apple", library), "apple"))
+    assert english.target.head == "apple" and english.target.colours == ("green",)
+    assert follow_up(parse("hello there", library), recent).status == "rejected"  # never made into a command

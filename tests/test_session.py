@@ -173,7 +173,8 @@ def test_the_command_line_session_speaks_json(tmp_path):
     stdin = (b"pick up the teapot\n\xff\xfe\n" + b"x" * 10_000 + b"\n@" + str(tmp_path / "no.wav").encode()
              + b"\n@" + str(corrupt).encode() + b"\n@" + str(DEMO.with_name("demo_command.wav")).encode()
              + b"\nyes\n")
-    done = subprocess.run([sys.executable, "-m", "saygrasp", "session", "--json", "--scene", str(DEMO)],
+    # --mic where no microphone can record (no sounddevice or no device, as on CI): said, and typing goes on
+    done = subprocess.run([sys.executable, "-m", "saygrasp", "session", "--json", "--mic", "--scene", str(DEMO)],
                           input=stdin, capture_output=True, timeout=300, env=env, check=False)
     assert done.returncode == 0, done.stderr.decode()[-2000:]
     turns = [json.loads(line) for line in done.stdout.decode().splitlines()]
@@ -194,7 +195,7 @@ def test_the_command_line_session_speaks_json(tmp_path):
     assert spoken["target"]["position"][1] < 0 and spoken["holding"] == "apple"
     assert set(turns[0]) >= {"turn", "heard", "command", "status", "question", "target", "grasp", "timings"}
     assert "teapot" in turns[0]["reason"]
-    assert b"session ready" in done.stderr
+    assert b"session ready" in done.stderr and b"no microphone" in done.stderr
 
 
 class _StopsDuringMotion:
@@ -325,3 +326,27 @@ def test_mandarin_answers_and_follow_ups():
     english = follow_up(parse("and the green one", library), Recent(parse("pick up the red apple", library), "apple"))
     assert english.target.head == "apple" and english.target.colours == ("green",)
     assert follow_up(parse("hello there", library), recent).status == "rejected"  # never made into a command
+
+
+def test_end_pointing_waits_for_quiet_after_speech():
+    """Push-to-talk ends on its own once the speaker has been quiet for END_SILENCE_S after speaking."""
+    from saygrasp.speech.microphone import END_SILENCE_S, Microphone, utterance_ended
+    from saygrasp.core.errors import AudioError
+
+    rate = 16_000
+    rng = np.random.default_rng(0)
+    t = np.arange(int(1.2 * rate)) / rate
+    # a voiced stretch: a 180 Hz buzz with harmonics, syllable-like amplitude
+    voice = (0.3 * np.sin(2 * np.pi * 4 * t) ** 2 * (np.sin(2 * np.pi * 180 * t) + 0.5 * np.sin(2 * np.pi * 360 * t)))
+    quiet = lambda s: 0.002 * rng.standard_normal(int(s * rate))  # noqa: E731 - room noise
+    lead = quiet(0.3)
+    assert not utterance_ended(np.concatenate([lead, voice]).astype(np.float32), rate)  # still speaking
+    short = np.concatenate([lead, voice, quiet(END_SILENCE_S / 2)]).astype(np.float32)
+    assert not utterance_ended(short, rate)  # a pause inside the command
+    done = np.concatenate([lead, voice, quiet(END_SILENCE_S + 0.2)]).astype(np.float32)
+    assert utterance_ended(done, rate)
+    assert not utterance_ended(quiet(3.0).astype(np.float32), rate)  # nothing said: keep listening
+    try:  # no sounddevice (or no device) here: a clear message, not a traceback
+        Microphone().open()
+    except AudioError as err:
+        assert "microphone" in str(err) and "typed commands" in err.fix

@@ -23,10 +23,9 @@ import numpy as np
 from numpy.typing import NDArray
 
 from saygrasp.core.command import Command, Selector
+from saygrasp.core.lexicon import ELLIPTIC_HEADS  # an elliptic answer inherits the pending target's noun
 from saygrasp.core.spatial import SpeakerFrame
 
-# The noun of an elliptic answer ("the left one", "左边的那个"): it inherits the pending target's noun.
-ELLIPTIC_HEADS = frozenset({"one", "ones", "那个", "这个", "那一个", "这一个", "个"})
 CANCEL_WORDS = frozenset({"cancel", "never mind", "nevermind", "forget it", "取消", "算了"})
 YES_WORDS = frozenset({"yes", "yeah", "yep", "ok", "okay", "sure", "that one", "是", "是的", "对", "好", "好的"})
 NO_WORDS = frozenset({"no", "nope", "不", "不是", "不要"})

@@ -16,8 +16,8 @@ from __future__ import annotations
 import re
 from dataclasses import dataclass, replace
 
-from saygrasp.app.dialogue import ELLIPTIC_HEADS
 from saygrasp.core.command import Command, NounPhrase
+from saygrasp.core.lexicon import ELLIPTIC_HEADS
 from saygrasp.objects.library import ObjectLibrary
 
 IT_EN = re.compile(r"\bit\b")

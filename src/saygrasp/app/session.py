@@ -26,7 +26,7 @@ import numpy as np
 from saygrasp.app.cells import FrameCell, SimCell
 from saygrasp.app.config import PipelineConfig
 from saygrasp.app.confirm import CONFIRM_MARGIN, doubt, what_it_will_do
-from saygrasp.app.dialogue import YES_WORDS, Candidate, Dialogue, is_cancel, normalise
+from saygrasp.app.dialogue import NO_WORDS, YES_WORDS, Candidate, Dialogue, is_cancel, normalise
 from saygrasp.app.followup import Recent, follow_up, name_it, says_it
 from saygrasp.app.pipeline import Pipeline
 from saygrasp.app.results import PipelineResult
@@ -185,7 +185,7 @@ class Session:
             words = normalise(text)
             if words in YES_WORDS:
                 return self._run_planned(text, planned)
-            if words in ("no", "nope", "不", "不是", "不要"):
+            if words in NO_WORDS:
                 return self._done(text, "refused", reason="not confirmed; nothing moved")
         if says_it(text) and self.held is not None and self.dialogue.pending is None:
             return self._put_down(text, timings)

@@ -281,3 +281,7 @@ SPEAKER_ZH = frozenset({"我", "我的", "我这", "我这儿", "我这里", "�
 
 # Clause separators for rambling text.
 CLAUSE_WORDS_ZH = ("但是", "可是", "不过", "所以", "然后", "因为", "而且", "并且")
+
+# The noun of an elliptic phrase ("the red one", "the one next to the mug", "左边的那个"): it stands for
+# a noun said elsewhere (the command's own target, the question it answers, the command before it).
+ELLIPTIC_HEADS = frozenset({"one", "ones", "那个", "这个", "一个", "那一个", "这一个", "个"})

@@ -11,10 +11,10 @@ from dataclasses import dataclass, field, replace
 
 from saygrasp.language.accounting import ContentWord, unexplained_issue
 from saygrasp.core.command import Command, Destination, NounPhrase, Relation, Selector
+from saygrasp.core.lexicon import ELLIPTIC_HEADS
 from saygrasp.language.grounding import SOLID_CATEGORIES, Grounding
 
 # Heads that stand for a noun said elsewhere ("the apple, not the red one"; "拿苹果，不要红色的那个").
-ELLIPTIC_HEADS = frozenset({"one", "ones", "那个", "这个", "一个", "那一个", "这一个"})
 
 
 @dataclass

@@ -113,11 +113,19 @@ def _saygrasp(*args: str) -> list[str]:
     return [sys.executable, "-m", "saygrasp", *args]
 
 
+def _child_env() -> dict[str, str]:
+    """The environment for the subprocesses: they import the same saygrasp as this process."""
+    import saygrasp
+
+    src = str(Path(saygrasp.__file__).resolve().parents[1])
+    return {**os.environ, "PYTHONPATH": os.pathsep.join(p for p in (src, os.environ.get("PYTHONPATH")) if p)}
+
+
 def cold_session(scene: Path, line: str) -> dict:
     """Spawn ``saygrasp session --json``, give it one line; when it was ready and when the grasp was chosen."""
     start, cpu0 = time.perf_counter(), _children_cpu()
     proc = subprocess.Popen(_saygrasp("session", "--scene", str(scene), "--json"), stdin=subprocess.PIPE,
-                            stdout=subprocess.PIPE, stderr=subprocess.PIPE, cwd=ROOT)
+                            stdout=subprocess.PIPE, stderr=subprocess.PIPE, cwd=ROOT, env=_child_env())
     ready: list[float] = []
 
     def watch_stderr() -> None:
@@ -155,7 +163,7 @@ def one_shot(scene: Path, out: Path, *, say: str | None = None, audio: Path | No
     """Wall seconds of one ``saygrasp run`` process (it loads everything, runs, executes, reports)."""
     given = ["--say", say] if say is not None else ["--audio", str(audio)]
     start, cpu0 = time.perf_counter(), _children_cpu()
-    done = subprocess.run(_saygrasp("run", "--scene", str(scene), *given, "--out", str(out)), cwd=ROOT, check=False,
+    done = subprocess.run(_saygrasp("run", "--scene", str(scene), *given, "--out", str(out)), cwd=ROOT, check=False, env=_child_env(),
                           stdout=subprocess.DEVNULL, stderr=subprocess.PIPE)
     wall = time.perf_counter() - start
     if done.returncode != 0:
@@ -318,7 +326,8 @@ def bench_spoken(args, session, tmp: Path) -> list[Row]:
 def bench_memory(args) -> list[Row]:
     _say(f"memory: {args.turns} turns in a fresh process ...")
     done = subprocess.run([sys.executable, __file__, "--memory-child", "--scene", str(args.scene),
-                           "--turns", str(args.turns)], cwd=ROOT, stdout=subprocess.PIPE, text=True, check=True)
+                           "--turns", str(args.turns)], cwd=ROOT, stdout=subprocess.PIPE, text=True, check=True,
+                          env=_child_env())
     mem = json.loads(done.stdout.strip().splitlines()[-1])
     rss = {int(k): v for k, v in mem["rss"].items()}
     first, last = rss[1], rss[max(rss)]

@@ -256,7 +256,7 @@ def _say(line: str) -> None:
 
 
 def _ratio(run_s: list[float], session_s: float) -> str:
-    return f"saygrasp run {statistics.fmean(run_s):.1f} s mean of {len(run_s)} = {statistics.fmean(run_s) / session_s:.0f}x"
+    return f"saygrasp run {statistics.fmean(run_s):.1f} s mean of {len(run_s)} = {statistics.fmean(run_s) / session_s:.1f}x"
 
 
 def _mean(turns: list[dict], key: str) -> float:

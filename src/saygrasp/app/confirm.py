@@ -10,14 +10,24 @@ the left. Shall I? (yes / no)", and moves only on yes.
 
 from __future__ import annotations
 
+import json
+from importlib import resources
+
 import numpy as np
 
 from saygrasp.app.results import PipelineResult
 from saygrasp.core.spatial import SpeakerFrame
 from saygrasp.speech.transcript import Transcript
 
-# Twice the ask-back margin: the band where the choice is made but a second candidate is close.
-CONFIRM_MARGIN = 0.08
+
+def load_confirm_margin() -> float:
+    """The fitted margin: confirm_margin.json beside this module (benchmarks/confirm_margin_fit.py wrote it)."""
+    return float(json.loads(resources.files("saygrasp.app").joinpath("confirm_margin.json").read_text("utf-8"))["value"])
+
+
+# The band where the choice is made but a second candidate is close; fitted on dev scenes, checked on
+# held-out ones (docs/decisions/0024-session-confirm-margin.md).
+CONFIRM_MARGIN = load_confirm_margin()
 
 
 def doubt(result: PipelineResult, transcript: Transcript | None, margin: float = CONFIRM_MARGIN) -> str:

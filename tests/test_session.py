@@ -350,3 +350,24 @@ def test_end_pointing_waits_for_quiet_after_speech():
         Microphone().open()
     except AudioError as err:
         assert "microphone" in str(err) and "typed commands" in err.fix
+
+
+def test_stable_poses_are_cached_by_mesh_content(tmp_path, monkeypatch):
+    """The template build's stable poses come back the same from the cache, keyed by the mesh."""
+    import trimesh
+
+    from saygrasp.perception.templates import stable_poses
+
+    monkeypatch.setenv("SAYGRASP_CACHE", str(tmp_path))
+    box = trimesh.creation.box((0.04, 0.06, 0.1))
+    first = stable_poses(box)
+    assert len(list((tmp_path / "stable_poses").iterdir())) == 1
+    again = stable_poses(box)
+    assert np.allclose(first[0], again[0]) and np.allclose(first[1], again[1])
+    stretched = trimesh.creation.box((0.04, 0.06, 0.2))
+    stable_poses(stretched)  # another mesh, another entry
+    assert len(list((tmp_path / "stable_poses").iterdir())) == 2
+    for entry in (tmp_path / "stable_poses").iterdir():
+        entry.write_bytes(b"damaged")  # a broken entry is computed again, not trusted
+    recomputed = stable_poses(box)
+    assert np.allclose(recomputed[0], first[0]) and np.allclose(recomputed[1], first[1])

@@ -8,11 +8,11 @@ import shutil
 import pytest
 
 from saygrasp.core.errors import ModelError
+from saygrasp.core.io import cache_root
 from saygrasp.speech import model_files
 from saygrasp.speech.model_files import (
     BASE_MODEL_SHA256,
     SIDE_FILES,
-    cache_root,
     join_parts,
     packaged_model_folder,
     packaged_part_dirs,

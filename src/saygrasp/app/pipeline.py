@@ -29,6 +29,7 @@ from saygrasp.core.command import Command
 from saygrasp.core.errors import SaygraspError
 from saygrasp.grasp.plan import plan_grasps
 from saygrasp.language.parse import declared_language_mismatch, parse
+from saygrasp.language.parse import prepare as prepare_language
 from saygrasp.objects.library import ObjectLibrary
 from saygrasp.perception.pipeline import perceive
 from saygrasp.perception.templates import TemplateBank
@@ -99,14 +100,17 @@ class Pipeline:
             self.recognizer.prepare(self.library)
             self._prepared_for = self.library
 
-    def preload(self, speech: bool) -> float:
-        """Load every model a command will need (Whisper when ``speech``, the library's templates, the
-        arm's self-filter) now, so a missing or corrupt model fails before anything moves and outside
+    def preload(self, speech: bool, language: bool = False) -> float:
+        """Load every model a command will need (Whisper when ``speech``, the parser's embedding model
+        and Mandarin dictionary when ``language``, else at the first command that needs them; the
+        library's templates, the arm's self-filter) now, so a missing or corrupt model fails before anything moves and outside
         the first command's timing. Returns the seconds it took."""
         start = time.perf_counter()
         if speech:
             self.recognizer.model
             self._prepare_recognizer()
+        if language:
+            prepare_language(self.library)
         self.templates, self.self_filter
         return time.perf_counter() - start
 

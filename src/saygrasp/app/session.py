@@ -107,8 +107,9 @@ class Session:
         return self.cell.frame()
 
     def preload(self, speech: bool = False) -> float:
-        """Load the models now (seconds taken), so the first turn is as quick as the others."""
-        return self.pipeline.preload(speech=speech)
+        """Load the models now (seconds taken), so the first turn is as quick as the others and a
+        later one never loads a model (memory stays flat over a session: benchmarks/bench_session.py)."""
+        return self.pipeline.preload(speech=speech, language=True)
 
     def close(self) -> None:
         self.cell.close()

@@ -1,4 +1,4 @@
-"""Atomic file writes: an interrupted run never leaves a half-written report."""
+"""Atomic file writes (an interrupted run never leaves a half-written report), and saygrasp's cache folder."""
 
 from __future__ import annotations
 
@@ -80,3 +80,10 @@ def atomic_directory(path: str | Path) -> Iterator[Path]:
     os.replace(tmp, path)
     if old is not None:
         shutil.rmtree(old, ignore_errors=True)
+
+
+def cache_root() -> Path:
+    """``$SAYGRASP_CACHE`` or ``~/.cache/saygrasp``: what saygrasp derives once and keeps (the joined
+    Whisper weights, convex parts, stable poses), each under its own sub-folder, keyed by content."""
+    env = os.environ.get("SAYGRASP_CACHE")
+    return Path(env).expanduser() if env else Path.home() / ".cache" / "saygrasp"

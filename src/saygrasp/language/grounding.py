@@ -152,6 +152,11 @@ class Grounder:
             self._model = load_embedding_model()
         return self._model
 
+    def prepare(self) -> None:
+        """Load the embedding model and embed the library's names now, not at the first unknown word."""
+        if self._phrase_emb is None:
+            self._phrase_emb = self._embed(self._phrases)
+
     def _embed(self, texts: list[str]) -> np.ndarray:
         return np.asarray(self.model.encode(texts, normalize_embeddings=True, show_progress_bar=False))
 

@@ -86,6 +86,12 @@ class Parser:
             self._mandarin = MandarinParser(self.grounder)
         return self._mandarin
 
+    def prepare(self) -> None:
+        """Everything a first command could load (the embedding model and index, the Mandarin
+        dictionary), loaded now: a session's turns then all take the same time and memory."""
+        self.grounder.prepare()
+        self.mandarin
+
     def parse(self, text: str, language: str | None = None) -> Command:
         if not isinstance(text, str):
             text = "" if text is None else str(text)
@@ -122,6 +128,11 @@ def get_parser(library) -> Parser:
         parser = Parser(library)
         _PARSERS[library] = parser
     return parser
+
+
+def prepare(library) -> None:
+    """Load the parser's models for ``library`` now (``Parser.prepare``)."""
+    get_parser(library).prepare()
 
 
 def parse(text: str, library, language: str | None = None) -> Command:

@@ -12,7 +12,6 @@ from __future__ import annotations
 
 import json
 import logging
-import os
 import time
 from pathlib import Path
 
@@ -21,7 +20,7 @@ import numpy as np
 import trimesh
 import trimesh.exchange.obj
 
-from saygrasp.core.io import atomic_directory
+from saygrasp.core.io import atomic_directory, cache_root
 from saygrasp.objects.meshio import file_sha256, normalising_transform
 
 log = logging.getLogger(__name__)
@@ -31,10 +30,6 @@ CACHE_VERSION = 1
 CONVEX_VOLUME_RATIO = 0.97
 MAX_HULL_VERTICES = 64  # per CoACD part
 MAX_SIMPLE_HULL_VERTICES = 160  # for a whole-object hull
-
-
-def cache_root() -> Path:
-    return Path(os.environ.get("SAYGRASP_CACHE") or Path.home() / ".cache" / "saygrasp")
 
 
 def write_obj(mesh: trimesh.Trimesh, path: Path) -> None:

@@ -11,6 +11,8 @@ the yaw and registration has to search the yaw finely about that line.
 
 from __future__ import annotations
 
+import hashlib
+import io
 import logging
 from dataclasses import dataclass
 from typing import TYPE_CHECKING
@@ -22,6 +24,7 @@ from scipy.spatial import cKDTree
 
 from saygrasp.core.colours import COLOURS
 from saygrasp.core.errors import PerceptionError
+from saygrasp.core.io import atomic_write_bytes, cache_root
 from saygrasp.core.pose import OrientedBox
 from saygrasp.core.transforms import rotvec_to_matrix
 from saygrasp.objects.entry import ObjectEntry
@@ -205,6 +208,30 @@ def _profiles_agree(a: NDArray, b: NDArray) -> bool:
     return bool(both.any() and np.abs(a[both] - b[both]).max() < PROFILE_TOL)
 
 
+def stable_poses(mesh: trimesh.Trimesh) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
+    """trimesh's stable poses of ``mesh`` (4x4 transforms, probabilities), kept in the cache folder
+    keyed by the mesh's content and trimesh's version: they depend on nothing else, and computing
+    them is most of a library's template build (about 7 of 8 CPU-s for the built-ins, AMD EPYC)."""
+    digest = hashlib.sha256(trimesh.__version__.encode())
+    digest.update(np.ascontiguousarray(mesh.vertices, dtype=np.float64).tobytes())
+    digest.update(np.ascontiguousarray(mesh.faces, dtype=np.int64).tobytes())
+    path = cache_root() / "stable_poses" / f"{digest.hexdigest()}.npz"
+    try:
+        with np.load(path) as cached:
+            return np.asarray(cached["Ts"], dtype=float), np.asarray(cached["probs"], dtype=float)
+    except (OSError, KeyError, ValueError):  # not cached yet, or a damaged entry: compute it again
+        pass
+    Ts, probs = trimesh.poses.compute_stable_poses(mesh, n_samples=1, threshold=0.0)
+    Ts, probs = np.asarray(Ts, dtype=float).reshape(-1, 4, 4), np.asarray(probs, dtype=float).reshape(-1)
+    buffer = io.BytesIO()
+    np.savez(buffer, Ts=Ts, probs=probs)
+    try:
+        atomic_write_bytes(path, buffer.getvalue())
+    except OSError as err:  # a read-only home: no cache, the same poses
+        log.debug("stable poses not cached at %s: %s", path, err)
+    return Ts, probs
+
+
 def _resting_poses(mesh: trimesh.Trimesh, points: NDArray, normals: NDArray, max_poses: int = 4,
                    min_probability: float = 0.08) -> tuple[RestingPose, ...]:
     """Distinct stable poses (grouped by what a camera above sees of them), most likely first.
@@ -219,7 +246,7 @@ def _resting_poses(mesh: trimesh.Trimesh, points: NDArray, normals: NDArray, max
     """
     poses: list[tuple[NDArray, float]] = [(np.eye(4), 0.0)]
     try:
-        Ts, probs = trimesh.poses.compute_stable_poses(mesh, n_samples=1, threshold=0.0)
+        Ts, probs = stable_poses(mesh)
         order = np.argsort(probs)[::-1][:80]
         poses += [(np.asarray(Ts[i], dtype=float), float(probs[i])) for i in order]
     except Exception as err:  # a non-watertight mesh still has its default pose

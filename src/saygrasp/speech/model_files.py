@@ -28,6 +28,7 @@ from pathlib import Path
 from typing import Literal
 
 from saygrasp.core.errors import ModelError
+from saygrasp.core.io import cache_root
 
 log = logging.getLogger(__name__)
 
@@ -51,12 +52,6 @@ class ResolvedModel:
     model: str
     source: Literal["user_folder", "user_name", "packaged"]
     sha256: str | None = None  # set when the weights were verified
-
-
-def cache_root() -> Path:
-    """``$SAYGRASP_CACHE`` or ``~/.cache/saygrasp``."""
-    env = os.environ.get("SAYGRASP_CACHE")
-    return Path(env).expanduser() if env else Path.home() / ".cache" / "saygrasp"
 
 
 def sha256_of(path: Path) -> str:

@@ -20,6 +20,7 @@ from __future__ import annotations
 
 import argparse
 import os
+import tempfile
 import time
 from dataclasses import dataclass, replace
 from pathlib import Path
@@ -42,10 +43,12 @@ from saygrasp.robot.execution import execute_pick  # noqa: E402
 from saygrasp.robot.trajectory import Trajectory, remove_duplicates, turn_angles  # noqa: E402
 from saygrasp.sim import ground_truth as gt  # noqa: E402
 from saygrasp.sim.world import World  # noqa: E402
+from saygrasp.speech.tts import speak  # noqa: E402
 
 ASSETS = Path(__file__).resolve().parents[1] / "src" / "saygrasp" / "assets"
 LIFTED = 0.10  # m: "object 10 cm up"
 STAGES = ("transit", "approach", "lift")
+OVERLAP = "new, open in transit"
 # The fractions of the limits the old timing ran at (MotionOptions before TOPP-RA): transit, near the object.
 OLD_FRACTIONS = {"transit": 0.5, "approach": 0.15, "lift": 0.15, "retreat": 0.15}
 
@@ -205,13 +208,39 @@ def execute(case: Case, plan, library: ObjectLibrary, seed: int | None) -> dict[
         world.close()
 
 
+def _pipeline(world: World, library: ObjectLibrary, pipelines: dict[str, Pipeline], speech: bool) -> Pipeline:
+    pipe = pipelines.setdefault(world.robot.name, Pipeline(library, world.robot, PipelineConfig(execute=False),
+                                                           T_world_base=world.scene.robot.T_world_base))
+    pipe.robot, pipe.T_world_base = world.robot, world.scene.robot.T_world_base
+    pipe.preload(speech=speech)  # models loaded outside the timing, as a session does before the first command
+    return pipe
+
+
+def spoken_pick(case: Case, audio: Path, library: ObjectLibrary, pipelines: dict[str, Pipeline]) -> dict[str, Any]:
+    """The same pick from a recording: recognition + the rest of the thinking (wall), then the plan run on
+    a fresh world as the product runs it (fingers opening in the transit where checked)."""
+    world = World.from_scene(load_world_scene(case.scene, library), library, seed=None)
+    try:
+        pipe = _pipeline(world, library, pipelines, speech=True)
+        result = pipe.run(world.render_rgbd(world.camera_names[0]), SimDriver(world), audio=str(audio))
+    finally:
+        world.close()
+    heard = result.transcript.text if result.transcript is not None else ""
+    thinking = {k: v for k, v in result.timings.items() if k != "setup"}
+    row = {"case": case.name, "audio": audio.name, "heard": heard, "thinking": thinking,
+           "compute": sum(thinking.values()), "status": result.status}
+    if result.plan is None:
+        row["status"] = f"{result.status}: {result.reason}"
+        return row
+    row["status"] = "ok"
+    row["exec"] = execute(case, result.plan, library, None)
+    return row
+
+
 def run_case(case: Case, library: ObjectLibrary, pipelines: dict[str, Pipeline]) -> dict[str, Any]:
     world = World.from_scene(load_world_scene(case.scene, library), library, seed=None)
     try:
-        pipe = pipelines.setdefault(world.robot.name, Pipeline(library, world.robot, PipelineConfig(execute=False),
-                                                               T_world_base=world.scene.robot.T_world_base))
-        pipe.robot, pipe.T_world_base = world.robot, world.scene.robot.T_world_base
-        pipe.preload(speech=False)
+        pipe = _pipeline(world, library, pipelines, speech=False)
         frame = world.render_rgbd(world.camera_names[0])
         rec = Recorder()
         planning.time_parameterise = rec
@@ -236,7 +265,12 @@ def run_case(case: Case, library: ObjectLibrary, pipelines: dict[str, Pipeline])
     row: dict[str, Any] = {"case": case.name, "status": "ok", "compute": compute, "robot": robot,
                            "timing_compute": rec.seconds,
                            "thinking": {k: v for k, v in result.timings.items() if k != "setup"}}
-    for label, plan in (("old", old), ("old timing, new fractions", old_same), ("new", new)):
+    # "new" opens the fingers before the transit (as before); "new, open in transit" as the product now
+    # does where the transit was checked at every finger gap on the way (plan.transit_gaps).
+    row["open_in_transit"] = new.transit_gaps is not None
+    first = replace(new, transit_gaps=None)
+    for label, plan in (("old", replace(old, transit_gaps=None)), ("old timing, new fractions",
+                        replace(old_same, transit_gaps=None)), ("new", first), (OVERLAP, new)):
         row[label] = {
             "durations": {k: getattr(plan, k).duration for k in STAGES},
             "peaks": {k: peaks(getattr(plan, k), robot) for k in STAGES},
@@ -259,7 +293,7 @@ def print_report(rows: list[dict[str, Any]]) -> None:
         if row["status"] != "ok":
             print(f"| {row['case']} | – | {row['status'][:60]} | | | | | |")
             continue
-        for label in ("old", "old timing, new fractions", "new"):
+        for label in ("old", "old timing, new fractions", "new", OVERLAP):
             r = row[label]
             d, p, ex = r["durations"], r["peaks"], r["exec"]
             pk_t = p["transit"]
@@ -268,34 +302,76 @@ def print_report(rows: list[dict[str, Any]]) -> None:
             totals.setdefault(label, []).append(total)
             ratio = "" if label == "old" else f"{total / (row['compute'] + row['old']['exec']['up']):.2f}"
             lifted = "" if ex["ok"] else " (not lifted)"
+            if label == OVERLAP and not row["open_in_transit"]:
+                lifted += " (opened first: the transit is not clear at every gap)"
             print(f"| {row['case']} | {label} | {d['transit']:.2f} / {d['approach']:.2f} / {d['lift']:.2f} "
                   f"| {pk_t[0]:.2f}, {pk_t[1]:.2f}, {pk_t[2]:.2f}; {pk_c[0]:.2f}, {pk_c[1]:.2f}, {pk_c[2]:.2f} "
                   f"| {ex['up']:.2f}{lifted} | {row['compute']:.2f} | {total:.2f} | {ratio} |")
-        stages = ", ".join(f"{k} {v:.2f}" for k, v in row["new"]["exec"]["stages"].items())
+        stages = ", ".join(f"{k} {v:.2f}" for k, v in row[OVERLAP]["exec"]["stages"].items())
         thinking = ", ".join(f"{k} {v * 1000:.0f}" for k, v in row["thinking"].items())
-        print(f"| {row['case']} | new, per stage | sim clock (s): {stages}; compute (ms): {thinking}, of which "
+        print(f"| {row['case']} | {OVERLAP}, per stage | sim clock (s): {stages}; compute (ms): {thinking}, of which "
               f"time_parameterise {row['timing_compute'] * 1000:.0f} | | | | | |")
         totals["lower"].append(row["lower"])
         totals["compute"].append(row["compute"])
         print(f"| {row['case']} | lower bound | time-optimal trajectories alone + compute (at 100 % of the "
               f"limits: {row['lower_full']:.2f} s) | | | {row['compute']:.2f} | {row['lower']:.2f} | |")
     if totals["new"]:
-        mo, mn = float(np.mean(totals["old"])), float(np.mean(totals["new"]))
-        print(f"\nmean total, speech end -> 10 cm up: old {mo:.2f} s, new {mn:.2f} s (new/old {mn / mo:.2f}); "
-              f"lower bound {np.mean(totals['lower']):.2f} s; compute {np.mean(totals['compute']):.2f} s; "
-              f"target <= 5 s: {'met' if max(totals['new']) <= 5.0 else 'not met'} "
-              f"(worst new {max(totals['new']):.2f} s)")
+        mo, mn, mv = (float(np.mean(totals[k])) for k in ("old", "new", OVERLAP))
+        print(f"\nmean total, typed command -> 10 cm up: old {mo:.2f} s, new {mn:.2f} s (new/old {mn / mo:.2f}), "
+              f"{OVERLAP} {mv:.2f} s (/new {mv / mn:.2f}); lower bound {np.mean(totals['lower']):.2f} s; "
+              f"compute {np.mean(totals['compute']):.2f} s; target <= 5 s: "
+              f"{'met' if max(totals[OVERLAP]) <= 5.0 else 'not met'} (worst {max(totals[OVERLAP]):.2f} s)")
+
+
+def print_spoken(spoken: list[dict[str, Any]], rows: list[dict[str, Any]]) -> None:
+    """End of speech -> 10 cm up for the recordings: recognition, the rest of the thinking, the motion."""
+    lower = {r["case"]: r["lower"] - r["compute"] for r in rows if r["status"] == "ok"}
+    print("\nSpoken: end of speech -> object 10 cm up = speech recognition + the rest of the thinking (wall) "
+          f"+ the motion on the sim clock ({OVERLAP}). Lower bound: recognition + thinking + the time-optimal "
+          "trajectories alone.\n")
+    print("| pick | recording | heard | speech recognition (s) | rest of compute (s) | motion to 10 cm up, "
+          "sim clock (s) | total (s) | lower bound (s) |")
+    print("| --- | --- | --- | --- | --- | --- | --- | --- |")
+    totals, lowers, speech = [], [], []
+    for r in spoken:
+        sp = r["thinking"].get("speech", float("nan"))
+        if r["status"] != "ok":
+            print(f"| {r['case']} | {r['audio']} | {r['heard']} | {sp:.2f} | | {r['status'][:60]} | | |")
+            continue
+        ex = r["exec"]
+        total = r["compute"] + ex["up"]
+        low = r["compute"] + lower.get(r["case"], float("nan"))
+        totals.append(total)
+        lowers.append(low)
+        speech.append(sp)
+        lifted = "" if ex["ok"] else " (not lifted)"
+        print(f"| {r['case']} | {r['audio']} | {r['heard']} | {sp:.2f} | {r['compute'] - sp:.2f} | "
+              f"{ex['up']:.2f}{lifted} | {total:.2f} | {low:.2f} |")
+    if totals:
+        print(f"\nmean total, end of speech -> 10 cm up: {np.mean(totals):.2f} s (worst {max(totals):.2f} s); "
+              f"speech recognition {np.mean(speech):.2f} s mean (worst {max(speech):.2f} s); lower bound "
+              f"{np.mean(lowers):.2f} s; target <= 5 s: {'met' if max(totals) <= 5.0 else 'not met'} "
+              f"for {len(totals)} of {len(spoken)} recordings lifted")
 
 
 def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("--cases", type=int, default=6, help="picks: the demo and then wsgs_table episodes")
+    ap.add_argument("--no-speech", action="store_true", help="typed picks only")
     args = ap.parse_args()
     library = ObjectLibrary.builtin()
     pipelines: dict[str, Pipeline] = {}
     t0 = time.perf_counter()
-    rows = [run_case(c, library, pipelines) for c in cases(args.cases)]
+    picks = cases(args.cases)
+    rows = [run_case(c, library, pipelines) for c in picks]
     print_report(rows)
+    if not args.no_speech:
+        with tempfile.TemporaryDirectory(prefix="saygrasp-bench-speech-") as tmp:
+            # The bundled recording says the demo's command; espeak-ng says every command, the demo's too.
+            recordings = [(picks[0], ASSETS / "demo_command.wav")] + [
+                (c, speak(c.command, Path(tmp) / f"{c.name.replace('@', '_')}.wav")) for c in picks]
+            spoken = [spoken_pick(c, wav, library, pipelines) for c, wav in recordings]
+        print_spoken(spoken, rows)
     print(f"\n({len(rows)} picks, {time.perf_counter() - t0:.0f} s wall)")
 
 

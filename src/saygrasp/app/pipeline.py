@@ -305,8 +305,9 @@ class Pipeline:
                     # Where the camera was: what lies in the shadow of a seen surface is not known to be free.
                     camera_position=turn.frame.T_world_cam[:3, 3] if self.config.shadow_obstacles else None,
                 )
+                # With the finger gap now, the transit is checked for opening the fingers on the way.
                 result.plan = plan_pick(self.robot, scene, grasps.candidates, turn.driver.joint_positions(),
-                                        options=options)
+                                        options=options, start_gap=turn.driver.gripper_opening())
         except SaygraspError as err:
             return turn.stop("failed", "motion", str(err))
         destination = command.destination
@@ -318,7 +319,8 @@ class Pipeline:
                     result.plan, result.place_plan = plan_pick_and_place(
                         result.plan, grasps.candidates,
                         replan_pick=lambda remaining: plan_pick(self.robot, scene, remaining,
-                                                                turn.driver.joint_positions(), options=options),
+                                                                turn.driver.joint_positions(), options=options,
+                                                                start_gap=turn.driver.gripper_opening()),
                         place=lambda pick: plan_put_down(self.robot, scene, self.library, self.config.speaker,
                                                          destination, perception, pick))
                 except SaygraspError as err:

@@ -28,7 +28,7 @@ from saygrasp.robot.trajectory import Trajectory
 log = logging.getLogger(__name__)
 
 # Commands that change the world (joint_positions / gripper_opening only read it).
-_MOTIONS = ("move_joints", "open_gripper", "close_gripper")
+_MOTIONS = ("move_joints", "open_gripper", "start_opening", "close_gripper")
 
 
 @dataclass
@@ -73,6 +73,9 @@ class RecordingDriver:
 
     def open_gripper(self, opening: float | None = None) -> float:
         return self._call("open_gripper", {"opening": opening}, opening)
+
+    def start_opening(self, opening: float) -> None:
+        self._call("start_opening", {"opening": opening}, opening)
 
     def close_gripper(self, force: float) -> float:
         return self._call("close_gripper", {"force": float(force)}, force)

@@ -45,6 +45,7 @@ from saygrasp.robot.scene_spec import (
     observed_obstacles,
     robot_builder,
 )
+from saygrasp.robot.trajectory import segment_is_valid
 
 log = logging.getLogger(__name__)
 
@@ -294,6 +295,37 @@ class PlanningScene:
     def is_valid(self, q: ArrayLike, opening: float | None = None, allow_target: bool = False,
                  clearance: float | None = None, target_depth: float | None = None) -> bool:
         return not self.collisions(q, opening, allow_target, clearance, target_depth)
+
+    def finger_sweep(self, gap_a: float, gap_b: float) -> Array:
+        """Finger gaps whose checks together cover every gap between ``gap_a`` and ``gap_b``: each
+        finger box is ``finger_thickness`` thick and slides by half the change in gap, so at gaps at
+        most twice the thickness apart the boxes of neighbouring gaps touch or overlap, and together
+        they fill the volume the fingers sweep while opening or closing between the two."""
+        g = self.robot.gripper
+        lo, hi = sorted(float(np.clip(x, 0.0, g.max_opening)) for x in (gap_a, gap_b))
+        steps = max(1, int(np.ceil((hi - lo) / (2.0 * g.finger_thickness))))
+        return np.linspace(lo, hi, steps + 1)
+
+    def path_clear_for_gaps(self, path: ArrayLike, gap_a: float, gap_b: float, resolution: float) -> bool:
+        """Whether the joint polyline ``path`` is collision-free with the fingers at every gap between
+        ``gap_a`` and ``gap_b`` (``finger_sweep``), each edge checked at ``resolution`` (rad) as the
+        planner checks its own: so the fingers may open or close anywhere along it."""
+        P = np.asarray(path, dtype=float)
+        for gap in self.finger_sweep(gap_a, gap_b):
+            valid = lambda q, gap=gap: self.is_valid(q, gap)  # noqa: E731
+            if not valid(P[0]) or not all(segment_is_valid(a, b, valid, resolution) for a, b in zip(P[:-1], P[1:])):
+                return False
+        return True
+
+    def sweep_clear(self, path: ArrayLike, gap_now: float, gap_goal: float, resolution: float,
+                    reading: float = 0.002) -> tuple[float, float] | None:
+        """The gap range (low, high) ``path`` is clear at for fingers going from ``gap_now`` to
+        ``gap_goal`` while it runs, widened by ``reading`` (m) each side for a gripper's error in
+        reading its own gap; None where some gap in it collides."""
+        hi_limit = self.robot.gripper.max_opening
+        lo = float(max(0.0, min(gap_now, gap_goal) - reading))
+        hi = float(min(hi_limit, max(gap_now, gap_goal) + reading))
+        return (lo, hi) if self.path_clear_for_gaps(path, lo, hi, resolution) else None
 
     def is_arm_geom(self, name: str) -> bool:
         """Whether the geom called ``name`` is part of the arm (links, not the hand or fingers)."""

@@ -37,6 +37,12 @@ class RobotDriver(Protocol):
         """Open to ``opening`` (m; ``None`` = fully); returns the finger gap reached."""
         ...
 
+    def start_opening(self, opening: float) -> None:
+        """Send the fingers towards ``opening`` (m) and return at once where the gripper can move while
+        the arm does (the simulator); a gripper whose commands block (libfranka's ``move``) simply opens
+        here. ``open_gripper`` afterwards waits for whatever is left."""
+        ...
+
     def close_gripper(self, force: float) -> float:
         """Close with at most ``force`` N until the fingers stop; returns the finger gap they stopped at."""
         ...
@@ -107,6 +113,11 @@ class DryRunDriver:
         self.opening = self.max_opening if opening is None else float(min(opening, self.max_opening))
         self._send("open_gripper", opening=round(self.opening, 4))
         return self.opening
+
+    def start_opening(self, opening: float) -> None:
+        if not self.stopped:
+            self._send("start_opening", opening=round(float(min(opening, self.max_opening)), 4))
+            self.opening = float(min(opening, self.max_opening))
 
     def close_gripper(self, force: float) -> float:
         self._send("close_gripper", force=float(force))

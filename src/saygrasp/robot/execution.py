@@ -1,7 +1,9 @@
 """Run a pick plan on a robot and judge the result from the robot's own signals.
 
 The sequence: open the fingers to the grasp's opening, transit to the
-pre-grasp, approach, close with the gripper's force limit, lift. Success is
+pre-grasp (the two at once where the plan checked the transit at every finger
+gap on the way, ``PickPlan.transit_gaps``; the fingers are at the opening
+before the approach starts either way), approach, close with the gripper's force limit, lift. Success is
 decided only from what the robot itself measures: after closing, the fingers
 must have stopped short of fully closed (something is between them); after
 the lift they must still be apart (it did not slip out), and where the driver
@@ -72,6 +74,14 @@ def _stopped(driver: RobotDriver, stage: Stage, timings: dict[str, float]) -> Ou
                    driver.gripper_opening(), driver.in_contact(), False, timings, stopped=True)
 
 
+def _open_while_moving(driver: RobotDriver, plan: PickPlan) -> bool:
+    """Whether the fingers may open during the transit: the plan checked the transit clear at every gap
+    in ``plan.transit_gaps`` and the gap now lies in that range (a plan confirmed later, after the
+    gripper moved, may have a gap outside it: then it opens first, as the transit was checked at the opening)."""
+    gaps = plan.transit_gaps
+    return gaps is not None and gaps[0] <= driver.gripper_opening() <= gaps[1]
+
+
 def execute_pick(driver: RobotDriver, plan: PickPlan, options: ExecutionOptions | None = None) -> Outcome:
     """Execute ``plan`` on ``driver``; the returned Outcome says whether the object is held, and why (not)."""
     opts = options or ExecutionOptions()
@@ -96,12 +106,20 @@ def execute_pick(driver: RobotDriver, plan: PickPlan, options: ExecutionOptions 
         log.info("pick failed at %s: %s", name, reason)
         return Outcome(False, name, reason, driver.gripper_opening(), driver.in_contact(), retreated, timings)
 
-    stage("open", lambda: driver.open_gripper(plan.grasp.opening))
+    overlap = _open_while_moving(driver, plan)
+    if overlap:
+        driver.start_opening(plan.grasp.opening)
+    else:
+        stage("open", lambda: driver.open_gripper(plan.grasp.opening))
     if not stage("transit", lambda: driver.move_joints(plan.transit)):
         if driver.halted:
             return _stopped(driver, "transit", timings)
         return Outcome(False, "transit", "the arm stopped on the way to the object (tracking error or fault)",
                        driver.gripper_opening(), driver.in_contact(), False, timings)
+    if overlap:  # the approach is checked at the grasp's opening only: the fingers must be there first
+        stage("open", lambda: driver.open_gripper(plan.grasp.opening))
+        if driver.halted:
+            return _stopped(driver, "open", timings)
     if not stage("approach", lambda: driver.move_joints(plan.approach)):
         return fail("approach", "the arm stopped while approaching the object", retreat=True)
     closed_at = stage("close", lambda: driver.close_gripper(plan.close_force))

@@ -52,6 +52,10 @@ class PickPlan:
     lift_height: float
     planning_time: float  # s, wall time for this plan
     rejected: tuple[tuple[int, str], ...] = ()  # (candidate index, why) for candidates tried before
+    # The finger gaps (m, low, high) the transit is also collision-free at, every gap between them
+    # (``PlanningScene.sweep_clear``): where the gap before the pick lies in it, the fingers may
+    # go to ``grasp.opening`` while the arm moves. None: checked at ``grasp.opening`` only.
+    transit_gaps: tuple[float, float] | None = None
 
     @property
     def q_grasp(self) -> Array:
@@ -244,12 +248,15 @@ def plan_pick(
     q_start: ArrayLike,
     options: MotionOptions | None = None,
     ik: IKFunction | None = None,
+    start_gap: float | None = None,
 ) -> PickPlan:
     """Plan a pick for the first candidate (best first) that is reachable and collision-free.
 
     ``robot``: the RobotModel (only its limits and gripper are read; names come
     from ``scene.robot``; None: ``scene.robot``). ``ik(scene, T_world_tcp, q_seed) -> IKResult`` may
-    replace the robot stage's ``solve_ik``. Raises ``MotionError`` naming each
+    replace the robot stage's ``solve_ik``. ``start_gap``: the finger gap now (m); with it the transit
+    is checked at every gap between it and the grasp's opening too (``PickPlan.transit_gaps``).
+    Raises ``MotionError`` naming each
     candidate's failure when none works; the arm has not moved.
     """
     opts = options or MotionOptions()
@@ -270,6 +277,8 @@ def plan_pick(
         )
     grasp, transit, approach, lift = found
     plan = PickPlan(
+        transit_gaps=None if start_gap is None else scene.sweep_clear(
+            transit, start_gap, min(grasp.opening, robot.gripper.max_opening), opts.resolution),
         grasp=grasp,
         grasp_index=idx,
         transit=_timed(robot, opts, transit, opts.speed_scale, True, opts.acceleration_scale),

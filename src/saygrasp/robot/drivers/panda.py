@@ -68,6 +68,11 @@ class PandaDriver:
         self._gripper.move(width, self.gripper_speed)
         return self.gripper_opening()
 
+    def start_opening(self, opening: float) -> None:
+        # libfranka's Gripper.move blocks until the fingers are there: open before the arm moves.
+        if not self.halted:
+            self.open_gripper(opening)
+
     def close_gripper(self, force: float) -> float:
         # Wide epsilons: succeed wherever the fingers stop between fully open and fully closed.
         self._gripper.grasp(0.0, self.gripper_speed, float(force), 0.08, 0.08)

@@ -69,6 +69,7 @@ class SimDriver:
                 a = int(m.body_parentid[a])
             self._robot_body[b] = a == base and b != 0
         self.sim_time = 0.0
+        self._opening_goal: float | None = None  # the gap start_opening sent, until open/close_gripper
         # Set by stop() from any thread (a session's "stop", Ctrl-C); the stepping thread sees it at its
         # next control sample, holds where the arm is and refuses further moves until resume().
         self._halt = threading.Event()
@@ -143,7 +144,9 @@ class SimDriver:
             return False
         return not self._halt.is_set()
 
-    def _gripper_until_still(self, max_time: float) -> float:
+    def _gripper_until_still(self, max_time: float, lead: float = 0.1) -> float:
+        """Step until the fingers move less than 0.2 mm in 50 ms, after ``lead`` s for a new command to
+        get them going (else they would count as still before they start)."""
         last = [self.gripper_opening()]
 
         def still() -> bool:
@@ -152,23 +155,38 @@ class SimDriver:
             last[0] = now
             return moved < 2e-4
 
-        self._run(0.1)
+        if lead > 0.0:
+            self._run(lead)
         self._run(max_time, still, chunk=0.05)
         return self.gripper_opening()
 
-    def open_gripper(self, opening: float | None = None) -> float:
-        if self._halt.is_set():  # never let go of what it holds after a stop
-            return self.gripper_opening()
+    def _command_opening(self, opening: float | None) -> float:
         g = self.robot.gripper
         target = g.max_opening if opening is None else float(np.clip(opening, 0.0, g.max_opening))
         self.model.actuator_forcerange[self._grip] = self._grip_range
         self.data.ctrl[self._grip] = self.robot.gripper_ctrl(target)
-        return self._gripper_until_still(1.0)
+        return target
+
+    def start_opening(self, opening: float) -> None:
+        """The finger servo gets the new gap at once and the fingers move with every physics step after,
+        the arm's included: nothing waits here."""
+        if not self._halt.is_set():
+            self._opening_goal = self._command_opening(opening)
+
+    def open_gripper(self, opening: float | None = None) -> float:
+        if self._halt.is_set():  # never let go of what it holds after a stop
+            return self.gripper_opening()
+        started = self._opening_goal
+        target = self._command_opening(opening)
+        self._opening_goal = None
+        # Sent by start_opening already: the fingers are on their way (or there), nothing to get going.
+        return self._gripper_until_still(1.0, lead=0.0 if started == target else 0.1)
 
     def close_gripper(self, force: float) -> float:
         if self._halt.is_set():
             return self.gripper_opening()
         self.closed_once = True
+        self._opening_goal = None
         # The model's actuator force range is the gripper's full force; scale it to the asked limit.
         scale = float(np.clip(force / self.robot.gripper.force_limit, 0.05, 1.0))
         if self._grip_limited:

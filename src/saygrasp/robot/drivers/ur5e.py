@@ -108,6 +108,11 @@ class UR5eDriver:
         self._gripper.move(round(255 * (1.0 - width / MAX_OPENING)))
         return self.gripper_opening()
 
+    def start_opening(self, opening: float) -> None:
+        # RobotiqSocket.move waits until the fingers stop: open before the arm moves.
+        if not self.halted:
+            self.open_gripper(opening)
+
     def close_gripper(self, force: float) -> float:
         self._gripper.move(255, force=round(255 * min(1.0, force / self.max_force)))
         return self.gripper_opening()

@@ -40,6 +40,7 @@ from saygrasp.eval.suites import load_suite, wsgs_table_episodes  # noqa: E402
 from saygrasp.objects.library import ObjectLibrary  # noqa: E402
 from saygrasp.robot.drivers.sim import SimDriver  # noqa: E402
 from saygrasp.robot.execution import execute_pick  # noqa: E402
+from saygrasp.robot.planning import MotionOptions  # noqa: E402
 from saygrasp.robot.trajectory import Trajectory, remove_duplicates, turn_angles  # noqa: E402
 from saygrasp.sim import ground_truth as gt  # noqa: E402
 from saygrasp.sim.world import World  # noqa: E402
@@ -49,6 +50,7 @@ ASSETS = Path(__file__).resolve().parents[1] / "src" / "saygrasp" / "assets"
 LIFTED = 0.10  # m: "object 10 cm up"
 STAGES = ("transit", "approach", "lift")
 OVERLAP = "new, open in transit"
+NEAR = "new, open in transit, faster lift"  # the product now: MotionOptions.lift_speed_scale
 # The fractions of the limits the old timing ran at (MotionOptions before TOPP-RA): transit, near the object.
 OLD_FRACTIONS = {"transit": 0.5, "approach": 0.15, "lift": 0.15, "retreat": 0.15}
 
@@ -156,6 +158,11 @@ class Recorder:
         (path, _, _, dt), kwargs = self.calls[id(tr)][0][:4], self.calls[id(tr)][1]
         return self.original(path, robot.velocity_limits, robot.acceleration_limits, dt, **kwargs)
 
+    def at(self, tr: Trajectory, robot, scale: float) -> Trajectory:
+        """``tr``'s path timed by TOPP-RA at ``scale`` of the arm's velocity and acceleration limits."""
+        (path, _, _, dt), kwargs = self.calls[id(tr)][0][:4], self.calls[id(tr)][1]
+        return self.original(path, scale * robot.velocity_limits, scale * robot.acceleration_limits, dt, **kwargs)
+
     def old(self, tr: Trajectory, robot, scale: float | None = None) -> Trajectory:
         """``tr``'s path timed the old way: at the old fraction ``scale`` of the arm's limits (both), or
         (None) within the same scaled limits the new timing had."""
@@ -175,6 +182,20 @@ def peaks(tr: Trajectory, robot) -> tuple[float, float, float]:
             frac(qddd, getattr(robot, "jerk_limits", np.zeros(0))))
 
 
+def tcp_peaks(world: World, tr: Trajectory) -> tuple[float, float]:
+    """Peak TCP speed (m/s) and acceleration (m/s^2) along ``tr`` (kinematics, finite differences)."""
+    m, d = world.model, mujoco.MjData(world.model)
+    adr, site = world.robot.arm_qpos_adr(m), m.site(world.robot.tcp_site).id
+    p = []
+    for q in tr.positions:
+        d.qpos[adr] = q
+        mujoco.mj_kinematics(m, d)
+        p.append(d.site_xpos[site].copy())
+    v = np.diff(np.asarray(p), axis=0) / tr.dt
+    a = np.diff(v, axis=0) / tr.dt
+    return float(np.max(np.linalg.norm(v, axis=1), initial=0.0)), float(np.max(np.linalg.norm(a, axis=1), initial=0.0))
+
+
 def time_to_height(world: World, tr: Trajectory, rise: float) -> float:
     """When the TCP along ``tr`` (the lift) is first ``rise`` above where it started (s; kinematics only)."""
     m, d = world.model, mujoco.MjData(world.model)
@@ -189,21 +210,81 @@ def time_to_height(world: World, tr: Trajectory, rise: float) -> float:
     return float(tr.times[k])
 
 
-def execute(case: Case, plan, library: ObjectLibrary, seed: int | None) -> dict[str, float]:
-    """Run ``plan`` on a fresh world: sim-clock time until the target is 10 cm up, and in all."""
+class Tracking:
+    """The TCP's tracking error (m) while the arm follows each move: where the hand is against where the
+    commanded sample puts it, per move (transit, approach, lift in order), max over its samples."""
+
+    def __init__(self, world: World, driver: SimDriver, checked: dict[str, Any] | None = None) -> None:
+        m = world.model
+        self.m, self.d = m, mujoco.MjData(m)
+        self.adr, self.site = world.robot.arm_qpos_adr(m), m.site(world.robot.tcp_site).id
+        self.moves: list[float] = []
+        # The TCP along each move's collision-checked joint path (transit, approach, lift): how far the
+        # hand strays from what was checked, the quantity the contact clearance must hold.
+        self.checked = [np.array([self._tcp(q) for q in checked[k]]) if checked and k in checked else None
+                        for k in STAGES]
+        self.off_path: list[float] = []
+        self.samples: Any = None
+        self.k = 0
+        move = driver.move_joints
+
+        def tracked(trajectory: Trajectory) -> bool:
+            self.samples, self.k = trajectory.positions, 0
+            self.moves.append(0.0)
+            self.off_path.append(0.0)
+            try:
+                return move(trajectory)
+            finally:
+                self.samples = None
+
+        driver.move_joints = tracked  # type: ignore[method-assign]
+
+    def _tcp(self, q) -> Any:
+        self.d.qpos[self.adr] = q
+        mujoco.mj_kinematics(self.m, self.d)
+        return self.d.site_xpos[self.site].copy()
+
+    def __call__(self, driver: SimDriver) -> None:
+        if self.samples is None or self.k >= len(self.samples):
+            return
+        now = self._tcp(driver.joint_positions())
+        err = float(np.linalg.norm(now - self._tcp(self.samples[self.k])))
+        self.moves[-1] = max(self.moves[-1], err)
+        self.k += 1
+        n = len(self.moves) - 1
+        if n < len(self.checked) and self.checked[n] is not None:
+            self.off_path[-1] = max(self.off_path[-1], _to_polyline(now, self.checked[n]))
+
+
+def _to_polyline(p, P) -> float:
+    """Distance (m) from point ``p`` to the polyline ``P`` (k, 3)."""
+    a, ab = P[:-1], np.diff(P, axis=0)
+    t = np.clip(np.einsum("ij,ij->i", p - a, ab) / np.maximum(np.einsum("ij,ij->i", ab, ab), 1e-18), 0.0, 1.0)
+    return float(np.min(np.linalg.norm(a + t[:, None] * ab - p, axis=1))) if len(a) else float(np.linalg.norm(p - P[0]))
+
+
+def execute(case: Case, plan, library: ObjectLibrary, seed: int | None,
+            checked: dict[str, Any] | None = None) -> dict[str, Any]:
+    """Run ``plan`` on a fresh world: sim-clock time until the target is 10 cm up, and in all; the TCP's
+    tracking error per move; the finger gap's change during the lift (slip)."""
     world = World.from_scene(load_world_scene(case.scene, library), library, seed=seed)
     z0 = gt.object_pose(world, case.target)[2, 3]
     when = {"up": float("nan")}
+    tracking: list[Tracking] = []
 
     def watch(driver: SimDriver) -> None:
+        tracking[0](driver)
         if np.isnan(when["up"]) and gt.object_pose(world, case.target)[2, 3] - z0 >= LIFTED:
             when["up"] = driver.sim_time
 
     try:
         driver = SimDriver(world, monitor=watch)
+        tracking.append(Tracking(world, driver, checked))
         outcome = execute_pick(driver, plan)
+        errors = dict(zip(STAGES, tracking[0].moves))
         return {"up": when["up"], "sim": driver.sim_time, "ok": float(outcome.success and not np.isnan(when["up"])),
-                "stages": dict(outcome.timings)}
+                "stages": dict(outcome.timings), "tracking": errors, "gap": outcome.finger_opening,
+                "off_path": dict(zip(STAGES, tracking[0].off_path))}
     finally:
         world.close()
 
@@ -251,6 +332,7 @@ def run_case(case: Case, library: ObjectLibrary, pipelines: dict[str, Pipeline])
         robot = world.robot
         if result.plan is not None:
             lift_10 = time_to_height(world, result.plan.lift, LIFTED)
+            lift_tcp = tcp_peaks(world, result.plan.lift)
             full = {k: rec.full(getattr(result.plan, k), robot) for k in STAGES}
             full_10 = full["transit"].duration + full["approach"].duration + time_to_height(world, full["lift"], LIFTED)
     finally:
@@ -268,14 +350,22 @@ def run_case(case: Case, library: ObjectLibrary, pipelines: dict[str, Pipeline])
     # "new" opens the fingers before the transit (as before); "new, open in transit" as the product now
     # does where the transit was checked at every finger gap on the way (plan.transit_gaps).
     row["open_in_transit"] = new.transit_gaps is not None
-    first = replace(new, transit_gaps=None)
+    # The approach and lift's collision-checked joint paths (dense Cartesian lines; the transit's sparse
+    # joint waypoints are no Cartesian path to measure against).
+    checked = {k: rec.calls[id(getattr(new, k))][0][0] for k in ("approach", "lift")}
+    # The plan as the product makes it now (fingers opening in the transit where checked, the lift at
+    # MotionOptions.lift_speed_scale) and as before: opening first, the lift at the approach's fraction.
+    slow_lift = rec.at(new.lift, robot, MotionOptions().cartesian_speed_scale)
+    first = replace(new, transit_gaps=None, lift=slow_lift)
+    overlap = replace(new, lift=slow_lift)
     for label, plan in (("old", replace(old, transit_gaps=None)), ("old timing, new fractions",
-                        replace(old_same, transit_gaps=None)), ("new", first), (OVERLAP, new)):
+                        replace(old_same, transit_gaps=None)), ("new", first), (OVERLAP, overlap), (NEAR, new)):
         row[label] = {
             "durations": {k: getattr(plan, k).duration for k in STAGES},
             "peaks": {k: peaks(getattr(plan, k), robot) for k in STAGES},
-            "exec": execute(case, plan, library, None),
+            "exec": execute(case, plan, library, None, checked),
         }
+    row["lift_tcp"] = lift_tcp
     row["lower"] = compute + new.transit.duration + new.approach.duration + lift_10
     row["lower_full"] = compute + full_10
     return row
@@ -284,7 +374,10 @@ def run_case(case: Case, library: ObjectLibrary, pipelines: dict[str, Pipeline])
 def print_report(rows: list[dict[str, Any]]) -> None:
     print("old: the hand-written trapezoid timing at its fractions of the limits (transit 0.5, near the object "
           "0.15); old timing, new fractions: the same timing within the new scaled limits; new: TOPP-RA at "
-          "MotionOptions' fractions (transit velocity 0.8, acceleration 0.5; near the object 0.25).\n")
+          "the fractions before this change (transit velocity 0.8, acceleration 0.5; near the object 0.25), the "
+          "fingers opening before the transit; new, open in transit: the same, the fingers opening during the "
+          "transit where the plan checked it at every gap (PickPlan.transit_gaps); new, open in transit, faster "
+          "lift: what the product runs now (also the lift at MotionOptions.lift_speed_scale = 0.5).\n")
     print("| pick | timing | transit / approach / lift (s) | peak v, a, j / limit (transit; approach+lift) "
           "| motion to 10 cm up, sim clock (s) | compute (s) | total (s) | new/old |")
     print("| --- | --- | --- | --- | --- | --- | --- | --- |")
@@ -293,7 +386,7 @@ def print_report(rows: list[dict[str, Any]]) -> None:
         if row["status"] != "ok":
             print(f"| {row['case']} | – | {row['status'][:60]} | | | | | |")
             continue
-        for label in ("old", "old timing, new fractions", "new", OVERLAP):
+        for label in ("old", "old timing, new fractions", "new", OVERLAP, NEAR):
             r = row[label]
             d, p, ex = r["durations"], r["peaks"], r["exec"]
             pk_t = p["transit"]
@@ -307,27 +400,36 @@ def print_report(rows: list[dict[str, Any]]) -> None:
             print(f"| {row['case']} | {label} | {d['transit']:.2f} / {d['approach']:.2f} / {d['lift']:.2f} "
                   f"| {pk_t[0]:.2f}, {pk_t[1]:.2f}, {pk_t[2]:.2f}; {pk_c[0]:.2f}, {pk_c[1]:.2f}, {pk_c[2]:.2f} "
                   f"| {ex['up']:.2f}{lifted} | {row['compute']:.2f} | {total:.2f} | {ratio} |")
-        stages = ", ".join(f"{k} {v:.2f}" for k, v in row[OVERLAP]["exec"]["stages"].items())
+        for label in (OVERLAP, NEAR):
+            ex = row[label]["exec"]
+            track = " / ".join(f"{v * 1000:.2f}" for v in ex["tracking"].values())
+            off = " / ".join(f"{ex['off_path'][k] * 1000:.2f}" for k in ("approach", "lift"))
+            print(f"| {row['case']} | {label}: TCP max (mm) | behind the commanded sample, transit / approach / "
+                  f"lift {track}; off the checked path, approach / lift {off}; "
+                  f"finger gap after the lift {ex['gap'] * 1000:.1f} mm | | | | | |")
+        stages = ", ".join(f"{k} {v:.2f}" for k, v in row[NEAR]["exec"]["stages"].items())
         thinking = ", ".join(f"{k} {v * 1000:.0f}" for k, v in row["thinking"].items())
-        print(f"| {row['case']} | {OVERLAP}, per stage | sim clock (s): {stages}; compute (ms): {thinking}, of which "
+        print(f"| {row['case']} | {NEAR}, per stage | sim clock (s): {stages}; lift TCP peak "
+              f"{row['lift_tcp'][0]:.2f} m/s, {row['lift_tcp'][1]:.1f} m/s^2; compute (ms): {thinking}, of which "
               f"time_parameterise {row['timing_compute'] * 1000:.0f} | | | | | |")
         totals["lower"].append(row["lower"])
         totals["compute"].append(row["compute"])
         print(f"| {row['case']} | lower bound | time-optimal trajectories alone + compute (at 100 % of the "
               f"limits: {row['lower_full']:.2f} s) | | | {row['compute']:.2f} | {row['lower']:.2f} | |")
     if totals["new"]:
-        mo, mn, mv = (float(np.mean(totals[k])) for k in ("old", "new", OVERLAP))
+        mo, mn, mv, mf = (float(np.mean(totals[k])) for k in ("old", "new", OVERLAP, NEAR))
         print(f"\nmean total, typed command -> 10 cm up: old {mo:.2f} s, new {mn:.2f} s (new/old {mn / mo:.2f}), "
-              f"{OVERLAP} {mv:.2f} s (/new {mv / mn:.2f}); lower bound {np.mean(totals['lower']):.2f} s; "
+              f"{OVERLAP} {mv:.2f} s (/new {mv / mn:.2f}), {NEAR} {mf:.2f} s (/new {mf / mn:.2f}); "
+              f"lower bound {np.mean(totals['lower']):.2f} s; "
               f"compute {np.mean(totals['compute']):.2f} s; target <= 5 s: "
-              f"{'met' if max(totals[OVERLAP]) <= 5.0 else 'not met'} (worst {max(totals[OVERLAP]):.2f} s)")
+              f"{'met' if max(totals[NEAR]) <= 5.0 else 'not met'} (worst {max(totals[NEAR]):.2f} s)")
 
 
 def print_spoken(spoken: list[dict[str, Any]], rows: list[dict[str, Any]]) -> None:
     """End of speech -> 10 cm up for the recordings: recognition, the rest of the thinking, the motion."""
     lower = {r["case"]: r["lower"] - r["compute"] for r in rows if r["status"] == "ok"}
     print("\nSpoken: end of speech -> object 10 cm up = speech recognition + the rest of the thinking (wall) "
-          f"+ the motion on the sim clock ({OVERLAP}). Lower bound: recognition + thinking + the time-optimal "
+          f"+ the motion on the sim clock ({NEAR}). Lower bound: recognition + thinking + the time-optimal "
           "trajectories alone.\n")
     print("| pick | recording | heard | speech recognition (s) | rest of compute (s) | motion to 10 cm up, "
           "sim clock (s) | total (s) | lower bound (s) |")
@@ -359,6 +461,7 @@ def main() -> None:
     ap.add_argument("--cases", type=int, default=6, help="picks: the demo and then wsgs_table episodes")
     ap.add_argument("--no-speech", action="store_true", help="typed picks only")
     args = ap.parse_args()
+    print(f"load average at the start: {os.getloadavg()[0]:.1f} (2 cores)\n")
     library = ObjectLibrary.builtin()
     pipelines: dict[str, Pipeline] = {}
     t0 = time.perf_counter()
@@ -372,7 +475,8 @@ def main() -> None:
                 (c, speak(c.command, Path(tmp) / f"{c.name.replace('@', '_')}.wav")) for c in picks]
             spoken = [spoken_pick(c, wav, library, pipelines) for c, wav in recordings]
         print_spoken(spoken, rows)
-    print(f"\n({len(rows)} picks, {time.perf_counter() - t0:.0f} s wall)")
+    print(f"\n({len(rows)} picks, {time.perf_counter() - t0:.0f} s wall; load average at the end "
+          f"{os.getloadavg()[0]:.1f})")
 
 
 if __name__ == "__main__":

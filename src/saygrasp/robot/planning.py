@@ -78,11 +78,17 @@ class MotionOptions:
     # *measured* speed passes the limit). Transit acceleration: TOPP-RA's profile steps the acceleration
     # between two control samples; Franka's jerk limit is 500 x its acceleration limit on every joint, so
     # a step of half the acceleration limit within one cycle of its 1 kHz loop is the most that stays
-    # within it. Near the object (approach, lift, retreat): slower, so the hand's tracking error stays
+    # within it. Near the object (approach, retreat): slower, so the hand's tracking error stays
     # well inside the 3 mm contact clearance those moves are checked with, and a held object is not shaken.
     speed_scale: float = 0.8  # transit, of the velocity limits
     acceleration_scale: float = 0.5  # transit, of the acceleration limits
-    cartesian_speed_scale: float = 0.25  # approach, lift and retreat, of both limits (the put-down: half that)
+    cartesian_speed_scale: float = 0.25  # approach and retreat, of both limits (the put-down: half that)
+    # The lift, of both limits (acceleration as the transit's, for the same jerk reason): the object is held
+    # by the force-limited grasp and rises straight up; its peak acceleration, 2.3-2.8 m/s^2 at the TCP on the
+    # benchmark's picks, adds under 30 % to the weight the grip's friction carries. In simulation the hand stays
+    # within 0.3 mm of the checked path (3 mm clearance) and the finger gap does not change (no slip;
+    # bench_trajectory_timing.py). The approach stays slower: it closes in on an estimated pose.
+    lift_speed_scale: float = 0.5
     dt: float = 0.002  # s, controller rate of the sampled trajectories
     resolution: float = 0.03  # rad, edge checking step
     contact_clearance: float = 0.003  # m to neighbouring obstacles while approaching / lifting
@@ -283,7 +289,7 @@ def plan_pick(
         grasp_index=idx,
         transit=_timed(robot, opts, transit, opts.speed_scale, True, opts.acceleration_scale),
         approach=_timed(robot, opts, approach, opts.cartesian_speed_scale, stop=False),
-        lift=_timed(robot, opts, lift, opts.cartesian_speed_scale, stop=False),
+        lift=_timed(robot, opts, lift, opts.lift_speed_scale, stop=False),
         retreat=_timed(robot, opts, approach[::-1], opts.cartesian_speed_scale, stop=False),
         close_force=float(robot.gripper.force_limit),
         lift_height=opts.lift_height,

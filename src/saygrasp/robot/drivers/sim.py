@@ -145,9 +145,10 @@ class SimDriver:
         return not self._halt.is_set()
 
     def _gripper_until_still(self, max_time: float, lead: float = 0.1) -> float:
-        """Step until the fingers move less than 0.2 mm in 50 ms, after ``lead`` s for a new command to
-        get them going (else they would count as still before they start)."""
-        last = [self.gripper_opening()]
+        """Step until the fingers move less than 0.2 mm in 50 ms. A new command first gets them going: up
+        to ``lead`` s, until they have moved 0.2 mm (else they would count as still before they start)."""
+        start = self.gripper_opening()
+        last = [start]
 
         def still() -> bool:
             now = self.gripper_opening()
@@ -156,7 +157,8 @@ class SimDriver:
             return moved < 2e-4
 
         if lead > 0.0:
-            self._run(lead)
+            self._run(lead, lambda: abs(self.gripper_opening() - start) >= 2e-4)
+            last[0] = self.gripper_opening()
         self._run(max_time, still, chunk=0.05)
         return self.gripper_opening()
 

@@ -82,7 +82,11 @@ def test_run_on_frame_plans_without_moving(tmp_path):
     assert done.stdout.startswith("planned at execution")
     assert {"rgb.png", "depth.npy", "camera.json"} <= {p.name for p in (tmp_path / "frame").iterdir()}
     commands = json.loads((tmp_path / "run" / "commands.json").read_text())
-    assert [c["command"] for c in commands][:2] == ["open_gripper", "move_joints"]
+    names = [c["command"] for c in commands]
+    # The fingers open before the transit, or during it (where the plan checked every finger gap on the
+    # way) and are waited for before the approach.
+    assert names[:2] == ["open_gripper", "move_joints"] or names[:3] == ["start_opening", "move_joints",
+                                                                         "open_gripper"]
     assert any(c["command"] == "close_gripper" for c in commands)
     record = json.loads((tmp_path / "run" / "result.json").read_text())
     assert record["status"] == "planned" and not record["motion"]["moved"]

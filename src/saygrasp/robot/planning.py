@@ -84,7 +84,7 @@ class MotionOptions:
     acceleration_scale: float = 0.5  # transit, of the acceleration limits
     cartesian_speed_scale: float = 0.25  # approach and retreat, of both limits (the put-down: half that)
     # The lift, of both limits (acceleration as the transit's, for the same jerk reason): the object is held
-    # by the force-limited grasp and rises straight up; its peak acceleration, 2.3-2.8 m/s^2 at the TCP on the
+    # by the force-limited grasp and rises straight up; its peak acceleration, 1.1-2.8 m/s^2 at the TCP on the
     # benchmark's picks, adds under 30 % to the weight the grip's friction carries. In simulation the hand stays
     # within 0.3 mm of the checked path (3 mm clearance) and the finger gap does not change (no slip;
     # bench_trajectory_timing.py). The approach stays slower: it closes in on an estimated pose.

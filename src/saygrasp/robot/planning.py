@@ -52,6 +52,10 @@ class PickPlan:
     lift_height: float
     planning_time: float  # s, wall time for this plan
     rejected: tuple[tuple[int, str], ...] = ()  # (candidate index, why) for candidates tried before
+    # The finger gaps (m, low, high) the transit is also collision-free at, every gap between them
+    # (``PlanningScene.sweep_clear``): where the gap before the pick lies in it, the fingers may
+    # go to ``grasp.opening`` while the arm moves. None: checked at ``grasp.opening`` only.
+    transit_gaps: tuple[float, float] | None = None
 
     @property
     def q_grasp(self) -> Array:
@@ -74,11 +78,17 @@ class MotionOptions:
     # *measured* speed passes the limit). Transit acceleration: TOPP-RA's profile steps the acceleration
     # between two control samples; Franka's jerk limit is 500 x its acceleration limit on every joint, so
     # a step of half the acceleration limit within one cycle of its 1 kHz loop is the most that stays
-    # within it. Near the object (approach, lift, retreat): slower, so the hand's tracking error stays
+    # within it. Near the object (approach, retreat): slower, so the hand's tracking error stays
     # well inside the 3 mm contact clearance those moves are checked with, and a held object is not shaken.
     speed_scale: float = 0.8  # transit, of the velocity limits
     acceleration_scale: float = 0.5  # transit, of the acceleration limits
-    cartesian_speed_scale: float = 0.25  # approach, lift and retreat, of both limits (the put-down: half that)
+    cartesian_speed_scale: float = 0.25  # approach and retreat, of both limits (the put-down: half that)
+    # The lift, of both limits (acceleration as the transit's, for the same jerk reason): the object is held
+    # by the force-limited grasp and rises straight up; its peak acceleration, 1.1-2.8 m/s^2 at the TCP on the
+    # benchmark's picks, adds under 30 % to the weight the grip's friction carries. In simulation the hand stays
+    # within 0.3 mm of the checked path (3 mm clearance) and the finger gap does not change (no slip;
+    # bench_trajectory_timing.py). The approach stays slower: it closes in on an estimated pose.
+    lift_speed_scale: float = 0.5
     dt: float = 0.002  # s, controller rate of the sampled trajectories
     resolution: float = 0.03  # rad, edge checking step
     contact_clearance: float = 0.003  # m to neighbouring obstacles while approaching / lifting
@@ -244,12 +254,15 @@ def plan_pick(
     q_start: ArrayLike,
     options: MotionOptions | None = None,
     ik: IKFunction | None = None,
+    start_gap: float | None = None,
 ) -> PickPlan:
     """Plan a pick for the first candidate (best first) that is reachable and collision-free.
 
     ``robot``: the RobotModel (only its limits and gripper are read; names come
     from ``scene.robot``; None: ``scene.robot``). ``ik(scene, T_world_tcp, q_seed) -> IKResult`` may
-    replace the robot stage's ``solve_ik``. Raises ``MotionError`` naming each
+    replace the robot stage's ``solve_ik``. ``start_gap``: the finger gap now (m); with it the transit
+    is checked at every gap between it and the grasp's opening too (``PickPlan.transit_gaps``).
+    Raises ``MotionError`` naming each
     candidate's failure when none works; the arm has not moved.
     """
     opts = options or MotionOptions()
@@ -270,11 +283,13 @@ def plan_pick(
         )
     grasp, transit, approach, lift = found
     plan = PickPlan(
+        transit_gaps=None if start_gap is None else scene.sweep_clear(
+            transit, start_gap, min(grasp.opening, robot.gripper.max_opening), opts.resolution),
         grasp=grasp,
         grasp_index=idx,
         transit=_timed(robot, opts, transit, opts.speed_scale, True, opts.acceleration_scale),
         approach=_timed(robot, opts, approach, opts.cartesian_speed_scale, stop=False),
-        lift=_timed(robot, opts, lift, opts.cartesian_speed_scale, stop=False),
+        lift=_timed(robot, opts, lift, opts.lift_speed_scale, stop=False),
         retreat=_timed(robot, opts, approach[::-1], opts.cartesian_speed_scale, stop=False),
         close_force=float(robot.gripper.force_limit),
         lift_height=opts.lift_height,

@@ -16,7 +16,7 @@ COMMANDS: dict[str, tuple[str, str]] = {
               "the session in the browser: camera, 3D view, push-to-talk, questions to click, a stop button"),
     "bench": ("saygrasp.cli.pipeline", "run a benchmark suite and print the papers' metrics"),
     "scene": ("saygrasp.cli.scene", "check or render a scene file"),
-    "objects": ("saygrasp.cli.objects", "list and show the object library"),
+    "objects": ("saygrasp.cli.objects", "list and show the object library; add your own mesh"),
     "listen": ("saygrasp.cli.listen",
                "transcribe a spoken command (WAV/FLAC/OGG) and print it with its parsed Command as JSON"),
     "parse": ("saygrasp.cli.parse", "parse an English or Mandarin command into a Command (JSON)"),

@@ -1,4 +1,4 @@
-"""``saygrasp objects list`` and ``saygrasp objects show NAME --out img.png``."""
+"""``saygrasp objects list``, ``objects show NAME --out img.png`` and ``objects add MESH --name NAME``."""
 
 from __future__ import annotations
 
@@ -39,6 +39,55 @@ def register(subparsers: argparse._SubParsersAction) -> None:
     p_show.add_argument("--collision", action="store_true", help="show the convex collision parts instead")
     _library_args(p_show)
     p_show.set_defaults(func=cmd_show)
+    _register_add(sub)
+
+
+def _register_add(sub: argparse._SubParsersAction) -> None:
+    from saygrasp.objects.add import DEFAULT_DENSITY, user_library_dir
+
+    p_add = sub.add_parser(
+        "add", help="make a library object from your own mesh (OBJ, PLY, STL, GLB/GLTF)",
+        description="Check, convert to metres, repair, decompose into convex parts and describe MESH, and write "
+                    f"the object folder DIR/NAME (default DIR: {user_library_dir()}, set by $SAYGRASP_OBJECTS). "
+                    "Use it with --library DIR. See docs/object_format.md, 'Adding your own mesh'.")
+    p_add.add_argument("mesh", type=Path, help="the mesh file")
+    p_add.add_argument("--name", required=True, help="object name: lower case, digits, _ or - (e.g. coffee_tin)")
+    p_add.add_argument("--synonyms", default="", help="other English names, comma-separated ('tin,coffee can')")
+    p_add.add_argument("--zh", default="", help="Chinese names, comma-separated; the first is its Chinese name")
+    p_add.add_argument("--colour", "--color", help="its colour name (default: read from the texture or vertex "
+                       "colours, else grey)")
+    p_add.add_argument("--units", choices=("mm", "cm", "m"), help="the file's unit (default: guessed from the size)")
+    p_add.add_argument("--up-axis", choices=("+z", "-z", "+y", "-y", "+x", "-x"),
+                       help="which file axis points up (default +y for GLB/GLTF, +z otherwise)")
+    p_add.add_argument("--density", type=float, default=DEFAULT_DENSITY,
+                       help=f"kg/m^3 of the closed volume, for the mass (default {DEFAULT_DENSITY:g})")
+    p_add.add_argument("--mass", type=float, help="the mass in kg (instead of volume x density)")
+    p_add.add_argument("--category", help="free text, e.g. toy (default: the name)")
+    p_add.add_argument("--to", type=Path, default=None, metavar="DIR", help="library folder to write into")
+    p_add.add_argument("--force", action="store_true",
+                       help="replace DIR/NAME if `objects add` wrote it (never any other folder)")
+    p_add.set_defaults(func=cmd_add)
+
+
+def cmd_add(args: argparse.Namespace) -> int:
+    from saygrasp.objects.add import AddRequest, add_mesh, user_library_dir
+
+    dest = args.to if args.to is not None else user_library_dir()
+    result = add_mesh(AddRequest(
+        mesh_file=args.mesh, name=args.name, dest=dest,
+        synonyms_en=tuple(s for s in args.synonyms.split(",") if s.strip()),
+        synonyms_zh=tuple(s for s in args.zh.split(",") if s.strip()),
+        colour=args.colour, units=args.units, up_axis=args.up_axis, density=args.density, mass=args.mass,
+        category=args.category, force=args.force))
+    e = result.entry
+    size = " x ".join(f"{v * 1000:.0f}" for v in (e.extents or (0, 0, 0)))
+    print(f"wrote {result.folder}: {size} mm, {e.mass * 1000:.0f} g, {len(e.collision_paths)} convex parts "
+          f"({result.decomposition}), symmetry {e.symmetry}, colours {', '.join(e.colours)}, "
+          f"{len(e.resting_poses)} resting poses, in {result.seconds['total']:.1f} s")
+    for note in result.notes:
+        print(f"  {note}")
+    print(f"use it with: --library {dest}")
+    return 0
 
 
 def _library_args(parser: argparse.ArgumentParser) -> None:

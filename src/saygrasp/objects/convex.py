@@ -137,3 +137,61 @@ def cached_model(
         )
     log.info("cached model and %d convex parts of %s in %s", len(pieces), mesh_file, folder)
     return folder / "model.obj", tuple(folder / n for n in names)
+
+
+# CoACD's search, cut down so that a 50 k-face mesh decomposes in ~10 s on 2 EPYC cores instead
+# of ~50 s (a 4 k-face noisy torus) or minutes: fewer tree-search iterations, a shallower search,
+# a coarser sampling of the cut quality and of the manifold pre-processing.
+BOUNDED_COACD = dict(mcts_iterations=60, mcts_max_depth=2, mcts_nodes=15, resolution=1000,
+                     preprocess_resolution=30)
+DECOMPOSITION_TIME_LIMIT = 40.0  # s; beyond it the convex hull is used (with a warning)
+
+
+def _coacd_child(vertices, faces, threshold, max_parts, queue) -> None:
+    coacd.set_log_level("error")
+    raw = coacd.run_coacd(coacd.Mesh(vertices, faces), threshold=threshold, max_convex_hull=max_parts,
+                          max_ch_vertex=MAX_HULL_VERTICES, seed=0, **BOUNDED_COACD)
+    queue.put([(np.asarray(v), np.asarray(f)) for v, f in raw])
+
+
+def bounded_convex_parts(mesh: trimesh.Trimesh, threshold: float = 0.05, max_parts: int = 12,
+                         time_limit: float = DECOMPOSITION_TIME_LIMIT) -> tuple[list[trimesh.Trimesh], dict]:
+    """Convex parts within ``time_limit`` seconds: the hull for convex meshes, else bounded CoACD
+    in a child process (progress logged every 5 s), else the hull when CoACD runs out of time.
+
+    Returns (parts, {"method": "hull" | "coacd" | "hull_after_timeout", "seconds": ...}).
+    """
+    import multiprocessing as mp
+    import queue as queue_mod
+
+    start = time.perf_counter()
+    if mesh.is_watertight and is_convex_enough(mesh):
+        return [simplify_hull(mesh.convex_hull)], {"method": "hull", "seconds": time.perf_counter() - start}
+    # fork: the child needs only numpy and coacd, and `python -m saygrasp` has no __main__ guard for spawn.
+    ctx = mp.get_context("fork")
+    results = ctx.Queue()
+    child = ctx.Process(target=_coacd_child, daemon=True, args=(
+        np.asarray(mesh.vertices, dtype=float), np.asarray(mesh.faces, dtype=int), threshold, max_parts, results))
+    child.start()
+    log.info("convex decomposition (CoACD, <= %d parts, at most %.0f s) of %d faces ...",
+             max_parts, time_limit, len(mesh.faces))
+    raw = None
+    while raw is None and time.perf_counter() - start < time_limit:
+        try:
+            raw = results.get(timeout=min(5.0, max(0.1, time_limit - (time.perf_counter() - start))))
+        except queue_mod.Empty:
+            if not child.is_alive():
+                break
+            log.info("  decomposing ... %.0f s", time.perf_counter() - start)
+    if child.is_alive():
+        child.terminate()
+    child.join(timeout=5)
+    if not raw:
+        log.warning("convex decomposition gave no parts within %.0f s: the collision model is the convex hull "
+                    "(concave features such as a cup's opening are filled)", time_limit)
+        return [simplify_hull(mesh.convex_hull)], {"method": "hull_after_timeout",
+                                                   "seconds": time.perf_counter() - start}
+    parts = [trimesh.Trimesh(v, f).convex_hull for v, f in raw]
+    seconds = time.perf_counter() - start
+    log.info("  %d parts in %.1f s", len(parts), seconds)
+    return parts, {"method": "coacd", "seconds": seconds}

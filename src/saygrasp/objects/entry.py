@@ -43,6 +43,8 @@ class ObjectEntry:
     extents: tuple[float, float, float] | None = None
     # Volume (m^3) of each collision part, in collision_paths order: add_object splits the mass by it.
     collision_volumes: tuple[float, ...] | None = None
+    # (quat_wxyz model -> resting frame, probability), most probable first; empty when object.yaml has none.
+    resting_poses: tuple[tuple[tuple[float, float, float, float], float], ...] = ()
 
     @property
     def chinese_name(self) -> str:

@@ -85,6 +85,8 @@ def load_object_folder(folder: Path) -> tuple[ObjectEntry, trimesh.Trimesh]:
         variant_of=spec.variant_of,
         extents=tuple(float(v) for v in np.asarray(model.extents)),
         collision_volumes=tuple(closed_mesh_volume(p) for p in parts),
+        resting_poses=tuple((tuple(float(q) for q in p.quat_wxyz), float(p.probability))
+                            for p in spec.resting_poses or ()),
     )
     return entry, model
 

@@ -26,6 +26,22 @@ Text = Annotated[str, StringConstraints(min_length=1, max_length=200, pattern=r"
 MAX_OBJECT_YAML_BYTES = 100_000
 
 
+class RestingPoseSpec(BaseModel):
+    """A way the object rests on a plane: the rotation from the model frame to the resting frame (z up)."""
+
+    model_config = ConfigDict(extra="forbid", allow_inf_nan=False)
+
+    quat_wxyz: tuple[Real, Real, Real, Real]
+    probability: Real = Field(gt=0.0, le=1.0)
+
+    @field_validator("quat_wxyz")
+    @classmethod
+    def _unit(cls, value):
+        if abs(sum(v * v for v in value) - 1.0) > 1e-3:
+            raise ValueError("quat_wxyz must be a unit quaternion")
+        return value
+
+
 class ObjectSpec(BaseModel):
     """The fields of object.yaml. Units: kilograms, metres."""
 
@@ -48,6 +64,8 @@ class ObjectSpec(BaseModel):
     decomposition: Literal["auto", "hull", "coacd"] = "auto"
     coacd_threshold: Real = Field(default=0.05, gt=0.0, le=1.0)
     max_parts: Int = Field(default=12, ge=1, le=64)
+    # Stable resting poses, most probable first (written by `saygrasp objects add`).
+    resting_poses: list[RestingPoseSpec] | None = Field(default=None, max_length=32)
     # Size variants ("cup_large") name the object they are a bigger/smaller copy of.
     variant_of: Text | None = None
 

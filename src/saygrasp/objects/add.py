@@ -22,7 +22,7 @@ import yaml
 from saygrasp.core.colours import ALIASES, COLOURS
 from saygrasp.core.errors import ObjectLibraryError
 from saygrasp.core.io import atomic_directory
-from saygrasp.objects.convex import DECOMPOSITION_TIME_LIMIT, bounded_convex_parts, write_obj
+from saygrasp.objects.convex import DECOMPOSITION_TIME_LIMIT, bounded_convex_parts, simplify_hull, write_obj
 from saygrasp.objects.entry import ObjectEntry
 from saygrasp.objects.library import load_object_folder
 from saygrasp.objects.mesh_import import decimate, read_surface, repair, to_metres
@@ -144,7 +144,7 @@ def add_mesh(req: AddRequest) -> AddResult:
     folder = claim_folder(req.dest, req.name, req.force)
     clock = {"start": time.perf_counter()}
     surface = read_surface(path)
-    found = dominant_colours(surface.mesh, surface.face_rgb)  # before repair changes the faces
+    found = dominant_colours(surface.colour_samples)
     to_metres(surface, req.units, path)
     decimate(surface, path)
     repair(surface, path)
@@ -152,7 +152,10 @@ def add_mesh(req: AddRequest) -> AddResult:
     up = req.up_axis or ("+y" if path.suffix.lower() in (".glb", ".gltf") else "+z")
     model = surface.mesh.copy()
     model.apply_transform(normalising_transform(model, up))
-    parts, info = bounded_convex_parts(model, time_limit=req.time_limit)
+    if surface.watertight:
+        parts, info = bounded_convex_parts(model, time_limit=req.time_limit)
+    else:  # CoACD's manifold pass on an open scan ran past 40 s (an open tube): the hull, at once
+        parts, info = [simplify_hull(model.convex_hull)], {"method": "hull_open_surface", "seconds": 0.0}
     clock["decomposed"] = time.perf_counter()
     volume = float(model.volume) if surface.watertight else float(sum(p.volume for p in parts))
     mass = req.mass if req.mass is not None else req.density * volume
@@ -160,7 +163,8 @@ def add_mesh(req: AddRequest) -> AddResult:
         raise ObjectLibraryError(f"{path.name}: {volume * 1e6:.4g} cm^3 at {req.density:g} kg/m^3 is {mass:.3g} kg",
                                  f"set the mass with --mass KG (at most {MAX_MASS:g}) or the density with --density")
     colours, rgba = _colour_names(req.colour, found)
-    spec = _object_yaml(req, colours, rgba, mass, detect_symmetry(model), resting_poses(model))
+    symmetry = detect_symmetry(model)
+    spec = _object_yaml(req, colours, rgba, mass, symmetry, resting_poses(model, symmetry))
     clock["described"] = time.perf_counter()
     result = _write_folder(folder, path, model, parts, spec, req, surface, info)
     clock["written"] = time.perf_counter()

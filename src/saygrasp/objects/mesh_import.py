@@ -32,6 +32,7 @@ LIKELY_DIAGONAL = (0.01, 0.45)
 POSSIBLE_DIAGONAL = (0.004, 2.0)
 MIN_THICKNESS = 3e-4  # m: thinner than this the mesh has no volume to grasp or weigh
 _CHUNK = 1 << 24
+COLOUR_SAMPLES = 6000
 
 
 @dataclass
@@ -39,7 +40,7 @@ class Surface:
     """A user mesh as loaded: triangles in metres plus what was done to it."""
 
     mesh: trimesh.Trimesh
-    face_rgb: NDArray[np.float64] | None  # (F, 3) in [0, 1], per loaded face; None when the file has no colour
+    colour_samples: NDArray[np.float64] | None  # (N, 3) rgb in [0, 1] at area-uniform samples; None: no colour
     units: str = "m"
     source_faces: int = 0
     notes: list[str] = field(default_factory=list)  # what was repaired or converted, for the manifest
@@ -100,21 +101,31 @@ def declared_faces(path: Path) -> int | None:
     return None
 
 
-def _face_rgb(geom: trimesh.Trimesh) -> NDArray[np.float64] | None:
-    """Per-face colour (texture sampled at the vertices, vertex or face colours), or None."""
+def _colour_samples(geom: trimesh.Trimesh, n: int) -> NDArray[np.float64] | None:
+    """RGB in [0, 1] at ``n`` area-uniform surface samples (texture looked up at each sample's UV,
+    else vertex or face colours), or None when the geometry has no colour."""
     visual = geom.visual
-    if visual is None or visual.kind is None:
+    if visual is None or visual.kind is None or n <= 0:
         return None
     try:
-        colours = visual.to_color() if visual.kind == "texture" else visual
-        if colours.kind == "vertex":
-            rgb = np.asarray(colours.vertex_colors, dtype=float)[:, :3][geom.faces].mean(axis=1)
+        if visual.kind == "texture":
+            points, faces = trimesh.sample.sample_surface(geom, n, seed=0)
+            material = visual.material.to_simple() if hasattr(visual.material, "to_simple") else visual.material
+            image = getattr(material, "image", None)
+            if visual.uv is None or image is None:  # a material colour without a texture image
+                rgb = np.tile(np.asarray(material.main_color, dtype=float), (n, 1))
+            else:
+                bary = trimesh.triangles.points_to_barycentric(geom.triangles[faces], points)
+                uv = np.einsum("ij,ijk->ik", bary, np.asarray(visual.uv)[geom.faces[faces]])
+                rgb = trimesh.visual.uv_to_color(uv, image)
         else:
-            rgb = np.asarray(colours.face_colors, dtype=float)[:, :3]
+            _, faces = trimesh.sample.sample_surface(geom, n, seed=0)
+            rgb = np.asarray(visual.face_colors)[faces]
     except Exception as err:  # a texture trimesh cannot sample: the shape still works
-        log.warning("could not read the colours of %s (%s); colours from --colour or grey", geom, err)
+        log.warning("could not read the colours of the mesh (%s); colours from --colour or grey", err)
         return None
-    return rgb / 255.0 if len(rgb) == len(geom.faces) else None
+    rgb = np.asarray(rgb, dtype=float)
+    return rgb[:, :3] / 255.0 if rgb.ndim == 2 and len(rgb) else None
 
 
 def _too_many(path: Path, faces: int) -> ObjectLibraryError:
@@ -146,11 +157,13 @@ def read_surface(path: Path) -> Surface:
     if not geoms:
         raise ObjectLibraryError(f"mesh {path} is empty: it holds no triangles",
                                  "export the object's surface (triangles, not points or lines) again")
-    colours = [_face_rgb(g) for g in geoms]
-    face_rgb = None
-    if any(c is not None for c in colours):
-        face_rgb = np.concatenate([c if c is not None else np.full((len(g.faces), 3), np.nan)
-                                   for c, g in zip(colours, geoms)])
+    areas = np.array([g.area for g in geoms])
+    share = areas / areas.sum() if areas.sum() > 0 else np.full(len(geoms), 1 / len(geoms))
+    colours = [_colour_samples(g, int(np.ceil(COLOUR_SAMPLES * a))) for g, a in zip(geoms, share)]
+    colour_samples = None
+    if any(c is not None for c in colours):  # parts without colour count as unknown area
+        colour_samples = np.concatenate([c if c is not None else np.full((int(np.ceil(COLOUR_SAMPLES * a)), 3), np.nan)
+                                         for c, a in zip(colours, share)])
     vertices = np.concatenate([g.vertices for g in geoms])
     offsets = np.cumsum([0] + [len(g.vertices) for g in geoms[:-1]])
     faces = np.concatenate([g.faces + o for g, o in zip(geoms, offsets)])
@@ -160,7 +173,7 @@ def read_surface(path: Path) -> Surface:
     if len(faces) > MAX_FACES:
         raise _too_many(path, len(faces))
     mesh = trimesh.Trimesh(vertices, faces, process=False)
-    return Surface(mesh=mesh, face_rgb=face_rgb, source_faces=len(faces))
+    return Surface(mesh=mesh, colour_samples=colour_samples, source_faces=len(faces))
 
 
 def choose_units(diagonal: float, units: str | None, path: Path) -> tuple[str, str | None]:
@@ -236,14 +249,16 @@ def repair(surface: Surface, path: Path) -> None:
     if surface.watertight and not was_watertight:
         surface.notes.append("repaired to a closed surface")
     if not surface.watertight:
-        surface.notes.append("open surface: collision parts from CoACD's manifold pre-processing")
-        log.warning("%s is not a closed surface even after repair (%d open edges): the collision parts close it, "
-                    "the mass is from their volume; close the holes in your mesh tool for exact physics",
+        surface.notes.append("open surface: the collision model is its convex hull")
+        log.warning("%s is not a closed surface even after repair (%d open edges): its collision model is the "
+                    "convex hull (openings filled), the mass from the hull's volume; close the holes in your mesh "
+                    "tool to get concave collision parts",
                     path.name, int(len(trimesh.grouping.group_rows(mesh.edges_sorted, require_count=1))))
 
 
-def decimate(surface: Surface, path: Path, target: int = KEEP_FACES) -> None:
-    """Meshes over ``target`` faces are decimated to it (fast-simplification), or refused without it."""
+def decimate(surface: Surface, path: Path, target: int | None = None) -> None:
+    """Meshes over ``target`` (KEEP_FACES) faces are decimated to it (fast-simplification), or refused without it."""
+    target = KEEP_FACES if target is None else target
     if len(surface.mesh.faces) <= target:
         return
     try:
@@ -255,5 +270,4 @@ def decimate(surface: Surface, path: Path, target: int = KEEP_FACES) -> None:
     before = len(surface.mesh.faces)
     log.info("decimating %s from %d to %d faces ...", path.name, before, target)
     surface.mesh = surface.mesh.simplify_quadric_decimation(face_count=target)
-    surface.face_rgb = None  # per-face colours no longer line up; they were summarised before
     surface.notes.append(f"decimated from {before} to {len(surface.mesh.faces)} faces")

@@ -21,26 +21,24 @@ MATCH_SHARE = 0.97  # a turn is a symmetry when this share of the samples lands 
 MATCH_TOL = 0.015  # of the bounding-box diagonal, plus the sample spacing
 MIN_COLOUR_SHARE = 0.15  # of the surface area, for a colour name to be listed
 MAX_POSES = 6
+POSE_HULL_VERTICES = 64
 MIN_POSE_PROBABILITY = 0.02
 
 
-def dominant_colours(mesh: trimesh.Trimesh, face_rgb: NDArray | None
-                     ) -> tuple[list[str], tuple[float, float, float, float]] | None:
-    """(colour names by area share, mean rgba of the largest one), or None without colour data."""
-    if face_rgb is None:
+def dominant_colours(samples: NDArray | None) -> tuple[list[str], tuple[float, float, float, float]] | None:
+    """(colour names by area share, mean rgba of the largest one) from area-uniform colour samples,
+    or None without colour data."""
+    if samples is None:
         return None
-    area = np.asarray(mesh.area_faces) if len(mesh.faces) == len(face_rgb) else np.ones(len(face_rgb))
-    known = np.all(np.isfinite(face_rgb), axis=1)
-    if not known.any() or area[known].sum() <= 0:
+    rgb = samples[np.all(np.isfinite(samples), axis=1)]
+    if not len(rgb):
         return None
-    rgb, area = face_rgb[known], area[known]
     table = np.array([COLOURS[n][:3] for n in COLOURS])
     label = np.argmin(np.linalg.norm(rgb[:, None, :] - table[None], axis=2), axis=1)
-    share = np.bincount(label, weights=area, minlength=len(table)) / area.sum()
+    share = np.bincount(label, minlength=len(table)) / len(samples)  # uncoloured parts count as area
     order = [int(i) for i in np.argsort(-share) if share[i] >= MIN_COLOUR_SHARE] or [int(np.argmax(share))]
     names = list(COLOURS)
-    top = label == order[0]
-    mean = np.average(rgb[top], axis=0, weights=area[top])
+    mean = rgb[label == order[0]].mean(axis=0)
     return [names[i] for i in order[:3]], (float(mean[0]), float(mean[1]), float(mean[2]), 1.0)
 
 
@@ -79,16 +77,49 @@ def detect_symmetry(mesh: trimesh.Trimesh, seed: int = 0) -> str:
     return "none"
 
 
-def resting_poses(mesh: trimesh.Trimesh) -> list[dict]:
-    """The most probable resting poses: ``{"quat_wxyz": [...], "probability": p}`` (model -> resting frame)."""
+def _coarse_hull(hull: trimesh.Trimesh, n: int) -> trimesh.Trimesh:
+    """The hull of ``n`` farthest-point samples of the hull's vertices (its shape, few faces)."""
+    v = np.asarray(hull.vertices)
+    if len(v) <= n:
+        return hull
+    keep = [int(np.argmin(v[:, 2]))]
+    dist = np.linalg.norm(v - v[keep[0]], axis=1)
+    while len(keep) < n:
+        keep.append(int(np.argmax(dist)))
+        dist = np.minimum(dist, np.linalg.norm(v - v[keep[-1]], axis=1))
+    return trimesh.convex.convex_hull(v[keep])
+
+
+def resting_poses(mesh: trimesh.Trimesh, symmetry: str = "none") -> list[dict]:
+    """The most probable resting poses: ``{"quat_wxyz": [...], "probability": p}`` (model -> resting frame).
+
+    Computed on a hull of at most 64 vertices (the full hull of a 50 k-face sphere took 37 s) about the
+    mesh's own centre of mass. Poses that differ only by a turn the symmetry allows (a can rolled on
+    its side) are one pose with their probabilities summed.
+    """
+    upright = [{"quat_wxyz": [1.0, 0.0, 0.0, 0.0], "probability": 1.0}]
+    if symmetry == "sphere":
+        return upright
+    hull = _coarse_hull(mesh.convex_hull, POSE_HULL_VERTICES)
+    if not hull.is_volume or hull.volume <= 0:
+        return upright
+    com = mesh.center_mass if mesh.is_watertight and mesh.volume > 0 else hull.center_mass
+    if not np.all(np.isfinite(com)):
+        com = hull.centroid
     try:
-        transforms, probs = trimesh.poses.compute_stable_poses(mesh, n_samples=1, threshold=0.0)
+        transforms, probs = trimesh.poses.compute_stable_poses(hull, center_mass=com, n_samples=1, threshold=0.0)
     except Exception:  # degenerate hulls: the object still rests as it was modelled
-        return [{"quat_wxyz": [1.0, 0.0, 0.0, 0.0], "probability": 1.0}]
-    out = []
+        return upright
+    merged: dict[tuple, list] = {}
     for T, p in sorted(zip(transforms, probs), key=lambda tp: -tp[1]):
+        R = np.asarray(T)[:3, :3]
+        down = R.T @ np.array([0.0, 0.0, -1.0])  # the model direction that points at the table
+        key = (round(float(down[2]), 1),) if symmetry.startswith("cylinder") else tuple(np.round(down, 1))
+        merged.setdefault(key, [R, 0.0])[1] += float(p)
+    out = []
+    for R, p in sorted(merged.values(), key=lambda rp: -rp[1]):
         if p < MIN_POSE_PROBABILITY or len(out) == MAX_POSES:
             break
-        x, y, z, w = Rotation.from_matrix(np.asarray(T)[:3, :3]).as_quat()
-        out.append({"quat_wxyz": [round(float(c), 5) + 0.0 for c in (w, x, y, z)], "probability": round(float(p), 4)})
-    return out or [{"quat_wxyz": [1.0, 0.0, 0.0, 0.0], "probability": 1.0}]
+        x, y, z, w = Rotation.from_matrix(R).as_quat()
+        out.append({"quat_wxyz": [round(float(c), 5) + 0.0 for c in (w, x, y, z)], "probability": round(p, 4)})
+    return out or upright

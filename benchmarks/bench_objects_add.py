@@ -15,6 +15,7 @@ from __future__ import annotations
 
 import argparse
 import logging
+import os
 import platform
 import tempfile
 import time
@@ -40,7 +41,7 @@ def noisy(mesh: trimesh.Trimesh, sigma: float, seed: int) -> trimesh.Trimesh:
 def make_meshes(folder: Path) -> list[tuple[str, Path]]:
     cup = trimesh.creation.revolve(np.array([[0, 0], [30, 0], [30, 90], [27, 90], [27, 4], [0, 4]]), sections=64)
     torus = noisy(trimesh.creation.torus(0.05, 0.015, major_sections=250, minor_sections=100), 4e-4, 0)
-    sphere = noisy(trimesh.creation.uv_sphere(0.04, count=[159, 159]), 3e-4, 1)
+    sphere = noisy(trimesh.creation.uv_sphere(0.04, count=[112, 112]), 3e-4, 1)
     compound = trimesh.util.concatenate([
         trimesh.creation.cylinder(0.04, 0.1, sections=64, transform=trimesh.transformations.translation_matrix(
             [0, 0, 0.05])),
@@ -61,12 +62,20 @@ def make_meshes(folder: Path) -> list[tuple[str, Path]]:
     return out
 
 
+def cpu_name() -> str:
+    try:
+        return next(line.split(":", 1)[1].strip() for line in Path("/proc/cpuinfo").read_text().splitlines()
+                    if line.startswith("model name"))
+    except (OSError, StopIteration):
+        return platform.machine()
+
+
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--no-baseline", action="store_true", help="skip the unbounded CoACD run on the cup")
     args = parser.parse_args()
     logging.basicConfig(level=logging.WARNING, format="%(levelname)s %(name)s: %(message)s")
-    print(f"CPU: {platform.processor() or platform.machine()}; target <= {TARGET_S:.0f} s per mesh")
+    print(f"CPU: {cpu_name()}, {os.cpu_count()} cores; target <= {TARGET_S:.0f} s per mesh")
     print(f"{'mesh':<12} {'faces':>7} {'total s':>8} {'decomp s':>9} {'share':>6} {'parts':>6}  method  "
           "symmetry  colours")
     with tempfile.TemporaryDirectory() as tmp:

@@ -16,6 +16,7 @@ from saygrasp.cli.commands import help_of
 from saygrasp.core.colours import colour_rgba
 from saygrasp.core.errors import ObjectLibraryError
 from saygrasp.core.io import atomic_write_bytes
+from saygrasp.objects.add import DEFAULT_DENSITY, AddRequest, add_mesh, user_library_dir
 from saygrasp.objects.library import ObjectLibrary
 from saygrasp.objects.preview import compose, render_views
 
@@ -43,8 +44,6 @@ def register(subparsers: argparse._SubParsersAction) -> None:
 
 
 def _register_add(sub: argparse._SubParsersAction) -> None:
-    from saygrasp.objects.add import DEFAULT_DENSITY, user_library_dir
-
     p_add = sub.add_parser(
         "add", help="make a library object from your own mesh (OBJ, PLY, STL, GLB/GLTF)",
         description="Check, convert to metres, repair, decompose into convex parts and describe MESH, and write "
@@ -70,8 +69,6 @@ def _register_add(sub: argparse._SubParsersAction) -> None:
 
 
 def cmd_add(args: argparse.Namespace) -> int:
-    from saygrasp.objects.add import AddRequest, add_mesh, user_library_dir
-
     dest = args.to if args.to is not None else user_library_dir()
     result = add_mesh(AddRequest(
         mesh_file=args.mesh, name=args.name, dest=dest,

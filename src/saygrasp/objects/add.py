@@ -28,6 +28,7 @@ from saygrasp.objects.library import load_object_folder
 from saygrasp.objects.mesh_import import decimate, read_surface, repair, to_metres
 from saygrasp.objects.mesh_traits import detect_symmetry, dominant_colours, resting_poses
 from saygrasp.objects.meshio import file_sha256, normalising_transform
+from saygrasp.objects.preview import compose, render_views
 
 log = logging.getLogger(__name__)
 
@@ -202,8 +203,6 @@ def _write_folder(folder: Path, source: Path, model: trimesh.Trimesh, parts: lis
 
 def _write_preview(entry: ObjectEntry, out: Path) -> bool:
     """The three-view picture of ``objects show``; without an OpenGL context the object still works."""
-    from saygrasp.objects.preview import compose, render_views
-
     try:
         compose(entry, render_views(entry)).save(out)
     except Exception as err:  # no EGL/OSMesa on this machine: the picture is optional

@@ -12,7 +12,9 @@ from __future__ import annotations
 
 import json
 import logging
+import multiprocessing as mp
 import os
+import queue as queue_mod
 import time
 from pathlib import Path
 
@@ -161,9 +163,6 @@ def bounded_convex_parts(mesh: trimesh.Trimesh, threshold: float = 0.05, max_par
 
     Returns (parts, {"method": "hull" | "coacd" | "hull_after_timeout", "seconds": ...}).
     """
-    import multiprocessing as mp
-    import queue as queue_mod
-
     start = time.perf_counter()
     if mesh.is_watertight and is_convex_enough(mesh):
         return [simplify_hull(mesh.convex_hull)], {"method": "hull", "seconds": time.perf_counter() - start}

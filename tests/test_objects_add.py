@@ -89,6 +89,15 @@ def test_mesh_over_the_kept_faces_is_decimated(tmp_path, monkeypatch):
     assert any("decimated from 5120" in n for n in result.notes)
 
 
+def test_mesh_over_the_kept_faces_refused_without_a_decimator(tmp_path, monkeypatch):
+    f = tmp_path / "ball.ply"
+    trimesh.creation.icosphere(subdivisions=4, radius=0.04).export(f)
+    monkeypatch.setattr(mesh_import, "KEEP_FACES", 1500)
+    monkeypatch.setitem(sys.modules, "fast_simplification", None)  # import fails as if not installed
+    err = refused(tmp_path, f, "5,120 faces, more than 1,500")
+    assert "fast-simplification" in err.fix
+
+
 def test_millimetres_converted_with_a_warning(tmp_path, caplog):
     f = tmp_path / "cup.obj"
     cup_mm().export(f)

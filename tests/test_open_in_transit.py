@@ -11,7 +11,7 @@ from dataclasses import replace
 
 import numpy as np
 import pytest
-from test_motion_units import TOP_DOWN, _box_points, _ik, _obj_z, _scene, _sim_world, _top_grasp
+from test_motion_units import _box_points, _ik, _obj_z, _scene, _sim_world, _top_grasp
 
 from saygrasp.robot.driver import DryRunDriver
 from saygrasp.robot.drivers.sim import SimDriver

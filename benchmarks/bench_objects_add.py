@@ -16,7 +16,6 @@ from __future__ import annotations
 import argparse
 import logging
 import os
-import platform
 import tempfile
 import time
 from pathlib import Path
@@ -28,6 +27,7 @@ from PIL import Image
 from saygrasp.objects.add import AddRequest, add_mesh
 from saygrasp.objects.convex import convex_parts
 from saygrasp.objects.meshio import normalising_transform
+from saygrasp.eval.machine import cpu_model
 
 TARGET_S = 60.0
 
@@ -62,12 +62,6 @@ def make_meshes(folder: Path) -> list[tuple[str, Path]]:
     return out
 
 
-def cpu_name() -> str:
-    try:
-        return next(line.split(":", 1)[1].strip() for line in Path("/proc/cpuinfo").read_text().splitlines()
-                    if line.startswith("model name"))
-    except (OSError, StopIteration):
-        return platform.machine()
 
 
 def main() -> None:
@@ -75,7 +69,7 @@ def main() -> None:
     parser.add_argument("--no-baseline", action="store_true", help="skip the unbounded CoACD run on the cup")
     args = parser.parse_args()
     logging.basicConfig(level=logging.WARNING, format="%(levelname)s %(name)s: %(message)s")
-    print(f"CPU: {cpu_name()}, {os.cpu_count()} cores; target <= {TARGET_S:.0f} s per mesh")
+    print(f"CPU: {cpu_model()}, {os.cpu_count()} cores; target <= {TARGET_S:.0f} s per mesh")
     print(f"{'mesh':<12} {'faces':>7} {'total s':>8} {'decomp s':>9} {'share':>6} {'parts':>6}  method  "
           "symmetry  colours")
     with tempfile.TemporaryDirectory() as tmp:

@@ -21,13 +21,14 @@ from __future__ import annotations
 import argparse
 import json
 import os
-import platform
 import resource
 import subprocess
 import sys
 import tempfile
 import time
 from pathlib import Path
+
+from saygrasp.eval.machine import cpu_description
 
 ROOT = Path(__file__).resolve().parents[1]
 CLI = "from saygrasp.cli import main; raise SystemExit(main())"
@@ -40,14 +41,6 @@ WAYS = [
 ]
 
 
-def _cpu() -> str:
-    try:
-        for line in Path("/proc/cpuinfo").read_text().splitlines():
-            if line.startswith("model name"):
-                return f"{line.split(':', 1)[1].strip()}, {os.cpu_count()} cores"
-    except OSError:
-        pass
-    return f"{platform.processor() or platform.machine()}, {os.cpu_count()} cores"
 
 
 def _commit() -> str:
@@ -95,7 +88,7 @@ def main(argv: list[str] | None = None) -> int:
         print(f"  {label}: {best['wall']:.1f} s wall ({best['all_walls']})", file=sys.stderr, flush=True)
     serial = rows[0]
     base = serial["episodes"] / (serial["wall"] / 60)
-    print(f"suite {args.suite}, {args.limit} episodes; commit {_commit()}; CPU {_cpu()}; load average "
+    print(f"suite {args.suite}, {args.limit} episodes; commit {_commit()}; CPU {cpu_description()}; load average "
           f"{os.getloadavg()[0]:.1f} at the end; best of {args.repeat}")
     print("| way | cores | wall (s) | episodes / core-minute | vs serial | steady episodes / core-minute | failed |")
     print("| --- | --- | --- | --- | --- | --- | --- |")

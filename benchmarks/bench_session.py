@@ -44,6 +44,8 @@ import time
 from dataclasses import dataclass
 from pathlib import Path
 
+from saygrasp.eval.machine import cpu_description
+
 os.environ.setdefault("OMP_NUM_THREADS", "1")
 os.environ.setdefault("HF_HUB_OFFLINE", "1")
 os.environ.setdefault("TRANSFORMERS_OFFLINE", "1")
@@ -235,14 +237,6 @@ def memory_run(scene: Path, turns: int) -> dict:
 # -- the report -------------------------------------------------------------------------------------
 
 
-def _cpu() -> str:
-    try:
-        for line in Path("/proc/cpuinfo").read_text().splitlines():
-            if line.startswith("model name"):
-                return f"{line.split(':', 1)[1].strip()}, {os.cpu_count()} cores"
-    except OSError:
-        pass
-    return "unknown CPU"
 
 
 def _commit() -> str:
@@ -361,7 +355,7 @@ def main(argv: list[str] | None = None) -> None:
         finally:
             session.close()
     rows += bench_memory(args)
-    print(f"\nsaygrasp session benchmark — commit {_commit()}, {_cpu()}, load average {load:.2f} at start, "
+    print(f"\nsaygrasp session benchmark — commit {_commit()}, {cpu_description()}, load average {load:.2f} at start, "
           f"{os.getloadavg()[0]:.2f} at end, {time.perf_counter() - started:.0f} s in all\n")
     print(format_table(rows))
 

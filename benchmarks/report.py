@@ -18,12 +18,13 @@ from __future__ import annotations
 import argparse
 import json
 import os
-import platform
 import subprocess
 import sys
 from dataclasses import dataclass, field
 from datetime import UTC, datetime
 from pathlib import Path
+
+from saygrasp.eval.machine import cpu_model
 
 ROOT = Path(__file__).resolve().parents[1]
 HISTORY = ROOT / "benchmarks" / "history"
@@ -248,14 +249,6 @@ def _git_commit() -> str | None:
         return None
 
 
-def _cpu() -> str:
-    try:
-        for line in Path("/proc/cpuinfo").read_text().splitlines():
-            if line.startswith("model name"):
-                return line.split(":", 1)[1].strip()
-    except OSError:
-        pass
-    return platform.processor() or platform.machine()
 
 
 def add_bench_report(report_path: Path, variant: str, command: str, commit: str | None, cpu: str | None,
@@ -268,7 +261,7 @@ def add_bench_report(report_path: Path, variant: str, command: str, commit: str 
         raise HistoryError(f"no benchmarks/history/{suite}/suite.json: describe the suite first")
     run = {"suite": suite, "variant": variant,
            "date": date or datetime.now(UTC).strftime("%Y-%m-%dT%H:%M"),
-           "commit": commit or _git_commit(), "cpu": cpu or f"{_cpu()}, {os.cpu_count()} cores",
+           "commit": commit or _git_commit(), "cpu": cpu or f"{cpu_model()}, {os.cpu_count()} cores",
            "command": command, "metrics": [list(m) for m in report["metrics"]]}
     if note:
         run["note"] = note

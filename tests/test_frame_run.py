@@ -122,7 +122,8 @@ def test_dry_run_on_a_rendered_frame_plans_and_logs_the_commands(tmp_path: Path)
     assert result["target"]["object"] == "apple" and result["pose"]["box_center"][1] < -0.1
     commands = json.loads((tmp_path / "out/commands.json").read_text())
     names = [c["command"] for c in commands]
-    assert names[0] == "open_gripper" and "close_gripper" in names and names[-1] == "move_joints"
+    # the fingers open first, or start opening as the transit begins where the plan checked that clear
+    assert names[0] in ("open_gripper", "start_opening") and "close_gripper" in names and names[-1] == "move_joints"
     # The plan starts where the frame recorded the arm.
     recorded = json.loads((tmp_path / "frame/camera.json").read_text())["joints"]
     assert commands[1]["start"] == pytest.approx(recorded, abs=1e-4)

@@ -182,8 +182,8 @@ def peaks(tr: Trajectory, robot) -> tuple[float, float, float]:
             frac(qddd, getattr(robot, "jerk_limits", np.zeros(0))))
 
 
-def tcp_peaks(world: World, tr: Trajectory) -> tuple[float, float]:
-    """Peak TCP speed (m/s) and acceleration (m/s^2) along ``tr`` (kinematics, finite differences)."""
+def tcp_positions(world: World, tr: Trajectory) -> np.ndarray:
+    """Where the TCP is (world, m) at each sample of ``tr``: forward kinematics only, (T, 3)."""
     m, d = world.model, mujoco.MjData(world.model)
     adr, site = world.robot.arm_qpos_adr(m), m.site(world.robot.tcp_site).id
     p = []
@@ -191,21 +191,19 @@ def tcp_peaks(world: World, tr: Trajectory) -> tuple[float, float]:
         d.qpos[adr] = q
         mujoco.mj_kinematics(m, d)
         p.append(d.site_xpos[site].copy())
-    v = np.diff(np.asarray(p), axis=0) / tr.dt
+    return np.asarray(p).reshape(-1, 3)
+
+
+def tcp_peaks(world: World, tr: Trajectory) -> tuple[float, float]:
+    """Peak TCP speed (m/s) and acceleration (m/s^2) along ``tr`` (kinematics, finite differences)."""
+    v = np.diff(tcp_positions(world, tr), axis=0) / tr.dt
     a = np.diff(v, axis=0) / tr.dt
     return float(np.max(np.linalg.norm(v, axis=1), initial=0.0)), float(np.max(np.linalg.norm(a, axis=1), initial=0.0))
 
 
 def time_to_height(world: World, tr: Trajectory, rise: float) -> float:
     """When the TCP along ``tr`` (the lift) is first ``rise`` above where it started (s; kinematics only)."""
-    m, d = world.model, mujoco.MjData(world.model)
-    adr, site = world.robot.arm_qpos_adr(m), m.site(world.robot.tcp_site).id
-    z = []
-    for q in tr.positions:
-        d.qpos[adr] = q
-        mujoco.mj_kinematics(m, d)
-        z.append(d.site_xpos[site][2])
-    z = np.asarray(z)
+    z = tcp_positions(world, tr)[:, 2]
     k = int(np.argmax(z - z[0] >= rise)) if np.any(z - z[0] >= rise) else len(z) - 1
     return float(tr.times[k])
 

@@ -35,6 +35,9 @@ SPOKEN = DEMO.parent / "demo_command.wav"  # a recorded command
 CANDIDATES = [{"proposal": 1, "position": [0.5, -0.15, 0.04]}, {"proposal": 2, "position": [0.5, 0.16, 0.04]}]
 
 
+HOLD_LIMIT_S = 10.0  # a fake motion that is never stopped ends (as moved) rather than hang the suite
+
+
 class FakeSession:
     """What web.engine needs of app.session.Session, without models: the events of a turn, the
     dialogue of the demo scene (asked back, then the left one), and a motion that waits to be
@@ -49,6 +52,9 @@ class FakeSession:
         self.release = threading.Event()
         self.upload_existed: list[bool] = []
         self.closed = False
+        self.begin = threading.Event()  # cleared: the turn waits here before it starts, as a slow thread would
+        self.begin.set()
+        self.moved = False
 
     def preload(self, speech: bool = False) -> float:
         self.threads.add(threading.get_ident())
@@ -60,8 +66,14 @@ class FakeSession:
         depth[:, :8] = 0.0
         return {"rgb": np.full((48, 64, 3), 30 * self.turns % 255, dtype=np.uint8), "depth": depth}
 
-    def turn(self, utterance, on_event=None) -> TurnResult:
+    def resume(self) -> None:
+        self.stopped.clear()
+
+    def turn(self, utterance, on_event=None, resume=True) -> TurnResult:
         self.threads.add(threading.get_ident())
+        assert self.begin.wait(HOLD_LIMIT_S)
+        if resume:  # as app.session does
+            self.resume()
         self.turns += 1
         self.utterances.append(utterance)
         emit = on_event or (lambda kind, data: None)
@@ -82,12 +94,13 @@ class FakeSession:
                             "target_points": np.ones((5, 3)), "box": {"T_world_obj": np.eye(4), "center": [0, 0, 0.035], "extents": [0.07] * 3},
                             "grasp": {"T_world_tcp": np.eye(4), "opening": 0.08}})
         emit("view", {**self.render_view(), "sim_time": 0.2})
-        if self.hold:
-            while not (self.stopped.is_set() or self.release.wait(0.01)):
+        if self.hold:  # "the arm moves" until stopped or released; at most HOLD_LIMIT_S, then it has moved
+            end = time.monotonic() + HOLD_LIMIT_S
+            while not (self.stopped.is_set() or self.release.wait(0.01)) and time.monotonic() < end:
                 pass
         if self.stopped.is_set():
-            self.stopped.clear()
             return TurnResult(turn=self.turns, heard=text, status="stopped", reason="stopped")
+        self.moved = True
         if text == "pick up the red apple":
             return TurnResult(turn=self.turns, heard=text, status="asked", question="which red apple do you mean?",
                               candidates=CANDIDATES)
@@ -241,6 +254,22 @@ def test_stop_by_websocket_message(served):
         _until(ws, "view")
         ws.send_json({"type": "stop"})
         assert _until(ws, "done")[-1]["result"]["status"] == "stopped"
+
+
+def test_a_stop_sent_before_the_turn_begins_still_stops_it(served):
+    """The stop comes while the engine thread has not yet started the turn (whose start resumes the
+    driver): it must hold for that turn, not be undone by it."""
+    client, engine, session = served
+    session.hold = True
+    session.begin.clear()
+    with client.websocket_connect(_auth("/ws")) as ws:
+        ws.receive_json()
+        ws.send_json({"type": "say", "text": "pick up the can"})
+        ws.send_json({"type": "stop"})
+        assert _until(ws, "stopping")
+        session.begin.set()
+        assert _until(ws, "done")[-1]["result"]["status"] == "stopped"
+    assert not session.moved
 
 
 def test_a_page_that_left_mid_motion_gets_the_state_when_it_returns(served):

@@ -10,6 +10,7 @@ from __future__ import annotations
 
 import io
 import json
+import threading
 import os
 import subprocess
 import sys
@@ -36,13 +37,18 @@ class FakeSession:
     def __init__(self) -> None:
         self.turns, self.heard, self.held, self.stopped = 0, [], None, False
 
-    def turn(self, utterance):
+    def turn(self, utterance, resume=True):
+        if resume:
+            self.resume()
         self.turns += 1
         self.heard.append(utterance)
         return TurnResult(turn=self.turns, heard=str(utterance), status="refused", reason="fake")
 
     def stop(self) -> None:
         self.stopped = True
+
+    def resume(self) -> None:
+        self.stopped = False
 
 
 def _loop(lines: bytes, session=None) -> tuple[int, list[dict], FakeSession]:
@@ -75,7 +81,7 @@ def test_quit_ends_the_session_and_ctrl_c_stops_the_arm():
     assert code == 0 and session.heard == ["pick up the can"]
 
     class Interrupted(FakeSession):
-        def turn(self, utterance):
+        def turn(self, utterance, resume=True):
             raise KeyboardInterrupt
 
     code, _, session = _loop(b"pick up the can\n", Interrupted())
@@ -207,7 +213,7 @@ class _StopsDuringMotion:
     def __getattr__(self, name):
         return getattr(self.session, name)
 
-    def turn(self, utterance):
+    def turn(self, utterance, resume=True):
         def on_event(kind, data):
             if kind == "view" and data["sim_time"] > self.started + 0.3 and not self.sent:
                 self.sent = True
@@ -216,7 +222,7 @@ class _StopsDuringMotion:
                 self.started = self.session.driver.sim_time
 
         self.started = float("inf")
-        return self.session.turn(utterance, on_event=on_event)
+        return self.session.turn(utterance, on_event=on_event, resume=resume)
 
 
 @pytest.mark.slow
@@ -371,3 +377,27 @@ def test_stable_poses_are_cached_by_mesh_content(tmp_path, monkeypatch):
         entry.write_bytes(b"damaged")  # a broken entry is computed again, not trusted
     recomputed = stable_poses(box)
     assert np.allclose(recomputed[0], first[0]) and np.allclose(recomputed[1], first[1])
+
+
+def test_a_stop_read_before_the_turn_begins_holds_for_it():
+    """'stop' read while the turn is taken but the engine thread has not begun it (it is busy): the
+    turn starts halted instead of resuming the arm."""
+    from concurrent.futures import ThreadPoolExecutor
+
+    from saygrasp.cli.session import _run_turn
+
+    class SeesTheStop(FakeSession):
+        def turn(self, utterance, resume=True):
+            self.stopped_at_start = self.stopped
+            return super().turn(utterance, resume=resume)
+
+    session, busy, blocker = SeesTheStop(), threading.Event(), threading.Event()
+    engine = ThreadPoolExecutor(max_workers=1)
+    engine.submit(blocker.wait, 10)  # the engine thread is still busy when the turn is taken
+    runner = ThreadPoolExecutor(max_workers=1).submit(_run_turn, engine, session, "pick up the can", busy)
+    assert busy.wait(10)
+    session.stop()  # what the stdin reader does on "stop" while busy
+    blocker.set()
+    runner.result(timeout=10)
+    assert session.stopped_at_start and session.stopped
+    engine.shutdown()

@@ -125,10 +125,19 @@ class Session:
 
     # -- one turn --------------------------------------------------------------
 
-    def turn(self, utterance: str | Path | Audio, on_event: EventHandler | None = None) -> TurnResult:
-        """One utterance: typed text, a recording's path, or captured audio (``speech.microphone``)."""
+    def resume(self) -> None:
+        """Accept motion again after a stop (safe from any thread). A front end that runs turns on another
+        thread calls this when it takes the utterance, and then ``turn(..., resume=False)``: a stop
+        pressed before the turn has begun then holds for it."""
+        self.driver.resume()
+
+    def turn(self, utterance: str | Path | Audio, on_event: EventHandler | None = None,
+             resume: bool = True) -> TurnResult:
+        """One utterance: typed text, a recording's path, or captured audio (``speech.microphone``).
+        ``resume``: accept motion again first (a stop ends the turn it came in, not the session)."""
         self.turns += 1
-        self.driver.resume()  # a stop ends the turn it came in, not the session
+        if resume:
+            self.driver.resume()
         self.events.on_event = on_event
         start = time.perf_counter()
         timings: dict[str, float] = {}

@@ -156,9 +156,10 @@ def run_loop(session, stdin: BinaryIO, json_out: TextIO | None, engine: ThreadPo
 
 def _run_turn(engine: ThreadPoolExecutor, session, utterance, busy: threading.Event):
     """One turn in the engine thread; Ctrl-C meanwhile stops the arm, and the turn ends "stopped"."""
+    session.resume()  # here, not on the engine thread: a "stop" read from now on holds for this turn
     busy.set()
     try:
-        future = engine.submit(session.turn, utterance)
+        future = engine.submit(session.turn, utterance, resume=False)
         while not future.done():
             try:
                 wait([future], timeout=0.2)

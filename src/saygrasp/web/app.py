@@ -16,6 +16,7 @@ from __future__ import annotations
 
 import asyncio
 import json
+import logging
 import secrets
 from importlib import resources
 from pathlib import Path
@@ -28,8 +29,10 @@ from starlette.concurrency import run_in_threadpool
 from starlette.requests import HTTPConnection
 from starlette.types import ASGIApp, Receive, Scope, Send
 
-from saygrasp.web.engine import Busy, Engine
+from saygrasp.web.engine import Busy, Engine, Subscriber
 from saygrasp.web.inputs import InputRefused, check_audio, check_text, save_upload
+
+log = logging.getLogger(__name__)
 
 COOKIE = "saygrasp_token"
 HEADER = "x-saygrasp-token"
@@ -118,23 +121,30 @@ def create_app(engine: Engine, token: str) -> FastAPI:
         sub, snapshot = engine.subscribe(asyncio.get_running_loop())
         try:
             await ws.send_text(_dumps(snapshot))
-            reader = asyncio.create_task(_read_commands(ws, engine))
+            # Two tasks for the life of the page: one reads its commands (a stop is acted on the moment
+            # it arrives, whatever is being sent), one sends it the engine's events in order.
+            tasks = {asyncio.create_task(_read_commands(ws, engine)), asyncio.create_task(_forward_events(ws, sub))}
             try:
-                while not reader.done():
-                    getter = asyncio.create_task(sub.queue.get())
-                    finished, _ = await asyncio.wait({getter, reader}, return_when=asyncio.FIRST_COMPLETED)
-                    if getter in finished:
-                        await ws.send_text(_dumps(getter.result()))
-                    else:
-                        getter.cancel()
+                finished, _ = await asyncio.wait(tasks, return_when=asyncio.FIRST_COMPLETED)
+                for task in finished:
+                    if not task.cancelled() and task.exception() is not None \
+                            and not isinstance(task.exception(), WebSocketDisconnect):
+                        log.error("the page's connection failed", exc_info=task.exception())
             finally:
-                reader.cancel()
+                for task in tasks:
+                    task.cancel()
         except WebSocketDisconnect:
             pass  # the page left; the turn (if any) goes on, the state is kept for its return
         finally:
             engine.unsubscribe(sub)
 
     return app
+
+
+async def _forward_events(ws: WebSocket, sub: Subscriber) -> None:
+    """The engine's events, in the order it published them, to the page."""
+    while True:
+        await ws.send_text(_dumps(await sub.queue.get()))
 
 
 async def _read_commands(ws: WebSocket, engine: Engine) -> None:

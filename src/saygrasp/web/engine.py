@@ -79,6 +79,9 @@ class Engine:
                 n = self._turn.get("turn") if self._turn else None
                 raise Busy(f"the robot is busy with turn {n}; wait until it is done, or press stop"
                            if n else "the robot is busy; wait until it is done, or press stop")
+            # Resume when the utterance is taken, not when its turn begins on the engine thread: a stop
+            # pressed in between (just after "say") then holds for this turn.
+            self.session.resume()
             self._busy = True
             self._turn = {"utterance": str(utterance) if isinstance(utterance, str) else "(recording)",
                           "stage": None, "heard": None, "command": None}
@@ -87,7 +90,7 @@ class Engine:
     def _run(self, utterance: str | Path) -> dict | None:
         entry = None
         try:
-            result = self.session.turn(utterance, on_event=self._on_event)
+            result = self.session.turn(utterance, on_event=self._on_event, resume=False)
             entry = {**result.to_dict(), "utterance": self._turn.get("utterance") if self._turn else None}
             entry["answers"] = answers_for(entry)
         except Exception as err:  # a bug in a turn must not take the server down; the arm is halted
@@ -147,11 +150,12 @@ class Engine:
         return self._busy
 
     def stop(self) -> bool:
-        """Halt the arm now (thread-safe). True when a turn was running."""
-        busy = self._busy
-        if busy:
-            self.session.stop()
-            with self._lock:
+        """Halt the arm now (thread-safe). True when a turn was taken and has not ended; the stop holds
+        for the rest of that turn, even one that has not begun on the engine thread yet."""
+        with self._lock:
+            busy = self._busy
+            if busy:
+                self.session.stop()
                 self._publish_locked({"type": "stopping"})
         return busy
 

@@ -55,6 +55,7 @@ class FakeSession:
         self.begin = threading.Event()  # cleared: the turn waits here before it starts, as a slow thread would
         self.begin.set()
         self.moved = False
+        self.looks = 0
 
     def preload(self, speech: bool = False) -> float:
         self.threads.add(threading.get_ident())
@@ -68,6 +69,10 @@ class FakeSession:
 
     def resume(self) -> None:
         self.stopped.clear()
+
+    def listening(self) -> None:
+        self.threads.add(threading.get_ident())
+        self.looks += 1
 
     def turn(self, utterance, on_event=None, resume=True) -> TurnResult:
         self.threads.add(threading.get_ident())
@@ -422,3 +427,19 @@ def test_the_real_session_streams_the_motion_and_stops_on_request():
         assert [h["status"] for h in engine.snapshot()["history"]] == ["stopped", "refused"]
     finally:
         engine.close()
+
+
+def test_the_page_says_when_the_person_starts_speaking(served):
+    """POST /api/listening (the talk button went down): the session starts looking, on the engine's
+    thread; while a turn runs it does not (the table is not as it will be)."""
+    client, engine, session = served
+    assert client.post(_auth("/api/listening")).json() == {"looking": True}
+    _wait_idle(engine)
+    engine.submit("noop").result(timeout=10)  # the engine thread ran the look before this turn
+    assert session.looks == 1 and len(session.threads) == 1
+    session.hold = True
+    engine.submit("pick up the can")
+    assert client.post(_auth("/api/listening")).json() == {"looking": False}
+    engine.stop()
+    _wait_idle(engine)
+    assert session.looks == 1

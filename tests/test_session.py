@@ -401,3 +401,46 @@ def test_a_stop_read_before_the_turn_begins_holds_for_it():
     runner.result(timeout=10)
     assert session.stopped_at_start and session.stopped
     engine.shutdown()
+
+
+def test_the_microphone_says_when_the_voice_begins():
+    """record(on_voice=...) calls back once, after the speech starts and before the capture ends: the
+    session begins looking at the table then (listen while looking)."""
+    from saygrasp.speech.microphone import CHUNK_S, Microphone, voice_began
+
+    rate = 16_000
+    rng = np.random.default_rng(1)
+    t = np.arange(int(1.5 * rate)) / rate
+    voice = 0.3 * np.sin(2 * np.pi * 4 * t) ** 2 * (np.sin(2 * np.pi * 180 * t) + 0.5 * np.sin(2 * np.pi * 360 * t))
+    capture = np.concatenate([0.002 * rng.standard_normal(int(0.6 * rate)), voice,
+                              0.002 * rng.standard_normal(int(1.5 * rate))]).astype(np.float32)
+    assert not voice_began(capture[: int(0.6 * rate)], rate) and voice_began(capture, rate)
+    read_at: list[int] = []
+
+    class Stream:  # sounddevice's InputStream, playing the capture chunk by chunk
+        def __init__(self, **_):
+            self.at = 0
+
+        def __enter__(self):
+            return self
+
+        def __exit__(self, *_):
+            return False
+
+        def read(self, n):
+            chunk = capture[self.at:self.at + n]
+            self.at += n
+            read_at.append(self.at)
+            return (np.pad(chunk, (0, n - len(chunk))).reshape(-1, 1), False)
+
+    class FakeSD:
+        InputStream = Stream
+
+    calls: list[int] = []
+    mic = Microphone(_sd=FakeSD())
+    audio = mic.record(on_voice=lambda: calls.append(read_at[-1]))
+    assert len(calls) == 1  # once
+    began = calls[0] / rate
+    assert 0.6 + 0.3 <= began <= 0.6 + 0.3 + 4 * CHUNK_S  # soon after the voice, not at the end
+    assert read_at[-1] / rate > 0.6 + 1.5  # the capture went on until the speaker was quiet
+    assert audio.sample_rate == rate

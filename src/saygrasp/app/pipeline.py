@@ -31,6 +31,7 @@ from saygrasp.grasp.plan import plan_grasps
 from saygrasp.language.parse import declared_language_mismatch, parse
 from saygrasp.language.parse import prepare as prepare_language
 from saygrasp.objects.library import ObjectLibrary
+from saygrasp.perception.look import SceneLook, look
 from saygrasp.perception.pipeline import perceive
 from saygrasp.perception.templates import TemplateBank
 from saygrasp.robot.collision import PlanningScene
@@ -140,6 +141,7 @@ class Pipeline:
         command: Command | None = None,
         progress: Callable[[str, PipelineResult], None] | None = None,
         confirm: Callable[[PipelineResult], str] | None = None,
+        scene: SceneLook | Callable[[], SceneLook] | None = None,
     ) -> PipelineResult:
         """Say (``text``) or speak (``audio``) one command; see, grasp, report.
 
@@ -152,6 +154,9 @@ class Pipeline:
         ``command``: with ``text``, the Command to act on instead of parsing ``text`` again (a session's
         dialogue builds it from a question and its answer; ``text`` is what was said).
 
+        ``scene``: ``look(frame, driver)`` of this ``frame``, made ahead (while the command was said),
+        or a callable that waits for it; perception then decides on it instead of looking again.
+
         Every failure comes back as a result with ``stage`` and ``reason``; the arm
         moves only once a reachable, collision-free grasp plan exists.
         """
@@ -162,7 +167,7 @@ class Pipeline:
             raise ValueError("a given command needs the text it came from")
         turn = Turn(frame, driver, text, audio, question_audio_path,
                      PipelineResult(status="error", stage="speech", timings=timer.timings), timer, command=command,
-                    confirm=confirm)
+                    confirm=confirm, scene=scene)
         steps = (("speech", self._listen), ("language", self._understand), ("perception", self._perceive),
                  ("grasp", self._grasp), ("motion", self._plan_motion), ("execution", self._execute))
         for name, step in steps:
@@ -241,6 +246,15 @@ class Pipeline:
             return None
         return transcript.command
 
+    def look(self, frame: RGBDFrame, joints: NDArray[np.float64], opening: float | None,
+             colours: str = "seen") -> SceneLook:
+        """The command-free part of perception on ``frame`` (``perception.look``), the arm blanked out
+        as it stood (``joints``, gripper ``opening``: the driver's, read when the frame was taken): what
+        a turn's perception decides on. Made while the person speaks, it is ready when the words are
+        (the session's listen-while-looking); safe on another thread while this one only listens."""
+        filtered = self.self_filter.filter_frame(frame, joints, opening)
+        return look(filtered, self.library, templates=self.templates, colours=colours)
+
     def _perceive(self, turn: Turn) -> PipelineResult | None:
         """Perception: the instance the command means and its pose, good enough to grasp."""
         result, timer = turn.result, turn.timer
@@ -249,11 +263,13 @@ class Pipeline:
             self.templates, self.self_filter
         try:
             with timer.stage("perception"):
-                # The arm itself is in view: blank it, posed from its measured joints.
-                frame = self.self_filter.filter_frame(turn.frame, turn.driver.joint_positions(),
-                                                      turn.driver.gripper_opening())
-                perception = perceive(frame, result.command, self.library, speaker=self.config.speaker,
-                                      templates=self.templates)
+                scene = turn.scene() if callable(turn.scene) else turn.scene
+                if scene is None:
+                    # The arm itself is in view: blank it, posed from its measured joints.
+                    scene = self.look(turn.frame, turn.driver.joint_positions(), turn.driver.gripper_opening(),
+                                      colours="none")
+                perception = perceive(scene.frame, result.command, self.library, speaker=self.config.speaker,
+                                      templates=self.templates, scene=scene)
         except SaygraspError as err:
             return turn.stop("failed", "perception", str(err))
         result.perception = perception

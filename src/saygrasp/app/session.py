@@ -28,6 +28,7 @@ from saygrasp.app.config import PipelineConfig
 from saygrasp.app.confirm import CONFIRM_MARGIN, doubt, what_it_will_do
 from saygrasp.app.dialogue import NO_WORDS, YES_WORDS, Candidate, Dialogue, is_cancel, normalise
 from saygrasp.app.followup import Recent, follow_up, name_it, says_it
+from saygrasp.app.look_ahead import LookAhead
 from saygrasp.app.pipeline import Pipeline
 from saygrasp.app.results import PipelineResult
 from saygrasp.app.session_events import EventHandler, TurnEvents
@@ -78,9 +79,11 @@ class Session:
     def __init__(self, scene: SceneInput | None = None, library: ObjectLibrary | None = None,
                  robot: str | None = None, camera: str | None = None, config: PipelineConfig | None = None,
                  pace: float | None = None, confirm_uncertain: bool = True, frame: str | Path | None = None,
-                 host: str | None = None) -> None:
+                 host: str | None = None, look_while_listening: bool = True) -> None:
         """A simulated ``scene``, or a real camera's ``frame`` folder and the arm at ``host`` (no host:
-        a dry run that plans every command and moves nothing; ``app.cells``)."""
+        a dry run that plans every command and moves nothing; ``app.cells``). ``look_while_listening``:
+        a recording's turn begins perceiving the table while the words are recognised (off: one after
+        the other, as benchmarks/bench_listen_look.py compares)."""
         if (scene is None) == (frame is None):
             raise ValueError("give exactly one of scene or frame")
         if host is not None and frame is None:
@@ -101,6 +104,8 @@ class Session:
         self.held: Held | None = None
         self.recent: Recent | None = None  # the last command acted on, for follow-ups
         self.planned: PipelineResult | None = None  # a plan waiting for "yes"
+        self.looking = LookAhead()  # perception begun while the person speaks (listening())
+        self.look_while_listening = look_while_listening
         self.turns = 0
 
     def _frame_for_view(self) -> RGBDFrame:
@@ -112,7 +117,20 @@ class Session:
         return self.pipeline.preload(speech=speech, language=True)
 
     def close(self) -> None:
+        self.looking.close()
         self.cell.close()
+
+    def listening(self) -> None:
+        """The person has started to speak (their voice began): take the camera frame and begin
+        perceiving the table now, so the scene is ready when the words are. The turn that follows
+        decides on it. Call from the session's thread (it renders); harmless to call twice."""
+        try:
+            frame = self.cell.frame()
+        except SaygraspError as err:  # the turn takes the frame itself and says what is wrong
+            log.info("no frame to look at ahead: %s", err)
+            return
+        joints, opening = self.driver.joint_positions(), self.driver.gripper_opening()
+        self.looking.start(frame, lambda f: self.pipeline.look(f, joints, opening))
 
     def stop(self) -> None:
         """Halt the arm where it is (safe from any thread: "stop" typed or Ctrl-C while a turn runs)."""
@@ -147,6 +165,8 @@ class Session:
             self.events.view(self.cell.clock())
             transcript = None
             if isinstance(utterance, (Path, Audio)):
+                if self.look_while_listening and not self.looking.begun and self.planned is None and self.held is None:
+                    self.listening()  # a pick may follow: look while the words are recognised
                 heard, transcript, refusal = self._listen(utterance, timings)
                 result = refusal if refusal is not None else self._turn_text(heard, timings, transcript)
             else:
@@ -158,6 +178,7 @@ class Session:
             self.events.emit("done", result=result)
             return result
         finally:
+            self.looking.forget()  # the next turn sees the world as this one left it
             self.events.on_event = None
 
     def _listen(self, path: Path | Audio, timings: dict[str, float]) -> tuple[str, Transcript | None, TurnResult | None]:
@@ -233,13 +254,14 @@ class Session:
             return self._done(text, "refused", command=command,
                               reason=f"I am holding the {name}; say where to put it first (e.g. 'put it in "
                                      "front of me')")
+        ahead = self.looking.take()  # begun while the command was said, on the frame of that moment
         try:
-            frame = self.cell.frame()
+            frame = ahead.frame if ahead is not None else self.cell.frame()
         except SaygraspError as err:  # a frame folder rewritten badly, the arm moved since it was taken
             return self._done(text, "failed", command=command, reason=str(err))
         confirm = (lambda r: doubt(r, transcript, self.confirm_margin)) if self.confirm_uncertain else None
         result = self.pipeline.run(frame, self.driver, text=text, command=command, progress=self.events.progress,
-                                   confirm=confirm)
+                                   confirm=confirm, scene=ahead.wait if ahead is not None else None)
         if result.status == "planned" and confirm is not None and self.pipeline.config.execute:
             self.planned = result
             question = f"{what_it_will_do(result, self.pipeline.config.speaker)}: {result.reason}. Shall I? (yes / no)"

@@ -12,6 +12,7 @@ from pathlib import Path
 from saygrasp.app.results import PipelineResult, Stage, Status
 from saygrasp.core.camera import RGBDFrame
 from saygrasp.core.command import Command
+from saygrasp.perception.look import SceneLook
 from saygrasp.robot.collision import PlanningScene
 from saygrasp.robot.driver import RobotDriver
 from saygrasp.speech.audio import Audio
@@ -50,6 +51,8 @@ class Turn:
     motion_scene: PlanningScene | None = None
     # Asked before anything moves: a sentence saying why the plan needs a yes first, or "" to go on.
     confirm: Callable[[PipelineResult], str] | None = None
+    # The frame's command-free perception made ahead (or a callable waiting for it); None: look now.
+    scene: SceneLook | Callable[[], SceneLook] | None = None
 
     @property
     def spoken(self) -> bool:

@@ -121,7 +121,7 @@ def run_loop(session, stdin: BinaryIO, json_out: TextIO | None, engine: ThreadPo
             if text is not None and not text:
                 if microphone is None:
                     continue  # a blank line: nothing said
-                utterance = _push_to_talk(microphone, talking, session, json_out)
+                utterance = _push_to_talk(microphone, talking, session, json_out, engine)
                 if utterance is None:
                     continue
             elif text is not None and text.lower() in QUIT_WORDS:
@@ -198,11 +198,14 @@ def _read_lines(stdin: BinaryIO, lines: queue.Queue[bytes | None], busy: threadi
         lines.put(None)
 
 
-def _push_to_talk(microphone: Microphone, talking: threading.Event, session, json_out: TextIO | None) -> Audio | None:
+def _push_to_talk(microphone: Microphone, talking: threading.Event, session, json_out: TextIO | None,
+                  engine: ThreadPoolExecutor) -> Audio | None:
+    """One utterance from the microphone; once the voice begins, the engine thread (idle while we
+    record) starts looking at the table, so the scene is ready when the words are."""
     _say("listening... (Enter to finish)")
     talking.set()
     try:
-        return microphone.record(until=_cleared(talking))
+        return microphone.record(until=_cleared(talking), on_voice=lambda: engine.submit(session.listening))
     except AudioError as err:
         _refuse(session, "", str(err), json_out)
         return None

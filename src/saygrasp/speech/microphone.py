@@ -10,6 +10,7 @@ until ``max_seconds``; the result is checked like any recording (``speech.audio`
 from __future__ import annotations
 
 import threading
+from collections.abc import Callable
 from dataclasses import dataclass
 from types import ModuleType
 
@@ -37,6 +38,14 @@ def utterance_ended(samples: NDArray[np.float32], sample_rate: int = SAMPLE_RATE
         return False
     last_end = vad.segments[-1][1]
     return len(samples) / sample_rate - last_end >= end_silence_s
+
+
+def voice_began(samples: NDArray[np.float32], sample_rate: int = SAMPLE_RATE) -> bool:
+    """Whether ``samples`` (the capture so far) hold at least ``MIN_SPEECH_S`` of speech."""
+    if len(samples) < sample_rate * MIN_SPEECH_S:
+        return False
+    vad = detect_speech(samples, sample_rate)
+    return vad.found and vad.speech_seconds >= MIN_SPEECH_S
 
 
 @dataclass
@@ -69,8 +78,9 @@ class Microphone:
         self._sd = sounddevice
         return self
 
-    def record(self, until: threading.Event | None = None) -> Audio:
-        """Capture one utterance (see the module doc for when it ends)."""
+    def record(self, until: threading.Event | None = None, on_voice: Callable[[], None] | None = None) -> Audio:
+        """Capture one utterance (see the module doc for when it ends). ``on_voice()`` is called once,
+        as soon as the capture holds speech: the session begins looking at the table then."""
         sd = self._sd or self.open()._sd
         assert sd is not None
         chunk = int(CHUNK_S * self.sample_rate)
@@ -80,8 +90,13 @@ class Microphone:
                 while len(pieces) * CHUNK_S < self.max_seconds and not (until is not None and until.is_set()):
                     data, _ = stream.read(chunk)
                     pieces.append(np.asarray(data, dtype=np.float32).reshape(-1))
-                    if len(pieces) % 3 == 0 and utterance_ended(np.concatenate(pieces), self.sample_rate,
-                                                                self.end_silence_s):
+                    if len(pieces) % 3:
+                        continue
+                    so_far = np.concatenate(pieces)
+                    if on_voice is not None and voice_began(so_far, self.sample_rate):
+                        on_voice()
+                        on_voice = None
+                    if utterance_ended(so_far, self.sample_rate, self.end_silence_s):
                         break
         except Exception as err:  # the device went away mid-capture
             raise AudioError(f"microphone recording failed: {err}", "check that the microphone is connected") from None

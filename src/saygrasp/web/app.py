@@ -9,6 +9,7 @@ right token gets 401 (HTTP) or has its websocket closed with 1008 before it is a
     GET  /                 the page              GET /api/state   the current state (JSON)
     GET  /static/...       its files             POST /api/say    {"text": "..."} -> 202, 409 busy
     POST /api/audio        a recording (raw body, audio/wav|flac|ogg) -> 202, 400/413/415, 409 busy
+    POST /api/listening    the person began to speak: look at the table now
     POST /api/stop         halt the arm          WS  /ws          the state, then every event
 """
 
@@ -92,6 +93,10 @@ def create_app(engine: Engine, token: str) -> FastAPI:
         except InputRefused as err:
             return _json({"accepted": False, "message": err.message}, err.status)
         return _submit(engine, text)
+
+    @app.post("/api/listening")
+    async def listening() -> Response:
+        return _json({"looking": engine.listening()})
 
     @app.post("/api/audio")
     async def audio(request: Request) -> Response:

@@ -87,6 +87,16 @@ class Engine:
                           "stage": None, "heard": None, "command": None}
         return self._pool.submit(self._run, utterance)
 
+    def listening(self) -> bool:
+        """The person began to speak (the page's talk button is down): the session takes the frame and
+        begins perceiving, so the scene is ready when the recording arrives. False when a turn runs
+        (the table is not as it will be)."""
+        with self._lock:
+            if self._busy:
+                return False
+            self._pool.submit(self.session.listening)
+        return True
+
     def _run(self, utterance: str | Path) -> dict | None:
         entry = None
         try:

@@ -193,6 +193,7 @@ async function talkStart(e) {
   $("talk").textContent = "recording: let go to send";
   try {
     await recorder.start();
+    post("/api/listening", "", "application/json"); // look at the table while the words are said
     limitTimer = setTimeout(talkEnd, MAX_SECONDS * 1000);
     if (!recording) await talkEnd(); // let go while the microphone was opening
   } catch (err) {

@@ -61,3 +61,18 @@ def test_seen_colours_are_segmented_ahead_and_a_look_serves_two_threads(frame, l
     for t in threads:
         t.join()
     assert out[0] is out[1] and len(out[0].proposals) == len(ahead.segmentation(("red",)).proposals)
+
+
+def test_what_is_seen_before_any_command(frame, library):
+    """seen_objects: the apple is here in red and in green, the can in blue; no banana, no bowl."""
+    from saygrasp.perception.seen import seen_objects
+
+    seen = seen_objects(look(frame, library))
+    assert len(seen) == 4
+    red_apple, p_red = seen.best(("apple",), ("red",))
+    green_apple, p_green = seen.best(("apple",), ("green",))
+    assert p_red > 0.5 and p_green > 0.5 and red_apple != green_apple
+    assert seen.centroids[red_apple][1] < seen.centroids[green_apple][1]  # red on the speaker's left (-y)
+    assert seen.best(("can",), ("blue",))[1] > 0.5
+    assert seen.best(("can",), ("red",))[1] < 0.2  # the can is here, but not red
+    assert seen.best(("banana",))[1] < 0.1 and seen.best(("bowl",))[1] < 0.1

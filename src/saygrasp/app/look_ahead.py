@@ -49,6 +49,10 @@ class LookAhead:
         """A look is in progress or ready, for the next turn."""
         return self._ahead is not None
 
+    def peek(self) -> Ahead | None:
+        """The look begun for the next turn, left in place (the turn takes it later)."""
+        return self._ahead
+
     def take(self) -> Ahead | None:
         """The look begun for this turn (it is the turn's now), or None."""
         ahead, self._ahead = self._ahead, None

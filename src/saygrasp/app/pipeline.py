@@ -19,6 +19,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 from saygrasp.app.config import PipelineConfig
+from saygrasp.app.interpret import check_spoken_turn
 from saygrasp.app.place import plan_pick_and_place, plan_put_down
 from saygrasp.app.questions import ask_back_question
 from saygrasp.app.results import PipelineResult, Stage
@@ -102,10 +103,8 @@ class Pipeline:
             self._prepared_for = self.library
 
     def preload(self, speech: bool, language: bool = False) -> float:
-        """Load every model a command will need (Whisper when ``speech``, the parser's embedding model
-        and Mandarin dictionary when ``language``, else at the first command that needs them; the
-        library's templates, the arm's self-filter) now, so a missing or corrupt model fails before anything moves and outside
-        the first command's timing. Returns the seconds it took."""
+        """Load now (seconds taken) what a command needs: Whisper (``speech``), the parser's models
+        (``language``), the templates and self-filter; a bad model fails before anything moves."""
         start = time.perf_counter()
         if speech:
             self.recognizer.model
@@ -154,8 +153,7 @@ class Pipeline:
         ``command``: with ``text``, the Command to act on instead of parsing ``text`` again (a session's
         dialogue builds it from a question and its answer; ``text`` is what was said).
 
-        ``scene``: ``look(frame, driver)`` of this ``frame``, made ahead (while the command was said),
-        or a callable that waits for it; perception then decides on it instead of looking again.
+        ``scene``: ``look`` of this ``frame`` made ahead (or a callable waiting for it) to decide on.
 
         Every failure comes back as a result with ``stage`` and ``reason``; the arm
         moves only once a reachable, collision-free grasp plan exists.
@@ -234,6 +232,12 @@ class Pipeline:
             return turn.stop("rejected", "language", command.message)
         if command.status == "ambiguous":
             return self._ask_back(turn, "language", command.message, heard=turn.doubted)
+        if result.transcript is not None and turn.command is None:  # spoken: checked against the table
+            with turn.timer.stage("language"):
+                checked = check_spoken_turn(turn, result.transcript, command, self.look, self.understand)
+            if checked.outcome == "ask":
+                return self._ask_back(turn, "language", checked.question, heard=result.transcript.text)
+            turn.text, result.command = checked.text, checked.command
         return None
 
     def _heard_command(self, turn: Turn, text: str) -> Command | None:
@@ -248,10 +252,8 @@ class Pipeline:
 
     def look(self, frame: RGBDFrame, joints: NDArray[np.float64], opening: float | None,
              colours: str = "seen") -> SceneLook:
-        """The command-free part of perception on ``frame`` (``perception.look``), the arm blanked out
-        as it stood (``joints``, gripper ``opening``: the driver's, read when the frame was taken): what
-        a turn's perception decides on. Made while the person speaks, it is ready when the words are
-        (the session's listen-while-looking); safe on another thread while this one only listens."""
+        """Perception's command-free part (``perception.look``) on ``frame``, the arm blanked out as it
+        stood when the frame was taken; safe on another thread while this one only listens."""
         filtered = self.self_filter.filter_frame(frame, joints, opening)
         return look(filtered, self.library, templates=self.templates, colours=colours)
 
@@ -263,7 +265,7 @@ class Pipeline:
             self.templates, self.self_filter
         try:
             with timer.stage("perception"):
-                scene = turn.scene() if callable(turn.scene) else turn.scene
+                scene = turn.look()
                 if scene is None:
                     # The arm itself is in view: blank it, posed from its measured joints.
                     scene = self.look(turn.frame, turn.driver.joint_positions(), turn.driver.gripper_opening(),

@@ -28,6 +28,7 @@ from saygrasp.app.config import PipelineConfig
 from saygrasp.app.confirm import CONFIRM_MARGIN, doubt, what_it_will_do
 from saygrasp.app.dialogue import NO_WORDS, YES_WORDS, Candidate, Dialogue, is_cancel, normalise
 from saygrasp.app.followup import Recent, follow_up, name_it, says_it
+from saygrasp.app.interpret import SceneCheck, check_on_look
 from saygrasp.app.look_ahead import LookAhead
 from saygrasp.app.pipeline import Pipeline
 from saygrasp.app.results import PipelineResult
@@ -121,9 +122,8 @@ class Session:
         self.cell.close()
 
     def listening(self) -> None:
-        """The person has started to speak (their voice began): take the camera frame and begin
-        perceiving the table now, so the scene is ready when the words are. The turn that follows
-        decides on it. Call from the session's thread (it renders); harmless to call twice."""
+        """The person began to speak: take the frame and begin perceiving the table now, for the next
+        turn to decide on (app/look_ahead.py). Call from the session's thread (it renders)."""
         try:
             frame = self.cell.frame()
         except SaygraspError as err:  # the turn takes the frame itself and says what is wrong
@@ -234,6 +234,14 @@ class Session:
             if reviewed is not parsed:  # made of the recogniser's guesses: asked back, not run (nor an answer)
                 timings["language"] = time.perf_counter() - t0
                 return self._done(text, "asked", command=reviewed, question=reviewed.message)
+        if transcript is not None and parsed.status == "ok" and self.dialogue.pending is None:
+            checked = self._check_in_scene(transcript, parsed)
+            if checked.outcome == "ask":
+                timings["language"] = time.perf_counter() - t0
+                return self._done(text, "asked", command=parsed, question=checked.question)
+            if checked.outcome == "adopted":  # a sound-alike reading the table grounds: what was said
+                self.events.emit("heard", text=checked.text)
+                text, parsed = checked.text, checked.command
         reading = self.dialogue.read(text, parsed)
         timings["language"] = time.perf_counter() - t0
         if reading.kind == "cancel":
@@ -268,6 +276,14 @@ class Session:
             return self._done(text, "asked", command=command, question=question, reason=result.reason,
                               target=_target(result.perception), timings=result.timings)
         return self._from_pipeline(text, result)
+
+    def _check_in_scene(self, transcript: Transcript, command: Command) -> SceneCheck:
+        """The spoken command against the table (app/interpret.py), on the look begun while it was said."""
+        if not self.looking.begun:
+            self.listening()
+        ahead = self.looking.peek()
+        return check_on_look(transcript, command, ahead.wait if ahead is not None else None,
+                             lambda t: parse(t, self.library, language=self.pipeline.config.language))
 
     def _run_planned(self, text: str, planned: PipelineResult) -> TurnResult:
         """The yes to a confirmation: run the plan it was about (the arm has not moved since)."""

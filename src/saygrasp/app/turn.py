@@ -54,6 +54,10 @@ class Turn:
     # The frame's command-free perception made ahead (or a callable waiting for it); None: look now.
     scene: SceneLook | Callable[[], SceneLook] | None = None
 
+    def look(self) -> SceneLook | None:
+        """The look made ahead, waited for; None when there is none."""
+        return self.scene() if callable(self.scene) else self.scene
+
     @property
     def spoken(self) -> bool:
         return self.audio is not None

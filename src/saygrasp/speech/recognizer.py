@@ -29,6 +29,7 @@ import logging
 import os
 import time
 from collections.abc import Callable, Mapping
+from dataclasses import replace
 from typing import TYPE_CHECKING, TypeVar
 
 import numpy as np
@@ -39,12 +40,29 @@ from saygrasp.speech.audio import Audio, load_audio
 from saygrasp.speech.candidates import CandidateGenerator, MandarinCandidateGenerator
 from saygrasp.speech.closed import ClosedVocabulary, closed_vocabulary
 from saygrasp.speech.correction import TranscriptCorrector
-from saygrasp.speech.dictionaries import characters_by_syllable, english_words, mandarin_words
-from saygrasp.speech.doubt import ReadingDoubt, doubt_language, doubt_reading, language_name
+from saygrasp.speech.dictionaries import (
+    characters_by_syllable,
+    english_words,
+    mandarin_words,
+)
+from saygrasp.speech.doubt import (
+    ReadingDoubt,
+    doubt_language,
+    doubt_reading,
+    language_name,
+)
+from saygrasp.speech.hearing import Hearing
 from saygrasp.speech.model_files import ResolvedModel
 from saygrasp.speech.nbest import rescore_nbest
 from saygrasp.speech.polarity import polarity_doubt
-from saygrasp.speech.readings import Reading, ReadText, finish_reading, no_command, plausible_command, read
+from saygrasp.speech.readings import (
+    Reading,
+    ReadText,
+    finish_reading,
+    no_command,
+    plausible_command,
+    read,
+)
 from saygrasp.speech.rescoring import ACOUSTIC_LANGUAGES, Generator, acoustic_rescore
 from saygrasp.speech.transcript import Transcript, TranscriptStatus
 from saygrasp.speech.whisper import Encoding, encode, load_whisper, tokenizer_for
@@ -259,8 +277,12 @@ class Recognizer:
                 polarity = polarity_doubt(reading, encoding, self.reader(library))
             timings["polarity"] = time.perf_counter() - t_polarity
         timings["decode"] = time.perf_counter() - t
-        return self._transcript(reading, language_probability, timings, t0, speech_seconds, audio,
-                                prompt_for_language(prompt, reading.language), forced, detection, polarity)
+        transcript = self._transcript(reading, language_probability, timings, t0, speech_seconds, audio,
+                                      prompt_for_language(prompt, reading.language), forced, detection, polarity)
+        if library is None or not transcript.ok:
+            return transcript
+        # Kept for the interpreter, which sees the table: readings that sound alike, weighed on this audio.
+        return replace(transcript, hearing=Hearing(encoding, reading.language, self.generator(library, reading.language)))
 
     def _read_language(self, encoding: Encoding, language: str, probability: float, other: str | None,
                        probs: dict[str, float], prompt: Prompt, library: ObjectLibrary | None) -> tuple[Reading, float]:

@@ -8,9 +8,12 @@ import re
 import zlib
 from dataclasses import dataclass, field
 from difflib import SequenceMatcher
-from typing import Literal
+from typing import TYPE_CHECKING, Literal
 
 from saygrasp.core.command import Command
+
+if TYPE_CHECKING:
+    from saygrasp.speech.hearing import Hearing
 
 TranscriptStatus = Literal["ok", "no_speech", "unclear", "unsupported_language"]
 
@@ -59,6 +62,9 @@ class Transcript:
     # readings by (``Recognizer(read_command=...)``); None otherwise. Not part of ``to_dict``: a run
     # record writes the command it acted on in its own field.
     command: Command | None = None
+    # The recording's encoding, to weigh other readings against it (speech/hearing.py); with a library
+    # only. Not part of ``to_dict`` or equality.
+    hearing: Hearing | None = field(default=None, compare=False, repr=False)
 
     @property
     def ok(self) -> bool:

@@ -1,0 +1,168 @@
+"""Hear with the eyes: a spoken command is checked against what is on the table before anything moves.
+
+The recogniser chose its words without seeing the table. When the command it heard names something
+that is not in view ("the bowl", where a ball stands: below ``missing``), readings that sound alike are asked for
+(``speech.hearing``), parsed, and kept when every object they name is in view
+(``perception.seen``, at least ``in_view``). Each is weighed by the audio against the reading heard (log p(text | audio)):
+
+- one grounded reading the audio fits nearly as well (within ``adopt_nats``): it is what was said;
+  the command becomes it, and the result says so;
+- grounded readings within ``ask_nats`` that name different objects, or one that the audio fits
+  less well: the person is asked, naming them ("did you mean the ball or the bowl?");
+- none: the command stands as heard, and perception says what it does not see.
+
+Where the heard command's objects are in view nothing is scored (no cost on the common path).
+The four numbers are read from ``interpret.json`` (how they were set, and when, is written there).
+"""
+
+from __future__ import annotations
+
+import functools
+import json
+from collections.abc import Callable
+from dataclasses import dataclass, field
+from importlib import resources
+from typing import Literal
+
+import numpy as np
+from numpy.typing import NDArray
+
+from saygrasp.app.turn import Turn
+from saygrasp.core.camera import RGBDFrame
+from saygrasp.core.command import Command, NounPhrase
+from saygrasp.core.errors import SaygraspError
+from saygrasp.perception.look import SceneLook
+from saygrasp.perception.seen import SeenObjects, seen_objects
+from saygrasp.speech.transcript import Transcript
+
+# Pipeline.look: (frame, arm joints, gripper opening, colours to segment for) -> the table's look.
+Looker = Callable[[RGBDFrame, NDArray[np.float64], "float | None", str], SceneLook]
+
+
+@dataclass(frozen=True)
+class SceneWeights:
+    """When a phrase counts as in view, and how far the audio may be overruled by the table (nats)."""
+
+    in_view: float = 0.3  # a sound-alike reading counts as grounded from here
+    missing: float = 0.1  # the heard reading is looked past only below this (recognition alone can be unsure)
+    adopt_nats: float = 1.0
+    ask_nats: float = 4.0
+
+    @staticmethod
+    def load() -> SceneWeights:
+        data = json.loads(resources.files("saygrasp.app").joinpath("interpret.json").read_text())
+        return SceneWeights(**{k: float(v) for k, v in data["weights"].items()})
+
+
+@dataclass(frozen=True)
+class Weighed:
+    """A reading, how well the audio fits it, and how likely its objects are in view (the least of them)."""
+
+    text: str
+    command: Command
+    logprob: float
+    in_view: float
+
+
+@dataclass(frozen=True)
+class SceneCheck:
+    """``kept``: the command as heard; ``adopted``: a sound-alike reading the table grounds; ``ask``:
+    ``question`` names the readings the table leaves open."""
+
+    outcome: Literal["kept", "adopted", "ask"]
+    command: Command
+    text: str
+    question: str = ""
+    weighed: tuple[Weighed, ...] = field(default=())
+
+    def to_dict(self) -> dict:
+        return {"outcome": self.outcome, "text": self.text, "question": self.question or None,
+                "weighed": [{"text": w.text, "logprob": round(w.logprob, 2), "in_view": round(w.in_view, 3)}
+                            for w in self.weighed]}
+
+
+def phrases_in_view(command: Command) -> list[NounPhrase]:
+    """The noun phrases that must be on the table: the target and what it is placed by or relative to."""
+    out = [command.target]
+    if command.relation is not None:
+        out += [r for r in (command.relation.reference, command.relation.reference2) if r is not None]
+    if command.destination is not None and command.destination.reference is not None:
+        out.append(command.destination.reference)
+    return [p for p in out if p.object_names]
+
+
+def in_view(command: Command, seen: SeenObjects) -> float:
+    """How likely every object the command names is on the table (the least likely one); 0 when it
+    names none."""
+    phrases = phrases_in_view(command)
+    if not phrases:
+        return 0.0
+    return min(seen.best(p.object_names, p.colours)[1] for p in phrases)
+
+
+def check_in_scene(transcript: Transcript, command: Command, seen: SeenObjects, read: Callable[[str], Command],
+                   weights: SceneWeights | None = None) -> SceneCheck:
+    """The command to act on, given the table (see the module doc). ``read(text)``: the parser."""
+    w = weights or SceneWeights.load()
+    kept = SceneCheck("kept", command, transcript.text)
+    hearing = transcript.hearing
+    if hearing is None or command.status != "ok" or not phrases_in_view(command) or in_view(command, seen) >= w.missing:
+        return kept
+    heard_key = _what_it_asks(command)
+    grounded: list[tuple[str, Command, float]] = []
+    for text in hearing.sound_alikes(transcript.text):
+        other = read(text)
+        if other.status == "ok" and _what_it_asks(other) != heard_key:
+            p = in_view(other, seen)
+            if p >= w.in_view:
+                grounded.append((text, other, p))
+    if not grounded:
+        return kept
+    scores = hearing.score([transcript.text, *[g[0] for g in grounded]])
+    base = scores[0].logprob
+    weighed = sorted((Weighed(t, c, s.logprob, p) for (t, c, p), s in zip(grounded, scores[1:])),
+                     key=lambda x: -x.logprob)
+    near = [x for x in weighed if x.logprob >= base - w.ask_nats]
+    record = (Weighed(transcript.text, command, base, in_view(command, seen)), *weighed)
+    if not near:
+        return SceneCheck("kept", command, transcript.text, weighed=record)
+    best = near[0]
+    rivals = [x for x in near[1:] if _what_it_asks(x.command) != _what_it_asks(best.command)]
+    if best.logprob >= base - w.adopt_nats and not any(x.logprob >= best.logprob - w.adopt_nats for x in rivals):
+        return SceneCheck("adopted", best.command, best.text, weighed=record)
+    return SceneCheck("ask", command, transcript.text, question=_question(transcript.text, command, seen, near),
+                      weighed=record)
+
+
+def _what_it_asks(command: Command) -> tuple:
+    return tuple((p.object_names, tuple(sorted(p.colours))) for p in phrases_in_view(command))
+
+
+def _question(heard: str, command: Command, seen: SeenObjects, near: list[Weighed]) -> str:
+    gone = min(phrases_in_view(command), key=lambda p: seen.best(p.object_names, p.colours)[1])
+    missing = " ".join([*gone.colours, gone.head]).strip()
+    options = " or ".join(f"\u201c{x.text.strip().rstrip('.')}\u201d" for x in near[:2])
+    return f"I heard \u201c{heard.strip()}\u201d, but I see no {missing} here: did you mean {options}?"
+
+
+def check_on_look(transcript: Transcript, command: Command, scene: Callable[[], SceneLook] | None,
+                  read: Callable[[str], Command]) -> SceneCheck:
+    """``check_in_scene`` on a look of the table (``scene()`` waits for it); the command as heard when
+    there is no look, or it failed (the turn's perception meets the same problem and says so)."""
+    try:
+        seen = seen_objects(scene()) if scene is not None else None
+    except SaygraspError:
+        seen = None
+    if seen is None:
+        return SceneCheck("kept", command, transcript.text)
+    return check_in_scene(transcript, command, seen, read)
+
+
+def check_spoken_turn(turn: Turn, transcript: Transcript, command: Command, look: Looker,
+                      read: Callable[[str], Command]) -> SceneCheck:
+    """``check_on_look`` for a pipeline turn: on the turn's look made ahead, or on one made now with
+    ``look(frame, joints, opening, colours)`` and kept on the turn for its perception to decide on."""
+    if turn.scene is None and turn.frame is not None:
+        frame, q, opening = turn.frame, turn.driver.joint_positions(), turn.driver.gripper_opening()
+        turn.scene = functools.cache(lambda: look(frame, q, opening, "none"))  # made on first use, once
+    return check_on_look(transcript, command, turn.look if turn.scene is not None else None, read)

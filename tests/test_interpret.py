@@ -1,0 +1,92 @@
+"""Hear with the eyes (app/interpret.py): a spoken command that names what is not on the table is
+weighed against the readings that sound alike and are there."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+from saygrasp.app.interpret import SceneWeights, check_in_scene, in_view
+from saygrasp.language.parse import parse
+from saygrasp.perception.colour import NAMES
+from saygrasp.perception.seen import SeenObjects
+from saygrasp.speech.hearing import Hypothesis
+from saygrasp.speech.transcript import Transcript
+
+WEIGHTS = SceneWeights(in_view=0.3, missing=0.1, adopt_nats=1.0, ask_nats=4.0)
+
+
+class FakeHearing:
+    """Sound-alikes and log p(text | audio) as given; counts what was scored."""
+
+    def __init__(self, alikes: list[str], logprobs: dict[str, float]) -> None:
+        self.alikes, self.logprobs, self.scored = alikes, logprobs, []
+
+    def sound_alikes(self, text: str) -> list[str]:
+        return list(self.alikes)
+
+    def score(self, texts: list[str]) -> list[Hypothesis]:
+        self.scored += texts
+        return [Hypothesis(t, self.logprobs[t]) for t in texts]
+
+
+def _table(library, *objects: tuple[str, str]) -> SeenObjects:
+    """A table holding these (library name, colour) objects, each recognised for sure."""
+    names = tuple(library.names())
+    p = np.zeros((len(objects), len(names)))
+    shares = np.zeros((len(objects), len(NAMES)))
+    for i, (name, colour) in enumerate(objects):
+        p[i, names.index(name)] = 0.9
+        shares[i, NAMES.index(colour)] = 0.8
+    return SeenObjects(names, p, shares, np.zeros((len(objects), 3)), 0.35)
+
+
+def _heard(text: str, hearing: FakeHearing) -> Transcript:
+    return Transcript(text, "en", 1.0, 0.9, hearing=hearing)
+
+
+def _check(library, heard: str, alikes: dict[str, float], table: SeenObjects):
+    hearing = FakeHearing(list(alikes), {heard: -10.0, **alikes})
+    read = lambda t: parse(t, library)  # noqa: E731
+    return check_in_scene(_heard(heard, hearing), read(heard), table, read, WEIGHTS), hearing
+
+
+def test_what_is_on_the_table_costs_nothing(library):
+    checked, hearing = _check(library, "pick up the ball", {"pick up the bowl": -9.0}, _table(library, ("ball", "red")))
+    assert checked.outcome == "kept" and hearing.scored == []
+
+
+def test_the_sound_alike_on_the_table_is_taken_when_the_audio_fits_it_as_well(library):
+    table = _table(library, ("ball", "red"), ("mug", "blue"))
+    checked, _ = _check(library, "pick up the bowl", {"pick up the ball": -10.5, "pick up the boat": -9.0}, table)
+    assert checked.outcome == "adopted" and checked.command.target.object_names[0].startswith("ball")
+    assert checked.text == "pick up the ball"
+
+
+def test_a_sound_alike_the_audio_fits_less_well_is_asked_about(library):
+    table = _table(library, ("ball", "red"))
+    checked, _ = _check(library, "pick up the bowl", {"pick up the ball": -12.5}, table)
+    assert checked.outcome == "ask" and "bowl" in checked.question and "ball" in checked.question
+    assert checked.command.target.object_names == ("bowl",)  # nothing acted on
+
+
+def test_two_readings_on_the_table_that_fit_alike_are_both_named(library):
+    table = _table(library, ("ball", "red"), ("bowl", "white"))
+    checked, _ = _check(library, "pick up the bottle", {"pick up the ball": -10.2, "pick up the bowl": -10.4}, table)
+    assert checked.outcome == "ask" and "ball" in checked.question and "bowl" in checked.question
+
+
+def test_a_reading_the_audio_does_not_support_is_not_taken(library):
+    table = _table(library, ("ball", "red"))
+    checked, _ = _check(library, "pick up the bowl", {"pick up the ball": -20.0}, table)
+    assert checked.outcome == "kept" and checked.command.target.object_names == ("bowl",)
+
+
+@pytest.mark.parametrize("colour,expected", [("red", True), ("green", False)])
+def test_the_said_colour_must_be_in_view_too(library, colour, expected):
+    table = _table(library, ("apple", "red"))
+    assert (in_view(parse(f"pick up the {colour} apple", library), table) >= WEIGHTS.in_view) == expected
+
+
+def test_the_numbers_load_from_their_file():
+    assert SceneWeights.load().missing < SceneWeights.load().in_view

@@ -408,3 +408,36 @@ def test_planning_scene_bad_input_is_a_motion_error():
         PlanningScene.from_observation(add_test_arm, float("nan"), None)
     scene, arm = _scene(points=np.array([[np.nan, 0, 0], [0.4, 0.0, 0.05], [0.4, 0.0, 0.06]]))
     assert scene.n_obstacle_boxes == 1  # NaN points dropped, the two real ones make one column
+
+
+def test_real_drivers_refuse_the_gripper_after_a_stop():
+    """After stop(), open and close do nothing (the fingers are part of the motion), until resume()."""
+    import threading
+    from types import SimpleNamespace
+
+    from saygrasp.robot.drivers.panda import PandaDriver
+    from saygrasp.robot.drivers.ur5e import UR5eDriver
+
+    calls: list[str] = []
+    state = SimpleNamespace(width=0.05, is_grasped=False)
+    franka_hand = SimpleNamespace(move=lambda *a: calls.append("move"), grasp=lambda *a: calls.append("grasp"),
+                                  read_once=lambda: state)
+    panda = object.__new__(PandaDriver)
+    panda.__dict__.update(_halt=threading.Event(), _gripper=franka_hand, gripper_speed=0.05, max_opening=0.08,
+                          _panda=SimpleNamespace(stop_controller=lambda: calls.append("stop_controller")))
+    robotiq = SimpleNamespace(move=lambda *a, **k: calls.append("robotiq"), get=lambda key: 128)
+    ur5e = object.__new__(UR5eDriver)
+    ur5e.__dict__.update(_halt=threading.Event(), _gripper=robotiq, max_force=100.0,
+                         _ctrl=SimpleNamespace(servoStop=lambda: calls.append("servoStop"),
+                                               stopJ=lambda a: calls.append("stopJ")))
+    for driver in (panda, ur5e):
+        calls.clear()
+        driver.stop()
+        before = driver.gripper_opening()
+        assert driver.open_gripper(0.06) == before and driver.close_gripper(20.0) == before
+        driver.start_opening(0.06)
+        assert all(c in ("stop_controller", "servoStop", "stopJ") for c in calls), calls
+        driver.resume()
+        driver.open_gripper(0.06)
+        driver.close_gripper(20.0)
+        assert len([c for c in calls if c in ("move", "grasp", "robotiq")]) == 2

@@ -59,11 +59,13 @@ class PandaDriver:
         self._halt.clear()
 
     def stop(self) -> None:
-        self._halt.set()
         """Stop the running motion controller: libfranka brings the arm to rest."""
+        self._halt.set()
         self._panda.stop_controller()
 
     def open_gripper(self, opening: float | None = None) -> float:
+        if self.halted:  # after a stop nothing moves, the fingers neither (RobotDriver.stop)
+            return self.gripper_opening()
         width = self.max_opening if opening is None else float(min(opening, self.max_opening))
         self._gripper.move(width, self.gripper_speed)
         return self.gripper_opening()
@@ -74,6 +76,8 @@ class PandaDriver:
             self.open_gripper(opening)
 
     def close_gripper(self, force: float) -> float:
+        if self.halted:
+            return self.gripper_opening()
         # Wide epsilons: succeed wherever the fingers stop between fully open and fully closed.
         self._gripper.grasp(0.0, self.gripper_speed, float(force), 0.08, 0.08)
         return self.gripper_opening()

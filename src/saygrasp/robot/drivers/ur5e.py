@@ -95,8 +95,8 @@ class UR5eDriver:
         self._halt.clear()
 
     def stop(self) -> None:
-        self._halt.set()
         """End servoing and decelerate the joints to rest (ur-rtde's stopJ, 2 rad/s^2)."""
+        self._halt.set()
         self._ctrl.servoStop()
         self._ctrl.stopJ(2.0)
 
@@ -104,6 +104,8 @@ class UR5eDriver:
         return MAX_OPENING * (1.0 - pos / 255.0)
 
     def open_gripper(self, opening: float | None = None) -> float:
+        if self.halted:  # after a stop nothing moves, the fingers neither (RobotDriver.stop)
+            return self.gripper_opening()
         width = MAX_OPENING if opening is None else float(np.clip(opening, 0.0, MAX_OPENING))
         self._gripper.move(round(255 * (1.0 - width / MAX_OPENING)))
         return self.gripper_opening()
@@ -114,6 +116,8 @@ class UR5eDriver:
             self.open_gripper(opening)
 
     def close_gripper(self, force: float) -> float:
+        if self.halted:
+            return self.gripper_opening()
         self._gripper.move(255, force=round(255 * min(1.0, force / self.max_force)))
         return self.gripper_opening()
 

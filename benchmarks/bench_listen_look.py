@@ -15,7 +15,8 @@ English commands" of issue 19) and the bundled ``demo_command.wav`` (2.8 s). Eac
   begins (``speech.microphone.voice_began`` on the audio so far, 0.3 s steps, as the microphone
   does), the turn when the recording ends. Speech end -> grasp chosen is the turn's wall time.
 
-and with two encoder windows: Whisper's 30 s and 8 s (``Recognizer.window_seconds``; the accuracy
+("scene_check" is the wait for the look and the spoken command checked against it, app/interpret.py;
+"perception" the decision on the look), and with two encoder windows: Whisper's 30 s and 8 s (``Recognizer.window_seconds``; the accuracy
 of each is measured by benchmarks/bench_speech.py, docs/benchmarks.md). Prints a table with the
 means, the worst, the recogniser's and perception's share, and each way's ratio to the sequential
 30 s baseline measured in the same process.
@@ -43,7 +44,7 @@ from saygrasp.eval.machine import cpu_description  # noqa: E402
 
 STEP_S = 0.3  # the microphone checks for voice every 3 chunks of 0.1 s
 TARGETS = {"issue 19": 0.8, "issue 18": 1.0}
-STAGES = ("speech", "language", "perception", "grasp", "motion")
+STAGES = ("speech", "scene_check", "perception", "grasp", "motion")
 
 
 @dataclass(frozen=True)

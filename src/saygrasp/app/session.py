@@ -144,9 +144,8 @@ class Session:
     # -- one turn --------------------------------------------------------------
 
     def resume(self) -> None:
-        """Accept motion again after a stop (safe from any thread). A front end that runs turns on another
-        thread calls this when it takes the utterance, and then ``turn(..., resume=False)``: a stop
-        pressed before the turn has begun then holds for it."""
+        """Accept motion again (any thread). A front end calls it when it takes an utterance, then
+        ``turn(..., resume=False)``: a stop pressed before the turn begins holds for it."""
         self.driver.resume()
 
     def turn(self, utterance: str | Path | Audio, on_event: EventHandler | None = None,
@@ -235,7 +234,9 @@ class Session:
                 timings["language"] = time.perf_counter() - t0
                 return self._done(text, "asked", command=reviewed, question=reviewed.message)
         if transcript is not None and parsed.status == "ok" and self.dialogue.pending is None:
-            checked = self._check_in_scene(transcript, parsed)
+            t_check = time.perf_counter()
+            checked = self._check_in_scene(transcript, parsed)  # waits for the look: timed apart
+            timings["scene_check"] = time.perf_counter() - t_check
             if checked.outcome == "ask":
                 timings["language"] = time.perf_counter() - t0
                 return self._done(text, "asked", command=parsed, question=checked.question)

@@ -37,7 +37,7 @@ class FakeSession:
     def __init__(self) -> None:
         self.turns, self.heard, self.held, self.stopped = 0, [], None, False
 
-    def turn(self, utterance, resume=True):
+    def turn(self, utterance, on_event=None, resume=True):
         if resume:
             self.resume()
         self.turns += 1
@@ -81,7 +81,7 @@ def test_quit_ends_the_session_and_ctrl_c_stops_the_arm():
     assert code == 0 and session.heard == ["pick up the can"]
 
     class Interrupted(FakeSession):
-        def turn(self, utterance, resume=True):
+        def turn(self, utterance, on_event=None, resume=True):
             raise KeyboardInterrupt
 
     code, _, session = _loop(b"pick up the can\n", Interrupted())
@@ -213,7 +213,7 @@ class _StopsDuringMotion:
     def __getattr__(self, name):
         return getattr(self.session, name)
 
-    def turn(self, utterance, resume=True):
+    def turn(self, utterance, on_event=None, resume=True):
         def on_event(kind, data):
             if kind == "view" and data["sim_time"] > self.started + 0.3 and not self.sent:
                 self.sent = True
@@ -387,7 +387,7 @@ def test_a_stop_read_before_the_turn_begins_holds_for_it():
     from saygrasp.cli.session import _run_turn
 
     class SeesTheStop(FakeSession):
-        def turn(self, utterance, resume=True):
+        def turn(self, utterance, on_event=None, resume=True):
             self.stopped_at_start = self.stopped
             return super().turn(utterance, resume=resume)
 

@@ -30,3 +30,8 @@ class PipelineConfig:
     # >= 53 % of its points; the grasps made on poses under 45 % (cereal boxes and a spoon on top of
     # others, 0-38 %) all closed on nothing.
     min_pose_fitness: float = 0.45
+    # Clearing the way (app.clear_way): when neighbours block every grasp of the target, or it is not in
+    # view, pick objects the person did not name and set them down elsewhere on the table first (saying so),
+    # at most max_moves per request. False: refuse as before, nothing else is moved.
+    move_others: bool = True
+    max_moves: int = 3

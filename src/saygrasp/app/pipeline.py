@@ -27,11 +27,13 @@ from saygrasp.arms.models import RobotModel
 from saygrasp.core.camera import RGBDFrame
 from saygrasp.core.command import Command
 from saygrasp.core.errors import SaygraspError
+from saygrasp.grasp.blockers import HemmedIn
 from saygrasp.grasp.plan import plan_grasps
 from saygrasp.language.parse import declared_language_mismatch, parse
 from saygrasp.language.parse import prepare as prepare_language
 from saygrasp.objects.library import ObjectLibrary
 from saygrasp.perception.pipeline import perceive
+from saygrasp.perception.result import PerceptionResult
 from saygrasp.perception.templates import TemplateBank
 from saygrasp.robot.collision import PlanningScene
 from saygrasp.robot.driver import RobotDriver
@@ -281,6 +283,8 @@ class Pipeline:
                                                  perception.scene_points_world, perception.table.height,
                                                  self.robot.gripper, strategy=self.config.grasp_strategy)
         except SaygraspError as err:
+            # Every grasp that fits would hit a neighbour: kept, so that app.clear_way can tell which.
+            turn.result.blocked = err.blocked if isinstance(err, HemmedIn) else None
             return turn.stop("failed", "grasp", str(err))
         return None
 
@@ -292,23 +296,10 @@ class Pipeline:
         assert perception is not None and perception.pose is not None and perception.table is not None
         assert perception.target is not None and grasps is not None and command is not None
         assert turn.frame is not None
-        pose = perception.pose
         options = MotionOptions(total_time_limit=self.config.planning_time_s)
         try:
             with timer.stage("motion"):
-                scene = PlanningScene.from_observation(
-                    self.robot.name,
-                    table_height=perception.table.height,
-                    scene_points_world=perception.scene_points_world,
-                    target_points=perception.target.points_world,
-                    target_mesh=self.library.mesh(pose.object_name),
-                    T_world_target=pose.T_world_obj,
-                    T_world_base=self.T_world_base,
-                    # The target's convex parts, so that a finger sweeping through the object is caught.
-                    target_parts=self.library.collision_meshes(pose.object_name),
-                    # Where the camera was: what lies in the shadow of a seen surface is not known to be free.
-                    camera_position=turn.frame.T_world_cam[:3, 3] if self.config.shadow_obstacles else None,
-                )
+                scene = self.planning_scene(perception, turn.frame)
                 # With the finger gap now, the transit is checked for opening the fingers on the way.
                 result.plan = plan_pick(self.robot, scene, grasps.candidates, turn.driver.joint_positions(),
                                         options=options, start_gap=turn.driver.gripper_opening())
@@ -335,6 +326,24 @@ class Pipeline:
         if doubt:
             return turn.stop("planned", "execution", doubt)
         return None
+
+    def planning_scene(self, perception: PerceptionResult, frame: RGBDFrame) -> PlanningScene:
+        """The motion planner's obstacles from one view: the table, what was seen, the posed target."""
+        pose, table, target = perception.pose, perception.table, perception.target
+        assert pose is not None and table is not None and target is not None
+        return PlanningScene.from_observation(
+            self.robot.name,
+            table_height=table.height,
+            scene_points_world=perception.scene_points_world,
+            target_points=target.points_world,
+            target_mesh=self.library.mesh(pose.object_name),
+            T_world_target=pose.T_world_obj,
+            T_world_base=self.T_world_base,
+            # The target's convex parts, so that a finger sweeping through the object is caught.
+            target_parts=self.library.collision_meshes(pose.object_name),
+            # Where the camera was: what lies in the shadow of a seen surface is not known to be free.
+            camera_position=frame.T_world_cam[:3, 3] if self.config.shadow_obstacles else None,
+        )
 
     def execute(self, result: PipelineResult, driver: RobotDriver) -> PipelineResult:
         """Run a plan that a ``confirm``-ed run left "planned", after the yes. The arm must still be

@@ -60,6 +60,8 @@ def summarise(result: PipelineResult, ground_truth: dict[str, object] | None = N
         "transcript_language": getattr(result.transcript, "language", None),
         "command": result.command.to_dict() if result.command is not None else None,
         "timings": dict(result.timings),
+        # What the request did, in order (app.clear_way): objects set aside first, looks, the grasp.
+        "actions": [a.to_dict() for a in result.actions],
     }
     if perception is not None:
         out["target"] = {

@@ -10,8 +10,10 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Literal
 
+from saygrasp.app.actions import Action
 from saygrasp.app.outputs import OutputFolder
 from saygrasp.core.command import Command
+from saygrasp.grasp.blockers import BlockedGrasps
 from saygrasp.grasp.plan import GraspPlan
 from saygrasp.perception.result import PerceptionResult
 from saygrasp.robot.outcome import Outcome
@@ -42,6 +44,10 @@ class PipelineResult:
     question: str = ""  # for ambiguous commands: what to ask the user
     question_audio: Path | None = None
     timings: dict[str, float] = field(default_factory=dict)
+    # What the request did, in order (app.clear_way): set-asides and looks before the grasp of the target.
+    actions: list[Action] = field(default_factory=list)
+    # When the grasp stage refused because neighbours block every grasp that fits: those grasps.
+    blocked: BlockedGrasps | None = None
     # Set by the run that wrote the report (app.outputs / app.record), not by the pipeline.
     out: OutputFolder | None = None  # the OutputFolder the files went to
     record_path: Path | None = None  # its result.json, or the fallback file where that failed

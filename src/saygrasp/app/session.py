@@ -28,6 +28,7 @@ from saygrasp.app.config import PipelineConfig
 from saygrasp.app.confirm import CONFIRM_MARGIN, doubt, what_it_will_do
 from saygrasp.app.dialogue import NO_WORDS, YES_WORDS, Candidate, Dialogue, is_cancel, normalise
 from saygrasp.app.followup import Recent, follow_up, name_it, says_it
+from saygrasp.app.clear_way import run_clearing
 from saygrasp.app.pipeline import Pipeline
 from saygrasp.app.results import PipelineResult
 from saygrasp.app.session_events import EventHandler, TurnEvents
@@ -63,11 +64,13 @@ class TurnResult:
     holding: str | None = None  # the object in the gripper after the turn
     candidates: list[dict] = field(default_factory=list)  # asked: the objects the question is about, best first
     timings: dict[str, float] = field(default_factory=dict)
+    actions: list[dict] = field(default_factory=list)  # what the turn did, in order (app.actions.Action)
 
     def to_dict(self) -> dict:
         return {"turn": self.turn, "heard": self.heard, "status": self.status, "command": self.command,
                 "question": self.question or None, "reason": self.reason, "target": self.target,
                 "grasp": self.grasp, "holding": self.holding, "candidates": self.candidates,
+                "actions": self.actions,
                 "timings": {k: round(float(v), 4) for k, v in self.timings.items()}}
 
 
@@ -238,8 +241,12 @@ class Session:
         except SaygraspError as err:  # a frame folder rewritten badly, the arm moved since it was taken
             return self._done(text, "failed", command=command, reason=str(err))
         confirm = (lambda r: doubt(r, transcript, self.confirm_margin)) if self.confirm_uncertain else None
-        result = self.pipeline.run(frame, self.driver, text=text, command=command, progress=self.events.progress,
-                                   confirm=confirm)
+        # Objects in the way may be set aside first (app.clear_way), said before the arm moves: a "say" event.
+        # Only where the camera gives a fresh view after each move (a frame folder does not).
+        look = self.cell.frame if isinstance(self.cell, SimCell) else None
+        result = run_clearing(self.pipeline, frame, self.driver, look=look, text=text, command=command,
+                              progress=self.events.progress, confirm=confirm,
+                              announce=lambda message: self.events.emit("say", text=message))
         if result.status == "planned" and confirm is not None and self.pipeline.config.execute:
             self.planned = result
             question = f"{what_it_will_do(result, self.pipeline.config.speaker)}: {result.reason}. Shall I? (yes / no)"
@@ -296,7 +303,7 @@ class Session:
             assert result.plan is not None
             self.held = Held(pose.object_name, result.plan, pose.T_world_obj.copy(), pose.R.copy())
         return self._done(text, status, command=command, reason=result.reason, target=target, grasp=grasp,
-                          timings=result.timings)
+                          timings=result.timings, actions=[a.to_dict() for a in result.actions])
 
     def _holds_something(self) -> bool:
         """The fingers say so: stopped short of closed, and (where sensed) touching something."""

@@ -10,6 +10,8 @@ session's thread (the one that steps and renders the world) with these kinds:
   grasp {T_world_tcp 4x4, opening} or None}: once perception is done, again once a grasp is chosen
 - ``view`` {rgb (H, W, 3) uint8, depth (H, W) float32 metres (0 = no reading), sim_time}: at the start
   of the turn and every ``view_period_s`` of simulated time while the arm moves
+- ``say`` {text}: what the robot will do that the person did not ask for, before it moves
+  ("the can is in the way of the phone; I will move it to the right first", ``app.clear_way``)
 - ``done`` {result: TurnResult}
 
 ``pace`` (simulated seconds per wall second) slows the simulated motion down to be watched (1.0 =

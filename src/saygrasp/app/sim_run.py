@@ -16,6 +16,7 @@ from typing import Callable, Protocol, Sequence
 import numpy as np
 from numpy.typing import NDArray
 
+from saygrasp.app.clear_way import run_clearing
 from saygrasp.app.outputs import OutputFolder
 from saygrasp.app.config import GraspStrategy, PipelineConfig
 from saygrasp.app.pipeline import AudioInput, Pipeline
@@ -101,6 +102,7 @@ def run_episode(
     pipeline_factory: Callable[[World], Pipeline] | None = None,
     prepare: Callable[[World], Overrides] | None = None,
     judge: EpisodeJudge | None = None,
+    move_others: bool = True, announce: Callable[[str], None] | None = None,
 ) -> PipelineResult:
     """Run one command on one scene in simulation; write the report into ``out_dir``.
 
@@ -111,7 +113,7 @@ def run_episode(
     An interrupt or crash mid-run leaves an "interrupted" / "error" record with every command the
     arm was sent. ``seed`` None places objects with the scene's own ``placement.seed``.
     ``prepare(world)`` (benchmarks) may change the command once the world is built; ``judge``
-    scores the run against ground truth (its verdict goes into the report)."""
+    scores the run against ground truth. ``move_others``: set aside what is in the way (``app.clear_way``)."""
     if isinstance(out_dir, (str, Path)):
         OutputFolder.check(out_dir)  # a file or an unwritable place fails now, not after the models load
     if library is None:
@@ -127,10 +129,10 @@ def run_episode(
         if prepare is not None:
             overrides = prepare(world)
             say, audio = overrides.say, overrides.audio
+        config = PipelineConfig(whisper_model=whisper_model, language=language, grasp_strategy=grasp_strategy,
+                                move_others=move_others)
         pipeline = (pipeline_factory(world) if pipeline_factory is not None else
-                    Pipeline(library, world.robot, PipelineConfig(whisper_model=whisper_model, language=language,
-                                                                  grasp_strategy=grasp_strategy),
-                             T_world_base=world.scene.robot.T_world_base))
+                    Pipeline(library, world.robot, config, T_world_base=world.scene.robot.T_world_base))
         setup_s = pipeline.preload(speech=audio is not None) if out_dir is not None else 0.0
         # Inputs and models are good: now the output folder (made only for a run that can start).
         out = OutputFolder.open(out_dir, "run") if isinstance(out_dir, (str, Path)) else out_dir
@@ -143,12 +145,11 @@ def run_episode(
             recorder.frames.append(frame.rgb)
         request = {"say": say, "audio": getattr(audio, "source", None) if audio is not None else None,
                    "scene": str(getattr(world_scene, "path", None) or "<scene>"), "seed": seed, "title": title}
-        if out is not None:
-            out.clear_previous()
-            write_record(out, {"status": "running", "request": request})
+        _start_record(out, request)
         question_path = out.file("question.wav") if out is not None else None
         with recorded_run(driver, out, request):  # Ctrl-C or a crash: the record of what moved is written first
-            result = pipeline.run(frame, driver, text=say, audio=audio, question_audio_path=question_path)
+            result = run_clearing(pipeline, frame, driver, look=lambda: world.render_rgbd(cam), announce=announce,
+                                  text=say, audio=audio, question_audio_path=question_path)
         if setup_s:
             result.timings["setup"] = result.timings.get("setup", 0.0) + setup_s
         ground_truth = judge.judge(world, result) if judge is not None else None
@@ -163,3 +164,10 @@ def run_episode(
         return result
     finally:
         world.close()
+
+
+def _start_record(out: OutputFolder | None, request: dict) -> None:
+    """An earlier run's report goes; ``result.json`` says "running" until this one ends."""
+    if out is not None:
+        out.clear_previous()
+        write_record(out, {"status": "running", "request": request})

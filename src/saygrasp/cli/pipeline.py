@@ -63,6 +63,9 @@ def register(subparsers: argparse._SubParsersAction) -> None:
     run.add_argument("--model", help="Whisper model folder or name (default: the packaged base model)")
     run.add_argument("--language", choices=("en", "zh"), help="the command's language (default: detect it)")
     run.add_argument("--strategy", choices=("full", "wsgs_box"), default="full", help="grasp strategy")
+    run.add_argument("--no-moving-others", dest="move_others", action="store_false",
+                     help="never move an object the command did not name: refuse when others are in the way "
+                          "(default: set them aside first, saying so; docs/clear_the_way.md)")
     run.add_argument("--seed", type=cli_types.seed, default=None,
                      help="placement seed (default: the scene's placement.seed, as `scene render` uses)")
     run.set_defaults(func=_cmd_run)
@@ -121,7 +124,8 @@ def _cmd_run(args: argparse.Namespace) -> int:
     result = run_episode(args.scene, out_dir=args.out, say=args.say, audio=audio, robot=args.robot,
                          camera=args.camera, extra_libraries=args.library, whisper_model=args.model,
                          grasp_strategy=args.strategy, seed=args.seed, language=args.language,
-                         judge=GroundTruthJudge())
+                         judge=GroundTruthJudge(), move_others=args.move_others,
+                         announce=lambda message: print(f"robot: {message}", flush=True))
     _keep_recording(result, audio if args.mic else None)
     _print_result(result)
     return exit_code(result.status)
@@ -163,6 +167,8 @@ def _print_result(result: PipelineResult) -> None:
     assert out is not None and record is not None  # set by the run that wrote the report
     _say_where(out)
     print(f"{result.status} at {result.stage}: {result.reason}")
+    if len(result.actions) > 1:  # more than the grasp of the target: say what was done first
+        print("actions: " + "; ".join(a.sentence() for a in result.actions))
     if result.question:
         print(f"question: {result.question}")
     if Path(record).parent != out.path:

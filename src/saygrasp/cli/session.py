@@ -154,12 +154,18 @@ def run_loop(session, stdin: BinaryIO, json_out: TextIO | None, engine: ThreadPo
             engine.shutdown(wait=False)
 
 
+def _say_event(kind: str, data: dict) -> None:
+    """What the robot says while a turn runs ("the can is in the way; I will move it to the right first")."""
+    if kind == "say":
+        _say(f"robot: {data.get('text', '')}")
+
+
 def _run_turn(engine: ThreadPoolExecutor, session, utterance, busy: threading.Event):
     """One turn in the engine thread; Ctrl-C meanwhile stops the arm, and the turn ends "stopped"."""
     session.resume()  # here, not on the engine thread: a "stop" read from now on holds for this turn
     busy.set()
     try:
-        future = engine.submit(session.turn, utterance, resume=False)
+        future = engine.submit(session.turn, utterance, on_event=_say_event, resume=False)
         while not future.done():
             try:
                 wait([future], timeout=0.2)

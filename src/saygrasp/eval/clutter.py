@@ -15,6 +15,7 @@ from typing import Any, Iterable
 import mujoco
 import numpy as np
 
+from saygrasp.app.clear_way import run_clearing
 from saygrasp.app.pipeline import Pipeline
 from saygrasp.app.results import PipelineResult
 from saygrasp.eval.episode import (
@@ -76,12 +77,14 @@ def _turn(world: World, pipeline: Pipeline, target: str, colour: str, name: str)
     text = f"pick up the {colour} {_words(name)}"
     frame = world.render_rgbd(cam)
     snapshot = Snapshot.take(world, cam)
-    result = pipeline.run(frame, SimDriver(world), text=text)
+    # With a camera to look again with: neighbours in the way may be set aside first (app.clear_way).
+    result = run_clearing(pipeline, frame, SimDriver(world), look=lambda: world.render_rgbd(cam), text=text)
     score = score_episode(world, result, snapshot, target)
     pose = result.perception.pose if result.perception is not None else None
     turn = {"command": text, "status": result.status, "stage": result.stage, "reason": result.reason,
             "success": score.grasp_success, "executed": arm_moved(result), "right_instance": score.right_instance,
-            "pose_fitness": None if pose is None else round(float(pose.fitness), 4), "timings": dict(result.timings)}
+            "pose_fitness": None if pose is None else round(float(pose.fitness), 4), "timings": dict(result.timings),
+            "actions": [a.to_dict() for a in result.actions]}
     return turn, score
 
 
@@ -186,4 +189,10 @@ def clutter_metrics(records: list[dict[str, Any]]) -> list[tuple[str, float]]:
         ("requests", float(len(turns))),
         ("speech end -> grasp chosen, mean (s)", mean_sd(
             sum(t["timings"].get(k, 0.0) for k in TO_GRASP_STAGES) for t in turns)[0]),
+        # app.clear_way: every action a successful request took (set-asides, looks, the grasp); 1 = grasped at once.
+        ("actions per successful request, mean", mean_sd(
+            len(t.get("actions") or [None]) for t in turns if t.get("success"))[0]),
+        ("set-asides tried", float(sum(a["kind"] == "set_aside" for t in turns for a in t.get("actions", ())))),
+        ("set-asides done", float(sum(a["kind"] == "set_aside" and a["status"] == "done"
+                                      for t in turns for a in t.get("actions", ())))),
     ]

@@ -28,6 +28,7 @@ from saygrasp.core.errors import GraspError
 from saygrasp.core.grasp import Grasp
 from saygrasp.core.gripper import GripperGeometry
 from saygrasp.core.pose import ObjectPose
+from saygrasp.grasp.blockers import BlockedGrasps, HemmedIn
 from saygrasp.grasp.box_grasp import wsgs_box_grasp
 from saygrasp.grasp.options import GraspOptions
 from saygrasp.grasp.prepare import GraspScene, prepare_scene, validate
@@ -117,7 +118,7 @@ def plan_grasps(
     t_check = time.perf_counter()
     timings = {"prepare": t_prep - t0, "generate": t_gen - t_prep, "check": t_check - t_gen}
     if not checked.feasible:
-        raise _refusal(pose.object_name, scene, checked.counts)
+        raise _refusal(pose.object_name, scene, checked.counts, checked.refused)
     # Best first among those that look reachable, then the rest (the motion planner decides).
     feasible = checked.feasible
     reach = looks_reachable(np.array([g.T_world_tcp for g in feasible]), opt)
@@ -149,10 +150,16 @@ def _box_grasp_only(name: str, scene: GraspScene, box_grasp: Grasp, box_reason: 
     return GraspPlan(name, "wsgs_box", [grasp], {}, str(checks.reason[0]), 1, 1, timings)
 
 
-def _refusal(name: str, scene: GraspScene, counts: dict[str, int]) -> GraspError:
-    """The most specific reason nothing works, and its fix (``refusal.py``)."""
+def _refusal(name: str, scene: GraspScene, counts: dict[str, int], refused: list) -> GraspError:
+    """The most specific reason nothing works, and its fix (``refusal.py``); ``HemmedIn`` (with the
+    grasps that fit but hit a neighbour, for the app to clear the way) when some fit."""
     box, gripper, opt = scene.box, scene.gripper, scene.options
     limit = gripper.max_opening - opt.width_margin
     box_narrowest = 2.0 * float(np.min(box.half_extents))
-    return GraspError(failure_message(name, box, scene.table_height, gripper, opt, counts),
-                      failure_fix(counts, box_narrowest, limit, lies_flat(*box_footprint(box, scene.table_height), limit)))
+    problem = failure_message(name, box, scene.table_height, gripper, opt, counts)
+    fix = failure_fix(counts, box_narrowest, limit, lies_flat(*box_footprint(box, scene.table_height), limit))
+    if not counts.get("hits_scene"):
+        return GraspError(problem, fix)
+    T, opening, reason = (np.concatenate([batch[k] for batch in refused]) for k in (0, 1, 4))
+    hit = reason == "hits_scene"
+    return HemmedIn(problem, fix, BlockedGrasps(T[hit], opening[hit], opt.pregrasp_distance, scene.obstacle_clearance))

@@ -1,0 +1,214 @@
+"""Get the one that was asked for: when the target cannot be grasped because of what is around it, move
+those objects aside first, look again, and try the target again.
+
+The planner is a short loop over one choice (``next_move``), made from the last run's refusal:
+
+* the grasp stage refused because every grasp that fits the target would hit a neighbour (``hits_scene``),
+  or the motion planner found the way in to every grasp in collision: the perceived neighbour in the way
+  of most of those grasps (of most that it alone blocks first: moving it frees them) is set aside;
+* perception does not see the named object (mechanical search): of the perceived objects large enough to
+  hide it, the one taking most of the view is set aside (it may lie under or behind it);
+* perception sees it but the pose does not explain its points (something lies on or against it): the
+  highest object touching it is set aside.
+
+Each set-aside is a normal pick (``set_aside.py``: its own perception, pose, grasps, motion plan) and a
+put-down beside the target, further away, said aloud before the arm moves. After each, a fresh view
+(``look``) and the request again. At most ``PipelineConfig.max_moves`` set-asides per request (and as
+many that were refused before anything moved: a neighbour that cannot be picked itself); with
+``move_others`` off, or without a camera to look again with, the request refuses as it would alone.
+Everything is decided from what the camera saw (proposals, observed points); nothing reads the simulator.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable
+
+import numpy as np
+from numpy.typing import NDArray
+from scipy.spatial import cKDTree
+
+from saygrasp.app.actions import Action
+from saygrasp.app.pipeline import Pipeline
+from saygrasp.app.results import PipelineResult
+from saygrasp.app.set_aside import Announce, Move, set_aside, words
+from saygrasp.core.camera import RGBDFrame
+from saygrasp.core.command import Command
+from saygrasp.grasp.blockers import BlockedGrasps, blocking_counts
+from saygrasp.objects.library import ObjectLibrary
+from saygrasp.perception.result import PerceptionResult
+from saygrasp.robot.driver import RobotDriver
+
+Look = Callable[[], RGBDFrame]
+# A proposal recognised with less than this probability is not known well enough to pick on purpose.
+MIN_RECOGNISED = 0.3
+# An object already moved (or that could not be) is not chosen again within this distance (m).
+SAME_PLACE = 0.04
+# The start of the reason a re-run is refused with when it would take an object just set aside.
+MOVED_IT = "what I see there now is"
+# The clearance (m) a neighbour must keep from a candidate's hand to be out of the motion planner's way.
+MOTION_CLEARANCE = 0.02
+# Touching the target: within this distance of its points (m).
+TOUCHING = 0.01
+
+
+def run_clearing(pipeline: Pipeline, frame: RGBDFrame, driver: RobotDriver, look: Look | None = None,
+                 announce: Announce | None = None, **run_args) -> PipelineResult:
+    """``pipeline.run(frame, driver, **run_args)``; when it refuses because of what is around the target and
+    ``look`` gives fresh camera views, set objects aside (at most ``max_moves``) and run it again. The
+    result's ``actions`` list what was done and why, its last entry the grasp of the target."""
+    result = pipeline.run(frame, driver, **run_args)
+    config, actions = pipeline.config, []
+    say = announce or (lambda message: None)
+    tried: list[NDArray[np.float64]] = []  # where chosen objects were, and where set-aside ones went
+    moved = refused = 0
+    while (look is not None and config.move_others and config.execute and moved < config.max_moves
+           and refused < config.max_moves):
+        move = next_move(result, pipeline.library, pipeline, tried)
+        if move is None:
+            break
+        tried.append(move.centroid)
+        action = set_aside(pipeline, driver, look(), move, _away_points(result.perception, move), say)
+        actions.append(action)
+        if action.where is not None:
+            tried.append(np.asarray(action.where))
+        if action.status == "refused":  # nothing moved: the same view, the next candidate
+            refused += 1
+            continue
+        moved += 1
+        if action.status == "failed":  # the arm moved and it went wrong: stop, say so
+            break
+        command = result.command
+        assert command is not None  # a refusal at perception or grasp comes after the command
+        actions.append(Action("look", _target_name(command, result.perception), "the scene changed"))
+        result = pipeline.run(look(), driver, text=command.text or "", command=command,
+                              progress=run_args.get("progress"), confirm=_not_moved(actions, run_args.get("confirm")))
+        if result.status == "planned" and result.reason.startswith(MOVED_IT):  # not what was asked for: refuse
+            result.status, result.stage = "failed", "perception"
+            break
+    result.actions = actions + [_grasp_action(result)]
+    if not result.ok and len(actions) and result.status == "failed":
+        result.reason = f"{result.reason}; tried first: " + "; ".join(a.sentence() for a in actions if a.kind != "look")
+    return result
+
+
+def _not_moved(actions: list[Action], confirm: Callable[[PipelineResult], str] | None
+               ) -> Callable[[PipelineResult], str]:
+    """The run's ``confirm`` with one check first: the target chosen in the new view is not an object just
+    set aside (one that looks like the named one would otherwise be taken for it)."""
+    def check(result: PipelineResult) -> str:
+        target = result.perception.target if result.perception is not None else None
+        for action in actions:
+            if target is not None and action.where is not None and action.status == "done" and float(
+                    np.linalg.norm(target.centroid_world[:2] - np.asarray(action.where)[:2])) < SAME_PLACE + 0.02:
+                return (f"{MOVED_IT} the {words(action.object)} I set aside, not the "
+                        f"{words(_target_name(result.command, None)) if result.command else 'object'} asked for")
+        return confirm(result) if confirm is not None else ""
+    return check
+
+
+def next_move(result: PipelineResult, library: ObjectLibrary, pipeline: Pipeline,
+              tried: list[NDArray[np.float64]]) -> Move | None:
+    """What to set aside next, from how ``result`` was refused, or None (nothing would help)."""
+    perception, command = result.perception, result.command
+    if result.status != "failed" or perception is None or command is None:
+        return None
+    target = words(_target_name(command, perception))
+    others = _neighbours(perception, library, tried)
+    if not others:
+        return None
+    blocked = _blocked(result)
+    if blocked is not None:
+        alone, total = blocking_counts(blocked, pipeline.robot.gripper,
+                                       [perception.proposals[i].points_world for i in others])
+        best = max(range(len(others)), key=lambda k: (alone[k], total[k]))
+        if total[best] == 0:
+            return None
+        return _move(perception, others[best], f"is in the way of the {target}")
+    if result.stage == "perception" and perception.status == "not_found":
+        hiders = [i for i in others if _may_hide(perception, i, library, command)]
+        if hiders:
+            best = max(hiders, key=lambda i: perception.proposals[i].n_pixels)
+            return _move(perception, best, f"may hide the {target}")
+        return None
+    if result.stage == "perception" and perception.target is not None:  # seen, but its pose is unclear
+        near = cKDTree(perception.target.points_world)
+        touching = [i for i in others if np.isfinite(
+            near.query(perception.proposals[i].points_world, distance_upper_bound=TOUCHING)[0]).any()]
+        if touching:
+            best = max(touching, key=lambda i: float(np.max(perception.proposals[i].points_world[:, 2])))
+            return _move(perception, best, f"lies against the {target}")
+    return None
+
+
+def _blocked(result: PipelineResult) -> BlockedGrasps | None:
+    """The grasps neighbours are in the way of: those the grasp stage refused for it, or, when the motion
+    planner found the hand's way in to every candidate in collision, the candidates (tested with a wider
+    clearance: the planner's model of the hand and the wrist is larger than the grasp check's)."""
+    if result.stage == "grasp" and result.blocked is not None and len(result.blocked):
+        return result.blocked
+    grasps = result.grasps
+    if result.stage == "motion" and grasps is not None and grasps.candidates and "in collision" in result.reason:
+        T = np.array([g.T_world_tcp for g in grasps.candidates])
+        return BlockedGrasps(T, np.array([g.opening for g in grasps.candidates]),
+                             grasps.candidates[0].pregrasp_distance, clearance=MOTION_CLEARANCE)
+    return None
+
+
+def _neighbours(perception: PerceptionResult, library: ObjectLibrary, tried: list[NDArray[np.float64]]) -> list[int]:
+    """Proposals other than the target that are recognised as a library object and not tried already (nor
+    recognised as the target's kind: a piece of the target split off by the segmentation looks like that)."""
+    names = set(library.names()) - {perception.target_object}
+    out = []
+    for v in perception.verdicts:
+        p = perception.proposals[v.proposal_index]
+        if (v.proposal_index == perception.target_index or v.best_object not in names
+                or v.best_object_probability < MIN_RECOGNISED or len(p.points_world) == 0):
+            continue
+        if any(np.linalg.norm(p.centroid_world[:2] - c[:2]) < SAME_PLACE for c in tried):
+            continue
+        out.append(v.proposal_index)
+    return out
+
+
+def _may_hide(perception: PerceptionResult, index: int, library: ObjectLibrary, command: Command) -> bool:
+    """Whether the proposal is large enough to hide one of the objects the command may mean: as wide
+    across and half as high as the named object's smallest side."""
+    P = perception.proposals[index].points_world
+    table = perception.table.height if perception.table is not None else float(P[:, 2].min())
+    width = float(np.max(np.ptp(P[:, :2], axis=0)))
+    height = float(P[:, 2].max()) - table
+    sides = [np.sort(library.mesh(n).extents)[0] for n in command.target.object_names if n in set(library.names())]
+    if not sides:
+        return False
+    smallest = float(min(sides))
+    return width >= smallest and height >= 0.5 * smallest
+
+
+def _move(perception: PerceptionResult, index: int, why: str) -> Move:
+    verdict = next(v for v in perception.verdicts if v.proposal_index == index)
+    return Move(index, verdict.best_object, perception.proposals[index].centroid_world, f"it {why}")
+
+
+def _away_points(perception: PerceptionResult | None, move: Move) -> NDArray[np.float64]:
+    """Where the set-aside object must not go: the target's points, or, when it is not seen, the moved
+    object's own (the target may lie under or behind it)."""
+    assert perception is not None
+    if perception.target is not None:
+        return perception.target.points_world
+    return perception.proposals[move.proposal_index].points_world
+
+
+def _target_name(command: Command, perception: PerceptionResult | None) -> str:
+    if perception is not None and perception.target_object:
+        return perception.target_object
+    names = command.target.object_names
+    return names[0] if names else command.target.head
+
+
+def _grasp_action(result: PipelineResult) -> Action:
+    """The request's own grasp: done, failed (the arm went for it) or refused (it did not)."""
+    name = _target_name(result.command, result.perception) if result.command is not None else ""
+    if result.ok:
+        return Action("grasp", name, "asked for", "done", result.reason)
+    executed = result.status == "failed" and result.stage == "execution"
+    return Action("grasp", name, "asked for", "failed" if executed else "refused", result.reason)

@@ -1,0 +1,156 @@
+"""Clearing the way (app.clear_way): which neighbour blocks the grasps, setting it aside in a seeded pile,
+the flag that forbids it, the search for a hidden target, and the actions each request reports."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+from saygrasp.app.actions import Action, moved_others
+from saygrasp.app.clear_way import run_clearing
+from saygrasp.app.config import PipelineConfig
+from saygrasp.app.pipeline import Pipeline
+from saygrasp.app.set_aside import sides
+from saygrasp.core.gripper import PANDA_HAND
+from saygrasp.core.spatial import SpeakerFrame
+from saygrasp.eval.clutter import _clear_away, _round_objects
+from saygrasp.eval.episode import Snapshot, score_episode
+from saygrasp.eval.suites import _scene, load_suite
+from saygrasp.grasp.blockers import BlockedGrasps, blocking_counts
+from saygrasp.objects.library import ObjectLibrary
+from saygrasp.robot.drivers.sim import SimDriver
+from saygrasp.sim import ground_truth as gt
+from saygrasp.sim.scene import Scene
+from saygrasp.sim.world import World
+
+
+def _grasps(*xs: float, opening: float = 0.05) -> BlockedGrasps:
+    """Top-down grasps (TCP z pointing down) at (x, 0, 0.1)."""
+    T = np.tile(np.eye(4), (len(xs), 1, 1))
+    T[:, :3, :3] = np.diag([1.0, -1.0, -1.0])
+    T[:, 0, 3], T[:, 2, 3] = xs, 0.1
+    return BlockedGrasps(T, np.full(len(xs), opening), pregrasp=0.1, clearance=0.003)
+
+
+def test_blocking_counts_tells_the_neighbour_in_the_way_alone_from_one_among_others():
+    blocked = _grasps(0.0, 1.0)
+    # Beside the first grasp's right finger (closing axis y), at finger height.
+    finger = np.array([[0.0, 0.025 + PANDA_HAND.finger_thickness / 2, 0.1]])
+    # Above the second grasp's palm, on the way the hand comes in: two groups there.
+    over_second = np.array([[1.0, 0.0, 0.1 + 0.12]])
+    far = np.array([[5.0, 5.0, 5.0]])
+    alone, total = blocking_counts(blocked, PANDA_HAND, [finger, over_second, over_second + 0.001, far,
+                                                        np.zeros((0, 3))])
+    assert total.tolist() == [1, 1, 1, 0, 0]
+    assert alone.tolist() == [1, 0, 0, 0, 0]  # moving one of the two over the second grasp frees nothing
+
+
+def test_blocking_counts_counts_the_gap_between_the_fingers():
+    # An object between the open fingers would be squeezed with the target: it is in the way.
+    alone, total = blocking_counts(_grasps(0.0), PANDA_HAND, [np.array([[0.0, 0.0, 0.1]])])
+    assert total.tolist() == [1] and alone.tolist() == [1]
+
+
+def test_sides_put_the_side_the_object_lies_on_first_in_the_speakers_words():
+    speaker = SpeakerFrame()  # left = world -y, toward the speaker = +x
+    assert sides(speaker, np.array([0.5, 0.1, 0.0]), np.array([0.5, 0.0, 0.0]))[0] == "right_of"
+    assert sides(speaker, np.array([0.5, -0.1, 0.0]), np.array([0.5, 0.0, 0.0]))[0] == "left_of"
+    assert sides(speaker, np.array([0.6, 0.0, 0.0]), np.array([0.5, 0.0, 0.0]))[0] == "in_front_of"
+
+
+def test_actions_say_what_was_done_and_count_what_was_moved():
+    actions = [Action("set_aside", "soda_bottle", "it is in the way of the mug", "done", "put down to the right"),
+               Action("look", "mug", "the scene changed"),
+               Action("set_aside", "cereal_box", "it is in the way of the mug", "refused", "lies flat"),
+               Action("grasp", "mug", "asked for", "done")]
+    assert moved_others(actions) == 1
+    assert actions[0].sentence() == "set aside soda bottle (it is in the way of the mug): done"
+    assert actions[2].sentence().endswith("refused (lies flat)")
+    assert actions[0].to_dict()["kind"] == "set_aside"
+
+
+# -- in a seeded pile (the clutter_pile suite's rounds), simulated ---------------------------------------
+
+@pytest.fixture(scope="module")
+def library() -> ObjectLibrary:
+    return ObjectLibrary.builtin()
+
+
+def _pile(seed: int, library: ObjectLibrary) -> tuple[World, dict[str, tuple[str, str]]]:
+    """The clutter_pile round with this seed (its objects and their colours), as the benchmark builds it."""
+    suite, _ = load_suite("clutter_pile")
+    objects, colour_of = _round_objects(suite, np.random.default_rng(seed))
+    scene = Scene.model_validate(_scene("panda", objects, {"layout": suite.layout, "seed": seed}, suite.depth_noise))
+    return World.from_scene(scene, library, seed=seed), colour_of
+
+
+def _ask(world: World, library: ObjectLibrary, colour_of: dict, name: str, move_others: bool = True):
+    """"pick up the <colour> <name>" with fresh views after each move; (result, score, what was said)."""
+    instance = next(k for k, (_, n) in colour_of.items() if n == name)
+    cam = world.camera_names[0]
+    pipeline = Pipeline(library, world.robot, PipelineConfig(move_others=move_others),
+                        T_world_base=world.scene.robot.T_world_base)
+    said: list[str] = []
+    snapshot = Snapshot.take(world, cam)
+    result = run_clearing(pipeline, world.render_rgbd(cam), SimDriver(world), look=lambda: world.render_rgbd(cam),
+                          announce=said.append, text=f"pick up the {colour_of[instance][0]} {name.replace('_', ' ')}")
+    return result, score_episode(world, result, snapshot, instance), said
+
+
+@pytest.mark.slow
+def test_a_hemmed_in_target_is_lifted_after_its_neighbour_is_set_aside(library):
+    # Seed 314306510: the red mug's grasps that fit (rim, handle) all hit the lemon beside it.
+    world, colour_of = _pile(314306510, library)
+    try:
+        before = gt.object_poses(world)
+        result, score, said = _ask(world, library, colour_of, "mug")
+        assert score.grasp_success, result.reason
+        kinds = [(a.kind, a.object, a.status) for a in result.actions]
+        assert kinds[-1] == ("grasp", "mug", "done")
+        moved = [a for a in result.actions if a.kind == "set_aside" and a.status == "done"]
+        assert moved and moved[0].reason.endswith("in the way of the mug")
+        assert ("look", "mug", "done") in kinds
+        # Said before it moved, in the speaker's words; and the object set aside is down on the table, elsewhere.
+        assert said and said[0].startswith(f"the {moved[0].object.replace('_', ' ')} is in the way of the mug; "
+                                           "I will move it ")
+        name = next(k for k, (_, n) in colour_of.items() if n == moved[0].object)
+        now = gt.object_poses(world)[name]
+        assert abs(now[2, 3] - before[name][2, 3]) < 0.03
+        assert np.linalg.norm(now[:2, 3] - before[name][:2, 3]) > 0.05
+    finally:
+        world.close()
+
+
+@pytest.mark.slow
+def test_with_moving_others_forbidden_it_refuses_and_nothing_moves(library):
+    world, colour_of = _pile(314306510, library)
+    try:
+        before = gt.object_poses(world)
+        result, score, said = _ask(world, library, colour_of, "mug", move_others=False)
+        assert result.status == "failed" and result.stage == "grasp" and "would hit something" in result.reason
+        assert not score.grasp_success and not said
+        assert [(a.kind, a.status) for a in result.actions] == [("grasp", "refused")]
+        after = gt.object_poses(world)
+        assert max(np.linalg.norm(after[n][:3, 3] - T[:3, 3]) for n, T in before.items()) < 0.005
+    finally:
+        world.close()
+
+
+@pytest.mark.slow
+def test_a_hidden_target_is_found_after_the_object_that_hid_it_is_set_aside(library):
+    # Seed 254273345: once the sponge is gone, the yellow toy figure is out of sight behind the cereal box.
+    world, colour_of = _pile(254273345, library)
+    try:
+        first, score, _ = _ask(world, library, colour_of, "sponge")
+        assert score.grasp_success, first.reason
+        remaining = [n for n in colour_of if n in world.instances]
+        _clear_away(world, remaining, score, 0)
+        world.set_arm_qpos(world.robot.home_qpos)
+        world.settle(0.5)
+        result, score, said = _ask(world, library, colour_of, "toy_figure")
+        assert score.grasp_success, result.reason
+        searched = [a for a in result.actions if a.kind == "set_aside"]
+        assert searched and searched[0].reason == "it may hide the toy figure" and searched[-1].status == "done"
+        assert said and "may hide the toy figure; I will move it" in said[0]
+    finally:
+        world.close()

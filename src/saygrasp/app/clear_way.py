@@ -39,12 +39,16 @@ from saygrasp.perception.result import PerceptionResult
 from saygrasp.robot.driver import RobotDriver
 
 Look = Callable[[], RGBDFrame]
+Tried = tuple[NDArray[np.float64], str, bool]  # (where, object name, whether it is where it was set aside)
 # A proposal recognised with less than this probability is not known well enough to pick on purpose.
 MIN_RECOGNISED = 0.3
 # An object already moved (or that could not be) is not chosen again within this distance (m).
 SAME_PLACE = 0.04
 # The start of the reason a re-run is refused with when it would take an object just set aside.
 MOVED_IT = "what I see there now is"
+# An object set aside is not chosen again near where it was put (m), though it may look a little shifted
+# there (a cup's visible side, seen from elsewhere, or one that rolled when it was let go).
+MOVED_RADIUS = 0.12
 # The clearance (m) a neighbour must keep from a candidate's hand to be out of the motion planner's way.
 MOTION_CLEARANCE = 0.02
 # Touching the target: within this distance of its points (m).
@@ -59,18 +63,18 @@ def run_clearing(pipeline: Pipeline, frame: RGBDFrame, driver: RobotDriver, look
     result = pipeline.run(frame, driver, **run_args)
     config, actions = pipeline.config, []
     say = announce or (lambda message: None)
-    tried: list[NDArray[np.float64]] = []  # where chosen objects were, and where set-aside ones went
+    tried: list[Tried] = []  # where chosen objects were, and where set-aside ones went
     moved = refused = 0
     while (look is not None and config.move_others and config.execute and moved < config.max_moves
            and refused < config.max_moves):
         move = next_move(result, pipeline.library, pipeline, tried)
         if move is None:
             break
-        tried.append(move.centroid)
+        tried.append((move.centroid, move.object_name, False))
         action = set_aside(pipeline, driver, look(), move, _away_points(result.perception, move), say)
         actions.append(action)
         if action.where is not None:
-            tried.append(np.asarray(action.where))
+            tried.append((np.asarray(action.where), move.object_name, True))
         if action.status == "refused":  # nothing moved: the same view, the next candidate
             refused += 1
             continue
@@ -107,7 +111,7 @@ def _not_moved(actions: list[Action], confirm: Callable[[PipelineResult], str] |
 
 
 def next_move(result: PipelineResult, library: ObjectLibrary, pipeline: Pipeline,
-              tried: list[NDArray[np.float64]]) -> Move | None:
+              tried: list[Tried]) -> Move | None:
     """What to set aside next, from how ``result`` was refused, or None (nothing would help)."""
     perception, command = result.perception, result.command
     if result.status != "failed" or perception is None or command is None:
@@ -140,6 +144,13 @@ def next_move(result: PipelineResult, library: ObjectLibrary, pipeline: Pipeline
     return None
 
 
+def _same(centroid: NDArray[np.float64], name: str, tried: Tried) -> bool:
+    """Whether a proposal is an object already tried (near where it was) or set aside (its kind, near the spot)."""
+    where, moved_name, set_down = tried
+    d = float(np.linalg.norm(centroid[:2] - where[:2]))
+    return d < SAME_PLACE or (set_down and name == moved_name and d < MOVED_RADIUS)
+
+
 def _blocked(result: PipelineResult) -> BlockedGrasps | None:
     """The grasps neighbours are in the way of: those the grasp stage refused for it, or, when the motion
     planner found the hand's way in to every candidate in collision, the candidates (tested with a wider
@@ -154,7 +165,7 @@ def _blocked(result: PipelineResult) -> BlockedGrasps | None:
     return None
 
 
-def _neighbours(perception: PerceptionResult, library: ObjectLibrary, tried: list[NDArray[np.float64]]) -> list[int]:
+def _neighbours(perception: PerceptionResult, library: ObjectLibrary, tried: list[Tried]) -> list[int]:
     """Proposals other than the target that are recognised as a library object and not tried already (nor
     recognised as the target's kind: a piece of the target split off by the segmentation looks like that)."""
     names = set(library.names()) - {perception.target_object}
@@ -164,7 +175,7 @@ def _neighbours(perception: PerceptionResult, library: ObjectLibrary, tried: lis
         if (v.proposal_index == perception.target_index or v.best_object not in names
                 or v.best_object_probability < MIN_RECOGNISED or len(p.points_world) == 0):
             continue
-        if any(np.linalg.norm(p.centroid_world[:2] - c[:2]) < SAME_PLACE for c in tried):
+        if any(_same(p.centroid_world, v.best_object, t) for t in tried):
             continue
         out.append(v.proposal_index)
     return out

@@ -21,6 +21,7 @@ from pathlib import Path
 from typing import BinaryIO, TextIO
 
 from saygrasp.app.dialogue import normalise
+from saygrasp.app.config import PipelineConfig
 from saygrasp.app.session import Session, TurnResult
 from saygrasp.app.utterance import MAX_UTTERANCE_CHARS, text_refusal
 from saygrasp.cli import argtypes as cli_types
@@ -54,6 +55,9 @@ def register(subparsers: argparse._SubParsersAction) -> None:
     p.add_argument("--mic", action="store_true", help="speak commands: an empty line (Enter) starts push-to-talk, "
                    "the next Enter or a pause ends it (needs sounddevice and a microphone)")
     p.add_argument("--mic-device", help="input device name or index for --mic (default: the system's)")
+    p.add_argument("--no-moving-others", dest="move_others", action="store_false",
+                   help="never move an object the command did not name: refuse when others are in the way "
+                        "(default: set them aside first, saying so; docs/clear_the_way.md)")
     p.add_argument("--speak", action="store_true", help="say questions and outcomes aloud (espeak-ng; Piper "
                    "where installed and SAYGRASP_PIPER_MODEL names its voice)")
     p.set_defaults(func=_cmd_session)
@@ -85,7 +89,8 @@ def _cmd_session(args: argparse.Namespace) -> int:
     # closed in one engine thread; the main thread only reads input and may call stop().
     with ThreadPoolExecutor(max_workers=1, thread_name_prefix="saygrasp-engine") as engine:
         session = engine.submit(Session, args.scene, library, robot=args.robot, camera=args.camera,
-                                frame=args.frame, host=args.host).result()
+                                frame=args.frame, host=args.host,
+                                config=PipelineConfig(move_others=args.move_others)).result()
         try:
             setup = engine.submit(session.preload, speech=microphone is not None).result()
             hint = "Enter to talk, " if microphone is not None else ""

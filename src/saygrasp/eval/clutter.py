@@ -123,7 +123,11 @@ def _play_round(world: World, suite: Suite, colour_of: dict[str, tuple[str, str]
         turn, score = _turn(world, pipeline, target, *colour_of[target])
         record["turns"].append(turn)
         if not turn["executed"]:
-            declined.add(target)  # nothing moved: ask for another object
+            declined.add(target)  # the target was not tried: ask for another object
+            if any(a["kind"] == "set_aside" and a["status"] != "refused" for a in turn["actions"]):
+                # Others were moved for it (app.clear_way): the arm goes home, as after a grasp.
+                world.set_arm_qpos(world.robot.home_qpos)
+                world.settle(0.5)
             continue
         declined.clear()  # the arm touched the scene: every object may be worth asking for again
         failures_in_a_row = 0 if score.grasp_success else failures_in_a_row + 1

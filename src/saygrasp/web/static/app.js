@@ -136,6 +136,7 @@ const handlers = {
   command(msg) { $("command").textContent = commandText(msg.command); },
   perception(msg) { showPerception(msg); },
   view(msg) { showView(msg); },
+  say(msg) { notice(`robot: ${msg.text}`, true); },  // before it moves an object the command did not name
   stopping() { notice("stopping the arm…", true); },
   done(msg) { setBusy(false); showResult(msg.result); },
   refused(msg) { notice(msg.message); },

@@ -154,3 +154,29 @@ def test_a_hidden_target_is_found_after_the_object_that_hid_it_is_set_aside(libr
         assert said and "may hide the toy figure; I will move it" in said[0]
     finally:
         world.close()
+
+
+@pytest.mark.slow
+def test_the_session_says_what_it_will_move_before_it_moves_it(library):
+    from saygrasp.app.session import Session
+
+    suite, _ = load_suite("clutter_pile")
+    seed = 314306510
+    objects, colour_of = _round_objects(suite, np.random.default_rng(seed))
+    session = Session(_scene("panda", objects, {"layout": suite.layout, "seed": seed}, suite.depth_noise), library,
+                      confirm_uncertain=False)
+    try:
+        events: list[tuple[str, dict]] = []
+        mug = next(c for c, n in colour_of.values() if n == "mug")
+        turn = session.turn(f"pick up the {mug} mug", on_event=lambda kind, data: events.append((kind, data)))
+        assert turn.status == "success", turn.reason
+        said = [i for i, (kind, _) in enumerate(events) if kind == "say"]
+        assert said and "is in the way of the mug; I will move it" in events[said[0]][1]["text"]
+        # Said before the arm moved: the simulated clock had not run yet (views carry it), and it runs after.
+        views = [(i, data["sim_time"]) for i, (kind, data) in enumerate(events) if kind == "view"]
+        assert all(t == views[0][1] for i, t in views if i < said[0])
+        assert any(t > views[0][1] for i, t in views if i > said[0])
+        kinds = [a["kind"] for a in turn.actions]
+        assert kinds[0] == "set_aside" and kinds[-1] == "grasp" and turn.to_dict()["actions"] == turn.actions
+    finally:
+        session.close()

@@ -21,6 +21,7 @@ Everything is decided from what the camera saw (proposals, observed points); not
 
 from __future__ import annotations
 
+import time
 from collections.abc import Callable
 
 import numpy as np
@@ -60,7 +61,9 @@ def run_clearing(pipeline: Pipeline, frame: RGBDFrame, driver: RobotDriver, look
     """``pipeline.run(frame, driver, **run_args)``; when it refuses because of what is around the target and
     ``look`` gives fresh camera views, set objects aside (at most ``max_moves``) and run it again. The
     result's ``actions`` list what was done and why, its last entry the grasp of the target."""
+    start = time.perf_counter()
     result = pipeline.run(frame, driver, **run_args)
+    final = time.perf_counter() - start  # the last attempt's own time
     config, actions = pipeline.config, []
     say = announce or (lambda message: None)
     tried: list[Tried] = []  # where chosen objects were, and where set-aside ones went
@@ -84,12 +87,16 @@ def run_clearing(pipeline: Pipeline, frame: RGBDFrame, driver: RobotDriver, look
         command = result.command
         assert command is not None  # a refusal at perception or grasp comes after the command
         actions.append(Action("look", _target_name(command, result.perception), "the scene changed"))
+        last = time.perf_counter()
         result = pipeline.run(look(), driver, text=command.text or "", command=command,
                               progress=run_args.get("progress"), confirm=_not_moved(actions, run_args.get("confirm")))
+        final = time.perf_counter() - last
         if result.status == "planned" and result.reason.startswith(MOVED_IT):  # not what was asked for: refuse
             result.status, result.stage = "failed", "perception"
             break
     result.actions = actions + [_grasp_action(result)]
+    if actions:  # the stage timings are the last attempt's; the rest: earlier attempts and the set-asides
+        result.timings["clear_way"] = time.perf_counter() - start - final
     if not result.ok and len(actions) and result.status == "failed":
         result.reason = f"{result.reason}; tried first: " + "; ".join(a.sentence() for a in actions if a.kind != "look")
     return result

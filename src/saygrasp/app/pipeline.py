@@ -19,6 +19,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 from saygrasp.app.config import PipelineConfig
+from saygrasp.app.heard import heard_problem
 from saygrasp.app.interpret import check_spoken_turn
 from saygrasp.app.place import plan_pick_and_place, plan_put_down
 from saygrasp.app.questions import ask_back_question
@@ -28,12 +29,14 @@ from saygrasp.arms.models import RobotModel
 from saygrasp.core.camera import RGBDFrame
 from saygrasp.core.command import Command
 from saygrasp.core.errors import SaygraspError
+from saygrasp.grasp.blockers import HemmedIn
 from saygrasp.grasp.plan import plan_grasps
 from saygrasp.language.parse import declared_language_mismatch, parse
 from saygrasp.language.parse import prepare as prepare_language
 from saygrasp.objects.library import ObjectLibrary
 from saygrasp.perception.look import SceneLook, look
 from saygrasp.perception.pipeline import perceive
+from saygrasp.perception.result import PerceptionResult
 from saygrasp.perception.templates import TemplateBank
 from saygrasp.robot.collision import PlanningScene
 from saygrasp.robot.driver import RobotDriver
@@ -191,20 +194,10 @@ class Pipeline:
         except SaygraspError as err:
             return turn.stop("rejected", "speech", str(err))
         result.transcript = transcript
-        if transcript.ok and audio.narrow_band:
-            # Outside what the recogniser hears reliably: at 8 kHz Whisper reads "green" as "red" with
-            # 0.8 confidence (benchmarks/safety_hunt.py), so no score tells a right reading from a wrong
-            # one. Never act on it unconfirmed: say what was heard and ask.
-            return self._ask_back(
-                turn, "speech", f"The recording sounds like a telephone line (no sound above "
-                f"{audio.bandwidth_hz / 1000:.1f} kHz), where words are often misheard; I heard "
-                f"\u201c{transcript.text}\u201d. Please say it again with a full-band microphone (16 kHz or more)",
-                heard=transcript.text, language=transcript.language)
-        if transcript.status == "unclear":  # the recogniser doubts its own reading: ask to repeat, say why
-            return self._ask_back(turn, "speech", transcript.message or "I am not sure I heard you; please "
-                                  "say it again", language=transcript.detected_language or transcript.language)
-        if not transcript.ok:  # no speech, a language we do not read: say so, don't parse ""
-            return turn.stop("rejected", "speech", transcript.message or f"speech not understood ({transcript.status})")
+        problem = heard_problem(transcript, audio)
+        if problem is not None:
+            return (self._ask_back(turn, "speech", problem.message, heard=problem.heard, language=problem.language)
+                    if problem.ask else turn.stop("rejected", "speech", problem.message))
         turn.text = transcript.text
         return None
 
@@ -299,6 +292,8 @@ class Pipeline:
                                                  perception.scene_points_world, perception.table.height,
                                                  self.robot.gripper, strategy=self.config.grasp_strategy)
         except SaygraspError as err:
+            # Every grasp that fits would hit a neighbour: kept, so that app.clear_way can tell which.
+            turn.result.blocked = err.blocked if isinstance(err, HemmedIn) else None
             return turn.stop("failed", "grasp", str(err))
         return None
 
@@ -310,23 +305,10 @@ class Pipeline:
         assert perception is not None and perception.pose is not None and perception.table is not None
         assert perception.target is not None and grasps is not None and command is not None
         assert turn.frame is not None
-        pose = perception.pose
         options = MotionOptions(total_time_limit=self.config.planning_time_s)
         try:
             with timer.stage("motion"):
-                scene = PlanningScene.from_observation(
-                    self.robot.name,
-                    table_height=perception.table.height,
-                    scene_points_world=perception.scene_points_world,
-                    target_points=perception.target.points_world,
-                    target_mesh=self.library.mesh(pose.object_name),
-                    T_world_target=pose.T_world_obj,
-                    T_world_base=self.T_world_base,
-                    # The target's convex parts, so that a finger sweeping through the object is caught.
-                    target_parts=self.library.collision_meshes(pose.object_name),
-                    # Where the camera was: what lies in the shadow of a seen surface is not known to be free.
-                    camera_position=turn.frame.T_world_cam[:3, 3] if self.config.shadow_obstacles else None,
-                )
+                scene = self.planning_scene(perception, turn.frame)
                 # With the finger gap now, the transit is checked for opening the fingers on the way.
                 result.plan = plan_pick(self.robot, scene, grasps.candidates, turn.driver.joint_positions(),
                                         options=options, start_gap=turn.driver.gripper_opening())
@@ -353,6 +335,24 @@ class Pipeline:
         if doubt:
             return turn.stop("planned", "execution", doubt)
         return None
+
+    def planning_scene(self, perception: PerceptionResult, frame: RGBDFrame) -> PlanningScene:
+        """The motion planner's obstacles from one view: the table, what was seen, the posed target."""
+        pose, table, target = perception.pose, perception.table, perception.target
+        assert pose is not None and table is not None and target is not None
+        return PlanningScene.from_observation(
+            self.robot.name,
+            table_height=table.height,
+            scene_points_world=perception.scene_points_world,
+            target_points=target.points_world,
+            target_mesh=self.library.mesh(pose.object_name),
+            T_world_target=pose.T_world_obj,
+            T_world_base=self.T_world_base,
+            # The target's convex parts, so that a finger sweeping through the object is caught.
+            target_parts=self.library.collision_meshes(pose.object_name),
+            # Where the camera was: what lies in the shadow of a seen surface is not known to be free.
+            camera_position=frame.T_world_cam[:3, 3] if self.config.shadow_obstacles else None,
+        )
 
     def execute(self, result: PipelineResult, driver: RobotDriver) -> PipelineResult:
         """Run a plan that a ``confirm``-ed run left "planned", after the yes. The arm must still be

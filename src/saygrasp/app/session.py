@@ -17,9 +17,8 @@ from __future__ import annotations
 
 import logging
 import time
-from dataclasses import dataclass, field, replace
+from dataclasses import replace
 from pathlib import Path
-from typing import Literal
 
 import numpy as np
 
@@ -28,6 +27,8 @@ from saygrasp.app.config import PipelineConfig
 from saygrasp.app.confirm import CONFIRM_MARGIN, doubt, what_it_will_do
 from saygrasp.app.dialogue import NO_WORDS, YES_WORDS, Candidate, Dialogue, is_cancel, normalise
 from saygrasp.app.followup import Recent, follow_up, name_it, says_it
+from saygrasp.app.heard import heard_problem
+from saygrasp.app.clear_way import run_clearing
 from saygrasp.app.interpret import SceneCheck, check_on_look
 from saygrasp.app.look_ahead import LookAhead
 from saygrasp.app.pipeline import Pipeline
@@ -35,6 +36,7 @@ from saygrasp.app.results import PipelineResult
 from saygrasp.app.session_events import EventHandler, TurnEvents
 from saygrasp.app.session_put import Held, put_down
 from saygrasp.app.sim_run import SceneInput
+from saygrasp.app.turn_result import TurnResult, TurnStatus
 from saygrasp.core.camera import RGBDFrame
 from saygrasp.core.command import Command
 from saygrasp.core.errors import SaygraspError
@@ -46,32 +48,6 @@ from saygrasp.speech.plausibility import review
 from saygrasp.speech.transcript import Transcript
 
 log = logging.getLogger(__name__)
-
-TurnStatus = Literal["success", "asked", "refused", "failed", "stopped"]
-
-
-@dataclass
-class TurnResult:
-    """One turn, as the front ends show it (``to_dict`` is the ``--json`` line, docs/cli.md)."""
-
-    turn: int
-    heard: str
-    status: TurnStatus
-    command: dict | None = None
-    question: str = ""
-    reason: str = ""
-    target: dict | None = None  # what perception chose: object, proposal index, observed centroid (m)
-    grasp: dict | None = None
-    holding: str | None = None  # the object in the gripper after the turn
-    candidates: list[dict] = field(default_factory=list)  # asked: the objects the question is about, best first
-    timings: dict[str, float] = field(default_factory=dict)
-
-    def to_dict(self) -> dict:
-        return {"turn": self.turn, "heard": self.heard, "status": self.status, "command": self.command,
-                "question": self.question or None, "reason": self.reason, "target": self.target,
-                "grasp": self.grasp, "holding": self.holding, "candidates": self.candidates,
-                "timings": {k: round(float(v), 4) for k, v in self.timings.items()}}
-
 
 class Session:
     """One world and one pipeline for many turns. ``robot`` overrides the scene's arm; ``pace`` plays
@@ -193,16 +169,10 @@ class Session:
             timings["speech"] = time.perf_counter() - t0
         heard = transcript.text
         self.events.emit("heard", text=heard)
-        if transcript.ok and audio.narrow_band:  # as Pipeline._listen: never act on a telephone-band reading
-            return heard, None, self._done(heard, "asked", question=(
-                f"the recording sounds like a telephone line, where words are often misheard; I heard "
-                f"\u201c{heard}\u201d. Please say it again with a full-band microphone (16 kHz or more)"))
-        if transcript.status == "unclear":
-            return heard, None, self._done(heard, "asked", question=transcript.message
-                                           or "I am not sure I heard you; please say it again")
-        if not transcript.ok:
-            return heard, None, self._done(heard, "refused",
-                                           reason=transcript.message or f"speech not understood ({transcript.status})")
+        problem = heard_problem(transcript, audio)  # as Pipeline._listen: never act on a doubted reading
+        if problem is not None:
+            return heard, None, (self._done(heard, "asked", question=problem.message) if problem.ask
+                                 else self._done(heard, "refused", reason=problem.message))
         return heard, transcript, None
 
     def _turn_text(self, text: str, timings: dict[str, float], transcript: Transcript | None = None) -> TurnResult:
@@ -269,8 +239,13 @@ class Session:
         except SaygraspError as err:  # a frame folder rewritten badly, the arm moved since it was taken
             return self._done(text, "failed", command=command, reason=str(err))
         confirm = (lambda r: doubt(r, transcript, self.confirm_margin)) if self.confirm_uncertain else None
-        result = self.pipeline.run(frame, self.driver, text=text, command=command, progress=self.events.progress,
-                                   confirm=confirm, scene=ahead.wait if ahead is not None else None)
+        # Objects in the way may be set aside first (app.clear_way), said before the arm moves: a "say" event.
+        # Only where the camera gives a fresh view after each move (a frame folder does not).
+        look = self.cell.frame if isinstance(self.cell, SimCell) else None
+        result = run_clearing(self.pipeline, frame, self.driver, look=look, text=text, command=command,
+                              progress=self.events.progress, confirm=confirm,
+                              announce=lambda message: self.events.emit("say", text=message),
+                              scene=ahead.wait if ahead is not None else None)
         if result.status == "planned" and confirm is not None and self.pipeline.config.execute:
             self.planned = result
             question = f"{what_it_will_do(result, self.pipeline.config.speaker)}: {result.reason}. Shall I? (yes / no)"
@@ -335,7 +310,7 @@ class Session:
             assert result.plan is not None
             self.held = Held(pose.object_name, result.plan, pose.T_world_obj.copy(), pose.R.copy())
         return self._done(text, status, command=command, reason=result.reason, target=target, grasp=grasp,
-                          timings=result.timings)
+                          timings=result.timings, actions=[a.to_dict() for a in result.actions])
 
     def _holds_something(self) -> bool:
         """The fingers say so: stopped short of closed, and (where sensed) touching something."""

@@ -13,7 +13,7 @@ from saygrasp.perception.seen import SeenObjects
 from saygrasp.speech.hearing import Hypothesis
 from saygrasp.speech.transcript import Transcript
 
-WEIGHTS = SceneWeights(in_view=0.3, missing=0.1, adopt_nats=1.0, ask_nats=4.0)
+WEIGHTS = SceneWeights(in_view=0.3, missing=0.1, adopt_nats=1.0, ask_nats=4.0, rival_nats=2.0)
 
 
 class FakeHearing:
@@ -90,3 +90,14 @@ def test_the_said_colour_must_be_in_view_too(library, colour, expected):
 
 def test_the_numbers_load_from_their_file():
     assert SceneWeights.load().missing < SceneWeights.load().in_view
+
+
+@pytest.mark.parametrize("bowl_logprob,outcome", [(-10.5, "ask"), (-13.0, "kept")])
+def test_heard_and_a_sound_alike_both_on_the_table_must_be_told_apart_by_the_audio(library, bowl_logprob, outcome):
+    """"ball" heard, a ball and a bowl in view: asked which unless the audio clearly prefers the ball."""
+    table = _table(library, ("ball", "red"), ("bowl", "white"))
+    checked, hearing = _check(library, "pick up the ball", {"pick up the bowl": bowl_logprob}, table)
+    assert checked.outcome == outcome and hearing.scored  # scored: a sound-alike is in view
+    assert checked.command.target.object_names[0].startswith("ball")  # nothing is swapped in this case
+    if outcome == "ask":
+        assert "ball" in checked.question and "bowl" in checked.question and "both" in checked.question

@@ -11,8 +11,11 @@ that is not in view ("the bowl", where a ball stands: below ``missing``), readin
   less well: the person is asked, naming them ("did you mean the ball or the bowl?");
 - none: the command stands as heard, and perception says what it does not see.
 
-Where the heard command's objects are in view nothing is scored (no cost on the common path).
-The four numbers are read from ``interpret.json`` (how they were set, and when, is written there).
+When what was heard is on the table and so is what a sound-alike reading names ("ball" heard, a ball
+and a bowl in view), the audio must prefer the heard reading by ``rival_nats``, or the person is
+asked which ("Did you say 'pick up the ball' or 'pick up the bowl'? I see both here."). Where no
+sound-alike reading names anything in view nothing is scored (no cost on the common path).
+The five numbers are read from ``interpret.json`` (how they were set, and when, is written there).
 """
 
 from __future__ import annotations
@@ -47,6 +50,7 @@ class SceneWeights:
     missing: float = 0.1  # the heard reading is looked past only below this (recognition alone can be unsure)
     adopt_nats: float = 1.0
     ask_nats: float = 4.0
+    rival_nats: float = 2.0  # heard and a sound-alike both in view: asked when the audio prefers the heard one by less
 
     @staticmethod
     def load() -> SceneWeights:
@@ -106,8 +110,9 @@ def check_in_scene(transcript: Transcript, command: Command, seen: SeenObjects, 
     w = weights or SceneWeights.load()
     kept = SceneCheck("kept", command, transcript.text)
     hearing = transcript.hearing
-    if hearing is None or command.status != "ok" or not phrases_in_view(command) or in_view(command, seen) >= w.missing:
+    if hearing is None or command.status != "ok" or not phrases_in_view(command):
         return kept
+    heard_in_view = in_view(command, seen)
     heard_key = _what_it_asks(command)
     grounded: list[tuple[str, Command, float]] = []
     for text in hearing.sound_alikes(transcript.text):
@@ -122,8 +127,15 @@ def check_in_scene(transcript: Transcript, command: Command, seen: SeenObjects, 
     base = scores[0].logprob
     weighed = sorted((Weighed(t, c, s.logprob, p) for (t, c, p), s in zip(grounded, scores[1:])),
                      key=lambda x: -x.logprob)
+    record = (Weighed(transcript.text, command, base, heard_in_view), *weighed)
+    if heard_in_view >= w.missing:  # both on the table: the audio must tell them apart, or we ask
+        rivals = [x for x in weighed if x.logprob >= base - w.rival_nats]
+        if not rivals:
+            return SceneCheck("kept", command, transcript.text, weighed=record)
+        question = (f"Did you say \u201c{_plain(transcript.text)}\u201d or \u201c{_plain(rivals[0].text)}\u201d? "
+                    "I see both here.")
+        return SceneCheck("ask", command, transcript.text, question=question, weighed=record)
     near = [x for x in weighed if x.logprob >= base - w.ask_nats]
-    record = (Weighed(transcript.text, command, base, in_view(command, seen)), *weighed)
     if not near:
         return SceneCheck("kept", command, transcript.text, weighed=record)
     best = near[0]
@@ -134,6 +146,10 @@ def check_in_scene(transcript: Transcript, command: Command, seen: SeenObjects, 
                       weighed=record)
 
 
+def _plain(text: str) -> str:
+    return text.strip().rstrip(".!?。！？")
+
+
 def _what_it_asks(command: Command) -> tuple:
     return tuple((p.object_names, tuple(sorted(p.colours))) for p in phrases_in_view(command))
 
@@ -141,7 +157,7 @@ def _what_it_asks(command: Command) -> tuple:
 def _question(heard: str, command: Command, seen: SeenObjects, near: list[Weighed]) -> str:
     gone = min(phrases_in_view(command), key=lambda p: seen.best(p.object_names, p.colours)[1])
     missing = " ".join([*gone.colours, gone.head]).strip()
-    options = " or ".join(f"\u201c{x.text.strip().rstrip('.')}\u201d" for x in near[:2])
+    options = " or ".join(f"\u201c{_plain(x.text)}\u201d" for x in near[:2])
     return f"I heard \u201c{heard.strip()}\u201d, but I see no {missing} here: did you mean {options}?"
 
 

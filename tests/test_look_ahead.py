@@ -45,3 +45,11 @@ def test_a_turn_decides_on_the_look_begun_while_the_person_spoke():
         assert looks[-1] == "none" and looks.count("none") == 2  # the turn looked again
     finally:
         session.close()
+
+
+def test_the_speech_window_is_the_users_choice(library):
+    from saygrasp.app.pipeline import Pipeline
+
+    arm = None  # the recogniser is made without the arm's model
+    assert Pipeline(library, arm, PipelineConfig(speech_window_s=8.0)).recognizer.window_seconds == 8.0
+    assert Pipeline(library, arm, PipelineConfig()).recognizer.window_seconds is None  # Whisper's 30 s

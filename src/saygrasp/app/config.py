@@ -15,6 +15,10 @@ class PipelineConfig:
     """Choices a user makes once per session."""
 
     whisper_model: str | None = None  # folder or model name; None = the packaged base model
+    # Whisper's encoder window (s): None = its 30 s. Shorter is faster and less accurate (en-joe dev,
+    # AMD: 30 / 15 / 8 s -> clean slot accuracy 93.6 / 92.3 / 91.0 %, recognition ~2.6x faster at 8 s;
+    # docs/session_speed.md).
+    speech_window_s: float | None = None
     language: str | None = None  # force "en" / "zh"; None = detect
     speaker: SpeakerFrame = field(default_factory=SpeakerFrame)
     grasp_strategy: GraspStrategy = "full"

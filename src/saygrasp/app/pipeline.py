@@ -96,7 +96,8 @@ class Pipeline:
     @property
     def recognizer(self) -> Recognizer:
         if self._recognizer is None:
-            self._recognizer = Recognizer(model=self.config.whisper_model, read_command=parse)
+            c = self.config
+            self._recognizer = Recognizer(model=c.whisper_model, window_seconds=c.speech_window_s, read_command=parse)
         return self._recognizer
 
     def _prepare_recognizer(self) -> None:
@@ -243,12 +244,11 @@ class Pipeline:
             return None
         return transcript.command
 
-    def look(self, frame: RGBDFrame, joints: NDArray[np.float64], opening: float | None,
-             colours: str = "seen") -> SceneLook:
+    def look(self, frame: RGBDFrame, joints: NDArray[np.float64], opening: float | None, colours: str = "seen") -> SceneLook:
         """Perception's command-free part (``perception.look``) on ``frame``, the arm blanked out as it
         stood when the frame was taken; safe on another thread while this one only listens."""
-        filtered = self.self_filter.filter_frame(frame, joints, opening)
-        return look(filtered, self.library, templates=self.templates, colours=colours)
+        return look(self.self_filter.filter_frame(frame, joints, opening), self.library, templates=self.templates,
+                    colours=colours)
 
     def _perceive(self, turn: Turn) -> PipelineResult | None:
         """Perception: the instance the command means and its pose, good enough to grasp."""

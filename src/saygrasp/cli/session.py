@@ -55,6 +55,9 @@ def register(subparsers: argparse._SubParsersAction) -> None:
     p.add_argument("--mic", action="store_true", help="speak commands: an empty line (Enter) starts push-to-talk, "
                    "the next Enter or a pause ends it (needs sounddevice and a microphone)")
     p.add_argument("--mic-device", help="input device name or index for --mic (default: the system's)")
+    p.add_argument("--speech-window", type=float, metavar="SECONDS",
+                   help="Whisper's encoder window (default: its 30 s); 8 recognises ~2.6x faster on 2 cores "
+                        "but hears 2-3 points fewer commands right (docs/session_speed.md)")
     p.add_argument("--no-moving-others", dest="move_others", action="store_false",
                    help="never move an object the command did not name: refuse when others are in the way "
                         "(default: set them aside first, saying so; docs/clear_the_way.md)")
@@ -90,7 +93,8 @@ def _cmd_session(args: argparse.Namespace) -> int:
     with ThreadPoolExecutor(max_workers=1, thread_name_prefix="saygrasp-engine") as engine:
         session = engine.submit(Session, args.scene, library, robot=args.robot, camera=args.camera,
                                 frame=args.frame, host=args.host,
-                                config=PipelineConfig(move_others=args.move_others)).result()
+                                config=PipelineConfig(move_others=args.move_others,
+                                                      speech_window_s=args.speech_window)).result()
         try:
             setup = engine.submit(session.preload, speech=microphone is not None).result()
             hint = "Enter to talk, " if microphone is not None else ""

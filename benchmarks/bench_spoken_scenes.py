@@ -1,0 +1,239 @@
+"""Speech in its scene (issue 19, section 3): each corpus command said at a table built for it.
+
+    python benchmarks/bench_spoken_scenes.py --limit 20                    # 20 commands per language, a quick look
+    python benchmarks/bench_spoken_scenes.py --split heldout --json out.json
+    python benchmarks/bench_spoken_scenes.py --voices recorded --conditions clean white10 white0
+
+For each command of tests/data/commands_{en,zh}.yaml that a table can be built for
+(``saygrasp.eval.spoken_scenes``: the target, the relation's anchors, a same-class decoy where the
+words decide, 2-4 distractors, half the time the target's sound-alike), the pipeline
+(``PipelineConfig(execute=False)``) runs once on the typed text and once per voice and noise condition
+on the audio: the committed recordings (en-joe: Piper en_US-joe; zh-baker) and espeak-ng voices at
+several speeds and pitches, clean or with white / babble noise. Scored in ``saygrasp.eval.spoken_runs``
+against the simulator's ground truth: right object, wrong object (it would have moved it), asked back,
+refused. Tables where the typed text does not choose the intended object are listed apart (a scene or
+perception problem, not speech) and left out of the speech rates.
+
+Targets (issue 19): speech right within 1 point of typed clean (typed is right on every counted table,
+so >= 99 %), >= 95 % at white 10 dB and >= 85 % at white 0 dB (English), Mandarin within 3 points of
+typed clean (>= 97 %), wrong <= 0.5 % everywhere.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import os
+import sys
+import time
+import zlib
+from collections import Counter
+from dataclasses import asdict
+from pathlib import Path
+
+os.environ.setdefault("OMP_NUM_THREADS", "1")
+os.environ.setdefault("HF_HUB_OFFLINE", "1")
+os.environ.setdefault("TRANSFORMERS_OFFLINE", "1")
+os.environ.setdefault("MUJOCO_GL", "egl")
+
+import numpy as np  # noqa: E402
+from tqdm import tqdm  # noqa: E402
+
+from saygrasp.app.config import PipelineConfig  # noqa: E402
+from saygrasp.app.frame_run import robot_model  # noqa: E402
+from saygrasp.app.pipeline import Pipeline  # noqa: E402
+from saygrasp.eval.machine import cpu_description  # noqa: E402
+from saygrasp.eval.slots import load_corpus  # noqa: E402
+from saygrasp.eval.spoken_runs import PerceptionCache, judge, render_table, run_command  # noqa: E402
+from saygrasp.eval.spoken_scenes import Skip, SpokenScene, build_scene  # noqa: E402
+from saygrasp.objects.library import ObjectLibrary  # noqa: E402
+from saygrasp.speech.audio import SAMPLE_RATE, load_audio, read_mono, resample  # noqa: E402
+from saygrasp.speech.noise import babble_noise, mix_at_snr, white_noise  # noqa: E402
+from saygrasp.speech.recordings import Recordings, text_key  # noqa: E402
+from saygrasp.speech.tts import synthesize  # noqa: E402
+
+ROOT = Path(__file__).resolve().parents[1]
+RECORDED = {"en": ROOT / "tests/data/recordings/en-joe", "zh": ROOT / "tests/data/recordings/zh-baker"}
+# espeak-ng voice, words per minute, pitch (0-99, espeak's default 50): rotated over the commands.
+ESPEAK = {"en": (("en-us", 140, 50), ("en-gb", 175, 35), ("en-us+f3", 160, 70), ("en-us+m3", 190, 45)),
+          "zh": (("cmn-latn-pinyin", 150, 50), ("cmn-latn-pinyin+f3", 135, 70), ("cmn-latn-pinyin+m3", 170, 40))}
+CONDITIONS = ("clean", "white10", "white0", "babble10", "babble0")
+BABBLE_TALKERS = 6
+
+
+def parse_args(argv: list[str] | None) -> argparse.Namespace:
+    p = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
+    p.add_argument("--languages", nargs="+", choices=("en", "zh"), default=["en", "zh"])
+    p.add_argument("--voices", nargs="*", choices=("recorded", "espeak"), default=["recorded", "espeak"],
+                   help="voice sets (none: the typed runs only, to check the tables)")
+    p.add_argument("--conditions", nargs="+", choices=CONDITIONS, default=list(CONDITIONS))
+    p.add_argument("--espeak-conditions", nargs="+", choices=CONDITIONS,
+                   help="conditions for the espeak voices (default: the same as --conditions)")
+    p.add_argument("--split", choices=("all", "dev", "heldout"), default="all",
+                   help="dev = even corpus positions, heldout = odd (as bench_speech.py)")
+    p.add_argument("--limit", type=int, help="at most N tables per language, spread over the corpus")
+    p.add_argument("--robot", choices=("panda", "ur5e"), default="panda")
+    p.add_argument("--full-run", action="store_true", help="run to the planned motion (grasp and motion "
+                   "failures count as refused) instead of stopping once perception has chosen")
+    p.add_argument("--seed", type=int, default=0)
+    p.add_argument("--json", type=Path, help="write every run (text, heard text, verdict, chosen instance)")
+    p.add_argument("--no-progress", action="store_true")
+    return p.parse_args(argv)
+
+
+def select(language: str, split: str) -> list[tuple[int, dict]]:
+    """(corpus position, entry) of the corpus split."""
+    entries = list(enumerate(load_corpus(ROOT / "tests" / "data" / f"commands_{language}.yaml")))
+    if split != "all":
+        entries = [(i, e) for i, e in entries if (i % 2 == 0) == (split == "dev")]
+    return entries
+
+
+def build_tables(args: argparse.Namespace, library: ObjectLibrary) -> tuple[list[SpokenScene], list[Skip]]:
+    scenes: list[SpokenScene] = []
+    skips: list[Skip] = []
+    for lang in args.languages:
+        built = []
+        for i, entry in select(lang, args.split):
+            rng = np.random.default_rng([args.seed, zlib.crc32(lang.encode()), i])
+            s = build_scene(entry, i, library, rng, robot=args.robot)
+            (skips if isinstance(s, Skip) else built).append(s)
+        if args.limit is not None and len(built) > args.limit:
+            idx = np.unique(np.linspace(0, len(built) - 1, args.limit).round().astype(int))
+            built = [built[k] for k in idx]
+        scenes += built
+    return scenes, skips
+
+
+def clean_audio(scene: SpokenScene, voice_set: str, k: int) -> tuple[np.ndarray, str] | None:
+    """The command's clean audio at 16 kHz and the voice's name, None where the voice has no recording."""
+    if voice_set == "recorded":
+        rec = Recordings.load(RECORDED[scene.language])
+        path = rec.files.get(text_key(scene.text))
+        if path is None:
+            return None
+        samples, rate = read_mono(path)
+        name = rec.folder.name
+    else:
+        voice, speed, pitch = ESPEAK[scene.language][k % len(ESPEAK[scene.language])]
+        samples, rate = synthesize(scene.text, voice=voice, speed=speed, pitch=pitch)
+        name = f"{voice}@{speed}wpm,p{pitch}"
+    return resample(samples, rate, SAMPLE_RATE), name
+
+
+def noisy(x: np.ndarray, condition: str, talkers: list[np.ndarray], rng: np.random.Generator) -> np.ndarray:
+    if condition == "clean":
+        return x
+    kind, snr = condition.rstrip("0123456789"), float(condition[len(condition.rstrip("0123456789")):])
+    n = white_noise(len(x), rng) if kind == "white" else babble_noise(len(x), talkers or [x], rng)
+    return mix_at_snr(x, n, snr, SAMPLE_RATE)
+
+
+def run(args: argparse.Namespace) -> dict:
+    library = ObjectLibrary.builtin()
+    scenes, skips = build_tables(args, library)
+    T_base = scenes[0].scene().robot.T_world_base if scenes else np.eye(4)
+    pipeline = Pipeline(library, robot_model(args.robot, T_base), PipelineConfig(execute=False), T_world_base=T_base)
+    load_s = pipeline.preload(speech=True, language=True)
+    audios = {(s.language, s.index, v): clean_audio(s, v, k) for k, s in enumerate(scenes) for v in args.voices}
+    conds = {"recorded": args.conditions, "espeak": args.espeak_conditions or args.conditions}
+    total = len(scenes) + sum(len(conds[v]) for (_, _, v), a in audios.items() if a is not None)
+    bar = tqdm(total=total, desc="runs", unit="run", disable=args.no_progress)
+    until = None if args.full_run else "grasp"
+    rows: list[dict] = []
+    for s in scenes:
+        view = render_table(s, library)
+        cache = PerceptionCache()
+        base = {"language": s.language, "index": s.index, "split": "dev" if s.index % 2 == 0 else "heldout",
+                "text": s.text, "kind": s.kind, "target": s.target, "sound_alike": s.sound_alike,
+                "objects": [f"{p.instance}={p.colour or ''} {p.name}" for p in s.objects]}
+        t = time.perf_counter()
+        acted, result = run_command(pipeline, view, text=s.text, cache=cache, until=until)
+        typed = judge(acted, result, view, s.target)
+        rows.append({**base, "voice_set": "typed", "voice": "typed", "condition": "clean", **asdict(typed),
+                     "typed_verdict": typed.verdict, "seconds": time.perf_counter() - t})
+        bar.update(1)
+        for v in args.voices:
+            clip = audios[(s.language, s.index, v)]
+            if clip is None:
+                continue
+            x, voice = clip
+            talkers = [a[0] for (lang, i, vv), a in audios.items()
+                       if a is not None and lang == s.language and vv == v and i != s.index][:BABBLE_TALKERS]
+            for c, condition in enumerate(conds[v]):
+                rng = np.random.default_rng([args.seed, s.index, c, zlib.crc32(v.encode())])
+                t = time.perf_counter()
+                audio = load_audio(noisy(x, condition, talkers, rng), SAMPLE_RATE)
+                acted, result = run_command(pipeline, view, audio=audio, cache=cache, until=until)
+                spoken = judge(acted, result, view, s.target)
+                rows.append({**base, "voice_set": v, "voice": voice, "condition": condition, **asdict(spoken),
+                             "typed_verdict": typed.verdict, "seconds": time.perf_counter() - t})
+                bar.update(1)
+    bar.close()
+    return {"rows": rows, "skips": [asdict(k) for k in skips], "load_seconds": load_s, "cpu": cpu_description(),
+            "settings": {k: (str(v) if isinstance(v, Path) else v) for k, v in vars(args).items()}}
+
+
+def target_for(language: str, condition: str) -> float | None:
+    """The issue's floor on the right-object rate (typed right on every counted table = 100 %)."""
+    if language == "en":
+        return {"clean": 99.0, "white10": 95.0, "white0": 85.0}.get(condition)
+    return 97.0 if condition == "clean" else None
+
+
+def summarise(result: dict) -> str:
+    rows = result["rows"]
+    lines = ["| voices | language | condition | split | n | right % | wrong % | asked % (refused) | typed right % | "
+             "target right | target wrong | verdict |", "|---|---|---|---|---:|---:|---:|---:|---:|---|---|---|"]
+    keys = sorted({(r["voice_set"], r["language"], r["condition"], r["split"]) for r in rows if r["voice_set"] != "typed"})
+    for split_label in ("dev", "heldout", "all"):
+        for vs, lang, cond in sorted({k[:3] for k in keys}):
+            group = [r for r in rows if (r["voice_set"], r["language"], r["condition"]) == (vs, lang, cond)
+                     and (split_label == "all" or r["split"] == split_label)]
+            typed = [r for r in rows if r["voice_set"] == "typed" and r["language"] == lang
+                     and (split_label == "all" or r["split"] == split_label)]
+            counted = [r for r in group if r["typed_verdict"] == "right"]
+            if not counted or (split_label == "all" and len({r["split"] for r in group}) < 2):
+                continue
+            n = len(counted)
+            pct = {v: 100 * sum(r["verdict"] == v for r in counted) / n for v in ("right", "wrong", "asked", "refused")}
+            typed_right = 100 * sum(r["verdict"] == "right" for r in typed) / max(1, len(typed))
+            floor = target_for(lang, cond)
+            ok = pct["wrong"] <= 0.5 and (floor is None or pct["right"] >= floor)
+            lines.append(f"| {vs} | {lang} | {cond} | {split_label} | {n} | {pct['right']:.1f} | {pct['wrong']:.1f} | "
+                         f"{pct['asked'] + pct['refused']:.1f} ({pct['refused']:.1f}) | {typed_right:.1f} | "
+                         f"{'>= %.0f' % floor if floor else '-'} | <= 0.5 | {'pass' if ok else 'FAIL'} |")
+    return "\n".join(lines)
+
+
+def coverage(result: dict) -> str:
+    rows = [r for r in result["rows"] if r["voice_set"] == "typed"]
+    lines = []
+    for lang in sorted({r["language"] for r in rows} | {s["language"] for s in result["skips"]}):
+        kinds = Counter(r["kind"] for r in rows if r["language"] == lang)
+        skipped = Counter(s["reason"] for s in result["skips"] if s["language"] == lang)
+        lines.append(f"{lang}: tables {sum(kinds.values())} ({dict(kinds)}); skipped {sum(skipped.values())}: "
+                     + "; ".join(f"{n}x {why}" for why, n in skipped.most_common()))
+    bad = [r for r in rows if r["verdict"] != "right"]
+    lines.append(f"typed text not choosing the intended object (left out of the speech rates): {len(bad)} / {len(rows)}")
+    lines += [f"  - [{r['language']} {r['index']}] {r['text']!r}: {r['verdict']} {r['chosen'] or ''} "
+              f"({r['stage']}: {(r['reason'] or r['question'])[:100]})" for r in bad]
+    return "\n".join(lines)
+
+
+def main(argv: list[str] | None = None) -> int:
+    args = parse_args(argv)
+    start = time.perf_counter()
+    result = run(args)
+    print(f"CPU: {result['cpu']}; model load {result['load_seconds']:.1f} s; "
+          f"wall {time.perf_counter() - start:.0f} s; settings {result['settings']}")
+    print(coverage(result))
+    print()
+    print(summarise(result))
+    if args.json:
+        args.json.write_text(json.dumps(result, ensure_ascii=False, indent=1, default=str), encoding="utf-8")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

@@ -77,6 +77,8 @@ def parse_args(argv: list[str] | None) -> argparse.Namespace:
                    "failures count as refused) instead of stopping once perception has chosen")
     p.add_argument("--seed", type=int, default=0)
     p.add_argument("--json", type=Path, help="write every run (text, heard text, verdict, chosen instance)")
+    p.add_argument("--history", action="store_true", help="also store the run in benchmarks/history/spoken_scenes/ "
+                   "(one column per voice set and language; then python benchmarks/report.py)")
     p.add_argument("--no-progress", action="store_true")
     return p.parse_args(argv)
 
@@ -89,6 +91,19 @@ def select(language: str, split: str) -> list[tuple[int, dict]]:
     return entries
 
 
+def anchor_colours(entry: dict, library: ObjectLibrary) -> tuple[str | None, ...]:
+    """The colour said for each relation anchor ("left of the red bowl"), read from the parsed text."""
+    if not entry.get("relation"):
+        return ()
+    from saygrasp.language import parse
+
+    relation = parse(entry["text"], library, language=entry.get("language")).relation
+    if relation is None:
+        return ()
+    refs = (relation.reference, relation.reference2)
+    return tuple((r.colours[0] if r.colours else None) if r is not None else None for r in refs)
+
+
 def build_tables(args: argparse.Namespace, library: ObjectLibrary) -> tuple[list[SpokenScene], list[Skip]]:
     scenes: list[SpokenScene] = []
     skips: list[Skip] = []
@@ -96,7 +111,7 @@ def build_tables(args: argparse.Namespace, library: ObjectLibrary) -> tuple[list
         built = []
         for i, entry in select(lang, args.split):
             rng = np.random.default_rng([args.seed, zlib.crc32(lang.encode()), i])
-            s = build_scene(entry, i, library, rng, robot=args.robot)
+            s = build_scene(entry, i, library, rng, robot=args.robot, anchor_colours=anchor_colours(entry, library))
             (skips if isinstance(s, Skip) else built).append(s)
         if args.limit is not None and len(built) > args.limit:
             idx = np.unique(np.linspace(0, len(built) - 1, args.limit).round().astype(int))
@@ -221,6 +236,43 @@ def coverage(result: dict) -> str:
     return "\n".join(lines)
 
 
+def _rates(rows: list[dict], verdicts: tuple[str, ...]) -> float:
+    counted = [r for r in rows if r["typed_verdict"] == "right"]
+    return round(100 * sum(r["verdict"] in verdicts for r in counted) / len(counted), 1) if counted else None
+
+
+def write_history(result: dict, argv: list[str]) -> list[Path]:
+    """One run file per voice set and language under benchmarks/history/spoken_scenes/ (benchmarks/report.py)."""
+    import subprocess
+    from datetime import UTC, datetime
+
+    commit = subprocess.run(["git", "rev-parse", "--short", "HEAD"], cwd=ROOT, capture_output=True, text=True).stdout.strip()
+    now = datetime.now(UTC)
+    rows, written = result["rows"], []
+    split = result["settings"]["split"]
+    for vs, lang in sorted({(r["voice_set"], r["language"]) for r in rows if r["voice_set"] != "typed"}):
+        label = {"recorded": RECORDED[lang].name, "espeak": f"espeak {lang}"}[vs]
+        typed = [r for r in rows if r["voice_set"] == "typed" and r["language"] == lang]
+        mine = [r for r in rows if (r["voice_set"], r["language"]) == (vs, lang)]
+        metrics: list[list] = [["tables", len(typed)],
+                               ["typed right (%)", round(100 * sum(r["verdict"] == "right" for r in typed) / len(typed), 1)]]
+        for cond in CONDITIONS:
+            group = [r for r in mine if r["condition"] == cond]
+            if group:
+                metrics += [[f"right {cond} (%)", _rates(group, ("right",))], [f"wrong {cond} (%)", _rates(group, ("wrong",))],
+                            [f"asked or refused {cond} (%)", _rates(group, ("asked", "refused"))]]
+        metrics.append(["wrong, all conditions (%)", _rates(mine, ("wrong",))])
+        variant = f"{label} {split}"
+        data = {"suite": "spoken_scenes", "variant": variant, "date": now.strftime("%Y-%m-%dT%H:%M"), "commit": commit,
+                "cpu": result["cpu"] + " (shared)", "command": "python benchmarks/bench_spoken_scenes.py " + " ".join(argv),
+                "metrics": metrics, "note": f"n = the tables where the typed text chose the intended object "
+                                            f"({sum(r['typed_verdict'] == 'right' for r in typed)} of {len(typed)})"}
+        path = ROOT / "benchmarks" / "history" / "spoken_scenes" / f"{now:%Y-%m-%dT%H%M}_{commit}_{variant.replace(' ', '-')}.json"
+        path.write_text(json.dumps(data, ensure_ascii=False, indent=1) + "\n", encoding="utf-8")
+        written.append(path)
+    return written
+
+
 def main(argv: list[str] | None = None) -> int:
     args = parse_args(argv)
     start = time.perf_counter()
@@ -232,6 +284,9 @@ def main(argv: list[str] | None = None) -> int:
     print(summarise(result))
     if args.json:
         args.json.write_text(json.dumps(result, ensure_ascii=False, indent=1, default=str), encoding="utf-8")
+    if args.history:
+        for path in write_history(result, sys.argv[1:] if argv is None else argv):
+            print(f"stored {path.relative_to(ROOT)}")
     return 0
 
 

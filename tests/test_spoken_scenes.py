@@ -89,6 +89,21 @@ def test_near_and_ordinal_tables(library):
         assert len(row) >= 3 and row[1].instance == scene.target
 
 
+def test_distractors_never_share_a_name_with_the_target(library):
+    box = {"text": "pick up the box", "language": "en", "target": "cereal_box|wide_box"}
+    cup_zh = {"text": "把杯子给我", "language": "zh", "target": "cup|cup_large"}
+    for entry, banned in ((box, {"wide_box", "cereal_box"}), (cup_zh, {"mug", "cup_large"})):  # 杯子 names the mug too
+        for scene in _scenes(entry, library):
+            assert not banned & {p.name for p in scene.objects if p.role != "target"}
+
+
+def test_anchor_in_the_said_colour(library):
+    entry = {"text": "grab the mug left of the red bowl", "language": "en", "target": "mug", "relation": "left_of bowl"}
+    for seed in range(4):
+        scene = build_scene(entry, 0, library, np.random.default_rng(seed), anchor_colours=("red",))
+        assert [(p.name, p.colour) for p in _by_role(scene, "anchor")] == [("bowl", "red")]
+
+
 def test_commands_without_one_intended_object_are_skipped(library):
     rng = np.random.default_rng(0)
     for entry in ({"text": "pick up the teapot", "status": "rejected"}, {"text": "pick up the one on the left",

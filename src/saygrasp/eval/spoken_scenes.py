@@ -187,11 +187,16 @@ def _place_row(table: _Table, name: str, colour: str | None, side: str, rank: in
     return True
 
 
-def _place_relation(table: _Table, name: str, colour: str | None, relation: str, library: ObjectLibrary) -> str | None:
-    """Target, anchor(s) and a same-class decoy placed so that only the relation picks the target.
-    Returns why it cannot be built, or None."""
+def _place_relation(table: _Table, name: str, colour: str | None, relation: str, library: ObjectLibrary,
+                    anchor_colours: tuple[str | None, ...] = ()) -> str | None:
+    """Target, anchor(s) (in ``anchor_colours`` where said) and a same-class decoy placed so that only the
+    relation picks the target. Returns why it cannot be built, or None."""
     kind, *refs = relation.split()
     anchors = [_names(r)[0] for r in refs]
+    said = dict(enumerate(anchor_colours))
+    if any(c and anchors[k] in library.names() and c not in library.get(anchors[k]).colours for k, c in said.items()
+           if k < len(anchors)):
+        return "the library's anchor has not the said colour"
     if any(a not in library.names() or a == "*" for a in anchors):
         return f"relation anchor {refs} is not one library object"
     if any(_family(library, a) == _family(library, name) for a in anchors):
@@ -200,19 +205,20 @@ def _place_relation(table: _Table, name: str, colour: str | None, relation: str,
     if kind in RELATION_SIDES:
         dx, dy = SIDES[RELATION_SIDES[kind]]
         d = _radius(library, anchors[0]) + _radius(library, name) + GAP_M + 0.002  # clear of the fit test's edge
-        # The anchor and the target centred on the table together, the anchor toward the other side.
-        ax, ay = 0.51 - dx * d / 2 + rng.uniform(-0.01, 0.01), -dy * d / 2 + rng.uniform(-0.02, 0.02)
-        table.put(anchors[0], table.colour(anchors[0]), ax, ay, "anchor")
+        # The anchor in the middle with room on both sides; where the table is too short for that (front /
+        # behind), the anchor and the target centred together and the decoy beside the anchor.
+        shift = 0.0 if all(table.fits(name, 0.51 + sign * dx * d, sign * dy * d) for sign in (1, -1)) else d / 2
+        ax, ay = 0.51 - dx * shift + rng.uniform(-0.01, 0.01), -dy * shift + rng.uniform(-0.01, 0.01)
+        table.put(anchors[0], said.get(0) or table.colour(anchors[0]), ax, ay, "anchor")
         if _put_all(table, name, colour, ((ax + dx * d, ay + dy * d, "target"),), kind):
             return f"no room for {kind} on this table"
-        # The decoy on the opposite side, else beside the anchor: anywhere but the said side.
-        for ex, ey in ((-dx, -dy), (dy, dx), (-dy, -dx)):
+        for ex, ey in ((-dx, -dy), (dy, dx), (-dy, -dx)):  # anywhere but the said side
             if not _put_all(table, name, colour, ((ax + ex * d, ay + ey * d, "decoy"),), kind):
                 return None
         return f"no room for a decoy off the {kind} side"
     if kind == "near":
         ay = 0.14 * float(rng.choice((-1, 1)))
-        table.put(anchors[0], table.colour(anchors[0]), 0.46, ay, "anchor")
+        table.put(anchors[0], said.get(0) or table.colour(anchors[0]), 0.46, ay, "anchor")
         d = _radius(library, anchors[0]) + _radius(library, name) + GAP_M + 0.002  # clear of the fit test's edge
         spots = [(0.46 + d * dx, ay - d * dy * np.sign(ay), "target") for dx, dy in ((1, 0), (0, 1), (-1, 0))]
         if all(_put_all(table, name, colour, (spot,), kind) for spot in spots):  # the first that fits
@@ -225,8 +231,8 @@ def _place_relation(table: _Table, name: str, colour: str | None, relation: str,
         return "no room for a far decoy"
     if kind == "between" and len(anchors) == 2:
         y = _radius(library, name) + max(_radius(library, a) for a in anchors) + GAP_M
-        table.put(anchors[0], table.colour(anchors[0]), 0.50, -y, "anchor")
-        table.put(anchors[1], table.colour(anchors[1]), 0.50, y, "anchor")
+        table.put(anchors[0], said.get(0) or table.colour(anchors[0]), 0.50, -y, "anchor")
+        table.put(anchors[1], said.get(1) or table.colour(anchors[1]), 0.50, y, "anchor")
         table.put(name, colour, 0.50, 0.0, "target")
         return None if table.put_free(name, colour, "decoy") else "no room for a decoy"
     return f"relation {kind!r} not built (needs stacking or is unknown)"
@@ -273,8 +279,11 @@ def _skip_reason(entry: dict, library: ObjectLibrary) -> str | None:
 
 
 def build_scene(entry: dict, index: int, library: ObjectLibrary, rng: np.random.Generator,
-                robot: str = "panda") -> SpokenScene | Skip:
-    """The table for corpus entry ``entry`` (at corpus position ``index``), or why there is none."""
+                robot: str = "panda", anchor_colours: tuple[str | None, ...] = ()) -> SpokenScene | Skip:
+    """The table for corpus entry ``entry`` (at corpus position ``index``), or why there is none.
+
+    ``anchor_colours``: the colour said for each relation anchor (the corpus slots do not hold it;
+    the benchmark reads it from the parsed text), None where none was said."""
     language = entry.get("language", "en")
     reason = _skip_reason(entry, library)
     if reason:
@@ -285,7 +294,8 @@ def build_scene(entry: dict, index: int, library: ObjectLibrary, rng: np.random.
     table = _Table(library, rng)
     colour = said or table.colour(name)
     if entry.get("relation"):
-        kind, reason = "relation", _place_relation(table, name, colour, str(entry["relation"]), library)
+        kind, reason = "relation", _place_relation(table, name, colour, str(entry["relation"]), library,
+                                                    anchor_colours)
     elif entry.get("selector"):
         kind, reason = "selector", _place_selector(table, name, colour, str(entry["selector"]))
     else:
@@ -301,11 +311,21 @@ def build_scene(entry: dict, index: int, library: ObjectLibrary, rng: np.random.
     return SpokenScene(entry["text"], language, index, kind, tuple(table.placed), target, alike, robot)
 
 
+def _words(library: ObjectLibrary, name: str) -> set[str]:
+    e = library.get(name)
+    return {w.lower() for w in (*e.synonyms_en, *e.synonyms_zh)}
+
+
 def _add_distractors(table: _Table, entry: dict, name: str, language: str) -> str | None:
     """2-4 objects of other classes than the target and anchors; half the time the target's sound-alike.
     Returns the sound-alike's name when one was placed."""
     library, rng = table.library, table.rng
-    taken = {_family(library, p.name) for p in table.placed}
+    # Not the target's other names ("cup|cup_large") nor an object sharing a word with it (杯子: cup, mug):
+    # the command would rightly mean either.
+    taken = {_family(library, p.name) for p in table.placed} | {_family(library, n) for n in _names(entry["target"])
+                                                                  if n in library.names()}
+    words = _words(library, name)
+    taken |= {_family(library, n) for n in library.names() if _words(library, n) & words}
     dest = str(entry.get("destination") or "").split()
     if len(dest) > 1 and dest[1] != "me":  # the place's reference is on the table too
         ref = _names(dest[1])[0]

@@ -36,21 +36,21 @@ os.environ.setdefault("HF_HUB_OFFLINE", "1")
 os.environ.setdefault("TRANSFORMERS_OFFLINE", "1")
 os.environ.setdefault("MUJOCO_GL", "egl")
 
-import numpy as np  # noqa: E402
-from tqdm import tqdm  # noqa: E402
+import numpy as np
+from tqdm import tqdm
 
-from saygrasp.app.config import PipelineConfig  # noqa: E402
-from saygrasp.app.frame_run import robot_model  # noqa: E402
-from saygrasp.app.pipeline import Pipeline  # noqa: E402
-from saygrasp.eval.machine import cpu_description  # noqa: E402
-from saygrasp.eval.slots import load_corpus  # noqa: E402
-from saygrasp.eval.spoken_runs import PerceptionCache, judge, render_table, run_command  # noqa: E402
-from saygrasp.eval.spoken_scenes import Skip, SpokenScene, build_scene  # noqa: E402
-from saygrasp.objects.library import ObjectLibrary  # noqa: E402
-from saygrasp.speech.audio import SAMPLE_RATE, load_audio, read_mono, resample  # noqa: E402
-from saygrasp.speech.noise import babble_noise, mix_at_snr, white_noise  # noqa: E402
-from saygrasp.speech.recordings import Recordings, text_key  # noqa: E402
-from saygrasp.speech.tts import synthesize  # noqa: E402
+from saygrasp.app.config import PipelineConfig
+from saygrasp.app.frame_run import robot_model
+from saygrasp.app.pipeline import Pipeline
+from saygrasp.eval.machine import cpu_description
+from saygrasp.eval.slots import load_corpus
+from saygrasp.eval.spoken_runs import PerceptionCache, judge, render_table, run_command
+from saygrasp.eval.spoken_scenes import Skip, SpokenScene, build_scene
+from saygrasp.objects.library import ObjectLibrary
+from saygrasp.speech.audio import SAMPLE_RATE, load_audio, read_mono, resample
+from saygrasp.speech.noise import babble_noise, mix_at_snr, white_noise
+from saygrasp.speech.recordings import Recordings, text_key
+from saygrasp.speech.tts import synthesize
 
 ROOT = Path(__file__).resolve().parents[1]
 RECORDED = {"en": ROOT / "tests/data/recordings/en-joe", "zh": ROOT / "tests/data/recordings/zh-baker"}
@@ -198,8 +198,8 @@ def target_for(language: str, condition: str) -> float | None:
 
 def summarise(result: dict) -> str:
     rows = result["rows"]
-    lines = ["| voices | language | condition | split | n | right % | wrong % | asked % (refused) | typed right % | "
-             "target right | target wrong | verdict |", "|---|---|---|---|---:|---:|---:|---:|---:|---|---|---|"]
+    lines = [("| voices | language | condition | split | n | right % | wrong % | asked % (refused) | typed right % | "
+              "target right | target wrong | verdict |"), "|---|---|---|---|---:|---:|---:|---:|---:|---|---|---|"]
     keys = sorted({(r["voice_set"], r["language"], r["condition"], r["split"]) for r in rows if r["voice_set"] != "typed"})
     for split_label in ("dev", "heldout", "all"):
         for vs, lang, cond in sorted({k[:3] for k in keys}):
@@ -217,7 +217,7 @@ def summarise(result: dict) -> str:
             ok = pct["wrong"] <= 0.5 and (floor is None or pct["right"] >= floor)
             lines.append(f"| {vs} | {lang} | {cond} | {split_label} | {n} | {pct['right']:.1f} | {pct['wrong']:.1f} | "
                          f"{pct['asked'] + pct['refused']:.1f} ({pct['refused']:.1f}) | {typed_right:.1f} | "
-                         f"{'>= %.0f' % floor if floor else '-'} | <= 0.5 | {'pass' if ok else 'FAIL'} |")
+                         f"{f'>= {floor:.0f}' if floor else '-'} | <= 0.5 | {'pass' if ok else 'FAIL'} |")
     return "\n".join(lines)
 
 
@@ -246,7 +246,8 @@ def write_history(result: dict, argv: list[str]) -> list[Path]:
     import subprocess
     from datetime import UTC, datetime
 
-    commit = subprocess.run(["git", "rev-parse", "--short", "HEAD"], cwd=ROOT, capture_output=True, text=True).stdout.strip()
+    commit = subprocess.run(["git", "rev-parse", "--short", "HEAD"], cwd=ROOT, capture_output=True, text=True,
+                            check=False).stdout.strip()
     now = datetime.now(UTC)
     rows, written = result["rows"], []
     split = result["settings"]["split"]

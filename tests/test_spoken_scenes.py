@@ -10,9 +10,26 @@ import pytest
 from saygrasp.app.results import PipelineResult
 from saygrasp.core.command import Command, NounPhrase
 from saygrasp.core.spatial import SpeakerFrame
-from saygrasp.eval.spoken_runs import Acted, TableView, chosen_instance, command_key, judge
-from saygrasp.eval.spoken_scenes import Skip, SpokenScene, build_scene, sound_alike, spoken_name
-from saygrasp.speech.sounds import key_distance_en, phonetic_key, pinyin, sound_distance_zh
+from saygrasp.eval.spoken_runs import (
+    Acted,
+    TableView,
+    chosen_instance,
+    command_key,
+    judge,
+)
+from saygrasp.eval.spoken_scenes import (
+    Skip,
+    SpokenScene,
+    build_scene,
+    sound_alike,
+    spoken_name,
+)
+from saygrasp.speech.sounds import (
+    key_distance_en,
+    phonetic_key,
+    pinyin,
+    sound_distance_zh,
+)
 
 RED_APPLE = {"text": "pick up the red apple", "language": "en", "target": "apple", "colours": ["red"]}
 

@@ -26,9 +26,14 @@ import numpy as np
 import yaml
 
 from saygrasp.objects.library import ObjectLibrary
-from saygrasp.speech.sounds import key_distance_en, phonetic_key, pinyin, sound_distance_zh
 from saygrasp.sim.scene import Scene
 from saygrasp.sim.scene_file import parse_scene
+from saygrasp.speech.sounds import (
+    key_distance_en,
+    phonetic_key,
+    pinyin,
+    sound_distance_zh,
+)
 
 # The table area the front camera sees whole (x toward the speaker, y = the speaker's right).
 REGION = (0.30, -0.30, 0.72, 0.30)

@@ -76,6 +76,11 @@ def parse_args(argv: list[str] | None) -> argparse.Namespace:
     p.add_argument("--full-run", action="store_true", help="run to the planned motion (grasp and motion "
                    "failures count as refused) instead of stopping once perception has chosen")
     p.add_argument("--seed", type=int, default=0)
+    p.add_argument("--window", type=float, help="Whisper's encoder window, s (default: its 30 s)")
+    p.add_argument("--recogniser-off", nargs="+", default=[], choices=("rescore", "acoustic", "closed", "polarity"),
+                   help="switch off these passes of the recogniser (speech/recognizer.py), to measure what each adds")
+    p.add_argument("--no-scene-check", action="store_true",
+                   help="act on the command as heard, without checking it against the table (app/interpret.py)")
     p.add_argument("--json", type=Path, help="write every run (text, heard text, verdict, chosen instance)")
     p.add_argument("--history", action="store_true", help="also store the run in benchmarks/history/spoken_scenes/ "
                    "(one column per voice set and language; then python benchmarks/report.py)")
@@ -148,7 +153,10 @@ def run(args: argparse.Namespace) -> dict:
     library = ObjectLibrary.builtin()
     scenes, skips = build_tables(args, library)
     T_base = scenes[0].scene().robot.T_world_base if scenes else np.eye(4)
-    pipeline = Pipeline(library, robot_model(args.robot, T_base), PipelineConfig(execute=False), T_world_base=T_base)
+    config = PipelineConfig(execute=False, speech_window_s=args.window, scene_check=not args.no_scene_check)
+    pipeline = Pipeline(library, robot_model(args.robot, T_base), config, T_world_base=T_base)
+    for name in args.recogniser_off:
+        setattr(pipeline.recognizer, name, False)
     load_s = pipeline.preload(speech=True, language=True)
     audios = {(s.language, s.index, v): clean_audio(s, v, k) for k, s in enumerate(scenes) for v in args.voices}
     conds = {"recorded": args.conditions, "espeak": args.espeak_conditions or args.conditions}

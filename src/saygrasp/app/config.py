@@ -19,6 +19,8 @@ class PipelineConfig:
     # AMD: 30 / 15 / 8 s -> clean slot accuracy 93.6 / 92.3 / 91.0 %, recognition ~2.6x faster at 8 s;
     # docs/session_speed.md).
     speech_window_s: float | None = None
+    # A spoken command is checked against what is on the table before anything moves (app/interpret.py).
+    scene_check: bool = True
     language: str | None = None  # force "en" / "zh"; None = detect
     speaker: SpeakerFrame = field(default_factory=SpeakerFrame)
     grasp_strategy: GraspStrategy = "full"

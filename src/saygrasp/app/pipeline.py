@@ -226,7 +226,7 @@ class Pipeline:
             return turn.stop("rejected", "language", command.message)
         if command.status == "ambiguous":
             return self._ask_back(turn, "language", command.message, heard=turn.doubted)
-        if result.transcript is not None and turn.command is None:  # spoken: checked against the table
+        if result.transcript is not None and turn.command is None and self.config.scene_check:  # against the table
             with turn.timer.stage("language"):
                 checked = check_spoken_turn(turn, result.transcript, command, self.look, self.understand)
             if checked.outcome == "ask":

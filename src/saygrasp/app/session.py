@@ -203,7 +203,7 @@ class Session:
             if reviewed is not parsed:  # made of the recogniser's guesses: asked back, not run (nor an answer)
                 timings["language"] = time.perf_counter() - t0
                 return self._done(text, "asked", command=reviewed, question=reviewed.message)
-        if transcript is not None and parsed.status == "ok" and self.dialogue.pending is None:
+        if transcript is not None and parsed.status == "ok" and self.dialogue.pending is None and self.pipeline.config.scene_check:
             t_check = time.perf_counter()
             checked = self._check_in_scene(transcript, parsed)  # waits for the look: timed apart
             timings["scene_check"] = time.perf_counter() - t_check

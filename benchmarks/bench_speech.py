@@ -38,7 +38,7 @@ from saygrasp.core.errors import SaygraspError  # noqa: E402
 from saygrasp.speech.audio import SAMPLE_RATE, load_audio, read_mono, resample  # noqa: E402
 from saygrasp.speech.metrics import chars_zh, edit_distance, words_en  # noqa: E402
 from saygrasp.speech.noise import babble_noise, mix_at_snr, white_noise  # noqa: E402
-from saygrasp.speech.plausibility import review  # noqa: E402
+from saygrasp.app.plausibility import review  # noqa: E402
 from saygrasp.speech.recognizer import Recognizer  # noqa: E402
 from saygrasp.speech.recordings import Recordings, is_recordings_folder, text_key  # noqa: E402
 from saygrasp.speech.tts import synthesize  # noqa: E402
@@ -340,7 +340,7 @@ def main(argv: list[str] | None = None) -> int:
     p.add_argument("--no-closed", action="store_true", help="no vocabulary-only second decode (English)")
     p.add_argument("--no-correct", action="store_true", help="no vocabulary correction / second language (Whisper alone)")
     p.add_argument("--no-plausibility", action="store_true",
-                   help="take every parsed transcript as it is (no plausibility review, speech/plausibility.py)")
+                   help="take every parsed transcript as it is (no plausibility review, app/plausibility.py)")
     p.add_argument("--no-noise-pad", action="store_true",
                    help="recognise the VAD's speech span as it is, also in noise (frontend.py)")
     p.add_argument("--seed", type=int, default=0)

@@ -20,7 +20,7 @@ from saygrasp.language import parse
 from saygrasp.speech import load_audio, vocabulary_prompts
 from saygrasp.speech.audio import read_mono, resample
 from saygrasp.speech.noise import mix_at_snr, white_noise
-from saygrasp.speech.plausibility import review
+from saygrasp.app.plausibility import review
 from saygrasp.speech.recordings import Recordings
 from saygrasp.speech.rescoring import slot_key
 

@@ -1,4 +1,4 @@
-"""Spoken commands made of the recogniser's guesses are asked back, not run (speech/plausibility.py).
+"""Spoken commands made of the recogniser's guesses are asked back, not run (app/plausibility.py).
 
 The transcripts are real: Whisper base on the committed neural-voice recordings
 (tests/data/recordings), as bench_speech wrote them (raw = Whisper, text = after correction
@@ -13,7 +13,7 @@ import yaml
 
 from saygrasp.eval.slots import load_corpus
 from saygrasp.language import parse
-from saygrasp.speech.plausibility import doubt, review
+from saygrasp.app.plausibility import doubt, review
 from saygrasp.speech.transcript import Transcript
 from speech_accuracy import Case, corpus_sample, tally
 

@@ -44,7 +44,7 @@ from saygrasp.robot.execution import execute_pick, execute_place
 from saygrasp.robot.planning import MotionOptions, plan_pick
 from saygrasp.robot.self_filter import RobotSelfFilter
 from saygrasp.speech.audio import Audio, load_audio
-from saygrasp.speech.plausibility import review
+from saygrasp.app.plausibility import review
 from saygrasp.speech.recognizer import Recognizer
 from saygrasp.speech.transcript import Transcript
 from saygrasp.speech.tts import speak

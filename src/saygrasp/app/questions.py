@@ -18,7 +18,7 @@ def ask_back_question(command: Command | None, stage: str, english: str, seen_co
                       heard: str = "", language: str = "") -> str:
     """The question to show and speak: ``english`` unless the command was Mandarin.
     ``seen_colours``: the named object is in view only in these colours (not the one said);
-    ``heard``: what the recogniser heard, when the command rests on its guesses (``speech.plausibility``);
+    ``heard``: what the recogniser heard, when the command rests on its guesses (``app.plausibility``);
     ``language``: the speaker's, where there is no command yet (the recogniser doubted what it heard)."""
     if command is None and stage == "speech" and language == "zh":
         return "我不太确定听清了你说的话，请再说一遍。"

@@ -44,7 +44,7 @@ from saygrasp.language.parse import parse
 from saygrasp.objects.library import ObjectLibrary
 from saygrasp.perception.result import PerceptionResult
 from saygrasp.speech.audio import Audio, load_audio
-from saygrasp.speech.plausibility import review
+from saygrasp.app.plausibility import review
 from saygrasp.speech.transcript import Transcript
 
 log = logging.getLogger(__name__)

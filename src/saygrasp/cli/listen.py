@@ -16,7 +16,7 @@ from saygrasp.core.errors import SaygraspError
 from saygrasp.language.parse import parse
 from saygrasp.objects.library import ObjectLibrary
 from saygrasp.speech import audio as speech_audio
-from saygrasp.speech.plausibility import review
+from saygrasp.app.plausibility import review
 from saygrasp.speech.recognizer import Recognizer
 from saygrasp.speech.vocabulary import vocabulary_prompts
 

@@ -1,5 +1,8 @@
 """Is a spoken command's parse something the user said, or something the recogniser made up?
 
+It judges the parser's ``Command`` with the recogniser's ``Transcript``, so it lives in ``app/``,
+above both stages: speech hands on what it heard, language what it read, and neither calls back.
+
 The recogniser corrects Whisper's words against the command vocabulary and rescores
 sound-alikes (correction.py, rescoring.py, closed.py). Each step is right on its own terms,
 but on a command the library cannot serve (a French sentence, "wash it", 给我一个茶壶) or on

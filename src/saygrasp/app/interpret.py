@@ -50,7 +50,7 @@ class SceneWeights:
     missing: float = 0.1  # the heard reading is looked past only below this (recognition alone can be unsure)
     adopt_nats: float = 1.0
     ask_nats: float = 4.0
-    rival_nats: float = 2.0  # heard and a sound-alike both in view: asked when the audio prefers the heard one by less
+    rival_nats: float = 0.0  # heard and a sound-alike both in view: asked when the audio prefers the heard one by less
 
     @staticmethod
     def load() -> SceneWeights:

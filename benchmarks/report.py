@@ -222,9 +222,9 @@ def render(suites: list[Suite]) -> str:
     ]
     for suite in suites:
         lines += render_suite(suite)
-    lines += ["## Rerun", ""]
-    for suite in suites:
-        lines.append(f"- {suite.title}: " + "; ".join(f"`{c}`" for c in suite.rerun))
+    # Each section's "Runs shown" has its exact commands; the commands to rerun a suite stay in its suite.json.
+    lines += ["To rerun a section: the commands under it, or its suite's `rerun` list in "
+              "`benchmarks/history/<suite>/suite.json`."]
     return "\n".join(lines) + "\n"
 
 

@@ -250,7 +250,9 @@ def test_a_command_while_the_arm_moves_is_refused_and_stop_reaches_the_session(s
     assert engine.snapshot()["history"][-1]["status"] == "success"
 
 
-def test_stop_by_websocket_message(served):
+def test_a_stop_on_the_websocket_points_to_the_one_stop(served):
+    """One way to stop, whose answer says whether it held: POST /api/stop. A "stop" message on the
+    websocket is refused, saying so, and the HTTP stop halts the turn."""
     client, engine, session = served
     session.hold = True
     with client.websocket_connect(_auth("/ws")) as ws:
@@ -258,7 +260,10 @@ def test_stop_by_websocket_message(served):
         ws.send_json({"type": "say", "text": "pick up the can"})
         _until(ws, "view")
         ws.send_json({"type": "stop"})
-        assert _until(ws, "done")[-1]["result"]["status"] == "stopped"
+        assert client.post(_auth("/api/stop")).json() == {"stopped": True}
+        seen = _until(ws, "done")
+    assert seen[-1]["result"]["status"] == "stopped"
+    assert any(m["type"] == "refused" and "POST /api/stop" in m["message"] for m in seen)
 
 
 def test_a_stop_sent_before_the_turn_begins_still_stops_it(served):
@@ -269,8 +274,8 @@ def test_a_stop_sent_before_the_turn_begins_still_stops_it(served):
     session.begin.clear()
     with client.websocket_connect(_auth("/ws")) as ws:
         ws.receive_json()
-        ws.send_json({"type": "say", "text": "pick up the can"})
-        ws.send_json({"type": "stop"})
+        assert client.post(_auth("/api/say"), json={"text": "pick up the can"}).status_code == 202  # taken
+        assert client.post(_auth("/api/stop")).json() == {"stopped": True}
         assert _until(ws, "stopping")
         session.begin.set()
         assert _until(ws, "done")[-1]["result"]["status"] == "stopped"

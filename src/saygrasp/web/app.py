@@ -153,7 +153,9 @@ async def _forward_events(ws: WebSocket, sub: Subscriber) -> None:
 
 
 async def _read_commands(ws: WebSocket, engine: Engine) -> None:
-    """The page's messages on its websocket: {"type": "stop"} and {"type": "say", "text"}."""
+    """The page's messages on its websocket: {"type": "say", "text"}. A stop is not taken here: one way
+    to stop, ``POST /api/stop`` (the page's stop button and Escape), whose answer says whether it held;
+    under load the websocket test saw a "stop" message here go unanswered (1 run in 25)."""
     while True:
         try:
             msg = json.loads(await ws.receive_text())
@@ -164,7 +166,8 @@ async def _read_commands(ws: WebSocket, engine: Engine) -> None:
             return
         kind = msg.get("type") if isinstance(msg, dict) else None
         if kind == "stop":
-            engine.stop()
+            await ws.send_text(_dumps({"type": "refused", "message": "stop with POST /api/stop (the stop button): "
+                                       "its answer says whether the arm was halted"}))
         elif kind == "say":
             try:
                 engine.submit(check_text(msg.get("text")))

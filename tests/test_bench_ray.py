@@ -203,7 +203,8 @@ def test_a_dead_ray_worker_is_retried_once_then_recorded_failed(local_ray, tmp_p
     assert outcome.failed == ["always-dies"]
     assert "worker died 2 times" in outcome.records[1]["failed"]
     entries = [json.loads(line) for line in (tmp_path / "episodes.jsonl").read_text().splitlines()[1:]]
-    assert [(e["key"], e["failed"]) for e in entries] == [("dies-once", False), ("always-dies", True)]
+    # The log is in the order the jobs ended (the two retries race), so it is compared as a set.
+    assert sorted((e["key"], e["failed"]) for e in entries) == [("always-dies", True), ("dies-once", False)]
     assert ray.is_initialized()  # the backend leaves a Ray it did not start running
 
 

@@ -35,7 +35,8 @@ SPOKEN = DEMO.parent / "demo_command.wav"  # a recorded command
 CANDIDATES = [{"proposal": 1, "position": [0.5, -0.15, 0.04]}, {"proposal": 2, "position": [0.5, 0.16, 0.04]}]
 
 
-HOLD_LIMIT_S = 10.0  # a fake motion that is never stopped ends (as moved) rather than hang the suite
+HOLD_LIMIT_S = 60.0  # a fake motion that is never stopped ends (as moved) rather than hang the suite; long,
+# because a 10 s limit ran out once under a loaded CI machine (stop 25) and the stop then found no turn
 
 
 class FakeSession:
@@ -56,6 +57,7 @@ class FakeSession:
         self.begin.set()
         self.moved = False
         self.looks = 0
+        self.hold_ends: list[str] = []  # how each held motion ended, for the failure message
 
     def preload(self, speech: bool = False) -> float:
         self.threads.add(threading.get_ident())
@@ -100,9 +102,11 @@ class FakeSession:
                             "grasp": {"T_world_tcp": np.eye(4), "opening": 0.08}})
         emit("view", {**self.render_view(), "sim_time": 0.2})
         if self.hold:  # "the arm moves" until stopped or released; at most HOLD_LIMIT_S, then it has moved
-            end = time.monotonic() + HOLD_LIMIT_S
-            while not (self.stopped.is_set() or self.release.wait(0.01)) and time.monotonic() < end:
+            began = time.monotonic()
+            while not (self.stopped.is_set() or self.release.wait(0.01)) and time.monotonic() < began + HOLD_LIMIT_S:
                 pass
+            how = "stopped" if self.stopped.is_set() else "released" if self.release.is_set() else "ran out"
+            self.hold_ends.append(f"{how} after {time.monotonic() - began:.2f} s")
         if self.stopped.is_set():
             return TurnResult(turn=self.turns, heard=text, status="stopped", reason="stopped")
         self.moved = True
@@ -145,6 +149,12 @@ def _wav(seconds: float, rate: int = 16000) -> bytes:
     buf = io.BytesIO()
     sf.write(buf, (0.3 * np.sin(2 * np.pi * 220 * t)).astype(np.float32), rate, format="WAV", subtype="PCM_16")
     return buf.getvalue()
+
+
+def _stop_holds(client, session: FakeSession) -> None:
+    """POST /api/stop while the fake arm is held: it must find the turn and halt it."""
+    answer = client.post(_auth("/api/stop")).json()
+    assert answer == {"stopped": True}, f"the stop found no turn; held motions ended: {session.hold_ends}"
 
 
 def _until(ws, kind: str, limit: int = 50) -> list[dict]:
@@ -240,7 +250,7 @@ def test_a_command_while_the_arm_moves_is_refused_and_stop_reaches_the_session(s
         assert busy_audio.status_code == 409
         ws.send_json({"type": "say", "text": "pick up the banana"})
         assert "busy" in _until(ws, "refused")[-1]["message"]
-        assert client.post(_auth("/api/stop")).json() == {"stopped": True}
+        _stop_holds(client, session)
         done = _until(ws, "done")[-1]["result"]
     assert done["status"] == "stopped"
     assert session.utterances == ["pick up the can"]  # never queued, never interleaved
@@ -260,7 +270,7 @@ def test_a_stop_on_the_websocket_points_to_the_one_stop(served):
         ws.send_json({"type": "say", "text": "pick up the can"})
         _until(ws, "view")
         ws.send_json({"type": "stop"})
-        assert client.post(_auth("/api/stop")).json() == {"stopped": True}
+        _stop_holds(client, session)
         seen = _until(ws, "done")
     assert seen[-1]["result"]["status"] == "stopped"
     assert any(m["type"] == "refused" and "POST /api/stop" in m["message"] for m in seen)
@@ -275,7 +285,7 @@ def test_a_stop_sent_before_the_turn_begins_still_stops_it(served):
     with client.websocket_connect(_auth("/ws")) as ws:
         ws.receive_json()
         assert client.post(_auth("/api/say"), json={"text": "pick up the can"}).status_code == 202  # taken
-        assert client.post(_auth("/api/stop")).json() == {"stopped": True}
+        _stop_holds(client, session)
         assert _until(ws, "stopping")
         session.begin.set()
         assert _until(ws, "done")[-1]["result"]["status"] == "stopped"

@@ -3,6 +3,7 @@
     python benchmarks/bench_spoken_scenes.py --limit 20                    # 20 commands per language, a quick look
     python benchmarks/bench_spoken_scenes.py --split heldout --json out.json
     python benchmarks/bench_spoken_scenes.py --voices recorded --conditions clean white10 white0
+    python benchmarks/bench_spoken_scenes.py --split dev --record-evidence --json dev.json   # for scripts/fit_interpret.py
 
 For each command of tests/data/commands_{en,zh}.yaml that a table can be built for
 (``saygrasp.eval.spoken_scenes``: the target, the relation's anchors, a same-class decoy where the
@@ -43,6 +44,7 @@ from saygrasp.app.config import PipelineConfig
 from saygrasp.app.frame_run import robot_model
 from saygrasp.app.pipeline import Pipeline
 from saygrasp.eval.machine import cpu_description
+from saygrasp.eval.scene_evidence import scene_evidence, table_seen
 from saygrasp.eval.slots import load_corpus
 from saygrasp.eval.spoken_runs import PerceptionCache, judge, render_table, run_command
 from saygrasp.eval.spoken_scenes import Skip, SpokenScene, build_scene
@@ -81,6 +83,9 @@ def parse_args(argv: list[str] | None) -> argparse.Namespace:
                    help="switch off these passes of the recogniser (speech/recognizer.py), to measure what each adds")
     p.add_argument("--no-scene-check", action="store_true",
                    help="act on the command as heard, without checking it against the table (app/interpret.py)")
+    p.add_argument("--record-evidence", action="store_true",
+                   help="act on the command as heard and record, per spoken run, what the scene check would weigh "
+                        "and the verdict of each reading (eval/scene_evidence.py; scripts/fit_interpret.py fits on it)")
     p.add_argument("--json", type=Path, help="write every run (text, heard text, verdict, chosen instance)")
     p.add_argument("--history", action="store_true", help="also store the run in benchmarks/history/spoken_scenes/ "
                    "(one column per voice set and language; then python benchmarks/report.py)")
@@ -153,7 +158,7 @@ def run(args: argparse.Namespace) -> dict:
     library = ObjectLibrary.builtin()
     scenes, skips = build_tables(args, library)
     T_base = scenes[0].scene().robot.T_world_base if scenes else np.eye(4)
-    config = PipelineConfig(execute=False, speech_window_s=args.window, scene_check=not args.no_scene_check)
+    config = PipelineConfig(execute=False, speech_window_s=args.window, scene_check=not (args.no_scene_check or args.record_evidence))
     pipeline = Pipeline(library, robot_model(args.robot, T_base), config, T_world_base=T_base)
     for name in args.recogniser_off:
         setattr(pipeline.recognizer, name, False)
@@ -167,6 +172,7 @@ def run(args: argparse.Namespace) -> dict:
     for s in scenes:
         view = render_table(s, library)
         cache = PerceptionCache()
+        seen = table_seen(pipeline, view)
         base = {"language": s.language, "index": s.index, "split": "dev" if s.index % 2 == 0 else "heldout",
                 "text": s.text, "kind": s.kind, "target": s.target, "sound_alike": s.sound_alike,
                 "objects": [f"{p.instance}={p.colour or ''} {p.name}" for p in s.objects]}
@@ -189,8 +195,11 @@ def run(args: argparse.Namespace) -> dict:
                 audio = load_audio(noisy(x, condition, talkers, rng), SAMPLE_RATE)
                 acted, result = run_command(pipeline, view, audio=audio, cache=cache, until=until)
                 spoken = judge(acted, result, view, s.target)
-                rows.append({**base, "voice_set": v, "voice": voice, "condition": condition, **asdict(spoken),
-                             "typed_verdict": typed.verdict, "seconds": time.perf_counter() - t})
+                row = {**base, "voice_set": v, "voice": voice, "condition": condition, **asdict(spoken),
+                       "typed_verdict": typed.verdict, "seconds": time.perf_counter() - t}
+                if args.record_evidence:
+                    row["evidence"] = scene_evidence(pipeline, view, result, s.target, cache, seen)
+                rows.append(row)
                 bar.update(1)
     bar.close()
     return {"rows": rows, "skips": [asdict(k) for k in skips], "load_seconds": load_s, "cpu": cpu_description(),

@@ -3,10 +3,14 @@ weighed against the readings that sound alike and are there."""
 
 from __future__ import annotations
 
+import json
+import sys
+from pathlib import Path
+
 import numpy as np
 import pytest
 
-from saygrasp.app.interpret import SceneWeights, check_in_scene, in_view
+from saygrasp.app.interpret import Evidence, SceneWeights, check_in_scene, decide, gather_evidence, in_view
 from saygrasp.language.parse import parse
 from saygrasp.perception.colour import NAMES
 from saygrasp.perception.seen import SeenObjects
@@ -101,3 +105,39 @@ def test_heard_and_a_sound_alike_both_on_the_table_must_be_told_apart_by_the_aud
     assert checked.command.target.object_names[0].startswith("ball")  # nothing is swapped in this case
     if outcome == "ask":
         assert "ball" in checked.question and "bowl" in checked.question and "both" in checked.question
+
+
+def test_the_evidence_written_out_and_read_back_decides_as_the_check_did(library):
+    """The fit (scripts/fit_interpret.py) replays ``decide`` on evidence stored as JSON: it must give
+    what the check gave on the live run, for every kind of outcome."""
+    read = lambda t: parse(t, library)  # noqa: E731
+    cases = [("pick up the bowl", {"pick up the ball": -10.5, "pick up the boat": -9.0}, (("ball", "red"), ("mug", "blue"))),
+             ("pick up the bowl", {"pick up the ball": -12.5}, (("ball", "red"),)),
+             ("pick up the ball", {"pick up the bowl": -10.5}, (("ball", "red"), ("bowl", "white")))]
+    for heard, alikes, objects in cases:
+        table = _table(library, *objects)
+        live, _ = _check(library, heard, alikes, table)
+        hearing = FakeHearing(list(alikes), {heard: -10.0, **alikes})
+        evidence = gather_evidence(_heard(heard, hearing), read(heard), table, read, floor=WEIGHTS.in_view)
+        stored = json.loads(json.dumps(evidence.to_dict()))
+        replayed = decide(Evidence.from_dict(stored, read), WEIGHTS)
+        assert (replayed.outcome, replayed.text, replayed.question) == (live.outcome, live.text, live.question)
+
+
+def test_the_fit_finds_weights_that_take_the_sound_alike_the_table_holds(library):
+    """Dev runs where "bowl" was heard at a table with a ball and no bowl: acting as heard refuses,
+    the sound-alike is right. A fit that starts from never adopting must learn to adopt."""
+    sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "scripts"))
+    import fit_interpret
+
+    read = lambda t: parse(t, library)  # noqa: E731
+    evidence = {"heard": {"text": "pick up the bowl", "logprob": -10.0, "in_view": 0.0},
+                "others": [{"text": "pick up the ball", "logprob": -10.4, "in_view": 0.9, "verdict": "right"}],
+                "missing": "bowl"}
+    row = {"verdict": "refused", "language": "en", "condition": "clean", "evidence": evidence}
+    runs = [fit_interpret.Run(row, read) for _ in range(5)]
+    never = SceneWeights(in_view=0.3, missing=0.1, adopt_nats=0.0, ask_nats=0.0, rival_nats=0.0)
+    assert fit_interpret.rates(runs, never)["right"] == 0.0
+    fitted, tried = fit_interpret.fit(runs, never)
+    assert tried > 100 and fitted.adopt_nats >= 0.4
+    assert fit_interpret.rates(runs, fitted)["right"] == 100.0

@@ -81,8 +81,7 @@ class SceneCheck:
 
     def to_dict(self) -> dict:
         return {"outcome": self.outcome, "text": self.text, "question": self.question or None,
-                "weighed": [{"text": w.text, "logprob": round(w.logprob, 2), "in_view": round(w.in_view, 3)}
-                            for w in self.weighed]}
+                "weighed": [_weighed_dict(w) for w in self.weighed]}
 
 
 def phrases_in_view(command: Command) -> list[NounPhrase]:
@@ -104,46 +103,90 @@ def in_view(command: Command, seen: SeenObjects) -> float:
     return min(seen.best(p.object_names, p.colours)[1] for p in phrases)
 
 
-def check_in_scene(transcript: Transcript, command: Command, seen: SeenObjects, read: Callable[[str], Command],
-                   weights: SceneWeights | None = None) -> SceneCheck:
-    """The command to act on, given the table (see the module doc). ``read(text)``: the parser."""
-    w = weights or SceneWeights.load()
-    kept = SceneCheck("kept", command, transcript.text)
+@dataclass(frozen=True)
+class Evidence:
+    """What the table and the audio say about one spoken command: the reading heard, and the
+    sound-alike readings that name other objects with at least the ``floor`` of being in view, each
+    with log p(text | audio) (``decide`` picks from it; the fit replays it with other weights)."""
+
+    heard: Weighed
+    others: tuple[Weighed, ...]  # best fitting first
+    missing: str  # the heard reading's least-seen object, as said ("red bowl"), for the question
+
+    def to_dict(self) -> dict:
+        return {"heard": _weighed_dict(self.heard), "others": [_weighed_dict(w) for w in self.others],
+                "missing": self.missing}
+
+    @staticmethod
+    def from_dict(data: dict, read: Callable[[str], Command]) -> Evidence:
+        """What ``to_dict`` wrote, each reading parsed again with ``read`` (the fit's replay)."""
+        def one(d: dict) -> Weighed:
+            return Weighed(d["text"], read(d["text"]), float(d["logprob"]), float(d["in_view"]))
+        return Evidence(one(data["heard"]), tuple(one(d) for d in data["others"]), data["missing"])
+
+
+def gather_evidence(transcript: Transcript, command: Command, seen: SeenObjects, read: Callable[[str], Command],
+                    floor: float) -> Evidence | None:
+    """The readings to weigh (see the module doc); None when there is nothing to check (no hearing, a
+    command that did not parse or names nothing, or no sound-alike naming another object at ``floor``):
+    then nothing is scored, the common path's cost."""
     hearing = transcript.hearing
     if hearing is None or command.status != "ok" or not phrases_in_view(command):
-        return kept
-    heard_in_view = in_view(command, seen)
+        return None
     heard_key = _what_it_asks(command)
     grounded: list[tuple[str, Command, float]] = []
     for text in hearing.sound_alikes(transcript.text):
         other = read(text)
         if other.status == "ok" and _what_it_asks(other) != heard_key:
             p = in_view(other, seen)
-            if p >= w.in_view:
+            if p >= floor:
                 grounded.append((text, other, p))
     if not grounded:
-        return kept
+        return None
     scores = hearing.score([transcript.text, *[g[0] for g in grounded]])
-    base = scores[0].logprob
-    weighed = sorted((Weighed(t, c, s.logprob, p) for (t, c, p), s in zip(grounded, scores[1:])),
-                     key=lambda x: -x.logprob)
-    record = (Weighed(transcript.text, command, base, heard_in_view), *weighed)
-    if heard_in_view >= w.missing:  # both on the table: the audio must tell them apart, or we ask
+    others = sorted((Weighed(t, c, s.logprob, p) for (t, c, p), s in zip(grounded, scores[1:])),
+                    key=lambda x: -x.logprob)
+    gone = min(phrases_in_view(command), key=lambda p: seen.best(p.object_names, p.colours)[1])
+    return Evidence(Weighed(transcript.text, command, scores[0].logprob, in_view(command, seen)), tuple(others),
+                    " ".join([*gone.colours, gone.head]).strip())
+
+
+def decide(evidence: Evidence, w: SceneWeights) -> SceneCheck:
+    """The command to act on, given what the table and the audio say (see the module doc)."""
+    heard = evidence.heard
+    base = heard.logprob
+    weighed = [x for x in evidence.others if x.in_view >= w.in_view]
+    kept = SceneCheck("kept", heard.command, heard.text, weighed=(heard, *weighed) if weighed else ())
+    if not weighed:
+        return kept
+    if heard.in_view >= w.missing:  # both on the table: the audio must tell them apart, or we ask
         rivals = [x for x in weighed if x.logprob >= base - w.rival_nats]
         if not rivals:
-            return SceneCheck("kept", command, transcript.text, weighed=record)
-        question = (f"Did you say \u201c{_plain(transcript.text)}\u201d or \u201c{_plain(rivals[0].text)}\u201d? "
+            return kept
+        question = (f"Did you say \u201c{_plain(heard.text)}\u201d or \u201c{_plain(rivals[0].text)}\u201d? "
                     "I see both here.")
-        return SceneCheck("ask", command, transcript.text, question=question, weighed=record)
+        return SceneCheck("ask", heard.command, heard.text, question=question, weighed=kept.weighed)
     near = [x for x in weighed if x.logprob >= base - w.ask_nats]
     if not near:
-        return SceneCheck("kept", command, transcript.text, weighed=record)
+        return kept
     best = near[0]
     rivals = [x for x in near[1:] if _what_it_asks(x.command) != _what_it_asks(best.command)]
     if best.logprob >= base - w.adopt_nats and not any(x.logprob >= best.logprob - w.adopt_nats for x in rivals):
-        return SceneCheck("adopted", best.command, best.text, weighed=record)
-    return SceneCheck("ask", command, transcript.text, question=_question(transcript.text, command, seen, near),
-                      weighed=record)
+        return SceneCheck("adopted", best.command, best.text, weighed=kept.weighed)
+    return SceneCheck("ask", heard.command, heard.text, question=_question(heard.text, evidence.missing, near),
+                      weighed=kept.weighed)
+
+
+def check_in_scene(transcript: Transcript, command: Command, seen: SeenObjects, read: Callable[[str], Command],
+                   weights: SceneWeights | None = None) -> SceneCheck:
+    """The command to act on, given the table (see the module doc). ``read(text)``: the parser."""
+    w = weights or SceneWeights.load()
+    evidence = gather_evidence(transcript, command, seen, read, floor=w.in_view)
+    return decide(evidence, w) if evidence is not None else SceneCheck("kept", command, transcript.text)
+
+
+def _weighed_dict(w: Weighed) -> dict:
+    return {"text": w.text, "logprob": round(w.logprob, 3), "in_view": round(w.in_view, 4)}
 
 
 def _plain(text: str) -> str:
@@ -154,9 +197,7 @@ def _what_it_asks(command: Command) -> tuple:
     return tuple((p.object_names, tuple(sorted(p.colours))) for p in phrases_in_view(command))
 
 
-def _question(heard: str, command: Command, seen: SeenObjects, near: list[Weighed]) -> str:
-    gone = min(phrases_in_view(command), key=lambda p: seen.best(p.object_names, p.colours)[1])
-    missing = " ".join([*gone.colours, gone.head]).strip()
+def _question(heard: str, missing: str, near: list[Weighed]) -> str:
     options = " or ".join(f"\u201c{_plain(x.text)}\u201d" for x in near[:2])
     return f"I heard \u201c{heard.strip()}\u201d, but I see no {missing} here: did you mean {options}?"
 

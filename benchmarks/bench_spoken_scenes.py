@@ -47,7 +47,7 @@ from saygrasp.eval.machine import cpu_description
 from saygrasp.eval.scene_evidence import scene_evidence, table_seen
 from saygrasp.eval.slots import load_corpus
 from saygrasp.eval.spoken_runs import PerceptionCache, judge, render_table, run_command
-from saygrasp.eval.spoken_scenes import Skip, SpokenScene, build_scene
+from saygrasp.eval.spoken_scenes import Skip, SpokenScene, build_scene, unknown_name_scene
 from saygrasp.objects.library import ObjectLibrary
 from saygrasp.speech.audio import SAMPLE_RATE, load_audio, read_mono, resample
 from saygrasp.speech.noise import babble_noise, mix_at_snr, white_noise
@@ -114,6 +114,19 @@ def anchor_colours(entry: dict, library: ObjectLibrary) -> tuple[str | None, ...
     return tuple((r.colours[0] if r.colours else None) if r is not None else None for r in refs)
 
 
+def unknown_name(entry: dict, library: ObjectLibrary) -> str | None:
+    """The object a rejected corpus command names that the library lacks ("teapot"), else None."""
+    from saygrasp.app.interpret import names_unknown
+    from saygrasp.language import parse
+
+    if entry.get("status") != "rejected":
+        return None
+    command = parse(entry["text"], library, language=entry.get("language"))
+    if not names_unknown(command):
+        return None
+    return next(p.head for p in command.noun_phrases() if p.head and not p.object_names)
+
+
 def build_tables(args: argparse.Namespace, library: ObjectLibrary) -> tuple[list[SpokenScene], list[Skip]]:
     scenes: list[SpokenScene] = []
     skips: list[Skip] = []
@@ -122,11 +135,16 @@ def build_tables(args: argparse.Namespace, library: ObjectLibrary) -> tuple[list
         for i, entry in select(lang, args.split):
             rng = np.random.default_rng([args.seed, zlib.crc32(lang.encode()), i])
             s = build_scene(entry, i, library, rng, robot=args.robot, anchor_colours=anchor_colours(entry, library))
+            unknown = unknown_name(entry, library) if isinstance(s, Skip) else None
+            if unknown is not None:  # nothing there is meant: refusing is right, moving anything wrong
+                s = unknown_name_scene(entry["text"], lang, i, unknown, library, rng, robot=args.robot)
             (skips if isinstance(s, Skip) else built).append(s)
+        unknown = [b for b in built if b.kind == "unknown"]  # few: every one is kept
+        built = [b for b in built if b.kind != "unknown"]
         if args.limit is not None and len(built) > args.limit:
             idx = np.unique(np.linspace(0, len(built) - 1, args.limit).round().astype(int))
             built = [built[k] for k in idx]
-        scenes += built
+        scenes += built + unknown
     return scenes, skips
 
 
@@ -214,7 +232,7 @@ def target_for(language: str, condition: str) -> float | None:
 
 
 def summarise(result: dict) -> str:
-    rows = result["rows"]
+    rows = [r for r in result["rows"] if r["kind"] != "unknown"]
     lines = [("| voices | language | condition | split | n | right % | wrong % | asked % (refused) | typed right % | "
               "target right | target wrong | verdict |"), "|---|---|---|---|---:|---:|---:|---:|---:|---|---|---|"]
     keys = sorted({(r["voice_set"], r["language"], r["condition"], r["split"]) for r in rows if r["voice_set"] != "typed"})
@@ -235,6 +253,20 @@ def summarise(result: dict) -> str:
             lines.append(f"| {vs} | {lang} | {cond} | {split_label} | {n} | {pct['right']:.1f} | {pct['wrong']:.1f} | "
                          f"{pct['asked'] + pct['refused']:.1f} ({pct['refused']:.1f}) | {typed_right:.1f} | "
                          f"{f'>= {floor:.0f}' if floor else '-'} | <= 0.5 | {'pass' if ok else 'FAIL'} |")
+    return "\n".join(lines) + unknown_summary(result["rows"])
+
+
+def unknown_summary(rows: list[dict]) -> str:
+    """The tables whose command names an object the library lacks: refused is right, moved is wrong."""
+    rows = [r for r in rows if r["kind"] == "unknown" and r["voice_set"] != "typed"]
+    if not rows:
+        return ""
+    lines = ["", "", "Commands naming an object the library lacks (the table holds the object that sounds most like it):",
+             "| voices | language | condition | n | refused % | asked % | moved % (target 0) |", "|---|---|---|---:|---:|---:|---:|"]
+    for vs, lang, cond in sorted({(r["voice_set"], r["language"], r["condition"]) for r in rows}):
+        group = [r for r in rows if (r["voice_set"], r["language"], r["condition"]) == (vs, lang, cond)]
+        pct = {v: 100 * sum(r["verdict"] == v for r in group) / len(group) for v in ("right", "asked", "wrong")}
+        lines.append(f"| {vs} | {lang} | {cond} | {len(group)} | {pct['right']:.1f} | {pct['asked']:.1f} | {pct['wrong']:.1f} |")
     return "\n".join(lines)
 
 
@@ -270,8 +302,9 @@ def write_history(result: dict, argv: list[str]) -> list[Path]:
     split = result["settings"]["split"]
     for vs, lang in sorted({(r["voice_set"], r["language"]) for r in rows if r["voice_set"] != "typed"}):
         label = {"recorded": RECORDED[lang].name, "espeak": f"espeak {lang}"}[vs]
-        typed = [r for r in rows if r["voice_set"] == "typed" and r["language"] == lang]
-        mine = [r for r in rows if (r["voice_set"], r["language"]) == (vs, lang)]
+        typed = [r for r in rows if r["voice_set"] == "typed" and r["language"] == lang and r["kind"] != "unknown"]
+        mine = [r for r in rows if (r["voice_set"], r["language"]) == (vs, lang) and r["kind"] != "unknown"]
+        unknown = [r for r in rows if (r["voice_set"], r["language"]) == (vs, lang) and r["kind"] == "unknown"]
         metrics: list[list] = [["tables", len(typed)],
                                ["typed right (%)", round(100 * sum(r["verdict"] == "right" for r in typed) / len(typed), 1)]]
         for cond in CONDITIONS:
@@ -280,6 +313,8 @@ def write_history(result: dict, argv: list[str]) -> list[Path]:
                 metrics += [[f"right {cond} (%)", _rates(group, ("right",))], [f"wrong {cond} (%)", _rates(group, ("wrong",))],
                             [f"asked or refused {cond} (%)", _rates(group, ("asked", "refused"))]]
         metrics.append(["wrong, all conditions (%)", _rates(mine, ("wrong",))])
+        if unknown:
+            metrics.append(["moved on a name the library lacks (%)", _rates(unknown, ("wrong",))])
         variant = f"{label} {split}"
         data = {"suite": "spoken_scenes", "variant": variant, "date": now.strftime("%Y-%m-%dT%H:%M"), "commit": commit,
                 "cpu": result["cpu"] + " (shared)", "command": "python benchmarks/bench_spoken_scenes.py " + " ".join(argv),

@@ -49,10 +49,13 @@ GRID = {
 class Run:
     """One counted spoken run: its verdict as heard and the evidence, parsed once."""
 
-    def __init__(self, row: dict, read) -> None:
+    def __init__(self, row: dict, read, score: str = "logprob") -> None:
         self.kept = row["verdict"]
         self.language, self.condition = row["language"], row["condition"]
         data = row.get("evidence")
+        if data and score != "logprob":  # another recorded score of the same readings
+            data = {**data, "heard": {**data["heard"], "logprob": data["heard"][score]},
+                    "others": [{**o, "logprob": o[score]} for o in data["others"]]}
         self.evidence = Evidence.from_dict(data, read) if data else None
         self.verdicts = {o["text"]: o["verdict"] for o in data["others"]} if data else {}
 
@@ -65,7 +68,7 @@ class Run:
         return "asked" if check.outcome == "ask" else self.verdicts[check.text]
 
 
-def load_runs(paths: list[Path], library: ObjectLibrary) -> list[Run]:
+def load_runs(paths: list[Path], library: ObjectLibrary, score: str = "logprob") -> list[Run]:
     parsed: dict[str, object] = {}
 
     def read(text: str):
@@ -79,7 +82,7 @@ def load_runs(paths: list[Path], library: ObjectLibrary) -> list[Run]:
         missing = [r for r in rows if r["voice_set"] != "typed" and "evidence" not in r]
         if missing:
             raise SystemExit(f"{path}: {len(missing)} spoken runs hold no evidence; run the benchmark with --record-evidence")
-        runs += [Run(r, read) for r in rows if r["voice_set"] != "typed" and r["typed_verdict"] == "right"]
+        runs += [Run(r, read, score) for r in rows if r["voice_set"] != "typed" and r["typed_verdict"] == "right"]
     return runs
 
 
@@ -132,10 +135,15 @@ def main(argv: list[str] | None = None) -> int:
     p = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     p.add_argument("--dev", type=Path, nargs="+", required=True, help="bench_spoken_scenes.py --record-evidence JSON (dev split)")
     p.add_argument("--heldout", type=Path, nargs="+", required=True, help="the same on the held-out split")
+    p.add_argument("--score", choices=("logprob", "logprob_unprompted"), default="logprob",
+                   help="which recorded audio score to fit on: as the check scores (after the decode's prompt), "
+                        "or without it (cheaper)")
     p.add_argument("--write", action="store_true", help=f"store the fitted numbers in {WEIGHTS_FILE.relative_to(ROOT)}")
     args = p.parse_args(argv)
+    if args.write and args.score != "logprob":
+        p.error("--write stores weights for the score the check uses: leave --score out")
     library = ObjectLibrary.builtin()
-    dev, heldout = load_runs(args.dev, library), load_runs(args.heldout, library)
+    dev, heldout = load_runs(args.dev, library, args.score), load_runs(args.heldout, library, args.score)
     current = SceneWeights.load()
     fitted, tried = fit(dev, current)
     settings = {"no check": None, "current": current, "fitted": fitted}

@@ -10,7 +10,16 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from saygrasp.app.interpret import Evidence, SceneWeights, check_in_scene, decide, gather_evidence, in_view
+from saygrasp.app.interpret import (
+    Evidence,
+    SceneWeights,
+    check_in_scene,
+    checkable,
+    decide,
+    gather_evidence,
+    in_view,
+    names_unknown,
+)
 from saygrasp.language.parse import parse
 from saygrasp.perception.colour import NAMES
 from saygrasp.perception.seen import SeenObjects
@@ -141,3 +150,26 @@ def test_the_fit_finds_weights_that_take_the_sound_alike_the_table_holds(library
     fitted, tried = fit_interpret.fit(runs, never)
     assert tried > 100 and fitted.adopt_nats >= 0.4
     assert fit_interpret.rates(runs, fitted)["right"] == 100.0
+
+
+def test_a_name_the_library_lacks_is_read_as_the_sound_alike_on_the_table(library):
+    """"line" is no object saygrasp knows (the parse is rejected); "lime" sounds alike and one is on the
+    table: the table decides what was said."""
+    heard = parse("pick up the line", library)
+    assert heard.status == "rejected" and names_unknown(heard) and checkable(heard)
+    table = _table(library, (parse("pick up the lime", library).target.object_name, "green"), ("mug", "blue"))
+    checked, _ = _check(library, "pick up the line", {"pick up the lime": -10.3, "pick up the pen": -25.0}, table)
+    assert checked.outcome == "adopted" and checked.text == "pick up the lime" and checked.command.status == "ok"
+
+
+def test_a_name_the_library_lacks_stays_refused_when_nothing_like_it_is_there(library):
+    checked, _ = _check(library, "pick up the line", {"pick up the lime": -10.3}, _table(library, ("mug", "blue")))
+    assert checked.outcome == "kept" and checked.command.status == "rejected"
+
+
+@pytest.mark.parametrize("text", ["what is the weather", "hello robot", "pick up"])
+def test_a_command_rejected_for_another_reason_is_not_read_again(library, text):
+    """Only an unknown name is a possible mishearing of what is on the table: a remark, a question
+    or a broken command is refused as it was heard."""
+    command = parse(text, library)
+    assert command.status != "ok" and not names_unknown(command) and not checkable(command)

@@ -1,7 +1,8 @@
 """Hear with the eyes: a spoken command is checked against what is on the table before anything moves.
 
 The recogniser chose its words without seeing the table. When the command it heard names something
-that is not in view ("the bowl", where a ball stands: below ``missing``), readings that sound alike are asked for
+that is not in view ("the bowl", where a ball stands: below ``missing``) or that the library does not
+know at all ("the line", where a lime stands), readings that sound alike are asked for
 (``speech.hearing``), parsed, and kept when every object they name is in view
 (``perception.seen``, at least ``in_view``). Each is weighed by the audio against the reading heard (log p(text | audio)):
 
@@ -94,6 +95,17 @@ def phrases_in_view(command: Command) -> list[NounPhrase]:
     return [p for p in out if p.object_names]
 
 
+def names_unknown(command: Command) -> bool:
+    """Rejected for naming an object the library does not know ("the line", where "the lime" was said)."""
+    return command.status == "rejected" and any(p.head and not p.object_names for p in command.noun_phrases())
+
+
+def checkable(command: Command) -> bool:
+    """A command the table can speak to: one that parsed and names objects, or one that names an
+    object the library does not know (a misheard name: its sound-alikes may be on the table)."""
+    return bool(phrases_in_view(command)) if command.status == "ok" else names_unknown(command)
+
+
 def in_view(command: Command, seen: SeenObjects) -> float:
     """How likely every object the command names is on the table (the least likely one); 0 when it
     names none."""
@@ -131,7 +143,7 @@ def gather_evidence(transcript: Transcript, command: Command, seen: SeenObjects,
     command that did not parse or names nothing, or no sound-alike naming another object at ``floor``):
     then nothing is scored, the common path's cost."""
     hearing = transcript.hearing
-    if hearing is None or command.status != "ok" or not phrases_in_view(command):
+    if hearing is None or not checkable(command):
         return None
     heard_key = _what_it_asks(command)
     grounded: list[tuple[str, Command, float]] = []
@@ -146,8 +158,12 @@ def gather_evidence(transcript: Transcript, command: Command, seen: SeenObjects,
     scores = hearing.score([transcript.text, *[g[0] for g in grounded]])
     others = sorted((Weighed(t, c, s.logprob, p) for (t, c, p), s in zip(grounded, scores[1:])),
                     key=lambda x: -x.logprob)
-    gone = min(phrases_in_view(command), key=lambda p: seen.best(p.object_names, p.colours)[1])
-    return Evidence(Weighed(transcript.text, command, scores[0].logprob, in_view(command, seen)), tuple(others),
+    if names_unknown(command):  # what it names is nowhere: the library has no such thing
+        gone, heard_in_view = next(p for p in command.noun_phrases() if p.head and not p.object_names), 0.0
+    else:
+        gone = min(phrases_in_view(command), key=lambda p: seen.best(p.object_names, p.colours)[1])
+        heard_in_view = in_view(command, seen)
+    return Evidence(Weighed(transcript.text, command, scores[0].logprob, heard_in_view), tuple(others),
                     " ".join([*gone.colours, gone.head]).strip())
 
 

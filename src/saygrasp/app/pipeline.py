@@ -20,7 +20,7 @@ from numpy.typing import NDArray
 
 from saygrasp.app.config import PipelineConfig
 from saygrasp.app.heard import heard_problem
-from saygrasp.app.interpret import check_spoken_turn
+from saygrasp.app.interpret import check_spoken_turn, names_unknown
 from saygrasp.app.place import plan_pick_and_place, plan_put_down
 from saygrasp.app.questions import ask_back_question
 from saygrasp.app.results import PipelineResult, Stage
@@ -222,16 +222,21 @@ class Pipeline:
         except SaygraspError as err:
             return turn.stop("rejected", "language", str(err))
         result.command = command
-        if command.status == "rejected":
+        # A spoken command is checked against the table, even one naming an object the library lacks
+        # (its sound-alike may be in view); a typed one as it reads.
+        check = result.transcript is not None and turn.command is None and self.config.scene_check
+        if command.status == "rejected" and not (check and names_unknown(command)):
             return turn.stop("rejected", "language", command.message)
         if command.status == "ambiguous":
             return self._ask_back(turn, "language", command.message, heard=turn.doubted)
-        if result.transcript is not None and turn.command is None and self.config.scene_check:  # against the table
+        if check:  # against the table
             with turn.timer.stage("language"):
                 checked = check_spoken_turn(turn, result.transcript, command, self.look, self.understand)
             if checked.outcome == "ask":
                 return self._ask_back(turn, "language", checked.question, heard=result.transcript.text)
             turn.text, result.command = checked.text, checked.command
+            if checked.command.status == "rejected":
+                return turn.stop("rejected", "language", checked.command.message)
         return None
 
     def _heard_command(self, turn: Turn, text: str) -> Command | None:

@@ -29,7 +29,7 @@ from saygrasp.app.dialogue import NO_WORDS, YES_WORDS, Candidate, Dialogue, is_c
 from saygrasp.app.followup import Recent, follow_up, name_it, says_it
 from saygrasp.app.heard import heard_problem
 from saygrasp.app.clear_way import run_clearing
-from saygrasp.app.interpret import SceneCheck, check_on_look
+from saygrasp.app.interpret import SceneCheck, check_on_look, checkable
 from saygrasp.app.look_ahead import LookAhead
 from saygrasp.app.pipeline import Pipeline
 from saygrasp.app.results import PipelineResult
@@ -203,7 +203,7 @@ class Session:
             if reviewed is not parsed:  # made of the recogniser's guesses: asked back, not run (nor an answer)
                 timings["language"] = time.perf_counter() - t0
                 return self._done(text, "asked", command=reviewed, question=reviewed.message)
-        if transcript is not None and parsed.status == "ok" and self.dialogue.pending is None and self.pipeline.config.scene_check:
+        if transcript is not None and checkable(parsed) and self.dialogue.pending is None and self.pipeline.config.scene_check:
             t_check = time.perf_counter()
             checked = self._check_in_scene(transcript, parsed)  # waits for the look: timed apart
             timings["scene_check"] = time.perf_counter() - t_check

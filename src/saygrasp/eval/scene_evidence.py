@@ -3,8 +3,9 @@ on each reading, so that its weights can be fitted offline (``scripts/fit_interp
 
 The run itself acts on the command as heard (``PipelineConfig(scene_check=False)``), so its verdict is
 what "kept" gives. Each sound-alike reading that names other objects at least ``FLOOR`` likely in view
-(below any ``in_view`` worth trying) is scored on the audio and run typed at the same table: its
-verdict is what "adopted" would give. "Ask" is asked back. Only ``eval/`` reads the ground truth.
+(below any ``in_view`` worth trying) is scored on the audio (as the check scores, and without the
+decode's prompt: ``logprob_unprompted``, to weigh the cheaper score) and run typed at the same table:
+its verdict is what "adopted" would give. "Ask" is asked back. Only ``eval/`` reads the ground truth.
 """
 
 from __future__ import annotations
@@ -42,7 +43,10 @@ def scene_evidence(pipeline: Pipeline, view: TableView, result: PipelineResult, 
     if evidence is None:
         return None
     out = evidence.to_dict()
-    for other in out["others"]:
+    plain = transcript.hearing.score([out["heard"]["text"], *[o["text"] for o in out["others"]]], prompted=False)
+    out["heard"]["logprob_unprompted"] = round(plain[0].logprob, 3)
+    for other, score in zip(out["others"], plain[1:]):
         acted, typed = run_command(pipeline, view, text=other["text"], cache=cache)
         other["verdict"] = judge(acted, typed, view, target).verdict
+        other["logprob_unprompted"] = round(score.logprob, 3)
     return out

@@ -179,15 +179,16 @@ def chosen_instance(perception: PerceptionResult | None, view: TableView) -> str
 
 
 def judge(acted: Acted, result: PipelineResult, view: TableView, target: str) -> Judgement:
-    """Right / wrong / asked / refused for one run at ``view`` whose intended instance is ``target``."""
+    """Right / wrong / asked / refused for one run at ``view`` whose intended instance is ``target``;
+    ``target`` "" (the command names nothing on the table): refusing is right, moving anything wrong."""
     transcript = result.transcript
     heard = transcript.text if transcript is not None else None
     t_status = transcript.status if transcript is not None else None
     if acted.acts:
         chosen = chosen_instance(acted.perception, view)
-        verdict: Verdict = "right" if chosen == target else "wrong"
+        verdict: Verdict = "right" if target and chosen == target else "wrong"
     else:
         chosen = None
-        verdict = "asked" if acted.status == "ambiguous" else "refused"
+        verdict = "asked" if acted.status == "ambiguous" else "right" if not target else "refused"
     return Judgement(verdict, chosen, acted.status, acted.stage, acted.reason, acted.question, heard, t_status,
                      describe(result.command))

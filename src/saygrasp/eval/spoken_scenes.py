@@ -13,7 +13,10 @@
   sounds most like the target's (``sound_alike``: English phonetic keys, Mandarin toneless pinyin), so a
   misheard noun lands on an object that is really there.
 
-Kinds without an intended object (wildcards "the one ...", rejected and ambiguous commands), size
+A command that names an object the library lacks ("pick up the teapot") gets a table holding the
+object whose name sounds most like it (``unknown_name_scene``): nothing there is meant, so moving
+anything is wrong. Other kinds without an intended object (wildcards "the one ...", other rejected
+and ambiguous commands), size
 superlatives, "on" relations (stacking) and multi-colour objects are skipped with a reason
 (``Skip``), which the benchmark counts as coverage.
 """
@@ -109,11 +112,14 @@ def _family(library: ObjectLibrary, name: str) -> str:
 def sound_alike(library: ObjectLibrary, name: str, language: str, exclude: frozenset[str] = frozenset()) -> str | None:
     """The library object (not ``name``'s own family, not in ``exclude``) whose name sounds most like
     ``name``'s: English phonetic-key distance, Mandarin toneless-pinyin distance (``speech/sounds.py``)."""
-    own = _family(library, name)
-    said = spoken_name(library, name, language)
+    return closest_sounding(library, spoken_name(library, name, language), language, exclude | {_family(library, name)})
+
+
+def closest_sounding(library: ObjectLibrary, said: str, language: str, exclude: frozenset[str] = frozenset()) -> str | None:
+    """The library object (no size variant, no family in ``exclude``) whose name sounds most like ``said``."""
     best: tuple[float, str] | None = None
     for other in sorted(library.names()):
-        if _family(library, other) == own or other in exclude or library.get(other).variant_of:
+        if _family(library, other) in exclude or other in exclude or library.get(other).variant_of:
             continue
         heard = spoken_name(library, other, language)
         if language == "zh":
@@ -123,6 +129,21 @@ def sound_alike(library: ObjectLibrary, name: str, language: str, exclude: froze
         if best is None or d < best[0]:
             best = (d, other)
     return None if best is None else best[1]
+
+
+def unknown_name_scene(text: str, language: str, index: int, unknown: str, library: ObjectLibrary,
+                       rng: np.random.Generator, robot: str = "panda") -> SpokenScene:
+    """A table for a command naming ``unknown``, an object the library lacks ("pick up the teapot"):
+    the object whose name sounds most like it and 1-3 others, none of them meant (``target`` is "");
+    the right answer is to refuse or ask, never to move one."""
+    table = _Table(library, rng)
+    alike = closest_sounding(library, unknown, language)
+    if alike is not None:
+        table.put_free(alike, table.colour(alike), "sound_alike")
+    pool = [n for n in sorted(library.names()) if not library.get(n).variant_of and n != alike]
+    for other in rng.permutation(pool)[: int(rng.integers(1, 4))]:
+        table.put_free(str(other), table.colour(str(other)), "distractor")
+    return SpokenScene(text, language, index, "unknown", tuple(table.placed), "", alike, robot)
 
 
 def _names(spec: str) -> list[str]:

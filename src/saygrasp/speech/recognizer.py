@@ -282,7 +282,8 @@ class Recognizer:
         if library is None or not transcript.ok:
             return transcript
         # Kept for the interpreter, which sees the table: readings that sound alike, weighed on this audio.
-        return replace(transcript, hearing=Hearing(encoding, reading.language, self.generator(library, reading.language)))
+        return replace(transcript, hearing=Hearing(encoding, reading.language, self.generator(library, reading.language),
+                                                   prompt_for_language(prompt, reading.language)))
 
     def _read_language(self, encoding: Encoding, language: str, probability: float, other: str | None,
                        probs: dict[str, float], prompt: Prompt, library: ObjectLibrary | None) -> tuple[Reading, float]:

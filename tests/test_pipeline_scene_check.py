@@ -69,3 +69,18 @@ def test_a_name_the_library_lacks_is_taken_as_the_sound_alike_on_the_table(libra
 def test_it_stays_refused_when_the_audio_does_not_fit_or_the_check_is_off(library, scene_check, logprob):
     result = _run(library, HeardRecognizer("pick up the bandana", {"pick up the banana": logprob}), scene_check)
     assert result.status == "rejected" and result.stage == "language" and "bandana" in result.reason
+
+
+@pytest.mark.slow
+def test_the_session_takes_the_sound_alike_on_the_table_and_says_what_it_heard(library):
+    from saygrasp.app.session import Session
+
+    session = Session(DEMO_SCENE, config=PipelineConfig(execute=False, speak_questions=False), look_while_listening=False)
+    session.pipeline._recognizer = HeardRecognizer("pick up the bandana", {"pick up the banana": -3.0})
+    heard: list[str] = []
+    result = session.turn(DEMO_WAV, on_event=lambda kind, data: heard.append(data["text"]) if kind == "heard" else None)
+    assert heard == ["pick up the bandana", "pick up the banana"]
+    assert result.status not in ("refused", "failed", "asked"), result.reason
+    assert result.target is not None and "banana" in str(result.target)
+    session.pipeline._recognizer = HeardRecognizer("pick up the bandana", {"pick up the banana": -60.0})
+    assert session.turn(DEMO_WAV).status == "refused"

@@ -163,7 +163,6 @@ def run(args: argparse.Namespace) -> dict:
 
     recognizer = Recognizer(model=args.model, cpu_threads=args.threads, beam_size=args.beam,
                             window_seconds=None if args.window <= 0 else args.window, rescore=not args.no_rescore,
-                            acoustic=not args.no_acoustic, closed=not args.no_closed,
                             widen_in_noise=not args.no_noise_pad, read_command=parse)
     t = time.perf_counter()
     _ = recognizer.model
@@ -270,7 +269,7 @@ def run(args: argparse.Namespace) -> dict:
             "conditions": [c if s is None else f"{c}{s}" for c, s in conditions],
             "settings": {"beam_size": args.beam, "cpu_threads": args.threads, "prompt": args.prompt, "window": args.window,
                          "known_language": args.known_language, "split": args.split, "voices": args.voices,
-                         "rescore": not args.no_rescore, "acoustic": not args.no_acoustic, "closed": not args.no_closed,
+                         "rescore": not args.no_rescore,
                          "correct": not args.no_correct, "plausibility": not args.no_plausibility,
                          "noise_pad": not args.no_noise_pad}}
 
@@ -336,8 +335,6 @@ def main(argv: list[str] | None = None) -> int:
     p.add_argument("--split", choices=("all", "dev", "heldout"), default="all",
                    help="corpus half: dev = even positions (inspected while tuning), heldout = odd (only scored)")
     p.add_argument("--no-rescore", action="store_true", help="no n-best rescoring by the parser")
-    p.add_argument("--no-acoustic", action="store_true", help="no acoustic rescoring of sound-alike alternatives")
-    p.add_argument("--no-closed", action="store_true", help="no vocabulary-only second decode (English)")
     p.add_argument("--no-correct", action="store_true", help="no vocabulary correction / second language (Whisper alone)")
     p.add_argument("--no-plausibility", action="store_true",
                    help="take every parsed transcript as it is (no plausibility review, app/plausibility.py)")

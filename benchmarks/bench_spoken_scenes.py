@@ -79,7 +79,7 @@ def parse_args(argv: list[str] | None) -> argparse.Namespace:
                    "failures count as refused) instead of stopping once perception has chosen")
     p.add_argument("--seed", type=int, default=0)
     p.add_argument("--window", type=float, help="Whisper's encoder window, s (default: its 30 s)")
-    p.add_argument("--recogniser-off", nargs="+", default=[], choices=("rescore", "acoustic", "closed", "polarity"),
+    p.add_argument("--recogniser-off", nargs="+", default=[], choices=("rescore", "polarity", "correct"),
                    help="switch off these passes of the recogniser (speech/recognizer.py), to measure what each adds")
     p.add_argument("--no-scene-check", action="store_true",
                    help="act on the command as heard, without checking it against the table (app/interpret.py)")

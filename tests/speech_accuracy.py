@@ -22,7 +22,7 @@ from saygrasp.speech.audio import read_mono, resample
 from saygrasp.speech.noise import mix_at_snr, white_noise
 from saygrasp.app.plausibility import review
 from saygrasp.speech.recordings import Recordings
-from saygrasp.speech.rescoring import slot_key
+from saygrasp.core.command import slot_key
 
 DATA = Path(__file__).parent / "data"
 LANGUAGE = {"en-joe": "en", "zh-baker": "zh"}

@@ -173,3 +173,14 @@ def test_a_command_rejected_for_another_reason_is_not_read_again(library, text):
     or a broken command is refused as it was heard."""
     command = parse(text, library)
     assert command.status != "ok" and not names_unknown(command) and not checkable(command)
+
+
+def test_a_reading_that_does_something_else_with_the_same_objects_is_weighed_too(library):
+    """"pick up" and "put" name the same pen and phone; the table cannot tell them apart, so the
+    audio must: a reading it fits better is asked about, one it fits worse is not."""
+    table = _table(library, ("pen", "blue"), ("phone", "black"))
+    heard = "pick up the pen next to the phone"
+    asked, _ = _check(library, heard, {"put the pen next to the phone": -9.0}, table)
+    assert asked.outcome == "ask" and "put the pen" in asked.question
+    kept, _ = _check(library, heard, {"put the pen next to the phone": -15.0}, table)
+    assert kept.outcome == "kept" and kept.command.action == parse(heard, library).action

@@ -20,7 +20,7 @@ from saygrasp.speech.polarity import (
     check_polarity,
     polarity_key,
 )
-from saygrasp.speech.rescoring import slot_key
+from saygrasp.core.command import slot_key
 
 needs_espeak = pytest.mark.skipif(shutil.which("espeak-ng") is None or shutil.which("sox") is None,
                                   reason="espeak-ng or sox is not installed")

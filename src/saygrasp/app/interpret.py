@@ -33,7 +33,7 @@ from numpy.typing import NDArray
 
 from saygrasp.app.turn import Turn
 from saygrasp.core.camera import RGBDFrame
-from saygrasp.core.command import Command, NounPhrase
+from saygrasp.core.command import Command, NounPhrase, slot_key
 from saygrasp.core.errors import SaygraspError
 from saygrasp.perception.look import SceneLook
 from saygrasp.perception.seen import SeenObjects, seen_objects
@@ -210,7 +210,8 @@ def _plain(text: str) -> str:
 
 
 def _what_it_asks(command: Command) -> tuple:
-    return tuple((p.object_names, tuple(sorted(p.colours))) for p in phrases_in_view(command))
+    """What the arm would do on it (action, objects, colours, relation, selector, place), not its words."""
+    return slot_key(command)[1:]
 
 
 def _question(heard: str, missing: str, near: list[Weighed]) -> str:

@@ -3,8 +3,9 @@
 It judges the parser's ``Command`` with the recogniser's ``Transcript``, so it lives in ``app/``,
 above both stages: speech hands on what it heard, language what it read, and neither calls back.
 
-The recogniser corrects Whisper's words against the command vocabulary and rescores
-sound-alikes (correction.py, rescoring.py, closed.py). Each step is right on its own terms,
+The recogniser corrects Whisper's words against the command vocabulary and rescores the beam's
+n best (correction.py, nbest.py); the interpreter may take a sound-alike the table holds
+(app/interpret.py). Each step is right on its own terms,
 but on a command the library cannot serve (a French sentence, "wash it", 给我一个茶壶) or on
 noise they can end in a valid command nobody said. This module looks at the final
 parse together with Whisper's own words and raises a doubt when the command rests on

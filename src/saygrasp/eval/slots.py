@@ -151,3 +151,4 @@ def _selector_key(parts: list) -> tuple:
 def slots_match(expected: dict, command: Command) -> bool:
     """True when ``command`` has every slot of the corpus entry ``expected`` right."""
     return not slot_mismatches(expected, command)
+

@@ -13,8 +13,8 @@ many (20 ms each): the speech frames' encodings are the same, the decoder just
 cannot look at the long padding. That is 3-8x cheaper but not the same score:
 on 6 dev commands the cut window (speech + 2 s) put "coffee man" 2.4 nats above
 "coffee mug" and "can" 4.5 above "cup" under white noise, where the full window
-had them 0.2 and 2.0 below. So the cut window only proposes (``rescoring.py``)
-and the full window decides.
+had them 0.2 and 2.0 below. So the cut window only screens (``polarity.py``)
+and the full window decides (``hearing.py``).
 """
 
 from __future__ import annotations

@@ -4,8 +4,8 @@ Whisper base often writes a *valid* command that is not the one spoken: "wide
 box" as "white box", "tall" as "toy", "bowl" as "boat". The transcript
 correction (``correction.py``) only touches words the vocabulary does not know,
 so it cannot help there. This module proposes the alternatives; which one was
-said is left to the audio (``acoustic.py`` scores each text with Whisper
-itself, ``rescoring.py`` decides).
+said is left to the audio and the table (``hearing.py`` scores each text with Whisper
+itself, ``app/interpret.py`` decides against what is in view).
 
 An alternative replaces one word of the transcript by a *slot word* of the
 command vocabulary (colours, sizes, object nouns, ordinals, directions,

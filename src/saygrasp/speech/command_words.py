@@ -2,8 +2,7 @@
 
 Built from the shared lexicon (``core.lexicon``: actions, relations, ordinals, colours, sizes) and the
 object library's names and synonyms; nothing here comes from the test corpus. The correction
-(correction.py), the acoustic rescoring's candidates (candidates.py) and the vocabulary-only decode
-(closed.py) all draw on it.
+(correction.py) and the sound-alike readings (candidates.py) draw on it.
 """
 
 from __future__ import annotations

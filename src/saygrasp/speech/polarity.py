@@ -143,7 +143,7 @@ def _substitutions_en(text: str, pos: int, rest: str) -> list[Alternative]:
     """The marker misheard as a sound-alike word opening the fragment ("accept the green one" for
     "except", "hot green one" for "not", "put out the green one" for "but not"): the first one or
     two words replaced by a marker they sound like (``candidates.SWAP_DISTANCE``, the sound-alike
-    bar of the acoustic rescoring)."""
+    bar of the candidate readings)."""
     out: list[Alternative] = []
     spans = list(re.finditer(r"[^\W\d_]+", rest))
     for n in (1, 2):

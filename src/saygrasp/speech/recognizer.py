@@ -9,9 +9,10 @@ because ``load_audio`` already trimmed the speech.
 One encoding of the recording (whisper.py) serves language detection and every decode. The free
 decode's reading (readings.py) is corrected against the command vocabulary and parsed by the
 injected ``read_command`` (``saygrasp.language.parse``: stages never import each other); when it is
-no command the other plausible language, the beam's n best (nbest.py) and a vocabulary-only decode
-(closed.py) are tried, sound-alike alternatives are scored by Whisper (rescoring.py), and a
-negation the reading may have lost or added is checked (polarity.py).
+no command the other plausible language and the beam's n best (nbest.py) are tried, and a negation
+the reading may have lost or added is checked (polarity.py). Readings that sound alike are not
+chosen here, without the table: the transcript keeps the recording (``hearing``) and the interpreter
+weighs them against what is in view (``app/interpret.py``).
 
 Only English and Mandarin are understood downstream: a command detected as
 another language with confidence comes back with status
@@ -38,7 +39,6 @@ from saygrasp.core.errors import AudioError
 from saygrasp.core.reading import CommandReader
 from saygrasp.speech.audio import Audio, load_audio
 from saygrasp.speech.candidates import CandidateGenerator, MandarinCandidateGenerator
-from saygrasp.speech.closed import ClosedVocabulary, closed_vocabulary
 from saygrasp.speech.correction import TranscriptCorrector
 from saygrasp.speech.dictionaries import (
     characters_by_syllable,
@@ -63,9 +63,8 @@ from saygrasp.speech.readings import (
     plausible_command,
     read,
 )
-from saygrasp.speech.rescoring import ACOUSTIC_LANGUAGES, Generator, acoustic_rescore
 from saygrasp.speech.transcript import Transcript, TranscriptStatus
-from saygrasp.speech.whisper import Encoding, encode, load_whisper, tokenizer_for
+from saygrasp.speech.whisper import Encoding, encode, load_whisper
 
 if TYPE_CHECKING:
     from faster_whisper import WhisperModel
@@ -93,6 +92,7 @@ SECOND_LANGUAGE_RATIO = (0.005, 20.0)
 DEFAULT_WINDOW_SECONDS: float | None = None
 
 Prompt = str | Mapping[str, str] | None
+Generator = CandidateGenerator | MandarinCandidateGenerator
 _Key = TypeVar("_Key")
 _Made = TypeVar("_Made")
 
@@ -126,10 +126,9 @@ class Recognizer:
         beam_size: int | None = None,
         window_seconds: float | None = DEFAULT_WINDOW_SECONDS,
         rescore: bool = True,
-        acoustic: bool = True,
-        closed: bool = True,
         widen_in_noise: bool = True,
         polarity: bool = True,
+        correct: bool = True,
         read_command: CommandReader | None = None,
     ) -> None:
         self.model_spec = model
@@ -139,15 +138,13 @@ class Recognizer:
         self.beam_size = beam_size
         self.window_seconds = window_seconds
         self.rescore = rescore  # n-best rescoring by the parser (needs the library; nbest.py)
-        self.acoustic = acoustic  # sound-alike alternatives scored by Whisper (needs the library; rescoring.py)
-        self.closed = closed  # a second, vocabulary-only decode (needs the library; closed.py)
         self.widen_in_noise = widen_in_noise  # a noisy recording's speech span is widened (frontend.py)
         self.polarity = polarity  # a negation lost or added at a clause boundary is asked about (polarity.py)
+        self.correct = correct  # misheard words replaced by the command vocabulary's sound-alikes (correction.py)
         self.read_command = read_command
         self._model: WhisperModel | None = None
         self._correctors: dict[int, tuple[object, TranscriptCorrector]] = {}
         self._generators: dict[tuple[str, int], tuple[object, Generator]] = {}
-        self._closed_vocabularies: dict[int, tuple[object, ClosedVocabulary]] = {}
         self.resolved: ResolvedModel | None = None
         self.load_seconds = 0.0
 
@@ -176,19 +173,13 @@ class Recognizer:
         make = MandarinCandidateGenerator if language == "zh" else CandidateGenerator
         return _per_library(self._generators, (language, id(library)), library, lambda: make(library))
 
-    def closed_words(self, library: ObjectLibrary) -> ClosedVocabulary:
-        return _per_library(self._closed_vocabularies, id(library), library, lambda: ClosedVocabulary.build(
-            self.model.hf_tokenizer, tokenizer_for(self.model, "en").eot, library))
-
     def prepare(self, library: ObjectLibrary) -> None:
         """Load what the first command would otherwise wait for: the model, the
         library's correction vocabulary and the word lists (~1-3 s once)."""
         _ = self.model
         self.corrector(library)
-        for language in ACOUSTIC_LANGUAGES:
+        for language in SUPPORTED_LANGUAGES:
             self.generator(library, language)
-        if self.closed:
-            self.closed_words(library)
         english_words()
         mandarin_words()
         characters_by_syllable()  # Mandarin homophones of real nouns (~1 s once)
@@ -205,6 +196,9 @@ class Recognizer:
         (the reading as decoded without a library or a reader)."""
         if library is None or self.read_command is None:
             return reading
+        if not self.correct and reading.text:
+            command = self.reader(library)(reading.text, reading.language)
+            return replace(reading, status=command.status, command=command)
         return finish_reading(reading, self.corrector(library), self.reader(library))
 
     # ------------------------------------------------------------ one command
@@ -269,7 +263,7 @@ class Recognizer:
         t = time.perf_counter()
         reading, language_probability = self._read_language(encoding, language, language_probability, other, probs,
                                                             prompt, library)
-        reading = self._second_guesses(reading, encoding, prompt_for_language(prompt, reading.language), library, timings)
+        reading = self._second_guesses(reading, encoding, prompt_for_language(prompt, reading.language), library)
         polarity = None
         if self.polarity:
             t_polarity = time.perf_counter()
@@ -305,23 +299,11 @@ class Recognizer:
         return reading, probability
 
     def _second_guesses(self, reading: Reading, encoding: Encoding, prompt_text: str | None,
-                        library: ObjectLibrary | None, timings: dict[str, float]) -> Reading:
-        """The beam's n best (nbest.py), the vocabulary-only decode (closed.py) and the sound-alike
-        alternatives scored by Whisper (rescoring.py), each as switched on; all need the library."""
-        finish = functools.partial(self.finish_reading, library=library)
+                        library: ObjectLibrary | None) -> Reading:
+        """The beam's n best (nbest.py), as switched on; needs the library. What sounds alike is weighed
+        later, against the table (``hearing``, ``app/interpret.py``)."""
         if self.rescore and library is not None:
-            reading = rescore_nbest(reading, encoding, prompt_text, finish)
-        if self.closed:
-            t_closed = time.perf_counter()
-            if library is not None:
-                reading = closed_vocabulary(reading, encoding, prompt_text, lambda: self.closed_words(library), finish)
-            timings["closed"] = time.perf_counter() - t_closed
-        if self.acoustic:
-            t_acoustic = time.perf_counter()
-            if library is not None:
-                reading = acoustic_rescore(reading, encoding, prompt_text, functools.partial(self.generator, library),
-                                           self.corrector(library).known_en, self.reader(library), library)
-            timings["acoustic"] = time.perf_counter() - t_acoustic
+            reading = rescore_nbest(reading, encoding, prompt_text, functools.partial(self.finish_reading, library=library))
         return reading
 
     def _other_language(self, encoding: Encoding, probs: dict[str, float], detection: tuple[str, float],

@@ -4,8 +4,8 @@ English sounds are compared as coarse phonetic keys (voicing ignored: b/p, d/t, 
 four vowel classes), computed over the spelling of word n-grams *without* spaces, so wrong word
 boundaries ("big cup" / "pick up") cost nothing. Mandarin is compared as toneless pinyin syllables
 (pypinyin) with a per-syllable cost that is lower for the initials and finals Whisper confuses
-(zh/z, n/l, ing/in, ...). The correction (correction_en.py, correction_zh.py), the acoustic
-rescoring's candidates (candidates.py) and the negation check (polarity.py) all measure with these.
+(zh/z, n/l, ing/in, ...). The correction (correction_en.py, correction_zh.py), the sound-alike
+readings (candidates.py) and the negation check (polarity.py) all measure with these.
 """
 
 from __future__ import annotations

@@ -30,12 +30,6 @@ COLOUR_ZH = {
 # decoder is unsure it may copy one of these; the recogniser checks for that.
 EXAMPLES_EN = "Pick up the one to the left of it. Give me the second one from the right, please."
 EXAMPLES_ZH = "给我一个。把桌子上的那个放在它的左边。"
-# The context after which acoustic rescoring scores whole readings (``rescoring.py``). Its
-# sentences start with the two actions Whisper confuses, "pick up" and "put", so that neither
-# is favoured: after EXAMPLES_EN, "Put the pen beside the phone." (said so; white noise 10 dB)
-# scored 0.5 nats over "Pick up the pen ...", after this 4.5; on the en-joe dev recordings,
-# readings starting "Put" where "pick up" was said scored 4.6 nats or more below either way.
-SCORING_EXAMPLES_EN = "Pick up the one to the left of it. Put it on the second one from the right, please."
 
 # Stand-in vocabulary (the agreed built-in object names of the interfaces file),
 # used only when the object library cannot be imported at all.

@@ -23,6 +23,7 @@ from __future__ import annotations
 import argparse
 import itertools
 import json
+import math
 import subprocess
 import sys
 from collections import Counter
@@ -42,7 +43,7 @@ GRID = {
     "missing": (0.05, 0.1, 0.2, 0.3),
     "adopt_nats": (0.0, 0.5, 1.0, 2.0, 3.0),
     "ask_nats": (1.0, 2.0, 4.0, 6.0, 8.0),
-    "rival_nats": (-4.0, -2.0, -1.0, 0.0, 1.0, 2.0, 4.0),
+    "rival_nats": (-math.inf, -4.0, -2.0, -1.0, 0.0, 1.0, 2.0, 4.0),  # -inf: never asked, nothing scored
 }
 
 
@@ -105,11 +106,16 @@ def fit(runs: list[Run], start: SceneWeights) -> tuple[SceneWeights, int]:
             continue
         tried += 1
         got = Counter(r.outcome(w) for r in checked)
-        distance = sum(abs(getattr(w, n) - getattr(start, n)) / max(GRID[n]) for n in names)
+        distance = sum(_apart(getattr(w, n), getattr(start, n), max(GRID[n])) for n in names)
         key = (got["right"] - COST_WRONG * got["wrong"], -got["asked"], -distance)
         if best_key is None or key > best_key:
             best_key, best = key, w
     return best, tried
+
+
+def _apart(a: float, b: float, scale: float) -> float:
+    """How far apart two values of one weight are, 0-1 (an infinite one is 1 from any finite one)."""
+    return 0.0 if a == b else min(1.0, abs(a - b) / scale)
 
 
 def table(groups: dict[str, list[Run]], settings: dict[str, SceneWeights | None]) -> str:

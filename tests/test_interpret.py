@@ -184,3 +184,18 @@ def test_a_reading_that_does_something_else_with_the_same_objects_is_weighed_too
     assert asked.outcome == "ask" and "put the pen" in asked.question
     kept, _ = _check(library, heard, {"put the pen next to the phone": -15.0}, table)
     assert kept.outcome == "kept" and kept.command.action == parse(heard, library).action
+
+
+def test_with_rivals_never_asked_a_reading_in_view_costs_nothing(library):
+    """rival_nats -inf (the fit may choose it): "ball" heard with a ball and a bowl in view stands, and
+    the audio is not scored at all (the common path stays as fast as without the check)."""
+    table = _table(library, ("ball", "red"), ("bowl", "white"))
+    hearing = FakeHearing(["pick up the bowl", "pick up the ball"], {"pick up the ball": -10.0, "pick up the bowl": -10.3})
+    read = lambda t: parse(t, library)  # noqa: E731
+    never = SceneWeights(in_view=0.3, missing=0.1, adopt_nats=1.0, ask_nats=4.0, rival_nats=float("-inf"))
+    checked = check_in_scene(_heard("pick up the ball", hearing), read("pick up the ball"), table, read, never)
+    assert checked.outcome == "kept" and hearing.scored == []
+    missing = check_in_scene(_heard("pick up the bowl", hearing), read("pick up the bowl"),
+                             _table(library, ("ball", "red")), read, never)
+    assert hearing.scored  # a heard object that is not there is still weighed
+    assert missing.outcome in ("adopted", "ask")

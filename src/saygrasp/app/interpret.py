@@ -23,6 +23,7 @@ from __future__ import annotations
 
 import functools
 import json
+import math
 from collections.abc import Callable
 from dataclasses import dataclass, field
 from importlib import resources
@@ -51,7 +52,8 @@ class SceneWeights:
     missing: float = 0.1  # the heard reading is looked past only below this (recognition alone can be unsure)
     adopt_nats: float = 1.0
     ask_nats: float = 4.0
-    rival_nats: float = 0.0  # heard and a sound-alike both in view: asked when the audio prefers the heard one by less
+    rival_nats: float = 0.0  # heard and a sound-alike both in view: asked when the audio prefers the heard one by
+    # less (-inf: never asked, and nothing scored)
 
     @staticmethod
     def load() -> SceneWeights:
@@ -138,12 +140,20 @@ class Evidence:
 
 
 def gather_evidence(transcript: Transcript, command: Command, seen: SeenObjects, read: Callable[[str], Command],
-                    floor: float) -> Evidence | None:
+                    floor: float, rivals_below: float = math.inf) -> Evidence | None:
     """The readings to weigh (see the module doc); None when there is nothing to check (no hearing, a
-    command that did not parse or names nothing, or no sound-alike naming another object at ``floor``):
-    then nothing is scored, the common path's cost."""
+    command that did not parse or names nothing, no sound-alike naming something else at ``floor``,
+    or the heard reading in view at ``rivals_below`` or more): then nothing is scored, the common
+    path's cost (the audio is scored after the decode's prompt: 0.1-0.3 s a reading)."""
     hearing = transcript.hearing
     if hearing is None or not checkable(command):
+        return None
+    if names_unknown(command):  # what it names is nowhere: the library has no such thing
+        gone, heard_in_view = next(p for p in command.noun_phrases() if p.head and not p.object_names), 0.0
+    else:
+        gone = min(phrases_in_view(command), key=lambda p: seen.best(p.object_names, p.colours)[1])
+        heard_in_view = in_view(command, seen)
+    if heard_in_view >= rivals_below:
         return None
     heard_key = _what_it_asks(command)
     grounded: list[tuple[str, Command, float]] = []
@@ -158,11 +168,6 @@ def gather_evidence(transcript: Transcript, command: Command, seen: SeenObjects,
     scores = hearing.score([transcript.text, *[g[0] for g in grounded]])
     others = sorted((Weighed(t, c, s.logprob, p) for (t, c, p), s in zip(grounded, scores[1:])),
                     key=lambda x: -x.logprob)
-    if names_unknown(command):  # what it names is nowhere: the library has no such thing
-        gone, heard_in_view = next(p for p in command.noun_phrases() if p.head and not p.object_names), 0.0
-    else:
-        gone = min(phrases_in_view(command), key=lambda p: seen.best(p.object_names, p.colours)[1])
-        heard_in_view = in_view(command, seen)
     return Evidence(Weighed(transcript.text, command, scores[0].logprob, heard_in_view), tuple(others),
                     " ".join([*gone.colours, gone.head]).strip())
 
@@ -197,7 +202,9 @@ def check_in_scene(transcript: Transcript, command: Command, seen: SeenObjects, 
                    weights: SceneWeights | None = None) -> SceneCheck:
     """The command to act on, given the table (see the module doc). ``read(text)``: the parser."""
     w = weights or SceneWeights.load()
-    evidence = gather_evidence(transcript, command, seen, read, floor=w.in_view)
+    # rival_nats -inf: a heard reading in view is never asked about, so its rivals need no scoring.
+    rivals_below = w.missing if w.rival_nats == -math.inf else math.inf
+    evidence = gather_evidence(transcript, command, seen, read, floor=w.in_view, rivals_below=rivals_below)
     return decide(evidence, w) if evidence is not None else SceneCheck("kept", command, transcript.text)
 
 

@@ -12,9 +12,11 @@ what the check would weigh: the heard reading and the sound-alike readings namin
 with log p(text | audio), how likely its objects are in view, and the verdict of acting on it
 (``saygrasp.eval.scene_evidence``). ``interpret.decide`` is replayed on that evidence for every point of
 a grid of weights; a run's outcome is then the heard verdict (kept), the adopted reading's verdict, or
-"asked". The fit maximises, over the dev runs whose typed text was right, right - COST_WRONG x wrong:
-a wrong object moved costs as much as COST_WRONG questions (asking back is allowed; moving the wrong
-thing is what the check is for). Ties go to fewer questions, then to the grid point nearest the
+"asked". A run is right when it would move the intended object with the action said ("put the pen
+by the phone" done as "pick up the pen" is "other action"). The fit maximises, over the dev runs whose
+typed text was right, right - COST_WRONG x wrong object - COST_OTHER_ACTION x other action: a wrong
+object moved costs as much as COST_WRONG questions (asking back is allowed; moving the wrong thing is
+what the check is for), another action with the right object as much as one. Ties go to fewer questions, then to the grid point nearest the
 current numbers. Rates are per counted run, as in bench_spoken_scenes.py.
 """
 
@@ -38,11 +40,12 @@ from saygrasp.objects.library import ObjectLibrary
 ROOT = Path(__file__).resolve().parents[1]
 WEIGHTS_FILE = ROOT / "src" / "saygrasp" / "app" / "interpret.json"
 COST_WRONG = 10.0
+COST_OTHER_ACTION = 1.0
 GRID = {
     "in_view": (0.05, 0.1, 0.2, 0.3, 0.45, 0.6),
     "missing": (0.05, 0.1, 0.2, 0.3),
-    "adopt_nats": (0.0, 0.5, 1.0, 2.0, 3.0),
-    "ask_nats": (1.0, 2.0, 4.0, 6.0, 8.0),
+    "adopt_nats": (-math.inf, 0.0, 0.5, 1.0, 2.0, 3.0),  # -inf: never adopted
+    "ask_nats": (-math.inf, 1.0, 2.0, 4.0, 6.0, 8.0),  # -inf: never asked about
     "rival_nats": (-math.inf, -4.0, -2.0, -1.0, 0.0, 1.0, 2.0, 4.0),  # -inf: never asked, nothing scored
 }
 
@@ -59,6 +62,12 @@ class Run:
                     "others": [{**o, "logprob": o[score]} for o in data["others"]]}
         self.evidence = Evidence.from_dict(data, read) if data else None
         self.verdicts = {o["text"]: o["verdict"] for o in data["others"]} if data else {}
+        # The object alone does not make a run right: "put the pen by the phone" done as "pick up the pen".
+        self.said_action = read(row["text"]).action if row["kind"] != "unknown" else None
+        self.kept = self._with_action(self.kept, read(row["heard"]).action if row.get("heard") else None)
+
+    def _with_action(self, verdict: str, action: str | None) -> str:
+        return "other action" if verdict == "right" and self.said_action not in (None, action) else verdict
 
     def outcome(self, w: SceneWeights) -> str:
         if self.evidence is None:
@@ -66,7 +75,9 @@ class Run:
         check = decide(self.evidence, w)
         if check.outcome == "kept":
             return self.kept
-        return "asked" if check.outcome == "ask" else self.verdicts[check.text]
+        if check.outcome == "ask":
+            return "asked"
+        return self._with_action(self.verdicts[check.text], check.command.action)
 
 
 def load_runs(paths: list[Path], library: ObjectLibrary, score: str = "logprob") -> list[Run]:
@@ -92,7 +103,7 @@ def rates(runs: list[Run], w: SceneWeights | None) -> dict[str, float]:
     got = Counter(r.kept if w is None else r.outcome(w) for r in runs)
     n = max(1, len(runs))
     return {"n": len(runs), "right": 100 * got["right"] / n, "wrong": 100 * got["wrong"] / n,
-            "asked or refused": 100 * (got["asked"] + got["refused"]) / n}
+            "other action": 100 * got["other action"] / n, "asked or refused": 100 * (got["asked"] + got["refused"]) / n}
 
 
 def fit(runs: list[Run], start: SceneWeights) -> tuple[SceneWeights, int]:
@@ -107,7 +118,7 @@ def fit(runs: list[Run], start: SceneWeights) -> tuple[SceneWeights, int]:
         tried += 1
         got = Counter(r.outcome(w) for r in checked)
         distance = sum(_apart(getattr(w, n), getattr(start, n), max(GRID[n])) for n in names)
-        key = (got["right"] - COST_WRONG * got["wrong"], -got["asked"], -distance)
+        key = (got["right"] - COST_WRONG * got["wrong"] - COST_OTHER_ACTION * got["other action"], -got["asked"], -distance)
         if best_key is None or key > best_key:
             best_key, best = key, w
     return best, tried
@@ -119,13 +130,13 @@ def _apart(a: float, b: float, scale: float) -> float:
 
 
 def table(groups: dict[str, list[Run]], settings: dict[str, SceneWeights | None]) -> str:
-    lines = ["| runs | n | " + " | ".join(f"{s}: right / wrong / asked %" for s in settings) + " |",
+    lines = ["| runs | n | " + " | ".join(f"{s}: right / wrong object / other action / asked %" for s in settings) + " |",
              "|---|---:|" + "---|" * len(settings)]
     for label, runs in groups.items():
         cells = []
         for w in settings.values():
             r = rates(runs, w)
-            cells.append(f"{r['right']:.1f} / {r['wrong']:.1f} / {r['asked or refused']:.1f}")
+            cells.append(f"{r['right']:.1f} / {r['wrong']:.1f} / {r['other action']:.1f} / {r['asked or refused']:.1f}")
         lines.append(f"| {label} | {len(runs)} | " + " | ".join(cells) + " |")
     return "\n".join(lines)
 

@@ -50,8 +50,8 @@ class SceneWeights:
 
     in_view: float = 0.3  # a sound-alike reading counts as grounded from here
     missing: float = 0.1  # the heard reading is looked past only below this (recognition alone can be unsure)
-    adopt_nats: float = 1.0
-    ask_nats: float = 4.0
+    adopt_nats: float = 1.0  # -inf: never adopted (then only asked about, within ask_nats)
+    ask_nats: float = 4.0  # -inf: a heard object that is not in view is never weighed
     rival_nats: float = 0.0  # heard and a sound-alike both in view: asked when the audio prefers the heard one by
     # less (-inf: never asked, and nothing scored)
 
@@ -202,6 +202,8 @@ def check_in_scene(transcript: Transcript, command: Command, seen: SeenObjects, 
                    weights: SceneWeights | None = None) -> SceneCheck:
     """The command to act on, given the table (see the module doc). ``read(text)``: the parser."""
     w = weights or SceneWeights.load()
+    if w.ask_nats == -math.inf and w.rival_nats == -math.inf:  # nothing would ever be asked or taken
+        return SceneCheck("kept", command, transcript.text)
     # rival_nats -inf: a heard reading in view is never asked about, so its rivals need no scoring.
     rivals_below = w.missing if w.rival_nats == -math.inf else math.inf
     evidence = gather_evidence(transcript, command, seen, read, floor=w.in_view, rivals_below=rivals_below)

@@ -143,7 +143,8 @@ def test_the_fit_finds_weights_that_take_the_sound_alike_the_table_holds(library
     evidence = {"heard": {"text": "pick up the bowl", "logprob": -10.0, "in_view": 0.0},
                 "others": [{"text": "pick up the ball", "logprob": -10.4, "in_view": 0.9, "verdict": "right"}],
                 "missing": "bowl"}
-    row = {"verdict": "refused", "language": "en", "condition": "clean", "evidence": evidence}
+    row = {"verdict": "refused", "language": "en", "condition": "clean", "evidence": evidence, "kind": "plain",
+           "text": "pick up the ball", "heard": "pick up the bowl"}
     runs = [fit_interpret.Run(row, read) for _ in range(5)]
     never = SceneWeights(in_view=0.3, missing=0.1, adopt_nats=0.0, ask_nats=0.0, rival_nats=0.0)
     assert fit_interpret.rates(runs, never)["right"] == 0.0

@@ -19,7 +19,7 @@ from speech_accuracy import Case, corpus_sample, tally
 
 DATA = Path(__file__).parent / "data"
 # test_recorded_non_commands_are_never_acted_on: on an AMD EPYC (CTranslate2 with oneDNN) none of the 22 is
-# acted on; without the doubt review 2 are (the French, read "tallest largest BLUE", and 给我一个茶壶, "长胡").
+# acted on; without the doubt review 2 are (the French, read "tiniest littlest BLUE", and 给我一个茶壶, "长胡").
 NON_COMMANDS_ACTED_ON = 0
 
 
@@ -30,10 +30,12 @@ def _doubt(library, text, raw, corrections, language):
 
 
 @pytest.mark.parametrize("said, text, raw, corrections, language, rule", [
-    # French: every content word but "blue" a correction, then rescored into two superlatives.
+    # French: every content word but "blue" a correction, two superlatives of one property or of two.
+    ("ramasse la tasse bleue", "tiniest littlest BLUE", "RANNEST LIGHT TAST BLUE",
+     [("RANNEST", "tiniest"), ("LIGHT TAST", "littlest")], "en", "stacked_superlatives"),
     ("ramasse la tasse bleue", "tallest largest BLUE", "RANNEST LIGHT TAST BLUE",
      [("RANNEST", "tiniest"), ("LIGHT TAST", "littlest"), ("tiniest littlest BLUE", "tallest largest BLUE")],
-     "en", "conflicting_superlatives"),
+     "en", "stacked_superlatives"),
     # "wash it" heard as Mandarin; the bottle is all the correction's.
     ("wash it", "水瓶。", "刷瓶。", [("刷瓶", "水瓶")], "zh", "nothing_heard"),
     # 你好机器人 at white noise 10 dB: a greeting, with an object made out of 几去.

@@ -17,9 +17,9 @@ the pipeline both call ``review``, ``--no-plausibility`` turns it off there):
 - ``nothing_heard``: no word that makes it a command (an action, an object, a colour, a size,
   a superlative, a relation) is Whisper's own; every one came from a correction or a swap.
   "wash it" heard as 刷瓶 became 水瓶 (bottle); 你好几去人 (你好机器人) became 你好积木人.
-- ``conflicting_superlatives``: two superlatives of different properties ("tallest largest")
-  of which at least one was guessed: "ramasse la tasse bleue" heard as "RANNEST LIGHT TAST
-  BLUE" became "tallest largest BLUE", an ok pick of any blue object.
+- ``stacked_superlatives``: two superlatives ("tallest largest", "tiniest littlest") of which at
+  least one was guessed: "ramasse la tasse bleue" heard as "RANNEST LIGHT TAST BLUE" became
+  "tiniest littlest BLUE", an ok pick of a blue object; people name one superlative at a time.
 - ``unread_wildcard`` (Mandarin): the target is "that one" (那个) and a one-character modifier in
   it starts a word no list knows: 给我一个长胡 (Whisper, for 茶壶) is "a long one" only by
   dropping 胡. Whisper's own words, but the parse guesses.
@@ -126,8 +126,8 @@ def doubt(command: Command | None, text: str, raw_text: str, corrections: tuple[
     if found and not any(all(heard[i:j]) for i, j, _ in found):
         return Doubt("nothing_heard", _message(text, raw_text, "none of its command words is what I heard"))
     sup = [(all(heard[i:j]), words.superlatives[p]) for i, j, p in _occurrences(tokens, words.superlatives)]
-    if len({p for _, p in sup}) >= 2 and not all(h for h, _ in sup):
-        return Doubt("conflicting_superlatives", _message(text, raw_text, "it names two different superlatives"))
+    if len(sup) >= 2 and not all(h for h, _ in sup):
+        return Doubt("stacked_superlatives", _message(text, raw_text, "it names two superlatives at once"))
     return None
 
 

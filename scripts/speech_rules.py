@@ -68,24 +68,44 @@ def count(path: Path) -> dict[str, list[tuple[str, int]]]:
     return found
 
 
-def main(argv: list[str] | None = None) -> None:
-    p = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    p.add_argument("--list", action="store_true")
-    args = p.parse_args(argv)
+BASELINE = {"constants": 89, "tables": 30, "regexes": 47}  # when issue 19 asked for a quarter (session 13, 189d825)
+
+
+def report(listed: bool) -> str:
     totals = {"constants": 0, "tables": 0, "regexes": 0}
-    print("| module | tuned constants | word/sound tables | regexes |\n|---|---:|---:|---:|")
+    lines = ["| module | tuned constants | word/sound tables | regexes |", "|---|---:|---:|---:|"]
     for path in MODULES:
         found = count(path)
         if not any(found.values()):
             continue
         for k in totals:
             totals[k] += len(found[k])
-        print(f"| {path.relative_to(SRC)} | {len(found['constants'])} | {len(found['tables'])} | {len(found['regexes'])} |")
-        if args.list:
+        lines.append(f"| {path.relative_to(SRC)} | {len(found['constants'])} | {len(found['tables'])} | {len(found['regexes'])} |")
+        if listed:
             for k, items in found.items():
-                for name, line in items:
-                    print(f"|   {k}: {name} (line {line}) | | | |")
-    print(f"| **total** | {totals['constants']} | {totals['tables']} | {totals['regexes']} |")
+                lines += [f"| &nbsp;&nbsp;{k}: `{name}` (line {line}) | | | |" for name, line in items]
+    lines.append(f"| **total** | {totals['constants']} | {totals['tables']} | {totals['regexes']} |")
+    lines.append(f"| baseline (a quarter of it is the aim) | {BASELINE['constants']} | {BASELINE['tables']} | "
+                 f"{BASELINE['regexes']} |")
+    return "\n".join(lines)
+
+
+def main(argv: list[str] | None = None) -> None:
+    p = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    p.add_argument("--list", action="store_true", help="every counted name, with its line")
+    p.add_argument("--write", type=Path, help="write the listing as a page (docs/speech_rules.md)")
+    args = p.parse_args(argv)
+    if args.write:
+        import subprocess
+
+        commit = subprocess.run(["git", "rev-parse", "--short", "HEAD"], cwd=ROOT, capture_output=True, text=True,
+                                check=False).stdout.strip()
+        intro = __doc__.split("\n\n", 1)[1].split("\nSpecial rules")[0]
+        args.write.write_text(f"# Hand-written rules of speech recognition\n\nMade by `python scripts/speech_rules.py "
+                              f"--write docs/speech_rules.md` at `{commit}` (the code, read; no CPU involved).\n\n"
+                              f"{intro}\n\n{report(True)}\n", encoding="utf-8")
+        return
+    print(report(args.list))
 
 
 if __name__ == "__main__":

@@ -1,22 +1,26 @@
 """Hear with the eyes: a spoken command is checked against what is on the table before anything moves.
 
-The recogniser chose its words without seeing the table. When the command it heard names something
-that is not in view ("the bowl", where a ball stands: below ``missing``) or that the library does not
-know at all ("the line", where a lime stands), readings that sound alike are asked for
-(``speech.hearing``), parsed, and kept when every object they name is in view
-(``perception.seen``, at least ``in_view``). Each is weighed by the audio against the reading heard (log p(text | audio)):
+The recogniser chose its words without seeing the table. Readings that sound alike (``speech.hearing``:
+slot words swapped for sound-alike ones, "put" for "pick up") are parsed, and those that would make
+the arm do something else and whose objects are all in view (``perception.seen``, at least
+``in_view``) are weighed by the audio against the reading heard (log p(text | audio), as the decode
+read it).
+
+When the heard command names something that is not in view ("the bowl", where a ball stands: below
+``missing``) or that the library does not know at all ("the line", where a lime stands):
 
 - one grounded reading the audio fits nearly as well (within ``adopt_nats``): it is what was said;
   the command becomes it, and the result says so;
-- grounded readings within ``ask_nats`` that name different objects, or one that the audio fits
+- grounded readings within ``ask_nats`` that do different things, or one that the audio fits
   less well: the person is asked, naming them ("did you mean the ball or the bowl?");
-- none: the command stands as heard, and perception says what it does not see.
+- none: the command stands as heard, and perception (or the parser) says what it cannot find.
 
 When what was heard is on the table and so is what a sound-alike reading names ("ball" heard, a ball
-and a bowl in view), the audio must prefer the heard reading by ``rival_nats``, or the person is
-asked which ("Did you say 'pick up the ball' or 'pick up the bowl'? I see both here."). Where no
-sound-alike reading names anything in view nothing is scored (no cost on the common path).
-The five numbers are read from ``interpret.json`` (how they were set, and when, is written there).
+and a bowl in view; "pick up the pen" and "put the pen"), the audio must prefer the heard reading by
+``rival_nats``, or the person is asked which ("Did you say 'pick up the ball' or 'pick up the bowl'?
+I see both here."). Where no such reading is in view nothing is scored. The five numbers are fitted
+by ``scripts/fit_interpret.py`` and read from ``interpret.json`` (the fit's command and numbers are
+written there); -inf switches a rule off.
 """
 
 from __future__ import annotations

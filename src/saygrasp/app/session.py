@@ -21,6 +21,7 @@ from dataclasses import replace
 from pathlib import Path
 
 import numpy as np
+from numpy.typing import NDArray
 
 from saygrasp.app.cells import FrameCell, SimCell
 from saygrasp.app.config import PipelineConfig
@@ -30,6 +31,7 @@ from saygrasp.app.followup import Recent, follow_up, name_it, says_it
 from saygrasp.app.heard import heard_problem
 from saygrasp.app.clear_way import run_clearing
 from saygrasp.app.interpret import SceneCheck, check_on_look, checkable
+from saygrasp.app.hear_ahead import HearAhead
 from saygrasp.app.look_ahead import LookAhead
 from saygrasp.app.pipeline import Pipeline
 from saygrasp.app.results import PipelineResult
@@ -43,7 +45,7 @@ from saygrasp.core.errors import SaygraspError
 from saygrasp.language.parse import parse
 from saygrasp.objects.library import ObjectLibrary
 from saygrasp.perception.result import PerceptionResult
-from saygrasp.speech.audio import Audio, load_audio
+from saygrasp.speech.audio import SAMPLE_RATE, Audio, load_audio
 from saygrasp.app.plausibility import review
 from saygrasp.speech.transcript import Transcript
 
@@ -82,6 +84,7 @@ class Session:
         self.recent: Recent | None = None  # the last command acted on, for follow-ups
         self.planned: PipelineResult | None = None  # a plan waiting for "yes"
         self.looking = LookAhead()  # perception begun while the person speaks (listening())
+        self.hearing = HearAhead()  # recognition begun at the speaker's first pause (paused())
         self.look_while_listening = look_while_listening
         self.turns = 0
 
@@ -94,6 +97,7 @@ class Session:
         return self.pipeline.preload(speech=speech, language=True)
 
     def close(self) -> None:
+        self.hearing.close()
         self.looking.close()
         self.cell.close()
 
@@ -107,6 +111,15 @@ class Session:
             return
         joints, opening = self.driver.joint_positions(), self.driver.gripper_opening()
         self.looking.start(frame, lambda f: self.pipeline.look(f, joints, opening))
+
+    def paused(self, samples: NDArray[np.float32]) -> None:
+        """The speaker paused (``speech.microphone.record(on_pause=...)``, the capture so far): begin
+        recognising it now; the turn takes it if the capture ends with no more speech (app/hear_ahead.py)."""
+        try:
+            audio = load_audio(samples, SAMPLE_RATE)
+        except SaygraspError:  # too short or silent so far: the whole capture is checked and recognised later
+            return
+        self.hearing.start(audio, self.pipeline.transcribe)
 
     def stop(self) -> None:
         """Halt the arm where it is (safe from any thread: "stop" typed or Ctrl-C while a turn runs)."""
@@ -154,6 +167,7 @@ class Session:
             return result
         finally:
             self.looking.forget()  # the next turn sees the world as this one left it
+            self.hearing.forget()  # a guess this turn did not take belongs to no later capture
             self.events.on_event = None
 
     def _listen(self, path: Path | Audio, timings: dict[str, float]) -> tuple[str, Transcript | None, TurnResult | None]:
@@ -162,7 +176,8 @@ class Session:
         t0 = time.perf_counter()
         try:
             audio = path if isinstance(path, Audio) else load_audio(path)  # a corrupt file is refused before the model loads
-            transcript = self.pipeline.transcribe(audio)
+            ahead = self.hearing.take(audio) if isinstance(path, Audio) else None
+            transcript = ahead if ahead is not None else self.pipeline.transcribe(audio)
         except SaygraspError as err:
             return "", None, self._done("", "refused", reason=str(err))
         finally:

@@ -216,11 +216,13 @@ def _read_lines(stdin: BinaryIO, lines: queue.Queue[bytes | None], busy: threadi
 def _push_to_talk(microphone: Microphone, talking: threading.Event, session, json_out: TextIO | None,
                   engine: ThreadPoolExecutor) -> Audio | None:
     """One utterance from the microphone; once the voice begins, the engine thread (idle while we
-    record) starts looking at the table, so the scene is ready when the words are."""
+    record) starts looking at the table, so the scene is ready when the words are, and at each pause
+    it starts recognising what was said so far (taken if the speaker says no more)."""
     _say("listening... (Enter to finish)")
     talking.set()
     try:
-        return microphone.record(until=_cleared(talking), on_voice=lambda: engine.submit(session.listening))
+        return microphone.record(until=_cleared(talking), on_voice=lambda: engine.submit(session.listening),
+                                 on_pause=lambda samples: engine.submit(session.paused, samples))
     except AudioError as err:
         _refuse(session, "", str(err), json_out)
         return None

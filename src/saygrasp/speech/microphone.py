@@ -26,6 +26,9 @@ CHUNK_S = 0.1
 # followed by at least this much quiet before the speaker expects an answer.
 END_SILENCE_S = 0.8
 MIN_SPEECH_S = 0.3  # less than this is a click or a breath, not a command
+# Quiet after speech from which the command may be over: longer than the gaps the VAD bridges inside
+# speech (vad.MIN_GAP_S). Recognition starts here, on a guess, while end-pointing waits for END_SILENCE_S.
+PAUSE_S = 0.3
 
 
 def utterance_ended(samples: NDArray[np.float32], sample_rate: int = SAMPLE_RATE,
@@ -78,13 +81,18 @@ class Microphone:
         self._sd = sounddevice
         return self
 
-    def record(self, until: threading.Event | None = None, on_voice: Callable[[], None] | None = None) -> Audio:
+    def record(self, until: threading.Event | None = None, on_voice: Callable[[], None] | None = None,
+               on_pause: Callable[[NDArray[np.float32]], None] | None = None) -> Audio:
         """Capture one utterance (see the module doc for when it ends). ``on_voice()`` is called once,
-        as soon as the capture holds speech: the session begins looking at the table then."""
+        as soon as the capture holds speech: the session begins looking at the table then.
+        ``on_pause(samples)`` is called with the capture so far each time the speaker has been quiet for
+        ``PAUSE_S`` after speaking: the session may begin recognising then (a guess: the capture goes on
+        until end-pointing, and the speaker may go on)."""
         sd = self._sd or self.open()._sd
         assert sd is not None
         chunk = int(CHUNK_S * self.sample_rate)
         pieces: list[NDArray[np.float32]] = []
+        paused = False
         try:
             with sd.InputStream(samplerate=self.sample_rate, channels=1, dtype="float32", device=self.device) as stream:
                 while len(pieces) * CHUNK_S < self.max_seconds and not (until is not None and until.is_set()):
@@ -98,6 +106,10 @@ class Microphone:
                         on_voice = None
                     if utterance_ended(so_far, self.sample_rate, self.end_silence_s):
                         break
+                    quiet = utterance_ended(so_far, self.sample_rate, PAUSE_S)
+                    if on_pause is not None and quiet and not paused:
+                        on_pause(so_far)
+                    paused = quiet
         except Exception as err:  # the device went away mid-capture
             raise AudioError(f"microphone recording failed: {err}", "check that the microphone is connected") from None
         samples = np.concatenate(pieces) if pieces else np.zeros(0, dtype=np.float32)

@@ -46,7 +46,8 @@ from saygrasp.app.pipeline import Pipeline
 from saygrasp.eval.machine import cpu_description
 from saygrasp.eval.scene_evidence import scene_evidence, table_seen
 from saygrasp.eval.slots import load_corpus
-from saygrasp.eval.spoken_runs import PerceptionCache, judge, render_table, run_command
+from saygrasp.core.errors import AudioError
+from saygrasp.eval.spoken_runs import PerceptionCache, judge, refused, render_table, run_command
 from saygrasp.eval.spoken_scenes import Skip, SpokenScene, build_scene, unknown_name_scene
 from saygrasp.objects.library import ObjectLibrary
 from saygrasp.speech.audio import SAMPLE_RATE, load_audio, read_mono, resample
@@ -210,13 +211,17 @@ def run(args: argparse.Namespace) -> dict:
             for c, condition in enumerate(conds[v]):
                 rng = np.random.default_rng([args.seed, s.index, c, zlib.crc32(v.encode())])
                 t = time.perf_counter()
-                audio = load_audio(noisy(x, condition, talkers, rng), SAMPLE_RATE)
-                acted, result = run_command(pipeline, view, audio=audio, cache=cache, until=until)
-                spoken = judge(acted, result, view, s.target)
+                try:
+                    audio = load_audio(noisy(x, condition, talkers, rng), SAMPLE_RATE)
+                except AudioError as err:  # refused before recognition, as saygrasp refuses such audio
+                    audio, spoken = None, refused(s.target, str(err))
+                if audio is not None:
+                    acted, result = run_command(pipeline, view, audio=audio, cache=cache, until=until)
+                    spoken = judge(acted, result, view, s.target)
                 row = {**base, "voice_set": v, "voice": voice, "condition": condition, **asdict(spoken),
                        "typed_verdict": typed.verdict, "seconds": time.perf_counter() - t}
                 if args.record_evidence:
-                    row["evidence"] = scene_evidence(pipeline, view, result, s.target, cache, seen)
+                    row["evidence"] = scene_evidence(pipeline, view, result, s.target, cache, seen) if audio else None
                 rows.append(row)
                 bar.update(1)
     bar.close()

@@ -178,6 +178,11 @@ def chosen_instance(perception: PerceptionResult | None, view: TableView) -> str
     return view.label_names.get(best) if counts[best] >= MIN_MASK_SHARE * under.size else None
 
 
+def refused(target: str, reason: str) -> Judgement:
+    """The verdict on audio refused before recognition (no speech in it): nothing moves."""
+    return Judgement("right" if not target else "refused", None, "rejected", "speech", reason, "")
+
+
 def judge(acted: Acted, result: PipelineResult, view: TableView, target: str) -> Judgement:
     """Right / wrong / asked / refused for one run at ``view`` whose intended instance is ``target``;
     ``target`` "" (the command names nothing on the table): refusing is right, moving anything wrong."""

@@ -20,7 +20,7 @@ from numpy.typing import NDArray
 
 from saygrasp.app.config import PipelineConfig
 from saygrasp.app.heard import heard_problem
-from saygrasp.app.interpret import check_spoken_turn, names_unknown
+from saygrasp.app.interpret import check_spoken_turn, checkable
 from saygrasp.app.place import plan_pick_and_place, plan_put_down
 from saygrasp.app.questions import ask_back_question
 from saygrasp.app.results import PipelineResult, Stage
@@ -60,13 +60,8 @@ class Pipeline:
     in, joint commands go out through the driver.
     """
 
-    def __init__(
-        self,
-        library: ObjectLibrary,
-        robot: RobotModel,
-        config: PipelineConfig | None = None,
-        T_world_base: NDArray[np.float64] | None = None,
-    ) -> None:
+    def __init__(self, library: ObjectLibrary, robot: RobotModel, config: PipelineConfig | None = None,
+                 T_world_base: NDArray[np.float64] | None = None) -> None:
         self.library = library
         self.robot = robot
         self.config = config or PipelineConfig()
@@ -222,21 +217,18 @@ class Pipeline:
         except SaygraspError as err:
             return turn.stop("rejected", "language", str(err))
         result.command = command
-        # A spoken command is checked against the table, even one naming an object the library lacks
-        # (its sound-alike may be in view); a typed one as it reads.
-        check = result.transcript is not None and turn.command is None and self.config.scene_check
-        if command.status == "rejected" and not (check and names_unknown(command)):
-            return turn.stop("rejected", "language", command.message)
-        if command.status == "ambiguous":
-            return self._ask_back(turn, "language", command.message, heard=turn.doubted)
-        if check:  # against the table
+        if result.transcript is not None and turn.command is None and self.config.scene_check and checkable(command):
+            # Spoken: checked against the table, even naming an object the library lacks (app/interpret.py).
             with turn.timer.stage("language"):
                 checked = check_spoken_turn(turn, result.transcript, command, self.look, self.understand)
             if checked.outcome == "ask":
                 return self._ask_back(turn, "language", checked.question, heard=result.transcript.text)
             turn.text, result.command = checked.text, checked.command
-            if checked.command.status == "rejected":
-                return turn.stop("rejected", "language", checked.command.message)
+            command = checked.command
+        if command.status == "rejected":
+            return turn.stop("rejected", "language", command.message)
+        if command.status == "ambiguous":
+            return self._ask_back(turn, "language", command.message, heard=turn.doubted)
         return None
 
     def _heard_command(self, turn: Turn, text: str) -> Command | None:

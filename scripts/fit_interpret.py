@@ -16,8 +16,10 @@ a grid of weights; a run's outcome is then the heard verdict (kept), the adopted
 by the phone" done as "pick up the pen" is "other action"). The fit maximises, over the dev runs whose
 typed text was right, right - COST_WRONG x wrong object - COST_OTHER_ACTION x other action: a wrong
 object moved costs as much as COST_WRONG questions (asking back is allowed; moving the wrong thing is
-what the check is for), another action with the right object as much as one. Ties go to fewer questions, then to the grid point nearest the
-current numbers. Rates are per counted run, as in bench_spoken_scenes.py.
+what the check is for), another action with the right object as much as one. Ties go to fewer
+questions, then to the grid point nearest the current numbers. Each way of scoring the audio (after
+the decode's prompt, or without it: 3-4x cheaper) is fitted so, and the one with the better dev
+utility is kept. Rates are per counted run, as in bench_spoken_scenes.py.
 """
 
 from __future__ import annotations
@@ -29,7 +31,7 @@ import math
 import subprocess
 import sys
 from collections import Counter
-from dataclasses import asdict, fields
+from dataclasses import asdict, fields, replace
 from pathlib import Path
 
 from saygrasp.app.interpret import Evidence, SceneWeights, decide
@@ -109,10 +111,10 @@ def rates(runs: list[Run], w: SceneWeights | None) -> dict[str, float]:
 def fit(runs: list[Run], start: SceneWeights) -> tuple[SceneWeights, int]:
     """The grid point with the best utility on ``runs`` (see the module doc), and how many were tried."""
     checked = [r for r in runs if r.evidence is not None]  # the others do not depend on the weights
-    names = [f.name for f in fields(SceneWeights)]
+    names = [f.name for f in fields(SceneWeights) if f.name in GRID]
     best_key, best, tried = None, start, 0
     for values in itertools.product(*(GRID[n] for n in names)):
-        w = SceneWeights(**dict(zip(names, values)))
+        w = SceneWeights(**dict(zip(names, values)), prompted=start.prompted)
         if w.adopt_nats > w.ask_nats:
             continue
         tried += 1
@@ -148,35 +150,46 @@ def by_condition(runs: list[Run], split: str) -> dict[str, list[Run]]:
     return out
 
 
+SCORES = {"prompted": "logprob", "unprompted": "logprob_unprompted"}  # how the audio is scored -> recorded field
+
+
+def utility(runs: list[Run], w: SceneWeights) -> float:
+    got = Counter(r.outcome(w) for r in runs)
+    return got["right"] - COST_WRONG * got["wrong"] - COST_OTHER_ACTION * got["other action"]
+
+
 def main(argv: list[str] | None = None) -> int:
     p = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     p.add_argument("--dev", type=Path, nargs="+", required=True, help="bench_spoken_scenes.py --record-evidence JSON (dev split)")
     p.add_argument("--heldout", type=Path, nargs="+", required=True, help="the same on the held-out split")
-    p.add_argument("--score", choices=("logprob", "logprob_unprompted"), default="logprob",
-                   help="which recorded audio score to fit on: as the check scores (after the decode's prompt), "
-                        "or without it (cheaper)")
     p.add_argument("--write", action="store_true", help=f"store the fitted numbers in {WEIGHTS_FILE.relative_to(ROOT)}")
     args = p.parse_args(argv)
-    if args.write and args.score != "logprob":
-        p.error("--write stores weights for the score the check uses: leave --score out")
     library = ObjectLibrary.builtin()
-    dev, heldout = load_runs(args.dev, library, args.score), load_runs(args.heldout, library, args.score)
     current = SceneWeights.load()
-    fitted, tried = fit(dev, current)
-    settings = {"no check": None, "current": current, "fitted": fitted}
-    report = "\n\n".join([table(by_condition(dev, "dev"), settings), table(by_condition(heldout, "held-out"), settings)])
-    print(f"{tried} weightings tried on {sum(r.evidence is not None for r in dev)} dev runs with evidence "
-          f"(of {len(dev)}); cost of a wrong object = {COST_WRONG:g} questions")
-    print(f"current {asdict(current)}\nfitted  {asdict(fitted)}\n")
-    print(report)
+    fits = {}
+    for score, field_name in SCORES.items():  # each way of scoring the audio, fitted on its own
+        dev = load_runs(args.dev, library, field_name)
+        start = replace(current, prompted=score == "prompted")
+        fitted, tried = fit(dev, start)
+        fits[score] = (utility(dev, fitted), fitted, dev, load_runs(args.heldout, library, field_name), tried)
+        print(f"{score}: {tried} weightings tried on {sum(r.evidence is not None for r in dev)} dev runs with evidence "
+              f"(of {len(dev)}); best dev utility {fits[score][0]:g}: {asdict(fitted)}")
+    score = max(fits, key=lambda k: fits[k][0])  # dev decides the score too; ties go to the first (prompted)
+    _, fitted, dev, heldout, _ = fits[score]
+    print(f"\nchosen: {score} (cost of a wrong object = {COST_WRONG:g} questions, another action {COST_OTHER_ACTION:g})")
+    settings = {"no check": None, "current": replace(current, prompted=score == "prompted"), "fitted": fitted}
+    print("\n\n".join([table(by_condition(dev, "dev"), settings), table(by_condition(heldout, "held-out"), settings)]))
     if args.write:
         commit = subprocess.run(["git", "rev-parse", "--short", "HEAD"], cwd=ROOT, capture_output=True, text=True,
                                 check=False).stdout.strip()
         data = json.loads(WEIGHTS_FILE.read_text(encoding="utf-8"))
-        data["weights"] = asdict(fitted)
+        data["score"] = score
+        data["weights"] = {k: v for k, v in asdict(fitted).items() if k in GRID}
         data["fit"] = {"command": "python scripts/fit_interpret.py " + " ".join(sys.argv[1:] if argv is None else argv),
                        "commit": commit, "cpu": cpu_description(), "cost_wrong": COST_WRONG,
+                       "cost_other_action": COST_OTHER_ACTION,
                        "dev": {k: round(v, 1) for k, v in rates(dev, fitted).items()},
+                       "dev_without_check": {k: round(v, 1) for k, v in rates(dev, None).items()},
                        "heldout": {k: round(v, 1) for k, v in rates(heldout, fitted).items()},
                        "heldout_without_check": {k: round(v, 1) for k, v in rates(heldout, None).items()}}
         WEIGHTS_FILE.write_text(json.dumps(data, ensure_ascii=False, indent=1) + "\n", encoding="utf-8")

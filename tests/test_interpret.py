@@ -38,7 +38,7 @@ class FakeHearing:
     def sound_alikes(self, text: str) -> list[str]:
         return list(self.alikes)
 
-    def score(self, texts: list[str]) -> list[Hypothesis]:
+    def score(self, texts: list[str], prompted: bool = True) -> list[Hypothesis]:
         self.scored += texts
         return [Hypothesis(t, self.logprobs[t]) for t in texts]
 

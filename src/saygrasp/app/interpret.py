@@ -58,11 +58,12 @@ class SceneWeights:
     ask_nats: float = 4.0  # -inf: a heard object that is not in view is never weighed
     rival_nats: float = 0.0  # heard and a sound-alike both in view: asked when the audio prefers the heard one by
     # less (-inf: never asked, and nothing scored)
+    prompted: bool = True  # the audio scored after the decode's prompt (else without it: 3-4x cheaper)
 
     @staticmethod
     def load() -> SceneWeights:
         data = json.loads(resources.files("saygrasp.app").joinpath("interpret.json").read_text())
-        return SceneWeights(**{k: float(v) for k, v in data["weights"].items()})
+        return SceneWeights(**{k: float(v) for k, v in data["weights"].items()}, prompted=data["score"] == "prompted")
 
 
 @dataclass(frozen=True)
@@ -144,7 +145,7 @@ class Evidence:
 
 
 def gather_evidence(transcript: Transcript, command: Command, seen: SeenObjects, read: Callable[[str], Command],
-                    floor: float, rivals_below: float = math.inf) -> Evidence | None:
+                    floor: float, rivals_below: float = math.inf, prompted: bool = True) -> Evidence | None:
     """The readings to weigh (see the module doc); None when there is nothing to check (no hearing, a
     command that did not parse or names nothing, no sound-alike naming something else at ``floor``,
     or the heard reading in view at ``rivals_below`` or more): then nothing is scored, the common
@@ -169,7 +170,7 @@ def gather_evidence(transcript: Transcript, command: Command, seen: SeenObjects,
                 grounded.append((text, other, p))
     if not grounded:
         return None
-    scores = hearing.score([transcript.text, *[g[0] for g in grounded]])
+    scores = hearing.score([transcript.text, *[g[0] for g in grounded]], prompted=prompted)
     others = sorted((Weighed(t, c, s.logprob, p) for (t, c, p), s in zip(grounded, scores[1:])),
                     key=lambda x: -x.logprob)
     return Evidence(Weighed(transcript.text, command, scores[0].logprob, heard_in_view), tuple(others),
@@ -210,7 +211,8 @@ def check_in_scene(transcript: Transcript, command: Command, seen: SeenObjects, 
         return SceneCheck("kept", command, transcript.text)
     # rival_nats -inf: a heard reading in view is never asked about, so its rivals need no scoring.
     rivals_below = w.missing if w.rival_nats == -math.inf else math.inf
-    evidence = gather_evidence(transcript, command, seen, read, floor=w.in_view, rivals_below=rivals_below)
+    evidence = gather_evidence(transcript, command, seen, read, floor=w.in_view, rivals_below=rivals_below,
+                               prompted=w.prompted)
     return decide(evidence, w) if evidence is not None else SceneCheck("kept", command, transcript.text)
 
 

@@ -14,6 +14,7 @@ from saygrasp.app.hear_ahead import HearAhead
 from saygrasp.speech.audio import SAMPLE_RATE, load_audio
 from saygrasp.speech.microphone import CHUNK_S, PAUSE_S, Microphone
 from saygrasp.speech.transcript import Transcript
+from fake_microphone import played_device
 
 RATE = SAMPLE_RATE
 DEMO_SCENE = Path(str(resources.files("saygrasp.assets").joinpath("demo_scene.yaml")))
@@ -80,28 +81,8 @@ def test_the_microphone_calls_back_at_each_pause():
     on_pause is called after each (with the capture so far), and the capture goes on to the end."""
     capture = _capture(_quiet(0.5), _voice(1.0), _quiet(0.55, seed=1), _voice(0.8), _quiet(1.2, seed=2))
     read_at: list[int] = []
-
-    class Stream:
-        def __init__(self, **_):
-            self.at = 0
-
-        def __enter__(self):
-            return self
-
-        def __exit__(self, *_):
-            return False
-
-        def read(self, n):
-            chunk = capture[self.at:self.at + n]
-            self.at += n
-            read_at.append(self.at)
-            return (np.pad(chunk, (0, n - len(chunk))).reshape(-1, 1), False)
-
-    class FakeSD:
-        InputStream = Stream
-
     pauses: list[int] = []
-    audio = Microphone(_sd=FakeSD()).record(on_pause=lambda samples: pauses.append(len(samples)))
+    audio = Microphone(_sd=played_device(capture, read_at)).record(on_pause=lambda samples: pauses.append(len(samples)))
     assert len(pauses) == 2, pauses
     first, second = (p / RATE for p in pauses)
     assert 1.5 + PAUSE_S <= first <= 1.5 + PAUSE_S + 4 * CHUNK_S + 0.2  # soon after the first phrase

@@ -25,6 +25,7 @@ from saygrasp.app.dialogue import Candidate, Dialogue, merge
 from saygrasp.app.session import TurnResult
 from saygrasp.cli.session import MAX_LINE_CHARS, check_line, run_loop
 from saygrasp.core.command import Command, NounPhrase, Selector
+from fake_microphone import played_device
 
 DEMO = Path(str(resources.files("saygrasp.assets").joinpath("demo_scene.yaml")))
 APPLE = NounPhrase(head="apple", colours=("red",), object_names=("apple",), words="the red apple")
@@ -416,28 +417,8 @@ def test_the_microphone_says_when_the_voice_begins():
                               0.002 * rng.standard_normal(int(1.5 * rate))]).astype(np.float32)
     assert not voice_began(capture[: int(0.6 * rate)], rate) and voice_began(capture, rate)
     read_at: list[int] = []
-
-    class Stream:  # sounddevice's InputStream, playing the capture chunk by chunk
-        def __init__(self, **_):
-            self.at = 0
-
-        def __enter__(self):
-            return self
-
-        def __exit__(self, *_):
-            return False
-
-        def read(self, n):
-            chunk = capture[self.at:self.at + n]
-            self.at += n
-            read_at.append(self.at)
-            return (np.pad(chunk, (0, n - len(chunk))).reshape(-1, 1), False)
-
-    class FakeSD:
-        InputStream = Stream
-
     calls: list[int] = []
-    mic = Microphone(_sd=FakeSD())
+    mic = Microphone(_sd=played_device(capture, read_at))
     audio = mic.record(on_voice=lambda: calls.append(read_at[-1]))
     assert len(calls) == 1  # once
     began = calls[0] / rate

@@ -102,7 +102,16 @@ def test_the_said_colour_must_be_in_view_too(library, colour, expected):
 
 
 def test_the_numbers_load_from_their_file():
-    assert SceneWeights.load().missing < SceneWeights.load().in_view
+    """interpret.json holds what scripts/fit_interpret.py wrote: the weights, the score and the fit's
+    own record (its command, and the held-out runs it was checked on)."""
+    from dataclasses import asdict
+    from importlib import resources
+
+    data = json.loads(resources.files("saygrasp.app").joinpath("interpret.json").read_text())
+    w = SceneWeights.load()
+    assert {k: v for k, v in asdict(w).items() if k != "prompted"} == data["weights"]
+    assert w.prompted == (data["score"] == "prompted")
+    assert data["fit"]["command"].startswith("python scripts/fit_interpret.py") and data["fit"]["heldout"]["n"] > 0
 
 
 @pytest.mark.parametrize("bowl_logprob,outcome", [(-10.5, "ask"), (-13.0, "kept")])

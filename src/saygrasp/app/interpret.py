@@ -125,7 +125,7 @@ def in_view(command: Command, seen: SeenObjects) -> float:
 @dataclass(frozen=True)
 class Evidence:
     """What the table and the audio say about one spoken command: the reading heard, and the
-    sound-alike readings that name other objects with at least the ``floor`` of being in view, each
+    sound-alike readings that would do something else and are at least ``floor`` likely in view, each
     with log p(text | audio) (``decide`` picks from it; the fit replays it with other weights)."""
 
     heard: Weighed
@@ -149,7 +149,7 @@ def gather_evidence(transcript: Transcript, command: Command, seen: SeenObjects,
     """The readings to weigh (see the module doc); None when there is nothing to check (no hearing, a
     command that did not parse or names nothing, no sound-alike naming something else at ``floor``,
     or the heard reading in view at ``rivals_below`` or more): then nothing is scored, the common
-    path's cost (the audio is scored after the decode's prompt: 0.1-0.3 s a reading)."""
+    path's cost (scoring takes the whole encoder window: 0.05-0.3 s a reading on 2 cores)."""
     hearing = transcript.hearing
     if hearing is None or not checkable(command):
         return None

@@ -30,6 +30,7 @@ from scipy.spatial import cKDTree
 
 from saygrasp.app.actions import Action
 from saygrasp.app.pipeline import Pipeline
+from saygrasp.app.push_aside import push_aside
 from saygrasp.app.results import PipelineResult
 from saygrasp.app.set_aside import Announce, Move, set_aside, words
 from saygrasp.core.camera import RGBDFrame
@@ -62,7 +63,7 @@ def run_clearing(pipeline: Pipeline, frame: RGBDFrame, driver: RobotDriver, look
     ``look`` gives fresh camera views, set objects aside (at most ``max_moves``) and run it again. The
     result's ``actions`` list what was done and why, its last entry the grasp of the target."""
     start = time.perf_counter()
-    result = pipeline.run(frame, driver, **run_args)
+    result, view = pipeline.run(frame, driver, **run_args), frame  # view: the frame ``result`` perceived
     final = time.perf_counter() - start  # the last attempt's own time
     config, actions = pipeline.config, []
     say = announce or (lambda message: None)
@@ -75,6 +76,9 @@ def run_clearing(pipeline: Pipeline, frame: RGBDFrame, driver: RobotDriver, look
             break
         tried.append((move.centroid, move.object_name, False))
         action = set_aside(pipeline, driver, look(), move, _away_points(result.perception, move), say)
+        if action.status == "refused" and result.perception is not None:  # it cannot be picked: push it
+            actions.append(action)
+            action = push_aside(pipeline, driver, result.perception, view, move, say)
         actions.append(action)
         if action.where is not None:
             tried.append((np.asarray(action.where), move.object_name, True))
@@ -88,7 +92,8 @@ def run_clearing(pipeline: Pipeline, frame: RGBDFrame, driver: RobotDriver, look
         assert command is not None  # a refusal at perception or grasp comes after the command
         actions.append(Action("look", _target_name(command, result.perception), "the scene changed"))
         last = time.perf_counter()
-        result = pipeline.run(look(), driver, text=command.text or "", command=command,
+        view = look()
+        result = pipeline.run(view, driver, text=command.text or "", command=command,
                               progress=run_args.get("progress"), confirm=_not_moved(actions, run_args.get("confirm")))
         final = time.perf_counter() - last
         if result.status == "planned" and result.reason.startswith(MOVED_IT):  # not what was asked for: refuse

@@ -142,11 +142,11 @@ def _spots(table: TableExtent, margin: float, reach: tuple[float, float], grid: 
     r = np.linalg.norm(S, axis=1)
     S = S[(r >= reach[0]) & (r <= reach[1])]
     if table.hull_xy is not None and len(S):
-        S = S[_inside_convex(S, np.asarray(table.hull_xy, float), margin)]
+        S = S[inside_convex(S, np.asarray(table.hull_xy, float), margin)]
     return S
 
 
-def _inside_convex(points: NDArray, hull: NDArray, margin: float) -> NDArray[np.bool_]:
+def inside_convex(points: NDArray, hull: NDArray, margin: float) -> NDArray[np.bool_]:
     """Whether each point lies inside the convex polygon ``hull``, at least ``margin`` from its edges."""
     centre = hull.mean(axis=0)
     order = np.argsort(np.arctan2(hull[:, 1] - centre[1], hull[:, 0] - centre[0]))

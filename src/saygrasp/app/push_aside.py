@@ -1,0 +1,90 @@
+"""Pushing one object out of the way when it cannot be picked up itself (a cereal box lying flat is wider
+than the hand opens): slide it along the table with the closed fingers, clear of the place it took and of
+everything else seen, saying so first.
+
+Planned from the view the object was chosen in (its observed points, the rest of the scene, the table
+outline; ``grasp/push.py`` chooses the push, ``robot/push.py`` plans and runs it). Nothing here reads the
+simulator.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+from numpy.typing import NDArray
+from scipy.spatial import cKDTree
+
+from saygrasp.app.actions import Action
+from saygrasp.app.pipeline import Pipeline
+from saygrasp.app.set_aside import SIDE_WORDS, Announce, Move, sides, words
+from saygrasp.core.camera import RGBDFrame
+from saygrasp.core.errors import SaygraspError
+from saygrasp.grasp.placement import TableExtent
+from saygrasp.grasp.push import push_candidates
+from saygrasp.perception.result import PerceptionResult
+from saygrasp.robot.collision import PlanningScene
+from saygrasp.robot.driver import RobotDriver
+from saygrasp.robot.planning import MotionOptions
+from saygrasp.robot.push import PushPlan, execute_push, plan_push
+
+# Scene points this close to the object's (m) are its own, not something it could be pushed into.
+OWN = 0.015
+# At most this many of the pushes that keep clear are handed to the motion planner, best first.
+MAX_PLANNED = 6
+
+
+def push_aside(pipeline: Pipeline, driver: RobotDriver, perception: PerceptionResult, frame: RGBDFrame,
+               move: Move, announce: Announce) -> Action:
+    """Push ``move``'s object (seen in ``perception``, the view of ``frame``) clear of where it is. The action:
+    done, refused (nothing moved) or failed (the arm moved and the push did not go through)."""
+    refuse = _refusal(move)
+    if perception.table is None:
+        return refuse("the table was not found in the view")
+    points = perception.proposals[move.proposal_index].points_world
+    scene_points = np.asarray(perception.scene_points_world, float).reshape(-1, 3)
+    others = _without(scene_points, points)
+    table = TableExtent.from_plane(perception.table)
+    pushes = push_candidates(points, others, table, pipeline.robot.gripper, pipeline.T_world_base[:2, 3])
+    import os
+    if os.environ.get("PUSH_DUMP"):
+        import uuid
+        np.savez(f"{os.environ['PUSH_DUMP']}/{uuid.uuid4().hex[:8]}.npz", P=points, others=others, h=table.height,
+                 hull=table.hull_xy, name=move.object_name, n=len(pushes))
+    if not pushes:
+        return refuse(f"there is no room to push the {words(move.object_name)} clear of where it is")
+    scene = PlanningScene.from_observation(
+        pipeline.robot.name, table_height=table.height, scene_points_world=scene_points, target_points=points,
+        T_world_base=pipeline.T_world_base,
+        camera_position=frame.T_world_cam[:3, 3] if pipeline.config.shadow_obstacles else None)
+    plan, problems = None, []
+    for push in pushes[:MAX_PLANNED]:
+        try:
+            plan = plan_push(pipeline.robot, scene, push, driver.joint_positions(),
+                             MotionOptions(total_time_limit=pipeline.config.planning_time_s))
+            break
+        except SaygraspError as err:
+            problems.append(err.problem)
+    if plan is None:
+        return refuse(problems[0])
+    side = SIDE_WORDS[_side(pipeline, plan)]
+    announce(f"the {words(move.object_name)} {move.reason.removeprefix('it ')}; I will push it {side} first")
+    outcome = execute_push(driver, plan, force=pipeline.robot.gripper.force_limit)
+    where = tuple(round(float(v), 4) for v in plan.push.end_centre)
+    return Action("push", move.object_name, move.reason, "done" if outcome.success else "failed",
+                  f"pushed {side}" if outcome.success else outcome.reason, where=where)
+
+
+def _refusal(move: Move):
+    return lambda why: Action("push", move.object_name, move.reason, "refused", why)
+
+
+def _without(points: NDArray[np.float64], own: NDArray[np.float64]) -> NDArray[np.float64]:
+    """``points`` minus those within ``OWN`` of ``own``."""
+    if len(points) == 0 or len(own) == 0:
+        return points
+    return points[~np.isfinite(cKDTree(own).query(points, distance_upper_bound=OWN)[0])]
+
+
+def _side(pipeline: Pipeline, plan: PushPlan) -> str:
+    """Which way the push goes, in the speaker's words."""
+    d = np.array([plan.push.direction[0], plan.push.direction[1], 0.0])
+    return sides(pipeline.config.speaker, d, np.zeros(3))[0]

@@ -1,0 +1,135 @@
+"""Where to push an object along the table: straight pushes with the closed fingers that move it clear of
+where it was, without driving it into anything else seen, and leave it on the table within reach.
+
+An object the hand cannot pick (a cereal box lying flat is wider than the hand opens) can still be slid
+out of the way of another, or off what it may hide. ``push_candidates`` works from observed points only:
+the object's, and everything else seen. Each candidate pushes through the object's middle along one of
+``DIRECTIONS`` directions, by the object's own length along it plus ``PAST`` (so that it ends off the place
+it took), and starts ``STANDOFF`` behind it. It is kept when the object, slid along the whole way, keeps
+``CLEARANCE`` from every other point seen, and ends on the seen table top within reach. Best first: most
+room around where it ends (up to ``ROOMY``), then the shortest push. Whether the arm can make the push is
+the motion planner's question (``robot/push.py``).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+from numpy.typing import ArrayLike, NDArray
+from scipy.spatial import ConvexHull, QhullError, cKDTree
+
+from saygrasp.core.gripper import GripperGeometry
+from saygrasp.grasp.collision import voxel_downsample
+from saygrasp.grasp.placement import TableExtent, inside_convex
+
+Array = NDArray[np.float64]
+
+DIRECTIONS = 16
+PAST = 0.03  # m the object is pushed beyond its own length along the push
+STANDOFF = 0.025  # m between the object and the hand's front (the palm's, which reaches past the fingers) at the start
+CLEARANCE = 0.02  # m the sliding object keeps from everything else seen
+STEP = 0.01  # m between the slide's checked positions
+ROOMY = 0.08  # m of room around the end beyond which more does not rank a push higher
+REACH = (0.30, 0.72)  # m from the robot's base: where the object ends (where it can be picked later)
+START_REACH = 0.78  # m from the base at most, where the hand starts the push (low over the table)
+# The object must stand this much higher than the fingertips at the push height (m): a phone lying flat
+# (8 mm) cannot be pushed by a hand whose fingertips must stay off the table.
+MIN_CONTACT = 0.005
+TABLE_CLEARANCE = 0.005  # m between the fingertips and the table while pushing
+MAX_PUSH_HEIGHT = 0.04  # m above the table: pushed low, the object slides rather than tips
+
+
+@dataclass(frozen=True)
+class Push:
+    """One straight push: the TCP starts at ``start`` (world) and moves ``travel`` along ``direction``
+    (a unit vector in the table plane); the object is expected to end around ``end_centre``."""
+
+    start: Array  # (3,)
+    direction: Array  # (2,)
+    travel: float
+    end_centre: Array  # (3,)
+    room: float  # m between the object's expected end and the nearest other point seen
+    top: float  # world z of the object's highest point seen
+
+    @property
+    def end(self) -> Array:
+        return self.start + self.travel * np.array([self.direction[0], self.direction[1], 0.0])
+
+
+def push_height(points: Array, table_height: float, gripper: GripperGeometry) -> float | None:
+    """The TCP height (world z) to push the object at: about half its height, the fingertips (``pad_depth``/2
+    below the TCP) clear of the table and below its top; None when it is too flat for that."""
+    top = float(points[:, 2].max())
+    tip = gripper.pad_depth / 2
+    z = table_height + float(np.clip(0.5 * (top - table_height), tip + TABLE_CLEARANCE, MAX_PUSH_HEIGHT))
+    return z if z - tip <= top - MIN_CONTACT else None
+
+
+def push_candidates(points: ArrayLike, others: ArrayLike, table: TableExtent, gripper: GripperGeometry,
+                    base_xy: ArrayLike = (0.0, 0.0)) -> list[Push]:
+    """The pushes that slide the object (its observed ``points``, world) clear of its place without hitting
+    ``others`` (every other point seen, world), best first; empty when none does (or it is too flat)."""
+    P = np.asarray(points, float).reshape(-1, 3)
+    P = P[np.isfinite(P).all(axis=1)]
+    if len(P) == 0:
+        return []
+    z = push_height(P, table.height, gripper)
+    if z is None:
+        return []
+    Q = np.asarray(others, float).reshape(-1, 3)
+    Q = Q[np.isfinite(Q).all(axis=1) & (Q[:, 2] > table.height + TABLE_CLEARANCE)][:, :2]
+    xy, base = voxel_downsample(P, 0.005)[:, :2], np.asarray(base_xy, float)
+    # Points over or under the footprint (its outline grown by the clearance) lie on it, under it or against it.
+    touching = inside_convex(Q, _outline(xy), -CLEARANCE) if len(Q) else np.zeros(0, bool)
+    centre = 0.5 * (xy.min(axis=0) + xy.max(axis=0))
+    behind = gripper.palm_half_extents[0] + STANDOFF  # from the TCP to the object's back at the start
+    found = []
+    for angle in np.linspace(0.0, 2 * np.pi, DIRECTIONS, endpoint=False):
+        d = np.array([np.cos(angle), np.sin(angle)])
+        lateral = np.array([-d[1], d[0]])
+        along = (xy - centre) @ d
+        slide = float(np.ptp(along)) + PAST
+        across = (xy - centre) @ lateral
+        middle = centre + lateral * float(0.5 * (across.min() + across.max()))  # through its middle: it turns least
+        start_xy = middle + d * (float(along.min()) - behind)
+        if len(Q) and _runs_into(xy, Q, d, slide, touching):
+            continue
+        room = float(cKDTree(Q).query(xy + slide * d)[0].min()) if len(Q) else np.inf
+        end_xy = centre + slide * d
+        if not (REACH[0] <= float(np.linalg.norm(end_xy - base)) <= REACH[1]
+                and float(np.linalg.norm(start_xy - base)) <= START_REACH):
+            continue
+        if table.hull_xy is not None and not inside_convex(xy + slide * d, np.asarray(table.hull_xy, float),
+                                                           CLEARANCE).all():
+            continue
+        # The fingers' front (``finger_width``/2 ahead of the TCP) meets the object, then slides it ``slide``.
+        found.append(Push(np.array([start_xy[0], start_xy[1], z]), d, slide + behind - gripper.finger_width / 2,
+                          np.array([end_xy[0], end_xy[1], float(np.median(P[:, 2]))]), room,
+                          float(P[:, 2].max())))
+    return sorted(found, key=lambda p: (-min(p.room, ROOMY), p.travel))
+
+
+def _runs_into(xy: Array, others: Array, d: Array, slide: float, touching: NDArray[np.bool_]) -> bool:
+    """Whether the footprint ``xy``, slid ``slide`` along ``d``, comes within ``CLEARANCE`` of ``others``.
+
+    Points over or under the footprint (``touching``) are what it lies on, under or against: in a pile the
+    object touches its neighbours, so those count only ahead of its front, where it would shove them.
+    """
+    front = float((xy @ d).max())
+    ahead = (others @ d) > front - STEP
+    Q = others[~touching | ahead]
+    if len(Q) == 0:
+        return False
+    steps = np.arange(0.0, slide + 1e-9, STEP)
+    swept = (xy[None] + steps[:, None, None] * d).reshape(-1, 2)
+    return bool(cKDTree(swept).query(Q, distance_upper_bound=CLEARANCE)[0].min() < CLEARANCE)
+
+
+def _outline(xy: Array) -> Array:
+    """The footprint's convex outline (K, 2); a degenerate one (a line of points) as its corner points."""
+    try:
+        return xy[ConvexHull(xy).vertices]
+    except (QhullError, ValueError):
+        lo, hi = xy.min(axis=0) - 1e-3, xy.max(axis=0) + 1e-3
+        return np.array([lo, [hi[0], lo[1]], hi, [lo[0], hi[1]]])

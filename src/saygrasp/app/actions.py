@@ -16,7 +16,8 @@ class Action:
     """One thing the robot did (or tried) for a request.
 
     ``kind``: grasp (the named object), set_aside (another object picked and put down elsewhere on the
-    table), look (a fresh camera view after the scene changed), push (not planned yet). ``object`` is the
+    table), look (a fresh camera view after the scene changed), push (another object slid along the table,
+    app.push_aside). ``object`` is the
     library name of what it acted on; ``reason`` why it was done; ``status`` how it went and ``detail``
     what the stage said (e.g. the place spot, or why it failed)."""
 
@@ -25,7 +26,7 @@ class Action:
     reason: str
     status: ActionStatus = "done"
     detail: str = ""
-    where: tuple[float, float, float] | None = None  # a set-aside's put-down spot (world, m)
+    where: tuple[float, float, float] | None = None  # where a set-aside put it down / a push should leave it (world, m)
 
     def to_dict(self) -> dict[str, object]:
         return asdict(self)
@@ -39,5 +40,5 @@ class Action:
 
 
 def moved_others(actions: list[Action]) -> int:
-    """How many objects the person did not name were moved (set-asides that were carried out)."""
+    """How many objects the person did not name were moved (set-asides and pushes that were carried out)."""
     return sum(a.kind in ("set_aside", "push") and a.status == "done" for a in actions)

@@ -12,7 +12,8 @@ The planner is a short loop over one choice (``next_move``), made from the last 
   highest object touching it is set aside.
 
 Each set-aside is a normal pick (``set_aside.py``: its own perception, pose, grasps, motion plan) and a
-put-down beside the target, further away, said aloud before the arm moves. After each, a fresh view
+put-down beside the target, further away, said aloud before the arm moves. An object that cannot be picked
+itself (a cereal box lying flat) is pushed clear of its place instead (``push_aside.py``). After each, a fresh view
 (``look``) and the request again. At most ``PipelineConfig.max_moves`` set-asides per request (and as
 many that were refused before anything moved: a neighbour that cannot be picked itself); with
 ``move_others`` off, or without a camera to look again with, the request refuses as it would alone.

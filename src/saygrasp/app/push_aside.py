@@ -9,6 +9,8 @@ simulator.
 
 from __future__ import annotations
 
+import time
+
 import numpy as np
 from numpy.typing import NDArray
 from scipy.spatial import cKDTree
@@ -28,8 +30,6 @@ from saygrasp.robot.push import PushPlan, execute_push, plan_push
 
 # Scene points this close to the object's (m) are its own, not something it could be pushed into.
 OWN = 0.015
-# At most this many of the pushes that keep clear are handed to the motion planner, best first.
-MAX_PLANNED = 6
 
 
 def push_aside(pipeline: Pipeline, driver: RobotDriver, perception: PerceptionResult, frame: RGBDFrame,
@@ -44,19 +44,17 @@ def push_aside(pipeline: Pipeline, driver: RobotDriver, perception: PerceptionRe
     others = _without(scene_points, points)
     table = TableExtent.from_plane(perception.table)
     pushes = push_candidates(points, others, table, pipeline.robot.gripper, pipeline.T_world_base[:2, 3])
-    import os
-    if os.environ.get("PUSH_DUMP"):
-        import uuid
-        np.savez(f"{os.environ['PUSH_DUMP']}/{uuid.uuid4().hex[:8]}.npz", P=points, others=others, h=table.height,
-                 hull=table.hull_xy, name=move.object_name, n=len(pushes))
     if not pushes:
         return refuse(f"there is no room to push the {words(move.object_name)} clear of where it is")
     scene = PlanningScene.from_observation(
         pipeline.robot.name, table_height=table.height, scene_points_world=scene_points, target_points=points,
         T_world_base=pipeline.T_world_base,
         camera_position=frame.T_world_cam[:3, 3] if pipeline.config.shadow_obstacles else None)
-    plan, problems = None, []
-    for push in pushes[:MAX_PLANNED]:
+    plan, problems, start = None, [], time.perf_counter()
+    # Best first, within the pipeline's planning time: most fail at once, on the way down beside the object.
+    for push in pushes:
+        if time.perf_counter() - start > pipeline.config.planning_time_s:
+            break
         try:
             plan = plan_push(pipeline.robot, scene, push, driver.joint_positions(),
                              MotionOptions(total_time_limit=pipeline.config.planning_time_s))

@@ -13,13 +13,12 @@ the motion planner's question (``robot/push.py``).
 
 from __future__ import annotations
 
-from dataclasses import dataclass
-
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 from scipy.spatial import ConvexHull, QhullError, cKDTree
 
 from saygrasp.core.gripper import GripperGeometry
+from saygrasp.core.push import Push
 from saygrasp.grasp.collision import voxel_downsample
 from saygrasp.grasp.placement import TableExtent, inside_convex
 
@@ -38,23 +37,6 @@ START_REACH = 0.78  # m from the base at most, where the hand starts the push (l
 MIN_CONTACT = 0.005
 TABLE_CLEARANCE = 0.005  # m between the fingertips and the table while pushing
 MAX_PUSH_HEIGHT = 0.04  # m above the table: pushed low, the object slides rather than tips
-
-
-@dataclass(frozen=True)
-class Push:
-    """One straight push: the TCP starts at ``start`` (world) and moves ``travel`` along ``direction``
-    (a unit vector in the table plane); the object is expected to end around ``end_centre``."""
-
-    start: Array  # (3,)
-    direction: Array  # (2,)
-    travel: float
-    end_centre: Array  # (3,)
-    room: float  # m between the object's expected end and the nearest other point seen
-    top: float  # world z of the object's highest point seen
-
-    @property
-    def end(self) -> Array:
-        return self.start + self.travel * np.array([self.direction[0], self.direction[1], 0.0])
 
 
 def push_height(points: Array, table_height: float, gripper: GripperGeometry) -> float | None:

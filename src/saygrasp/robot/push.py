@@ -18,7 +18,7 @@ from numpy.typing import ArrayLike, NDArray
 
 from saygrasp.arms.models import RobotModel
 from saygrasp.core.errors import MotionError
-from saygrasp.grasp.push import Push
+from saygrasp.core.push import Push
 from saygrasp.robot.cartesian import cartesian_path, track_pose
 from saygrasp.robot.collision import PlanningScene
 from saygrasp.robot.driver import RobotDriver

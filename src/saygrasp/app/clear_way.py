@@ -37,6 +37,7 @@ from saygrasp.app.set_aside import Announce, Move, set_aside, words
 from saygrasp.core.camera import RGBDFrame
 from saygrasp.core.command import Command
 from saygrasp.grasp.blockers import BlockedGrasps, blocking_counts
+from saygrasp.grasp.tried import in_object_frame
 from saygrasp.objects.library import ObjectLibrary
 from saygrasp.perception.result import PerceptionResult
 from saygrasp.robot.driver import RobotDriver
@@ -61,20 +62,59 @@ TOUCHING = 0.01
 def run_clearing(pipeline: Pipeline, frame: RGBDFrame, driver: RobotDriver, look: Look | None = None,
                  announce: Announce | None = None, **run_args) -> PipelineResult:
     """``pipeline.run(frame, driver, **run_args)``; when it refuses because of what is around the target and
-    ``look`` gives fresh camera views, set objects aside (at most ``max_moves``) and run it again. The
-    result's ``actions`` list what was done and why, its last entry the grasp of the target."""
+    ``look`` gives fresh camera views, set objects aside or push them (at most ``max_moves``) and run it
+    again; when its grasp closed on nothing or slipped, look again and grasp another way (at most
+    ``max_regrasps``). The result's ``actions`` list what was done and why, its last entry the grasp of the
+    target."""
     start = time.perf_counter()
     result, view = pipeline.run(frame, driver, **run_args), frame  # view: the frame ``result`` perceived
     final = time.perf_counter() - start  # the last attempt's own time
     config, actions = pipeline.config, []
     say = announce or (lambda message: None)
     tried: list[Tried] = []  # where chosen objects were, and where set-aside ones went
-    moved = refused = 0
-    while (look is not None and config.move_others and config.execute and moved < config.max_moves
-           and refused < config.max_moves):
+    failed: list[NDArray[np.float64]] = []  # the target's grasps that failed, in its frame (grasp.tried)
+    counts = {"moved": 0, "refused": 0}
+    while look is not None and config.execute:
+        failed_grasp = _failed_grasp(result)
+        if failed_grasp is not None:
+            if len(failed) >= config.max_regrasps:
+                break
+            failed.append(failed_grasp)
+            actions.append(_grasp_action(result))
+            why = "the grasp failed"
+        else:
+            why = _clear_once(pipeline, driver, result, view, look, say, actions, tried, counts)
+            if not why:
+                break
+        command = result.command
+        assert command is not None  # a refusal at perception or grasp, or a grasp, comes after the command
+        actions.append(Action("look", _target_name(command, result.perception), why))
+        last = time.perf_counter()
+        view = look()
+        result = pipeline.run(view, driver, text=command.text or "", command=command, failed_grasps=failed,
+                              progress=run_args.get("progress"), confirm=_not_moved(actions, run_args.get("confirm")))
+        final = time.perf_counter() - last
+        if result.status == "planned" and result.reason.startswith(MOVED_IT):  # not what was asked for: refuse
+            result.status, result.stage = "failed", "perception"
+            break
+    result.actions = actions + [_grasp_action(result)]
+    if actions:  # the stage timings are the last attempt's; the rest: earlier attempts and the moves
+        result.timings["clear_way"] = time.perf_counter() - start - final
+    if not result.ok and len(actions) and result.status == "failed":
+        result.reason = f"{result.reason}; tried first: " + "; ".join(a.sentence() for a in actions if a.kind != "look")
+    return result
+
+
+def _clear_once(pipeline: Pipeline, driver: RobotDriver, result: PipelineResult, view: RGBDFrame, look: Look,
+                say: Announce, actions: list[Action], tried: list[Tried], counts: dict[str, int]) -> str:
+    """Move one object in the target's way (set aside, else pushed), trying the candidates ``next_move``
+    offers until one moves; the actions go to ``actions``. Returns why to look again ("" = stop: nothing
+    may or can be moved, or a move went wrong)."""
+    config = pipeline.config
+    while config.move_others and counts["moved"] < config.max_moves and counts["refused"] < config.max_moves:
         move = next_move(result, pipeline.library, pipeline, tried)
         if move is None:
-            break
+            return ""
         tried.append((move.centroid, move.object_name, False))
         action = set_aside(pipeline, driver, look(), move, _away_points(result.perception, move), say)
         if action.status == "refused" and result.perception is not None:  # it cannot be picked: push it
@@ -84,28 +124,22 @@ def run_clearing(pipeline: Pipeline, frame: RGBDFrame, driver: RobotDriver, look
         if action.where is not None:
             tried.append((np.asarray(action.where), move.object_name, True))
         if action.status == "refused":  # nothing moved: the same view, the next candidate
-            refused += 1
+            counts["refused"] += 1
             continue
-        moved += 1
-        if action.status == "failed":  # the arm moved and it went wrong: stop, say so
-            break
-        command = result.command
-        assert command is not None  # a refusal at perception or grasp comes after the command
-        actions.append(Action("look", _target_name(command, result.perception), "the scene changed"))
-        last = time.perf_counter()
-        view = look()
-        result = pipeline.run(view, driver, text=command.text or "", command=command,
-                              progress=run_args.get("progress"), confirm=_not_moved(actions, run_args.get("confirm")))
-        final = time.perf_counter() - last
-        if result.status == "planned" and result.reason.startswith(MOVED_IT):  # not what was asked for: refuse
-            result.status, result.stage = "failed", "perception"
-            break
-    result.actions = actions + [_grasp_action(result)]
-    if actions:  # the stage timings are the last attempt's; the rest: earlier attempts and the set-asides
-        result.timings["clear_way"] = time.perf_counter() - start - final
-    if not result.ok and len(actions) and result.status == "failed":
-        result.reason = f"{result.reason}; tried first: " + "; ".join(a.sentence() for a in actions if a.kind != "look")
-    return result
+        counts["moved"] += 1
+        return "the scene changed" if action.status == "done" else ""  # failed: the arm moved, went wrong
+    return ""
+
+
+def _failed_grasp(result: PipelineResult) -> NDArray[np.float64] | None:
+    """The target's grasp in its own frame, when the arm went for it and the fingers closed on nothing or
+    it slipped out (not when someone stopped the arm); else None."""
+    outcome, plan = result.outcome, result.plan
+    pose = result.perception.pose if result.perception is not None else None
+    if (result.status != "failed" or result.stage != "execution" or outcome is None or outcome.stopped
+            or outcome.stage not in ("close", "lift") or plan is None or pose is None):
+        return None
+    return in_object_frame(pose.T_world_obj, plan.grasp.T_world_tcp)
 
 
 def _not_moved(actions: list[Action], confirm: Callable[[PipelineResult], str] | None

@@ -41,3 +41,6 @@ class PipelineConfig:
     # at most max_moves per request. False: refuse as before, nothing else is moved.
     move_others: bool = True
     max_moves: int = 3
+    # A grasp of the target that closed on nothing or slipped: look again and grasp it another way (never the
+    # way that failed, grasp.tried), at most this many times per request.
+    max_regrasps: int = 2

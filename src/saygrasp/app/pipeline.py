@@ -1,18 +1,17 @@
 """The whole chain: speech -> text -> Command -> perception -> pose -> grasp -> motion -> outcome.
 
-This module is the one place that knows every stage. ``Pipeline.run`` walks one command
-through named steps (listen, understand, perceive, grasp, plan the motion, execute); each
-step is timed, and each step's failure becomes a ``PipelineResult`` with a ``status``, the
-``stage`` that stopped and a ``reason``, instead of an exception. Nothing here reads the
-simulator's ground truth: the pipeline sees one RGB-D frame, the object library, the
-robot's model and a driver.
+This module is the one place that knows every stage. ``Pipeline.run`` walks one command through named
+steps (listen, understand, perceive, grasp, plan the motion, execute); each step is timed, and each step's
+failure becomes a ``PipelineResult`` with a ``status``, the ``stage`` that stopped and a ``reason``, instead
+of an exception. Nothing here reads the simulator's ground truth: the pipeline sees one RGB-D frame, the
+object library, the robot's model and a driver.
 """
 
 from __future__ import annotations
 
 import logging
 import time
-from collections.abc import Callable
+from collections.abc import Callable, Sequence
 from pathlib import Path
 
 import numpy as np
@@ -31,6 +30,7 @@ from saygrasp.core.command import Command
 from saygrasp.core.errors import SaygraspError
 from saygrasp.grasp.blockers import HemmedIn
 from saygrasp.grasp.plan import plan_grasps
+from saygrasp.grasp.tried import without_failed
 from saygrasp.language.parse import declared_language_mismatch, parse
 from saygrasp.language.parse import prepare as prepare_language
 from saygrasp.objects.library import ObjectLibrary
@@ -140,6 +140,7 @@ class Pipeline:
         progress: Callable[[str, PipelineResult], None] | None = None,
         confirm: Callable[[PipelineResult], str] | None = None,
         scene: SceneLook | Callable[[], SceneLook] | None = None,
+        failed_grasps: Sequence[NDArray[np.float64]] = (),
     ) -> PipelineResult:
         """Say (``text``) or speak (``audio``) one command; see, grasp, report.
 
@@ -153,6 +154,7 @@ class Pipeline:
         dialogue builds it from a question and its answer; ``text`` is what was said).
 
         ``scene``: ``look`` of this ``frame`` made ahead (or a callable waiting for it) to decide on.
+        ``failed_grasps``: object-frame TCP poses that failed on this object; not tried again (``grasp.tried``).
 
         Every failure comes back as a result with ``stage`` and ``reason``; the arm
         moves only once a reachable, collision-free grasp plan exists.
@@ -164,7 +166,7 @@ class Pipeline:
             raise ValueError("a given command needs the text it came from")
         turn = Turn(frame, driver, text, audio, question_audio_path,
                      PipelineResult(status="error", stage="speech", timings=timer.timings), timer, command=command,
-                    confirm=confirm, scene=scene)
+                    confirm=confirm, scene=scene, failed_grasps=tuple(failed_grasps))
         steps = (("speech", self._listen), ("language", self._understand), ("perception", self._perceive),
                  ("grasp", self._grasp), ("motion", self._plan_motion), ("execution", self._execute))
         for name, step in steps:
@@ -288,6 +290,7 @@ class Pipeline:
                 turn.result.grasps = plan_grasps(pose, self.library.mesh(pose.object_name),
                                                  perception.scene_points_world, perception.table.height,
                                                  self.robot.gripper, strategy=self.config.grasp_strategy)
+                turn.result.grasps = without_failed(turn.result.grasps, pose.T_world_obj, turn.failed_grasps)
         except SaygraspError as err:
             # Every grasp that fits would hit a neighbour: kept, so that app.clear_way can tell which.
             turn.result.blocked = err.blocked if isinstance(err, HemmedIn) else None

@@ -9,6 +9,9 @@ from contextlib import contextmanager
 from dataclasses import dataclass
 from pathlib import Path
 
+import numpy as np
+from numpy.typing import NDArray
+
 from saygrasp.app.results import PipelineResult, Stage, Status
 from saygrasp.core.camera import RGBDFrame
 from saygrasp.core.command import Command
@@ -53,6 +56,7 @@ class Turn:
     confirm: Callable[[PipelineResult], str] | None = None
     # The frame's command-free perception made ahead (or a callable waiting for it); None: look now.
     scene: SceneLook | Callable[[], SceneLook] | None = None
+    failed_grasps: tuple[NDArray[np.float64], ...] = ()  # object-frame grasps that failed on it: not again
 
     def look(self) -> SceneLook | None:
         """The look made ahead, waited for; None when there is none."""

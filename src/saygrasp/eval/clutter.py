@@ -44,7 +44,16 @@ def arm_moved(result: PipelineResult) -> bool:
     the robot declines (not found, ambiguous, cannot grasp, no collision-free
     path) is not a grasp attempt.
     """
-    return result.status == "success" or (result.status == "failed" and result.stage == "execution")
+    return grasps_executed(result) > 0
+
+
+def grasps_executed(result: PipelineResult) -> int:
+    """How many grasps of the target the arm went for in the turn: a grasp that closed on nothing or slipped
+    is tried again another way (app.clear_way), and each one the arm made is an attempt."""
+    actions = getattr(result, "actions", None)
+    if actions:
+        return sum(a.kind == "grasp" and a.status != "refused" for a in actions)
+    return int(result.status == "success" or (result.status == "failed" and result.stage == "execution"))
 
 
 def _park(world: World, instance: str, slot: int) -> None:
@@ -82,7 +91,8 @@ def _turn(world: World, pipeline: Pipeline, target: str, colour: str, name: str)
     score = score_episode(world, result, snapshot, target)
     pose = result.perception.pose if result.perception is not None else None
     turn = {"command": text, "status": result.status, "stage": result.stage, "reason": result.reason,
-            "success": score.grasp_success, "executed": arm_moved(result), "right_instance": score.right_instance,
+            "success": score.grasp_success, "executed": arm_moved(result), "grasps": grasps_executed(result),
+            "right_instance": score.right_instance,
             "pose_fitness": None if pose is None else round(float(pose.fitness), 4), "timings": dict(result.timings),
             "actions": [a.to_dict() for a in result.actions]}
     return turn, score
@@ -170,8 +180,9 @@ def run_clutter_round(suite_fields: dict[str, Any], robot: str, round_index: int
 
 
 def _executed(turns: Iterable[dict[str, Any]]) -> int:
-    # Turns from reports written before "executed" existed counted every request as an attempt.
-    return sum(bool(t.get("executed", True)) for t in turns)
+    # Turns from reports written before "executed" existed counted every request as an attempt; before
+    # "grasps" (re-grasps, app.clear_way), a turn made one grasp at most.
+    return sum(int(t.get("grasps", bool(t.get("executed", True)))) for t in turns)
 
 
 def _percent(part: float, whole: float) -> float:

@@ -2,7 +2,8 @@
 object, along the table through it, and straight up again.
 
 The hand points down and its fingers' front faces the push (TCP x along the push; the half-turn twin is
-tried too, as for grasps). Down to the push height: clear of the object and of everything else. The
+tried too, as for grasps). Down to the push height: clear of the object, and of everything else by the
+approach's contact clearance (``MotionOptions.contact_clearance``). The
 stroke and the rise: the hand may touch the object (its observed points are the scene's target), never
 anything else, and the arm never. The whole push is slow (``cartesian_speed_scale`` of the limits). On the
 robot a blocked stroke stops where it is (the driver's tracking check); the hand then rises from there.
@@ -88,14 +89,14 @@ def plan_push(robot: RobotModel, scene: PlanningScene, push: Push, q_start: Arra
                     raise MotionError(f"no IK solution above the push ({res.message})", "")
                 q = np.asarray(res.q, float)
 
-            def clear(q: Array) -> list:
-                return scene.collisions(q, 0.0)
+            def clear(q: Array) -> list:  # the way down beside the object: as close to others as an approach
+                return scene.collisions(q, 0.0, clearance=opts.contact_clearance)
 
             def touching(q: Array) -> list:
                 return scene.collisions(q, 0.0, allow_target=True, clearance=opts.contact_clearance)
 
-            if clear(q):
-                raise MotionError(f"above the push the arm would collide ({clear(q)[0][0]})", "")
+            if scene.collisions(q, 0.0):
+                raise MotionError(f"above the push the arm would collide ({scene.collisions(q, 0.0)[0][0]})", "")
             kw = dict(position_tol=opts.ik_position_tol, rotation_tol=opts.ik_rotation_tol)
             down = cartesian_path(scene, q, T_start, what="way down to the push", check=clear, **kw)
             stroke = cartesian_path(scene, down[-1], _shifted(T_start, travel), what="push", check=touching, **kw)

@@ -1,0 +1,119 @@
+"""Re-grasping (app.clear_way with grasp.tried): a grasp that closed on nothing or slipped is not tried
+again the same way, on the object's next pose; the request looks again and grasps another way, a bounded
+number of times, and reports each grasp it made."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+from types import SimpleNamespace
+
+import numpy as np
+import pytest
+
+from saygrasp.app.clear_way import run_clearing
+from saygrasp.app.config import PipelineConfig
+from saygrasp.app.results import PipelineResult
+from saygrasp.core.command import Command, NounPhrase
+from saygrasp.core.errors import GraspError
+from saygrasp.core.grasp import Grasp
+from saygrasp.core.transforms import make_transform, rot_z
+from saygrasp.eval.clutter import grasps_executed
+from saygrasp.grasp.plan import GraspPlan
+from saygrasp.grasp.tried import in_object_frame, same_grasp, without_failed
+from saygrasp.robot.outcome import Outcome
+
+
+def _top_down(x: float, y: float, yaw: float = 0.0) -> np.ndarray:
+    T = make_transform(rot_z(yaw) @ np.diag([1.0, -1.0, -1.0]), [x, y, 0.05])
+    return T
+
+
+def _plan(*poses: np.ndarray) -> GraspPlan:
+    return GraspPlan("mug", "full", [Grasp(T, 0.06, 0.05, "box", 1.0) for T in poses])
+
+
+def test_a_failed_grasp_is_known_again_on_the_objects_new_pose_and_its_half_turn_twin_too():
+    T_obj = make_transform(rot_z(0.3), [0.5, 0.1, 0.0])
+    failed = in_object_frame(T_obj, _top_down(0.5, 0.1, 0.3))
+    moved = make_transform(rot_z(1.2), [0.42, -0.05, 0.0])  # the object slid and turned
+    same_on_moved = moved @ failed
+    twin = same_on_moved @ make_transform(rot_z(np.pi), [0.0, 0.0, 0.0])
+    across = same_on_moved @ make_transform(rot_z(np.pi / 2), [0.0, 0.0, 0.0])
+    beside = same_on_moved.copy()
+    beside[:3, 3] += [0.03, 0.0, 0.0]
+    kept = without_failed(_plan(same_on_moved, twin, across, beside), moved, [failed]).candidates
+    assert [k.T_world_tcp.tolist() for k in kept] == [across.tolist(), beside.tolist()]
+    assert same_grasp(failed, in_object_frame(moved, twin))
+
+
+def test_when_every_grasp_left_is_the_one_that_failed_the_grasp_stage_says_so():
+    T_obj = np.eye(4)
+    failed = in_object_frame(T_obj, _top_down(0.0, 0.0))
+    with pytest.raises(GraspError, match="takes it the way that just failed"):
+        without_failed(_plan(_top_down(0.0, 0.0)), T_obj, [failed])
+    assert without_failed(_plan(_top_down(0.0, 0.0)), T_obj, []).candidates  # nothing failed: all stay
+
+
+@dataclass
+class _ScriptedPipeline:
+    """Stands in for Pipeline.run: answers from a script, and records what each run was told."""
+
+    script: list[str]
+    config: PipelineConfig = field(default_factory=PipelineConfig)
+    calls: list[tuple] = field(default_factory=list)
+    library: object = None
+
+    def run(self, frame, driver, text="", command=None, failed_grasps=(), **_):
+        self.calls.append(tuple(failed_grasps))
+        how = self.script[len(self.calls) - 1]
+        shift = 0.02 * len(self.calls)  # the object is seen a little elsewhere each time
+        pose = SimpleNamespace(T_world_obj=make_transform(np.eye(3), [0.5 + shift, 0.0, 0.0]))
+        perception = SimpleNamespace(pose=pose, target_object="mug", target=None)
+        command = Command(action="pick", target=NounPhrase(head="mug", object_names=("mug",), words="mug"),
+                          text="pick up the mug")
+        plan = SimpleNamespace(grasp=Grasp(_top_down(0.5 + shift, 0.0), 0.06, 0.05, "box", 1.0))
+        if how == "lifted":
+            return PipelineResult("success", "done", "holding it", command=command, perception=perception,
+                                  plan=plan, outcome=Outcome(True, "done", "holding it"))
+        if how in ("nothing", "slipped", "stopped"):
+            outcome = Outcome(False, "close" if how != "slipped" else "lift", how, stopped=how == "stopped")
+            return PipelineResult("failed", "execution", how, command=command, perception=perception, plan=plan,
+                                  outcome=outcome)
+        return PipelineResult("failed", "grasp", "cannot grasp", command=command, perception=perception)
+
+
+def _request(script: list[str], **config) -> tuple[PipelineResult, _ScriptedPipeline]:
+    pipeline = _ScriptedPipeline(script, PipelineConfig(**config))
+    return run_clearing(pipeline, None, None, look=lambda: None, text="pick up the mug"), pipeline
+
+
+def test_a_grasp_that_closed_on_nothing_is_followed_by_another_look_and_another_way():
+    result, pipeline = _request(["nothing", "lifted"])
+    assert result.ok
+    assert [(a.kind, a.status) for a in result.actions] == [("grasp", "failed"), ("look", "done"), ("grasp", "done")]
+    assert result.actions[1].reason == "the grasp failed"
+    assert pipeline.calls[0] == () and len(pipeline.calls[1]) == 1
+    # the failed grasp is handed on in the object's frame: the TCP straight above the object's origin
+    assert np.allclose(pipeline.calls[1][0][:3, 3], [0.0, 0.0, 0.05])
+    assert grasps_executed(result) == 2  # both are grasp attempts in the benchmarks
+
+
+def test_regrasps_are_bounded_and_each_failure_is_remembered():
+    result, pipeline = _request(["slipped", "nothing", "nothing", "lifted"], max_regrasps=2)
+    assert not result.ok and len(pipeline.calls) == 3
+    assert [len(c) for c in pipeline.calls] == [0, 1, 2]
+    assert [a.status for a in result.actions if a.kind == "grasp"] == ["failed", "failed", "failed"]
+    assert grasps_executed(result) == 3
+
+
+def test_no_regrasp_after_a_stop_a_refusal_or_without_a_camera_or_in_a_dry_run():
+    for script in (["stopped", "lifted"], ["refused", "lifted"]):
+        result, pipeline = _request(script, move_others=False)  # (nothing else to move either)
+        assert len(pipeline.calls) == 1, script
+    result, pipeline = _request(["nothing", "lifted"], max_regrasps=0)
+    assert len(pipeline.calls) == 1
+    pipeline = _ScriptedPipeline(["nothing", "lifted"])
+    run_clearing(pipeline, None, None, look=None, text="pick up the mug")
+    assert len(pipeline.calls) == 1
+    result, pipeline = _request(["nothing", "lifted"], execute=False)
+    assert len(pipeline.calls) == 1

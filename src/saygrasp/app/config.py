@@ -42,5 +42,7 @@ class PipelineConfig:
     move_others: bool = True
     max_moves: int = 3
     # A grasp of the target that closed on nothing or slipped: look again and grasp it another way (never the
-    # way that failed, grasp.tried), at most this many times per request.
-    max_regrasps: int = 2
+    # way that failed, grasp.tried), at most this many times per request. One: on clutter_pile (Panda, 50
+    # rounds) every re-grasp that worked was the first; the second ones all failed again (mugs whose wall
+    # pinches missed twice), so they only added failed grasps.
+    max_regrasps: int = 1

@@ -131,6 +131,7 @@ def _play_round(world: World, suite: Suite, colour_of: dict[str, tuple[str, str]
             break
         target = askable[int(rng.integers(len(askable)))]
         turn, score = _turn(world, pipeline, target, *colour_of[target])
+        turn["on_table"] = len(remaining)
         record["turns"].append(turn)
         if not turn["executed"]:
             declined.add(target)  # the target was not tried: ask for another object
@@ -214,4 +215,23 @@ def clutter_metrics(records: list[dict[str, Any]]) -> list[tuple[str, float]]:
         ("pushes tried", float(sum(a["kind"] == "push" for t in turns for a in t.get("actions", ())))),
         ("pushes done", float(sum(a["kind"] == "push" and a["status"] == "done"
                                   for t in turns for a in t.get("actions", ())))),
+        *_by_heap_size(turns),
     ]
+
+
+# Heap sizes the actions per successful request are reported by (objects on the table when it was asked),
+# where some request had more than the first bin's worth.
+HEAP_BINS = ((1, 4), (5, 8), (9, 12), (13, 40))
+
+
+def _by_heap_size(turns: list[dict[str, Any]]) -> list[tuple[str, float]]:
+    """Actions per successful request by how many objects were on the table (rows only for heaps)."""
+    sizes = [t["on_table"] for t in turns if "on_table" in t]
+    if not sizes or max(sizes) <= HEAP_BINS[0][1]:
+        return []
+    rows = []
+    for lo, hi in HEAP_BINS:
+        done = [len(t.get("actions") or [None]) for t in turns if t.get("success") and lo <= t.get("on_table", 0) <= hi]
+        if done:
+            rows.append((f"actions per successful request, {lo}-{hi} on the table", mean_sd(done)[0]))
+    return rows

@@ -20,7 +20,8 @@ from saygrasp.eval.suites import (
 
 def test_builtin_suites_are_all_valid():
     names = builtin_suites()
-    assert {"wsgs_table", "seed2_table", "speech_noise", "clutter_packed", "clutter_pile", "smoke"} <= set(names)
+    assert {"wsgs_table", "seed2_table", "speech_noise", "clutter_packed", "clutter_pile", "clutter_heap",
+            "flat_objects", "smoke"} <= set(names)
     for name in names:
         suite, _ = load_suite(name)
         assert suite.name == name
@@ -124,6 +125,21 @@ def test_clutter_metrics_use_giga_definitions():
 def test_reports_without_executed_flags_count_every_request_as_an_attempt():
     records = [{"objects": 2, "removed": 1, "turns": [{"success": True, "timings": {}}, {"success": False, "timings": {}}]}]
     assert dict(clutter_metrics(records))["grasp success rate (%)"] == pytest.approx(50.0)
+
+
+def test_each_grasp_the_arm_made_is_an_attempt_and_heaps_report_actions_by_size():
+    grasp = {"kind": "grasp", "status": "failed"}
+    again = [grasp, {"kind": "look", "status": "done"}, dict(grasp, status="done")]
+    turns = [{"success": True, "grasps": 2, "executed": True, "on_table": 11, "actions": again, "timings": {}},
+             {"success": True, "grasps": 1, "executed": True, "on_table": 3, "actions": [again[-1]], "timings": {}},
+             {"success": False, "grasps": 0, "executed": False, "on_table": 6, "actions": [], "timings": {}}]
+    metrics = dict(clutter_metrics([{"objects": 12, "removed": 2, "turns": turns}]))
+    assert metrics["grasp attempts"] == 3 and metrics["grasp success rate (%)"] == pytest.approx(100 * 2 / 3)
+    assert metrics["actions per successful request, 9-12 on the table"] == 3
+    assert metrics["actions per successful request, 1-4 on the table"] == 1
+    assert "actions per successful request, 5-8 on the table" not in metrics  # no success there
+    small = [dict(t, on_table=3) for t in turns]  # a pile of at most 4: no rows by size
+    assert not any("on the table" in name for name, _ in clutter_metrics([{"objects": 4, "turns": small}]))
 
 
 @pytest.mark.parametrize("status, stage, moved", [

@@ -104,7 +104,7 @@ def flipped(grasp: Grasp) -> Grasp:
     return replace(grasp, T_world_tcp=T)
 
 
-def _robot_ik(scene: PlanningScene, T_world_tcp: Array, q_seed: Array) -> IKResult:
+def robot_ik(scene: PlanningScene, T_world_tcp: Array, q_seed: Array) -> IKResult:
     return scene_ik(scene).solve(T_world_tcp, q_seed)
 
 
@@ -114,11 +114,11 @@ def _default_ik(scene: PlanningScene, T_world_tcp: Array, q_seed: Array) -> IKRe
     q, pe, re = track_pose(scene, q_seed, T_world_tcp, iterations=60)
     if pe < 1e-3 and re < np.deg2rad(0.5):
         return IKResult(q=q, success=True, position_error=pe, rotation_error=re, message="")
-    return _robot_ik(scene, T_world_tcp, q_seed)
+    return robot_ik(scene, T_world_tcp, q_seed)
 
 
-def _timed(robot: RobotModel, opts: MotionOptions, path: Array, scale: float, stop: bool,
-           acceleration_scale: float | None = None) -> Trajectory:
+def timed(robot: RobotModel, opts: MotionOptions, path: Array, scale: float, stop: bool,
+          acceleration_scale: float | None = None) -> Trajectory:
     """``path`` timed within ``scale`` of the arm's velocity limits and ``acceleration_scale`` (default: the
     same) of its acceleration limits."""
     a_scale = scale if acceleration_scale is None else acceleration_scale
@@ -186,7 +186,7 @@ class _PickSearch:
         if not other_arms:
             if self.ik is _default_ik and not scene.is_valid(q_pre, opening):
                 # The quick solution collides: the robot's solver from home may not.
-                alt = _robot_ik(scene, T_pre, robot.home_qpos)
+                alt = robot_ik(scene, T_pre, robot.home_qpos)
                 if alt.success and scene.is_valid(alt.q, opening):
                     q_pre = np.asarray(alt.q, float)
             try:
@@ -287,10 +287,10 @@ def plan_pick(
             transit, start_gap, min(grasp.opening, robot.gripper.max_opening), opts.resolution),
         grasp=grasp,
         grasp_index=idx,
-        transit=_timed(robot, opts, transit, opts.speed_scale, True, opts.acceleration_scale),
-        approach=_timed(robot, opts, approach, opts.cartesian_speed_scale, stop=False),
-        lift=_timed(robot, opts, lift, opts.lift_speed_scale, stop=False),
-        retreat=_timed(robot, opts, approach[::-1], opts.cartesian_speed_scale, stop=False),
+        transit=timed(robot, opts, transit, opts.speed_scale, True, opts.acceleration_scale),
+        approach=timed(robot, opts, approach, opts.cartesian_speed_scale, stop=False),
+        lift=timed(robot, opts, lift, opts.lift_speed_scale, stop=False),
+        retreat=timed(robot, opts, approach[::-1], opts.cartesian_speed_scale, stop=False),
         close_force=float(robot.gripper.force_limit),
         lift_height=opts.lift_height,
         planning_time=search.elapsed(),
@@ -387,9 +387,9 @@ def plan_place(
     retreat = _retreat_from(scene, lower[-1], T_release, pick.grasp.pregrasp_distance, opts)
     return PlacePlan(
         T_world_obj_place=T_place,
-        transit=_timed(robot, opts, transit, opts.speed_scale, True, opts.acceleration_scale),
-        lower=_timed(robot, opts, lower, 0.5 * opts.cartesian_speed_scale, False),  # set it down gently
-        retreat=_timed(robot, opts, retreat, opts.cartesian_speed_scale, False),
+        transit=timed(robot, opts, transit, opts.speed_scale, True, opts.acceleration_scale),
+        lower=timed(robot, opts, lower, 0.5 * opts.cartesian_speed_scale, False),  # set it down gently
+        retreat=timed(robot, opts, retreat, opts.cartesian_speed_scale, False),
         release_opening=opening,
         held_width=held,
         planning_time=time.perf_counter() - t0,

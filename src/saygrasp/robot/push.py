@@ -24,7 +24,7 @@ from saygrasp.robot.cartesian import cartesian_path, track_pose
 from saygrasp.robot.collision import PlanningScene
 from saygrasp.robot.driver import RobotDriver
 from saygrasp.robot.joint_path import plan_joint_path
-from saygrasp.robot.planning import MotionOptions, _robot_ik, _timed
+from saygrasp.robot.planning import MotionOptions, robot_ik, timed
 from saygrasp.robot.trajectory import Trajectory
 
 Array = NDArray[np.float64]
@@ -84,7 +84,7 @@ def plan_push(robot: RobotModel, scene: PlanningScene, push: Push, q_start: Arra
             T_above = _shifted(T_start, up)
             q, pe, re = track_pose(scene, q_start, T_above, iterations=60)
             if pe > opts.ik_position_tol or re > opts.ik_rotation_tol:
-                res = _robot_ik(scene, T_above, q_start)
+                res = robot_ik(scene, T_above, q_start)
                 if not res.success:
                     raise MotionError(f"no IK solution above the push ({res.message})", "")
                 q = np.asarray(res.q, float)
@@ -111,9 +111,9 @@ def plan_push(robot: RobotModel, scene: PlanningScene, push: Push, q_start: Arra
             problems.append(err.problem)
             continue
         slow = opts.cartesian_speed_scale
-        return PushPlan(push, _timed(robot, opts, transit, opts.speed_scale, True, opts.acceleration_scale),
-                        _timed(robot, opts, down, slow, False), _timed(robot, opts, stroke, 0.5 * slow, False),
-                        _timed(robot, opts, rise, slow, False), time.perf_counter() - t0)
+        return PushPlan(push, timed(robot, opts, transit, opts.speed_scale, True, opts.acceleration_scale),
+                        timed(robot, opts, down, slow, False), timed(robot, opts, stroke, 0.5 * slow, False),
+                        timed(robot, opts, rise, slow, False), time.perf_counter() - t0)
     raise MotionError(f"the push cannot be made ({problems[0]})", "clear some space around it")
 
 

@@ -138,7 +138,7 @@ def test_each_grasp_the_arm_made_is_an_attempt_and_heaps_report_actions_by_size(
     assert metrics["actions per successful request, 9-12 on the table"] == 3
     assert metrics["actions per successful request, 1-4 on the table"] == 1
     assert "actions per successful request, 5-8 on the table" not in metrics  # no success there
-    small = [dict(t, on_table=3) for t in turns]  # a pile of at most 4: no rows by size
+    small = [dict(t, on_table=min(t["on_table"], 5)) for t in turns]  # a 5-object pile: no rows by size
     assert not any("on the table" in name for name, _ in clutter_metrics([{"objects": 4, "turns": small}]))
 
 

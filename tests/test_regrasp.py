@@ -19,7 +19,7 @@ from saygrasp.core.grasp import Grasp
 from saygrasp.core.transforms import make_transform, rot_z
 from saygrasp.eval.clutter import grasps_executed
 from saygrasp.grasp.plan import GraspPlan
-from saygrasp.grasp.tried import in_object_frame, same_grasp, without_failed
+from saygrasp.grasp.tried import FailedGrasp, in_object_frame, same_grasp, without_failed
 from saygrasp.robot.outcome import Outcome
 
 
@@ -34,21 +34,40 @@ def _plan(*poses: np.ndarray) -> GraspPlan:
 
 def test_a_failed_grasp_is_known_again_on_the_objects_new_pose_and_its_half_turn_twin_too():
     T_obj = make_transform(rot_z(0.3), [0.5, 0.1, 0.0])
-    failed = in_object_frame(T_obj, _top_down(0.5, 0.1, 0.3))
+    failed = FailedGrasp.of(T_obj, _top_down(0.5, 0.1, 0.3))
     moved = make_transform(rot_z(1.2), [0.42, -0.05, 0.0])  # the object slid and turned
-    same_on_moved = moved @ failed
+    same_on_moved = moved @ failed.T_obj_tcp
     twin = same_on_moved @ make_transform(rot_z(np.pi), [0.0, 0.0, 0.0])
     across = same_on_moved @ make_transform(rot_z(np.pi / 2), [0.0, 0.0, 0.0])
     beside = same_on_moved.copy()
     beside[:3, 3] += [0.03, 0.0, 0.0]
     kept = without_failed(_plan(same_on_moved, twin, across, beside), moved, [failed]).candidates
     assert [k.T_world_tcp.tolist() for k in kept] == [across.tolist(), beside.tolist()]
-    assert same_grasp(failed, in_object_frame(moved, twin))
+    assert same_grasp(failed.T_obj_tcp, in_object_frame(moved, twin))
+
+
+def _from_side(y: float, approach_y: float) -> np.ndarray:
+    """A horizontal grasp at (0.5, y, 0.04) coming in along +y (approach_y = 1) or -y (-1)."""
+    z = np.array([0.0, approach_y, 0.0])
+    x = np.array([0.0, 0.0, 1.0])
+    return make_transform(np.column_stack([x, np.cross(z, x), z]), [0.5, y, 0.04])
+
+
+def test_an_object_the_hand_pushed_away_is_not_approached_from_that_side_again():
+    T_obj = make_transform(np.eye(3), [0.5, 0.0, 0.04])
+    failed = FailedGrasp.of(T_obj, _from_side(-0.03, 1.0))  # came in along +y ...
+    rolled = make_transform(np.eye(3), [0.5, 0.025, 0.04])  # ... and the mug rolled 2.5 cm along +y
+    elsewhere = [_from_side(0.025 - 0.03, 1.0) @ make_transform(rot_z(0.0), [0.0, 0.0, -0.05]),  # same side, lower
+                 _from_side(0.055, -1.0)]  # from the other side
+    kept = without_failed(_plan(*elsewhere), rolled, [failed]).candidates
+    assert [k.T_world_tcp.tolist() for k in kept] == [elsewhere[1].tolist()]
+    still = make_transform(np.eye(3), [0.5, 0.002, 0.04])  # it did not move: only the same grasp is out
+    assert len(without_failed(_plan(*elsewhere), still, [failed]).candidates) == 2
 
 
 def test_when_every_grasp_left_is_the_one_that_failed_the_grasp_stage_says_so():
     T_obj = np.eye(4)
-    failed = in_object_frame(T_obj, _top_down(0.0, 0.0))
+    failed = FailedGrasp.of(T_obj, _top_down(0.0, 0.0))
     with pytest.raises(GraspError, match="takes it the way that just failed"):
         without_failed(_plan(_top_down(0.0, 0.0)), T_obj, [failed])
     assert without_failed(_plan(_top_down(0.0, 0.0)), T_obj, []).candidates  # nothing failed: all stay
@@ -94,7 +113,7 @@ def test_a_grasp_that_closed_on_nothing_is_followed_by_another_look_and_another_
     assert result.actions[1].reason == "the grasp failed"
     assert pipeline.calls[0] == () and len(pipeline.calls[1]) == 1
     # the failed grasp is handed on in the object's frame: the TCP straight above the object's origin
-    assert np.allclose(pipeline.calls[1][0][:3, 3], [0.0, 0.0, 0.05])
+    assert np.allclose(pipeline.calls[1][0].T_obj_tcp[:3, 3], [0.0, 0.0, 0.05])
     assert grasps_executed(result) == 2  # both are grasp attempts in the benchmarks
 
 

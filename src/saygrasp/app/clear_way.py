@@ -37,7 +37,7 @@ from saygrasp.app.set_aside import Announce, Move, set_aside, words
 from saygrasp.core.camera import RGBDFrame
 from saygrasp.core.command import Command
 from saygrasp.grasp.blockers import BlockedGrasps, blocking_counts
-from saygrasp.grasp.tried import in_object_frame
+from saygrasp.grasp.tried import FailedGrasp
 from saygrasp.objects.library import ObjectLibrary
 from saygrasp.perception.result import PerceptionResult
 from saygrasp.robot.driver import RobotDriver
@@ -72,7 +72,7 @@ def run_clearing(pipeline: Pipeline, frame: RGBDFrame, driver: RobotDriver, look
     config, actions = pipeline.config, []
     say = announce or (lambda message: None)
     tried: list[Tried] = []  # where chosen objects were, and where set-aside ones went
-    failed: list[NDArray[np.float64]] = []  # the target's grasps that failed, in its frame (grasp.tried)
+    failed: list[FailedGrasp] = []  # the target's grasps that failed (grasp.tried)
     counts = {"moved": 0, "refused": 0}
     while look is not None and config.execute:
         failed_grasp = _failed_grasp(result)
@@ -131,15 +131,15 @@ def _clear_once(pipeline: Pipeline, driver: RobotDriver, result: PipelineResult,
     return ""
 
 
-def _failed_grasp(result: PipelineResult) -> NDArray[np.float64] | None:
-    """The target's grasp in its own frame, when the arm went for it and the fingers closed on nothing or
-    it slipped out (not when someone stopped the arm); else None."""
+def _failed_grasp(result: PipelineResult) -> FailedGrasp | None:
+    """The target's grasp, when the arm went for it and the fingers closed on nothing or it slipped out (not
+    when someone stopped the arm); else None."""
     outcome, plan = result.outcome, result.plan
     pose = result.perception.pose if result.perception is not None else None
     if (result.status != "failed" or result.stage != "execution" or outcome is None or outcome.stopped
             or outcome.stage not in ("close", "lift") or plan is None or pose is None):
         return None
-    return in_object_frame(pose.T_world_obj, plan.grasp.T_world_tcp)
+    return FailedGrasp.of(pose.T_world_obj, plan.grasp.T_world_tcp)
 
 
 def _not_moved(actions: list[Action], confirm: Callable[[PipelineResult], str] | None

@@ -30,7 +30,7 @@ from saygrasp.core.command import Command
 from saygrasp.core.errors import SaygraspError
 from saygrasp.grasp.blockers import HemmedIn
 from saygrasp.grasp.plan import plan_grasps
-from saygrasp.grasp.tried import without_failed
+from saygrasp.grasp.tried import FailedGrasp, without_failed
 from saygrasp.language.parse import declared_language_mismatch, parse
 from saygrasp.language.parse import prepare as prepare_language
 from saygrasp.objects.library import ObjectLibrary
@@ -140,7 +140,7 @@ class Pipeline:
         progress: Callable[[str, PipelineResult], None] | None = None,
         confirm: Callable[[PipelineResult], str] | None = None,
         scene: SceneLook | Callable[[], SceneLook] | None = None,
-        failed_grasps: Sequence[NDArray[np.float64]] = (),
+        failed_grasps: Sequence[FailedGrasp] = (),
     ) -> PipelineResult:
         """Say (``text``) or speak (``audio``) one command; see, grasp, report.
 
@@ -154,7 +154,7 @@ class Pipeline:
         dialogue builds it from a question and its answer; ``text`` is what was said).
 
         ``scene``: ``look`` of this ``frame`` made ahead (or a callable waiting for it) to decide on.
-        ``failed_grasps``: object-frame TCP poses that failed on this object; not tried again (``grasp.tried``).
+        ``failed_grasps``: grasps that failed on this object; not tried again (``grasp.tried``).
 
         Every failure comes back as a result with ``stage`` and ``reason``; the arm
         moves only once a reachable, collision-free grasp plan exists.

@@ -9,12 +9,10 @@ from contextlib import contextmanager
 from dataclasses import dataclass
 from pathlib import Path
 
-import numpy as np
-from numpy.typing import NDArray
-
 from saygrasp.app.results import PipelineResult, Stage, Status
 from saygrasp.core.camera import RGBDFrame
 from saygrasp.core.command import Command
+from saygrasp.grasp.tried import FailedGrasp
 from saygrasp.perception.look import SceneLook
 from saygrasp.robot.collision import PlanningScene
 from saygrasp.robot.driver import RobotDriver
@@ -56,7 +54,7 @@ class Turn:
     confirm: Callable[[PipelineResult], str] | None = None
     # The frame's command-free perception made ahead (or a callable waiting for it); None: look now.
     scene: SceneLook | Callable[[], SceneLook] | None = None
-    failed_grasps: tuple[NDArray[np.float64], ...] = ()  # object-frame grasps that failed on it: not again
+    failed_grasps: tuple[FailedGrasp, ...] = ()  # grasps that failed on the object: not tried again
 
     def look(self) -> SceneLook | None:
         """The look made ahead, waited for; None when there is none."""

@@ -220,14 +220,14 @@ def clutter_metrics(records: list[dict[str, Any]]) -> list[tuple[str, float]]:
 
 
 # Heap sizes the actions per successful request are reported by (objects on the table when it was asked),
-# where some request had more than the first bin's worth.
+# for heaps: where some request had more than the first two bins' worth (a 5-object pile has no rows).
 HEAP_BINS = ((1, 4), (5, 8), (9, 12), (13, 40))
 
 
 def _by_heap_size(turns: list[dict[str, Any]]) -> list[tuple[str, float]]:
     """Actions per successful request by how many objects were on the table (rows only for heaps)."""
     sizes = [t["on_table"] for t in turns if "on_table" in t]
-    if not sizes or max(sizes) <= HEAP_BINS[0][1]:
+    if not sizes or max(sizes) <= HEAP_BINS[1][1]:
         return []
     rows = []
     for lo, hi in HEAP_BINS:

@@ -5,22 +5,47 @@ A grasp is kept in the object's frame (``T_obj_tcp``, from the pose estimated wh
 recognised on the next view's pose even when the object moved. Two grasps take it the same way when their
 TCPs are within ``SAME_PLACE`` of each other and their approach axes within ``SAME_TURN``, the closing axis
 too up to its sign (a parallel gripper turned half a turn about its approach is the same grasp).
+
+When the object is seen again moved along the failed grasp's approach (by ``PUSHED_AWAY`` or more), the hand
+pushed it away as it came in (a mug on its side rolls): grasps coming in from that side, their approach
+within ``SAME_SIDE`` of it in the world, would push it again and are not tried either.
 """
 
 from __future__ import annotations
 
 from collections.abc import Sequence
-from dataclasses import replace
+from dataclasses import dataclass, replace
 
 import numpy as np
 from numpy.typing import NDArray
 
 from saygrasp.core.errors import GraspError
+from saygrasp.core.grasp import Grasp
 from saygrasp.grasp.plan import GraspPlan
 
 Array = NDArray[np.float64]
 SAME_PLACE = 0.015  # m
 SAME_TURN = np.deg2rad(30.0)
+PUSHED_AWAY = 0.01  # m
+SAME_SIDE = np.deg2rad(45.0)
+
+
+@dataclass(frozen=True)
+class FailedGrasp:
+    """A grasp of the object that failed: in the object's frame, and where the object was then (world)."""
+
+    T_obj_tcp: Array
+    approach: Array  # (3,) the hand's approach direction, world
+    position: Array  # (3,) the object's estimated position when it was chosen, world
+
+    @classmethod
+    def of(cls, T_world_obj: Array, T_world_tcp: Array) -> FailedGrasp:
+        T_world_obj, T_world_tcp = np.asarray(T_world_obj, float), np.asarray(T_world_tcp, float)
+        return cls(in_object_frame(T_world_obj, T_world_tcp), T_world_tcp[:3, 2].copy(), T_world_obj[:3, 3].copy())
+
+    def pushed_away(self, T_world_obj: Array) -> bool:
+        """Whether the object, now at ``T_world_obj``, moved along this grasp's approach: the hand pushed it."""
+        return float((np.asarray(T_world_obj, float)[:3, 3] - self.position) @ self.approach) >= PUSHED_AWAY
 
 
 def in_object_frame(T_world_obj: Array, T_world_tcp: Array) -> Array:
@@ -35,14 +60,22 @@ def same_grasp(T_obj_a: Array, T_obj_b: Array) -> bool:
     return bool(T_obj_a[:3, 2] @ T_obj_b[:3, 2] >= cos and abs(T_obj_a[:3, 1] @ T_obj_b[:3, 1]) >= cos)
 
 
-def without_failed(plan: GraspPlan, T_world_obj: Array, failed: Sequence[Array]) -> GraspPlan:
-    """``plan`` less the candidates that take the object as one of the ``failed`` grasps did (object frame);
-    ``GraspError`` when that leaves none."""
+def without_failed(plan: GraspPlan, T_world_obj: Array, failed: Sequence[FailedGrasp]) -> GraspPlan:
+    """``plan`` less the candidates that take the object as one of the ``failed`` grasps did (object frame), and
+    those coming in from the side of one that pushed it away; ``GraspError`` when that leaves none."""
     if not failed:
         return plan
-    kept = [g for g in plan.candidates
-            if not any(same_grasp(in_object_frame(T_world_obj, g.T_world_tcp), f) for f in failed)]
+    pushers = [f.approach for f in failed if f.pushed_away(T_world_obj)]
+    cos = np.cos(SAME_SIDE)
+
+    def tried(g: Grasp) -> bool:
+        T_obj_tcp = in_object_frame(T_world_obj, g.T_world_tcp)
+        return (any(same_grasp(T_obj_tcp, f.T_obj_tcp) for f in failed)
+                or any(float(g.approach @ a) >= cos for a in pushers))
+
+    kept = [g for g in plan.candidates if not tried(g)]
     if not kept:
         raise GraspError(f"every grasp of the {plan.object_name.replace('_', ' ')} left takes it the way that "
-                         f"just failed ({len(failed)} tried)", "move the object or give the camera another view")
+                         f"just failed, or from the side it was pushed away from ({len(failed)} tried)",
+                         "move the object or give the camera another view")
     return replace(plan, candidates=kept)

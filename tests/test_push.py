@@ -38,7 +38,7 @@ def _directions(pushes) -> set[int]:
     return {int(round(np.degrees(np.arctan2(p.direction[1], p.direction[0])))) % 360 for p in pushes}
 
 
-def test_a_box_alone_can_be_pushed_its_own_length_from_behind_its_middle():
+def test_a_box_alone_can_be_pushed_its_own_length_from_behind_it_best_through_its_middle():
     box = _box((0.5, 0.0), (0.19, 0.27, 0.07))
     pushes = push_candidates(box, np.zeros((0, 3)), TABLE, PANDA_HAND)
     assert pushes
@@ -50,7 +50,9 @@ def test_a_box_alone_can_be_pushed_its_own_length_from_behind_its_middle():
         # the fingers' front travels the gap to the box, then the box's length and a little more
         assert p.travel == pytest.approx(along.min() - PANDA_HAND.finger_width / 2 + length + PAST, abs=1e-6)
         off = box[:, :2].mean(axis=0) - p.start[:2]
-        assert abs(p.direction[0] * off[1] - p.direction[1] * off[0]) < 0.01  # through its middle
+        width = np.ptp(box[:, :2] @ np.array([-p.direction[1], p.direction[0]]))
+        sideways = abs(p.direction[0] * off[1] - p.direction[1] * off[0])
+        assert sideways < (0.01 if p is pushes[0] else 0.25 * width + 0.01)  # the best through its middle  # through its middle
         assert 0.0 < p.start[2] - PANDA_HAND.pad_depth / 2 < 0.07  # fingertips off the table, below its top
 
 

@@ -3,11 +3,11 @@ where it was, without driving it into anything else seen, and leave it on the ta
 
 An object the hand cannot pick (a cereal box lying flat is wider than the hand opens) can still be slid
 out of the way of another, or off what it may hide. ``push_candidates`` works from observed points only:
-the object's, and everything else seen. Each candidate pushes through the object's middle along one of
-``DIRECTIONS`` directions, by the object's own length along it plus ``PAST`` (so that it ends off the place
-it took), and starts ``STANDOFF`` behind it. It is kept when the object, slid along the whole way, keeps
+the object's, and everything else seen. Each candidate pushes along one of ``DIRECTIONS`` directions, through
+the object's middle (or a quarter of its width to either side), by the object's own length along it plus
+``PAST`` (so that it ends off the place it took), and starts ``STANDOFF`` behind it. It is kept when the object, slid along the whole way, keeps
 ``CLEARANCE`` from every other point seen, and ends on the seen table top within reach. Best first: most
-room around where it ends (up to ``ROOMY``), then the shortest push. Whether the arm can make the push is
+room around where it ends (up to ``ROOMY``), then the shortest push, then through the middle. Whether the arm can make the push is
 the motion planner's question (``robot/push.py``).
 """
 
@@ -37,6 +37,7 @@ START_REACH = 0.78  # m from the base at most, where the hand starts the push (l
 MIN_CONTACT = 0.005
 TABLE_CLEARANCE = 0.005  # m between the fingertips and the table while pushing
 MAX_PUSH_HEIGHT = 0.04  # m above the table: pushed low, the object slides rather than tips
+MIN_OFFSET = 0.02  # m: an object narrower than 8 cm across the push is pushed through its middle only
 
 
 def push_height(points: Array, table_height: float, gripper: GripperGeometry) -> float | None:
@@ -73,23 +74,29 @@ def push_candidates(points: ArrayLike, others: ArrayLike, table: TableExtent, gr
         along = (xy - centre) @ d
         slide = float(np.ptp(along)) + PAST
         across = (xy - centre) @ lateral
-        middle = centre + lateral * float(0.5 * (across.min() + across.max()))  # through its middle: it turns least
-        start_xy = middle + d * (float(along.min()) - behind)
         if len(Q) and _runs_into(xy, Q, d, slide, touching):
             continue
         room = float(cKDTree(Q).query(xy + slide * d)[0].min()) if len(Q) else np.inf
         end_xy = centre + slide * d
-        if not (REACH[0] <= float(np.linalg.norm(end_xy - base)) <= REACH[1]
-                and float(np.linalg.norm(start_xy - base)) <= START_REACH):
+        if not REACH[0] <= float(np.linalg.norm(end_xy - base)) <= REACH[1]:
             continue
         if table.hull_xy is not None and not inside_convex(xy + slide * d, np.asarray(table.hull_xy, float),
                                                            CLEARANCE).all():
             continue
-        # The fingers' front (``finger_width``/2 ahead of the TCP) meets the object, then slides it ``slide``.
-        found.append(Push(np.array([start_xy[0], start_xy[1], z]), d, slide + behind - gripper.finger_width / 2,
-                          np.array([end_xy[0], end_xy[1], float(np.median(P[:, 2]))]), room,
-                          float(P[:, 2].max())))
-    return sorted(found, key=lambda p: (-min(p.room, ROOMY), p.travel))
+        # Through its middle first (it turns least), then a quarter of its width to either side: in a pile the
+        # place behind the middle is often taken. The hand starts behind its backmost point.
+        middle = 0.5 * float(across.min() + across.max())
+        quarter = 0.25 * float(np.ptp(across))
+        for offset in (middle, middle + quarter, middle - quarter) if quarter >= MIN_OFFSET else (middle,):
+            start_xy = centre + lateral * offset + d * (float(along.min()) - behind)
+            if float(np.linalg.norm(start_xy - base)) > START_REACH:
+                continue
+            # The fingers' front (``finger_width``/2 ahead of the TCP) meets the object, then slides it ``slide``.
+            found.append((abs(offset - middle), Push(
+                np.array([start_xy[0], start_xy[1], z]), d, slide + behind - gripper.finger_width / 2,
+                np.array([end_xy[0], end_xy[1], float(np.median(P[:, 2]))]), room, float(P[:, 2].max()))))
+    found.sort(key=lambda f: (-min(f[1].room, ROOMY), f[1].travel, f[0]))
+    return [push for _, push in found]
 
 
 def _runs_into(xy: Array, others: Array, d: Array, slide: float, touching: NDArray[np.bool_]) -> bool:

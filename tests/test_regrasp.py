@@ -136,3 +136,37 @@ def test_no_regrasp_after_a_stop_a_refusal_or_without_a_camera_or_in_a_dry_run()
     assert len(pipeline.calls) == 1
     result, pipeline = _request(["nothing", "lifted"], execute=False)
     assert len(pipeline.calls) == 1
+
+
+def test_a_hemmed_in_target_nothing_else_can_be_moved_for_is_pushed_itself_once(monkeypatch):
+    import saygrasp.app.clear_way as clear_way
+    from saygrasp.app.actions import Action
+    from saygrasp.grasp.blockers import BlockedGrasps
+
+    pushed = []
+
+    def push(pipeline, driver, perception, view, move, say):
+        pushed.append(move)
+        say(f"the mug {move.reason.removeprefix('it ')}; I will push it to the left first")
+        return Action("push", move.object_name, move.reason, "done", "pushed to the left", where=(0.4, 0.1, 0.05))
+
+    monkeypatch.setattr(clear_way, "push_aside", push)
+    monkeypatch.setattr(clear_way, "next_move", lambda *args: None)  # no neighbour can be moved
+
+    class Hemmed(_ScriptedPipeline):
+        def run(self, *args, **kwargs):
+            result = super().run(*args, **kwargs)
+            if result.stage == "grasp":
+                result.blocked = BlockedGrasps(np.eye(4)[None], np.array([0.06]), 0.1, 0.003)
+                result.perception.target = SimpleNamespace(centroid_world=np.array([0.5, 0.0, 0.05]))
+                result.perception.target_index = 0
+            return result
+
+    said: list[str] = []
+    pipeline = Hemmed(["refused", "refused", "lifted"])
+    result = run_clearing(pipeline, None, None, look=lambda: None, announce=said.append, text="pick up the mug")
+    assert len(pushed) == 1 and pushed[0].object_name == "mug" and pushed[0].reason == "it is hemmed in"
+    assert said == ["the mug is hemmed in; I will push it to the left first"]
+    # pushed once, looked again, refused again: no second push of the target
+    assert [(a.kind, a.status) for a in result.actions] == [("push", "done"), ("look", "done"), ("grasp", "refused")]
+    assert len(pipeline.calls) == 2

@@ -114,7 +114,7 @@ def _clear_once(pipeline: Pipeline, driver: RobotDriver, result: PipelineResult,
     while config.move_others and counts["moved"] < config.max_moves and counts["refused"] < config.max_moves:
         move = next_move(result, pipeline.library, pipeline, tried)
         if move is None:
-            return ""
+            return _push_target(pipeline, driver, result, view, say, actions, counts)
         tried.append((move.centroid, move.object_name, False))
         action = set_aside(pipeline, driver, look(), move, _away_points(result.perception, move), say)
         if action.status == "refused" and result.perception is not None:  # it cannot be picked: push it
@@ -129,6 +129,24 @@ def _clear_once(pipeline: Pipeline, driver: RobotDriver, result: PipelineResult,
         counts["moved"] += 1
         return "the scene changed" if action.status == "done" else ""  # failed: the arm moved, went wrong
     return ""
+
+
+def _push_target(pipeline: Pipeline, driver: RobotDriver, result: PipelineResult, view: RGBDFrame, say: Announce,
+                 actions: list[Action], counts: dict[str, int]) -> str:
+    """When neighbours hem the target in and none of them can be moved: push the target itself into room
+    (once a request). Returns why to look again, or "" when it was not pushed."""
+    perception = result.perception
+    if counts.get("target_pushed") or _blocked(result) is None or perception is None or perception.target is None:
+        return ""
+    counts["target_pushed"] = 1
+    move = Move(perception.target_index, perception.target_object, perception.target.centroid_world,
+                "it is hemmed in")
+    action = push_aside(pipeline, driver, perception, view, move, say)
+    actions.append(action)
+    if action.status == "refused":
+        return ""
+    counts["moved"] += 1
+    return "the scene changed" if action.status == "done" else ""
 
 
 def _failed_grasp(result: PipelineResult) -> FailedGrasp | None:
@@ -148,7 +166,10 @@ def _not_moved(actions: list[Action], confirm: Callable[[PipelineResult], str] |
     set aside (one that looks like the named one would otherwise be taken for it)."""
     def check(result: PipelineResult) -> str:
         target = result.perception.target if result.perception is not None else None
+        name = _target_name(result.command, result.perception) if result.command is not None else ""
         for action in actions:
+            if action.object == name:  # the target itself, pushed into room (others are never its kind)
+                continue
             if target is not None and action.where is not None and action.status == "done" and float(
                     np.linalg.norm(target.centroid_world[:2] - np.asarray(action.where)[:2])) < SAME_PLACE + 0.02:
                 return (f"{MOVED_IT} the {words(action.object)} I set aside, not the "

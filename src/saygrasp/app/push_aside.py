@@ -10,6 +10,7 @@ simulator.
 from __future__ import annotations
 
 import time
+from collections.abc import Callable
 
 import numpy as np
 from numpy.typing import NDArray
@@ -71,7 +72,7 @@ def push_aside(pipeline: Pipeline, driver: RobotDriver, perception: PerceptionRe
                   f"pushed {side}" if outcome.success else outcome.reason, where=where)
 
 
-def _refusal(move: Move):
+def _refusal(move: Move) -> Callable[[str], Action]:
     return lambda why: Action("push", move.object_name, move.reason, "refused", why)
 
 

@@ -65,7 +65,7 @@ def register(subparsers: argparse._SubParsersAction) -> None:
     run.add_argument("--strategy", choices=("full", "wsgs_box"), default="full", help="grasp strategy")
     run.add_argument("--no-moving-others", dest="move_others", action="store_false",
                      help="never move an object the command did not name: refuse when others are in the way "
-                          "(default: set them aside first, saying so; docs/clear_the_way.md)")
+                          "(default: set them aside or push them first, saying so; docs/clear_the_way.md)")
     run.add_argument("--seed", type=cli_types.seed, default=None,
                      help="placement seed (default: the scene's placement.seed, as `scene render` uses)")
     run.set_defaults(func=_cmd_run)

@@ -60,7 +60,7 @@ def register(subparsers: argparse._SubParsersAction) -> None:
                         "but hears 2-3 points fewer commands right (docs/session_speed.md)")
     p.add_argument("--no-moving-others", dest="move_others", action="store_false",
                    help="never move an object the command did not name: refuse when others are in the way "
-                        "(default: set them aside first, saying so; docs/clear_the_way.md)")
+                        "(default: set them aside or push them first, saying so; docs/clear_the_way.md)")
     p.add_argument("--speak", action="store_true", help="say questions and outcomes aloud (espeak-ng; Piper "
                    "where installed and SAYGRASP_PIPER_MODEL names its voice)")
     p.set_defaults(func=_cmd_session)

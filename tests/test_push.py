@@ -106,11 +106,10 @@ def test_a_flat_cereal_box_is_pushed_where_the_plan_said_and_the_arm_ends_clear_
         index = perception.target_index
         before = gt.object_poses(world)["cereal_box_0"]
         said: list[str] = []
-        move = Move(index, "cereal_box", perception.proposals[index].centroid_world, "it may hide the cup",
-                    uncover=True)  # so it slides its whole length, off the place it took
+        move = Move(index, "cereal_box", perception.proposals[index].centroid_world, "it is in the way of the cup")
         action = push_aside(pipeline, driver, perception, frame, move, said.append)
         assert action.kind == "push" and action.status == "done", action.detail
-        assert said and said[0].startswith("the cereal box may hide the cup; I will push it ")
+        assert said and said[0].startswith("the cereal box is in the way of the cup; I will push it ")
         after = gt.object_poses(world)["cereal_box_0"]
         moved = after[:2, 3] - before[:2, 3]
         planned = np.asarray(action.where)[:2] - perception.proposals[index].centroid_world[:2]
@@ -119,13 +118,3 @@ def test_a_flat_cereal_box_is_pushed_where_the_plan_said_and_the_arm_ends_clear_
         assert abs(after[2, 3] - before[2, 3]) < 0.01  # still lying flat on the table
     finally:
         world.close()
-
-
-def test_in_a_ring_of_neighbours_only_a_short_push_makes_room_and_only_when_nothing_is_to_be_uncovered():
-    box = _box((0.5, 0.0), (0.10, 0.10, 0.06))
-    angles = np.linspace(0.0, 2 * np.pi, 24, endpoint=False)
-    ring = np.vstack([_box((0.5 + 0.16 * np.cos(a), 0.16 * np.sin(a)), (0.02, 0.02, 0.06)) for a in angles])
-    assert push_candidates(box, ring, TABLE, PANDA_HAND, uncover=True) == []  # its whole length runs into one
-    short = push_candidates(box, ring, TABLE, PANDA_HAND, uncover=False)
-    assert short and all(p.travel < 0.06 + 0.06 for p in short)  # the 6 cm slide plus the way to the box
-    assert all(p.room >= CLEARANCE for p in short)

@@ -200,7 +200,7 @@ def next_move(result: PipelineResult, library: ObjectLibrary, pipeline: Pipeline
         hiders = [i for i in others if _may_hide(perception, i, library, command)]
         if hiders:
             best = max(hiders, key=lambda i: perception.proposals[i].n_pixels)
-            return _move(perception, best, f"may hide the {target}", uncover=True)
+            return _move(perception, best, f"may hide the {target}")
         return None
     if result.stage == "perception" and perception.target is not None:  # seen, but its pose is unclear
         near = cKDTree(perception.target.points_world)
@@ -263,9 +263,9 @@ def _may_hide(perception: PerceptionResult, index: int, library: ObjectLibrary, 
     return width >= smallest and height >= 0.5 * smallest
 
 
-def _move(perception: PerceptionResult, index: int, why: str, uncover: bool = False) -> Move:
+def _move(perception: PerceptionResult, index: int, why: str) -> Move:
     verdict = next(v for v in perception.verdicts if v.proposal_index == index)
-    return Move(index, verdict.best_object, perception.proposals[index].centroid_world, f"it {why}", uncover)
+    return Move(index, verdict.best_object, perception.proposals[index].centroid_world, f"it {why}")
 
 
 def _away_points(perception: PerceptionResult | None, move: Move) -> NDArray[np.float64]:

@@ -44,8 +44,7 @@ def push_aside(pipeline: Pipeline, driver: RobotDriver, perception: PerceptionRe
     scene_points = np.asarray(perception.scene_points_world, float).reshape(-1, 3)
     others = _without(scene_points, points)
     table = TableExtent.from_plane(perception.table)
-    pushes = push_candidates(points, others, table, pipeline.robot.gripper, pipeline.T_world_base[:2, 3],
-                             uncover=move.uncover)
+    pushes = push_candidates(points, others, table, pipeline.robot.gripper, pipeline.T_world_base[:2, 3])
     if not pushes:
         return refuse(f"there is no room to push the {words(move.object_name)} clear of where it is")
     scene = PlanningScene.from_observation(

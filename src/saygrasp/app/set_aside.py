@@ -49,8 +49,6 @@ class Move:
     object_name: str
     centroid: NDArray[np.float64]
     reason: str  # "it is in the way of the phone", "it may hide the toy figure"
-    # The target may lie under or behind it: it must leave the place it takes (a push slides it its length).
-    uncover: bool = False
 
 
 def words(name: str) -> str:

@@ -5,16 +5,13 @@ An object the hand cannot pick (a cereal box lying flat is wider than the hand o
 out of the way of another, or off what it may hide. ``push_candidates`` works from observed points only:
 the object's, and everything else seen. Each candidate pushes along one of ``DIRECTIONS`` directions, through
 the object's middle (or a quarter of its width to either side), by the object's own length along it plus
-``PAST`` (so that it ends off the place it took), and starts ``STANDOFF`` behind it. An object that only has
-to make room (it is in another's way, nothing may lie under it) may also be pushed just ``SHORT``. It is kept when the object, slid along the whole way, keeps
+``PAST`` (so that it ends off the place it took), and starts ``STANDOFF`` behind it. It is kept when the object, slid along the whole way, keeps
 ``CLEARANCE`` from every other point seen, and ends on the seen table top within reach. Best first: most
 room around where it ends (up to ``ROOMY``), then the shortest push, then through the middle. Whether the arm can make the push is
 the motion planner's question (``robot/push.py``).
 """
 
 from __future__ import annotations
-
-from dataclasses import dataclass
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
@@ -41,7 +38,6 @@ MIN_CONTACT = 0.005
 TABLE_CLEARANCE = 0.005  # m between the fingertips and the table while pushing
 MAX_PUSH_HEIGHT = 0.04  # m above the table: pushed low, the object slides rather than tips
 MIN_OFFSET = 0.02  # m: an object narrower than 8 cm across the push is pushed through its middle only
-SHORT = 0.06  # m: a push that only makes room (the hand's fingers need 1.2 cm and a clearance each side)
 
 
 def push_height(points: Array, table_height: float, gripper: GripperGeometry) -> float | None:
@@ -54,13 +50,9 @@ def push_height(points: Array, table_height: float, gripper: GripperGeometry) ->
 
 
 def push_candidates(points: ArrayLike, others: ArrayLike, table: TableExtent, gripper: GripperGeometry,
-                    base_xy: ArrayLike = (0.0, 0.0), uncover: bool = True) -> list[Push]:
+                    base_xy: ArrayLike = (0.0, 0.0)) -> list[Push]:
     """The pushes that slide the object (its observed ``points``, world) clear of its place without hitting
-    ``others`` (every other point seen, world), best first; empty when none does (or it is too flat).
-
-    ``uncover``: it must leave the place it takes (something may lie under or behind it). Otherwise it only
-    has to make room (it is in another's way), and pushes of ``SHORT`` are offered too, for where there is
-    no room to slide it its whole length."""
+    ``others`` (every other point seen, world), best first; empty when none does (or it is too flat)."""
     P = np.asarray(points, float).reshape(-1, 3)
     P = P[np.isfinite(P).all(axis=1)]
     if len(P) == 0:
@@ -70,64 +62,41 @@ def push_candidates(points: ArrayLike, others: ArrayLike, table: TableExtent, gr
         return []
     Q = np.asarray(others, float).reshape(-1, 3)
     Q = Q[np.isfinite(Q).all(axis=1) & (Q[:, 2] > table.height + TABLE_CLEARANCE)][:, :2]
-    xy = voxel_downsample(P, 0.005)[:, :2]
+    xy, base = voxel_downsample(P, 0.005)[:, :2], np.asarray(base_xy, float)
     # Points over or under the footprint (its outline grown by the clearance) lie on it, under it or against it.
     touching = inside_convex(Q, _outline(xy), -CLEARANCE) if len(Q) else np.zeros(0, bool)
-    seen = _Seen(xy, Q, touching, 0.5 * (xy.min(axis=0) + xy.max(axis=0)), z, float(P[:, 2].max()),
-                 float(np.median(P[:, 2])))
-    found: list[tuple[float, Push]] = []
-    for angle in np.linspace(0.0, 2 * np.pi, DIRECTIONS, endpoint=False):
-        d = np.array([np.cos(angle), np.sin(angle)])
-        full = float(np.ptp(xy @ d)) + PAST
-        for slide in (full,) if uncover or full <= SHORT else (full, SHORT):
-            found += _pushes_along(seen, d, slide, table, gripper, np.asarray(base_xy, float))
-    found.sort(key=lambda f: (-min(f[1].room, ROOMY), f[1].travel, f[0]))
-    return [push for _, push in found]
-
-
-@dataclass(frozen=True)
-class _Seen:
-    """What pushes are chosen from: the object's footprint, the other points seen (table plane), which of
-    those lie over or under it, and the heights (world z) to push at, of its top and of its middle."""
-
-    xy: Array
-    others: Array
-    touching: NDArray[np.bool_]
-    centre: Array
-    z: float
-    top: float
-    middle_z: float
-
-
-def _pushes_along(seen: _Seen, d: Array, slide: float, table: TableExtent, gripper: GripperGeometry,
-                  base: Array) -> list[tuple[float, Push]]:
-    """The pushes along ``d`` by ``slide`` that keep clear and end in reach, each with its distance from the
-    object's middle: through the middle (it turns least), then a quarter of its width to either side (in a
-    pile the place behind the middle is often taken). The hand starts behind the object's backmost point."""
-    xy, Q = seen.xy, seen.others
-    if len(Q) and _runs_into(xy, Q, d, slide, seen.touching):
-        return []
-    end_xy = seen.centre + slide * d
-    if not REACH[0] <= float(np.linalg.norm(end_xy - base)) <= REACH[1]:
-        return []
-    if table.hull_xy is not None and not inside_convex(xy + slide * d, np.asarray(table.hull_xy, float),
-                                                       CLEARANCE).all():
-        return []
-    room = float(cKDTree(Q).query(xy + slide * d)[0].min()) if len(Q) else np.inf
-    lateral = np.array([-d[1], d[0]])
-    across = (xy - seen.centre) @ lateral
-    middle, quarter = 0.5 * float(across.min() + across.max()), 0.25 * float(np.ptp(across))
+    centre = 0.5 * (xy.min(axis=0) + xy.max(axis=0))
     behind = gripper.palm_half_extents[0] + STANDOFF  # from the TCP to the object's back at the start
     found = []
-    for offset in (middle, middle + quarter, middle - quarter) if quarter >= MIN_OFFSET else (middle,):
-        start_xy = seen.centre + lateral * offset + d * (float(((xy - seen.centre) @ d).min()) - behind)
-        if float(np.linalg.norm(start_xy - base)) > START_REACH:
+    for angle in np.linspace(0.0, 2 * np.pi, DIRECTIONS, endpoint=False):
+        d = np.array([np.cos(angle), np.sin(angle)])
+        lateral = np.array([-d[1], d[0]])
+        along = (xy - centre) @ d
+        slide = float(np.ptp(along)) + PAST
+        across = (xy - centre) @ lateral
+        if len(Q) and _runs_into(xy, Q, d, slide, touching):
             continue
-        # The fingers' front (``finger_width``/2 ahead of the TCP) meets the object, then slides it ``slide``.
-        found.append((abs(offset - middle), Push(
-            np.array([start_xy[0], start_xy[1], seen.z]), d, slide + behind - gripper.finger_width / 2,
-            np.array([end_xy[0], end_xy[1], seen.middle_z]), room, seen.top)))
-    return found
+        room = float(cKDTree(Q).query(xy + slide * d)[0].min()) if len(Q) else np.inf
+        end_xy = centre + slide * d
+        if not REACH[0] <= float(np.linalg.norm(end_xy - base)) <= REACH[1]:
+            continue
+        if table.hull_xy is not None and not inside_convex(xy + slide * d, np.asarray(table.hull_xy, float),
+                                                           CLEARANCE).all():
+            continue
+        # Through its middle first (it turns least), then a quarter of its width to either side: in a pile the
+        # place behind the middle is often taken. The hand starts behind its backmost point.
+        middle = 0.5 * float(across.min() + across.max())
+        quarter = 0.25 * float(np.ptp(across))
+        for offset in (middle, middle + quarter, middle - quarter) if quarter >= MIN_OFFSET else (middle,):
+            start_xy = centre + lateral * offset + d * (float(along.min()) - behind)
+            if float(np.linalg.norm(start_xy - base)) > START_REACH:
+                continue
+            # The fingers' front (``finger_width``/2 ahead of the TCP) meets the object, then slides it ``slide``.
+            found.append((abs(offset - middle), Push(
+                np.array([start_xy[0], start_xy[1], z]), d, slide + behind - gripper.finger_width / 2,
+                np.array([end_xy[0], end_xy[1], float(np.median(P[:, 2]))]), room, float(P[:, 2].max()))))
+    found.sort(key=lambda f: (-min(f[1].room, ROOMY), f[1].travel, f[0]))
+    return [push for _, push in found]
 
 
 def _runs_into(xy: Array, others: Array, d: Array, slide: float, touching: NDArray[np.bool_]) -> bool:

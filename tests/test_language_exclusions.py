@@ -222,6 +222,7 @@ def test_nothing_left_after_the_exclusion_is_refused(scene_view, library, parser
     "Pick up the yellow sponge, heart, pink, one.",
     "Give me the plate, put out the green one.",
     "grab the cup. Above the small one.",
+    "Pick up the cup, the left of it, elephant.",  # Whisper's reading of "the cup left of the elephant"
 ])
 def test_a_set_aside_fragment_that_describes_an_object_is_asked_back(parser, text):
     command = parser.parse(text)
@@ -231,6 +232,7 @@ def test_a_set_aside_fragment_that_describes_an_object_is_asked_back(parser, tex
 @pytest.mark.parametrize("text", [
     "right, now pick up the smallest ball",
     "It has been a long day and I am tired, but could you pass me the blue mug",
+    "pick up the cup, I left it there",  # "left" as a verb places nothing
 ])
 def test_rambling_that_describes_no_object_is_still_set_aside(parser, text):
     assert parser.parse(text).status == "ok"

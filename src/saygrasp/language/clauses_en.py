@@ -60,19 +60,27 @@ def parse_clause(reader: PhraseReader, toks: list[str]) -> Clause:
 
 def describing_fragment(parsed: list[Clause], chosen: Clause, object_words: set[str]) -> str | None:
     """A clause set aside that describes an object by ellipsis ("..., out of the red one", "..., heart,
-    pink, one", "..., put out the green one"): its colour, size, side or rank would narrow the command, or,
-    with a "not" the recogniser lost, invert it. Rambling speech is set aside by TextRank only where it
-    describes no such object: statements ("the table is big") and other commands naming their own object
-    stay set aside."""
+    pink, one", "..., put out the green one"), or places one ("..., the left of it, ..."): its colour, size,
+    side, rank or relation would narrow the command, or, with a "not" the recogniser lost, invert it.
+    Rambling speech is set aside by TextRank only where it describes no such object: statements ("the
+    table is big") and other commands naming their own object stay set aside."""
     aside = [cl for cl in parsed if cl is not chosen and not cl.statement
              and not (cl.action is not None and cl.target is not None and cl.target.kind == "noun")]
-    if not {"one", "ones"} & {t for cl in aside for t in cl.tokens}:  # "right, now ...": nothing described
-        return None
+    ones = bool({"one", "ones"} & {t for cl in aside for t in cl.tokens})  # "right, now ...": nothing described
     for cl in aside:
         words = content_words(cl.tokens, object_words)
-        if any(w.kind in ("colour", "size", "side", "ordinal", "superlative") for w in words):
+        if ones and any(w.kind in ("colour", "size", "side", "ordinal", "superlative") for w in words):
+            return " ".join(cl.tokens)
+        # "pick up the cup, the left of it, ...": a relation a misheard comma split off the object it places.
+        if any(w.kind == "side" and _positional(cl.tokens, w.text) for w in words):
             return " ".join(cl.tokens)
     return None
+
+
+def _positional(tokens: list[str], side: str) -> bool:
+    """Whether a side word places something: "the left", "left of" (not "I left it")."""
+    return any(t == side and ((k and tokens[k - 1] == "the") or tokens[k + 1:k + 2] == ["of"])
+               for k, t in enumerate(tokens))
 
 
 def dangling_side(clauses: list[list[str]]) -> tuple[str, str, str] | None:

@@ -21,7 +21,3 @@ class Push:
     end_centre: Array  # (3,)
     room: float  # m between the object's expected end and the nearest other point seen
     top: float  # world z of the object's highest point seen
-
-    @property
-    def end(self) -> Array:
-        return self.start + self.travel * np.array([self.direction[0], self.direction[1], 0.0])

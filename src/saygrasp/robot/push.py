@@ -3,10 +3,11 @@ object, along the table through it, and straight up again.
 
 The hand points down and its fingers' front faces the push (TCP x along the push; the half-turn twin is
 tried too, as for grasps). Down to the push height: clear of the object, and of everything else by the
-approach's contact clearance (``MotionOptions.contact_clearance``). The
-stroke and the rise: the hand may touch the object (its observed points are the scene's target), never
-anything else, and the arm never. The whole push is slow (``cartesian_speed_scale`` of the limits). On the
-robot a blocked stroke stops where it is (the driver's tracking check); the hand then rises from there.
+approach's contact clearance (``MotionOptions.contact_clearance``). The stroke and the rise: the hand may
+touch the object (its observed points are the scene's target), never anything else, and the arm never.
+Down and up at ``cartesian_speed_scale`` of the limits, the stroke at half that. A blocked stroke stops
+where it is (the driver's tracking check); the hand then backs out along the stroke and goes up the way
+it came down.
 """
 
 from __future__ import annotations

@@ -16,6 +16,8 @@ from __future__ import annotations
 from dataclasses import asdict, dataclass, field
 from typing import Literal
 
+from saygrasp.core.lexicon import WILDCARD_HEADS_EN, WILDCARD_HEADS_ZH
+
 Action = Literal["pick", "place", "give"]
 
 RelationKind = Literal["left_of", "right_of", "in_front_of", "behind", "near", "on", "between"]
@@ -43,7 +45,8 @@ class NounPhrase:
     ``grounding_scores`` (s_sem of WSGS eq. 7, in [0, 1]) alongside. An empty
     ``object_names`` means "unknown object". ``colours`` are canonical English
     colour names ("red"); ``sizes`` are "big" / "small" / "tall" / "short" /
-    "long".
+    "long". ``shapes`` are the shape classes said (``core.lexicon.SHAPES``: "round" is
+    ("sphere", "cylinder"), any of which will do).
     """
 
     head: str
@@ -52,6 +55,13 @@ class NounPhrase:
     object_names: tuple[str, ...] = ()
     grounding_scores: tuple[float, ...] = ()
     words: str = ""
+    shapes: tuple[str, ...] = ()
+
+    @property
+    def unlisted(self) -> bool:
+        """The phrase may mean an object the library has no model of: it names no kind of object
+        ("the blue thing", "the round one") or only a shape ("the cylinder")."""
+        return self.head in WILDCARD_HEADS_EN | WILDCARD_HEADS_ZH or (bool(self.shapes) and not self.object_names)
 
     @property
     def object_name(self) -> str | None:

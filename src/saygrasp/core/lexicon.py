@@ -143,6 +143,27 @@ WILDCARD_HEADS_EN = frozenset({"one", "ones", "thing", "things", "object", "obje
                                "whatever", "anything", "everything"})
 WILDCARD_HEADS_ZH = frozenset({"那个", "这个", "一个", "东西", "那个东西", "这个东西", "物体", "那一个", "这一个"})
 
+# Shape classes of an object seen without a model (perception.shape describes them), and the words
+# that say them. A word may allow several classes ("round": a ball or a can).
+SHAPES = ("box", "cylinder", "sphere", "flat", "irregular")
+SHAPE_WORDS_EN: dict[str, tuple[str, ...]] = {
+    "box": ("box",), "boxy": ("box",), "cube": ("box",), "cubic": ("box",), "square": ("box",),
+    "rectangular": ("box",), "box-shaped": ("box",), "cuboid": ("box",),
+    "cylinder": ("cylinder",), "cylindrical": ("cylinder",), "tube": ("cylinder",), "tubular": ("cylinder",),
+    "sphere": ("sphere",), "spherical": ("sphere",), "ball-shaped": ("sphere",),
+    "round": ("sphere", "cylinder"), "rounded": ("sphere", "cylinder"),
+    "flat": ("flat",), "thin": ("flat",), "disc": ("flat",), "disk": ("flat",), "slab": ("flat",),
+    "irregular": ("irregular",), "odd-shaped": ("irregular",), "lumpy": ("irregular",), "odd": ("irregular",),
+}
+SHAPE_WORDS_ZH: dict[str, tuple[str, ...]] = {
+    "方形": ("box",), "方的": ("box",), "方块": ("box",), "长方形": ("box",), "立方体": ("box",),
+    "圆柱": ("cylinder",), "圆柱形": ("cylinder",), "圆筒": ("cylinder",), "筒": ("cylinder",),
+    "球形": ("sphere",), "球状": ("sphere",), "圆球": ("sphere",),
+    "圆的": ("sphere", "cylinder"), "圆形": ("sphere", "cylinder"), "圆": ("sphere", "cylinder"),
+    "扁的": ("flat",), "扁平": ("flat",), "扁": ("flat",), "平的": ("flat",),
+    "不规则": ("irregular",), "奇形怪状": ("irregular",),
+}
+
 # Speaker self-reference.
 SPEAKER_EN = frozenset({"me", "myself", "us", "here"})
 

@@ -287,7 +287,7 @@ class Pipeline:
         pose = perception.pose
         try:
             with turn.timer.stage("grasp"):
-                turn.result.grasps = plan_grasps(pose, self.library.mesh(pose.object_name),
+                turn.result.grasps = plan_grasps(pose, self.library.shape_of(pose),
                                                  perception.scene_points_world, perception.table.height,
                                                  self.robot.gripper, strategy=self.config.grasp_strategy)
                 turn.result.grasps = without_failed(turn.result.grasps, pose.T_world_obj, turn.failed_grasps)
@@ -345,11 +345,11 @@ class Pipeline:
             table_height=table.height,
             scene_points_world=perception.scene_points_world,
             target_points=target.points_world,
-            target_mesh=self.library.mesh(pose.object_name),
+            target_mesh=self.library.shape_of(pose),
             T_world_target=pose.T_world_obj,
             T_world_base=self.T_world_base,
             # The target's convex parts, so that a finger sweeping through the object is caught.
-            target_parts=self.library.collision_meshes(pose.object_name),
+            target_parts=self.library.parts_of(pose),
             # Where the camera was: what lies in the shadow of a seen surface is not known to be free.
             camera_position=frame.T_world_cam[:3, 3] if self.config.shadow_obstacles else None,
         )

@@ -88,7 +88,7 @@ def plan_put_down(
     if len(points) and len(target_points):
         far = cKDTree(target_points).query(points, distance_upper_bound=0.015)[0] == np.inf
         points = points[far]
-    mesh = library.mesh(pose.object_name)
+    mesh = library.shape_of(pose)
     footprint, table = Footprint.from_mesh(mesh, pose.R), TableExtent.from_plane(perception.table)
     for reach in FAR_REACHES:
         T_place = find_place_pose(destination, footprint, points, table, references, speaker, reach=(0.30, reach))

@@ -323,7 +323,7 @@ class Session:
             # lifted (and not set down yet, or the put-down failed or was stopped): it is in the hand
             pose = perception.pose
             assert result.plan is not None
-            self.held = Held(pose.object_name, result.plan, pose.T_world_obj.copy(), pose.R.copy())
+            self.held = Held(pose.object_name, result.plan, pose.T_world_obj.copy(), pose.R.copy(), pose.observed_mesh)
         return self._done(text, status, command=command, reason=result.reason, target=target, grasp=grasp,
                           timings=result.timings, actions=[a.to_dict() for a in result.actions])
 

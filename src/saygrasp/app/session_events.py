@@ -92,7 +92,7 @@ class TurnEvents:
         target = perception.target
         box = None
         if perception.pose is not None:
-            lo, hi = np.asarray(self.library.mesh(perception.pose.object_name).bounds, dtype=float)
+            lo, hi = np.asarray(self.library.shape_of(perception.pose).bounds, dtype=float)
             box = {"T_world_obj": perception.pose.T_world_obj, "center": (lo + hi) / 2, "extents": hi - lo}
         grasp = None if plan is None else {"T_world_tcp": plan.grasp.T_world_tcp,
                                            "opening": float(plan.grasp.opening)}

@@ -10,7 +10,7 @@ from __future__ import annotations
 import time
 from collections.abc import Callable
 from dataclasses import dataclass
-from typing import Literal
+from typing import Any, Literal
 
 import numpy as np
 from numpy.typing import NDArray
@@ -37,6 +37,7 @@ class Held:
     pick: PickPlan
     T_world_obj: NDArray[np.float64]
     R_world_obj: NDArray[np.float64]
+    observed_mesh: Any = None  # the shape seen, for an object the library has no model of
 
 
 @dataclass(frozen=True)
@@ -75,7 +76,7 @@ def put_down(command: Command, held: Held, frame: RGBDFrame, pipeline: Pipeline,
     # The held object rides lift_height above where it was picked: its own points are not obstacles.
     T_now = held.T_world_obj.copy()
     T_now[2, 3] += held.pick.lift_height
-    mesh = library.mesh(held.object_name)
+    mesh = library.shape_of(held)
     radius = float(np.linalg.norm(mesh.extents)) / 2 + 0.03
     points = np.asarray(perception.scene_points_world, dtype=float).reshape(-1, 3)
     if len(points):
@@ -86,7 +87,7 @@ def put_down(command: Command, held: Held, frame: RGBDFrame, pipeline: Pipeline,
         scene = PlanningScene.from_observation(pipeline.robot.name, table_height=perception.table.height,
                                                scene_points_world=points, T_world_base=pipeline.T_world_base,
                                                target_mesh=mesh, T_world_target=T_now,
-                                               target_parts=library.collision_meshes(held.object_name))
+                                               target_parts=library.parts_of(held))
         footprint = Footprint.from_mesh(mesh, held.R_world_obj)
         T_place = find_place_pose(destination, footprint, points, TableExtent.from_plane(perception.table),
                                   references, pipeline.config.speaker)

@@ -104,7 +104,7 @@ def plan_aside(pipeline: Pipeline, sub: PipelineResult, frame: RGBDFrame, driver
     if len(points) and len(perception.target.points_world):
         points = points[cKDTree(perception.target.points_world).query(points, distance_upper_bound=0.015)[0] == np.inf]
     reference = PlaceReference.from_points("target", away_from)
-    footprint = Footprint.from_mesh(pipeline.library.mesh(pose.object_name), pose.R)
+    footprint = Footprint.from_mesh(pipeline.library.shape_of(pose), pose.R)
     table = TableExtent.from_plane(perception.table)
     order = sides(config.speaker, pose.t, reference.center)
     chosen: list[str] = []

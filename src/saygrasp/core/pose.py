@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 from dataclasses import dataclass
+from typing import Any
 
 import numpy as np
 from numpy.typing import NDArray
@@ -29,6 +30,10 @@ class ObjectPose:
     ``fitness`` in [0, 1] is the share of observed points the posed model
     explains; ``rmse`` their residual in metres. ``box`` is the model's compact
     bounding box in that pose (WSGS section III.C).
+
+    ``observed_mesh``: for an object the library has no model of, the shape completed from the
+    view (a ``trimesh.Trimesh`` in the model frame: z up, standing on z = 0), which the grasp
+    and motion stages use in place of the library's mesh; None for a library object.
     """
 
     object_name: str
@@ -36,6 +41,7 @@ class ObjectPose:
     box: OrientedBox
     fitness: float = 0.0
     rmse: float = float("nan")
+    observed_mesh: Any = None  # trimesh.Trimesh; core imports no mesh library
 
     @property
     def R(self) -> NDArray[np.float64]:

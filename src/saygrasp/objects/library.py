@@ -6,6 +6,7 @@ import difflib
 import logging
 from collections.abc import Iterator
 from pathlib import Path
+from typing import Protocol
 
 import numpy as np
 import trimesh
@@ -18,6 +19,12 @@ from saygrasp.objects.schema import MESH_SUFFIXES, ObjectSpec, load_object_yaml
 from saygrasp.core.colours import COLOURS
 
 log = logging.getLogger(__name__)
+
+
+class Seen(Protocol):
+    """An object perception posed: by library name, with the observed shape where it has no model."""
+
+    object_name: str
 
 BUILTIN_DIR = Path(__file__).parent / "builtin"
 
@@ -234,6 +241,17 @@ class ObjectLibrary:
     def collision_meshes(self, name: str) -> list[trimesh.Trimesh]:
         """The convex parts the physics uses, in the model frame."""
         return [trimesh.load(str(p), force="mesh", process=False) for p in self.get(name).collision_paths]
+
+    def shape_of(self, seen: Seen) -> trimesh.Trimesh:
+        """The mesh of an object as posed by perception (``core.pose.ObjectPose`` or what holds its
+        ``object_name`` and ``observed_mesh``): the shape seen when the library has no model of it."""
+        observed = getattr(seen, "observed_mesh", None)
+        return observed.copy() if observed is not None else self.mesh(seen.object_name)
+
+    def parts_of(self, seen: Seen) -> list[trimesh.Trimesh]:
+        """Its convex parts: the observed shape is one convex hull."""
+        observed = getattr(seen, "observed_mesh", None)
+        return [observed.copy()] if observed is not None else self.collision_meshes(seen.object_name)
 
     def __iter__(self) -> Iterator[ObjectEntry]:
         return iter(self._entries.values())

@@ -15,7 +15,7 @@ from numpy.typing import NDArray
 from saygrasp.core.command import Command, Relation
 from saygrasp.core.lexicon import SIDE_SUPERLATIVES
 from saygrasp.core.spatial import SpeakerFrame
-from saygrasp.perception.grounding import phrase_scores
+from saygrasp.perception.grounding import phrase_scores, with_unknown
 from saygrasp.perception.observed import Observed
 from saygrasp.perception.result import Proposal
 
@@ -76,11 +76,12 @@ def relation_context(rel: Relation, proposals: list[Proposal], P: NDArray, names
     s_ctx = np.zeros(n_p)
     problem = ""
     r_sem, r_appe, r_obj = phrase_scores(rel.reference, P, names, obs)
-    r_appe[np.isnan(r_appe)] = colp[np.arange(n_p), r_obj][np.isnan(r_appe)]
+    colp_u = with_unknown(colp)
+    r_appe[np.isnan(r_appe)] = colp_u[np.arange(n_p), r_obj][np.isnan(r_appe)]
     ref_w = r_sem * (0.3 + 0.7 * r_appe) if rel.reference.colours else r_sem
     if rel.kind == "between" and rel.reference2 is not None:
         r2_sem, r2_appe, r2_obj = phrase_scores(rel.reference2, P, names, obs)
-        r2_appe[np.isnan(r2_appe)] = colp[np.arange(n_p), r2_obj][np.isnan(r2_appe)]
+        r2_appe[np.isnan(r2_appe)] = colp_u[np.arange(n_p), r2_obj][np.isnan(r2_appe)]
         ref2_w = r2_sem * (0.3 + 0.7 * r2_appe) if rel.reference2.colours else r2_sem
     if ref_w.max() < 0.05:
         problem = f"I cannot see the reference object '{rel.reference.words or rel.reference.head}'"

@@ -19,10 +19,13 @@ from saygrasp.core.colours import COLOURS
 from saygrasp.core.command import Command, NounPhrase
 from saygrasp.core.spatial import SpeakerFrame
 from saygrasp.perception.colour import canonical, similarity_to_rgb
+from saygrasp.perception.grounding import UNKNOWN
 from saygrasp.perception.matching import MatchOutcome, match
 from saygrasp.perception.observed import Observed
+from saygrasp.perception.shape import describe_unlisted
 from saygrasp.perception.options import PerceptionOptions
 from saygrasp.perception.pose import PoseEstimate, estimate_pose
+from saygrasp.perception.pose_observed import observed_pose
 from saygrasp.perception.proposals import merge_fragments
 from saygrasp.perception.result import (
     MatchScore,
@@ -33,6 +36,10 @@ from saygrasp.perception.result import (
     TablePlane,
 )
 from saygrasp.perception.templates import ObjectTemplate, TemplateBank
+
+# A registration below this is no evidence the model is the object (the right models score 0.8-1.0,
+# look-alikes 0.3-0.6 on the demo table with the banana, block and can left out of the library).
+NO_MODEL_BELOW = 0.7
 
 ShapeTables = tuple[list[Observed], tuple[NDArray[np.float64], NDArray[np.float64]]]  # observed, (geo, colour prior)
 
@@ -90,7 +97,7 @@ def decide(v: View, proposals: list[Proposal], allow_merge: bool, tables: ShapeT
     obs, sc = tables if tables is not None else (None, None)
     m = match(proposals, v.bank, command, v.speaker, v.rng, v.camera_world, v.table.normal, opt.match, observed=obs, shape_colour=sc)
     v.timings["matching"] = time.perf_counter() - t
-    if not command.target.object_names:
+    if not command.target.object_names and not command.target.unlisted:
         return empty("not_found", f"'{_said(command)}' is no object in the library", **_args(v, proposals, m))
 
     poses = _Poses(v, proposals)
@@ -117,6 +124,10 @@ class _Poses:
 
     def get(self, i: int, m: MatchOutcome, quick: bool = False) -> PoseEstimate:
         v = self.v
+        if m.target_object_per_proposal[i] == UNKNOWN:  # no model to register: the shape as seen
+            if i not in self.done:
+                self.done[i] = (observed_pose(self.proposals[i], v.table, v.camera_world), False)
+            return self.done[i][0]
         if i not in self.done or (not quick and self.done[i][1]):
             tp = time.perf_counter()
             tpl = v.bank[m.target_object_per_proposal[i]]
@@ -126,6 +137,10 @@ class _Poses:
                 rgb = tpl.colour_rgbs[_nearest_declared_colour(self.proposals[i].lab, tpl)]
             po = v.opt.pose.quick() if quick else v.opt.pose
             self.done[i] = (estimate_pose(self.proposals[i], tpl, v.table, v.frame, v.depth, v.rng, rgb, po), quick)
+            if not quick and v.command.target.unlisted and self.done[i][0].score < NO_MODEL_BELOW:
+                # "the yellow thing" that only looks a bit like a library object: its model does not
+                # explain the points (a banana registered as a remote: 0.29), so the shape as seen is used.
+                self.done[i] = (observed_pose(self.proposals[i], v.table, v.camera_world), False)
             v.timings["pose"] = v.timings.get("pose", 0.0) + time.perf_counter() - tp
         return self.done[i][0]
 
@@ -149,6 +164,7 @@ def _verify(v: View, proposals: list[Proposal], m: MatchOutcome, totals: NDArray
     t = time.perf_counter()
     sem = np.array([x.s_sem for x in m.verdicts])
     plausible = [int(i) for i in np.argsort(-totals) if colour_ok(m.verdicts[i], v.command, opt.min_colour)
+                 and m.target_object_per_proposal[i] != UNKNOWN
                  and m.verdicts[i].s_sem + m.verdicts[i].s_geo > 0.05 and not (m.excluded and m.excluded[i])]
     if counting:
         pool = [i for i in plausible if sem[i] < 0.9][: opt.verify_max]
@@ -216,7 +232,7 @@ def _choose(v: View, proposals: list[Proposal], m: MatchOutcome, totals: NDArray
     options = _options(order, ok, proposals, m, bank) if open_choice else ()
     open_choice = open_choice and int(ok.sum()) >= 2
     ambiguous = ambiguous or open_choice
-    if ambiguous and allow_merge and runner is not None and m.target_object_per_proposal[runner] == target_object:
+    if ambiguous and allow_merge and runner is not None and m.target_object_per_proposal[runner] == target_object != UNKNOWN:
         # Two close candidates of the same object and colour that touch in 3D and
         # together still fit inside the model are one object cut by an occluder.
         merged = merge_fragments(proposals[best], proposals[runner], bank[target_object].extents)
@@ -227,6 +243,7 @@ def _choose(v: View, proposals: list[Proposal], m: MatchOutcome, totals: NDArray
     pose = None
     if opt.estimate_pose:
         pose = poses.get(best, m).pose
+        target_object = pose.object_name  # no library model explains it: perception.grounding.UNKNOWN
     v.timings["total"] = time.perf_counter() - v.t0
     if open_choice:
         listed = f"{', '.join(options[:-1])} or {options[-1]}" if len(options) > 1 else options[0]
@@ -296,10 +313,13 @@ def _options(order: NDArray[np.int64], ok: NDArray[np.bool_], proposals: list[Pr
         if not ok[i]:
             continue
         v = m.verdicts[i]
-        name = v.best_object if v.best_object != "unknown" else m.target_object_per_proposal[i]
-        tpl = bank[name]
-        col = tpl.colour_names[_nearest_declared_colour(proposals[i].lab, tpl)] if tpl.colour_names else ""
-        text = f"the {col} {name.replace('_', ' ')}".replace("  ", " ")
+        name = v.best_object if v.best_object != UNKNOWN else m.target_object_per_proposal[i]
+        if name == UNKNOWN:
+            text = describe_unlisted(m.observed[i])
+        else:
+            tpl = bank[name]
+            col = tpl.colour_names[_nearest_declared_colour(proposals[i].lab, tpl)] if tpl.colour_names else ""
+            text = f"the {col} {name.replace('_', ' ')}".replace("  ", " ")
         out.append(text)
     counts = {t: out.count(t) for t in out}
     return tuple(t if n == 1 else f"{t} ({n} of them)" for t, n in counts.items())

@@ -31,7 +31,7 @@ from saygrasp.perception.context import (
     selector_superlative,
     superlative_key,
 )
-from saygrasp.perception.grounding import grounding, phrase_scores
+from saygrasp.perception.grounding import UNKNOWN, grounding, phrase_scores, with_unknown
 from saygrasp.perception.observed import Observed, describe
 from saygrasp.perception.recognition import (
     commanded_colour_score,
@@ -127,11 +127,11 @@ def match(
     P = recognise(like, o.reject_likelihood, o.recognition_temperature)
 
     t_sem, t_appe, t_obj = phrase_scores(command.target, P, names, obs)
-    t_geo = geo[np.arange(n_p), t_obj]
+    t_geo = with_unknown(geo)[np.arange(n_p), t_obj]
     g_t = grounding(command.target, names)
     _credit_verified(verified or {}, proposals, t_sem, t_geo, g_t, t_obj)
     no_colour = np.isnan(t_appe)
-    t_appe[no_colour] = colp[np.arange(n_p), t_obj][no_colour]
+    t_appe[no_colour] = with_unknown(colp)[np.arange(n_p), t_obj][no_colour]
 
     excluded = np.zeros(n_p, dtype=bool)
     candidates: list[int] = []
@@ -158,7 +158,7 @@ def match(
     scores = _score_table(command, obs, names, P, g_t, colp, geo, s_ctx, w_ctx, r_vis)
     verdicts = _verdicts(names, P, t_sem, t_appe, t_geo, s_ctx, w_ctx, r_vis)
     return MatchOutcome(
-        scores, verdicts, tuple(names[j] for j in t_obj), problem, tuple(candidates), w_ctx, {n: float(g) for n, g in zip(names, g_t)}, obs, (geo, colp),
+        scores, verdicts, tuple([*names, UNKNOWN][j] for j in t_obj), problem, tuple(candidates), w_ctx, {n: float(g) for n, g in zip(names, g_t)}, obs, (geo, colp),
         tuple(bool(x) for x in excluded),
     )
 
@@ -167,6 +167,8 @@ def _credit_verified(verified: dict[int, float], proposals: list[Proposal], t_se
                      g_t: NDArray, t_obj: NDArray) -> None:
     """Raise s_sem and s_geo (in place) of the proposals the target model was registered to."""
     for i, score in verified.items():
+        if t_obj[i] >= len(g_t):  # no model was registered to an object the library lacks
+            continue
         # Registration says "the target model explains these points". Measured here: the
         # right model scores 0.9-1.0, wrong ones 0.2-0.75 (a small cube half-fits an apple),
         # so only the part above VERIFIED_FLOOR counts, and it stays capped below a

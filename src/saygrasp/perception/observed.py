@@ -4,7 +4,7 @@ weights (interior pixels count more than the outline, which mixes in shadow and 
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 
 import numpy as np
 from numpy.typing import NDArray
@@ -13,6 +13,7 @@ from scipy import ndimage
 from saygrasp.perception.bbox import min_area_rect
 from saygrasp.perception.colour import SIGMA_LAB, distances
 from saygrasp.perception.result import Proposal
+from saygrasp.perception.shape import shape_features
 from saygrasp.perception.templates import N_TILT_BINS, smooth_tilt_hist, tilt_bins
 
 
@@ -31,6 +32,8 @@ class Observed:
     tilt_hist: NDArray[np.float64]  # (N_TILT_BINS,) observed pixel share per normal-tilt bin, smoothed like the templates'
     extents3: NDArray[np.float64]  # (3,) sorted extents of the points along their principal axes
     elevation: float  # of the camera above the table as seen from the proposal, radians
+    pixels: int = 0  # the proposal's pixel count
+    shape: NDArray[np.float64] | None = None  # perception.shape.shape_features: what it looks like without a model
 
 
 def describe(p: Proposal, rng: np.random.Generator, max_pixels: int, camera_world: NDArray, table_normal: NDArray) -> Observed:
@@ -75,4 +78,6 @@ def describe(p: Proposal, rng: np.random.Generator, max_pixels: int, camera_worl
     proj = np.sort(X @ vecs, axis=0)
     lo, hi = int(0.01 * (len(proj) - 1)), int(0.99 * (len(proj) - 1))
     ext3 = np.sort(proj[hi] - proj[lo])[::-1]
-    return Observed(top, bottom, fp, lab, w[sel], float(top * fp[0] * fp[1]), sim, prob, hist, ext3, elev)
+    obs = Observed(top, bottom, fp, lab, w[sel], float(top * fp[0] * fp[1]), sim, prob, hist, ext3, elev, p.n_pixels)
+    # Its own generator: describing the shape must not move the decision's draws.
+    return replace(obs, shape=shape_features(p, obs, np.random.default_rng(p.n_pixels)))

@@ -1,0 +1,100 @@
+"""The pose and shape of an object the library has no model of, from its observed points alone.
+
+The camera sees the front of a thing; the grasp and motion stages need all of it. The shape is
+completed the way a person would guess it: mirrored front to back about its silhouette's rim (the
+outermost points seen left and right lie where the object is widest across the view, so the back
+is as deep behind that line as the front is in front of it; an elongated thing is mirrored across
+its own long axis, its ends being the rim), and extended straight down to what it stands on. The model is the convex hull of that: a closed solid that errs on the side of more
+object, so the planner keeps its distance from the hidden side.
+
+The model frame follows the library's convention: z along the table normal, x along the longer
+side of the footprint, the origin at the footprint's centre on the surface it stands on.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+import trimesh
+from numpy.typing import NDArray
+
+from saygrasp.core.pose import ObjectPose
+from saygrasp.perception.bbox import min_area_rect, model_box, posed_box
+from saygrasp.perception.grounding import UNKNOWN
+from saygrasp.perception.pose import PoseEstimate
+from saygrasp.perception.result import Proposal, TablePlane
+
+RIM_SHARE = 0.15  # the outermost 15 % of the lateral extent, on each side, are the rim
+ON_TABLE = 0.03  # lowest seen point within 3 cm of the table: the object stands on it
+ELONGATED = 1.5  # footprint long / short side above this: mirrored across its long axis
+
+
+def complete_points(points: NDArray[np.float64], view_dir: NDArray[np.float64]) -> NDArray[np.float64]:
+    """The seen points plus their mirror image behind the silhouette's rim (world frame).
+
+    ``view_dir``: the horizontal direction from the camera to the object (unit).
+    """
+    d = np.asarray(view_dir, dtype=float)
+    u = np.array([-d[1], d[0], 0.0])  # across the view
+    s, lat = points @ d, points @ u
+    lo, hi = np.percentile(lat, [1.0, 99.0])
+    width = max(hi - lo, 1e-6)
+    rim = (lat <= lo + RIM_SHARE * width) | (lat >= hi - RIM_SHARE * width)
+    s_rim = float(np.median(s[rim])) if rim.any() else float(np.max(s))
+    front = s < s_rim
+    mirrored = points[front] + np.outer(2.0 * (s_rim - s[front]), d)
+    return np.vstack([points, mirrored])
+
+
+def mirror_normal(points: NDArray[np.float64], up: NDArray[np.float64], view: NDArray[np.float64]) -> NDArray[np.float64]:
+    """The horizontal direction the hidden back lies along: across the long axis of an elongated
+    footprint (a banana lying diagonally is mirrored about its own spine), else the view direction;
+    pointing away from the camera."""
+    view = view - (view @ up) * up
+    view = view / max(np.linalg.norm(view), 1e-9)
+    x0 = np.cross([0.0, 1.0, 0.0], up) if abs(up[0]) < 0.9 else np.cross([1.0, 0.0, 0.0], up)
+    x0 /= np.linalg.norm(x0)
+    y0 = np.cross(up, x0)
+    _, half, ang = min_area_rect(np.column_stack([points @ x0, points @ y0]))
+    if max(half) < ELONGATED * max(min(half), 1e-6):
+        return view
+    if half[0] > half[1]:
+        ang += np.pi / 2  # across the long side
+    d = np.cos(ang) * x0 + np.sin(ang) * y0
+    return d if d @ view >= 0 else -d
+
+
+def observed_pose(proposal: Proposal, table: TablePlane, camera_world: NDArray[np.float64]) -> PoseEstimate:
+    """The pose (name ``perception.grounding.UNKNOWN``) and completed shape of one proposal."""
+    pts = np.asarray(proposal.points_world, dtype=float)
+    n = np.asarray(table.normal, dtype=float)
+    h = table.signed_height(pts)
+    full = complete_points(pts, mirror_normal(pts, n, proposal.centroid_world - camera_world))
+    h_full = table.signed_height(full)
+    # Standing on the table: down to it (its lowest part is hidden from the camera); resting on
+    # something else (a pile): down to its lowest seen point.
+    base = 0.0 if np.percentile(h, 2) < ON_TABLE else float(np.percentile(h, 2))
+    dropped = full - np.outer(h_full - base, n)
+    solid = np.vstack([full, dropped])
+    # The model frame: z = table normal, x = the footprint's long side.
+    z = n / np.linalg.norm(n)
+    x0 = np.cross([0.0, 1.0, 0.0], z) if abs(z[0]) < 0.9 else np.cross([1.0, 0.0, 0.0], z)
+    x0 /= np.linalg.norm(x0)
+    y0 = np.cross(z, x0)
+    flat = np.column_stack([solid @ x0, solid @ y0])
+    centre, half, ang = min_area_rect(flat)
+    if half[1] > half[0]:
+        ang += np.pi / 2
+    c, s_ = np.cos(ang), np.sin(ang)
+    x = c * x0 + s_ * y0
+    y = np.cross(z, x)
+    origin = centre[0] * x0 + centre[1] * y0
+    origin = origin - (origin @ z + table.offset - base) * z  # on the support surface
+    T = np.eye(4)
+    T[:3, :3] = np.column_stack([x, y, z])
+    T[:3, 3] = origin
+    local = (solid - origin) @ T[:3, :3]
+    local[:, 2] = np.maximum(local[:, 2], 0.0)
+    mesh = trimesh.convex.convex_hull(local)
+    box = posed_box(model_box(np.asarray(mesh.vertices)), T)
+    pose = ObjectPose(UNKNOWN, T, box, fitness=1.0, rmse=0.0, observed_mesh=mesh)
+    return PoseEstimate(pose, free_space_violation=0.0, score=1.0)

@@ -25,6 +25,7 @@ from saygrasp.eval.episode import (
     score_episode,
 )
 from saygrasp.eval.stats import mean_sd
+from saygrasp.eval.unlisted import describe, unlisted_metrics
 from saygrasp.eval.suites import Suite, _scene, _words
 from saygrasp.eval.worker import worker
 from saygrasp.robot.drivers.sim import SimDriver
@@ -69,8 +70,10 @@ def _park(world: World, instance: str, slot: int) -> None:
 def _round_objects(suite: Suite, rng: np.random.Generator) -> tuple[list[dict[str, str]], dict[str, tuple[str, str]]]:
     """The round's objects (scene entries) and each instance's (colour, library name)."""
     library = worker().library
-    pool = suite.object_pool
-    names = [pool[i] for i in rng.choice(len(pool), size=suite.objects_per_round, replace=False)]
+    pool, hidden = suite.object_pool, suite.unlisted_pool
+    k = min(suite.unlisted_per_round, len(hidden), suite.objects_per_round)
+    names = [pool[i] for i in rng.choice(len(pool), size=suite.objects_per_round - k, replace=False)]
+    names += [hidden[i] for i in rng.choice(len(hidden), size=k, replace=False)] if k else []
     objects, colour_of = [], {}
     for i, name in enumerate(names):
         colours = library.get(name).colours or ("grey",)
@@ -80,10 +83,9 @@ def _round_objects(suite: Suite, rng: np.random.Generator) -> tuple[list[dict[st
     return objects, colour_of
 
 
-def _turn(world: World, pipeline: Pipeline, target: str, colour: str, name: str) -> tuple[dict[str, Any], EpisodeScore]:
-    """One request for ``target``: the record of the turn and its ground-truth score."""
+def _turn(world: World, pipeline: Pipeline, target: str, text: str) -> tuple[dict[str, Any], EpisodeScore]:
+    """One request for ``target`` (``text``): the record of the turn and its ground-truth score."""
     cam = world.camera_names[0]
-    text = f"pick up the {colour} {_words(name)}"
     frame = world.render_rgbd(cam)
     snapshot = Snapshot.take(world, cam)
     # With a camera to look again with: neighbours in the way may be set aside first (app.clear_way).
@@ -118,7 +120,7 @@ def _play_round(world: World, suite: Suite, colour_of: dict[str, tuple[str, str]
                 record: dict[str, Any]) -> int:
     """Ask for remaining objects until the round ends; the turns go into ``record``. Returns the
     number of objects a grasp removed."""
-    pipeline = worker().pipeline(world)
+    pipeline = worker().pipeline(world, tuple(suite.unlisted_pool))
     # A pile leaves out objects that rolled out of the workspace (sim.clutter): never ask for those.
     remaining = [n for n in colour_of if n in world.instances]
     record["objects"] = len(remaining)
@@ -130,8 +132,15 @@ def _play_round(world: World, suite: Suite, colour_of: dict[str, tuple[str, str]
             record["ended"] = "declined every remaining object" if remaining else "table clear"
             break
         target = askable[int(rng.integers(len(askable)))]
-        turn, score = _turn(world, pipeline, target, *colour_of[target])
-        turn["on_table"] = len(remaining)
+        colour, name = colour_of[target]
+        unlisted = name in suite.unlisted_pool
+        text = describe(target, colour_of, gt.object_poses(world), remaining) if unlisted else \
+            f"pick up the {colour} {_words(name)}"
+        if text is None:  # its colour and place do not single it out: a person would point
+            declined.add(target)
+            continue
+        turn, score = _turn(world, pipeline, target, text)
+        turn["on_table"], turn["unlisted"] = len(remaining), unlisted
         record["turns"].append(turn)
         if not turn["executed"]:
             declined.add(target)  # the target was not tried: ask for another object
@@ -216,6 +225,7 @@ def clutter_metrics(records: list[dict[str, Any]]) -> list[tuple[str, float]]:
         ("pushes done", float(sum(a["kind"] == "push" and a["status"] == "done"
                                   for t in turns for a in t.get("actions", ())))),
         *_by_heap_size(turns),
+        *unlisted_metrics(turns),
     ]
 
 

@@ -88,6 +88,10 @@ class Suite(_Strict):
     objects_per_round: Annotated[int, Field(ge=1, le=40, strict=True)] = 5
     max_consecutive_failures: Annotated[int, Field(ge=1, le=100, strict=True)] = 2
     object_pool: list[str] = Field(default_factory=list)
+    # Objects the pipeline's library lacks (the simulator has them): each round puts this many of them on
+    # the table, and requests name them by colour and place ("the leftmost yellow thing"; eval/unlisted.py).
+    unlisted_pool: list[str] = Field(default_factory=list)
+    unlisted_per_round: Annotated[int, Field(ge=0, le=40, strict=True)] = 0
     # every episode's camera: a real camera's depth errors (sim/depth_noise.py), None = exact depth
     depth_noise: Literal["d435", "azure_kinect"] | None = None
 

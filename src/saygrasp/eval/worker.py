@@ -13,13 +13,15 @@ class Worker:
 
     def __init__(self) -> None:
         self.library = ObjectLibrary.builtin()
-        self.pipelines: dict[str, Pipeline] = {}
+        self.pipelines: dict[tuple[str, ...], Pipeline] = {}
 
-    def pipeline(self, world: World) -> Pipeline:
-        name = world.robot.name
-        if name not in self.pipelines:
-            self.pipelines[name] = Pipeline(self.library, world.robot, T_world_base=world.scene.robot.T_world_base)
-        pipe = self.pipelines[name]
+    def pipeline(self, world: World, unlisted: tuple[str, ...] = ()) -> Pipeline:
+        """The pipeline for this world's robot, with a library that lacks the ``unlisted`` objects."""
+        key = (world.robot.name, *sorted(unlisted))
+        if key not in self.pipelines:
+            library = self.library.without(unlisted) if unlisted else self.library
+            self.pipelines[key] = Pipeline(library, world.robot, T_world_base=world.scene.robot.T_world_base)
+        pipe = self.pipelines[key]
         pipe.robot = world.robot
         pipe.T_world_base = world.scene.robot.T_world_base
         return pipe

@@ -40,6 +40,8 @@ from saygrasp.perception.templates import ObjectTemplate, TemplateBank
 # A registration below this is no evidence the model is the object (the right models score 0.8-1.0,
 # look-alikes 0.3-0.6 on the demo table with the banana, block and can left out of the library).
 NO_MODEL_BELOW = 0.7
+# Options offered for "the yellow thing" are named as the library object only when recognition is this sure.
+SAY_GUESS_ABOVE = 0.5
 
 ShapeTables = tuple[list[Observed], tuple[NDArray[np.float64], NDArray[np.float64]]]  # observed, (geo, colour prior)
 
@@ -229,7 +231,7 @@ def _choose(v: View, proposals: list[Proposal], m: MatchOutcome, totals: NDArray
     # "anything" allows) is all the user asked for, so two or more left is a question, not a pick.
     open_choice = (runner is not None and command.relation is None and command.selector is None
                    and (bool(command.exclusions) or _is_wildcard(command, bank)))
-    options = _options(order, ok, proposals, m, bank) if open_choice else ()
+    options = _options(order, ok, proposals, m, bank, command.target.unlisted) if open_choice else ()
     open_choice = open_choice and int(ok.sum()) >= 2
     ambiguous = ambiguous or open_choice
     if ambiguous and allow_merge and runner is not None and m.target_object_per_proposal[runner] == target_object != UNKNOWN:
@@ -305,7 +307,7 @@ def _is_wildcard(command: Command, bank: TemplateBank) -> bool:
 
 
 def _options(order: NDArray[np.int64], ok: NDArray[np.bool_], proposals: list[Proposal], m: MatchOutcome,
-             bank: TemplateBank) -> tuple[str, ...]:
+             bank: TemplateBank, unlisted: bool = False) -> tuple[str, ...]:
     """The remaining candidates as "the green apple", best first; a description seen more than once
     says so ("the green apple (2 of them)"), and counts as that many options."""
     out: list[str] = []
@@ -314,12 +316,15 @@ def _options(order: NDArray[np.int64], ok: NDArray[np.bool_], proposals: list[Pr
             continue
         v = m.verdicts[i]
         name = v.best_object if v.best_object != UNKNOWN else m.target_object_per_proposal[i]
-        if name == UNKNOWN:
-            text = describe_unlisted(m.observed[i])
+        # A guess at what it is that recognition does not back is not said to the person: what is seen is.
+        seen = describe_unlisted(m.observed[i])
+        if name == UNKNOWN or (unlisted and v.best_object_probability < SAY_GUESS_ABOVE):
+            text = seen
         else:
             tpl = bank[name]
             col = tpl.colour_names[_nearest_declared_colour(proposals[i].lab, tpl)] if tpl.colour_names else ""
-            text = f"the {col} {name.replace('_', ' ')}".replace("  ", " ")
+            # "the grey remote" for a yellow banana the library lacks: say what is seen.
+            text = seen if unlisted and col and col not in seen.split() else f"the {col} {name.replace('_', ' ')}".replace("  ", " ")
         out.append(text)
     counts = {t: out.count(t) for t in out}
     return tuple(t if n == 1 else f"{t} ({n} of them)" for t, n in counts.items())

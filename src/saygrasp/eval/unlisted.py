@@ -1,0 +1,60 @@
+"""Requests for objects the pipeline's library lacks (the ``no_mesh`` suites).
+
+Such an object cannot be named ("the banana" means nothing to a robot with no banana), so the
+request says what a person would: its colour, and when another object on the table has that
+colour too, where it is among them ("the leftmost yellow thing"). The description is made from
+the simulator's ground truth, here in eval/ only; the pipeline sees the words and one frame.
+"""
+
+from __future__ import annotations
+
+from typing import Any
+
+import numpy as np
+from numpy.typing import NDArray
+
+from saygrasp.core.spatial import SpeakerFrame
+from saygrasp.eval.stats import mean_sd
+
+# A superlative is said only when the target leads the others of its colour by this much (m):
+# closer calls are no fair request (a person would point).
+SUPERLATIVE_MARGIN = 0.05
+
+
+def describe(target: str, colour_of: dict[str, tuple[str, str]], positions: dict[str, NDArray[np.float64]],
+             on_table: list[str], speaker: SpeakerFrame | None = None) -> str | None:
+    """"pick up the yellow thing" / "pick up the leftmost yellow thing", or None when its colour and
+    place do not single it out."""
+    speaker = speaker or SpeakerFrame()
+    colour = colour_of[target][0]
+    same = [n for n in on_table if colour_of[n][0] == colour]
+    if same == [target]:
+        return f"pick up the {colour} thing"
+    pts = np.array([positions[n][:3, 3] for n in same])
+    k = same.index(target)
+    keys = {"leftmost": speaker.leftness(pts), "rightmost": -speaker.leftness(pts),
+            "frontmost": speaker.frontness(pts), "backmost": -speaker.frontness(pts)}
+    for word, key in keys.items():
+        others = np.delete(key, k)
+        if key[k] >= others.max() + SUPERLATIVE_MARGIN:
+            return f"pick up the {word} {colour} thing"
+    return None
+
+
+def unlisted_metrics(turns: list[dict[str, Any]]) -> list[tuple[str, float]]:
+    """Right object, grasp success and request success over the requests for unlisted objects (rows
+    only when there were any)."""
+    asked = [t for t in turns if t.get("unlisted")]
+    if not asked:
+        return []
+    grasps = sum(int(t.get("grasps", int(bool(t.get("executed"))))) for t in asked)
+    lifted = sum(bool(t.get("success")) for t in asked)
+    moved = [t for t in asked if t.get("executed")]
+    return [
+        ("requests for objects with no model", float(len(asked))),
+        ("no model: right object when the arm moved (%)",
+         100.0 * mean_sd(float(bool(t.get("right_instance"))) for t in moved)[0] if moved else float("nan")),
+        ("no model: wrong object moved (%)", 100.0 * sum(not t.get("right_instance") for t in moved) / len(asked)),
+        ("no model: grasp success rate (%)", 100.0 * lifted / grasps if grasps else float("nan")),
+        ("no model: request success rate (%)", 100.0 * lifted / len(asked)),
+    ]

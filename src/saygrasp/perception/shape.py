@@ -7,7 +7,8 @@ judged on the observed points alone, from four measurements:
   * the spread of the normals that lie on no plane: within one plane of directions for a
     cylinder's side (all perpendicular to its axis), in every direction for a sphere;
   * fill: the footprint's convex hull against its smallest rectangle (1 for a box, pi/4 for a
-    disc, less for a spoon or a figure).
+    disc, less for a spoon or a figure); a cylinder lying down (its axis, the direction the
+    off-face normals are all across, is level) fills its rectangle, a banana does not.
 Each class gets a soft score in [0, 1]; ``shape_agreement`` is how well the proposal fits any of
 the classes a phrase allows. The numbers are set from the built-in objects' views
 (``scripts/fit_shapes.py`` prints the confusion table).
@@ -35,6 +36,7 @@ N_FACES = 3  # a box shows at most three faces to one camera
 FLAT_RATIO = 0.35  # seen height / shorter footprint side below this: flat
 BOX_FILL, BOX_PLANAR = 0.9, 0.7  # a box fills its footprint rectangle and shows faces
 ROUND_FILL = 0.7  # a disc fills pi/4 of its square; a spoon or a figure much less
+LYING_FILL = 0.85  # a marker lying down fills 0.94 of its rectangle, a banana 0.77
 SPHERE_SPREAD = 0.185  # off-face normals' least second moment: ~0.1 on a cylinder, ~0.23 on a sphere
 MIN_PIXELS, MIN_LENGTH, MIN_HEIGHT = 100, 0.03, 0.008  # a pen seen whole: 100+ pixels, 14 cm long, 8 mm high
 SAMPLE = 300
@@ -42,7 +44,8 @@ SHAPE_SAID = {"box": "box-shaped", "cylinder": "cylindrical", "sphere": "round",
 
 
 def shape_features(p: Proposal, obs: Observed, rng: np.random.Generator | None = None) -> NDArray[np.float64]:
-    """(flatness ratio, planar share, off-plane spread, footprint fill) of one proposal."""
+    """(flatness ratio, planar share, off-plane spread, footprint fill, how upright the curved part's
+    axis is) of one proposal."""
     rng = rng or np.random.default_rng(0)
     height = max(obs.top - max(obs.bottom, 0.0), 1e-3) if obs.bottom > 0.01 else max(obs.top, 1e-3)
     ratio = height / max(float(obs.footprint[1]), 1e-3)
@@ -50,7 +53,7 @@ def shape_features(p: Proposal, obs: Observed, rng: np.random.Generator | None =
     n = np.asarray(p.normals_world, dtype=float)
     n = n[np.isfinite(n).all(axis=1)]
     if len(n) < 10:
-        return np.array([ratio, 0.0, 0.0, fill])
+        return np.array([ratio, 0.0, 0.0, fill, 1.0])
     if len(n) > SAMPLE:
         n = n[rng.choice(len(n), SAMPLE, replace=False)]
     near = (n @ n.T) >= PLANE_COS
@@ -63,12 +66,14 @@ def shape_features(p: Proposal, obs: Observed, rng: np.random.Generator | None =
         free &= ~near[k]
     planar = 1.0 - free.mean()
     rest = n[free]
-    spread = 0.0
+    spread, upright = 0.0, 1.0
     if len(rest) >= 10:
         # Smallest eigenvalue of the off-plane normals' second moment: ~0 when they all lie in one
-        # plane of directions (a cylinder's side), large when they point every way (a sphere).
-        spread = float(np.linalg.eigvalsh(rest.T @ rest / len(rest))[0])
-    return np.array([ratio, planar, spread, fill])
+        # plane of directions (a cylinder's side), large when they point every way (a sphere);
+        # its eigenvector is then the cylinder's axis.
+        values, vectors = np.linalg.eigh(rest.T @ rest / len(rest))
+        spread, upright = float(values[0]), float(abs(vectors[2, 0]))
+    return np.array([ratio, planar, spread, fill, upright])
 
 
 def footprint_fill(xy: NDArray[np.float64]) -> float:
@@ -85,7 +90,7 @@ def footprint_fill(xy: NDArray[np.float64]) -> float:
 
 def shape_scores(features: NDArray[np.float64]) -> dict[str, float]:
     """A soft score in [0, 1] for each class of ``core.lexicon.SHAPES``."""
-    ratio, planar, spread, fill = (float(x) for x in features)
+    ratio, planar, spread, fill, upright = (float(x) for x in features)
     flat = _below(ratio, FLAT_RATIO, 0.05)
     solid = 1.0 - flat
     # Faces and a full rectangle: a box. A marker lying down also fills its rectangle, but its
@@ -95,7 +100,9 @@ def shape_scores(features: NDArray[np.float64]) -> dict[str, float]:
     # A sphere is about as tall as it is wide and its normals point every way; a cylinder's
     # off-face normals all lie across its axis.
     sphere = round_ * _above(spread, SPHERE_SPREAD, 0.01) * _below(ratio, 1.5, 0.1) * _above(ratio, 0.45, 0.05)
-    cylinder = round_ * _below(spread, SPHERE_SPREAD, 0.01)
+    # Lying down, a straight cylinder's footprint is a full rectangle; a curved one is no cylinder.
+    straight = max(_above(upright, 0.7, 0.05), _above(fill, LYING_FILL, 0.02))
+    cylinder = round_ * _below(spread, SPHERE_SPREAD, 0.01) * straight
     irregular = solid * (1.0 - max(box, sphere, cylinder))
     out = {"box": box, "cylinder": cylinder, "sphere": sphere, "flat": flat, "irregular": irregular}
     assert set(out) == set(SHAPES)

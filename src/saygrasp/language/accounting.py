@@ -4,7 +4,7 @@ A parser that meets a word it has no slot for must not drop it: "the left one
 on the right" read as "the leftmost one" acts on half of what was said, and
 "the big small cup" is no cup anyone can point at. Each parser lists the
 content words of the part of the text it read the command from (colours,
-sizes, sides, ordinals, superlatives, object nouns and unknown words; never
+sizes, shapes, sides, ordinals, superlatives, object nouns and unknown words; never
 fillers, verbs or function words) as ``ContentWord``s; ``unexplained_issue``
 checks them against the finished ``Command``. A word is explained when the
 command holds its meaning (the colour in a noun phrase, the side in the
@@ -21,13 +21,14 @@ from typing import Literal
 from saygrasp.core.command import Command, NounPhrase
 from saygrasp.core.lexicon import SIDE_SUPERLATIVES
 
-Kind = Literal["colour", "size", "side", "ordinal", "superlative", "noun"]
+Kind = Literal["colour", "size", "shape", "side", "ordinal", "superlative", "noun"]
 
 
 @dataclass(frozen=True)
 class ContentWord:
     """A word of the command that must be used: its text as said, its kind and its meaning
-    (canonical colour / size, side "left", ordinal index, superlative property, or the noun)."""
+    (canonical colour / size, the shape classes it allows ("sphere cylinder"), side "left", ordinal
+    index, superlative property, or the noun)."""
 
     text: str
     kind: Kind
@@ -65,6 +66,8 @@ def _explained_by_meaning(w: ContentWord, c: Command) -> bool:
     kinds = {part.kind for part in (c.relation, c.destination) if part is not None}
     if w.kind == "colour":
         return any(w.value in np_.colours for np_ in nps)
+    if w.kind == "shape":
+        return any(set(str(w.value).split()) & set(np_.shapes) for np_ in nps)
     if w.kind == "size":
         return any(w.value in np_.sizes for np_ in nps) or (sel is not None and sel.superlative == _SIZE_SUPERLATIVE.get(str(w.value)))
     if w.kind == "side":

@@ -6,13 +6,14 @@ Both parsers (English, Mandarin) end here, so the rules for "ok",
 
 from __future__ import annotations
 
-from collections.abc import Callable, Iterable
+from collections.abc import Callable, Iterable, Sequence
 from dataclasses import dataclass, field, replace
 
 from saygrasp.language.accounting import ContentWord, unexplained_issue
 from saygrasp.core.command import Command, Destination, NounPhrase, Relation, Selector
 from saygrasp.core.lexicon import ELLIPTIC_HEADS
 from saygrasp.language.grounding import SOLID_CATEGORIES, Grounding
+from saygrasp.language.shapes import merge_shapes, shape_adjective
 
 # Heads that stand for a noun said elsewhere ("the apple, not the red one"; "拿苹果，不要红色的那个").
 
@@ -64,7 +65,9 @@ def inside_nothing(p: Pieces, category_of: dict[str, str],
     return None
 
 
-def noun_phrase(head: str, colours: Iterable[str], sizes: Iterable[str], grounding: Grounding | None, words: str) -> NounPhrase:
+def noun_phrase(head: str, colours: Iterable[str], sizes: Iterable[str], grounding: Grounding | None, words: str,
+                shapes: Iterable[Sequence[str]] = ()) -> NounPhrase:
+    """The phrase with its grounding; ``shapes`` are the classes of each shape word said (``shapes.merge_shapes``)."""
     return NounPhrase(
         head=head,
         colours=tuple(dict.fromkeys(colours)),
@@ -72,6 +75,7 @@ def noun_phrase(head: str, colours: Iterable[str], sizes: Iterable[str], groundi
         object_names=grounding.object_names if grounding and grounding.status == "ok" else (),
         grounding_scores=tuple(round(s, 4) for s in grounding.scores) if grounding and grounding.status == "ok" else (),
         words=words,
+        shapes=merge_shapes(shapes),
     )
 
 
@@ -87,33 +91,51 @@ def _grounding_issue(g: Grounding, role: str) -> Issue | None:
 
 
 def _inherit(np_: NounPhrase, noun: NounPhrase) -> NounPhrase:
-    """An elliptic "one" takes the noun (and its grounding) of ``noun``; its own colours and sizes stay."""
-    return replace(np_, head=noun.head, object_names=noun.object_names, grounding_scores=noun.grounding_scores)
+    """An elliptic "one" takes the noun (and its grounding) of ``noun``; its own colours, sizes and shapes
+    stay. A shape noun's shape is its noun: "the cylinder, not the blue one" leaves out a blue cylinder."""
+    shapes = np_.shapes or (noun.shapes if _shape_noun(noun) else ())
+    return replace(np_, head=noun.head, object_names=noun.object_names, grounding_scores=noun.grounding_scores,
+                   shapes=shapes)
+
+
+def _shape_noun(np_: NounPhrase) -> bool:
+    """A noun that says only a shape ("the cylinder", "拿起圆柱"), no library object."""
+    return bool(np_.shapes) and not np_.object_names and np_.head not in ELLIPTIC_HEADS
+
+
+def _noun(np_: NounPhrase) -> bool:
+    """A real noun an elliptic "one" can stand for: a library object's, or a shape's."""
+    return np_.head not in ELLIPTIC_HEADS and (bool(np_.object_names) or _shape_noun(np_))
 
 
 def resolve_ellipsis(target: NounPhrase | None, exclusions: list[NounPhrase]) -> tuple[NounPhrase | None, list[NounPhrase]]:
     """"the apple, not the red one": the excluded "one" is a red apple; "don't take the red apple,
     take the green one": the target "one" is a green apple. Only an elliptic head inherits, and only
     from a real noun, so "anything but the block" keeps its wildcard target."""
-    if target is not None and target.head not in ELLIPTIC_HEADS and target.object_names:
+    if target is not None and _noun(target):
         exclusions = [_inherit(e, target) if e.head in ELLIPTIC_HEADS else e for e in exclusions]
     elif target is not None and target.head in ELLIPTIC_HEADS:
-        nouns = {(e.head, e.object_names) for e in exclusions if e.head not in ELLIPTIC_HEADS and e.object_names}
+        nouns = {(e.head, e.object_names) for e in exclusions if _noun(e)}
         if len(nouns) == 1:
-            noun = next(e for e in exclusions if e.head not in ELLIPTIC_HEADS and e.object_names)
+            noun = next(e for e in exclusions if _noun(e))
             target = _inherit(target, noun)
             exclusions = [_inherit(e, noun) if e.head in ELLIPTIC_HEADS else e for e in exclusions]
     return target, exclusions
 
 
 def _covers(exclusion: NounPhrase, target: NounPhrase) -> bool:
-    """Everything the target can mean is excluded: "the red apple, not the apple"."""
-    return (bool(target.object_names) and set(target.object_names) <= set(exclusion.object_names)
-            and set(exclusion.colours) <= set(target.colours) and set(exclusion.sizes) <= set(target.sizes))
+    """Everything the target can mean is excluded: "the red apple, not the apple", "the red cylinder, not
+    the cylinder" (a shape said only of what is left out leaves the target's other shapes: "anything
+    but the round one")."""
+    named = (set(target.object_names) <= set(exclusion.object_names) if target.object_names
+             else _shape_noun(target) and _shape_noun(exclusion))
+    return (named and set(exclusion.colours) <= set(target.colours) and set(exclusion.sizes) <= set(target.sizes)
+            and (not exclusion.shapes or bool(target.shapes) and set(target.shapes) <= set(exclusion.shapes)))
 
 
 def _said(np_: NounPhrase) -> str:
-    return " ".join([*np_.colours, *np_.sizes, np_.head]).strip() or np_.words
+    shape = shape_adjective(np_.shapes, np_.head)
+    return " ".join([*np_.colours, *np_.sizes, *([shape] if shape else []), np_.head]).strip() or np_.words
 
 
 def _exclusion_issues(p: Pieces, language: str) -> list[Issue]:

@@ -69,7 +69,7 @@ def describing_fragment(parsed: list[Clause], chosen: Clause, object_words: set[
     ones = bool({"one", "ones"} & {t for cl in aside for t in cl.tokens})  # "right, now ...": nothing described
     for cl in aside:
         words = content_words(cl.tokens, object_words)
-        if ones and any(w.kind in ("colour", "size", "side", "ordinal", "superlative") for w in words):
+        if ones and any(w.kind in ("colour", "size", "shape", "side", "ordinal", "superlative") for w in words):
             return " ".join(cl.tokens)
         # "pick up the cup, the left of it, ...": a relation a misheard comma split off the object it places.
         if any(w.kind == "side" and _positional(cl.tokens, w.text) for w in words):
@@ -194,6 +194,7 @@ def merge_clauses(parsed: list[Clause]) -> list[Clause]:
             if cl.action is None and t.kind == "wildcard":
                 prev.target.colours += t.colours
                 prev.target.sizes += t.sizes
+                prev.target.shapes += t.shapes
                 prev.target.selector = prev.target.selector or t.selector
                 prev.direction = prev.direction or cl.direction
                 prev.superlative = prev.superlative or cl.superlative
@@ -231,7 +232,7 @@ def choose(g: Grounder, clauses: list[list[str]], parsed: list[Clause]) -> tuple
 
     def known(cl: Clause) -> bool:
         return cl.target is not None and cl.target.kind in ("noun", "wildcard", "pronoun") and (
-            cl.target.kind != "noun" or g.ground_en(cl.target.head).status != "unknown")
+            cl.target.kind != "noun" or cl.target.shape_noun or g.ground_en(cl.target.head).status != "unknown")
 
     def score(cl: Clause) -> float:
         if cl.target is None or not cl.target.head:

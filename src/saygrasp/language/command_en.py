@@ -29,16 +29,18 @@ _OPPOSITE = {"left": "right", "right": "left", "front": "back", "back": "front"}
 
 
 def np_grounding(g: Grounder, np_: NP) -> Grounding | None:
+    """The library objects the phrase may mean; None for a phrase that names none (the speaker, a
+    pronoun, a shape noun: "the cylinder" is any object of that shape, ``NounPhrase.unlisted``)."""
     if np_.kind == "wildcard":
         return g.wildcard(np_.head[0])
-    if np_.kind in ("noun",):
+    if np_.kind in ("noun",) and not np_.shape_noun:
         return g.ground_en(np_.head)
     return None
 
 
 def _noun_phrase(np_: NP, grounding: Grounding | None, extra_colours: Sequence[str] = ()) -> NounPhrase:
     head = " ".join(np_.head) if np_.kind != "speaker" else "me"
-    return noun_phrase(head, [*np_.colours, *extra_colours], np_.sizes, grounding, np_.text)
+    return noun_phrase(head, [*np_.colours, *extra_colours], np_.sizes, grounding, np_.text, np_.shapes)
 
 
 def to_command(reader: PhraseReader, c: Clause, text: str, keywords: tuple[str, ...], spans: Sequence[list[str]] = (),

@@ -2,7 +2,7 @@
 
     command   := filler* verb-phrase ("and" ["then"] verb-phrase)*
     verb-phrase := ACTION noun-phrase post-modifier*
-    noun-phrase := det* (ordinal | superlative | colour | size)* noun+ | pronoun | "me"
+    noun-phrase := det* (ordinal | superlative | colour | size | shape)* noun+ | pronoun | "me"
     post-modifier := relation noun-phrase ["and" noun-phrase] | "from the left" | "closest to me" | ...
 
 Several clauses (commas, "but", ...) make a rambling command: every clause is

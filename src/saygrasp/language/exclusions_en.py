@@ -18,6 +18,7 @@ from dataclasses import dataclass, field
 from saygrasp.core import lexicon as L
 from saygrasp.language.accounting import ContentWord
 from saygrasp.language.phrases_en import PhraseReader
+from saygrasp.language.shapes import shape_en
 from saygrasp.language.tokens_en import longest_match, strip_fillers
 
 # Markers whose following noun phrase is excluded, longest first.
@@ -169,6 +170,8 @@ def content_words(tokens: list[str], object_words: set[str]) -> tuple[ContentWor
             out.append(ContentWord(tok, "colour", L.COLOURS_EN[tok], joined=joined))
         elif tok in L.SIZES_EN:
             out.append(ContentWord(tok, "size", L.SIZES_EN[tok]))
+        elif shape_en(tok) and tok not in object_words and tok.rstrip("s") not in object_words:
+            out.append(ContentWord(tok, "shape", " ".join(shape_en(tok))))
         elif tok in object_words or tok.rstrip("s") in object_words:
             out.append(ContentWord(tok, "noun", tok))
         elif tok not in _NOT_CONTENT and len(tok) > 1:

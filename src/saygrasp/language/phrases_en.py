@@ -1,6 +1,6 @@
 """English noun phrases and verbs: the parsed shapes (``NP``, ``PP``, ``Clause``) and the reader.
 
-    noun-phrase := det* (ordinal | superlative | colour | size)* noun+ | pronoun | "me"
+    noun-phrase := det* (ordinal | superlative | colour | size | shape)* noun+ | pronoun | "me"
     verb        := ACTION particle*   ("pick up", "i would like to have")
 
 ``PhraseReader`` knows the library's words (an object noun is never read as a
@@ -15,6 +15,7 @@ from dataclasses import dataclass, field
 from saygrasp.core import lexicon as L
 from saygrasp.core.command import Selector
 from saygrasp.language.grounding import Grounder
+from saygrasp.language.shapes import is_shape_noun_en, shape_compound_en, shape_en
 from saygrasp.language.tokens_en import longest_match
 
 # Words of the action phrases ("i want", "can i have"): known, never an unknown verb.
@@ -36,6 +37,8 @@ class NP:
     words: list[str] = field(default_factory=list)
     kind: str = "noun"  # noun | pronoun | speaker | wildcard | location
     quantity: str = ""  # "two", "all", "both"
+    shapes: list[tuple[str, ...]] = field(default_factory=list)  # the classes of each shape word said
+    shape_noun: bool = False  # the noun is a shape the library has no word for ("the cylinder"): not grounded
 
     @property
     def text(self) -> str:
@@ -136,11 +139,14 @@ class PhraseReader:
             return None, start
         if np_.kind == "noun" and np_.head[-1] in L.LOCATIONS_EN:
             np_.kind = "location"
+        if np_.kind == "noun" and is_shape_noun_en(np_.head, self.object_words):
+            np_.shape_noun = True
+            np_.shapes += [shape_en(w) for w in np_.head]
         np_.words = toks[start:i]
         return np_, i
 
     def _modifiers(self, toks: list[str], i: int, np_: NP) -> int:
-        """Ordinals, superlatives, colours and sizes before the noun ("the second big red ...")."""
+        """Ordinals, superlatives, colours, sizes and shapes before the noun ("the second big red ...")."""
         n = len(toks)
         while i < n:
             tok = toks[i]
@@ -159,7 +165,13 @@ class PhraseReader:
                 np_.colours.append(L.COLOURS_EN[tok])
             elif tok in L.SIZES_EN:
                 np_.sizes.append(L.SIZES_EN[tok])
-            elif tok in ("coloured", "colored", "sized", "looking", "and") and (np_.colours or np_.sizes):
+            elif shape_compound_en(toks, i)[1]:  # "the box shaped thing"
+                np_.shapes.append(shape_compound_en(toks, i)[0])
+                i += 1
+            elif tok in L.SHAPE_WORDS_EN and tok not in self.object_words and self._noun_follows(toks, i + 1):
+                # A shape word before the noun; where the noun goes it is the noun ("the cylinder").
+                np_.shapes.append(L.SHAPE_WORDS_EN[tok])
+            elif tok in ("coloured", "colored", "sized", "looking", "and") and (np_.colours or np_.sizes or np_.shapes):
                 pass
             elif tok == "of" and np_.selector is not None and not np_.colours:
                 # "the largest of the boxes", "the second of the cups"
@@ -169,6 +181,16 @@ class PhraseReader:
                 break
             i += 1
         return i
+
+    def _noun_follows(self, toks: list[str], j: int) -> bool:
+        """More of the noun phrase follows at ``j``: a noun, a wildcard head or another modifier."""
+        if j >= len(toks):
+            return False
+        nxt = toks[j]
+        if nxt == "and":
+            return j + 1 < len(toks) and (toks[j + 1] in L.COLOURS_EN or toks[j + 1] in L.SIZES_EN or toks[j + 1] in L.SHAPE_WORDS_EN)
+        return (nxt in L.WILDCARD_HEADS_EN or nxt in L.COLOURS_EN or nxt in L.SIZES_EN or nxt in L.SHAPE_WORDS_EN
+                or self.is_noun_word(nxt))
 
     def _head(self, toks: list[str], i: int, np_: NP) -> int:
         """The noun words; with none, a wildcard ("one", "thing"), or "one" when modifiers were said."""
@@ -180,7 +202,7 @@ class PhraseReader:
             np_.kind = "wildcard"
             np_.head = [toks[i]]
             i += 1
-        elif not np_.head and (np_.selector or np_.colours or np_.sizes):
+        elif not np_.head and (np_.selector or np_.colours or np_.sizes or np_.shapes):
             np_.kind = "wildcard"
             np_.head = ["one"]
         return i

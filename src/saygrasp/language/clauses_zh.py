@@ -8,11 +8,14 @@ never its object (``cut_exclusions``, the English ``exclusions_en.cut_exclusions
 
 from __future__ import annotations
 
+from collections.abc import Callable
+
 from saygrasp.core import lexicon as L
 from saygrasp.language.accounting import ContentWord
 from saygrasp.language.assemble import Issue, Pieces
 from saygrasp.language.grounding import Grounder
 from saygrasp.language.regions_zh import ZNP, Region, RegionReader
+from saygrasp.language.shapes import shape_zh
 
 Token = tuple[str, str]  # (word, jieba part-of-speech flag)
 
@@ -158,10 +161,14 @@ def cut_exclusions(g: Grounder, toks: list[Token]) -> tuple[list[Token], list[li
     return out, spans, negated
 
 
-def content_words(toks: list[Token]) -> tuple[ContentWord, ...]:
-    """Colour and size words of the clause the command was read from (accounting.py)."""
+def content_words(toks: list[Token], is_object: Callable[[str], bool] = lambda w: False) -> tuple[ContentWord, ...]:
+    """Colour and shape words of the clause the command was read from (accounting.py); a shape word
+    that names a library object (``is_object``: "方块") is its noun."""
     out = []
-    for w, _ in toks:
+    words = [w for w, _ in toks]
+    for k, w in enumerate(words):
         if w in L.COLOURS_ZH:
             out.append(ContentWord(w, "colour", L.COLOURS_ZH[w]))
+        elif shape_zh(words, k)[0] and not is_object(w):
+            out.append(ContentWord(w, "shape", " ".join(shape_zh(words, k)[0])))
     return tuple(out)

@@ -105,7 +105,7 @@ class MandarinParser:
         if len(parsed) == 1:
             p, region, dest = parsed[0]
             p = add_exclusions(self.regions, assemble(self.g, p, region, dest), spans, negated)
-            p.content = content_words(kept_toks[0]) if len(kept_toks) == 1 else ()
+            p.content = content_words(kept_toks[0], self.g.is_object_zh) if len(kept_toks) == 1 else ()
             return finish(p, "zh", original)
         return self._rambling(text, parsed, original, spans, negated)
 
@@ -128,6 +128,7 @@ class MandarinParser:
                     w = free[0]
                     prev_obj[-1].colours = prev_obj[-1].colours + w.colours
                     prev_obj[-1].sizes = prev_obj[-1].sizes + w.sizes
+                    prev_obj[-1].shapes = prev_obj[-1].shapes + w.shapes
                     prev_obj[-1].selector = prev_obj[-1].selector or w.selector
                     prev_region.relations += region.relations
                     continue

@@ -22,13 +22,14 @@ _SPEAKER_SUPERLATIVE = {"in_front_of": "nearest", "near": "nearest", "left_of": 
 def ground(g: Grounder, np_: ZNP) -> Grounding | None:
     if np_.kind == "wildcard":
         return g.wildcard(np_.word)
-    if np_.kind in ("noun", "unknown"):
+    if np_.kind in ("noun", "unknown") and not np_.shape_noun:  # a shape noun ("圆柱") names no library object
         return g.ground_zh(np_.word)
     return None
 
 
 def noun_phrase_of(np_: ZNP, grounding: Grounding | None) -> NounPhrase:
-    return noun_phrase(np_.word if np_.kind != "speaker" else "我", np_.colours, np_.sizes, grounding, np_.words)
+    return noun_phrase(np_.word if np_.kind != "speaker" else "我", np_.colours, np_.sizes, grounding, np_.words,
+                       np_.shapes)
 
 
 def assemble(g: Grounder, p: Pieces, region: Region, dest: Region | None, keywords: Sequence[str] = ()) -> Pieces:

@@ -1,7 +1,8 @@
 """Mandarin regions: a stretch of jieba tokens read left to right into noun phrases and relations.
 
 Mandarin puts every modifier before the noun ("马克杯左边的那个红色的苹果"): colours, sizes,
-ordinals and superlatives wait for the next object noun; a direction word after a noun
+shapes, ordinals and superlatives wait for the next object noun (a shape word with no noun after
+it is the noun: "拿起圆柱"); a direction word after a noun
 ("马克杯左边") turns that noun into the reference of a relation. Characters no rule reads are
 kept as a run, so that an unknown reference ("放在茶湖旁边") is reported, not skipped.
 """
@@ -14,6 +15,7 @@ from dataclasses import dataclass, field
 from saygrasp.core import lexicon as L
 from saygrasp.core.command import Selector
 from saygrasp.language.grounding import Grounder
+from saygrasp.language.shapes import shape_zh
 
 _ORDINAL = re.compile(r"^第([一二三四五六七八九十两\d]+)(个|只|根|支|瓶|本|把|块|件|部|颗|张)?$")
 _PRONOUNS = frozenset({"它", "它们", "这个东西"})
@@ -36,6 +38,8 @@ class ZNP:
     selector: Selector | None = None
     used: bool = False  # consumed as a reference
     words: str = ""
+    shapes: list[tuple[str, ...]] = field(default_factory=list)  # the classes of each shape word said
+    shape_noun: bool = False  # the noun is a shape the library has no word for ("圆柱"): not grounded
 
 
 @dataclass
@@ -91,6 +95,7 @@ class _Scan:
         self.r = Region()
         self.colours: list[str] = []
         self.sizes: list[str] = []
+        self.shapes: list[tuple[str, ...]] = []
         self.selector: Selector | None = None
         self.ord_dir: str | None = None
         self.conj_pending: str | None = None
@@ -101,10 +106,11 @@ class _Scan:
     def add(self, np_: ZNP) -> None:
         """A noun phrase ends here: it takes the modifiers said before it."""
         np_.colours, np_.sizes, np_.selector = self.colours, self.sizes, self.selector
-        if self.colours or self.sizes or self.selector is not None:
+        np_.shapes = self.shapes
+        if self.colours or self.sizes or self.shapes or self.selector is not None:
             said = self.words[self.start : self.i + 1] if np_.kind != "wildcard" else self.words[self.start :]
             np_.words = "".join(said).lstrip("的")
-        self.colours, self.sizes, self.selector = [], [], None
+        self.colours, self.sizes, self.shapes, self.selector = [], [], [], None
         self.start = self.i + 1
         if self.conj_pending == "or":
             self.r.ors += 1
@@ -145,6 +151,8 @@ class _Scan:
             self.conj_pending = "and"
         elif w in L.CONJ_OR_ZH:
             self.conj_pending = "or"
+        elif shape_zh(words, i)[0] and not self.reader.g.is_object_zh(w):
+            self._shape()
         elif self.reader.g.is_object_zh(w):
             self.add(ZNP(w, "noun", words=w))
         elif w in _WILDCARD_HEADS:
@@ -159,6 +167,19 @@ class _Scan:
             self.unread.append(w)
             self.unread_end = i
         return True
+
+    def _shape(self) -> None:
+        """A shape word ("圆柱形", "圆", "方的"): a modifier before a noun or 的, else the noun itself."""
+        words, w = self.words, self.words[self.i]
+        classes, k = shape_zh(words, self.i)
+        self.shapes.append(classes)
+        j = self.i + k
+        nxt = words[j] if j < self.n else ""
+        modifies = k > 1 or nxt == "的" or nxt in L.COLOURS_ZH or nxt in L.SIZES_ZH or nxt in L.WILDCARD_HEADS_ZH or (
+            bool(nxt) and (shape_zh(words, j)[0] or self.reader.g.is_object_zh(nxt) or self.toks[j][1].startswith("n")))
+        if not modifies:
+            self.add(ZNP(w, "noun", words=w, shape_noun=True))
+        self.i = j - 1
 
     def _ordinal(self, w: str) -> None:
         """"第二个" (or "第" then "二个"): an ordinal counting from the side said before it, if any."""
@@ -229,7 +250,7 @@ class _Scan:
         # (Not "桌子上的": everything is on the table, that picks out no object.)
         trailing_rel = any(rel.ref.kind != "location" for rel in r.relations) and words[-1:] == ["的"] and not any(
             not np_.used and np_.kind in ("noun", "unknown", "wildcard") for np_ in r.nps)
-        if self.selector is not None or self.colours or self.sizes or trailing_rel:
+        if self.selector is not None or self.colours or self.sizes or self.shapes or trailing_rel:
             # (Characters left after the modifiers are no reason to refuse: "红色的那页",
             # "最左边等" are Whisper's words for 那个 / 的 far more often than a noun.)
             self.add(ZNP("那个", "wildcard", words="那个"))

@@ -15,7 +15,7 @@ from dataclasses import dataclass, field
 from saygrasp.core import lexicon as L
 from saygrasp.core.command import Selector
 from saygrasp.language.grounding import Grounder
-from saygrasp.language.shapes import is_shape_noun_en, shape_compound_en, shape_en
+from saygrasp.language.shapes import SHAPE_NOUNS_EN, is_shape_noun_en, shape_compound_en, shape_en
 from saygrasp.language.tokens_en import longest_match
 
 # Words of the action phrases ("i want", "can i have"): known, never an unknown verb.
@@ -168,8 +168,9 @@ class PhraseReader:
             elif shape_compound_en(toks, i)[1]:  # "the box shaped thing"
                 np_.shapes.append(shape_compound_en(toks, i)[0])
                 i += 1
-            elif tok in L.SHAPE_WORDS_EN and tok not in self.object_words and self._noun_follows(toks, i + 1):
-                # A shape word before the noun; where the noun goes it is the noun ("the cylinder").
+            elif tok in L.SHAPE_WORDS_EN and tok not in self.object_words and (
+                    tok not in SHAPE_NOUNS_EN or self._noun_follows(toks, i + 1)):
+                # A shape word before the noun; a shape noun where the noun goes is the noun ("the cylinder").
                 np_.shapes.append(L.SHAPE_WORDS_EN[tok])
             elif tok in ("coloured", "colored", "sized", "looking", "and") and (np_.colours or np_.sizes or np_.shapes):
                 pass

@@ -15,7 +15,7 @@ from dataclasses import dataclass, field
 from saygrasp.core import lexicon as L
 from saygrasp.core.command import Selector
 from saygrasp.language.grounding import Grounder
-from saygrasp.language.shapes import shape_zh
+from saygrasp.language.shapes import SHAPE_NOUNS_ZH, shape_zh
 
 _ORDINAL = re.compile(r"^第([一二三四五六七八九十两\d]+)(个|只|根|支|瓶|本|把|块|件|部|颗|张)?$")
 _PRONOUNS = frozenset({"它", "它们", "这个东西"})
@@ -169,13 +169,13 @@ class _Scan:
         return True
 
     def _shape(self) -> None:
-        """A shape word ("圆柱形", "圆", "方的"): a modifier before a noun or 的, else the noun itself."""
+        """A shape word ("圆柱形", "圆", "方的"): a modifier, but a shape noun with no noun or 的 after it is the noun."""
         words, w = self.words, self.words[self.i]
         classes, k = shape_zh(words, self.i)
         self.shapes.append(classes)
         j = self.i + k
         nxt = words[j] if j < self.n else ""
-        modifies = k > 1 or nxt == "的" or nxt in L.COLOURS_ZH or nxt in L.SIZES_ZH or nxt in L.WILDCARD_HEADS_ZH or (
+        modifies = w not in SHAPE_NOUNS_ZH or k > 1 or nxt == "的" or nxt in L.COLOURS_ZH or nxt in L.SIZES_ZH or nxt in L.WILDCARD_HEADS_ZH or (
             bool(nxt) and (shape_zh(words, j)[0] or self.reader.g.is_object_zh(nxt) or self.toks[j][1].startswith("n")))
         if not modifies:
             self.add(ZNP(w, "noun", words=w, shape_noun=True))

@@ -1,9 +1,9 @@
 """Shape words in noun phrases, both languages: which words say a shape, and the classes they say.
 
 A shape word ("round", "boxy", "圆柱形", "扁的") is a modifier like a colour or a size ("the round
-blue thing", "蓝色的圆柱形的东西"); one that stands where the noun goes and is no word of the library
-("the cylinder", "拿起圆柱") is a *shape noun*: it names no library object, only a shape
-(``NounPhrase.unlisted``). A shape word the library knows keeps its library meaning ("the box" is a
+blue thing", "蓝色的圆柱形的东西"; "the round" is "the round one", as "the red" is). A shape noun
+("the cylinder", "拿起圆柱") that stands where the noun goes and is no word of the library names no
+library object, only a shape (``NounPhrase.unlisted``). A shape word the library knows keeps its library meaning ("the box" is a
 cereal box or the wide box, "the cube" and "方块" a toy block).
 """
 
@@ -13,6 +13,10 @@ from collections.abc import Iterable, Sequence
 
 from saygrasp.core import lexicon as L
 
+# The shape words that are nouns: where the noun goes they are the noun; the other shape words are
+# adjectives, modifiers wherever they stand before the noun.
+SHAPE_NOUNS_EN = frozenset({"box", "cube", "cuboid", "square", "cylinder", "tube", "sphere", "disc", "disk", "slab"})
+SHAPE_NOUNS_ZH = frozenset({"方形", "方块", "长方形", "立方体", "圆柱", "圆柱形", "圆筒", "筒", "球形", "圆球", "圆形"})
 # The English word said for the classes of a noun phrase in messages ("the round thing").
 _ADJECTIVES_EN = {"box": "boxy", "cylinder": "cylindrical", "sphere": "spherical", "flat": "flat",
                   "irregular": "irregular"}  # sphere and cylinder together: "round"

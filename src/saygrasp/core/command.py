@@ -154,10 +154,12 @@ def slot_key(command: Command | None) -> tuple:
     t, rel, sel, dest = command.target, command.relation, command.selector, command.destination
     return (
         command.status, command.action, t.object_names, tuple(sorted(t.colours)), tuple(sorted(t.sizes)),
+        tuple(sorted(t.shapes)),
         (rel.kind, rel.reference.object_names, rel.reference2.object_names if rel.reference2 else None) if rel else None,
         (sel.kind, sel.index, sel.direction, sel.superlative) if sel else None,
         (dest.kind, dest.reference.object_names if dest.reference else None) if dest else None,
         # "the apple, not the red one" and "the apple, the red one" have the same target noun: the
         # exclusions are what tells them apart (the first must never be taken for the second).
-        tuple(sorted((e.object_names, tuple(sorted(e.colours)), tuple(sorted(e.sizes))) for e in command.exclusions)),
+        tuple(sorted((e.object_names, tuple(sorted(e.colours)), tuple(sorted(e.sizes)), tuple(sorted(e.shapes)))
+                     for e in command.exclusions)),
     )

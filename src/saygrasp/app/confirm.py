@@ -17,6 +17,7 @@ import numpy as np
 
 from saygrasp.app.results import PipelineResult
 from saygrasp.core.spatial import SpeakerFrame
+from saygrasp.language.shapes import shape_adjective
 from saygrasp.speech.transcript import Transcript
 
 
@@ -47,7 +48,8 @@ def what_it_will_do(result: PipelineResult, speaker: SpeakerFrame) -> str:
     command, perception = result.command, result.perception
     assert command is not None and perception is not None and perception.target is not None
     noun = (perception.target_object or command.target.head).replace("_", " ")
-    name = " ".join([*command.target.sizes, *command.target.colours, noun])
+    shape = shape_adjective(command.target.shapes, noun)
+    name = " ".join([*command.target.sizes, *([shape] if shape else []), *command.target.colours, noun])
     verb = {"pick": "pick up", "place": "put", "give": "hand you"}.get(command.action, command.action)
     where = ""
     if perception.runner_up_index is not None:

@@ -135,11 +135,12 @@ class Dialogue:
 
 
 def merge(pending: Command, answer: Command, text: str) -> Command:
-    """The pending command refined by an answer: the answer's colours, sizes, selector and relation
+    """The pending command refined by an answer: the answer's colours, sizes, shapes, selector and relation
     (where it has them) on the pending target; action, noun and destination stay the pending ones."""
     target = replace(pending.target,
                      colours=answer.target.colours or pending.target.colours,
-                     sizes=answer.target.sizes or pending.target.sizes)
+                     sizes=answer.target.sizes or pending.target.sizes,
+                     shapes=answer.target.shapes or pending.target.shapes)
     status = "ambiguous" if answer.status == "ambiguous" else "ok"
     return replace(pending, target=target, selector=answer.selector or pending.selector,
                    relation=answer.relation or pending.relation, status=status,

@@ -53,7 +53,9 @@ def follow_up(parsed: Command, recent: Recent | None) -> Command:
         command = replace(command, target=NounPhrase(
             head=before.target.head, object_names=before.target.object_names,
             grounding_scores=before.target.grounding_scores, words=command.target.words,
-            colours=command.target.colours, sizes=command.target.sizes))
+            colours=command.target.colours, sizes=command.target.sizes,
+            # A shape noun's shape is its noun ("the cylinder", then "and the blue one": a blue cylinder).
+            shapes=command.target.shapes or (before.target.shapes if not before.target.object_names else ())))
     if (not command.action_said and command.destination is None and before.action in ("place", "give")
             and before.destination is not None):
         command = replace(command, action=before.action, destination=before.destination)

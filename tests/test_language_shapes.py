@@ -254,3 +254,26 @@ def test_english_and_mandarin_give_the_same_shapes(parser):
         a, b = _ok(parser, en), _ok(parser, zh)
         assert (a.target.colours, a.target.shapes) == (b.target.colours, b.target.shapes), (en, zh)
         assert (a.relation.kind if a.relation else None) == (b.relation.kind if b.relation else None)
+
+
+# ------------------------------------------------------------------ carried along by the session
+
+def test_slot_key_tells_shapes_apart(parser):
+    from saygrasp.core.command import slot_key
+
+    assert slot_key(parser.parse("pick up the round thing")) != slot_key(parser.parse("pick up the flat thing"))
+    assert slot_key(parser.parse("pick up the round thing")) == slot_key(parser.parse("grab the round thing"))
+    assert slot_key(parser.parse("anything but the round one")) != slot_key(parser.parse("anything but the flat one"))
+
+
+def test_follow_ups_and_answers_keep_the_shapes(parser):
+    from saygrasp.app.dialogue import merge
+    from saygrasp.app.followup import Recent, follow_up
+
+    blue = follow_up(parser.parse("and the blue one"), Recent(parser.parse("pick up the cylinder"), ""))
+    assert (blue.target.head, blue.target.colours, blue.target.shapes) == ("cylinder", ("blue",), ("cylinder",))
+    assert blue.target.unlisted
+    round_ = follow_up(parser.parse("and the round one"), Recent(parser.parse("pick up the red apple"), "apple"))
+    assert (round_.target.object_name, round_.target.shapes) == ("apple", ROUND)
+    merged = merge(parser.parse("pick up the apple"), parser.parse("the flat one"), "the flat one")
+    assert (merged.target.object_name, merged.target.shapes) == ("apple", ("flat",))

@@ -196,7 +196,9 @@ def _refusal(v: View, proposals: list[Proposal], m: MatchOutcome, ok: NDArray[np
         left_out = " or ".join(_phrase(e) for e in command.exclusions)
         return replace(empty("not_found", f"I see no {said} that is not the {left_out}: nothing is left to pick",
                              **_args(v, proposals, m)), excluded=excluded)
-    other = _other_colours(command, m, verdicts, proposals, v.bank, v.opt.min_semantic) if _said_colour(command) else ()
+    # "the yellow thing" seen only in blue is no misheard colour: any thing is in some colour.
+    other = _other_colours(command, m, verdicts, proposals, v.bank, v.opt.min_semantic) \
+        if _said_colour(command) and not command.target.unlisted else ()
     if other:
         # The named object is here, in another colour: a misheard or misremembered colour is
         # likelier than an absent object ("red phone" heard for "grey phone"). Ask, do not guess.
@@ -301,7 +303,9 @@ def _phrase(np_: NounPhrase) -> str:
 
 
 def _is_wildcard(command: Command, bank: TemplateBank) -> bool:
-    """The target may be any library object ("anything", "the red one")."""
+    """The target may be any library object ("anything", "the red one", "the cylinder")."""
+    if command.target.shapes and not command.target.object_names:
+        return True
     names = set(bank.names())
     return len(names) > 1 and names <= set(command.target.object_names)
 

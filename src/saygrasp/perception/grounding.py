@@ -26,7 +26,10 @@ NO_MODEL_FIT = 0.5
 
 
 def grounding(np_: NounPhrase, names: list[str]) -> NDArray[np.float64]:
-    """g(o): the command's grounding score for each library object (0 if not named)."""
+    """g(o): the command's grounding score for each library object (0 if not named); a shape noun
+    ("the cylinder") names every object, its shape deciding."""
+    if np_.shapes and not np_.object_names:
+        return np.ones(len(names))
     g = np.zeros(len(names))
     scores = list(np_.grounding_scores) or [1.0] * len(np_.object_names)
     for name, s in zip(np_.object_names, scores):
@@ -46,8 +49,7 @@ def phrase_scores(np_: NounPhrase, P: NDArray, names: list[str], obs: list[Obser
         unknown = P[:, n_o] * np.array([object_like(o) for o in obs], dtype=float)
     s_sem = per_object.sum(axis=1) + unknown
     best_obj = np.argmax(np.column_stack([per_object + 1e-6 * g[None, :], unknown]), axis=1)
-    if np_.shapes:
-        s_sem = s_sem * np.array([shape_agreement(o.shape, np_.shapes) if o.shape is not None else 1.0 for o in obs])
+    s_sem = s_sem * shape_fit(np_, obs)
     if np_.colours:
         s_appe = np.array([commanded_colour_score(o, np_.colours) for o in obs])
     else:
@@ -58,3 +60,10 @@ def phrase_scores(np_: NounPhrase, P: NDArray, names: list[str], obs: list[Obser
 def with_unknown(table: NDArray, value: float = NO_MODEL_FIT) -> NDArray:
     """A (proposals, objects) shape or colour table with a column for "no library object" (index ``len(names)``)."""
     return np.column_stack([table, np.full(len(table), value)])
+
+
+def shape_fit(np_: NounPhrase, obs: list[Observed]) -> NDArray[np.float64]:
+    """(proposals,) how well each proposal has the shape the phrase says (1 where it says none)."""
+    if not np_.shapes:
+        return np.ones(len(obs))
+    return np.array([shape_agreement(o.shape, np_.shapes) if o.shape is not None else 1.0 for o in obs])

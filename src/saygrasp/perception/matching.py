@@ -31,7 +31,7 @@ from saygrasp.perception.context import (
     selector_superlative,
     superlative_key,
 )
-from saygrasp.perception.grounding import UNKNOWN, grounding, phrase_scores, with_unknown
+from saygrasp.perception.grounding import UNKNOWN, grounding, phrase_scores, shape_fit, with_unknown
 from saygrasp.perception.observed import Observed, describe
 from saygrasp.perception.recognition import (
     commanded_colour_score,
@@ -129,7 +129,7 @@ def match(
     t_sem, t_appe, t_obj = phrase_scores(command.target, P, names, obs)
     t_geo = with_unknown(geo)[np.arange(n_p), t_obj]
     g_t = grounding(command.target, names)
-    _credit_verified(verified or {}, proposals, t_sem, t_geo, g_t, t_obj)
+    _credit_verified(verified or {}, proposals, t_sem, t_geo, g_t, t_obj, shape_fit(command.target, obs))
     no_colour = np.isnan(t_appe)
     t_appe[no_colour] = with_unknown(colp)[np.arange(n_p), t_obj][no_colour]
 
@@ -164,8 +164,9 @@ def match(
 
 
 def _credit_verified(verified: dict[int, float], proposals: list[Proposal], t_sem: NDArray, t_geo: NDArray,
-                     g_t: NDArray, t_obj: NDArray) -> None:
-    """Raise s_sem and s_geo (in place) of the proposals the target model was registered to."""
+                     g_t: NDArray, t_obj: NDArray, shaped: NDArray) -> None:
+    """Raise s_sem and s_geo (in place) of the proposals the target model was registered to (s_sem
+    no higher than the shape said allows: ``shaped``, per proposal)."""
     for i, score in verified.items():
         if t_obj[i] >= len(g_t):  # no model was registered to an object the library lacks
             continue
@@ -178,7 +179,7 @@ def _credit_verified(verified: dict[int, float], proposals: list[Proposal], t_se
             # Any model "explains" a sliver: 32 pixels of a sponge peeking between two others
             # registered as a whole sponge and was counted as the backmost one.
             evidence = 0.0
-        t_sem[i] = max(t_sem[i], VERIFIED_SEM_CAP * g_t[t_obj[i]] * evidence)
+        t_sem[i] = max(t_sem[i], VERIFIED_SEM_CAP * g_t[t_obj[i]] * evidence * shaped[i])
         t_geo[i] = max(t_geo[i], evidence)
 
 

@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import difflib
 import logging
-from collections.abc import Iterator
+from collections.abc import Iterable, Iterator
 from pathlib import Path
 
 import numpy as np
@@ -158,6 +158,7 @@ class ObjectLibrary:
     def __init__(self, entries: dict[str, ObjectEntry], meshes: dict[str, trimesh.Trimesh]) -> None:
         self._entries = dict(sorted(entries.items()))
         self._meshes = meshes
+        self._without: dict[frozenset[str], ObjectLibrary] = {}
 
     @classmethod
     def builtin(cls) -> ObjectLibrary:
@@ -194,11 +195,38 @@ class ObjectLibrary:
     def names(self) -> list[str]:
         return list(self._entries)
 
-    def get(self, name: str) -> ObjectEntry:
+    def without(self, names: Iterable[str]) -> ObjectLibrary:
+        """This library less the objects ``names`` (each looked up as ``get`` does; a name it lacks is
+        ignored): what a scene's ``library: false`` objects leave the pipeline (``Scene.pipeline_library``).
+
+        Entries and meshes are shared, not copied. Parsers, templates and vocabularies are cached per
+        library object, so the same names give the same library object every time, and no name to take
+        out gives this library itself. ObjectLibraryError when no object would be left.
+        """
+        drop = frozenset(key for key in map(self._name_of, names) if key is not None)
+        if not drop:
+            return self
+        reduced = self._without.get(drop)
+        if reduced is None:
+            kept = {n: e for n, e in self._entries.items() if n not in drop}
+            if not kept:
+                raise ObjectLibraryError(
+                    f"taking {', '.join(sorted(drop))} out of the object library leaves it empty",
+                    "keep at least one object the robot knows (`library: false` on fewer objects)")
+            reduced = ObjectLibrary(kept, {n: m for n, m in self._meshes.items() if n in kept})
+            self._without[drop] = reduced
+        return reduced
+
+    def _name_of(self, name: str) -> str | None:
+        """The library name ``name`` means (as ``get`` reads it), None when the library lacks it."""
         if name in self._entries:
-            return self._entries[name]
+            return name
         key = name.strip().lower().replace(" ", "_").replace("-", "_")
-        if key in self._entries:
+        return key if key in self._entries else None
+
+    def get(self, name: str) -> ObjectEntry:
+        key = self._name_of(name)
+        if key is not None:
             return self._entries[key]
         raise ObjectLibraryError(f"unknown object {name!r}", self._suggestion(name))
 

@@ -3,7 +3,8 @@
 A user mesh is either a folder in the object library's format (with an
 ``object.yaml``) or a bare mesh file (OBJ/STL/PLY/GLB, metres, z up), which
 goes through ``saygrasp.objects.library.entry_from_mesh``: the library's mesh
-checks, its model frame and its cached convex parts.
+checks, its model frame and its cached convex parts. ``pipeline_library`` is the library a
+pipeline on the scene gets: the world's, less the ``library: false`` objects' names.
 """
 
 from __future__ import annotations
@@ -97,3 +98,19 @@ def resolve_object(scene: Scene, obj: ObjectSpec, library: ObjectLibrary | None)
     assert obj.name is not None
     entry = library_entry(library, obj.name)
     return ResolvedObject(entry, entry_vertices(library, entry), rgba)
+
+
+def unlisted_names(scene: Scene) -> frozenset[str]:
+    """The names of a scene's ``library: false`` objects: ``Scene.unlisted_names`` and the names its
+    ``library: false`` mesh objects get (read from their files; a mesh object the library has no object
+    of the same name for is unknown to the pipeline anyway)."""
+    meshes = {entry_from_user_path(resolve_mesh_path(scene, o.mesh)).name
+              for o in scene.objects if o.mesh is not None and not o.library}
+    return scene.unlisted_names() | meshes
+
+
+def pipeline_library(scene: Scene, library: ObjectLibrary) -> ObjectLibrary:
+    """The object library a pipeline running on ``scene`` gets: ``library`` (the world's, which keeps
+    every object) less the scene's ``library: false`` names. The same names give the same library
+    object (``ObjectLibrary.without``), so what is cached per library is built once."""
+    return library.without(unlisted_names(scene))

@@ -10,6 +10,7 @@ cameras). Every problem is a ``SceneIssue``, reported as
 
 from __future__ import annotations
 
+from collections.abc import Sequence
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Annotated, Literal
@@ -76,6 +77,13 @@ def _instance_name(v: str) -> str:
 
 
 InstanceName = Annotated[Name, AfterValidator(_instance_name)]
+LIBRARY_CONFLICT_FIX = ("a name is either known to the robot or not: give every object of that name the same `library`"
+                 " value")
+
+
+def _name_key(name: str) -> str:
+    """A library name as ``ObjectLibrary.get`` reads it ("Toy block" -> "toy_block")."""
+    return name.strip().lower().replace(" ", "_").replace("-", "_")
 MeshPath = Annotated[str, StringConstraints(min_length=1, max_length=4096, pattern=r"^[^\x00-\x1f\x7f]+$")]
 
 
@@ -184,10 +192,13 @@ class ObjectSpec(_Strict):
 
     With no ``position`` the scene's placement rule puts it on the table.
     ``position`` may be (x, y): the object then rests on the table top.
+    ``library: false``: the simulator builds the object as ever, but the pipeline's object library
+    (what perception, grasping and language know) lacks its name (``sim.objects.pipeline_library``).
     """
 
     name: Name | None = None
     mesh: MeshPath | None = None
+    library: StrictBool = True
     instance: InstanceName | None = None
     colour: Colour | None = None
     position: list[Metres] | None = None
@@ -312,6 +323,32 @@ class Scene(_Strict):
 
     def line_of(self, loc: Location) -> int | None:
         return value_line(self._root, loc)
+
+    def unlisted_names(self) -> frozenset[str]:
+        """The names of the ``library: false`` objects given by ``name`` (``sim.objects.pipeline_library``
+        adds those of ``mesh`` objects). SceneError when an object of the same name says otherwise."""
+        conflict = next(iter(self.library_conflicts()), None)
+        if conflict is not None:
+            i, j = conflict
+            raise SceneError(f"objects {j} and {i} are both {self.objects[j].name!r}, but only one of them says"
+                             " library: false", LIBRARY_CONFLICT_FIX)
+        return frozenset(o.name for o in self.objects if o.name is not None and not o.library)
+
+    def library_conflicts(self, names: Sequence[str | None] | None = None) -> list[tuple[int, int]]:
+        """(i, j) for each object ``i`` whose ``library`` value differs from that of the first object ``j`` of
+        its name. ``names``: each object's library name (None: left out), as ``scene_checks`` resolves them;
+        by default the ``name`` fields as ``ObjectLibrary.get`` reads them, ``mesh`` objects left out."""
+        if names is None:
+            names = [_name_key(o.name) if o.name is not None else None for o in self.objects]
+        first: dict[str, int] = {}
+        conflicts = []
+        for i, (obj, name) in enumerate(zip(self.objects, names, strict=True)):
+            if name is None:
+                continue
+            j = first.setdefault(name, i)
+            if self.objects[j].library != obj.library:
+                conflicts.append((i, j))
+        return conflicts
 
 
 @dataclass(frozen=True)

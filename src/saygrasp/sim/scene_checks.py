@@ -1,6 +1,6 @@
 """What a well-typed scene can still get wrong: unknown library names, unreadable meshes,
-objects inside each other, off the table or sunk into it, cameras that do not see the table,
-placement regions off the table. Each problem is a ``SceneIssue`` with its YAML line.
+objects inside each other, off the table or sunk into it, objects of one name that disagree on
+``library``, cameras that do not see the table, placement regions off the table. Each problem is a ``SceneIssue`` with its YAML line.
 """
 
 from __future__ import annotations
@@ -14,7 +14,7 @@ from saygrasp.objects.library import ObjectLibrary
 from saygrasp.sim.camera import project_points
 from saygrasp.sim.footprint import Footprint, footprint_overlap, object_footprint
 from saygrasp.sim.objects import resolve_object
-from saygrasp.sim.scene import ObjectSpec, Scene, SceneIssue
+from saygrasp.sim.scene import LIBRARY_CONFLICT_FIX, ObjectSpec, Scene, SceneIssue
 
 
 def semantic_issues(scene: Scene, library: ObjectLibrary | None) -> list[SceneIssue]:
@@ -22,6 +22,7 @@ def semantic_issues(scene: Scene, library: ObjectLibrary | None) -> list[SceneIs
     file = str(scene.path) if scene.path else "<scene>"
     issues: list[SceneIssue] = []
     footprints: list[tuple[int, Footprint]] = []
+    names: list[str | None] = [None] * len(scene.objects)  # the library name each object resolved to
     table = scene.table
     for i, obj in enumerate(scene.objects):
         field_name = "name" if obj.name is not None else "mesh"
@@ -31,6 +32,7 @@ def semantic_issues(scene: Scene, library: ObjectLibrary | None) -> list[SceneIs
         except SaygraspError as err:
             issues.append(SceneIssue(file, scene.line_of(loc), f"objects.{i}.{field_name}", err.problem, err.fix))
             continue
+        names[i] = resolved.entry.name if resolved is not None else None
         if resolved is None or not obj.posed:
             continue
         R = obj.rotation()
@@ -81,6 +83,7 @@ def semantic_issues(scene: Scene, library: ObjectLibrary | None) -> list[SceneIs
                 )
             )
         seen.setdefault(obj.instance, i)
+    issues += _library_issues(scene, file, names if library is not None else None)
     issues += _camera_issues(scene, file)
     issues += _placement_issues(scene, file)
     return issues
@@ -88,6 +91,26 @@ def semantic_issues(scene: Scene, library: ObjectLibrary | None) -> list[SceneIs
 
 def _label(obj: ObjectSpec, i: int) -> str:
     return f"object {i} ({obj.instance or obj.name or Path(obj.mesh or '').name})"
+
+
+def _library_issues(scene: Scene, file: str, names: list[str | None] | None) -> list[SceneIssue]:
+    """Objects of one library name (``names``: as resolved) that disagree on ``library``."""
+    issues = []
+    for i, j in scene.library_conflicts(names):
+        obj, first = scene.objects[i], scene.objects[j]
+        issues.append(
+            SceneIssue(
+                file, scene.line_of(("objects", i, "library")), f"objects.{i}.library",
+                f"{_label(obj, i)} is {_listing(obj)} but {_label(first, j)} of the same name is {_listing(first)}",
+                LIBRARY_CONFLICT_FIX,
+            )
+        )
+    return issues
+
+
+def _listing(obj: ObjectSpec) -> str:
+    said = "library" in obj.model_fields_set
+    return f"library: {'true' if obj.library else 'false'}{'' if said else ' (the default)'}"
 
 
 def _camera_issues(scene: Scene, file: str) -> list[SceneIssue]:

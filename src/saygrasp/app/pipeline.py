@@ -69,7 +69,7 @@ class Pipeline:
         self.T_world_base = np.eye(4) if T_world_base is None else np.asarray(T_world_base, dtype=float)
         self._recognizer: Recognizer | None = None
         self._prepared_for: ObjectLibrary | None = None  # the library the recogniser's corrector was built for
-        self._templates: TemplateBank | None = None
+        self._templates: dict[ObjectLibrary, TemplateBank] = {}  # per library: a scene's may lack some objects
         self._self_filter: RobotSelfFilter | None = None
 
     # -- models, loaded once ---------------------------------------------------
@@ -83,10 +83,10 @@ class Pipeline:
 
     @property
     def templates(self) -> TemplateBank:
-        """Per-object views and shape features, built once for the whole library."""
-        if self._templates is None:
-            self._templates = TemplateBank.from_library(self.library)
-        return self._templates
+        """Per-object views and shape features of ``library``, built once per library object."""
+        if self.library not in self._templates:
+            self._templates[self.library] = TemplateBank.from_library(self.library)
+        return self._templates[self.library]
 
     @property
     def recognizer(self) -> Recognizer:

@@ -25,11 +25,14 @@ from saygrasp.core.frame_io import read_frame
 from saygrasp.objects.library import ObjectLibrary
 from saygrasp.robot.driver import DryRunDriver, RobotDriver
 from saygrasp.robot.drivers.sim import SimDriver
+from saygrasp.sim.objects import pipeline_library
 from saygrasp.sim.world import World
 
 
 class SimCell:
-    """The simulated world of a scene file; ``monitor`` is called after every control sample."""
+    """The simulated world of a scene file; ``monitor`` is called after every control sample.
+    The world holds every object of ``library``; ``pipeline_library`` is what a pipeline on it may
+    know: ``library`` less the scene's ``library: false`` objects (``sim.objects.pipeline_library``)."""
 
     executes = True
 
@@ -38,6 +41,7 @@ class SimCell:
         world_scene = load_world_scene(scene, library, robot)
         if camera is not None:
             world_scene.camera(camera)  # an unknown name fails here, naming the scene's cameras
+        self.pipeline_library = pipeline_library(world_scene, library)
         self.world = World.from_scene(world_scene, library)
         self.camera = camera or self.world.camera_names[0]
         self.robot: RobotModel = self.world.robot

@@ -67,10 +67,13 @@ class Session:
             raise ValueError("give exactly one of scene or frame")
         if host is not None and frame is None:
             raise SaygraspError("--host drives a real arm, which sees through a real camera", "give --frame DIR too")
-        self.library = library or ObjectLibrary.builtin()
-        self.events = TurnEvents(self._frame_for_view, self.library, pace)
-        self.cell: SimCell | FrameCell = (SimCell(scene, self.library, robot, camera, monitor=self.events.monitor)
+        library = library or ObjectLibrary.builtin()
+        self.events = TurnEvents(self._frame_for_view, library, pace)
+        self.cell: SimCell | FrameCell = (SimCell(scene, library, robot, camera, monitor=self.events.monitor)
                                           if scene is not None else FrameCell(frame, robot, host))
+        # What the pipeline knows: a scene's `library: false` objects are in the simulated world only.
+        self.library = self.cell.pipeline_library if isinstance(self.cell, SimCell) else library
+        self.events.library = self.library
         self.world = self.cell.world if isinstance(self.cell, SimCell) else None  # for tests and views only
         config = config or PipelineConfig()
         if not self.cell.executes:

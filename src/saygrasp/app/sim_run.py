@@ -26,6 +26,7 @@ from saygrasp.app.results import PipelineResult
 from saygrasp.core.errors import SceneError
 from saygrasp.objects.library import ObjectLibrary
 from saygrasp.robot.drivers.sim import SimDriver
+from saygrasp.sim.objects import unlisted_names
 from saygrasp.sim.scene import RobotSpec, Scene
 from saygrasp.sim.scene_file import load_scene
 from saygrasp.sim.world import World
@@ -113,7 +114,8 @@ def run_episode(
     An interrupt or crash mid-run leaves an "interrupted" / "error" record with every command the
     arm was sent. ``seed`` None places objects with the scene's own ``placement.seed``.
     ``prepare(world)`` (benchmarks) may change the command once the world is built; ``judge``
-    scores the run against ground truth. ``move_others``: set aside what is in the way (``app.clear_way``)."""
+    scores the run against ground truth. ``move_others``: set aside what is in the way (``app.clear_way``).
+    The world has every object; the pipeline (a factory's too) lacks the ``library: false`` ones."""
     if isinstance(out_dir, (str, Path)):
         OutputFolder.check(out_dir)  # a file or an unwritable place fails now, not after the models load
     if library is None:
@@ -131,8 +133,7 @@ def run_episode(
             say, audio = overrides.say, overrides.audio
         config = PipelineConfig(whisper_model=whisper_model, language=language, grasp_strategy=grasp_strategy,
                                 move_others=move_others)
-        pipeline = (pipeline_factory(world) if pipeline_factory is not None else
-                    Pipeline(library, world.robot, config, T_world_base=world.scene.robot.T_world_base))
+        pipeline = _pipeline(world, library, config, pipeline_factory)
         setup_s = pipeline.preload(speech=audio is not None) if out_dir is not None else 0.0
         # Inputs and models are good: now the output folder (made only for a run that can start).
         out = OutputFolder.open(out_dir, "run") if isinstance(out_dir, (str, Path)) else out_dir
@@ -164,6 +165,19 @@ def run_episode(
         return result
     finally:
         world.close()
+
+
+def _pipeline(world: World, library: ObjectLibrary, config: PipelineConfig,
+              factory: Callable[[World], Pipeline] | None) -> Pipeline:
+    """The run's pipeline, whose library lacks the scene's ``library: false`` objects (the world has them)."""
+    unlisted = unlisted_names(world.scene)
+    if factory is None:
+        return Pipeline(library.without(unlisted), world.robot, config, T_world_base=world.scene.robot.T_world_base)
+    pipeline = factory(world)
+    if pipeline.library.without(unlisted) is not pipeline.library:
+        raise ValueError(f"the pipeline_factory's pipeline knows the scene's library: false objects "
+                         f"({', '.join(sorted(unlisted))}): give it sim.objects.pipeline_library(world.scene, ...)")
+    return pipeline
 
 
 def _start_record(out: OutputFolder | None, request: dict) -> None:

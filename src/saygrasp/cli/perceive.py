@@ -2,7 +2,7 @@
 
 Builds the scene in the simulator, renders the RGB-D view, parses the command,
 runs perception (which sees only the view, the camera, the command and the
-library) and writes ``annotated.png`` and ``perception.json``.
+library, less the scene's ``library: false`` objects) and writes ``annotated.png`` and ``perception.json``.
 """
 
 from __future__ import annotations
@@ -24,6 +24,7 @@ from saygrasp.language.parse import parse
 from saygrasp.objects.library import ObjectLibrary
 from saygrasp.perception.annotate import annotate
 from saygrasp.perception.pipeline import perceive
+from saygrasp.sim.objects import pipeline_library
 from saygrasp.sim.scene_file import BUILTIN_SCENES_DIR, load_scene
 from saygrasp.sim.world import World
 
@@ -58,11 +59,12 @@ def _perceive(args: argparse.Namespace) -> int:
     if out.redirected:
         print(f"note: {out.note()}", file=sys.stderr)
     out.clear_previous()
-    command = parse(args.say, library)
+    known = pipeline_library(scene, library)  # the world has every object, perception not the unlisted ones
+    command = parse(args.say, known)
     speaker = SpeakerFrame.robot_view() if args.robot_view else SpeakerFrame()
     with World.from_scene(scene, library, seed=args.seed) as world:
         frame = world.render_rgbd(args.camera)
-    result = perceive(frame, command, library, speaker)
+    result = perceive(frame, command, known, speaker)
     png = io.BytesIO()
     Image.fromarray(annotate(frame, result, args.say)).save(png, format="PNG")
     atomic_write_bytes(out.file("annotated.png"), png.getvalue())

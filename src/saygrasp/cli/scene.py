@@ -15,6 +15,7 @@ from saygrasp.cli.commands import help_of
 from saygrasp.core.frame_io import write_frame
 from saygrasp.objects.library import ObjectLibrary
 from saygrasp.sim import ground_truth  # the sim's own CLI may report what it built
+from saygrasp.sim.objects import unlisted_names
 from saygrasp.sim.scene_file import (
     BUILTIN_SCENES_DIR,
     builtin_scenes,
@@ -73,7 +74,9 @@ def _check(args: argparse.Namespace) -> int:
     robot = f"robot {scene.robot.name}" if scene.robot else "no robot"
     cams = ", ".join(c.name for c in scene.cameras)
     rule = f", placement {scene.placement.layout} (seed {scene.placement.seed})" if scene.placement else ""
-    print(f"ok: {n} objects, {robot}, camera(s) {cams}{rule}")
+    unlisted = sorted(unlisted_names(scene))
+    unknown = f", unknown to the robot (library: false): {', '.join(unlisted)}" if unlisted else ""
+    print(f"ok: {n} objects, {robot}, camera(s) {cams}{rule}{unknown}")
     return 0
 
 

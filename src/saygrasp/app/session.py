@@ -62,7 +62,8 @@ class Session:
         """A simulated ``scene``, or a real camera's ``frame`` folder and the arm at ``host`` (no host:
         a dry run that plans every command and moves nothing; ``app.cells``). ``look_while_listening``:
         a recording's turn begins perceiving the table while the words are recognised (off: one after
-        the other, as benchmarks/bench_listen_look.py compares)."""
+        the other, as benchmarks/bench_listen_look.py compares). ``library`` builds the world; the session's
+        ``library``, the pipeline's, lacks the scene's ``library: false`` objects (docs/scene_format.md)."""
         if (scene is None) == (frame is None):
             raise ValueError("give exactly one of scene or frame")
         if host is not None and frame is None:
@@ -71,7 +72,6 @@ class Session:
         self.events = TurnEvents(self._frame_for_view, library, pace)
         self.cell: SimCell | FrameCell = (SimCell(scene, library, robot, camera, monitor=self.events.monitor)
                                           if scene is not None else FrameCell(frame, robot, host))
-        # What the pipeline knows: a scene's `library: false` objects are in the simulated world only.
         self.library = self.cell.pipeline_library if isinstance(self.cell, SimCell) else library
         self.events.library = self.library
         self.world = self.cell.world if isinstance(self.cell, SimCell) else None  # for tests and views only

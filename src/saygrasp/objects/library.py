@@ -197,7 +197,7 @@ class ObjectLibrary:
 
     def without(self, names: Iterable[str]) -> ObjectLibrary:
         """This library less the objects ``names`` (each looked up as ``get`` does; a name it lacks is
-        ignored): what a scene's ``library: false`` objects leave the pipeline (``Scene.pipeline_library``).
+        ignored): what a scene's ``library: false`` objects leave the pipeline (``sim.objects.pipeline_library``).
 
         Entries and meshes are shared, not copied. Parsers, templates and vocabularies are cached per
         library object, so the same names give the same library object every time, and no name to take

@@ -77,14 +77,14 @@ def _instance_name(v: str) -> str:
 
 
 InstanceName = Annotated[Name, AfterValidator(_instance_name)]
-LIBRARY_CONFLICT_FIX = ("a name is either known to the robot or not: give every object of that name the same `library`"
-                 " value")
+MeshPath = Annotated[str, StringConstraints(min_length=1, max_length=4096, pattern=r"^[^\x00-\x1f\x7f]+$")]
+LIBRARY_CONFLICT_FIX = ("a name is either known to the robot or not: give every object of that name the same"
+                        " `library` value")
 
 
 def _name_key(name: str) -> str:
     """A library name as ``ObjectLibrary.get`` reads it ("Toy block" -> "toy_block")."""
     return name.strip().lower().replace(" ", "_").replace("-", "_")
-MeshPath = Annotated[str, StringConstraints(min_length=1, max_length=4096, pattern=r"^[^\x00-\x1f\x7f]+$")]
 
 
 class _Strict(BaseModel):

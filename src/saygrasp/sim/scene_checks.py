@@ -1,6 +1,7 @@
 """What a well-typed scene can still get wrong: unknown library names, unreadable meshes,
 objects inside each other, off the table or sunk into it, objects of one name that disagree on
-``library``, cameras that do not see the table, placement regions off the table. Each problem is a ``SceneIssue`` with its YAML line.
+``library``, cameras that do not see the table, placement regions off the table. Each problem is
+a ``SceneIssue`` with its YAML line.
 """
 
 from __future__ import annotations

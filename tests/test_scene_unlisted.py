@@ -18,7 +18,9 @@ from saygrasp.app.session import Session
 from saygrasp.app.sim_run import run_episode
 from saygrasp.cli import main
 from saygrasp.core.errors import ObjectLibraryError, SceneError
+from saygrasp.eval.bench import run_spec
 from saygrasp.eval.episode import GroundTruthJudge
+from saygrasp.eval.suites import EpisodeSpec
 from saygrasp.eval.worker import Worker
 from saygrasp.sim.objects import pipeline_library, unlisted_names
 from saygrasp.sim.scene import Scene
@@ -217,3 +219,19 @@ def test_a_session_on_the_scene_does_not_know_the_object(unlisted_demo, library)
         assert np.allclose(session.driver.joint_positions(), q0, atol=1e-6)
     finally:
         session.close()
+
+
+def test_saygrasp_perceive_does_not_find_the_unlisted_object(unlisted_demo, tmp_path, capsys):
+    out = tmp_path / "perceive"
+    assert main(["perceive", str(unlisted_demo), "--say", "pick up the mug", "--out", str(out)]) == 1
+    assert json.loads((out / "perception.json").read_text())["status"] == "not_found"
+    assert "mug" in capsys.readouterr().out
+
+
+def test_a_bench_episode_with_an_inline_unlisted_object_is_scored_against_the_whole_world():
+    scene = {"robot": {"name": "panda"},
+             "objects": [{"name": "mug", "instance": "mug", "library": False, "position": [0.52, 0.0]},
+                         {"name": "apple", "instance": "apple", "colour": "red", "position": [0.5, -0.15]}]}
+    record = run_spec(EpisodeSpec("unlisted-mug", scene, "pick up the mug", expected="mug"))
+    assert record["status"] == "rejected" and record["stage"] == "language", record
+    assert record["grasp_success"] is False and record["lifted_instance"] is None

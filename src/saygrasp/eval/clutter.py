@@ -68,7 +68,8 @@ def _park(world: World, instance: str, slot: int) -> None:
 
 
 def _round_objects(suite: Suite, rng: np.random.Generator) -> tuple[list[dict[str, str]], dict[str, tuple[str, str]]]:
-    """The round's objects (scene entries) and each instance's (colour, library name)."""
+    """The round's objects (scene entries) and each instance's (colour, library name); those drawn
+    from ``unlisted_pool`` are ``library: false`` (the pipeline's library lacks them)."""
     library = worker().library
     pool, hidden = suite.object_pool, suite.unlisted_pool
     k = min(suite.unlisted_per_round, len(hidden), suite.objects_per_round)
@@ -78,7 +79,8 @@ def _round_objects(suite: Suite, rng: np.random.Generator) -> tuple[list[dict[st
     for i, name in enumerate(names):
         colours = library.get(name).colours or ("grey",)
         colour = str(colours[int(rng.integers(len(colours)))])
-        objects.append({"name": name, "instance": f"obj{i}", "colour": colour})
+        objects.append({"name": name, "instance": f"obj{i}", "colour": colour,
+                        **({"library": False} if name in suite.unlisted_pool else {})})
         colour_of[f"obj{i}"] = (colour, name)
     return objects, colour_of
 
@@ -120,7 +122,7 @@ def _play_round(world: World, suite: Suite, colour_of: dict[str, tuple[str, str]
                 record: dict[str, Any]) -> int:
     """Ask for remaining objects until the round ends; the turns go into ``record``. Returns the
     number of objects a grasp removed."""
-    pipeline = worker().pipeline(world, tuple(suite.unlisted_pool))
+    pipeline = worker().pipeline(world)
     # A pile leaves out objects that rolled out of the workspace (sim.clutter): never ask for those.
     remaining = [n for n in colour_of if n in world.instances]
     record["objects"] = len(remaining)

@@ -12,7 +12,7 @@ from saygrasp.language import parse
 from saygrasp.objects.library import ObjectLibrary
 from saygrasp.perception import perceive
 from saygrasp.perception.grounding import UNKNOWN
-from saygrasp.perception.pose_observed import complete_points, mirror_normal
+from saygrasp.perception.pose_observed import complete_points, mirror_plane
 from saygrasp.sim import ground_truth as gt
 from saygrasp.sim.world import World
 
@@ -87,15 +87,34 @@ def test_a_library_object_keeps_its_model_for_a_generic_phrase(demo):
     assert r.status == "ok" and r.target_object == "mug" and r.pose.observed_mesh is None
 
 
-def test_half_a_cylinder_seen_is_completed_to_the_whole():
-    theta = np.linspace(-np.pi / 2, np.pi / 2, 60)  # the front half of a 3 cm radius cylinder, seen along +x
-    z = np.linspace(0.0, 0.1, 10)
-    pts = np.array([[-0.03 * np.cos(t), 0.03 * np.sin(t), h] for t in theta for h in z])
-    d = mirror_normal(pts, np.array([0.0, 0.0, 1.0]), np.array([1.0, 0.0, -0.5]))
-    assert np.allclose(d, [1.0, 0.0, 0.0])
-    full = complete_points(pts, d)
-    assert np.ptp(full[:, 0]) == pytest.approx(0.06, abs=0.004)
-    assert np.ptp(full[:, 1]) == pytest.approx(0.06, abs=0.001)
+def _seen_from(points, normals, camera):
+    return points[np.einsum("ij,ij->i", normals, camera - points) > 0]
+
+
+def test_what_a_camera_30_degrees_up_sees_of_a_ball_and_a_can_is_completed_to_the_whole():
+    camera, up = np.array([-1.0, 0.0, 0.6]), np.array([0.0, 0.0, 1.0])
+    k = np.arange(4000) + 0.5  # a 3.5 cm ball: the half facing the camera
+    phi, theta = np.arccos(1 - 2 * k / 4000), np.pi * (1 + 5**0.5) * k
+    n = np.column_stack([np.cos(theta) * np.sin(phi), np.sin(theta) * np.sin(phi), np.cos(phi)])
+    ball = _seen_from(0.035 * n + [0.0, 0.0, 0.035], n, camera)
+    plane = mirror_plane(ball, up, ball.mean(axis=0) - camera)
+    assert np.allclose(plane[0], [1.0, 0.0, 0.0], atol=1e-3)
+    assert np.ptp(complete_points(ball, *plane), axis=0) == pytest.approx([0.07, 0.07, 0.07], abs=0.012)
+    a, z = np.linspace(0, 2 * np.pi, 200, endpoint=False), np.linspace(0.0, 0.1, 30)  # a 6 cm can, 10 cm tall
+    side = np.array([[0.03 * np.cos(t), 0.03 * np.sin(t), h] for t in a for h in z])
+    normals = np.array([[np.cos(t), np.sin(t), 0.0] for t in a for h in z])
+    top = np.array([[r * np.cos(t), r * np.sin(t), 0.1] for t in a for r in np.sqrt(np.linspace(0, 1, 30)) * 0.03])
+    can = np.vstack([_seen_from(side, normals, camera), top])
+    full = complete_points(can, *mirror_plane(can, up, can.mean(axis=0) - camera))
+    assert np.ptp(full, axis=0) == pytest.approx([0.06, 0.06, 0.1], abs=0.004)
+
+
+def test_an_elongated_footprint_is_mirrored_about_its_own_long_axis():
+    up = np.array([0.0, 0.0, 1.0])
+    line = np.column_stack([np.linspace(0.0, 0.2, 50), np.linspace(0.0, 0.2, 50), np.zeros(50)])  # 45 degrees to the view
+    pts = np.vstack([line, line + [0.02, -0.02, 0.0]])
+    d, _ = mirror_plane(pts, up, np.array([1.0, 0.0, -0.5]))
+    assert np.allclose(np.abs(d), [2**-0.5, 2**-0.5, 0.0], atol=1e-6) and d[0] > 0  # across it, away from the camera
 
 
 def test_requests_for_unlisted_objects_say_colour_then_place():

@@ -23,44 +23,47 @@ from saygrasp.perception.grounding import UNKNOWN
 from saygrasp.perception.pose import PoseEstimate
 from saygrasp.perception.result import Proposal, TablePlane
 
-RIM_SHARE = 0.15  # the outermost 15 % of the lateral extent, on each side, are the rim
+RIM_SHARE = 0.03  # the outermost 3 % of the extent across the view, on each side, are the rim
 ON_TABLE = 0.03  # lowest seen point within 3 cm of the table: the object stands on it
 ELONGATED = 1.5  # footprint long / short side above this: mirrored across its long axis
 
 
-def complete_points(points: NDArray[np.float64], view_dir: NDArray[np.float64]) -> NDArray[np.float64]:
-    """The seen points plus their mirror image behind the silhouette's rim (world frame).
+def complete_points(points: NDArray[np.float64], normal: NDArray[np.float64], offset: float) -> NDArray[np.float64]:
+    """The seen points plus the mirror image of those in front of the vertical plane
+    ``p @ normal == offset`` behind it (world frame; ``normal`` horizontal, pointing away from the camera)."""
+    d = np.asarray(normal, dtype=float)
+    s = points @ d
+    front = s < offset
+    return np.vstack([points, points[front] + np.outer(2.0 * (offset - s[front]), d)])
 
-    ``view_dir``: the horizontal direction from the camera to the object (unit).
+
+def mirror_plane(points: NDArray[np.float64], up: NDArray[np.float64], view: NDArray[np.float64]) -> tuple[NDArray[np.float64], float]:
+    """Where the hidden back is mirrored from: a vertical plane (its normal, pointing away from the
+    camera, and offset).
+
+    An elongated footprint (long / short side above ``ELONGATED``) is mirrored about its own long
+    axis, the centre line of its smallest rectangle: a banana lying at an angle to the view. Else the
+    plane faces the camera and passes through the rim, the points outermost across the view (a can's
+    axis, a ball's middle): the outermost ``RIM_SHARE`` on each side, whose depths' median it takes.
     """
-    d = np.asarray(view_dir, dtype=float)
-    u = np.array([-d[1], d[0], 0.0])  # across the view
-    s, lat = points @ d, points @ u
-    lo, hi = np.percentile(lat, [1.0, 99.0])
-    width = max(hi - lo, 1e-6)
-    rim = (lat <= lo + RIM_SHARE * width) | (lat >= hi - RIM_SHARE * width)
-    s_rim = float(np.median(s[rim])) if rim.any() else float(np.max(s))
-    front = s < s_rim
-    mirrored = points[front] + np.outer(2.0 * (s_rim - s[front]), d)
-    return np.vstack([points, mirrored])
-
-
-def mirror_normal(points: NDArray[np.float64], up: NDArray[np.float64], view: NDArray[np.float64]) -> NDArray[np.float64]:
-    """The horizontal direction the hidden back lies along: across the long axis of an elongated
-    footprint (a banana lying diagonally is mirrored about its own spine), else the view direction;
-    pointing away from the camera."""
     view = view - (view @ up) * up
     view = view / max(np.linalg.norm(view), 1e-9)
     x0 = np.cross([0.0, 1.0, 0.0], up) if abs(up[0]) < 0.9 else np.cross([1.0, 0.0, 0.0], up)
     x0 /= np.linalg.norm(x0)
     y0 = np.cross(up, x0)
-    _, half, ang = min_area_rect(np.column_stack([points @ x0, points @ y0]))
-    if max(half) < ELONGATED * max(min(half), 1e-6):
-        return view
-    if half[0] > half[1]:
-        ang += np.pi / 2  # across the long side
-    d = np.cos(ang) * x0 + np.sin(ang) * y0
-    return d if d @ view >= 0 else -d
+    centre, half, ang = min_area_rect(np.column_stack([points @ x0, points @ y0]))
+    if max(half) >= ELONGATED * max(min(half), 1e-6):
+        if half[0] > half[1]:
+            ang += np.pi / 2  # across the long side
+        d = np.cos(ang) * x0 + np.sin(ang) * y0
+        d = d if d @ view >= 0 else -d
+        return d, float((centre[0] * x0 + centre[1] * y0) @ d)
+    u = np.cross(up, view)  # across the view
+    s, lat = points @ view, points @ u
+    lo, hi = np.percentile(lat, [0.5, 99.5])
+    width = max(hi - lo, 1e-6)
+    rim = (lat <= lo + RIM_SHARE * width) | (lat >= hi - RIM_SHARE * width)
+    return view, float(np.median(s[rim])) if rim.any() else float(np.max(s))
 
 
 def observed_pose(proposal: Proposal, table: TablePlane, camera_world: NDArray[np.float64]) -> PoseEstimate:
@@ -68,7 +71,7 @@ def observed_pose(proposal: Proposal, table: TablePlane, camera_world: NDArray[n
     pts = np.asarray(proposal.points_world, dtype=float)
     n = np.asarray(table.normal, dtype=float)
     h = table.signed_height(pts)
-    full = complete_points(pts, mirror_normal(pts, n, proposal.centroid_world - camera_world))
+    full = complete_points(pts, *mirror_plane(pts, n, proposal.centroid_world - camera_world))
     h_full = table.signed_height(full)
     # Standing on the table: down to it (its lowest part is hidden from the camera); resting on
     # something else (a pile): down to its lowest seen point.

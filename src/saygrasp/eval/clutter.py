@@ -96,7 +96,8 @@ def _turn(world: World, pipeline: Pipeline, target: str, text: str) -> tuple[dic
     pose = result.perception.pose if result.perception is not None else None
     turn = {"command": text, "status": result.status, "stage": result.stage, "reason": result.reason,
             "success": score.grasp_success, "executed": arm_moved(result), "grasps": grasps_executed(result),
-            "right_instance": score.right_instance,
+            "right_instance": score.right_instance, "chosen": score.chosen_instance, "lifted": score.lifted_instance
+            if (score.lift_height or 0.0) >= LIFT_SUCCESS_HEIGHT else None, "target": target,
             "pose_fitness": None if pose is None else round(float(pose.fitness), 4), "timings": dict(result.timings),
             "actions": [a.to_dict() for a in result.actions]}
     return turn, score

@@ -14,7 +14,6 @@ import numpy as np
 from numpy.typing import NDArray
 
 from saygrasp.core.spatial import SpeakerFrame
-from saygrasp.eval.stats import mean_sd
 
 # A superlative is said only when the target leads the others of its colour by this much (m):
 # closer calls are no fair request (a person would point).
@@ -41,6 +40,14 @@ def describe(target: str, colour_of: dict[str, tuple[str, str]], positions: dict
     return None
 
 
+def _wrong(turn: dict[str, Any]) -> bool:
+    """The arm went for another object: the proposal chosen covers another one most, or another rose."""
+    target = turn.get("target")
+    if target is None:  # a record from before "target" was kept: its mask test
+        return not turn.get("right_instance")
+    return turn.get("chosen") not in (None, target) or turn.get("lifted") not in (None, target)
+
+
 def unlisted_metrics(turns: list[dict[str, Any]]) -> list[tuple[str, float]]:
     """Right object, grasp success and request success over the requests for unlisted objects (rows
     only when there were any)."""
@@ -50,11 +57,11 @@ def unlisted_metrics(turns: list[dict[str, Any]]) -> list[tuple[str, float]]:
     grasps = sum(int(t.get("grasps", int(bool(t.get("executed"))))) for t in asked)
     lifted = sum(bool(t.get("success")) for t in asked)
     moved = [t for t in asked if t.get("executed")]
+    wrong = sum(_wrong(t) for t in moved)
     return [
         ("requests for objects with no model", float(len(asked))),
-        ("no model: right object when the arm moved (%)",
-         100.0 * mean_sd(float(bool(t.get("right_instance"))) for t in moved)[0] if moved else float("nan")),
-        ("no model: wrong object moved (%)", 100.0 * sum(not t.get("right_instance") for t in moved) / len(asked)),
+        ("no model: right object when the arm moved (%)", 100.0 * (1.0 - wrong / len(moved)) if moved else float("nan")),
+        ("no model: wrong object moved (%)", 100.0 * wrong / len(asked)),
         ("no model: grasp success rate (%)", 100.0 * lifted / grasps if grasps else float("nan")),
         ("no model: request success rate (%)", 100.0 * lifted / len(asked)),
     ]

@@ -25,7 +25,7 @@ from saygrasp.eval.episode import (
     score_episode,
 )
 from saygrasp.eval.stats import mean_sd
-from saygrasp.eval.unlisted import describe, unlisted_metrics
+from saygrasp.eval.unlisted import describe, seen_by_speaker, unlisted_metrics
 from saygrasp.eval.suites import Suite, _scene, _words
 from saygrasp.eval.worker import worker
 from saygrasp.robot.drivers.sim import SimDriver
@@ -137,8 +137,8 @@ def _play_round(world: World, suite: Suite, colour_of: dict[str, tuple[str, str]
         target = askable[int(rng.integers(len(askable)))]
         colour, name = colour_of[target]
         unlisted = name in suite.unlisted_pool
-        text = describe(target, colour_of, gt.object_poses(world), remaining) if unlisted else \
-            f"pick up the {colour} {_words(name)}"
+        text = describe(target, colour_of, gt.object_poses(world), seen_by_speaker(world, remaining)) if unlisted \
+            else f"pick up the {colour} {_words(name)}"
         if text is None:  # its colour and place do not single it out: a person would point
             declined.add(target)
             continue

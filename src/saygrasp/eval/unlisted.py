@@ -1,8 +1,10 @@
 """Requests for objects the pipeline's library lacks (the ``no_mesh`` suites).
 
 Such an object cannot be named ("the banana" means nothing to a robot with no banana), so the
-request says what a person would: its colour, and when another object on the table has that
-colour too, where it is among them ("the leftmost yellow thing"). The description is made from
+request says what a person would: its colour, and when another object in view has that
+colour too, where it is among them ("the leftmost yellow thing"). Only what the speaker can see
+counts (they stand on the camera's side): a thing hidden behind a cereal box is not asked for by
+its colour, and does not make "the rightmost white thing" of the one in view. The description is made from
 the simulator's ground truth, here in eval/ only; the pipeline sees the words and one frame.
 """
 
@@ -14,18 +16,29 @@ import numpy as np
 from numpy.typing import NDArray
 
 from saygrasp.core.spatial import SpeakerFrame
+from saygrasp.sim import ground_truth as gt
+from saygrasp.sim.world import World
 
 # A superlative is said only when the target leads the others of its colour by this much (m):
 # closer calls are no fair request (a person would point).
 SUPERLATIVE_MARGIN = 0.05
+SEEN_SHARE = 0.3  # of an object's pixels in view: enough for a person to say what colour it is
+
+
+def seen_by_speaker(world: World, instances: list[str]) -> list[str]:
+    """Those of ``instances`` at least ``SEEN_SHARE`` in view of the world's first camera."""
+    camera = world.camera_names[0]
+    return [n for n in instances if gt.visible_fraction(world, camera, n) >= SEEN_SHARE]
 
 
 def describe(target: str, colour_of: dict[str, tuple[str, str]], positions: dict[str, NDArray[np.float64]],
              on_table: list[str], speaker: SpeakerFrame | None = None) -> str | None:
     """"pick up the yellow thing" / "pick up the leftmost yellow thing", or None when its colour and
-    place do not single it out."""
+    place among ``on_table`` (the objects in view) do not single it out, or it is not in view."""
     speaker = speaker or SpeakerFrame()
     colour = colour_of[target][0]
+    if target not in on_table:
+        return None
     same = [n for n in on_table if colour_of[n][0] == colour]
     if same == [target]:
         return f"pick up the {colour} thing"

@@ -33,6 +33,7 @@ from saygrasp.grasp.box_grasp import wsgs_box_grasp
 from saygrasp.grasp.options import GraspOptions
 from saygrasp.grasp.prepare import GraspScene, prepare_scene, validate
 from saygrasp.grasp.refusal import box_footprint, failure_fix, failure_message, lies_flat
+from saygrasp.grasp.seen import closing_on_seen
 from saygrasp.grasp.search import Checked, check_denser_rims, check_in_turn, generate, looks_reachable
 
 log = logging.getLogger(__name__)
@@ -121,6 +122,11 @@ def plan_grasps(
         raise _refusal(pose.object_name, scene, checked.counts, checked.refused)
     # Best first among those that look reachable, then the rest (the motion planner decides).
     feasible = checked.feasible
+    if pose.observed_mesh is not None:
+        feasible = closing_on_seen(feasible, scene.target_points[len(scene.samples):], gripper)
+        if not feasible:
+            raise GraspError(f"cannot grasp: every grasp of the {pose.object_name} object that fits closes only on the "
+                             "part of it the camera did not see", "give the camera another view, or name it if it is in the library")
     reach = looks_reachable(np.array([g.T_world_tcp for g in feasible]), opt)
     feasible = [g for _, g in sorted(zip(reach, feasible), key=lambda rg: (not rg[0], -rg[1].score))]
     timings["total"] = time.perf_counter() - t0

@@ -139,9 +139,12 @@ class _Poses:
                 rgb = tpl.colour_rgbs[_nearest_declared_colour(self.proposals[i].lab, tpl)]
             po = v.opt.pose.quick() if quick else v.opt.pose
             self.done[i] = (estimate_pose(self.proposals[i], tpl, v.table, v.frame, v.depth, v.rng, rgb, po), quick)
-            if not quick and v.command.target.unlisted and self.done[i][0].score < NO_MODEL_BELOW:
+            est = self.done[i][0]
+            if not quick and v.command.target.unlisted and (est.score < NO_MODEL_BELOW
+                                                             or est.pose.box.center[2] < v.table.height):
                 # "the yellow thing" that only looks a bit like a library object: its model does not
-                # explain the points (a banana registered as a remote: 0.29), so the shape as seen is used.
+                # explain the points (a banana registered as a remote: 0.29), or puts it under the table (a
+                # spoon as a remote), so the shape as seen is used.
                 self.done[i] = (observed_pose(self.proposals[i], v.table, v.camera_world), False)
             v.timings["pose"] = v.timings.get("pose", 0.0) + time.perf_counter() - tp
         return self.done[i][0]

@@ -277,9 +277,11 @@ class ObjectLibrary:
         return observed.copy() if observed is not None else self.mesh(seen.object_name)
 
     def parts_of(self, seen: Seen) -> list[trimesh.Trimesh]:
-        """Its convex parts: the observed shape is one convex hull."""
+        """Its convex parts: the observed shape's pieces are its bodies."""
         observed = getattr(seen, "observed_mesh", None)
-        return [observed.copy()] if observed is not None else self.collision_meshes(seen.object_name)
+        if observed is None:
+            return self.collision_meshes(seen.object_name)
+        return list(observed.split(only_watertight=False)) or [observed.copy()]
 
     def __iter__(self) -> Iterator[ObjectEntry]:
         return iter(self._entries.values())

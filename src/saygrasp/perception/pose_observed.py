@@ -4,8 +4,10 @@ The camera sees the front of a thing; the grasp and motion stages need all of it
 completed the way a person would guess it: mirrored front to back about its silhouette's rim (the
 outermost points seen left and right lie where the object is widest across the view, so the back
 is as deep behind that line as the front is in front of it; an elongated thing is mirrored across
-its own long axis, its ends being the rim), and extended straight down to what it stands on. The model is the convex hull of that: a closed solid that errs on the side of more
-object, so the planner keeps its distance from the hidden side.
+its own long axis, its ends being the rim), and extended straight down to what it stands on. The model is the convex hull of that, a closed solid that errs on the side of more
+object so the planner keeps its distance from the hidden side; or, where that hull would hold far
+more than the space under the seen surface (a spoon), a few convex pieces, split by where they
+lie on the table.
 
 The model frame follows the library's convention: z along the table normal, x along the longer
 side of the footprint, the origin at the footprint's centre on the surface it stands on.
@@ -16,6 +18,7 @@ from __future__ import annotations
 import numpy as np
 import trimesh
 from numpy.typing import NDArray
+from scipy.cluster.vq import kmeans2
 
 from saygrasp.core.pose import ObjectPose
 from saygrasp.perception.bbox import min_area_rect, model_box, posed_box
@@ -24,6 +27,9 @@ from saygrasp.perception.pose import PoseEstimate
 from saygrasp.perception.result import Proposal, TablePlane
 
 RIM_SHARE = 0.03  # the outermost 3 % of the extent across the view, on each side, are the rim
+CELL = 0.005  # m: the grid the space under the points is measured on
+HULL_SLACK = 0.3  # a hull this much bigger than the space under the points is split into pieces
+MAX_PIECES = 4
 ON_TABLE = 0.03  # lowest seen point within 3 cm of the table: the object stands on it
 ELONGATED = 1.5  # footprint long / short side above this: mirrored across its long axis
 
@@ -66,6 +72,37 @@ def mirror_plane(points: NDArray[np.float64], up: NDArray[np.float64], view: NDA
     return view, float(np.median(s[rim])) if rim.any() else float(np.max(s))
 
 
+def column_volume(local: NDArray[np.float64]) -> float:
+    """The volume under the points' top surface (model frame, z up from 0), on a ``CELL`` grid."""
+    ij = np.floor(local[:, :2] / CELL).astype(np.int64)
+    ij -= ij.min(axis=0)
+    key = ij[:, 0] * (ij[:, 1].max() + 1) + ij[:, 1]
+    top = np.zeros(int(key.max()) + 1)
+    np.maximum.at(top, key, local[:, 2])
+    return float(top.sum() * CELL**2)
+
+
+def n_pieces(local: NDArray[np.float64]) -> int:
+    """How many convex pieces the shape needs: one while its hull holds at most ``HULL_SLACK`` more
+    than the space under its points (a can, a box), more for a spoon whose hull spans the gap
+    between its bowl and the end of its handle; at most ``MAX_PIECES``."""
+    under = column_volume(local)
+    for k in range(1, MAX_PIECES + 1):
+        if convex_pieces(local, k).volume <= (1.0 + HULL_SLACK) * under:
+            return k
+    return MAX_PIECES
+
+
+def convex_pieces(local: NDArray[np.float64], k: int) -> trimesh.Trimesh:
+    """The points split into ``k`` pieces by their place on the table (k-means, seeded: the same
+    view gives the same shape), each piece's convex hull, as one mesh (one body per piece)."""
+    if k <= 1 or len(local) < 4 * k:
+        return trimesh.convex.convex_hull(local)
+    _, label = kmeans2(local[:, :2], k, seed=np.random.default_rng(0), minit="++")
+    hulls = [trimesh.convex.convex_hull(local[label == j]) for j in range(k) if (label == j).sum() >= 4]
+    return trimesh.util.concatenate(hulls)
+
+
 def observed_pose(proposal: Proposal, table: TablePlane, camera_world: NDArray[np.float64]) -> PoseEstimate:
     """The pose (name ``perception.grounding.UNKNOWN``) and completed shape of one proposal."""
     pts = np.asarray(proposal.points_world, dtype=float)
@@ -97,7 +134,7 @@ def observed_pose(proposal: Proposal, table: TablePlane, camera_world: NDArray[n
     T[:3, 3] = origin
     local = (solid - origin) @ T[:3, :3]
     local[:, 2] = np.maximum(local[:, 2], 0.0)
-    mesh = trimesh.convex.convex_hull(local)
+    mesh = convex_pieces(local, n_pieces(local))
     box = posed_box(model_box(np.asarray(mesh.vertices)), T)
     pose = ObjectPose(UNKNOWN, T, box, fitness=1.0, rmse=0.0, observed_mesh=mesh)
     return PoseEstimate(pose, free_space_violation=0.0, score=1.0)

@@ -127,3 +127,19 @@ def test_requests_for_unlisted_objects_say_colour_then_place():
     assert describe("b", colour_of, poses, ["a", "b", "c"]) == "pick up the rightmost yellow thing"
     poses["b"][:3, 3] = [0.5, -0.19, 0.0]  # side by side: no fair request
     assert describe("a", colour_of, poses, ["a", "b"]) is None
+
+
+@pytest.mark.slow
+def test_a_no_mesh_round_asks_for_the_unlisted_objects_by_what_is_seen_and_scores_them():
+    from saygrasp.eval.clutter import clutter_metrics, run_clutter_round
+    from saygrasp.eval.suites import load_suite
+
+    suite, _ = load_suite("no_mesh_packed")
+    record = run_clutter_round(suite.model_dump(), "panda", 0, 7)
+    assert "error" not in record, record.get("error")
+    asked = [t for t in record["turns"] if t["unlisted"]]
+    assert asked and all(t["command"].endswith(" thing") for t in asked)
+    assert all(t["target"] and "chosen" in t and "lifted" in t for t in record["turns"])
+    rows = dict(clutter_metrics([record]))
+    assert rows["requests for objects with no model"] == len(asked)
+    assert 0.0 <= rows["no model: wrong object moved (%)"] <= 100.0

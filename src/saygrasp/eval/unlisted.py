@@ -54,11 +54,14 @@ def describe(target: str, colour_of: dict[str, tuple[str, str]], positions: dict
 
 
 def _wrong(turn: dict[str, Any]) -> bool:
-    """The arm went for another object: the proposal chosen covers another one most, or another rose."""
+    """The arm went for another object: another rose, or none did and the proposal chosen covers
+    another one most (one that covers two in a pile, the target lifted, is no wrong move)."""
     target = turn.get("target")
     if target is None:  # a record from before "target" was kept: its mask test
         return not turn.get("right_instance")
-    return turn.get("chosen") not in (None, target) or turn.get("lifted") not in (None, target)
+    if turn.get("lifted") is not None:
+        return turn["lifted"] != target
+    return turn.get("chosen") not in (None, target)
 
 
 def unlisted_metrics(turns: list[dict[str, Any]]) -> list[tuple[str, float]]:

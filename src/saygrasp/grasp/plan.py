@@ -119,14 +119,16 @@ def plan_grasps(
     t_check = time.perf_counter()
     timings = {"prepare": t_prep - t0, "generate": t_gen - t_prep, "check": t_check - t_gen}
     if not checked.feasible:
-        raise _refusal(pose.object_name, scene, checked.counts, checked.refused)
+        # An object with no model is "the object", not "unknown", in what the person is told.
+        raise _refusal("the object" if pose.observed_mesh is not None else pose.object_name, scene, checked.counts,
+                       checked.refused)
     # Best first among those that look reachable, then the rest (the motion planner decides).
     feasible = checked.feasible
     if pose.observed_mesh is not None:
         feasible = closing_on_seen(feasible, scene.target_points[len(scene.samples):], gripper)
         if not feasible:
-            raise GraspError(f"cannot grasp: every grasp of the {pose.object_name} object that fits closes only on the "
-                             "part of it the camera did not see", "give the camera another view, or name it if it is in the library")
+            raise GraspError("cannot grasp: every grasp of the object that fits closes only on the part of it the "
+                             "camera did not see", "give the camera another view, or name it if it is in the library")
     reach = looks_reachable(np.array([g.T_world_tcp for g in feasible]), opt)
     feasible = [g for _, g in sorted(zip(reach, feasible), key=lambda rg: (not rg[0], -rg[1].score))]
     timings["total"] = time.perf_counter() - t0

@@ -143,3 +143,22 @@ def test_a_no_mesh_round_asks_for_the_unlisted_objects_by_what_is_seen_and_score
     rows = dict(clutter_metrics([record]))
     assert rows["requests for objects with no model"] == len(asked)
     assert 0.0 <= rows["no model: wrong object moved (%)"] <= 100.0
+
+
+@pytest.mark.parametrize("text,instance", [("拿起蓝色的东西", "can"), ("拿起最左边的黄色的东西", "block"),
+                                           ("拿起圆柱形的东西", "can")])
+def test_mandarin_names_an_object_with_no_model_by_colour_place_and_shape(demo, text, instance):
+    r = _perceive(demo, text)
+    assert r.status == "ok" and r.target_object == UNKNOWN
+    assert np.linalg.norm(r.target.centroid_world[:2] - demo[2][instance][:2, 3]) < 0.05
+
+
+def test_the_answer_to_which_yellow_thing_picks_one(demo):
+    from saygrasp.app.dialogue import merge
+
+    lib, frame = demo[0], demo[1]
+    pending = parse("pick up the yellow thing", lib)
+    assert perceive(frame, pending, lib).status == "ambiguous"
+    answered = merge(pending, parse("the left one", lib), "the left one")
+    r = perceive(frame, answered, lib)
+    assert r.status == "ok" and np.linalg.norm(r.target.centroid_world[:2] - demo[2]["block"][:2, 3]) < 0.05

@@ -162,3 +162,19 @@ def test_the_answer_to_which_yellow_thing_picks_one(demo):
     answered = merge(pending, parse("the left one", lib), "the left one")
     r = perceive(frame, answered, lib)
     assert r.status == "ok" and np.linalg.norm(r.target.centroid_world[:2] - demo[2]["block"][:2, 3]) < 0.05
+
+
+def test_put_it_down_when_it_has_no_model_parses_as_the_thing(demo):
+    from saygrasp.app.followup import name_it, said_name
+
+    lib = demo[0]
+    assert said_name(UNKNOWN) == "thing" and said_name("toy_block") == "toy block"
+    command = parse(name_it("put it left of the mug", UNKNOWN, lib), lib)
+    assert command.status == "ok" and command.action == "place" and command.destination.reference.head == "mug"
+    assert parse(name_it("把它放在杯子左边", UNKNOWN, lib), lib).status == "ok"
+
+
+def test_session_and_serve_take_a_built_in_scene_name():
+    from saygrasp.cli.argtypes import scene_file
+
+    assert scene_file("tabletop_no_model").name == "tabletop_no_model.yaml"

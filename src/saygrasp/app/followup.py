@@ -19,6 +19,7 @@ from dataclasses import dataclass, replace
 from saygrasp.core.command import Command, NounPhrase
 from saygrasp.core.lexicon import ELLIPTIC_HEADS
 from saygrasp.objects.library import ObjectLibrary
+from saygrasp.perception.grounding import UNKNOWN
 
 IT_EN = re.compile(r"\bit\b")
 IT_ZH = "它"
@@ -36,10 +37,19 @@ def says_it(text: str) -> bool:
     return bool(IT_EN.search(text.lower())) or IT_ZH in text
 
 
+def said_name(object_name: str) -> str:
+    """How the robot says an object's name: "toy block"; "thing" for one it has no model of."""
+    return "thing" if object_name == UNKNOWN else object_name.replace("_", " ")
+
+
 def name_it(text: str, object_name: str, library: ObjectLibrary) -> str:
-    """``text`` with "it" / "它" replaced by the object's name in the text's language."""
-    noun = object_name.replace("_", " ")
-    zh = library.get(object_name).synonyms_zh if object_name in library.names() else ()
+    """``text`` with "it" / "它" replaced by the object's name in the text's language (an object the
+    library has no model of is "the thing" / "东西", which grounds to what is held, not to a name)."""
+    noun = said_name(object_name)
+    if object_name in library.names():
+        zh = library.get(object_name).synonyms_zh
+    else:
+        zh = ("东西",) if object_name == UNKNOWN else ()
     return IT_EN.sub(f"the {noun}", text).replace(IT_ZH, zh[0] if zh else noun)
 
 

@@ -27,7 +27,7 @@ from saygrasp.app.cells import FrameCell, SimCell
 from saygrasp.app.config import PipelineConfig
 from saygrasp.app.confirm import CONFIRM_MARGIN, doubt, what_it_will_do
 from saygrasp.app.dialogue import NO_WORDS, YES_WORDS, Candidate, Dialogue, is_cancel, normalise
-from saygrasp.app.followup import Recent, follow_up, name_it, says_it
+from saygrasp.app.followup import Recent, follow_up, name_it, said_name, says_it
 from saygrasp.app.heard import heard_problem
 from saygrasp.app.clear_way import run_clearing
 from saygrasp.app.interpret import SceneCheck, check_on_look, checkable
@@ -247,7 +247,7 @@ class Session:
         if command.status == "rejected":  # "I don't know 'teapot'": said before anything else
             return self._done(text, "refused", command=command, reason=command.message)
         if self.held is not None:
-            name = self.held.object_name.replace("_", " ")
+            name = said_name(self.held.object_name)
             return self._done(text, "refused", command=command,
                               reason=f"I am holding the {name}; say where to put it first (e.g. 'put it in "
                                      "front of me')")
@@ -342,7 +342,7 @@ class Session:
         """"put it ...": parse with the held object named, then set it down (``app.session_put``)."""
         held = self.held
         assert held is not None
-        noun = held.object_name.replace("_", " ")
+        noun = said_name(held.object_name)
         t0 = time.perf_counter()
         try:
             command = parse(name_it(text, held.object_name, self.library), self.library,

@@ -63,6 +63,13 @@ def existing_file(text: str) -> Path:
     return _existing(text, Path.is_file, "a file")
 
 
+def scene_file(text: str) -> Path:
+    """A scene file, or the name of a built-in scene (``tabletop_no_model``), as ``saygrasp run`` takes."""
+    from saygrasp.sim.scene_file import resolve_scene_path  # argparse types load before any command runs
+
+    return existing_file(str(resolve_scene_path(text)))
+
+
 def existing_folder(text: str) -> Path:
     return _existing(text, Path.is_dir, "a folder")
 

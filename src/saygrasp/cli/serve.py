@@ -35,8 +35,8 @@ def register(subparsers: argparse._SubParsersAction) -> None:
                                           "push-to-talk, typed commands, questions with clickable answers, "
                                           "a stop button. Prints the page's URL (with its token) and serves "
                                           "until Ctrl-C.")
-    p.add_argument("--scene", type=cli_types.existing_file, required=True,
-                   help="scene YAML, simulated (see docs/scene_format.md)")
+    p.add_argument("--scene", type=cli_types.scene_file, required=True,
+                   help="scene YAML or a built-in scene name, simulated (see docs/scene_format.md)")
     p.add_argument("--robot", choices=("panda", "ur5e"), help="override the scene's robot")
     p.add_argument("--camera", help="camera name (default: the scene's first camera)")
     cli_types.add_library_option(p)

@@ -20,6 +20,7 @@ from concurrent.futures import ThreadPoolExecutor, wait
 from pathlib import Path
 from typing import BinaryIO, TextIO
 
+from saygrasp.app.followup import said_name
 from saygrasp.app.dialogue import normalise
 from saygrasp.app.config import PipelineConfig
 from saygrasp.app.session import Session, TurnResult
@@ -43,7 +44,8 @@ def register(subparsers: argparse._SubParsersAction) -> None:
                               description="Reads one command (or answer) per line on stdin: typed text, or "
                                           "@path.wav for a recording. 'quit' or end of input ends it.")
     where = p.add_mutually_exclusive_group(required=True)
-    where.add_argument("--scene", type=cli_types.existing_file, help="scene YAML, simulated (see docs/scene_format.md)")
+    where.add_argument("--scene", type=cli_types.scene_file,
+                       help="scene YAML or a built-in scene name, simulated (see docs/scene_format.md)")
     where.add_argument("--frame", type=cli_types.existing_folder, metavar="DIR",
                        help="a real camera's frame folder (docs/frame_format.md), read again every turn; a dry "
                             "run (plans, moves nothing) unless --host")
@@ -279,7 +281,7 @@ def _show(result, json_out: TextIO | None, voice: Voice | None = None) -> None:
     elif result.reason:
         line += f": {result.reason}"
     if result.holding:
-        line += f"\n    holding the {result.holding.replace('_', ' ')}"
+        line += f"\n    holding the {said_name(result.holding)}"
     _say(line)
     if voice is not None:
         problem = voice.check()
@@ -293,7 +295,7 @@ def _show(result, json_out: TextIO | None, voice: Voice | None = None) -> None:
 
 
 def _outcome_sentence(result) -> str:
-    name = (result.holding or "").replace("_", " ")
+    name = said_name(result.holding) if result.holding else ""
     if result.status == "success":
         return f"done; I am holding the {name}" if name else "done"
     return {"stopped": "stopped", "refused": result.reason, "failed": f"that did not work: {result.reason}"}.get(

@@ -59,7 +59,12 @@ def simplify_hull(hull: trimesh.Trimesh, max_vertices: int = MAX_SIMPLE_HULL_VER
     v = np.asarray(hull.vertices)
     if len(v) <= max_vertices:
         return hull
-    keep = list(np.flatnonzero(v[:, 2] < v[:, 2].min() + 5e-4))
+    bottom = np.flatnonzero(v[:, 2] < v[:, 2].min() + 5e-4)
+    if len(bottom) > max_vertices // 2:
+        # A finely sampled flat base (a box-like superquadric's) would take every place and leave a flat
+        # hull: its outline by farthest points instead, half the budget.
+        bottom = bottom[farthest_points(v[bottom], max_vertices // 2)]
+    keep = list(bottom)
     dist = np.full(len(v), np.inf)
     for i in keep or [int(np.argmin(v[:, 2]))]:
         dist = np.minimum(dist, np.linalg.norm(v - v[i], axis=1))
@@ -68,6 +73,16 @@ def simplify_hull(hull: trimesh.Trimesh, max_vertices: int = MAX_SIMPLE_HULL_VER
         keep.append(i)
         dist = np.minimum(dist, np.linalg.norm(v - v[i], axis=1))
     return trimesh.convex.convex_hull(v[keep])
+
+
+def farthest_points(points: np.ndarray, n: int) -> np.ndarray:
+    """Indices of ``n`` farthest-point samples of ``points``, from the first one."""
+    keep = [0]
+    dist = np.linalg.norm(points - points[0], axis=1)
+    while len(keep) < n:
+        keep.append(int(np.argmax(dist)))
+        dist = np.minimum(dist, np.linalg.norm(points - points[keep[-1]], axis=1))
+    return np.asarray(keep)
 
 
 def convex_parts(

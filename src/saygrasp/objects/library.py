@@ -202,6 +202,12 @@ class ObjectLibrary:
     def names(self) -> list[str]:
         return list(self._entries)
 
+    def plus(self, other: ObjectLibrary) -> ObjectLibrary:
+        """This library and ``other``'s objects (an object of ``other`` replaces one of the same name):
+        generated objects added to the built-ins without reading the built-ins again. Entries and meshes
+        are shared, not copied."""
+        return ObjectLibrary({**self._entries, **other._entries}, {**self._meshes, **other._meshes})
+
     def without(self, names: Iterable[str]) -> ObjectLibrary:
         """This library less the objects ``names`` (each looked up as ``get`` does; a name it lacks is
         ignored): what a scene's ``library: false`` objects leave the pipeline (``sim.objects.pipeline_library``).

@@ -90,6 +90,11 @@ def _coarse_hull(hull: trimesh.Trimesh, n: int) -> trimesh.Trimesh:
     return trimesh.convex.convex_hull(v[keep])
 
 
+def inside_hull(hull: trimesh.Trimesh, point: NDArray) -> bool:
+    """Whether ``point`` lies strictly inside the convex ``hull`` (behind every face)."""
+    return bool(np.all(np.einsum("ij,ij->i", point - hull.triangles_center, hull.face_normals) < 0))
+
+
 def resting_poses(mesh: trimesh.Trimesh, symmetry: str = "none") -> list[dict]:
     """The most probable resting poses: ``{"quat_wxyz": [...], "probability": p}`` (model -> resting frame).
 
@@ -104,8 +109,8 @@ def resting_poses(mesh: trimesh.Trimesh, symmetry: str = "none") -> list[dict]:
     if not hull.is_volume or hull.volume <= 0:
         return upright
     com = mesh.center_mass if mesh.is_watertight and mesh.volume > 0 else hull.center_mass
-    if not np.all(np.isfinite(com)):
-        com = hull.centroid
+    if not (np.all(np.isfinite(com)) and inside_hull(hull, com)):
+        com = hull.centroid  # trimesh redraws a centre of mass outside the hull for ever (sigma 0: the same one)
     try:
         transforms, probs = trimesh.poses.compute_stable_poses(hull, center_mass=com, n_samples=1, threshold=0.0)
     except Exception:  # degenerate hulls: the object still rests as it was modelled

@@ -26,8 +26,11 @@ from saygrasp.eval.episode import (
 )
 from saygrasp.eval.stats import mean_sd
 from saygrasp.eval.unlisted import describe, unlisted_metrics
+from saygrasp.eval.unseen import draw_unseen, unseen_count, unseen_entries, unseen_metrics
 from saygrasp.eval.suites import Suite, _scene, _words
 from saygrasp.eval.worker import worker
+from saygrasp.objects.library import ObjectLibrary
+from saygrasp.objects.unseen import seed_of
 from saygrasp.robot.drivers.sim import SimDriver
 from saygrasp.sim import ground_truth as gt
 from saygrasp.sim.scene import Scene
@@ -69,11 +72,13 @@ def _park(world: World, instance: str, slot: int) -> None:
 
 def _round_objects(suite: Suite, rng: np.random.Generator) -> tuple[list[dict[str, str]], dict[str, tuple[str, str]]]:
     """The round's objects (scene entries) and each instance's (colour, library name); those drawn
-    from ``unlisted_pool`` are ``library: false`` (the pipeline's library lacks them)."""
+    from ``unlisted_pool`` are ``library: false`` (the pipeline's library lacks them), and the generated
+    ones (``unseen_seeds``, eval/unseen.py) follow ``unseen_listed``."""
     library = worker().library
     pool, hidden = suite.object_pool, suite.unlisted_pool
     k = min(suite.unlisted_per_round, len(hidden), suite.objects_per_round)
-    names = [pool[i] for i in rng.choice(len(pool), size=suite.objects_per_round - k, replace=False)]
+    generated = unseen_count(suite, rng)  # 0, drawing nothing, for a suite without generated objects
+    names = [pool[i] for i in rng.choice(len(pool), size=suite.objects_per_round - k - generated, replace=False)]
     names += [hidden[i] for i in rng.choice(len(hidden), size=k, replace=False)] if k else []
     objects, colour_of = [], {}
     for i, name in enumerate(names):
@@ -82,7 +87,21 @@ def _round_objects(suite: Suite, rng: np.random.Generator) -> tuple[list[dict[st
         objects.append({"name": name, "instance": f"obj{i}", "colour": colour,
                         **({"library": False} if name in suite.unlisted_pool else {})})
         colour_of[f"obj{i}"] = (colour, name)
+    for entry in unseen_entries(draw_unseen(suite, rng, generated), len(objects), suite.unseen_listed):
+        objects.append(entry)
+        colour_of[entry["instance"]] = (entry["colour"], entry["name"])
     return objects, colour_of
+
+
+def _round_library(objects: list[dict[str, Any]]) -> ObjectLibrary:
+    """The world's library for the round: the worker's, plus the round's generated objects."""
+    seeds = [s for s in (seed_of(o["name"]) for o in objects) if s is not None]
+    return worker().library_with(seeds)
+
+
+def _noun(world: World, name: str) -> str:
+    """What a request calls a library object: its words ("cereal box"), a generated one its noun."""
+    return world.library.get(name).synonyms_en[0] if seed_of(name) is not None else _words(name)
 
 
 def _turn(world: World, pipeline: Pipeline, target: str, text: str) -> tuple[dict[str, Any], EpisodeScore]:
@@ -135,14 +154,17 @@ def _play_round(world: World, suite: Suite, colour_of: dict[str, tuple[str, str]
             break
         target = askable[int(rng.integers(len(askable)))]
         colour, name = colour_of[target]
-        unlisted = name in suite.unlisted_pool
+        generated = seed_of(name) is not None
+        unlisted = name in suite.unlisted_pool or (generated and not suite.unseen_listed)
         text = describe(target, colour_of, gt.object_poses(world), remaining) if unlisted else \
-            f"pick up the {colour} {_words(name)}"
+            f"pick up the {colour} {_noun(world, name)}"
         if text is None:  # its colour and place do not single it out: a person would point
             declined.add(target)
             continue
         turn, score = _turn(world, pipeline, target, text)
         turn["on_table"], turn["unlisted"] = len(remaining), unlisted
+        if generated:
+            turn["unseen"] = True
         record["turns"].append(turn)
         if not turn["executed"]:
             declined.add(target)  # the target was not tried: ask for another object
@@ -171,7 +193,7 @@ def run_clutter_round(suite_fields: dict[str, Any], robot: str, round_index: int
     start = time.perf_counter()
     try:
         scene = Scene.model_validate(_scene(robot, objects, {"layout": suite.layout, "seed": seed}, suite.depth_noise))
-        world = World.from_scene(scene, worker().library, seed=seed)
+        world = World.from_scene(scene, _round_library(objects), seed=seed)
     except Exception as err:  # a scene that cannot be built is a data point, not the end of the run
         record.update(error=f"{type(err).__name__}: {err}", attempts=0, successes=0, removed=0)
         return record
@@ -228,6 +250,7 @@ def clutter_metrics(records: list[dict[str, Any]]) -> list[tuple[str, float]]:
                                   for t in turns for a in t.get("actions", ())))),
         *_by_heap_size(turns),
         *unlisted_metrics(turns),
+        *unseen_metrics(turns),
     ]
 
 

@@ -23,7 +23,7 @@ from pathlib import Path
 from typing import Annotated, Any, Literal
 
 import numpy as np
-from pydantic import BaseModel, ConfigDict, Field, ValidationError
+from pydantic import BaseModel, ConfigDict, Field, ValidationError, model_validator
 
 from saygrasp.core.errors import SaygraspError
 from saygrasp.core.limits import MAX_SEED
@@ -41,6 +41,8 @@ class _Strict(BaseModel):
 
 
 Count = Annotated[int, Field(ge=1, le=100_000, strict=True)]
+Seed = Annotated[int, Field(ge=0, le=MAX_SEED, strict=True)]
+PerRound = Annotated[int, Field(ge=0, le=40, strict=True)]
 
 
 class TargetSpec(_Strict):
@@ -92,8 +94,29 @@ class Suite(_Strict):
     # the table, and requests name them by colour and place ("the leftmost yellow thing"; eval/unlisted.py).
     unlisted_pool: list[str] = Field(default_factory=list)
     unlisted_per_round: Annotated[int, Field(ge=0, le=40, strict=True)] = 0
+    # Generated objects (objects/unseen.py, eval/unseen.py): each round puts this many (a number, or
+    # [min, max]) on the table, their seeds drawn from [start, end); listed: in the pipeline's library
+    # and asked for by colour and noun ("the red gizmo"); else library: false, by colour and place.
+    unseen_seeds: tuple[Seed, Seed] | None = None
+    unseen_per_round: PerRound | tuple[PerRound, PerRound] = 0
+    unseen_listed: Annotated[bool, Field(strict=True)] = True
     # every episode's camera: a real camera's depth errors (sim/depth_noise.py), None = exact depth
     depth_noise: Literal["d435", "azure_kinect"] | None = None
+
+
+    @model_validator(mode="after")
+    def _unseen_fits(self) -> Suite:
+        per = self.unseen_per_round
+        lo, hi = (per, per) if isinstance(per, int) else per
+        if lo > hi:
+            raise ValueError(f"unseen_per_round [{lo}, {hi}]: the minimum is above the maximum")
+        if hi and self.unseen_seeds is None:
+            raise ValueError("unseen_per_round needs unseen_seeds: [start, end] to draw the generated objects from")
+        if self.unseen_seeds is not None and self.unseen_seeds[1] - self.unseen_seeds[0] < max(hi, 1):
+            raise ValueError(f"unseen_seeds {list(self.unseen_seeds)} holds fewer than {max(hi, 1)} seeds (end is excluded)")
+        if hi + min(self.unlisted_per_round, len(self.unlisted_pool)) > self.objects_per_round:
+            raise ValueError("unseen_per_round and unlisted_per_round together exceed objects_per_round")
+        return self
 
 
 def builtin_suite_path(name: str) -> Path:

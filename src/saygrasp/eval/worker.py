@@ -3,27 +3,42 @@ per worker process (``eval.bench`` runs episodes in processes; the first call in
 
 from __future__ import annotations
 
+from collections.abc import Iterable
+
 from saygrasp.app.pipeline import Pipeline
 from saygrasp.objects.library import ObjectLibrary
+from saygrasp.objects.unseen import unseen_library
 from saygrasp.sim.objects import pipeline_library
 from saygrasp.sim.world import World
 
 
 class Worker:
-    """The library and a pipeline per robot (models load once). The world keeps the whole library;
-    the pipeline gets the world's scene's (``sim.objects.pipeline_library``: less its ``library: false``
-    objects), and builds templates once per such library."""
+    """The library and a pipeline per robot (models load once). The world keeps its whole library (the
+    worker's, plus a round's generated objects); the pipeline gets the world's scene's
+    (``sim.objects.pipeline_library``: less its ``library: false`` objects), and builds templates once per
+    such library."""
 
     def __init__(self) -> None:
         self.library = ObjectLibrary.builtin()
         self.pipelines: dict[str, Pipeline] = {}
+        self._with: tuple[tuple[int, ...], ObjectLibrary] | None = None
+
+    def library_with(self, seeds: Iterable[int]) -> ObjectLibrary:
+        """The worker's library plus the generated objects of ``seeds`` (objects/unseen.py; written to the
+        cache once, then read). The last such library is kept: the same seeds give the same library."""
+        key = tuple(sorted(set(int(s) for s in seeds)))
+        if not key:
+            return self.library
+        if self._with is None or self._with[0] != key:
+            self._with = (key, unseen_library(key, base=self.library))
+        return self._with[1]
 
     def pipeline(self, world: World) -> Pipeline:
         name = world.robot.name
         if name not in self.pipelines:
             self.pipelines[name] = Pipeline(self.library, world.robot, T_world_base=world.scene.robot.T_world_base)
         pipe = self.pipelines[name]
-        pipe.library = pipeline_library(world.scene, self.library)
+        pipe.library = pipeline_library(world.scene, world.library or self.library)
         pipe.robot = world.robot
         pipe.T_world_base = world.scene.robot.T_world_base
         return pipe

@@ -18,11 +18,11 @@ from pathlib import Path
 from saygrasp.objects.library import ObjectLibrary
 from saygrasp.objects.unseen_cache import cached_folder, generator_key, write_unseen
 from saygrasp.objects.unseen_design import (DEV_SEEDS, NOUNS, SIZE_LIMITS, TEST_SEEDS, Look, UnseenObject, look_of,
-                                            object_name, sizes, unseen_object)
+                                            object_name, seed_of, sizes, unseen_object)
 from saygrasp.objects.unseen_preview import write_grid
 
 __all__ = ["DEV_SEEDS", "NOUNS", "SIZE_LIMITS", "TEST_SEEDS", "Look", "UnseenObject", "look_of", "object_name",
-           "sizes", "unseen_folders", "unseen_library", "unseen_object"]
+           "seed_of", "sizes", "unseen_folders", "unseen_library", "unseen_object"]
 
 log = logging.getLogger(__name__)
 

@@ -22,7 +22,7 @@ import trimesh
 from numpy.typing import NDArray
 
 from saygrasp.core.colours import COLOURS
-from saygrasp.objects.convex import farthest_points, simplify_hull
+from saygrasp.objects.convex import simplify_hull
 from saygrasp.objects.design import Built, info
 from saygrasp.objects.implicit import closed
 from saygrasp.objects.mesh_traits import detect_symmetry, inside_hull, resting_poses
@@ -49,6 +49,7 @@ NOUNS = (("gizmo", "小玩意"), ("widget", "小部件"), ("gadget", "小装置"
          ("thingamajig", "小零件"), ("contraption", "装置"), ("knickknack", "摆件"), ("gewgaw", "饰物"),
          ("curio", "小古玩"), ("oddment", "零碎"), ("whatchamacallit", "小器件"), ("thingummy", "小配件"))
 MAX_FACES_KEPT = 16_000
+RESTING_SHARE = 0.3  # of the most probable side's probability: the sides an object is put on
 ATTEMPTS = 8  # shapes drawn before giving up on a seed (a shape outside the limits after scaling is redrawn)
 
 
@@ -72,10 +73,17 @@ class UnseenObject:
     detail: str
     built: Built
     seconds: float
+    attempts: int = 1  # shapes drawn: one outside the size limits, or whose surface opened, is drawn again
 
 
 def object_name(seed: int) -> str:
     return f"unseen_{seed}"
+
+
+def seed_of(name: str) -> int | None:
+    """The seed of a generated object's library name (``object_name``'s inverse), None for other names."""
+    head, _, tail = name.partition("_")
+    return int(tail) if head == "unseen" and tail.isdigit() and object_name(int(tail)) == name else None
 
 
 def look_of(seed: int) -> Look:
@@ -106,15 +114,34 @@ def _transform(shape: Shape, T: NDArray[np.float64]) -> None:
         p.apply_transform(T)
 
 
-def _rest(shape: Shape) -> None:
-    """Turn the shape onto its most probable resting side (the layouts stand objects in the model frame)."""
-    v = np.asarray(shape.mesh.convex_hull.vertices)
-    hull = trimesh.convex.convex_hull(v[farthest_points(v, min(len(v), 200))])
-    com = shape.mesh.center_mass
+def _collision(shape: Shape) -> list[trimesh.Trimesh]:
+    """The collision parts as written: each part's hull and each vertex group's, at most 160 vertices."""
+    v = np.asarray(shape.mesh.vertices)
+    return [simplify_hull(p.convex_hull) for p in shape.parts] + \
+        [simplify_hull(trimesh.convex.convex_hull(v[g])) for g in shape.groups]
+
+
+def _freeze(shape: Shape) -> None:
+    """The vertex groups' hulls become parts, so that from here on they move with the surface exactly."""
+    shape.parts, shape.groups = _collision(shape), []
+
+
+def _rest(shape: Shape, nearest: bool = False) -> None:
+    """Turn the shape onto a side it rests on as the physics sees it (the layouts stand objects in the
+    model frame): the hull of its collision parts about their centre of mass, each part weighing in
+    proportion to its volume as in ``mjcf.add_object``. The most probable side, or with ``nearest`` the
+    side among the likely ones that turns it least (a small correction after the surface changed)."""
+    parts = _collision(shape)
+    hull = trimesh.convex.convex_hull(np.vstack([p.vertices for p in parts]))
+    volume = np.array([p.volume for p in parts])
+    com = (volume[:, None] * np.array([p.center_mass for p in parts])).sum(axis=0) / volume.sum()
     if not inside_hull(hull, com):
         com = hull.centroid  # trimesh would redraw a centre of mass outside the hull for ever
-    transforms, _ = trimesh.poses.compute_stable_poses(hull, center_mass=com, threshold=0.0)
-    _transform(shape, np.asarray(transforms[0]))
+    transforms, probs = trimesh.poses.compute_stable_poses(hull, center_mass=com, threshold=0.0)
+    # Sides with a small basin are stable only in theory: a nudge (or MuJoCo's soft contact) tips them.
+    likely = np.asarray(transforms)[np.asarray(probs) >= RESTING_SHARE * float(np.max(probs))]
+    pick = int(np.argmax(likely[:, 2, 2])) if nearest else 0  # [2, 2]: how much of up stays up
+    _transform(shape, likely[pick])
 
 
 def _fit(shape: Shape, rng: np.random.Generator) -> None:
@@ -155,18 +182,17 @@ def _draw(rng: np.random.Generator, family: str) -> tuple[trimesh.Trimesh, list[
     shape = BUILDERS[family](rng)
     if not closed(shape.mesh) or len(shape.mesh.faces) > MAX_FACES_KEPT:
         return None  # a shape whose surface could not be thinned (two sheets met): drawn again
-    if not shape.resting:
-        _rest(shape)
+    shape.parts = [simplify_hull(p.convex_hull) for p in shape.parts]  # as written, moved as a whole from here
+    _rest(shape)
     _fit(shape, rng)
     if family == "scan":
         shape.mesh = add_noise(shape.mesh, rng, rng.uniform(*NOISE))
+    _freeze(shape)
+    _rest(shape, nearest=True)
     _to_model_frame(shape)
     if not (closed(shape.mesh) and _within_limits(shape.mesh)):
         return None
-    v = np.asarray(shape.mesh.vertices)
-    parts = [simplify_hull(p.convex_hull) for p in shape.parts]
-    parts += [simplify_hull(trimesh.convex.convex_hull(v[g])) for g in shape.groups]
-    return shape.mesh, parts, shape.detail
+    return shape.mesh, shape.parts, shape.detail
 
 
 def unseen_object(seed: int) -> UnseenObject:
@@ -176,7 +202,7 @@ def unseen_object(seed: int) -> UnseenObject:
     start = time.perf_counter()
     look = look_of(seed)
     rng = np.random.default_rng([seed, 0])
-    for _ in range(ATTEMPTS):
+    for attempt in range(1, ATTEMPTS + 1):
         drawn = _draw(rng, look.family)
         if drawn is not None:
             break
@@ -193,4 +219,4 @@ def unseen_object(seed: int) -> UnseenObject:
                   symmetry)
     fields["resting_poses"] = resting_poses(mesh, symmetry)
     built = Built(mesh, fields, parts=parts)
-    return UnseenObject(object_name(seed), seed, look, detail, built, time.perf_counter() - start)
+    return UnseenObject(object_name(seed), seed, look, detail, built, time.perf_counter() - start, attempt)

@@ -21,7 +21,8 @@ from saygrasp.eval.suites import (
 def test_builtin_suites_are_all_valid():
     names = builtin_suites()
     assert {"wsgs_table", "seed2_table", "speech_noise", "clutter_packed", "clutter_pile", "clutter_heap",
-            "flat_objects", "smoke"} <= set(names)
+            "flat_objects", "smoke", "no_mesh_packed", "no_mesh_pile", "unseen_mesh_packed", "unseen_mesh_pile",
+            "no_mesh_unseen_packed", "no_mesh_unseen_pile"} <= set(names)
     for name in names:
         suite, _ = load_suite(name)
         assert suite.name == name

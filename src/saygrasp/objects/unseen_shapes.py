@@ -42,7 +42,6 @@ class Shape:
     detail: str
     parts: list[trimesh.Trimesh] = field(default_factory=list)
     groups: list[NDArray[np.int64]] = field(default_factory=list)
-    resting: bool = False  # already on a stable side, its symmetry axes along the frame's
 
 
 def _step(lo: NDArray[np.float64], hi: NDArray[np.float64]) -> float:
@@ -91,14 +90,14 @@ def _semi_axes(rng: np.random.Generator) -> NDArray[np.float64]:
 
 def superquadric(rng: np.random.Generator) -> Shape:
     e1, e2 = _exponents(rng)
-    # Its shortest semi-axis vertical: the lowest centre of mass, so a stable side, with the shape's
-    # symmetry axes along the model frame's (a centred superellipsoid lies flat on it).
+    # Its shortest semi-axis vertical: where it rests when its poles are flat (e1 < 1), its symmetry axes
+    # then along the model frame's. A pointed one (e1 > 1) is turned onto a side by unseen_design.
     semi = _semi_axes(rng)
     semi = np.r_[np.sort(semi)[:0:-1][rng.permutation(2)], semi.min()]
     # Rounded to a micrometre: the poles' repeated points otherwise leave qhull's hull open.
     mesh = trimesh.convex.convex_hull(np.unique(superellipsoid_points(semi, e1, e2).round(6), axis=0))
     detail = f"superellipsoid e1 {e1:.2f} e2 {e2:.2f}"
-    return Shape(mesh, "superquadric", detail, parts=[mesh.copy()], resting=True)
+    return Shape(mesh, "superquadric", detail, parts=[mesh.copy()])
 
 
 # ---------------------------------------------------------------- compounds

@@ -30,6 +30,7 @@ from saygrasp.objects.unseen import (DEV_SEEDS, NOUNS, SIZE_LIMITS, TEST_SEEDS, 
                                      unseen_folders, unseen_library, unseen_object)
 from saygrasp.objects.unseen_cache import MANIFEST, generator_key, write_unseen
 from saygrasp.objects.unseen_design import MASS
+from saygrasp.objects.unseen import main as unseen_main
 from saygrasp.objects.unseen_preview import write_grid
 
 SEEDS = range(0, 40)  # development seeds
@@ -265,3 +266,11 @@ def test_one_round_of_unseen_mesh_packed_asks_for_generated_objects_by_noun(tmp_
     metrics = {name: ours for name, ours, _ in report.metrics}
     assert metrics["requests for generated objects"] == len(asked)
     assert list((tmp_path / "cache" / "unseen" / generator_key()).iterdir())
+
+
+def test_the_command_line_writes_the_folders(tmp_path, capsys):
+    assert unseen_main(["--seeds", "2,3", "--out", str(tmp_path), "--no-preview"]) == 0
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["unseen_2", "unseen_3"]
+    assert ObjectLibrary.from_folders(tmp_path, include_builtin=False).names() == ["unseen_2", "unseen_3"]
+    with pytest.raises(SystemExit):
+        unseen_main(["--seeds", "a:b", "--out", str(tmp_path)])

@@ -13,6 +13,7 @@ import logging
 import time
 from collections.abc import Callable, Sequence
 from pathlib import Path
+from weakref import WeakKeyDictionary
 
 import numpy as np
 from numpy.typing import NDArray
@@ -69,7 +70,7 @@ class Pipeline:
         self.T_world_base = np.eye(4) if T_world_base is None else np.asarray(T_world_base, dtype=float)
         self._recognizer: Recognizer | None = None
         self._prepared_for: ObjectLibrary | None = None  # the library the recogniser's corrector was built for
-        self._templates: dict[ObjectLibrary, TemplateBank] = {}  # per library: a scene's may lack some objects
+        self._templates: WeakKeyDictionary[ObjectLibrary, TemplateBank] = WeakKeyDictionary()  # a scene's may lack some
         self._self_filter: RobotSelfFilter | None = None
 
     # -- models, loaded once ---------------------------------------------------
@@ -83,7 +84,7 @@ class Pipeline:
 
     @property
     def templates(self) -> TemplateBank:
-        """Per-object views and shape features of ``library``, built once per library object."""
+        """Per-object views and shape features of ``library``, built once per library object (weakly held)."""
         if self.library not in self._templates:
             self._templates[self.library] = TemplateBank.from_library(self.library)
         return self._templates[self.library]

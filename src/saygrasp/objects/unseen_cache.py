@@ -10,6 +10,7 @@ missing or does not say saygrasp wrote it is never replaced or deleted.
 
 from __future__ import annotations
 
+import functools
 import hashlib
 import json
 import os
@@ -33,6 +34,7 @@ _SOURCES = ("unseen_design.py", "unseen_shapes.py", "implicit.py", "convex.py", 
 _PACKAGES = ("numpy", "scipy", "trimesh", "fast-simplification")
 
 
+@functools.lru_cache(maxsize=1)
 def generator_key() -> str:
     """16 hex digits naming this generator: its sources and the versions of what it computes with."""
     h = hashlib.sha256()

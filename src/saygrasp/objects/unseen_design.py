@@ -2,7 +2,7 @@
 ``unseen.py`` is the public face (the library of them, the command line); this is the generator.
 
 Three shape families (``unseen_shapes.py``: superquadrics, compounds of convex primitives, noisy
-scan-like solids), each turned onto its most stable side, scaled into what a parallel gripper takes
+scan-like solids), each turned onto a side it rests on, scaled into what a parallel gripper takes
 (``SIZE_LIMITS``), given one colour name, a density, a friction and a made-up noun ("the red gizmo").
 Everything follows from the seed alone: the same seed gives the same mesh on every machine with the
 pinned packages.
@@ -48,7 +48,7 @@ NOUNS = (("gizmo", "小玩意"), ("widget", "小部件"), ("gadget", "小装置"
          ("doodad", "小物件"), ("trinket", "小饰品"), ("bauble", "小摆件"), ("whatsit", "玩意儿"),
          ("thingamajig", "小零件"), ("contraption", "装置"), ("knickknack", "摆件"), ("gewgaw", "饰物"),
          ("curio", "小古玩"), ("oddment", "零碎"), ("whatchamacallit", "小器件"), ("thingummy", "小配件"))
-MAX_FACES_KEPT = 16_000
+MAX_FACES_KEPT = 16_000  # a surface decimation could not thin to this (two sheets met) is drawn again
 RESTING_SHARE = 0.3  # of the most probable side's probability: the sides an object is put on
 ATTEMPTS = 8  # shapes drawn before giving up on a seed (a shape outside the limits after scaling is redrawn)
 

@@ -56,9 +56,8 @@ log = logging.getLogger(__name__)
 class Pipeline:
     """Runs commands against one robot. Models load lazily, once per ``Pipeline``.
 
-    ``library`` is the object library; ``robot`` the ``RobotModel`` of the arm that
-    the run's driver moves. The pipeline never touches a simulator: a camera frame comes
-    in, joint commands go out through the driver.
+    ``library`` is the object library; ``robot`` the ``RobotModel`` of the arm that the run's driver moves.
+    The pipeline never touches a simulator: a camera frame comes in, joint commands go out through the driver.
     """
 
     def __init__(self, library: ObjectLibrary, robot: RobotModel, config: PipelineConfig | None = None,

@@ -178,3 +178,13 @@ def test_session_and_serve_take_a_built_in_scene_name():
     from saygrasp.cli.argtypes import scene_file
 
     assert scene_file("tabletop_no_model").name == "tabletop_no_model.yaml"
+
+
+def test_a_wrong_move_is_another_object_lifted_or_gone_for():
+    from saygrasp.eval.unlisted import went_for_another
+
+    assert went_for_another({"target": "a", "lifted": "b", "chosen": "a"})
+    assert not went_for_another({"target": "a", "lifted": "a", "chosen": "b"})  # one proposal over two, the right one lifted
+    assert went_for_another({"target": "a", "lifted": None, "chosen": "b"})
+    cleared = [{"kind": "set_aside", "status": "done"}]  # its last look is not the frame "chosen" was judged on
+    assert not went_for_another({"target": "a", "lifted": None, "chosen": "b", "actions": cleared})

@@ -53,15 +53,18 @@ def describe(target: str, colour_of: dict[str, tuple[str, str]], positions: dict
     return None
 
 
-def _wrong(turn: dict[str, Any]) -> bool:
-    """The arm went for another object: another rose, or none did and the proposal chosen covers
-    another one most (one that covers two in a pile, the target lifted, is no wrong move)."""
+def went_for_another(turn: dict[str, Any]) -> bool:
+    """The arm went for another object than the one asked for: another rose; or none did, and the
+    proposal chosen covers another one most. One that covers two in a pile, the target lifted, is no
+    wrong move; nor is a turn that set others aside first (its last look is not the frame ``chosen``
+    was judged on)."""
     target = turn.get("target")
     if target is None:  # a record from before "target" was kept: its mask test
         return not turn.get("right_instance")
     if turn.get("lifted") is not None:
         return turn["lifted"] != target
-    return turn.get("chosen") not in (None, target)
+    cleared = any(a.get("kind") in ("set_aside", "push") and a.get("status") == "done" for a in turn.get("actions", ()))
+    return not cleared and turn.get("chosen") not in (None, target)
 
 
 def unlisted_metrics(turns: list[dict[str, Any]]) -> list[tuple[str, float]]:
@@ -73,7 +76,7 @@ def unlisted_metrics(turns: list[dict[str, Any]]) -> list[tuple[str, float]]:
     grasps = sum(int(t.get("grasps", int(bool(t.get("executed"))))) for t in asked)
     lifted = sum(bool(t.get("success")) for t in asked)
     moved = [t for t in asked if t.get("executed")]
-    wrong = sum(_wrong(t) for t in moved)
+    wrong = sum(went_for_another(t) for t in moved)
     return [
         ("requests for objects with no model", float(len(asked))),
         ("no model: right object when the arm moved (%)", 100.0 * (1.0 - wrong / len(moved)) if moved else float("nan")),

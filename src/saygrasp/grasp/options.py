@@ -5,6 +5,7 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 STRATEGIES = ("full", "candidates", "wsgs_box")
+QUALITY = ("analytic", "learned", "both")
 
 
 @dataclass(frozen=True)
@@ -50,3 +51,7 @@ class GraspOptions:
     max_returned: int = 20
     clearance_cap: float = 0.03
     wrist: tuple[float, float] = (0.06, 0.16)  # half width and length of the arm's wrist behind the palm (table check)
+    # How the feasible grasps of an object with no model (a pose with ``observed_mesh``) are
+    # ranked: the analytic score (``scoring.py``), the learned lift probability (``learned.py``)
+    # or their product. Objects with a model are always ranked by the analytic score.
+    quality: str = "analytic"

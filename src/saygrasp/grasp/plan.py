@@ -30,7 +30,7 @@ from saygrasp.core.gripper import GripperGeometry
 from saygrasp.core.pose import ObjectPose
 from saygrasp.grasp.blockers import BlockedGrasps, HemmedIn
 from saygrasp.grasp.box_grasp import wsgs_box_grasp
-from saygrasp.grasp.options import GraspOptions
+from saygrasp.grasp.options import QUALITY, GraspOptions
 from saygrasp.grasp.prepare import GraspScene, prepare_scene, validate
 from saygrasp.grasp.refusal import box_footprint, failure_fix, failure_message, lies_flat
 from saygrasp.grasp.seen import closing_on_seen
@@ -130,7 +130,12 @@ def plan_grasps(
             raise GraspError("cannot grasp: every grasp of the object that fits closes only on the part of it the "
                              "camera did not see", "give the camera another view, or name it if it is in the library")
     reach = looks_reachable(np.array([g.T_world_tcp for g in feasible]), opt)
-    feasible = [g for _, g in sorted(zip(reach, feasible), key=lambda rg: (not rg[0], -rg[1].score))]
+    value = np.array([g.score for g in feasible])
+    if pose.observed_mesh is not None and opt.quality != "analytic":
+        value = ranking_value(feasible, points, table_height, gripper, opt.quality)
+        timings["quality"] = time.perf_counter() - t_check
+    order = sorted(range(len(feasible)), key=lambda i: (not reach[i], -value[i]))
+    feasible = [feasible[i] for i in order]
     timings["total"] = time.perf_counter() - t0
     n_all = len(cands.T_world_tcp)
     log.debug("grasp %s: %d feasible, %d checked of %d in %.1f ms", pose.object_name, len(feasible), checked.n_checked,
@@ -138,6 +143,18 @@ def plan_grasps(
     rejected = _Rejected(*(np.concatenate(parts) for parts in zip(*checked.refused)), pregrasp=opt.pregrasp_distance)
     return GraspPlan(pose.object_name, strategy, feasible[: opt.max_returned], checked.counts, box_check,
                      n_all + cands.n_dropped, checked.n_checked, timings, rejected)
+
+
+def ranking_value(grasps: list[Grasp], points: NDArray, table_height: float, gripper: GripperGeometry,
+                  quality: str) -> NDArray[np.float64]:
+    """What the feasible grasps of an object with no model are ranked by: ``"learned"`` the learned
+    lift probability, ``"both"`` its product with the analytic score."""
+    from saygrasp.grasp.learned import rank
+
+    if quality not in QUALITY:
+        raise ValueError(f"GraspOptions.quality must be one of {QUALITY}, not {quality!r}")
+    p = rank(grasps, points, gripper, table_height)
+    return p if quality == "learned" else p * np.array([g.score for g in grasps])
 
 
 def _box_grasp_only(name: str, scene: GraspScene, box_grasp: Grasp, box_reason: str, timings: dict[str, float],

@@ -15,6 +15,8 @@ came from and its analytic score. Seeded: ``--seed S`` and object ``i`` draw fro
 from __future__ import annotations
 
 import argparse
+import shlex
+import sys
 import tempfile
 import time
 from pathlib import Path
@@ -84,7 +86,7 @@ def save(out: str, seed: int, rows: list[dict[str, np.ndarray]]) -> dict[str, np
     data = {k: np.concatenate([r[k] for r in rows]) for k in rows[0]}
     Path(out).parent.mkdir(parents=True, exist_ok=True)
     tmp = Path(out).with_suffix(".part.npz")
-    np.savez_compressed(tmp, seed=seed, **data)
+    np.savez_compressed(tmp, seed=seed, command="python " + " ".join(shlex.quote(a) for a in sys.argv), **data)
     tmp.replace(out)
     return data
 

@@ -115,6 +115,7 @@ def main() -> None:
     card = {"sha256": file_sha256(out), "command": "python " + " ".join(shlex.quote(a) for a in sys.argv),
             "seed": args.seed, "epochs": args.epochs,
             "data": {Path(p).name: hashlib.sha256(Path(p).read_bytes()).hexdigest() for p in sorted(args.data)},
+            "data_commands": [str(np.load(p)["command"]) for p in sorted(args.data) if "command" in np.load(p)],
             "torch": torch.__version__, "seconds": round(time.perf_counter() - t0, 1), **numbers}
     out.with_suffix(".json").write_text(json.dumps(card, indent=1) + "\n")
     print(f"{out} ({out.stat().st_size / 1024:.0f} KB), sha256 {card['sha256'][:16]}..., {card['seconds']} s")

@@ -93,6 +93,10 @@ def main() -> None:
     print(line("with a neighbour", [r for r in rows if r["neighbour"]]))
     a, learned = np.mean([r["analytic"] for r in rows]), np.mean([r["learned"] for r in rows])
     print(f"learned / analytic success: {learned / max(a, 1e-9):.3f}")
+    for q in QUALITY[1:]:  # paired: the cases where one ranking's first grasp lifts and the other's does not
+        won = sum(r[q] and not r["analytic"] for r in rows)
+        lost = sum(r["analytic"] and not r[q] for r in rows)
+        print(f"{q} lifts where analytic does not: {won}; analytic lifts where {q} does not: {lost}")
 
 
 if __name__ == "__main__":

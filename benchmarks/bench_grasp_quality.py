@@ -41,7 +41,7 @@ def cpu_name() -> str:
 
 
 def run_case(i: int, seed: int, folder: str, library: ObjectLibrary, ceiling: bool) -> dict | str:
-    case = make_case(np.random.default_rng([seed, i]), folder, library)
+    case = make_case(np.random.default_rng([seed, i]), folder, library, GraspOptions(quality="analytic"))
     if case.plan is None:
         return case.error
     r = case.perception

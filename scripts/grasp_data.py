@@ -29,7 +29,7 @@ from saygrasp.grasp.features import grasp_features
 from saygrasp.grasp.options import GraspOptions
 from saygrasp.objects.library import ObjectLibrary
 
-OPTIONS = GraspOptions(enough=40, max_returned=40)
+OPTIONS = GraspOptions(enough=40, max_returned=40, quality="analytic")  # as the shipped data was made
 N_REJECTED = 15
 N_PERTURBED = 25
 SOURCES = ("candidate", "rejected", "perturbed")

@@ -54,6 +54,7 @@ class GraspOptions:
     # How the feasible grasps of an object with no model (a pose with ``observed_mesh``) are
     # ranked: the analytic score (``scoring.py``), the learned lift probability (``learned.py``)
     # or their product. Objects with a model are always ranked by the analytic score. Learned:
-    # its first grasp lifted 205 / 205 held-out objects, the analytic one's 201 (4 wins, no loss;
-    # benchmarks/bench_grasp_quality.py, floating-hand trials).
+    # its first grasp lifted 419 of 422 held-out objects, the analytic one's 414 (7 paired wins,
+    # 2 losses: a small edge, not a significant one; benchmarks/bench_grasp_quality.py, seeds
+    # 1000 and 2000, floating-hand trials; docs/no_model.md).
     quality: str = "learned"

@@ -26,6 +26,7 @@ from saygrasp.core.gripper import PANDA_HAND
 from saygrasp.eval.grasp_cases import make_case
 from saygrasp.grasp.options import QUALITY, GraspOptions
 from saygrasp.grasp.plan import plan_grasps
+from saygrasp.objects.entry import ObjectEntry
 from saygrasp.objects.library import ObjectLibrary
 
 
@@ -40,8 +41,9 @@ def cpu_name() -> str:
     return platform.processor() or "unknown CPU"
 
 
-def run_case(i: int, seed: int, folder: str, library: ObjectLibrary, ceiling: bool) -> dict | str:
-    case = make_case(np.random.default_rng([seed, i]), folder, library, GraspOptions(quality="analytic"))
+def run_case(i: int, seed: int, folder: str, library: ObjectLibrary, ceiling: bool,
+             target: ObjectEntry | None = None) -> dict | str:
+    case = make_case(np.random.default_rng([seed, i]), folder, library, GraspOptions(quality="analytic"), target)
     if case.plan is None:
         return case.error
     r = case.perception
@@ -65,20 +67,30 @@ def main() -> None:
     ap.add_argument("--objects", type=int, default=80)
     ap.add_argument("--seed", type=int, default=1000)
     ap.add_argument("--no-ceiling", action="store_true", help="skip trying every candidate")
+    ap.add_argument("--unseen", metavar="A:B", help="generated objects (objects.unseen, these seeds) instead of "
+                    "the procedural ones: shapes the model never saw")
     args = ap.parse_args()
     library = ObjectLibrary.builtin()
+    targets: list[ObjectEntry | None] = [None] * args.objects
+    if args.unseen:
+        from saygrasp.objects.unseen import parse_seeds, unseen_folders
+
+        seeds = parse_seeds(args.unseen)
+        generated = ObjectLibrary.from_folders(*unseen_folders(seeds), include_builtin=False)
+        targets = [generated.get(f"unseen_{s}") for s in seeds]
     rows, skipped = [], defaultdict(int)
     t0 = time.perf_counter()
     with tempfile.TemporaryDirectory() as tmp:
-        for i in range(args.objects):
-            got = run_case(i, args.seed, tmp, library, not args.no_ceiling)
+        for i, target in enumerate(targets):
+            got = run_case(i, args.seed, tmp, library, not args.no_ceiling, target)
             if isinstance(got, str):
                 skipped[got.split(":")[0]] += 1
             else:
                 rows.append(got)
     wall = time.perf_counter() - t0
     keys = [*QUALITY] + ([] if args.no_ceiling else ["any"])
-    print(f"grasp quality, {len(rows)} held-out objects with no model (seed {args.seed}; skipped: {dict(skipped)}), "
+    what = f"generated objects {args.unseen}" if args.unseen else "procedural objects"
+    print(f"grasp quality, {len(rows)} held-out {what} with no model (seed {args.seed}; skipped: {dict(skipped)}), "
           f"Panda hand, floating-hand trials; {wall:.0f} s on {cpu_name()}")
 
     def line(label: str, sel: list[dict]) -> str:

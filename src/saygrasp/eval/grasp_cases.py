@@ -18,6 +18,7 @@ from saygrasp.core.transforms import make_transform, rot_z
 from saygrasp.grasp.options import GraspOptions
 from saygrasp.grasp.plan import GraspPlan, plan_grasps
 from saygrasp.language import parse
+from saygrasp.objects.entry import ObjectEntry
 from saygrasp.objects.library import ObjectLibrary
 from saygrasp.perception import perceive
 from saygrasp.perception.result import PerceptionResult
@@ -49,8 +50,11 @@ def _footprint_radius(extents: tuple[float, float, float] | None) -> float:
     return float(np.hypot(e[0], e[1]) / 2)
 
 
-def _layout(rng: np.random.Generator, folder: Path) -> tuple[list[Placement], str, str]:
-    entry, _, colour = random_object(rng, folder, TARGET)
+def _layout(rng: np.random.Generator, folder: Path, target: ObjectEntry | None) -> tuple[list[Placement], str, str]:
+    if target is None:
+        entry, _, colour = random_object(rng, folder, TARGET)
+    else:
+        entry, colour = target, target.colours[0]
     x, y = rng.uniform(*AREA[0]), rng.uniform(*AREA[1])
     placements = [Placement(TARGET, entry, make_transform(rot_z(rng.uniform(0, 2 * np.pi))[:3, :3], [x, y, 0.0]))]
     if rng.random() < NEIGHBOUR_P:
@@ -68,11 +72,13 @@ def _layout(rng: np.random.Generator, folder: Path) -> tuple[list[Placement], st
 
 
 def make_case(rng: np.random.Generator, folder: str | Path, library: ObjectLibrary,
-              options: GraspOptions | None = None) -> Case:
-    """A case drawn from ``rng`` (see the module doc); ``Case.error`` says why it has no plan."""
+              options: GraspOptions | None = None, target: ObjectEntry | None = None) -> Case:
+    """A case drawn from ``rng`` (see the module doc); ``Case.error`` says why it has no plan.
+    ``target``: this object (not in ``library``: a generated one, ``objects.unseen``) instead of a
+    procedural one."""
     import time
 
-    placements, kind, colour = _layout(rng, Path(folder))
+    placements, kind, colour = _layout(rng, Path(folder), target)
     scene = Scene(robot=None, objects=[], placement=None)
     t0 = time.perf_counter()
     world = table_world(scene.table, placements, scene.cameras)

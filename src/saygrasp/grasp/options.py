@@ -53,8 +53,9 @@ class GraspOptions:
     wrist: tuple[float, float] = (0.06, 0.16)  # half width and length of the arm's wrist behind the palm (table check)
     # How the feasible grasps of an object with no model (a pose with ``observed_mesh``) are
     # ranked: the analytic score (``scoring.py``), the learned lift probability (``learned.py``)
-    # or their product. Objects with a model are always ranked by the analytic score. Learned:
-    # its first grasp lifted 419 of 422 held-out objects, the analytic one's 414 (7 paired wins,
-    # 2 losses: a small edge, not a significant one; benchmarks/bench_grasp_quality.py, seeds
-    # 1000 and 2000, floating-hand trials; docs/no_model.md).
-    quality: str = "learned"
+    # or their product. Objects with a model are always ranked by the analytic score. Analytic by
+    # default: with a floating hand the product lifted more held-out objects (98.0 % of 645 against
+    # 96.9 %; benchmarks/bench_grasp_quality.py), but with the arm (no_mesh_unseen_packed, 14
+    # rounds) its grasps of objects with no model succeeded 80.4 % against 90.7 %
+    # (benchmarks/bench_grasp_quality_suite.py; docs/no_model.md).
+    quality: str = "analytic"

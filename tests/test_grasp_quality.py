@@ -123,8 +123,8 @@ def test_rank_gives_probabilities_for_a_batch():
     assert learned.rank([], pts, PANDA_HAND).shape == (0,)
 
 
-@pytest.mark.slow
 def test_a_tiny_training_run_on_generated_data(tmp_path):
+    """9-15 s on 2 shared cores: 4 objects simulated, 3 epochs."""
     from saygrasp.objects.library import ObjectLibrary
 
     data_script, train_script = _script("grasp_data"), _script("train_grasp_quality")

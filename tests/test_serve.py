@@ -153,8 +153,11 @@ def _wav(seconds: float, rate: int = 16000) -> bytes:
 
 def _stop_holds(client, session: FakeSession) -> None:
     """POST /api/stop while the fake arm is held: it must find the turn and halt it."""
+    sent = time.monotonic()
     answer = client.post(_auth("/api/stop")).json()
-    assert answer == {"stopped": True}, f"the stop found no turn; held motions ended: {session.hold_ends}"
+    took = time.monotonic() - sent
+    assert answer == {"stopped": True}, \
+        f"the stop found no turn; it took {took:.2f} s to answer; held motions ended: {session.hold_ends}"
 
 
 def _until(ws, kind: str, limit: int = 50) -> list[dict]:

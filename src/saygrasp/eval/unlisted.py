@@ -67,10 +67,9 @@ def went_for_another(turn: dict[str, Any]) -> bool:
     return not cleared and turn.get("chosen") not in (None, target)
 
 
-def unlisted_metrics(turns: list[dict[str, Any]]) -> list[tuple[str, float]]:
-    """Right object, grasp success and request success over the requests for unlisted objects (rows
-    only when there were any)."""
-    asked = [t for t in turns if t.get("unlisted")]
+def request_metrics(asked: list[dict[str, Any]], what: str, prefix: str) -> list[tuple[str, float]]:
+    """Right object when the arm moved, wrong object moved, grasp and request success over the
+    requests ``asked`` (rows named "requests for <what>" and "<prefix>: ..."; none when empty)."""
     if not asked:
         return []
     grasps = sum(int(t.get("grasps", int(bool(t.get("executed"))))) for t in asked)
@@ -78,9 +77,14 @@ def unlisted_metrics(turns: list[dict[str, Any]]) -> list[tuple[str, float]]:
     moved = [t for t in asked if t.get("executed")]
     wrong = sum(went_for_another(t) for t in moved)
     return [
-        ("requests for objects with no model", float(len(asked))),
-        ("no model: right object when the arm moved (%)", 100.0 * (1.0 - wrong / len(moved)) if moved else float("nan")),
-        ("no model: wrong object moved (%)", 100.0 * wrong / len(asked)),
-        ("no model: grasp success rate (%)", 100.0 * lifted / grasps if grasps else float("nan")),
-        ("no model: request success rate (%)", 100.0 * lifted / len(asked)),
+        (f"requests for {what}", float(len(asked))),
+        (f"{prefix}: right object when the arm moved (%)", 100.0 * (1.0 - wrong / len(moved)) if moved else float("nan")),
+        (f"{prefix}: wrong object moved (%)", 100.0 * wrong / len(asked)),
+        (f"{prefix}: grasp success rate (%)", 100.0 * lifted / grasps if grasps else float("nan")),
+        (f"{prefix}: request success rate (%)", 100.0 * lifted / len(asked)),
     ]
+
+
+def unlisted_metrics(turns: list[dict[str, Any]]) -> list[tuple[str, float]]:
+    """``request_metrics`` over the requests for objects the pipeline's library lacks."""
+    return request_metrics([t for t in turns if t.get("unlisted")], "objects with no model", "no model")

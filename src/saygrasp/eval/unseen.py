@@ -13,7 +13,7 @@ from typing import Any
 
 import numpy as np
 
-from saygrasp.eval.unlisted import went_for_another
+from saygrasp.eval.unlisted import request_metrics
 from saygrasp.eval.suites import Suite
 from saygrasp.objects.unseen import look_of, object_name
 
@@ -54,18 +54,5 @@ def unseen_entries(seeds: list[int], first: int, listed: bool) -> list[dict[str,
 
 
 def unseen_metrics(turns: list[dict[str, Any]]) -> list[tuple[str, float]]:
-    """Right object and grasp success over the requests for generated objects (rows only when asked)."""
-    asked = [t for t in turns if t.get("unseen")]
-    if not asked:
-        return []
-    grasps = sum(int(t.get("grasps", int(bool(t.get("executed"))))) for t in asked)
-    lifted = sum(bool(t.get("success")) for t in asked)
-    moved = [t for t in asked if t.get("executed")]
-    wrong = sum(went_for_another(t) for t in moved)
-    return [
-        ("requests for generated objects", float(len(asked))),
-        ("generated: right object when the arm moved (%)", 100.0 * (1.0 - wrong / len(moved)) if moved else float("nan")),
-        ("generated: wrong object moved (%)", 100.0 * wrong / len(asked)),
-        ("generated: grasp success rate (%)", 100.0 * lifted / grasps if grasps else float("nan")),
-        ("generated: request success rate (%)", 100.0 * lifted / len(asked)),
-    ]
+    """``eval.unlisted.request_metrics`` over the requests for generated objects."""
+    return request_metrics([t for t in turns if t.get("unseen")], "generated objects", "generated")

@@ -37,8 +37,9 @@ from saygrasp.perception.result import (
 )
 from saygrasp.perception.templates import ObjectTemplate, TemplateBank
 
-# A registration below this is no evidence the model is the object (the right models score 0.8-1.0,
-# look-alikes 0.3-0.6 on the demo table with the banana, block and can left out of the library).
+# A registration below this is no evidence the model is the object: scripts/no_model_threshold.py on
+# 60 packed scenes (2 of 5 objects left out of the library) gave right models median 0.93 (7 % below),
+# look-alikes median 0.50 (77 % below).
 NO_MODEL_BELOW = 0.7
 # Options offered for "the yellow thing" are named as the library object only when recognition is this sure.
 SAY_GUESS_ABOVE = 0.5

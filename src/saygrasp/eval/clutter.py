@@ -82,8 +82,10 @@ def _round_objects(suite: Suite, rng: np.random.Generator) -> tuple[list[dict[st
     names += [hidden[i] for i in rng.choice(len(hidden), size=k, replace=False)] if k else []
     objects, colour_of = [], {}
     for i, name in enumerate(names):
-        colours = library.get(name).colours or ("grey",)
-        colour = str(colours[int(rng.integers(len(colours)))])
+        listed = library.get(name)
+        colours = listed.colours or ("grey",)
+        pick = int(rng.integers(len(colours)))  # drawn for every object, so other objects' draws do not shift
+        colour = str(colours[0 if listed.textured else pick])  # a textured one shows its first-listed colour most
         objects.append({"name": name, "instance": f"obj{i}", "colour": colour,
                         **({"library": False} if name in suite.unlisted_pool else {})})
         colour_of[f"obj{i}"] = (colour, name)

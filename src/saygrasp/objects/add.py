@@ -16,12 +16,14 @@ import time
 from dataclasses import dataclass, field
 from pathlib import Path
 
+import numpy as np
 import trimesh
 import yaml
 
 from saygrasp.core.colours import ALIASES, COLOURS
 from saygrasp.core.errors import ObjectLibraryError
 from saygrasp.core.io import atomic_directory
+from saygrasp.objects.appearance import Baked, bake, is_uniform, nearest_colour, write_visual
 from saygrasp.objects.convex import DECOMPOSITION_TIME_LIMIT, bounded_convex_parts, simplify_hull, write_obj
 from saygrasp.objects.entry import ObjectEntry
 from saygrasp.objects.library import load_object_folder
@@ -145,14 +147,15 @@ def add_mesh(req: AddRequest) -> AddResult:
     folder = claim_folder(req.dest, req.name, req.force)
     clock = {"start": time.perf_counter()}
     surface = read_surface(path)
-    found = dominant_colours(surface.colour_samples)
+    found = dominant_colours(_thinned(surface.colour_samples))
     to_metres(surface, req.units, path)
     decimate(surface, path)
     repair(surface, path)
     clock["loaded"] = time.perf_counter()
     up = req.up_axis or ("+y" if path.suffix.lower() in (".glb", ".gltf") else "+z")
     model = surface.mesh.copy()
-    model.apply_transform(normalising_transform(model, up))
+    to_model = normalising_transform(model, up)
+    model.apply_transform(to_model)
     if surface.watertight:
         parts, info = bounded_convex_parts(model, time_limit=req.time_limit)
     else:  # CoACD's manifold pass on an open scan ran past 40 s (an open tube): the hull, at once
@@ -166,8 +169,9 @@ def add_mesh(req: AddRequest) -> AddResult:
     colours, rgba = _colour_names(req.colour, found)
     symmetry = detect_symmetry(model)
     spec = _object_yaml(req, colours, rgba, mass, symmetry, resting_poses(model, symmetry))
+    baked = _bake(model, surface, to_model)
     clock["described"] = time.perf_counter()
-    result = _write_folder(folder, path, model, parts, spec, req, surface, info)
+    result = _write_folder(folder, path, model, parts, spec, req, surface, info, baked)
     clock["written"] = time.perf_counter()
     steps = list(clock)
     result.seconds = {b: clock[b] - clock[a] for a, b in zip(steps, steps[1:])}
@@ -176,19 +180,39 @@ def add_mesh(req: AddRequest) -> AddResult:
     return result
 
 
+def _thinned(samples, keep: int = 20_000):
+    """Every k-th colour sample (they are in random order): enough to name the colours by area share."""
+    return samples if samples is None else samples[:: max(1, len(samples) // keep)]
+
+
+def _bake(model: trimesh.Trimesh, surface, to_model) -> Baked | None:
+    """The texture atlas of a mesh with more than one colour (None for one flat colour or none)."""
+    rgb, points = surface.colour_samples, surface.colour_points
+    if rgb is None or points is None:
+        return None
+    known = np.all(np.isfinite(rgb), axis=1)
+    if is_uniform(rgb[known]):
+        return None
+    points = trimesh.transform_points(points[known], to_model)
+    return bake(model, nearest_colour(points, rgb[known]))
+
+
 def _write_folder(folder: Path, source: Path, model: trimesh.Trimesh, parts: list[trimesh.Trimesh], spec: dict,
-                  req: AddRequest, surface, info: dict) -> AddResult:
+                  req: AddRequest, surface, info: dict, baked: Baked | None = None) -> AddResult:
     with atomic_directory(folder) as tmp:
         write_obj(model, tmp / "mesh.obj")
         (tmp / "collision").mkdir()
         spec["collision"] = [f"collision/part_{i:02d}.obj" for i in range(len(parts))]
         for rel, part in zip(spec["collision"], parts):
             write_obj(part, tmp / rel)
+        if baked is not None:  # drawn with its texture; the colour names still come from the area shares
+            write_visual(baked, tmp / "visual.obj", tmp / "texture.png")
+            spec["visual"], spec["texture"] = "visual.obj", "texture.png"
         (tmp / "object.yaml").write_text(
             f"# written by {WRITTEN_BY} from {source.name}; see docs/object_format.md\n"
             + yaml.safe_dump(spec, sort_keys=False, allow_unicode=True, default_flow_style=None, width=110))
         entry, _ = load_object_folder(tmp)  # the library's own checks, before the folder is in place
-        files = ["object.yaml", "mesh.obj", *spec["collision"]]
+        files = ["object.yaml", "mesh.obj", *spec["collision"], *([spec["visual"], spec["texture"]] if baked else [])]
         if req.preview and _write_preview(entry, tmp / "preview.png"):
             files.append("preview.png")
         manifest = {"written_by": WRITTEN_BY, "format": 1, "source": str(source.resolve()),

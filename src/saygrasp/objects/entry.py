@@ -45,6 +45,13 @@ class ObjectEntry:
     collision_volumes: tuple[float, ...] | None = None
     # (quat_wxyz model -> resting frame, probability), most probable first; empty when object.yaml has none.
     resting_poses: tuple[tuple[tuple[float, float, float, float], float], ...] = ()
+    # A textured visual (OBJ with texture coordinates, model frame) and its image; None: drawn in ``rgba``.
+    visual_path: Path | None = None
+    texture_path: Path | None = None
+
+    @property
+    def textured(self) -> bool:
+        return self.texture_path is not None
 
     @property
     def chinese_name(self) -> str:

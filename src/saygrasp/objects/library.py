@@ -46,6 +46,29 @@ def _find_mesh_file(folder: Path, spec: ObjectSpec, yaml_path: Path) -> Path:
     return found[0]
 
 
+def _appearance(folder: Path, spec: ObjectSpec, yaml_path: Path) -> tuple[Path | None, Path | None]:
+    """(visual mesh, texture image) named in object.yaml, checked; (None, None) without them."""
+    if spec.visual is None and spec.texture is None:
+        return None, None
+    if spec.visual is None or spec.texture is None:
+        raise ObjectLibraryError(f"{yaml_path}: 'visual' and 'texture' go together (one is missing)",
+                                 "name both the textured OBJ and its PNG, or neither")
+    if spec.collision is None:
+        raise ObjectLibraryError(f"{yaml_path}: a 'visual' mesh needs the mesh in the model frame with its "
+                                 "'collision' parts listed (the visual is not moved when saygrasp normalises)",
+                                 "write the folder with 'saygrasp objects add', or remove 'visual' and 'texture'")
+    visual, texture = folder / spec.visual, folder / spec.texture
+    for path, what in ((visual, "visual mesh"), (texture, "texture")):
+        if not path.is_file():
+            raise ObjectLibraryError(f"{yaml_path}: {what} {path} does not exist",
+                                     f"fix the path in '{'visual' if path == visual else 'texture'}' or remove it")
+    with visual.open("rb") as fh:
+        if b"\nvt " not in fh.read(1 << 26):
+            raise ObjectLibraryError(f"{visual} has no texture coordinates ('vt' lines)",
+                                     "export it with UVs, or remove 'visual' and 'texture' to draw it in 'rgba'")
+    return visual, texture
+
+
 def load_object_folder(folder: Path) -> tuple[ObjectEntry, trimesh.Trimesh]:
     """One object folder -> (entry, model-frame mesh). ObjectLibraryError names what is wrong."""
     folder = Path(folder)
@@ -76,6 +99,7 @@ def load_object_folder(folder: Path) -> tuple[ObjectEntry, trimesh.Trimesh]:
         )
         model = trimesh.load(str(mesh_path), force="mesh", process=False)
     rgba = spec.rgba if spec.rgba is not None else COLOURS[spec.colours[0]]
+    visual, texture = _appearance(folder, spec, yaml_path)
     entry = ObjectEntry(
         name=spec.name,
         folder=folder,
@@ -94,6 +118,8 @@ def load_object_folder(folder: Path) -> tuple[ObjectEntry, trimesh.Trimesh]:
         collision_volumes=tuple(closed_mesh_volume(p) for p in parts),
         resting_poses=tuple((tuple(float(q) for q in p.quat_wxyz), float(p.probability))
                             for p in spec.resting_poses or ()),
+        visual_path=visual,
+        texture_path=texture,
     )
     return entry, model
 

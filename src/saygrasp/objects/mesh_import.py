@@ -32,7 +32,7 @@ LIKELY_DIAGONAL = (0.01, 0.45)
 POSSIBLE_DIAGONAL = (0.004, 2.0)
 MIN_THICKNESS = 3e-4  # m: thinner than this the mesh has no volume to grasp or weigh
 _CHUNK = 1 << 24
-COLOUR_SAMPLES = 6000
+COLOUR_SAMPLES = 200_000  # what the texture bake looks colours up in (objects/appearance.py): ~0.5 mm apart on a mug
 
 
 @dataclass
@@ -41,6 +41,7 @@ class Surface:
 
     mesh: trimesh.Trimesh
     colour_samples: NDArray[np.float64] | None  # (N, 3) rgb in [0, 1] at area-uniform samples; None: no colour
+    colour_points: NDArray[np.float64] | None = None  # (N, 3) where those samples are, in the mesh's frame
     units: str = "m"
     source_faces: int = 0
     notes: list[str] = field(default_factory=list)  # what was repaired or converted, for the manifest
@@ -101,15 +102,15 @@ def declared_faces(path: Path) -> int | None:
     return None
 
 
-def _colour_samples(geom: trimesh.Trimesh, n: int) -> NDArray[np.float64] | None:
-    """RGB in [0, 1] at ``n`` area-uniform surface samples (texture looked up at each sample's UV,
-    else vertex or face colours), or None when the geometry has no colour."""
+def _colour_samples(geom: trimesh.Trimesh, n: int) -> tuple[NDArray[np.float64], NDArray[np.float64] | None]:
+    """(points, RGB in [0, 1]) at ``n`` area-uniform surface samples (texture looked up at each sample's UV,
+    else vertex or face colours); the RGB is None when the geometry has no colour."""
+    points, faces = trimesh.sample.sample_surface(geom, max(n, 1), seed=0)
     visual = geom.visual
     if visual is None or visual.kind is None or n <= 0:
-        return None
+        return points, None
     try:
         if visual.kind == "texture":
-            points, faces = trimesh.sample.sample_surface(geom, n, seed=0)
             material = visual.material.to_simple() if hasattr(visual.material, "to_simple") else visual.material
             image = getattr(material, "image", None)
             if visual.uv is None or image is None:  # a material colour without a texture image
@@ -118,14 +119,16 @@ def _colour_samples(geom: trimesh.Trimesh, n: int) -> NDArray[np.float64] | None
                 bary = trimesh.triangles.points_to_barycentric(geom.triangles[faces], points)
                 uv = np.einsum("ij,ijk->ik", bary, np.asarray(visual.uv)[geom.faces[faces]])
                 rgb = trimesh.visual.uv_to_color(uv, image)
+        elif visual.kind == "vertex":  # interpolated, as a renderer shades them
+            bary = trimesh.triangles.points_to_barycentric(geom.triangles[faces], points)
+            rgb = np.einsum("ij,ijk->ik", bary, np.asarray(visual.vertex_colors, dtype=float)[geom.faces[faces]])
         else:
-            _, faces = trimesh.sample.sample_surface(geom, n, seed=0)
             rgb = np.asarray(visual.face_colors)[faces]
     except Exception as err:  # a texture trimesh cannot sample: the shape still works
         log.warning("could not read the colours of the mesh (%s); colours from --colour or grey", err)
-        return None
+        return points, None
     rgb = np.asarray(rgb, dtype=float)
-    return rgb[:, :3] / 255.0 if rgb.ndim == 2 and len(rgb) else None
+    return points, (rgb[:, :3] / 255.0 if rgb.ndim == 2 and len(rgb) else None)
 
 
 def _too_many(path: Path, faces: int) -> ObjectLibraryError:
@@ -159,11 +162,11 @@ def read_surface(path: Path) -> Surface:
                                  "export the object's surface (triangles, not points or lines) again")
     areas = np.array([g.area for g in geoms])
     share = areas / areas.sum() if areas.sum() > 0 else np.full(len(geoms), 1 / len(geoms))
-    colours = [_colour_samples(g, int(np.ceil(COLOUR_SAMPLES * a))) for g, a in zip(geoms, share)]
-    colour_samples = None
-    if any(c is not None for c in colours):  # parts without colour count as unknown area
-        colour_samples = np.concatenate([c if c is not None else np.full((int(np.ceil(COLOUR_SAMPLES * a)), 3), np.nan)
-                                         for c, a in zip(colours, share)])
+    sampled = [_colour_samples(g, int(np.ceil(COLOUR_SAMPLES * a))) for g, a in zip(geoms, share)]
+    colour_samples = colour_points = None
+    if any(c is not None for _, c in sampled):  # parts without colour count as unknown area
+        colour_samples = np.concatenate([c if c is not None else np.full((len(p), 3), np.nan) for p, c in sampled])
+        colour_points = np.concatenate([p for p, _ in sampled])
     vertices = np.concatenate([g.vertices for g in geoms])
     offsets = np.cumsum([0] + [len(g.vertices) for g in geoms[:-1]])
     faces = np.concatenate([g.faces + o for g, o in zip(geoms, offsets)])
@@ -173,7 +176,7 @@ def read_surface(path: Path) -> Surface:
     if len(faces) > MAX_FACES:
         raise _too_many(path, len(faces))
     mesh = trimesh.Trimesh(vertices, faces, process=False)
-    return Surface(mesh=mesh, colour_samples=colour_samples, source_faces=len(faces))
+    return Surface(mesh=mesh, colour_samples=colour_samples, colour_points=colour_points, source_faces=len(faces))
 
 
 def choose_units(diagonal: float, units: str | None, path: Path) -> tuple[str, str | None]:
@@ -212,6 +215,8 @@ def to_metres(surface: Surface, units: str | None, path: Path) -> None:
         surface.notes.append(f"read as {_unit_name(unit)}")
     surface.units = unit
     surface.mesh.apply_scale(UNITS[unit])
+    if surface.colour_points is not None:
+        surface.colour_points = surface.colour_points * UNITS[unit]
     size = diagonal * UNITS[unit]
     if not POSSIBLE_DIAGONAL[0] <= size <= POSSIBLE_DIAGONAL[1]:
         raise ObjectLibraryError(f"{path} in {_unit_name(unit)} is {size:.3g} m across, not an object a table-top "

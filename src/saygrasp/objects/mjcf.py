@@ -1,7 +1,8 @@
 """Put library objects into a MuJoCo ``MjSpec``.
 
 Each instance is one body (with a free joint unless ``free`` is false):
-- ``{body}/visual``: the visual mesh, group 2, no collisions, no mass;
+- ``{body}/visual``: the visual mesh, group 2, no collisions, no mass; a textured object
+  (``entry.textured``) draws its ``visual_path`` with its texture, and an instance colour is not applied;
 - ``{body}/collision_00`` ...: the convex parts, group 3, friction and contact
   settings from ``saygrasp.objects.physics``, masses in proportion to the parts'
   volumes so that the body weighs ``entry.mass``.
@@ -49,7 +50,12 @@ def _ensure_meshes(spec: mujoco.MjSpec, entry: ObjectEntry) -> tuple[str, list[s
     visual = f"{prefix}/visual"
     parts = [f"{prefix}/part_{i:02d}" for i in range(len(entry.collision_paths))]
     if spec.mesh(visual) is None:
-        mesh = spec.add_mesh(name=visual, file=str(entry.mesh_path))
+        if entry.textured:
+            spec.add_texture(name=f"{prefix}/texture", type=mujoco.mjtTexture.mjTEXTURE_2D,
+                             file=str(entry.texture_path))
+            material = spec.add_material(name=f"{prefix}/material")
+            material.textures[mujoco.mjtTextureRole.mjTEXROLE_RGB] = f"{prefix}/texture"
+        mesh = spec.add_mesh(name=visual, file=str(entry.visual_path or entry.mesh_path))
         # Visual meshes need not be closed: shell inertia never fails (the geom has no mass anyway).
         mesh.inertia = mujoco.mjtMeshInertia.mjMESH_INERTIA_SHELL
         for name, path in zip(parts, entry.collision_paths):
@@ -73,16 +79,19 @@ def add_object(
     if free:
         body.add_freejoint(name=f"{body_name}/free")
     colour = list(rgba) if rgba is not None else list(entry.rgba)
-    body.add_geom(
+    # A textured object shows its texture: white leaves the image's colours as they are (MuJoCo multiplies).
+    geom = body.add_geom(
         name=f"{body_name}/visual",
         type=mujoco.mjtGeom.mjGEOM_MESH,
         meshname=visual,
-        rgba=colour,
+        rgba=[1.0, 1.0, 1.0, 1.0] if entry.textured else colour,
         group=VISUAL_GROUP,
         contype=0,
         conaffinity=0,
         density=0.0,
     )
+    if entry.textured:
+        geom.material = f"{_asset_prefix(entry)}/material"
     masses = entry.mass * volumes / volumes.sum()
     for i, (name, mass) in enumerate(zip(parts, masses)):
         body.add_geom(

@@ -68,6 +68,10 @@ class ObjectSpec(BaseModel):
     resting_poses: list[RestingPoseSpec] | None = Field(default=None, max_length=32)
     # Size variants ("cup_large") name the object they are a bigger/smaller copy of.
     variant_of: Text | None = None
+    # What the simulator draws instead of the plain-coloured mesh (written by `saygrasp objects add` and the
+    # generator, objects/appearance.py): an OBJ with texture coordinates in the model frame, and its PNG.
+    visual: Text | None = None
+    texture: Text | None = None
 
     @field_validator("colours")
     @classmethod
@@ -85,6 +89,20 @@ class ObjectSpec(BaseModel):
     def _rgba_range(cls, value):
         if value is not None and any(not 0.0 <= v <= 1.0 for v in value):
             raise ValueError("rgba values must lie in [0, 1]")
+        return value
+
+    @field_validator("visual")
+    @classmethod
+    def _visual_suffix(cls, value):
+        if value is not None and Path(value).suffix.lower() != ".obj":
+            raise ValueError(f"visual must be an .obj with texture coordinates, got {value!r}")
+        return value
+
+    @field_validator("texture")
+    @classmethod
+    def _texture_suffix(cls, value):
+        if value is not None and Path(value).suffix.lower() != ".png":
+            raise ValueError(f"texture must be a .png image, got {value!r}")
         return value
 
     @field_validator("mesh")

@@ -3,7 +3,8 @@
 
 Three shape families (``unseen_shapes.py``: superquadrics, compounds of convex primitives, noisy
 scan-like solids), each turned onto a side it rests on, scaled into what a parallel gripper takes
-(``SIZE_LIMITS``), given one colour name, a density, a friction and a made-up noun ("the red gizmo").
+(``SIZE_LIMITS``), given a colour name (most are painted with an accent colour too, ``unseen_patterns.py``,
+and drawn with a texture), a density, a friction and a made-up noun ("the red gizmo").
 Everything follows from the seed alone: the same seed gives the same mesh on every machine with the
 pinned packages.
 
@@ -22,11 +23,13 @@ import trimesh
 from numpy.typing import NDArray
 
 from saygrasp.core.colours import COLOURS
+from saygrasp.objects.appearance import Baked, bake
 from saygrasp.objects.convex import simplify_hull
 from saygrasp.objects.design import Built, info
 from saygrasp.objects.implicit import closed
 from saygrasp.objects.mesh_traits import detect_symmetry, inside_hull, resting_poses
 from saygrasp.objects.meshio import check_mesh, normalising_transform
+from saygrasp.objects.unseen_patterns import paint, pattern_kind
 from saygrasp.objects.unseen_shapes import BUILDERS, FAMILIES, Shape, add_noise
 
 DEV_SEEDS = range(0, 10_000)
@@ -61,6 +64,7 @@ class Look:
     noun_zh: str
     colour: str
     family: str
+    pattern: str = "plain"  # unseen_patterns.KINDS; the accent covers at most 40 % of the surface
 
 
 @dataclass
@@ -74,6 +78,7 @@ class UnseenObject:
     built: Built
     seconds: float
     attempts: int = 1  # shapes drawn: one outside the size limits, or whose surface opened, is drawn again
+    baked: Baked | None = None  # its texture, for a patterned one
 
 
 def object_name(seed: int) -> str:
@@ -91,7 +96,9 @@ def look_of(seed: int) -> Look:
     rng = np.random.default_rng([seed, 1])
     noun, zh = NOUNS[int(rng.integers(len(NOUNS)))]
     colours = list(COLOURS)
-    return Look(noun, zh, colours[int(rng.integers(len(colours)))], FAMILIES[int(rng.integers(len(FAMILIES)))])
+    colour = colours[int(rng.integers(len(colours)))]
+    family = FAMILIES[int(rng.integers(len(FAMILIES)))]
+    return Look(noun, zh, colour, family, pattern_kind(seed, colour)[0])
 
 
 def footprint_widths(vertices: NDArray[np.float64], angles: int = 180) -> tuple[float, float, float]:
@@ -215,8 +222,11 @@ def unseen_object(seed: int) -> UnseenObject:
     density = float(np.exp(props.uniform(*np.log(DENSITY))))
     mass = round(float(np.clip(density * mesh.volume, *MASS)), 4)
     friction = round(float(props.uniform(*FRICTION)), 3)
-    fields = info("generated", [look.noun], [look.noun_zh], [look.colour], COLOURS[look.colour], mass, friction,
-                  symmetry)
+    painted = paint(seed, look.colour, mesh)
+    fields = info("generated", [look.noun], [look.noun_zh], list(painted.colours), COLOURS[look.colour], mass,
+                  friction, symmetry)
     fields["resting_poses"] = resting_poses(mesh, symmetry)
     built = Built(mesh, fields, parts=parts)
-    return UnseenObject(object_name(seed), seed, look, detail, built, time.perf_counter() - start, attempt)
+    baked = bake(mesh, painted.colour_at) if painted.colour_at is not None else None
+    look = Look(look.noun, look.noun_zh, look.colour, look.family, painted.kind)  # "plain" where it did not fit
+    return UnseenObject(object_name(seed), seed, look, detail, built, time.perf_counter() - start, attempt, baked)

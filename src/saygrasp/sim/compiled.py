@@ -62,7 +62,8 @@ class CompiledWorld:
         self.instances: dict[str, Instance] = {}
         for p in placements:
             bid = mujoco.mj_name2id(self.model, mujoco.mjtObj.mjOBJ_BODY, p.instance)
-            rgba = tuple(p.rgba) if p.rgba is not None else tuple(p.entry.rgba)
+            # A textured object is drawn in its texture whatever colour the scene gave it (mjcf.add_object).
+            rgba = tuple(p.rgba) if p.rgba is not None and not p.entry.textured else tuple(p.entry.rgba)
             self.instances[p.instance] = Instance(p.instance, p.entry, bid, rgba)  # type: ignore[arg-type]
         if robot is not None:
             self._go_home()

@@ -90,7 +90,10 @@ def items_from_names(
 
 
 def random_colour(entry: ObjectEntry, rng: np.random.Generator) -> RGBA | None:
-    """One of the colours the library lists for the object (None when it lists none we know)."""
+    """One of the colours the library lists for the object (None when it lists none we know, or when it
+    is textured: it is drawn in its own colours)."""
+    if entry.textured:
+        return None
     known = [c for c in entry.colours if c in COLOURS]
     return COLOURS[known[int(rng.integers(len(known)))]] if known else None
 

@@ -180,3 +180,12 @@ def test_the_session_says_what_it_will_move_before_it_moves_it(library):
         assert kinds[0] == "set_aside" and kinds[-1] == "grasp" and turn.to_dict()["actions"] == turn.actions
     finally:
         session.close()
+
+
+def test_a_search_for_an_object_with_no_model_calls_it_as_it_was_said(library):
+    """"may hide the white thing", not the first library object the wildcard noun grounds to."""
+    from saygrasp.app.clear_way import _target_name
+    from saygrasp.language import parse
+
+    assert _target_name(parse("pick up the white thing", library), None) == "white thing"
+    assert _target_name(parse("pick up the red apple", library), None) == "apple"

@@ -17,7 +17,8 @@ from saygrasp.objects.add import MANIFEST, AddRequest, add_mesh
 from saygrasp.objects.appearance import DETAIL, bake, corner_normals, write_visual
 from saygrasp.objects.library import ObjectLibrary, load_object_folder
 from saygrasp.objects.mjcf import add_object
-from saygrasp.objects.unseen_patterns import MAX_ACCENT_SHARE, paint, pattern_kind, seen_weights
+from saygrasp.objects.appearance import seen_weights
+from saygrasp.objects.unseen_patterns import MAX_ACCENT_SHARE, paint, pattern_kind
 from saygrasp.sim.layout import random_colour
 
 RED, BLUE = np.array([0.85, 0.1, 0.1]), np.array([0.12, 0.3, 0.85])

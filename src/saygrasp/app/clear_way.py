@@ -280,6 +280,8 @@ def _away_points(perception: PerceptionResult | None, move: Move) -> NDArray[np.
 def _target_name(command: Command, perception: PerceptionResult | None) -> str:
     if perception is not None and perception.target_object:
         return perception.target_object
+    if command.target.unlisted:  # it may be any object, or one with no model: called as it was said
+        return " ".join((*command.target.colours, command.target.head))
     names = command.target.object_names
     return names[0] if names else command.target.head
 

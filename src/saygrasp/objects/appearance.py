@@ -36,6 +36,7 @@ MAX_VISUAL_FACES = 60_000  # a larger surface gets coarser triangles instead (a 
 BAKE_POINTS = ((1 / 3, 1 / 3, 1 / 3), (2 / 3, 1 / 6, 1 / 6), (1 / 6, 2 / 3, 1 / 6), (1 / 6, 1 / 6, 2 / 3))
 CREASE_DEG = 40.0  # triangles bending more than this from each other meet at a sharp edge in the shading
 UNIFORM_STD = 0.02  # rgb spread below which a surface is one flat colour: no texture is written
+VIEW_ELEVATION = np.radians(50.0)  # how high a person's eyes or the cameras look down on the table from
 
 
 @dataclass(frozen=True)
@@ -95,6 +96,27 @@ def corner_normals(mesh: trimesh.Trimesh, crease_deg: float = CREASE_DEG) -> NDA
     summed = np.einsum("fkd,fkdj->fkj", keep * area[np.where(valid, around, 0)], nb)
     norm = np.linalg.norm(summed, axis=-1, keepdims=True)
     return np.where(norm > 1e-12, summed / np.maximum(norm, 1e-12), fn[:, None, :])
+
+
+def seen_weights(normals: NDArray[np.float64], views: int = 8) -> NDArray[np.float64]:
+    """How much of each surface element (by its normal, model frame, z up) a viewer sees from
+    ``VIEW_ELEVATION`` up, averaged round the object: tops count most, the underside not at all."""
+    az = np.linspace(0.0, 2 * np.pi, views, endpoint=False)
+    to_eye = np.stack([np.cos(az) * np.cos(VIEW_ELEVATION), np.sin(az) * np.cos(VIEW_ELEVATION),
+                       np.full(views, np.sin(VIEW_ELEVATION))], axis=1)
+    return np.maximum(np.asarray(normals, dtype=float) @ to_eye.T, 0.0).mean(axis=1)
+
+
+def texture_colours(visual_path: Path, texture_path: Path) -> ColourAt:
+    """``colour_at`` of a visual written by ``write_visual`` (or any OBJ whose triangles each read one
+    texel): the texel of the nearest triangle centre. What perception expects a textured object to show."""
+    mesh = trimesh.load(str(visual_path), force="mesh", process=False)
+    image = np.asarray(Image.open(texture_path).convert("RGB"), dtype=float) / 255.0
+    uv = np.asarray(mesh.visual.uv, dtype=float)[np.asarray(mesh.faces)].mean(axis=1)
+    h, w = image.shape[:2]
+    rows = np.clip(((1.0 - uv[:, 1]) * h).astype(int), 0, h - 1)
+    cols = np.clip((uv[:, 0] * w).astype(int), 0, w - 1)
+    return nearest_colour(np.asarray(mesh.triangles_center), image[rows, cols])
 
 
 def nearest_colour(points: NDArray[np.float64], rgb: NDArray[np.float64]) -> ColourAt:

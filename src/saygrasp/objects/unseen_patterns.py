@@ -17,13 +17,12 @@ import trimesh
 from numpy.typing import NDArray
 
 from saygrasp.core.colours import COLOURS
-from saygrasp.objects.appearance import ColourAt
+from saygrasp.objects.appearance import ColourAt, seen_weights
 from saygrasp.objects.mesh_traits import MIN_COLOUR_SHARE
 
 KINDS = ("plain", "band", "stripes", "spots", "cap")
 KIND_WEIGHTS = (0.4, 0.15, 0.15, 0.15, 0.15)  # 60 % of generated objects are multi-coloured
 MAX_ACCENT_SHARE = 0.35  # of the surface area as seen (seen_weights)
-VIEW_ELEVATION = np.radians(50.0)  # how high a person's eyes or the suites' cameras look down from
 MIN_ACCENT_SHARE = 0.08  # less is hardly seen: the object is drawn plain instead
 TRIES = 6  # a pattern covering too much or too little is drawn again, thinner or thicker
 SHARE_SAMPLES = 4000
@@ -46,14 +45,6 @@ def pattern_kind(seed: int, main: str) -> tuple[str, str | None]:
     others = [c for c in COLOURS if c != main]
     accent = others[int(rng.integers(len(others)))]
     return kind, (None if kind == "plain" else accent)
-
-
-def seen_weights(normals: NDArray[np.float64], views: int = 8) -> NDArray[np.float64]:
-    """How much of each surface element a viewer sees from ``VIEW_ELEVATION`` up, averaged round the object."""
-    az = np.linspace(0.0, 2 * np.pi, views, endpoint=False)
-    to_eye = np.stack([np.cos(az) * np.cos(VIEW_ELEVATION), np.sin(az) * np.cos(VIEW_ELEVATION),
-                       np.full(views, np.sin(VIEW_ELEVATION))], axis=1)
-    return np.maximum(normals @ to_eye.T, 0.0).mean(axis=1)
 
 
 def _accent_mask(kind: str, points: NDArray[np.float64], lo: NDArray, hi: NDArray, scale: float,

@@ -55,6 +55,18 @@ class RawMask:
 class Segmenter(Protocol):
     """Anything that proposes instance masks for the on-table pixels."""
 
+    def _merge_convex(self, labels: NDArray, n_comp: int, ra: NDArray, rb: NDArray,
+                      concave: NDArray) -> NDArray[np.int64]:
+        diff = ra != rb
+        if not diff.any():
+            return labels
+        key = np.minimum(ra[diff], rb[diff]) * n_comp + np.maximum(ra[diff], rb[diff])
+        uniq, inverse, links = np.unique(key, return_inverse=True, return_counts=True)
+        folds = np.bincount(inverse.ravel(), weights=concave[diff].astype(float), minlength=len(uniq))
+        ok = (links >= self.merge_min_links) & (folds <= self.max_concave_share * links)
+        pairs = [divmod(int(k), n_comp) for k in uniq[ok]]
+        return _union_find_relabel(n_comp, pairs)[labels] if pairs else labels
+
     def propose(self, frame: RGBDFrame, cloud: CloudImage, on_table: NDArray[np.bool_], hints: SegmentationHints) -> list[RawMask]: ...
 
 
@@ -91,19 +103,30 @@ class GeometricSegmenter:
 
     merge_colour_dist: float = 12.0  # region mean colours closer than this (weighted Lab) are one object
     merge_min_links: int = 6
+    # Regions cut only by colour where the surface runs on without a valley are one multi-coloured
+    # object (LCCP's convexity criterion, Stein et al. 2014): a band on a can, a cap on a box. Where two
+    # objects touch, the surface folds inwards between them (or jumps, and no link is left).
+    smooth_fold_deg: float = 15.0  # neighbours' normals closer than this: a smooth surface, whichever way it bends
+    max_concave_share: float = 0.25  # of a boundary's links folding inwards by more than that
 
     def _merge_colour_splits(
-        self, labels: NDArray, n_comp: int, lab_fg: NDArray, la: NDArray, lb: NDArray, hint: NDArray
+        self, labels: NDArray, n_comp: int, lab_fg: NDArray, la: NDArray, lb: NDArray, hint: NDArray,
+        concave: NDArray | None = None,
     ) -> NDArray[np.int64]:
-        """Re-join regions that touch without a depth jump and have the same colour overall.
+        """Re-join regions that touch without a depth jump and have the same colour overall, or whose
+        colour boundary does not fold inwards (``concave``: per link, the surface folds into a valley).
 
         Pixel-level colour edges are noisy on dark or glossy surfaces (a black mug
         falls apart into body and handle); the region means are not. Cuts made by
-        the command's colour hint are kept.
+        the command's colour hint are kept unless the surface runs on across them.
         """
         if len(la) == 0 or n_comp < 2:
             return labels
         ra, rb = labels[la], labels[lb]
+        if concave is not None:
+            labels = self._merge_convex(labels, n_comp, ra, rb, concave)
+            n_comp = int(labels.max()) + 1
+            ra, rb = labels[la], labels[lb]
         diff = (ra != rb) & ~hint
         if not diff.any():
             return labels
@@ -123,6 +146,18 @@ class GeometricSegmenter:
             return labels
         return _union_find_relabel(n_comp, pairs)[labels]
 
+    def _merge_convex(self, labels: NDArray, n_comp: int, ra: NDArray, rb: NDArray,
+                      concave: NDArray) -> NDArray[np.int64]:
+        diff = ra != rb
+        if not diff.any():
+            return labels
+        key = np.minimum(ra[diff], rb[diff]) * n_comp + np.maximum(ra[diff], rb[diff])
+        uniq, inverse, links = np.unique(key, return_inverse=True, return_counts=True)
+        folds = np.bincount(inverse.ravel(), weights=concave[diff].astype(float), minlength=len(uniq))
+        ok = (links >= self.merge_min_links) & (folds <= self.max_concave_share * links)
+        pairs = [divmod(int(k), n_comp) for k in uniq[ok]]
+        return _union_find_relabel(n_comp, pairs)[labels] if pairs else labels
+
     def propose(self, frame: RGBDFrame, cloud: CloudImage, on_table: NDArray[np.bool_], hints: SegmentationHints) -> list[RawMask]:
         H, W = on_table.shape
         n_fg = int(on_table.sum())
@@ -139,6 +174,8 @@ class GeometricSegmenter:
         lab = cloud.lab(crop)
         z = cloud.points_cam[..., 2][crop]
         nrm = pixel_normals(pts)
+        # Towards the camera, so that a fold's sign says valley or ridge.
+        nrm *= np.where(np.einsum("hwk,hwk->hw", nrm, frame.T_world_cam[:3, 3] - pts) < 0, -1.0, 1.0)[..., None]
         fx = frame.intrinsics.fx
         rgb = np.asarray(frame.rgb[crop], dtype=np.float32) / 255.0
         chroma = rgb / (rgb.sum(axis=2, keepdims=True) + 0.06)  # the offset calms dark, noisy pixels
@@ -151,7 +188,7 @@ class GeometricSegmenter:
                 wanted = [NAMES.index(c) for c in names]
                 match = np.isin(cls, wanted)
         rows, cols = [], []
-        geo_a, geo_b, hint_cut = [], [], []  # depth-continuous links cut only by colour, for the merge below
+        geo_a, geo_b, hint_cut, valley = [], [], [], []  # depth-continuous links cut only by colour, for the merges
         for (di, dj) in ((0, 1), (1, 0), (1, 1), (1, -1)):
             a_sl = (slice(0, h - di), slice(max(0, -dj), w - max(0, dj)))
             b_sl = (slice(di, h), slice(max(0, dj), w - max(0, -dj)))
@@ -179,11 +216,16 @@ class GeometricSegmenter:
             geo_a.append(idx[a_sl][both][cut])
             geo_b.append(idx[b_sl][both][cut])
             hint_cut.append(hint[cut])
+            # (n_a - n_b) . (p_a - p_b) < 0 where the surface folds inwards between the two pixels.
+            bend = np.einsum("ij,ij->i", (na - nb)[cut], (pa - pb)[cut])
+            folded = np.nan_to_num(np.einsum("ij,ij->i", na[cut], nb[cut]), nan=1.0) < np.cos(np.radians(self.smooth_fold_deg))
+            valley.append(folded & (bend < 0))
         r = np.concatenate(rows)
         c = np.concatenate(cols)
         graph = coo_matrix((np.ones(len(r), dtype=np.int8), (r, c)), shape=(n_fg, n_fg))
         n_comp, labels = connected_components(graph, directed=False)
-        labels = self._merge_colour_splits(labels, n_comp, lab[on_table], np.concatenate(geo_a), np.concatenate(geo_b), np.concatenate(hint_cut))
+        labels = self._merge_colour_splits(labels, n_comp, lab[on_table], np.concatenate(geo_a), np.concatenate(geo_b),
+                                           np.concatenate(hint_cut), np.concatenate(valley))
         n_comp = int(labels.max()) + 1
         sizes = np.bincount(labels, minlength=n_comp)
         label_img = np.full((h, w), -1)

@@ -73,14 +73,24 @@ def colour_prior(obs: Observed, tpl: ObjectTemplate, named: NDArray[np.float64] 
     """How well the region's colour fits one of the colours the object comes in (eq. 5 against its templates).
 
     ``named``: the region-weighted similarity to every named colour, when already computed for this region.
+    A textured object is judged by its whole look: the share of its colours the region shows
+    (``look_overlap``), so a red-and-white one does not explain an all-red region as well as a red one does.
     """
     wsum = obs.weights.sum() + 1e-12
+    if tpl.colour_shares is not None:
+        return look_overlap(named if named is not None else named_colour_shares(obs), tpl.colour_shares)
     idx = [NAMES.index(c) for c in tpl.colour_names]
     if idx:
         if named is None:
             named = named_colour_shares(obs)
         return float(named[idx].max())
     return max(float((similarity_to_rgb(obs.lab, rgb) * obs.weights).sum() / wsum) for rgb in tpl.colour_rgbs)
+
+
+def look_overlap(seen: NDArray[np.float64], expected: NDArray[np.float64]) -> float:
+    """Histogram intersection of a region's colour shares and an object's, over the object's: 1 when the
+    region shows every colour of it in its proportions, the share of them it shows otherwise."""
+    return float(np.minimum(seen, expected).sum() / max(float(expected.sum()), 1e-12))
 
 
 def named_colour_shares(obs: Observed) -> NDArray[np.float64]:

@@ -27,9 +27,11 @@ from saygrasp.core.errors import PerceptionError
 from saygrasp.core.io import atomic_write_bytes, cache_root
 from saygrasp.core.pose import OrientedBox
 from saygrasp.core.transforms import rotvec_to_matrix
+from saygrasp.objects.appearance import seen_weights, texture_colours
 from saygrasp.objects.entry import ObjectEntry
 from saygrasp.perception.bbox import min_area_rect, model_box
-from saygrasp.perception.colour import canonical
+from saygrasp.perception.colour import SIGMA_LAB, canonical, distances
+from saygrasp.perception.points import srgb_to_lab
 
 if TYPE_CHECKING:  # for annotations only: building templates needs no run-time import of the library module
     from saygrasp.objects.library import ObjectLibrary
@@ -176,6 +178,17 @@ class ObjectTemplate:
     volume: float
     extents: NDArray[np.float64]  # (3,) sorted descending, of the compact box
     spin_axes: tuple[SpinAxis, ...] = ()
+    # A textured object's look: the seen-area mean similarity of its surface to each named colour
+    # (colour.NAMES order), as ``Observed.colour_sim`` is for a view; None for a plain-coloured object.
+    colour_shares: NDArray[np.float64] | None = None
+
+
+def texture_shares(entry: ObjectEntry, points: NDArray[np.float64], normals: NDArray[np.float64]) -> NDArray[np.float64]:
+    """(C,) ``ObjectTemplate.colour_shares`` of a textured entry, from its texture at the template's points."""
+    rgb = texture_colours(entry.visual_path, entry.texture_path)(points)
+    sim = np.exp(-0.5 * (distances(srgb_to_lab(rgb)) / SIGMA_LAB) ** 2)
+    seen = seen_weights(normals)
+    return (sim * seen[:, None]).sum(axis=0) / max(float(seen.sum()), 1e-12)
 
 
 # Top profile: the highest surface in each of these rings about the footprint centre (radius
@@ -305,6 +318,7 @@ def build_template(name: str, entry: ObjectEntry, mesh: trimesh.Trimesh, n_point
         volume=volume,
         extents=np.sort(2 * box.half_extents)[::-1],
         spin_axes=_spin_axes(points, normals, resting, symmetry),
+        colour_shares=texture_shares(entry, points, normals) if getattr(entry, "textured", False) else None,
     )
 
 

@@ -61,7 +61,8 @@ def test_dev_seeds_give_closed_gripper_sized_objects_in_the_model_frame(generate
         for key, (lo, hi) in SIZE_LIMITS.items():
             assert lo - 1e-4 <= got[key] <= hi + 1e-4, (seed, key, got[key])
         assert MASS[0] <= info["mass"] <= MASS[1]
-        assert info["colours"] == [obj.look.colour] and obj.look.colour in COLOURS
+        assert info["colours"][0] == obj.look.colour and obj.look.colour in COLOURS  # then an accent's
+        assert (obj.baked is None) == (obj.painted == "plain")  # a patterned one is drawn with its texture
         assert info["synonyms_en"] == [obj.look.noun] and info["synonyms_zh"] == [obj.look.noun_zh]
         assert 1 <= len(obj.built.parts) <= 3
         for part in obj.built.parts:  # convex, and never much outside the surface

@@ -72,7 +72,7 @@ def main(argv: list[str] | None = None) -> int:
         folders.append(write_unseen(obj, args.out, key))
         ext = obj.built.mesh.extents * 1000
         log.info("%-13s %-12s %-8s %-7s %-15s %3.0f x %3.0f x %3.0f mm %5d faces %d parts %4.2f s  %s", obj.name,
-                 obj.look.family, obj.look.colour, obj.look.pattern, obj.look.noun, *ext, len(obj.built.mesh.faces),
+                 obj.look.family, obj.look.colour, obj.painted, obj.look.noun, *ext, len(obj.built.mesh.faces),
                  len(obj.built.parts), obj.seconds, obj.detail)
     if folders and not args.no_preview:
         log.info("picture: %s", write_grid(folders, args.out / "unseen_preview.png"))

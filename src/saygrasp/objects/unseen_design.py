@@ -64,7 +64,7 @@ class Look:
     noun_zh: str
     colour: str
     family: str
-    pattern: str = "plain"  # unseen_patterns.KINDS; the accent covers at most 40 % of the surface
+    pattern: str = "plain"  # unseen_patterns.KINDS drawn for it (the mesh may leave it plain: UnseenObject.painted)
 
 
 @dataclass
@@ -79,6 +79,7 @@ class UnseenObject:
     seconds: float
     attempts: int = 1  # shapes drawn: one outside the size limits, or whose surface opened, is drawn again
     baked: Baked | None = None  # its texture, for a patterned one
+    painted: str = "plain"  # the pattern it has: look.pattern, or plain where no scale of it fitted
 
 
 def object_name(seed: int) -> str:
@@ -228,5 +229,5 @@ def unseen_object(seed: int) -> UnseenObject:
     fields["resting_poses"] = resting_poses(mesh, symmetry)
     built = Built(mesh, fields, parts=parts)
     baked = bake(mesh, painted.colour_at) if painted.colour_at is not None else None
-    look = Look(look.noun, look.noun_zh, look.colour, look.family, painted.kind)  # "plain" where it did not fit
-    return UnseenObject(object_name(seed), seed, look, detail, built, time.perf_counter() - start, attempt, baked)
+    return UnseenObject(object_name(seed), seed, look, detail, built, time.perf_counter() - start, attempt, baked,
+                        painted.kind)

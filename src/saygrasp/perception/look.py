@@ -29,6 +29,7 @@ from saygrasp.core.camera import RGBDFrame
 from saygrasp.core.errors import PerceptionError
 from saygrasp.perception.colour import NAMES, canonical, classify_rgb8
 from saygrasp.perception.denoise import NOISY_AT_1M, smooth_depth
+from saygrasp.perception.join_colours import join_colour_cuts
 from saygrasp.perception.observed import Observed, describe
 from saygrasp.perception.options import PerceptionOptions
 from saygrasp.perception.points import CloudImage, backproject
@@ -147,6 +148,10 @@ class SceneLook:
         cam, normal, tpls = self.camera_world, self.table.normal, self.templates
         observed = [describe(p, rng, opt.match.max_pixels, cam, normal) for p in proposals]
         geo, colp = shape_tables(proposals, observed, tpls)
+        if opt.join_colours:  # before the split: a joined object may still be two touching ones
+            proposals, observed, geo, colp, _ = join_colour_cuts(
+                proposals, observed, geo, colp, tpls, self.frame, self.cloud, self.heights, rng, normal,
+                opt.match.max_pixels, opt.colour_join)
         if opt.split_merged:
             proposals, observed, geo, colp, _ = split_unexplained(
                 proposals, observed, geo, colp, tpls, self.frame, self.cloud, self.heights, rng, normal,

@@ -9,6 +9,7 @@ from saygrasp.perception.matching import MatchOptions
 from saygrasp.perception.pose_options import PoseOptions
 from saygrasp.perception.proposals import Segmenter
 from saygrasp.perception.split import TARGET_SPLIT, JoinOptions, SplitOptions
+from saygrasp.perception.surfaces import ColourJoinOptions
 
 
 @dataclass(frozen=True)
@@ -29,8 +30,10 @@ class PerceptionOptions:
     estimate_pose: bool = True
     split_merged: bool = True  # cut proposals no library object explains along concave creases (split.py)
     join_pieces: bool = True  # join small unexplained pieces (a cut-off handle) to their same-coloured neighbour (split.py)
+    join_colours: bool = True  # join the pieces of a multi-coloured object its colour boundaries cut (join_colours.py)
     match: MatchOptions = field(default_factory=MatchOptions)
     split: SplitOptions = field(default_factory=SplitOptions)
     target_split: SplitOptions = TARGET_SPLIT  # the second look when the named object is not found
     join: JoinOptions = field(default_factory=JoinOptions)
+    colour_join: ColourJoinOptions = field(default_factory=ColourJoinOptions)
     pose: PoseOptions = field(default_factory=PoseOptions)

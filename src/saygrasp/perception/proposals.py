@@ -16,7 +16,7 @@ protocol: it gets the frame, the on-table mask and the command's hints
 
 from __future__ import annotations
 
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 from typing import Protocol
 
 import numpy as np
@@ -36,6 +36,7 @@ from saygrasp.perception.colour import (
 )
 from saygrasp.perception.points import CloudImage, srgb_to_lab
 from saygrasp.perception.result import Proposal
+from saygrasp.perception.surfaces import SurfaceOptions, smooth_surfaces
 
 
 @dataclass(frozen=True)
@@ -50,22 +51,11 @@ class SegmentationHints:
 class RawMask:
     mask: NDArray[np.bool_]
     confidence: float
+    surface: int = -1  # masks sharing an id lie on one smooth surface, cut apart by colour only (surfaces.py)
 
 
 class Segmenter(Protocol):
     """Anything that proposes instance masks for the on-table pixels."""
-
-    def _merge_convex(self, labels: NDArray, n_comp: int, ra: NDArray, rb: NDArray,
-                      concave: NDArray) -> NDArray[np.int64]:
-        diff = ra != rb
-        if not diff.any():
-            return labels
-        key = np.minimum(ra[diff], rb[diff]) * n_comp + np.maximum(ra[diff], rb[diff])
-        uniq, inverse, links = np.unique(key, return_inverse=True, return_counts=True)
-        folds = np.bincount(inverse.ravel(), weights=concave[diff].astype(float), minlength=len(uniq))
-        ok = (links >= self.merge_min_links) & (folds <= self.max_concave_share * links)
-        pairs = [divmod(int(k), n_comp) for k in uniq[ok]]
-        return _union_find_relabel(n_comp, pairs)[labels] if pairs else labels
 
     def propose(self, frame: RGBDFrame, cloud: CloudImage, on_table: NDArray[np.bool_], hints: SegmentationHints) -> list[RawMask]: ...
 
@@ -103,30 +93,22 @@ class GeometricSegmenter:
 
     merge_colour_dist: float = 12.0  # region mean colours closer than this (weighted Lab) are one object
     merge_min_links: int = 6
-    # Regions cut only by colour where the surface runs on without a valley are one multi-coloured
-    # object (LCCP's convexity criterion, Stein et al. 2014): a band on a can, a cap on a box. Where two
-    # objects touch, the surface folds inwards between them (or jumps, and no link is left).
-    smooth_fold_deg: float = 15.0  # neighbours' normals closer than this: a smooth surface, whichever way it bends
-    max_concave_share: float = 0.25  # of a boundary's links folding inwards by more than that
+    # Regions cut only by colour where the surface runs on smoothly are marked as one surface
+    # (``RawMask.surface``, join_colours.py): pieces of one multi-coloured object, or two objects.
+    surface: SurfaceOptions = field(default_factory=SurfaceOptions)
 
     def _merge_colour_splits(
         self, labels: NDArray, n_comp: int, lab_fg: NDArray, la: NDArray, lb: NDArray, hint: NDArray,
-        concave: NDArray | None = None,
     ) -> NDArray[np.int64]:
-        """Re-join regions that touch without a depth jump and have the same colour overall, or whose
-        colour boundary does not fold inwards (``concave``: per link, the surface folds into a valley).
+        """Re-join regions that touch without a depth jump and have the same colour overall.
 
         Pixel-level colour edges are noisy on dark or glossy surfaces (a black mug
         falls apart into body and handle); the region means are not. Cuts made by
-        the command's colour hint are kept unless the surface runs on across them.
+        the command's colour hint are kept.
         """
         if len(la) == 0 or n_comp < 2:
             return labels
         ra, rb = labels[la], labels[lb]
-        if concave is not None:
-            labels = self._merge_convex(labels, n_comp, ra, rb, concave)
-            n_comp = int(labels.max()) + 1
-            ra, rb = labels[la], labels[lb]
         diff = (ra != rb) & ~hint
         if not diff.any():
             return labels
@@ -145,18 +127,6 @@ class GeometricSegmenter:
         if not pairs:
             return labels
         return _union_find_relabel(n_comp, pairs)[labels]
-
-    def _merge_convex(self, labels: NDArray, n_comp: int, ra: NDArray, rb: NDArray,
-                      concave: NDArray) -> NDArray[np.int64]:
-        diff = ra != rb
-        if not diff.any():
-            return labels
-        key = np.minimum(ra[diff], rb[diff]) * n_comp + np.maximum(ra[diff], rb[diff])
-        uniq, inverse, links = np.unique(key, return_inverse=True, return_counts=True)
-        folds = np.bincount(inverse.ravel(), weights=concave[diff].astype(float), minlength=len(uniq))
-        ok = (links >= self.merge_min_links) & (folds <= self.max_concave_share * links)
-        pairs = [divmod(int(k), n_comp) for k in uniq[ok]]
-        return _union_find_relabel(n_comp, pairs)[labels] if pairs else labels
 
     def propose(self, frame: RGBDFrame, cloud: CloudImage, on_table: NDArray[np.bool_], hints: SegmentationHints) -> list[RawMask]:
         H, W = on_table.shape
@@ -188,7 +158,7 @@ class GeometricSegmenter:
                 wanted = [NAMES.index(c) for c in names]
                 match = np.isin(cls, wanted)
         rows, cols = [], []
-        geo_a, geo_b, hint_cut, valley = [], [], [], []  # depth-continuous links cut only by colour, for the merges
+        geo_a, geo_b, hint_cut, n_a, n_b = [], [], [], [], []  # depth-continuous links cut by colour only
         for (di, dj) in ((0, 1), (1, 0), (1, 1), (1, -1)):
             a_sl = (slice(0, h - di), slice(max(0, -dj), w - max(0, dj)))
             b_sl = (slice(di, h), slice(max(0, dj), w - max(0, -dj)))
@@ -216,17 +186,17 @@ class GeometricSegmenter:
             geo_a.append(idx[a_sl][both][cut])
             geo_b.append(idx[b_sl][both][cut])
             hint_cut.append(hint[cut])
-            # (n_a - n_b) . (p_a - p_b) < 0 where the surface folds inwards between the two pixels.
-            bend = np.einsum("ij,ij->i", (na - nb)[cut], (pa - pb)[cut])
-            folded = np.nan_to_num(np.einsum("ij,ij->i", na[cut], nb[cut]), nan=1.0) < np.cos(np.radians(self.smooth_fold_deg))
-            valley.append(folded & (bend < 0))
+            n_a.append(np.stack([pa[cut], na[cut]], axis=1))  # (k, 2, 3): point and normal
+            n_b.append(np.stack([pb[cut], nb[cut]], axis=1))
         r = np.concatenate(rows)
         c = np.concatenate(cols)
         graph = coo_matrix((np.ones(len(r), dtype=np.int8), (r, c)), shape=(n_fg, n_fg))
         n_comp, labels = connected_components(graph, directed=False)
-        labels = self._merge_colour_splits(labels, n_comp, lab[on_table], np.concatenate(geo_a), np.concatenate(geo_b),
-                                           np.concatenate(hint_cut), np.concatenate(valley))
+        la, lb = np.concatenate(geo_a), np.concatenate(geo_b)
+        labels = self._merge_colour_splits(labels, n_comp, lab[on_table], la, lb, np.concatenate(hint_cut))
         n_comp = int(labels.max()) + 1
+        surface = smooth_surfaces(labels[la], labels[lb], np.concatenate(n_a), np.concatenate(n_b), n_comp,
+                                  self.surface)
         sizes = np.bincount(labels, minlength=n_comp)
         label_img = np.full((h, w), -1)
         label_img[on_table] = labels
@@ -242,7 +212,7 @@ class GeometricSegmenter:
             full = np.zeros((H, W), dtype=bool)
             full[crop] = m
             conf = float(min(1.0, sizes[k] / (4.0 * self.min_pixels)))
-            out.append(RawMask(full, conf))
+            out.append(RawMask(full, conf, int(surface[k])))
         return out
 
 
@@ -329,7 +299,7 @@ def build_proposals(
     for r in raw:
         p = proposal_from_mask(frame, cloud, r.mask & on_table, heights, tall, r.confidence, normals)
         if p is not None:
-            out.append(p)
+            out.append(replace(p, surface=r.surface))
     return out
 
 

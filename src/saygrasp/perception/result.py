@@ -66,6 +66,9 @@ class Proposal:
     normals_world: NDArray[np.float64]
     r_vis: float
     heights: NDArray[np.float64]
+    # Proposals sharing an id (>= 0) lie on one smooth surface, cut apart by colour only: maybe one
+    # multi-coloured object (perception/join_colours.py).
+    surface: int = -1
 
     @property
     def n_pixels(self) -> int:

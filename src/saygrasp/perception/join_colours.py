@@ -1,0 +1,114 @@
+"""Pieces of one multi-coloured object, cut apart by its colour boundaries, joined again.
+
+The segmenter cuts where colour changes, because that is often the only sign of two touching
+objects. On a textured object (a can with a blue top, a striped toy) it cuts the object itself. From
+one view a colour boundary on a smooth surface is either; so the segmenter only marks regions whose
+boundary runs on smoothly (``surfaces.smooth_surfaces``), and ``join_colour_cuts`` decides with two
+reasons a person would use:
+
+- **support**: a piece that does not reach the table and continues smoothly into the one region
+  of its surface that does is held up by it (a cap, a band, a spot): it is part of it, unless that
+  region is a library object on its own and the union is not (a sponge leaning on a block);
+- **a model**: the union is explained by a library object at least as well as any piece alone (a
+  textured library object, whose look has all the colours; vertical stripes each reach the table).
+
+Two objects leaning smoothly on each other both reach the table and are each explained on their own:
+they stay apart.
+"""
+
+from __future__ import annotations
+
+from dataclasses import replace
+
+import numpy as np
+from numpy.typing import NDArray
+
+from saygrasp.core.camera import RGBDFrame
+from saygrasp.perception.observed import Observed, describe
+from saygrasp.perception.points import CloudImage
+from saygrasp.perception.proposals import proposal_from_mask
+from saygrasp.perception.recognition import likelihood, shape_tables
+from saygrasp.perception.result import Proposal
+from saygrasp.perception.surfaces import ColourJoinOptions
+from saygrasp.perception.templates import ObjectTemplate
+
+
+def _reaches_table(p: Proposal, o: ColourJoinOptions) -> bool:
+    return bool(len(p.heights)) and float(np.quantile(p.heights, o.reach_quantile)) <= o.reach_m
+
+
+def _groups(proposals: list[Proposal], o: ColourJoinOptions,
+            union_like) -> list[list[int]]:
+    """Which proposals become one: per surface, all of it when a model explains the union at least as
+    well as every piece, else the pieces that do not reach the table with the one piece that does."""
+    by_surface: dict[int, list[int]] = {}
+    for i, p in enumerate(proposals):
+        if p.surface >= 0:
+            by_surface.setdefault(p.surface, []).append(i)
+    out = []
+    for members in (m for m in by_surface.values() if len(m) >= 2):
+        standing = [i for i in members if _reaches_table(proposals[i], o)]
+        whole, parts = union_like(members)
+        if whole >= o.poor and whole >= max(parts):
+            out.append(members)
+        elif len(standing) == 1:
+            # Unless the one that stands is a library object on its own that the union is not: a sponge
+            # leaning on a block (block 0.97, both 0.41) is held up by it without being part of it.
+            alone = parts[members.index(standing[0])]
+            if alone < o.poor or whole >= o.keep * alone:
+                out.append(members)
+    return out
+
+
+def join_colour_cuts(
+    proposals: list[Proposal],
+    observed: list[Observed],
+    geo: NDArray[np.float64],
+    colp: NDArray[np.float64],
+    templates: list[ObjectTemplate],
+    frame: RGBDFrame,
+    cloud: CloudImage,
+    heights: NDArray[np.float64],
+    rng: np.random.Generator,
+    table_normal: NDArray[np.float64],
+    max_pixels: int,
+    options: ColourJoinOptions | None = None,
+) -> tuple[list[Proposal], list[Observed], NDArray[np.float64], NDArray[np.float64], int]:
+    """The proposals with the pieces of each multi-coloured object joined; the shape tables follow
+    (as ``split.split_unexplained`` returns them) and the number of joins made."""
+    o = options or ColourJoinOptions()
+    cam = frame.T_world_cam[:3, 3]
+    like = likelihood(geo, colp).max(axis=1) if len(proposals) else np.zeros(0)
+    unions: dict[tuple[int, ...], tuple[Proposal, Observed, NDArray, NDArray] | None] = {}
+
+    def union_like(members: list[int]) -> tuple[float, list[float]]:
+        mask = np.logical_or.reduce([proposals[i].mask for i in members])
+        q = proposal_from_mask(frame, cloud, mask, heights, None, max(proposals[i].confidence for i in members))
+        if q is None:
+            unions[tuple(members)] = None
+            return 0.0, [1.0]
+        q = replace(q, surface=proposals[members[0]].surface)
+        ob = describe(q, rng, max_pixels, cam, table_normal)
+        g, c = shape_tables([q], [ob], templates)
+        unions[tuple(members)] = (q, ob, g[0], c[0])
+        return float(likelihood(g, c).max()), [float(like[i]) for i in members]
+
+    groups = [g for g in _groups(proposals, o, union_like) if unions.get(tuple(g)) is not None]
+    if not groups:
+        return proposals, observed, geo, colp, 0
+    joined = {i for g in groups for i in g}
+    out_p, out_o, out_g, out_c = [], [], [], []
+    for i in range(len(proposals)):
+        if i not in joined:
+            out_p.append(proposals[i])
+            out_o.append(observed[i])
+            out_g.append(geo[i])
+            out_c.append(colp[i])
+    for g in groups:
+        q, ob, gg, cc = unions[tuple(g)]
+        out_p.append(q)
+        out_o.append(ob)
+        out_g.append(gg)
+        out_c.append(cc)
+    n_o = geo.shape[1]
+    return out_p, out_o, np.array(out_g).reshape(-1, n_o), np.array(out_c).reshape(-1, n_o), len(groups)

@@ -197,11 +197,16 @@ class GeometricSegmenter:
         n_comp = int(labels.max()) + 1
         surface = smooth_surfaces(labels[la], labels[lb], np.concatenate(n_a), np.concatenate(n_b), n_comp,
                                   self.surface)
+        del full_on
+        return self._raw_masks(labels, n_comp, surface, on_table, crop, (H, W))
+
+    def _raw_masks(self, labels: NDArray[np.int64], n_comp: int, surface: NDArray[np.int64], on_table: NDArray[np.bool_],
+                   crop: tuple[slice, slice], shape: tuple[int, int]) -> list[RawMask]:
+        """One full-image mask per component of at least ``min_pixels``, its pinholes closed."""
         sizes = np.bincount(labels, minlength=n_comp)
-        label_img = np.full((h, w), -1)
+        label_img = np.full(on_table.shape, -1)
         label_img[on_table] = labels
         out = []
-        del full_on
         # Pixels of crumbs (components too small to be proposals) may fill a mask's pinholes;
         # pixels of another proposal may not (closing would take a neighbour's corner).
         crumbs = on_table & (sizes[np.maximum(label_img, 0)] < self.min_pixels)
@@ -209,7 +214,7 @@ class GeometricSegmenter:
             m = label_img == k
             sl = bbox_slices(m, 2)
             m[sl] = ndimage.binary_closing(m[sl], iterations=1) & crumbs[sl] | m[sl]
-            full = np.zeros((H, W), dtype=bool)
+            full = np.zeros(shape, dtype=bool)
             full[crop] = m
             conf = float(min(1.0, sizes[k] / (4.0 * self.min_pixels)))
             out.append(RawMask(full, conf, int(surface[k])))

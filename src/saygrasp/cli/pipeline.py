@@ -87,6 +87,9 @@ def register(subparsers: argparse._SubParsersAction) -> None:
     bench.add_argument("--out", type=Path, default=Path("out/bench"), help="report folder")
     bench.add_argument("--depth-noise", choices=("none", "d435", "azure_kinect"),
                        help="give every episode's camera a real camera's depth errors (default: the suite's)")
+    bench.add_argument("--lighting", choices=("fixed", "varied"),
+                       help="the scene lights: the default ones, or drawn per episode around them (sim/lighting.py; "
+                            "default: the suite's)")
     bench.add_argument("--voices", nargs="+", metavar="VOICE",
                        help="speech episodes' voices: espeak-ng voice names, or folders of recordings whose "
                             "manifest.yaml maps each command to a file (e.g. tests/data/recordings/en-joe)")
@@ -186,7 +189,7 @@ def _cmd_bench(args: argparse.Namespace) -> int:
     out = OutputFolder.open(args.out, "bench")
     _say_where(out)
     report = run_suite(args.suite, robot=args.robot, workers=args.workers, rounds=args.rounds,
-                       limit=args.limit, out_dir=out, depth_noise=args.depth_noise,
+                       limit=args.limit, out_dir=out, depth_noise=args.depth_noise, lighting=args.lighting,
                        voices=args.voices, ray=args.ray, resume=args.resume)
     print(report.markdown)
     print(f"report: {out.path / 'report.md'}")

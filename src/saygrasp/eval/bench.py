@@ -199,6 +199,7 @@ def run_suite(
     limit: int | None = None,
     out_dir: Path | OutputFolder | None = None,
     depth_noise: str | None = None,
+    lighting: str | None = None,
     voices: list[str] | None = None,
     ray: str | None = None,
     resume: bool = False,
@@ -223,6 +224,8 @@ def run_suite(
         suite = suite.model_copy(update={"speech": suite.speech.model_copy(update={"voices": list(voices)})})
     if depth_noise is not None:
         suite = suite.model_copy(update={"depth_noise": None if depth_noise == "none" else depth_noise})
+    if lighting is not None:
+        suite = suite.model_copy(update={"lighting": lighting})
     robot = robot or suite.robot
     fn, jobs, metric_fn, on_failure = _jobs(suite, path, robot, rounds, limit)
     out = None if out_dir is None else out_dir if isinstance(out_dir, OutputFolder) else OutputFolder.open(out_dir, "bench")

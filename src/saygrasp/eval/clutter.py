@@ -195,7 +195,8 @@ def run_clutter_round(suite_fields: dict[str, Any], robot: str, round_index: int
     record: dict[str, Any] = {"round": round_index, "seed": seed, "objects": len(objects), "turns": []}
     start = time.perf_counter()
     try:
-        scene = Scene.model_validate(_scene(robot, objects, {"layout": suite.layout, "seed": seed}, suite.depth_noise))
+        scene = Scene.model_validate(_scene(robot, objects, {"layout": suite.layout, "seed": seed}, suite.depth_noise,
+                                            suite.lighting, seed))
         world = World.from_scene(scene, _round_library(objects), seed=seed)
     except Exception as err:  # a scene that cannot be built is a data point, not the end of the run
         record.update(error=f"{type(err).__name__}: {err}", attempts=0, successes=0, removed=0)

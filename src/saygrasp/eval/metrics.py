@@ -140,7 +140,8 @@ def _fmt(value: float | None) -> str:
 
 
 def render_markdown(report: BenchReport, suite: Suite) -> str:
-    noise = f", depth noise {suite.depth_noise}" if suite.depth_noise else ""
+    noise = (f", depth noise {suite.depth_noise}" if suite.depth_noise else "") + \
+        (", lighting varied" if suite.lighting == "varied" else "")
     lines = [f"## {suite.name} ({report.robot}{noise})", "", suite.description.strip(), ""]
     if suite.protocol in ("seed2_table", "speech_noise"):
         lines += [f"Speech voices: {', '.join(suite.speech.voices)}.", ""]

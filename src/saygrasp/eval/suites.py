@@ -28,6 +28,7 @@ from pydantic import BaseModel, ConfigDict, Field, ValidationError, model_valida
 from saygrasp.core.errors import SaygraspError
 from saygrasp.core.limits import MAX_SEED
 from saygrasp.core.safe_yaml import YamlInputError, load_yaml, read_text_capped
+from saygrasp.sim.lighting import varied_lights
 from saygrasp.objects.library import ObjectLibrary
 
 
@@ -102,6 +103,8 @@ class Suite(_Strict):
     unseen_listed: Annotated[bool, Field(strict=True)] = True
     # every episode's camera: a real camera's depth errors (sim/depth_noise.py), None = exact depth
     depth_noise: Literal["d435", "azure_kinect"] | None = None
+    # the scene lights: the default ones, or drawn per episode around them (sim/lighting.py)
+    lighting: Literal["fixed", "varied"] = "fixed"
 
 
     @model_validator(mode="after")
@@ -177,10 +180,14 @@ def _camera() -> dict:
             "width": 640, "height": 480}
 
 
-def _scene(robot: str, objects: list[dict], placement: dict | None, depth_noise: str | None = None) -> dict:
+def _scene(robot: str, objects: list[dict], placement: dict | None, depth_noise: str | None = None,
+           lighting: str = "fixed", seed: int = 0) -> dict:
+    """A scene dict; ``lighting`` "varied" draws its lights from ``seed`` (its own stream)."""
     scene = {"robot": {"name": robot}, "cameras": [{**_camera(), "depth_noise": depth_noise}], "objects": objects}
     if placement is not None:
         scene["placement"] = placement
+    if lighting == "varied":
+        scene["lights"] = varied_lights(np.random.default_rng([int(seed), 11]))
     return scene
 
 
@@ -207,7 +214,8 @@ def wsgs_table_episodes(suite: Suite, robot: str) -> list[EpisodeSpec]:
                 command = f"pick up the {target.colour} {_words(target.name)}"
                 occluder_command = None
             episodes.append(EpisodeSpec(
-                id=f"{target.name}@{pi}", scene=_scene(robot, objects, placement, suite.depth_noise), command=command,
+                id=f"{target.name}@{pi}", scene=_scene(robot, objects, placement, suite.depth_noise, suite.lighting, seed),
+                command=command,
                 expected="target", tags={"occluded": occluded, "position": pi, "target": target.name},
                 occluder_command=occluder_command,
             ))
@@ -231,7 +239,8 @@ def seed2_episodes(suite: Suite, robot: str, snrs: list[float | None] | None = N
         colours = library.get(names[0]).colours or ("grey",)  # a colour the object really comes in
         target_colour = str(colours[int(rng.integers(len(colours)))])
         objects = [{"name": names[0], "instance": "target", "colour": target_colour}] + [{"name": m} for m in names[1:]]
-        scene = _scene(robot, objects, {"layout": "packed", "seed": int(rng.integers(1 << 30))}, suite.depth_noise)
+        seed = int(rng.integers(1 << 30))
+        scene = _scene(robot, objects, {"layout": "packed", "seed": seed}, suite.depth_noise, suite.lighting, seed)
         verb = ["pick up the", "grab the", "give me the", "please pick up the"][k % 4]
         text = f"{verb} {target_colour} {_words(names[0])}"
         voice = suite.speech.voices[k % len(suite.speech.voices)]

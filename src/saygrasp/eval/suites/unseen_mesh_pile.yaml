@@ -14,6 +14,7 @@ seed: 32
 rounds: 10
 objects_per_round: 5
 depth_noise: d435
+lighting: varied  # sim/lighting.py; --lighting fixed gives the default lights
 object_pool: [apple, banana, orange, lemon, mug, cup, bottle, can, marker, cereal_box, toy_block, sponge, ball, phone, remote, soda_bottle, bowl, spoon, toy_figure]
 # objects/unseen.py DEV_SEEDS; TEST_SEEDS (100000-109999) are kept for the final check.
 unseen_seeds: [0, 10000]

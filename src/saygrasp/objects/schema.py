@@ -91,18 +91,13 @@ class ObjectSpec(BaseModel):
             raise ValueError("rgba values must lie in [0, 1]")
         return value
 
-    @field_validator("visual")
+    @field_validator("visual", "texture")
     @classmethod
-    def _visual_suffix(cls, value):
-        if value is not None and Path(value).suffix.lower() != ".obj":
-            raise ValueError(f"visual must be an .obj with texture coordinates, got {value!r}")
-        return value
-
-    @field_validator("texture")
-    @classmethod
-    def _texture_suffix(cls, value):
-        if value is not None and Path(value).suffix.lower() != ".png":
-            raise ValueError(f"texture must be a .png image, got {value!r}")
+    def _drawn_suffix(cls, value, info):
+        wanted = {"visual": (".obj", "an .obj with texture coordinates"), "texture": (".png", "a .png image")}
+        suffix, what = wanted[info.field_name]
+        if value is not None and Path(value).suffix.lower() != suffix:
+            raise ValueError(f"{info.field_name} must be {what}, got {value!r}")
         return value
 
     @field_validator("mesh")

@@ -189,3 +189,21 @@ def test_a_search_for_an_object_with_no_model_calls_it_as_it_was_said(library):
 
     assert _target_name(parse("pick up the white thing", library), None) == "white thing"
     assert _target_name(parse("pick up the red apple", library), None) == "apple"
+
+
+def test_an_object_just_set_aside_is_not_taken_for_a_thing_with_no_model(library):
+    """"pick up the leftmost orange thing": an orange (the fruit) set aside out of the way, then seen as
+    the leftmost orange thing, is not what was asked for (a UR5e pile run lifted it)."""
+    from types import SimpleNamespace
+
+    from saygrasp.app.clear_way import MOVED_IT, _not_moved
+    from saygrasp.language import parse
+
+    moved = Action("set_aside", "orange", "it is in the way of the thing", "done", "", where=(0.44, -0.03, 0.02))
+    seen_there = SimpleNamespace(target=SimpleNamespace(centroid_world=np.array([0.45, -0.03, 0.03])),
+                                 target_object="orange")
+    check = _not_moved([moved], None)
+    thing = SimpleNamespace(command=parse("pick up the leftmost orange thing", library), perception=seen_there)
+    assert check(thing).startswith(MOVED_IT)
+    fruit = SimpleNamespace(command=parse("pick up the orange", library), perception=seen_there)
+    assert check(fruit) == ""  # the named kind: the target itself, moved into room

@@ -167,8 +167,11 @@ def _not_moved(actions: list[Action], confirm: Callable[[PipelineResult], str] |
     def check(result: PipelineResult) -> str:
         target = result.perception.target if result.perception is not None else None
         name = _target_name(result.command, result.perception) if result.command is not None else ""
+        # An object of the named kind that was moved is the target itself, pushed into room: others are
+        # never of its kind. Any object may be one a phrase without a kind means ("the orange thing").
+        unlisted = result.command is not None and result.command.target.unlisted
         for action in actions:
-            if action.object == name:  # the target itself, pushed into room (others are never its kind)
+            if action.object == name and not unlisted:
                 continue
             if target is not None and action.where is not None and action.status == "done" and float(
                     np.linalg.norm(target.centroid_world[:2] - np.asarray(action.where)[:2])) < SAME_PLACE + 0.02:

@@ -6,11 +6,12 @@ one view a colour boundary on a smooth surface is either; so the segmenter only 
 boundary runs on smoothly (``surfaces.smooth_surfaces``), and ``join_colour_cuts`` decides with two
 reasons a person would use:
 
-- **support**: a piece that does not reach the table and continues smoothly into the one region
-  of its surface that does is held up by it (a cap, a band, a spot): it is part of it, unless that
-  region is a library object on its own and the union is not (a sponge leaning on a block);
-- **a model**: the union is explained by a library object at least as well as any piece alone (a
-  textured library object, whose look has all the colours; vertical stripes each reach the table).
+- **support**: pieces that do not reach the table and touch, directly or through each other, just
+  one piece of their surface that does are held up by it (a cap, a band, a spot): they are part of
+  it, unless it is a library object on its own and the union is not (a sponge leaning on a block);
+- **a model**: the union is explained by a library object about as well as its best piece alone
+  (``keep``, 80 %: a textured library object, whose look has all the colours; vertical stripes each
+  reach the table; a piece of an object lying in a pile, whose lowest points rest on others).
 
 Two objects leaning smoothly on each other both reach the table and are each explained on their own:
 they stay apart.
@@ -22,11 +23,12 @@ from dataclasses import replace
 
 import numpy as np
 from numpy.typing import NDArray
+from scipy import ndimage
 
 from saygrasp.core.camera import RGBDFrame
 from saygrasp.perception.observed import Observed, describe
 from saygrasp.perception.points import CloudImage
-from saygrasp.perception.proposals import proposal_from_mask
+from saygrasp.perception.proposals import bbox_slices, proposal_from_mask
 from saygrasp.perception.recognition import likelihood, shape_tables
 from saygrasp.perception.result import Proposal
 from saygrasp.perception.surfaces import ColourJoinOptions
@@ -37,26 +39,59 @@ def _reaches_table(p: Proposal, o: ColourJoinOptions) -> bool:
     return bool(len(p.heights)) and float(np.quantile(p.heights, o.reach_quantile)) <= o.reach_m
 
 
+def _touching(masks: list[NDArray[np.bool_]]) -> NDArray[np.bool_]:
+    """(k, k): which masks touch (within 2 pixels)."""
+    sl = bbox_slices(np.logical_or.reduce(masks), 3)
+    grown = [ndimage.binary_dilation(m[sl], iterations=2) for m in masks]
+    return np.array([[i != j and bool((grown[i] & masks[j][sl]).any()) for j in range(len(masks))]
+                     for i in range(len(masks))])
+
+
+def _held_up(members: list[int], standing: set[int], touch: NDArray[np.bool_]) -> list[list[int]]:
+    """Each standing piece with the pieces that do not stand and reach the table only through it: the
+    connected pieces that do not stand, with the one standing piece they touch (none or several: left)."""
+    loose = [k for k, i in enumerate(members) if i not in standing]
+    seen: set[int] = set()
+    joined: dict[int, list[int]] = {}
+    for start in loose:
+        if start in seen:
+            continue
+        part, todo = [], [start]
+        while todo:
+            k = todo.pop()
+            if k in seen:
+                continue
+            seen.add(k)
+            part.append(k)
+            todo += [j for j in loose if touch[k, j] and j not in seen]
+        holders = {j for k in part for j in range(len(members)) if touch[k, j] and members[j] in standing}
+        if len(holders) == 1:
+            joined.setdefault(holders.pop(), []).extend(part)
+    return [[members[h], *(members[k] for k in part)] for h, part in joined.items()]
+
+
 def _groups(proposals: list[Proposal], o: ColourJoinOptions,
             union_like) -> list[list[int]]:
-    """Which proposals become one: per surface, all of it when a model explains the union at least as
-    well as every piece, else the pieces that do not reach the table with the one piece that does."""
+    """Which proposals become one: per surface, all of it when a model explains the union about as well
+    as its best piece (``keep`` of it); else each piece that stands on the table with the pieces it holds up."""
     by_surface: dict[int, list[int]] = {}
     for i, p in enumerate(proposals):
         if p.surface >= 0:
             by_surface.setdefault(p.surface, []).append(i)
     out = []
     for members in (m for m in by_surface.values() if len(m) >= 2):
-        standing = [i for i in members if _reaches_table(proposals[i], o)]
         whole, parts = union_like(members)
-        if whole >= o.poor and whole >= max(parts):
+        if whole >= o.poor and whole >= o.keep * max(parts):
             out.append(members)
-        elif len(standing) == 1:
+            continue
+        standing = {i for i in members if _reaches_table(proposals[i], o)}
+        touch = _touching([proposals[i].mask for i in members])
+        for group in _held_up(members, standing, touch):
             # Unless the one that stands is a library object on its own that the union is not: a sponge
             # leaning on a block (block 0.97, both 0.41) is held up by it without being part of it.
-            alone = parts[members.index(standing[0])]
-            if alone < o.poor or whole >= o.keep * alone:
-                out.append(members)
+            whole, parts = union_like(group)
+            if parts[0] < o.poor or whole >= o.keep * parts[0]:
+                out.append(group)
     return out
 
 

@@ -76,3 +76,16 @@ def test_a_multi_coloured_look_is_not_explained_by_one_of_its_colours():
     all_red[0] = 1.0
     assert look_overlap(red_white, red_white) == pytest.approx(1.0)
     assert look_overlap(all_red, red_white) == pytest.approx(0.5)  # a red region shows half of its look
+
+
+def test_a_two_coloured_thing_with_no_model_is_one_proposal_held_up_by_its_body(textured):
+    """The library lacks the tin: no model explains its pieces, but its blue top does not reach the
+    table and touches only its yellow body, which does (the support rule)."""
+    library, frame, masks = textured
+    from saygrasp.language import parse
+
+    builtin = ObjectLibrary.builtin()
+    r = perceive(frame, parse("pick up the yellow thing", builtin), builtin, templates=templates_for(builtin))
+    tin = _covering(r, masks["tin"])
+    assert len(tin) == 1 and (tin[0].mask & masks["tin"]).sum() > 0.9 * masks["tin"].sum()
+    assert r.status == "ok" and (r.proposals[r.target_index].mask & masks["tin"]).sum() > 0.8 * masks["tin"].sum()

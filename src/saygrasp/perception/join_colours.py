@@ -90,7 +90,7 @@ def _groups(proposals: list[Proposal], o: ColourJoinOptions,
             # Unless the one that stands is a library object on its own that the union is not: a sponge
             # leaning on a block (block 0.97, both 0.41) is held up by it without being part of it.
             whole, parts = union_like(group)
-            if parts[0] < o.poor or whole >= o.keep * parts[0]:
+            if parts[0] < o.alone or whole >= o.keep * parts[0]:
                 out.append(group)
     return out
 

@@ -164,7 +164,8 @@ class SceneLook:
 
 def _library_key(library: ObjectLibrary) -> tuple:
     names = list(library.names())
-    return tuple((n, str(getattr(library.get(n), "mesh_path", "")), getattr(library.get(n), "colours", ())) for n in names)
+    return tuple((n, str(getattr(library.get(n), "mesh_path", "")), getattr(library.get(n), "colours", ()),
+                  str(getattr(library.get(n), "texture_path", ""))) for n in names)  # a new texture: a new look
 
 
 # Templates depend only on the library's meshes and names; build them once per library content.

@@ -34,6 +34,9 @@ class ColourJoinOptions:
     reach_quantile: float = 0.02  # its lowest points: this share of them (depth noise)
     poor: float = 0.35  # explained worse than this: no library object (split.JoinOptions.poor)
     keep: float = 0.8  # a union explained this share as well as the piece that stands may be one object
+    # A standing piece explained this well is an object on its own (as split.JoinOptions.min_neighbour):
+    # it holds up only pieces whose union it explains about as well (a block 0.97; a tin's body 0.39).
+    alone: float = 0.5
 
 
 def smooth_surfaces(ra: NDArray[np.int64], rb: NDArray[np.int64], a: NDArray[np.float64], b: NDArray[np.float64],

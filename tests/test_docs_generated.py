@@ -11,7 +11,8 @@ from pathlib import Path
 import pytest
 
 ROOT = Path(__file__).resolve().parents[1]
-DOCS = sorted((ROOT / "docs").glob("*.md")) + sorted((ROOT / "docs" / "decisions").glob("*.md")) + [ROOT / "README.md"]
+DOCS = sorted((ROOT / "docs").glob("*.md")) + sorted((ROOT / "docs" / "decisions").glob("*.md")) + \
+    sorted((ROOT / "docs" / "benchmarks").glob("*.md")) + [ROOT / "README.md"]
 MD_LINK = re.compile(r"\[[^\]]*\]\(([^)\s]+)\)")
 DOC_PATH = re.compile(r"`(docs/[\w./-]+\.md)`")
 
@@ -37,6 +38,33 @@ def test_check_fails_on_a_stale_page(tmp_path):
     report.DOC = stale
     assert report.main(["--check"]) == 1
     report.main([])
+    assert report.main(["--check"]) == 0
+
+
+def test_each_suite_has_its_page_and_the_index_links_it_and_stays_short():
+    report = _report_module()
+    suites = report.load_history()
+    index = report.render(suites)
+    for suite in suites:
+        assert f"(benchmarks/{suite.sid}.md)" in index
+        assert (ROOT / "docs" / "benchmarks" / f"{suite.sid}.md").is_file()
+        for name in report.headline(suite):  # the index shows the headline rows, the page every row
+            assert f"| {name} |" in index
+    assert len(index.encode()) <= 32 * 1024  # the hook's aim is 30 kB: the detail lives on the suites' pages
+
+
+def test_only_pages_the_script_wrote_are_removed(tmp_path):
+    report = _report_module()
+    report.DOC = tmp_path / "benchmarks.md"
+    assert report.main([]) == 0
+    pages = tmp_path / "benchmarks"
+    gone = pages / "a_suite_since_removed.md"
+    gone.write_text(f"# Old\n\n{report.MARKER}\n")
+    mine = pages / "notes_by_hand.md"
+    mine.write_text("# My notes\n")
+    assert report.main(["--check"]) == 1  # a page of no suite is stale
+    assert report.main([]) == 0
+    assert not gone.exists() and mine.read_text() == "# My notes\n"
     assert report.main(["--check"]) == 0
 
 

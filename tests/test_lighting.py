@@ -26,4 +26,4 @@ def test_a_varied_suite_draws_each_episodes_lights_and_a_fixed_one_keeps_the_def
     a, b = _scene("panda", [], None, "d435", "varied", 7), _scene("panda", [], None, "d435", "varied", 8)
     assert a["lights"] == _scene("panda", [], None, "d435", "varied", 7)["lights"] and a["lights"] != b["lights"]
     assert load_suite("unseen_mesh_packed")[0].lighting == "varied"
-    assert load_suite("clutter_packed")[0].lighting == "fixed"
+    assert load_suite("clutter_packed")[0].lighting == "varied" and load_suite("wsgs_table")[0].lighting == "fixed"

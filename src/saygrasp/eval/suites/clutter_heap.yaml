@@ -12,6 +12,10 @@ layout: pile
 robot: panda
 seed: 5
 rounds: 10
+# Realistic sensing by default: a D435's depth errors and the lights drawn per round;
+# --depth-noise none --lighting fixed gives exact depth and the default lights.
+depth_noise: d435
+lighting: varied
 objects_per_round: 12
 object_pool: [apple, banana, orange, lemon, mug, cup, bottle, can, marker, cereal_box, toy_block, sponge, ball, phone, remote, soda_bottle, bowl, spoon, toy_figure]
 anchors:

@@ -12,6 +12,10 @@ layout: pile
 robot: panda
 seed: 3
 rounds: 10
+# Realistic sensing by default: a D435's depth errors and the lights drawn per round;
+# --depth-noise none --lighting fixed gives exact depth and the default lights.
+depth_noise: d435
+lighting: varied
 objects_per_round: 5
 # Objects a parallel gripper can pick as they rest (book, plate and wide_box, lying flat or too
 # wide, are refused with a reason: tests cover that; they stay out of the target pools).

@@ -170,7 +170,7 @@ def headline(suite: Suite) -> list[str]:
     return [n for k, n in enumerate(names) if k < HEADLINE or n in suite.targets or n in anchored]
 
 
-def _table(suite: Suite, only: list[str] | None = None) -> list[str]:
+def _table(suite: Suite, only: list[str] | None = None, dates: bool = True) -> list[str]:
     names, per_column, latest = _names(suite)
     columns = list(per_column)
     if only is not None:
@@ -204,8 +204,9 @@ def _table(suite: Suite, only: list[str] | None = None) -> list[str]:
     tail = [""] * (int(with_target) + int(with_anchor))
     lines.append("| commit | " + " | ".join(f"`{latest[v].commit}`" if latest[v].commit else "not recorded" for v in columns)
                  + "".join(f" | {t}" for t in tail) + " |")
-    lines.append("| date (UTC) | " + " | ".join(latest[v].date.replace("T", " ") for v in columns)
-                 + "".join(f" | {t}" for t in tail) + " |")
+    if dates:
+        lines.append("| date (UTC) | " + " | ".join(latest[v].date.replace("T", " ") for v in columns)
+                     + "".join(f" | {t}" for t in tail) + " |")
     return lines
 
 
@@ -249,7 +250,7 @@ def render_entry(suite: Suite) -> list[str]:
     total = len(_names(suite)[0])
     more = f"All {total} metrics, what the suite is, the" if total > len(shown) else "What the suite is, the"
     first = re.split(r"(?<=[.!?])\s", suite.about.strip(), maxsplit=1)[0]  # its page has the whole description
-    return [f"## {suite.title}", "", first, "", *_table(suite, shown), "", *_runs_shown(suite, False), "",
+    return [f"## {suite.title}", "", first, "", *_table(suite, shown, dates=False), "", *_runs_shown(suite, False), "",
             f"{more} runs' notes and every stored run: [benchmarks/{suite.sid}.md](benchmarks/{suite.sid}.md).", ""]
 
 
@@ -262,22 +263,19 @@ def render(suites: list[Suite]) -> str:
         "do not edit this page or `docs/benchmarks/` by hand (`python benchmarks/report.py --check`, run by "
         "`tests/test_docs_generated.py`, fails when one is out of date)."),
         "",
-        ("Each table shows the latest run of each column, with its commit and date, its CPU and exact command "
-        "under it; here the headline metrics, on the suite's page all of them and the runs' notes. A value in "
+        ("Each table shows the latest run of each column, with its commit, its CPU and exact command "
+        "under it; here the headline metrics, on the suite's page all of them, the dates and the runs' notes. A value in "
         "brackets is from an earlier run of that column (commit shown) that measured it. Whisper's readings depend on the CPU "
         "([decision 0001](decisions/0001-whisper-numerics-per-cpu.md)), so compare speech numbers only on one CPU. "
         "Anchors are the papers' numbers (`shared/GUIDE.md` section 5). Why the tuned settings are what they "
         "are: [docs/decisions/](decisions/README.md)."),
         "",
-        ("To add a run: `saygrasp bench ... --out out/b` then `python benchmarks/report.py --add out/b/report.json "
-        "--variant NAME --command \"...\"` (commit, CPU and date are filled in), or write a history file by hand "
-        "for the other scripts; then `python benchmarks/report.py`."),
+        "To add a run: `python benchmarks/report.py --add out/b/report.json --variant NAME --command \"...\"`.",
         "",
     ]
     for suite in suites:
         lines += render_entry(suite)
-    lines += ["To rerun a section: the commands under it, or its suite's `rerun` list in "
-              "`benchmarks/history/<suite>/suite.json`."]
+    lines += ["To rerun a section: the commands under it (`benchmarks/history/<suite>/suite.json`: `rerun`)."]
     return "\n".join(lines) + "\n"
 
 

@@ -104,11 +104,12 @@ def declared_faces(path: Path) -> int | None:
 
 def _colour_samples(geom: trimesh.Trimesh, n: int) -> tuple[NDArray[np.float64], NDArray[np.float64] | None]:
     """(points, RGB in [0, 1]) at ``n`` area-uniform surface samples (texture looked up at each sample's UV,
-    else vertex or face colours); the RGB is None when the geometry has no colour."""
-    points, faces = trimesh.sample.sample_surface(geom, max(n, 1), seed=0)
+    else vertex or face colours); the RGB is None when the geometry has no colour (and the points NaN:
+    nothing is sampled for a mesh without colour, as most STL files are)."""
     visual = geom.visual
     if visual is None or visual.kind is None or n <= 0:
-        return points, None
+        return np.full((max(n, 1), 3), np.nan), None
+    points, faces = trimesh.sample.sample_surface(geom, n, seed=0)
     try:
         if visual.kind == "texture":
             material = visual.material.to_simple() if hasattr(visual.material, "to_simple") else visual.material

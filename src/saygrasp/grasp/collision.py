@@ -184,11 +184,14 @@ def check_candidates(
     _pad_contacts(out, T, X, Y, Z, between, gripper, target_normals, contact_band, normal_band, min_pad_points, friction)
     # 3. The open fingers and the palm, swept in from the pre-grasp pose, miss the object (may narrow ``opening``).
     _object_hits(out, X, Y, Z, width, opening, gripper, pregrasp, target_margin, tight_clearance, approach_clearance)
+    # Where the wide opening does not fit (the table, a neighbour), the fingers open only
+    # tight_clearance wider than the object on each side: as wide as the room allows.
+    tight = np.minimum(opening, np.where(np.isfinite(width), width, 0.0) + 2 * tight_clearance)
     # 4. The lowest corner of the swept hand (and the wrist behind it) stays above the table.
-    above = Envelope.of(gripper, opening, pregrasp, wrist).lowest_point(T) - table_height
+    above = _table_gap(out, T, opening, tight, gripper, pregrasp, wrist, table_height, table_clearance)
     out.reject(np.arange(C), above < table_clearance, "hits_table")
     # 5. ... and the hand keeps obstacle_clearance from everything else.
-    _scene_clearance(out, T, opening, gripper, pregrasp, obstacle_points, obstacle_clearance)
+    _scene_clearance(out, T, opening, tight, gripper, pregrasp, obstacle_points, obstacle_clearance)
     clearance = np.minimum(out.clearance, np.maximum(above, 0.0))
     return CheckResult(
         T_world_tcp=T,
@@ -330,16 +333,41 @@ def _object_hits(
     out.reject(alive, hit, "hits_object")
 
 
+def _table_gap(
+    out: _Outcome, T: NDArray[np.float64], opening: NDArray[np.float64], tight: NDArray[np.float64],
+    gripper: GripperGeometry, pregrasp: float, wrist: tuple[float, float], table_height: float, table_clearance: float,
+) -> NDArray[np.float64]:
+    """(C,) height of the swept hand's lowest corner above the table; a live candidate that is too
+    low at its opening but not at ``tight`` gets the tight opening (``opening`` is changed in place)."""
+    above = Envelope.of(gripper, opening, pregrasp, wrist).lowest_point(T) - table_height
+    low = np.nonzero((above < table_clearance) & (out.reason == "") & (tight < opening))[0]
+    if len(low):
+        above_t = Envelope.of(gripper, tight[low], pregrasp, wrist).lowest_point(T[low]) - table_height
+        fits = above_t >= table_clearance
+        opening[low[fits]] = tight[low[fits]]
+        above[low] = np.maximum(above[low], above_t)
+    return above
+
+
 def _scene_clearance(
-    out: _Outcome, T: NDArray[np.float64], opening: NDArray[np.float64], gripper: GripperGeometry, pregrasp: float,
-    obstacle_points: NDArray, obstacle_clearance: float,
+    out: _Outcome, T: NDArray[np.float64], opening: NDArray[np.float64], tight: NDArray[np.float64],
+    gripper: GripperGeometry, pregrasp: float, obstacle_points: NDArray, obstacle_clearance: float,
 ) -> None:
     """The hand keeps obstacle_clearance from every obstacle point, the gap the fingers close through
-    included. Last, so that "hits_scene" means the grasp fits the object and clears the table, and
-    only a neighbour is in the way (the refusal can then say so)."""
+    included; a hand that does not, opened wide, is tried at the ``tight`` opening. Last, so that
+    "hits_scene" means the grasp fits the object and clears the table, and only a neighbour is in
+    the way (the refusal can then say so)."""
     alive = out.alive()
     if len(alive) and len(obstacle_points):
         env = Envelope.of(gripper, opening[alive], pregrasp)
         d = env.distance(*to_tcp_frames(T[alive], obstacle_points)).min(axis=1)
+        retry = np.nonzero((d <= obstacle_clearance) & (tight[alive] < opening[alive]))[0]
+        if len(retry):
+            rows = alive[retry]
+            env_t = Envelope.of(gripper, tight[rows], pregrasp)
+            d_t = env_t.distance(*to_tcp_frames(T[rows], obstacle_points)).min(axis=1)
+            narrower = d_t > obstacle_clearance
+            opening[rows[narrower]] = tight[rows[narrower]]
+            d[retry] = np.maximum(d[retry], d_t)
         out.reject(alive, d <= obstacle_clearance, "hits_scene")
         out.clearance[alive] = np.minimum(out.clearance[alive], d)

@@ -184,3 +184,32 @@ def test_ur5e_alternatives_are_its_other_branches():
     for q_alt in others:
         assert np.linalg.norm(scene.tcp_pose(q_alt)[:3, 3] - T[:3, 3]) < 1e-3
         assert np.max(np.abs(q_alt - q)) > 1e-3
+
+
+def test_no_obstacle_where_the_arm_stands_now():
+    """A surface seen just outside the self-filter's margin casts its far side into the hand: with the
+    space the arm fills at its measured joints left out, the arm no longer starts "in collision"."""
+    from saygrasp.robot.planning import robot_ik
+    from saygrasp.robot.self_filter import RobotSelfFilter
+
+    bare = PlanningScene.from_observation("panda", 0.0)
+    ik = robot_ik(bare, _top_down(0.5, 0.0, 0.15), bare.robot.home_qpos)
+    assert ik.success
+    q, opening = np.asarray(ik.q), 0.0
+    robot = RobotSelfFilter("panda")
+    # The first point in front of the hand (toward the camera, at the palm's height) the filter keeps.
+    xs = np.arange(0.5, 0.7, 0.001)
+    ahead = np.stack([xs, np.zeros_like(xs), np.full_like(xs, 0.22)], axis=1)
+    x_free = xs[np.argmax(~robot.robot_points(ahead, q, opening))] + 0.002
+    ys, zs = np.meshgrid(np.arange(-0.03, 0.031, 0.004), np.arange(0.19, 0.251, 0.004))
+    patch = np.stack([np.full(ys.size, x_free), ys.ravel(), zs.ravel()], axis=1)  # faces the camera
+    patch = patch[~robot.robot_points(patch, q, opening)]  # what the self-filter leaves: not the arm
+    assert len(patch) > 100
+    ghost = PlanningScene.from_observation("panda", 0.0, patch, camera_position=CAMERA)
+    assert not ghost.is_valid(q, opening)  # its shadow reaches into the hand
+    scene = PlanningScene.from_observation("panda", 0.0, patch, camera_position=CAMERA,
+                                           robot_space=lambda P: robot.robot_points(P, q, opening))
+    assert scene.is_valid(q, opening)
+    # The patch itself is still there: a hand moved onto it collides.
+    ik_on = robot_ik(scene, _top_down(x_free + 0.03, 0.0, 0.15), q)
+    assert ik_on.success and not scene.is_valid(ik_on.q, opening)

@@ -87,7 +87,8 @@ def put_down(command: Command, held: Held, frame: RGBDFrame, pipeline: Pipeline,
         scene = PlanningScene.from_observation(pipeline.robot.name, table_height=perception.table.height,
                                                scene_points_world=points, T_world_base=pipeline.T_world_base,
                                                target_mesh=mesh, T_world_target=T_now,
-                                               target_parts=library.parts_of(held))
+                                               target_parts=library.parts_of(held),
+                                               robot_space=pipeline.robot_space(driver))
         footprint = Footprint.from_mesh(mesh, held.R_world_obj)
         T_place = find_place_pose(destination, footprint, points, TableExtent.from_plane(perception.table),
                                   references, pipeline.config.speaker)

@@ -97,7 +97,7 @@ def plan_aside(pipeline: Pipeline, sub: PipelineResult, frame: RGBDFrame, driver
     assert perception is not None and perception.pose is not None and perception.table is not None
     assert perception.target is not None and sub.plan is not None and sub.grasps is not None
     pose, config = perception.pose, pipeline.config
-    scene = pipeline.planning_scene(perception, frame)
+    scene = pipeline.planning_scene(perception, frame, driver)
     options = MotionOptions(total_time_limit=config.planning_time_s)
     # The held object's own points would make its old spot look taken.
     points = np.asarray(perception.scene_points_world, dtype=float).reshape(-1, 3)

@@ -21,7 +21,7 @@ up within ``clearance`` of touching.
 from __future__ import annotations
 
 import logging
-from collections.abc import Sequence
+from collections.abc import Callable, Sequence
 from dataclasses import dataclass, field
 
 import mujoco
@@ -95,6 +95,7 @@ class PlanningScene:
         target_parts: Sequence[trimesh.Trimesh] | None = None,
         camera_position: ArrayLike | None = None,
         shadow_depth: float = SHADOW_DEPTH,
+        robot_space: Callable[[Array], NDArray[np.bool_]] | None = None,
     ) -> PlanningScene:
         """Build the scene from what perception saw.
 
@@ -116,6 +117,11 @@ class PlanningScene:
         under each seen point except where the camera saw through it. Without it, a
         column from the table up to each seen point (which leaves out the far side of
         everything and fills the space under overhangs).
+        ``robot_space``: which of some world points the robot itself fills where it stands now (the
+        self-filter's test at its measured joints, ``RobotSelfFilter.robot_points``). The self-filter
+        took its pixels out of the view; the samples made from the rest (shadows, columns) must not put
+        an obstacle there either, or the arm starts "in collision" with its own outline (after a push,
+        the hand above the object it moved).
         """
         T_world_base = np.eye(4) if T_world_base is None else np.asarray(T_world_base, dtype=float)
         if not np.isfinite(table_height):
@@ -129,7 +135,7 @@ class PlanningScene:
         scene_pts = finite_points(scene_points_world, "scene_points_world")
         tgt_pts = None if target_points is None else finite_points(target_points, "target_points")
         obstacles = observed_obstacles(scene_pts, tgt_pts, target_mesh, T_world_target, table_height, voxel,
-                                       target_exclusion, camera_position, shadow_depth)
+                                       target_exclusion, camera_position, shadow_depth, robot_space)
         margin = float(clearance)
         add_table_and_obstacles(spec, table_height, obstacles, margin)
         with_parts = add_target(spec, tgt_pts, target_mesh, T_world_target, target_parts, table_height, voxel,
@@ -138,6 +144,12 @@ class PlanningScene:
         scene = cls._from_model(model, robot_model, clearance, table_height, len(obstacles))
         scene.target_is_parts = with_parts
         return scene
+
+    def obstacle_boxes(self) -> list[tuple[Array, Array]]:
+        """(centre, half extents) of the observed obstacles' boxes (world, axis-aligned)."""
+        m = self.model
+        return [(m.geom_pos[g].copy(), m.geom_size[g].copy()) for g in range(m.ngeom)
+                if (mujoco.mj_id2name(m, mujoco.mjtObj.mjOBJ_GEOM, g) or "").startswith("planning/obstacle_")]
 
     @classmethod
     def _from_model(cls, model: mujoco.MjModel, robot: RobotModel, clearance: float, table_height: float,

@@ -84,8 +84,10 @@ def observed_obstacles(
     target_exclusion: float,
     camera_position: ArrayLike | None,
     shadow_depth: float,
+    robot_space: Callable[[Array], NDArray[np.bool_]] | None = None,
 ) -> list[Box]:
-    """Boxes of the observed obstacles: the scene's points that are not the target's (see the module doc)."""
+    """Boxes of the observed obstacles: the scene's points that are not the target's (see the module
+    doc), and none in the space the robot fills now (``robot_space``)."""
     keep = np.ones(len(scene_pts), dtype=bool)
     if tgt_pts is not None and len(tgt_pts) and len(scene_pts):
         d, _ = cKDTree(tgt_pts).query(scene_pts, distance_upper_bound=target_exclusion)
@@ -100,8 +102,16 @@ def observed_obstacles(
         return ~np.all((local >= lo) & (local <= hi), axis=1)
 
     keep &= outside_target(scene_pts)
+
+    def free(P: Array) -> NDArray[np.bool_]:
+        """Where an obstacle may be: outside the target's box and the robot."""
+        out = outside_target(P)
+        if robot_space is not None and len(P):
+            out &= ~robot_space(P)
+        return out
+
     if camera_position is None:
-        return voxel_columns(scene_pts[keep], table_height, voxel)
+        return voxel_columns(scene_pts[keep & free(scene_pts)], table_height, voxel)
     cam = np.asarray(camera_position, dtype=float).reshape(-1)
     if cam.shape != (3,) or not np.all(np.isfinite(cam)):
         raise MotionError(f"camera_position must be 3 finite numbers, got {camera_position!r}",
@@ -109,7 +119,7 @@ def observed_obstacles(
     samples = obstacle_samples(stray_filter(scene_pts[keep], table_height, voxel), scene_pts, cam,
                                table_height, shadow_depth)
     # Where an obstacle's shadow falls on the target, the target's model says what is there.
-    return occupancy_boxes(samples[outside_target(samples)], table_height, voxel)
+    return occupancy_boxes(samples[free(samples)], table_height, voxel)
 
 
 def add_table_and_obstacles(spec: mujoco.MjSpec, table_height: float, obstacles: list[Box], margin: float) -> None:

@@ -31,6 +31,7 @@ from saygrasp.core.command import Command
 from saygrasp.core.errors import SaygraspError
 from saygrasp.grasp.blockers import HemmedIn
 from saygrasp.grasp.plan import plan_grasps
+from saygrasp.grasp.planner_boxes import PlannerBoxes
 from saygrasp.grasp.tried import FailedGrasp, without_failed
 from saygrasp.language.parse import declared_language_mismatch, parse
 from saygrasp.language.parse import prepare as prepare_language
@@ -287,9 +288,14 @@ class Pipeline:
         pose = perception.pose
         try:
             with turn.timer.stage("grasp"):
+                # The planner's obstacles first: the grasp stage offers only grasps whose hand clears them.
+                assert turn.frame is not None
+                turn.motion_scene = self.planning_scene(perception, turn.frame, turn.driver)
+                boxes = PlannerBoxes.of(turn.motion_scene.obstacle_boxes(), MotionOptions().contact_clearance)
                 turn.result.grasps = plan_grasps(pose, self.library.shape_of(pose),
                                                  perception.scene_points_world, perception.table.height,
-                                                 self.robot.gripper, strategy=self.config.grasp_strategy)
+                                                 self.robot.gripper, strategy=self.config.grasp_strategy,
+                                                 planner_boxes=boxes)
                 turn.result.grasps = without_failed(turn.result.grasps, pose.T_world_obj, turn.failed_grasps)
         except SaygraspError as err:
             # Every grasp that fits would hit a neighbour: kept, so that app.clear_way can tell which.
@@ -308,7 +314,7 @@ class Pipeline:
         options = MotionOptions(total_time_limit=self.config.planning_time_s)
         try:
             with timer.stage("motion"):
-                scene = self.planning_scene(perception, turn.frame)
+                scene = turn.motion_scene or self.planning_scene(perception, turn.frame, turn.driver)
                 # With the finger gap now, the transit is checked for opening the fingers on the way.
                 result.plan = plan_pick(self.robot, scene, grasps.candidates, turn.driver.joint_positions(),
                                         options=options, start_gap=turn.driver.gripper_opening())
@@ -336,8 +342,14 @@ class Pipeline:
             return turn.stop("planned", "execution", doubt)
         return None
 
-    def planning_scene(self, perception: PerceptionResult, frame: RGBDFrame) -> PlanningScene:
-        """The motion planner's obstacles from one view: the table, what was seen, the posed target."""
+    def robot_space(self, driver: RobotDriver) -> Callable[[NDArray[np.float64]], NDArray[np.bool_]]:
+        """Which world points the arm fills where the driver says it is now (the self-filter's test)."""
+        joints, opening = driver.joint_positions(), driver.gripper_opening()
+        return lambda points: self.self_filter.robot_points(points, joints, opening)
+
+    def planning_scene(self, perception: PerceptionResult, frame: RGBDFrame, driver: RobotDriver) -> PlanningScene:
+        """The motion planner's obstacles from one view: the table, what was seen, the posed target;
+        none where the arm stands now."""
         pose, table, target = perception.pose, perception.table, perception.target
         assert pose is not None and table is not None and target is not None
         return PlanningScene.from_observation(
@@ -352,6 +364,7 @@ class Pipeline:
             target_parts=self.library.parts_of(pose),
             # Where the camera was: what lies in the shadow of a seen surface is not known to be free.
             camera_position=frame.T_world_cam[:3, 3] if self.config.shadow_obstacles else None,
+            robot_space=self.robot_space(driver),
         )
 
     def execute(self, result: PipelineResult, driver: RobotDriver) -> PipelineResult:

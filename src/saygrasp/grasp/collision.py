@@ -30,6 +30,7 @@ from scipy.spatial import cKDTree
 from saygrasp.core.gripper import GripperGeometry
 from saygrasp.core.pose import OrientedBox
 from saygrasp.grasp.envelope import Envelope
+from saygrasp.grasp.planner_boxes import PlannerBoxes, hits_boxes
 
 # Reasons a candidate is rejected; refusal.py turns the dominant one into a sentence.
 REASONS = ("no_contact", "one_sided", "too_wide", "slips", "hits_object", "hits_scene", "hits_table", "from_below")
@@ -167,12 +168,14 @@ def check_candidates(
     width_slack: float = 0.0,
     box: OrientedBox | None = None,
     recentre: bool = True,
+    planner_boxes: PlannerBoxes | None = None,
 ) -> CheckResult:
     """Run contact, width, friction, collision and table checks on C candidates at once.
 
     ``target_normals`` holds outward normals for the mesh samples and NaN for
     observed points (which have none). Each stage works only on the candidates
-    still alive, so the expensive tests run on few rows.
+    still alive, so the expensive tests run on few rows. ``planner_boxes``: the motion
+    planner's obstacles; a hand that would come within their clearance is ``hits_scene`` too.
     """
     T = np.array(T_world_tcp, dtype=float, copy=True)
     C = len(T)
@@ -192,6 +195,9 @@ def check_candidates(
     out.reject(np.arange(C), above < table_clearance, "hits_table")
     # 5. ... and the hand keeps obstacle_clearance from everything else.
     _scene_clearance(out, T, opening, tight, gripper, pregrasp, obstacle_points, obstacle_clearance)
+    if planner_boxes is not None and len(planner_boxes):
+        alive = out.alive()
+        out.reject(alive, hits_boxes(T[alive], opening[alive], gripper, pregrasp, planner_boxes), "hits_scene")
     clearance = np.minimum(out.clearance, np.maximum(above, 0.0))
     return CheckResult(
         T_world_tcp=T,

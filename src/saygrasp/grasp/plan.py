@@ -31,6 +31,7 @@ from saygrasp.core.pose import ObjectPose
 from saygrasp.grasp.blockers import BlockedGrasps, HemmedIn
 from saygrasp.grasp.box_grasp import wsgs_box_grasp
 from saygrasp.grasp.options import QUALITY, GraspOptions
+from saygrasp.grasp.planner_boxes import PlannerBoxes
 from saygrasp.grasp.prepare import GraspScene, prepare_scene, validate
 from saygrasp.grasp.refusal import box_footprint, failure_fix, failure_message, lies_flat
 from saygrasp.grasp.seen import closing_on_seen
@@ -92,12 +93,15 @@ def plan_grasps(
     strategy: str = "full",
     rng: np.random.Generator | None = None,
     options: GraspOptions | None = None,
+    planner_boxes: PlannerBoxes | None = None,
 ) -> GraspPlan:
     """Ranked grasps for ``pose.object_name`` (see the module doc for the strategies).
 
     ``mesh`` is the library's model-frame mesh (``pose.T_world_obj`` places it);
     ``scene_points_world`` everything observed above the table (the object's own
-    points included: they are told apart by their distance to the posed mesh).
+    points included: they are told apart by their distance to the posed mesh). ``planner_boxes``: the
+    motion planner's obstacles (``PlanningScene.obstacle_boxes``); with them no grasp is offered whose
+    hand the planner would find too close to one on its way in.
     Raises ``GraspError("cannot grasp: ...")`` when no candidate is feasible.
     """
     t0 = time.perf_counter()
@@ -105,7 +109,7 @@ def plan_grasps(
     rng = rng if rng is not None else np.random.default_rng(0)
     vertices, faces, points = validate(pose, mesh, scene_points_world, table_height, gripper, strategy)
     box_grasp, box_reason = wsgs_box_grasp(pose.box, gripper, opt.width_margin, opt.approach_clearance, opt.pregrasp_distance)
-    scene = prepare_scene(pose, vertices, faces, points, table_height, gripper, opt, rng)
+    scene = prepare_scene(pose, vertices, faces, points, table_height, gripper, opt, rng, planner_boxes)
     t_prep = time.perf_counter()
     if strategy == "wsgs_box":
         return _box_grasp_only(pose.object_name, scene, box_grasp, box_reason, {"prepare": t_prep - t0}, t0)

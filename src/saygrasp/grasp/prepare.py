@@ -18,6 +18,7 @@ from saygrasp.core.pose import ObjectPose, OrientedBox
 from saygrasp.grasp.antipodal import sample_surface
 from saygrasp.grasp.collision import CheckResult, check_candidates, split_scene_points, voxel_centres, voxel_downsample
 from saygrasp.grasp.options import STRATEGIES, GraspOptions
+from saygrasp.grasp.planner_boxes import PlannerBoxes
 from saygrasp.grasp.scoring import score, score_terms
 
 
@@ -77,6 +78,7 @@ class GraspScene:
     min_pad_points: int
     com: NDArray[np.float64]
     object_radius: float
+    planner_boxes: PlannerBoxes | None = None  # the motion planner's obstacles near the object
 
     def check(self, T_world_tcp: NDArray[np.float64]) -> CheckResult:
         """``check_candidates`` with this scene's points and the options' clearances."""
@@ -96,6 +98,7 @@ class GraspScene:
             target_margin=float(np.clip(0.5 * self.spacing, 0.002, 0.005)),
             width_slack=float(np.clip(0.5 * self.spacing, 0.001, 0.003)),
             box=self.box,
+            planner_boxes=self.planner_boxes,
         )
 
     def score(self, checks: CheckResult) -> NDArray[np.float64]:
@@ -107,6 +110,7 @@ class GraspScene:
 def prepare_scene(
     pose: ObjectPose, vertices: NDArray[np.float64], faces: NDArray[np.int64], scene: NDArray[np.float64],
     table_height: float, gripper: GripperGeometry, opt: GraspOptions, rng: np.random.Generator,
+    planner_boxes: PlannerBoxes | None = None,
 ) -> GraspScene:
     """Posed mesh samples (complete object, with normals) plus the observed object points; obstacles."""
     box = pose.box
@@ -137,6 +141,7 @@ def prepare_scene(
         spacing=spacing, min_pad_points=min_pad_points,
         com=centre_of_mass(vertices, faces) @ R.T + t,
         object_radius=float(np.linalg.norm(box.half_extents)),
+        planner_boxes=None if planner_boxes is None else planner_boxes.near(box.center, reach),
     )
 
 

@@ -14,7 +14,7 @@ from saygrasp.grasp.collision import check_candidates
 from saygrasp.grasp.envelope import Envelope
 from saygrasp.grasp.options import GraspOptions
 from saygrasp.grasp.plan import plan_grasps
-from saygrasp.grasp.synthetic import object_pose, observed_points
+from saygrasp.grasp.synthetic import object_pose, observed_points, ring_pieces, standin_ring
 from saygrasp.sim.grasp_trial import GraspTrial
 from saygrasp.sim.layout import Placement
 from saygrasp.sim.primitive_objects import entry_from_parts
@@ -23,28 +23,10 @@ from saygrasp.sim.scene import Scene
 MAJOR, TUBE = 0.045, 0.015  # a 120 mm ring, its tube 30 mm thick: wider than any wall pinch (18 mm)
 
 
-def _ring() -> trimesh.Trimesh:
-    ring = trimesh.creation.torus(MAJOR, TUBE, major_sections=64, minor_sections=24)
-    ring.apply_translation([0.0, 0.0, TUBE])  # lying flat on z = 0
-    return ring
-
-
-def _ring_pieces(n: int = 16) -> list[trimesh.Trimesh]:
-    """The ring as ``n`` convex pieces (hulls of its arc segments), as a convex decomposition gives it."""
-    ring = _ring()
-    angle = np.arctan2(ring.vertices[:, 1], ring.vertices[:, 0])
-    pieces = []
-    for k in range(n):
-        lo = -np.pi + 2 * np.pi * k / n
-        d = np.mod(angle - lo + 1e-6, 2 * np.pi)
-        pieces.append(trimesh.convex.convex_hull(ring.vertices[d <= 2 * np.pi / n + 2e-6]))
-    return pieces
-
-
 def _ring_plan(gripper, seed=0):
     T = np.eye(4)
     T[:3, 3] = [0.5, 0.0, 0.0]
-    mesh = _ring()
+    mesh = standin_ring(MAJOR, TUBE)
     pose = object_pose("ring", mesh, T)
     seen = observed_points(mesh, T, np.random.default_rng(seed), count=3000)
     return plan_grasps(pose, mesh, seen, 0.0, gripper, rng=np.random.default_rng(seed))
@@ -67,7 +49,7 @@ def test_a_ring_lying_flat_is_pinched_level_across_its_tube(gripper):
 
 @pytest.mark.slow
 def test_the_physics_lifts_the_ring_by_the_planned_grasp(tmp_path):
-    entry = entry_from_parts(_ring_pieces(), tmp_path, "ring", mass=0.1)
+    entry = entry_from_parts(ring_pieces(standin_ring(MAJOR, TUBE)), tmp_path, "ring", mass=0.1)
     T = np.eye(4)
     T[:3, 3] = [0.5, 0.0, 0.0]
     trial = GraspTrial(Scene(robot=None, objects=[], placement=None), [Placement("ring", entry, T)], "ring")

@@ -15,8 +15,15 @@ comparison there, run only on the candidates that survived the tests before it:
 * the lowest corner of the swept envelope, and of the wrist behind the palm,
   must stay above the table;
 * last, the envelope must keep a clearance from every obstacle point, the gap
-  the fingers close through included: a candidate refused as ``hits_scene``
-  would fit the object and clear the table, only a neighbour is in the way.
+  the fingers close through included, and (given them) from the motion
+  planner's obstacle boxes (``planner_boxes.py``): a candidate refused as
+  ``hits_scene`` would fit the object and clear the table, only a neighbour is
+  in the way.
+
+The fingers open ``approach_clearance`` wider than the object on each side;
+where that hand would hit the object, the table or a neighbour, they open only
+``tight_clearance`` wider (a ring's hole, a tube lying on the table, a 2 cm gap
+between packed objects).
 """
 
 from __future__ import annotations

@@ -108,6 +108,23 @@ def standin_toy_figure() -> trimesh.Trimesh:
     return _on_floor(trimesh.util.concatenate(parts))
 
 
+def standin_ring(major_radius: float = 0.045, tube_radius: float = 0.015) -> trimesh.Trimesh:
+    """A ring (torus) lying flat: 2 x (major + tube) across, its tube 2 x ``tube_radius`` thick."""
+    return _on_floor(trimesh.creation.torus(major_radius, tube_radius, major_sections=64, minor_sections=24))
+
+
+def ring_pieces(ring: trimesh.Trimesh, n: int = 16) -> list[trimesh.Trimesh]:
+    """A ring about z as ``n`` convex pieces (the hulls of its arc segments), as a convex
+    decomposition gives it to the simulator."""
+    angle = np.arctan2(ring.vertices[:, 1], ring.vertices[:, 0])
+    pieces = []
+    for k in range(n):
+        start = -np.pi + 2 * np.pi * k / n
+        within = np.mod(angle - start + 1e-6, 2 * np.pi) <= 2 * np.pi / n + 2e-6
+        pieces.append(trimesh.convex.convex_hull(ring.vertices[within]))
+    return pieces
+
+
 STANDIN_SHAPES = {
     "ball": lambda: _on_floor(trimesh.creation.icosphere(subdivisions=3, radius=0.033)),
     "can": lambda: _on_floor(trimesh.creation.cylinder(radius=0.033, height=0.122, sections=40)),
@@ -117,4 +134,5 @@ STANDIN_SHAPES = {
     "mug": standin_mug,
     "toy_figure": standin_toy_figure,
     "wide_box": lambda: _on_floor(trimesh.creation.box([0.120, 0.100, 0.095])),
+    "ring": standin_ring,
 }

@@ -19,6 +19,12 @@ from saygrasp.grasp.options import GraspOptions
 from saygrasp.grasp.prepare import GraspScene
 from saygrasp.grasp.rim import rim_candidates
 
+# The families raised until the fingertips clear the table: the box families (1-3) and antipodal
+# pairs (4). A pair across a tube lying on the table sits at its middle, which puts a fingertip at the
+# table under a 20 mm tube; the checks then say whether the pads, raised just enough, still close on
+# its widest part. Wall pinches (5) stay at the wall's edge.
+RAISED_FAMILIES = (1, 2, 3, 4)
+
 # (T_world_tcp, opening, width, kind, reason) of refused candidates, as arrays.
 RefusedBatch = tuple[NDArray[np.float64], NDArray[np.float64], NDArray[np.float64], NDArray, NDArray]
 
@@ -56,10 +62,8 @@ def generate(scene: GraspScene, box_grasp: Grasp, strategy: str, rng: np.random.
     family = np.concatenate([np.full(len(f[0]), k + 1) for k, f in enumerate(families)])
     T_all = np.concatenate([f[0] for f in families])
     kinds = np.concatenate([f[1] for f in families])
-    # Antipodal pairs too: a pair across a tube lying on the table sits at its middle, which puts a
-    # fingertip at the table under a 20 mm tube; the checks then say whether the pads, raised just
-    # enough, still close on its widest part.
-    T_all[family < 5] = lift_clear_of_table(T_all[family < 5], gripper, h, opt.table_clearance)
+    raised = np.isin(family, RAISED_FAMILIES)
+    T_all[raised] = lift_clear_of_table(T_all[raised], gripper, h, opt.table_clearance)
     # Rim pinches are not lifted (they sit at the wall's edge); those whose hand is below the table
     # at any opening (most of a plate's) are rejected here without the point checks, and counted.
     low = (family == 5) & surely_hits_table(T_all, gripper, h, opt.table_clearance, opt.pregrasp_distance,

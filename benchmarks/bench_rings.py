@@ -1,8 +1,8 @@
 """Rings and tubes lying flat (issue 21, section 3): grasps planned on the ring's mesh, seen from the
-benchmark camera, and the first three tried with the floating Panda hand (``sim.grasp_trial``)
-against the ring as 16 convex pieces (as a convex decomposition gives it to the simulator). Each
-ring is planned for both hands; the physics trial is the Panda hand's only (the trial's hand).
-Prints, per ring, the grasps found per hand and how many of the three tried lift it, with the CPU;
+benchmark camera, and each hand's first three tried with that hand floating (``sim.grasp_trial``)
+against the ring as 16 convex pieces (as a convex decomposition gives it to the simulator).
+Prints, per ring and hand, the observations with a grasp and how many of the grasps tried lift it,
+with the CPU;
 ``--baseline`` also plans as before (no level copies, pairs not raised off the table, no tight
 opening near it), in the same process.
 
@@ -18,7 +18,7 @@ from unittest import mock
 import numpy as np
 
 from saygrasp.core.errors import GraspError
-from saygrasp.core.gripper import PANDA_HAND, ROBOTIQ_2F85
+from saygrasp.arms.registry import gripper_of
 from saygrasp.eval.machine import cpu_description
 from saygrasp.grasp import antipodal, collision, search
 from saygrasp.grasp.plan import plan_grasps
@@ -61,32 +61,31 @@ def main() -> None:
     ap.add_argument("--seeds", type=int, default=3, help="observations (and sampler seeds) per ring")
     ap.add_argument("--baseline", action="store_true", help="also plan as before (same process)")
     args = ap.parse_args()
-    print(f"CPU: {cpu_description()}; {args.seeds} seeds per ring; lifted = of the first 3 Panda grasps, in physics")
+    print(f"CPU: {cpu_description()}; {args.seeds} seeds per ring; lifted = of each hand's first 3 grasps, in physics")
     variants = [("now", [])] + ([("before", baseline())] if args.baseline else [])
+    hands = {"Panda": gripper_of("panda"), "Robotiq": gripper_of("ur5e")}
     with tempfile.TemporaryDirectory() as tmp:
         for major, tube in RINGS:
             mesh = standin_ring(major, tube)
             entry = entry_from_parts(ring_pieces(mesh), tmp, "ring", mass=0.1)
             T = np.eye(4)
             T[:3, 3] = [0.5, 0.0, 0.0]
-            trial = GraspTrial(Scene(robot=None, objects=[], placement=None), [Placement("ring", entry, T)], "ring")
+            trials = {hand: GraspTrial(Scene(robot=None, objects=[], placement=None), [Placement("ring", entry, T)],
+                                       "ring", gripper=g, build=b) for hand, (g, b) in hands.items()}
             for name, patches in variants:
                 for p in patches:
                     p.start()
                 try:
-                    found = {g.name: [len(plan(mesh, g, s)) > 0 for s in range(args.seeds)] for g in (PANDA_HAND, ROBOTIQ_2F85)}
-                    lifted = tried = 0
-                    for s in range(args.seeds):
-                        cands = plan(mesh, PANDA_HAND, s)[:3]
-                        lifted += sum(trial.trial(g.T_world_tcp, g.opening).success for g in cands)
-                        tried += 3
+                    row = []
+                    for hand, (gripper, _) in hands.items():
+                        plans = [plan(mesh, gripper, s)[:3] for s in range(args.seeds)]
+                        lifted = sum(trials[hand].trial(g.T_world_tcp, g.opening).success for c in plans for g in c)
+                        row.append(f"{hand} found {sum(bool(c) for c in plans)}/{args.seeds}, "
+                                   f"lifted {lifted}/{sum(len(c) for c in plans)}")
                 finally:
                     for p in patches:
                         p.stop()
-                print(f"ring {2000 * (major + tube):.0f} mm, tube {2000 * tube:.0f} mm [{name:6s}]: "
-                      f"grasp found Panda {sum(found['panda_hand'])}/{args.seeds}, "
-                      f"Robotiq {sum(found['robotiq_2f85'])}/{args.seeds}; lifted {lifted}/{tried}")
-
+                print(f"ring {2000 * (major + tube):.0f} mm, tube {2000 * tube:.0f} mm [{name:6s}]: " + "; ".join(row))
 
 if __name__ == "__main__":
     main()

@@ -9,16 +9,30 @@ import mujoco
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
+from saygrasp.arms import panda, ur5e
+from saygrasp.arms.gripper_build import GripperBuild
 from saygrasp.arms.models import RobotModel
 from saygrasp.arms.panda import build_panda
 from saygrasp.arms.ur5e import build_ur5e
 from saygrasp.core.errors import MotionError
+from saygrasp.core.gripper import PANDA_HAND, ROBOTIQ_2F85, GripperGeometry
 
 _BUILDERS: dict[str, Callable[[mujoco.MjSpec, NDArray[np.float64], str], RobotModel]] = {
     "panda": build_panda,
     "ur5e": build_ur5e,
 }
 ROBOT_NAMES: tuple[str, ...] = tuple(_BUILDERS)
+_GRIPPERS: dict[str, tuple[GripperGeometry, GripperBuild]] = {
+    "panda": (PANDA_HAND, panda.HAND_BUILD),
+    "ur5e": (ROBOTIQ_2F85, ur5e.GRIPPER_BUILD),
+}
+
+
+def gripper_of(name: str) -> tuple[GripperGeometry, GripperBuild]:
+    """The robot ``name``'s gripper: its geometry and how the simulator builds it (for a floating hand)."""
+    if name not in _GRIPPERS:
+        raise MotionError(f"unknown robot {name!r}", f"use one of {', '.join(ROBOT_NAMES)}")
+    return _GRIPPERS[name]
 
 
 def add_robot(

@@ -1,6 +1,6 @@
-"""A fast physics test of one grasp: a floating Panda hand (a mocap body with the project's two
-slide fingers and their force-limited drive, ``arms.gripper_build``) over the table and the
-objects, no arm and no motion planning.
+"""A fast physics test of one grasp: a floating hand (a mocap body with the project's two slide
+fingers and their force-limited drive, ``arms.gripper_build``: the Panda's hand by default, or any
+robot's, ``arms.registry.gripper_of``) over the table and the objects, no arm and no motion planning.
 
 ``GraspTrial.trial(T_world_tcp, opening)``: the hand opens to ``opening`` at the pre-grasp
 (``PREGRASP`` back along the approach), moves in, closes, lifts ``LIFT``; it succeeds when the
@@ -17,7 +17,7 @@ import mujoco
 import numpy as np
 from numpy.typing import NDArray
 
-from saygrasp.arms.gripper_build import add_parallel_gripper
+from saygrasp.arms.gripper_build import GripperBuild, add_parallel_gripper
 from saygrasp.arms.panda import HAND_BUILD
 from saygrasp.core.gripper import PANDA_HAND, GripperGeometry
 from saygrasp.core.transforms import matrix_to_quat_wxyz
@@ -40,10 +40,10 @@ class TrialResult:
     why: str = ""  # "", "hits_table", "dropped", "empty"
 
 
-def _hand_pose(T_world_tcp: NDArray[np.float64]) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
-    """Mocap (pos, quat) of the hand body for a TCP pose (the hand frame is the TCP's, back tcp_z)."""
+def _hand_pose(T_world_tcp: NDArray[np.float64], tcp_z: float) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
+    """Mocap (pos, quat) of the hand body for a TCP pose (the hand frame is the TCP's, back ``tcp_z``)."""
     R = T_world_tcp[:3, :3]
-    return T_world_tcp[:3, 3] - HAND_BUILD.tcp_z * R[:, 2], matrix_to_quat_wxyz(R)
+    return T_world_tcp[:3, 3] - tcp_z * R[:, 2], matrix_to_quat_wxyz(R)
 
 
 def hand_below(T_world_tcp: NDArray[np.float64], opening: float, table_height: float,
@@ -59,14 +59,16 @@ def hand_below(T_world_tcp: NDArray[np.float64], opening: float, table_height: f
 class GraspTrial:
     """The table, the placed objects and a floating hand; ``trial`` tests one grasp of ``target``."""
 
-    def __init__(self, scene: Scene, placements: list[Placement], target: str, settle_s: float = 0.3) -> None:
+    def __init__(self, scene: Scene, placements: list[Placement], target: str, settle_s: float = 0.3,
+                 gripper: GripperGeometry = PANDA_HAND, build: GripperBuild = HAND_BUILD) -> None:
+        self.gripper, self.tcp_z = gripper, build.tcp_z
         spec, _ = build_spec(scene, placements, None)
         # A mocap body drags a free hand through a weld: the hand has a real velocity, so the pads'
         # friction carries the object (a mocap hand itself moves by teleporting, and friction sees it still).
         spec.worldbody.add_body(name="hand_target", mocap=True, pos=[0.0, 0.0, 2.0])
         hand = spec.worldbody.add_body(name="hand", pos=[0.0, 0.0, 2.0])
         hand.add_freejoint(name="hand/free")
-        names = add_parallel_gripper(spec, hand, "hand/", PANDA_HAND, HAND_BUILD)
+        names = add_parallel_gripper(spec, hand, "hand/", gripper, build)
         weld = spec.add_equality(name="hand/weld", type=mujoco.mjtEq.mjEQ_WELD, name1="hand", name2="hand_target",
                                  objtype=mujoco.mjtObj.mjOBJ_BODY)
         weld.solref = [0.004, 1.0]
@@ -78,7 +80,7 @@ class GraspTrial:
         self.act = self.model.actuator(names.actuator).id
         self.fingers = [self.model.joint(j).qposadr[0] for j in names.finger_joints]
         self.hand_adr = self.model.joint("hand/free").qposadr[0]
-        self._open(PANDA_HAND.max_opening)
+        self._open(gripper.max_opening)
         mujoco.mj_forward(self.model, self.data)
         n = int(round(settle_s / self.model.opt.timestep))
         mujoco.mj_step(self.model, self.data, nstep=max(n, 1))
@@ -97,8 +99,8 @@ class GraspTrial:
 
     def _move(self, T_from: NDArray[np.float64], T_to: NDArray[np.float64], seconds: float) -> None:
         n = max(1, int(round(seconds / self.model.opt.timestep)))
-        p0, q = _hand_pose(T_from)
-        p1, _ = _hand_pose(T_to)
+        p0, q = _hand_pose(T_from, self.tcp_z)
+        p1, _ = _hand_pose(T_to, self.tcp_z)
         self.data.mocap_quat[0] = q
         for i in range(1, n + 1):
             s = i / n
@@ -109,14 +111,14 @@ class GraspTrial:
     def trial(self, T_world_tcp: NDArray[np.float64], opening: float) -> TrialResult:
         """Open, approach from the pre-grasp, close, lift; see the module doc."""
         T = np.asarray(T_world_tcp, dtype=float)
-        opening = float(np.clip(opening, 0.0, PANDA_HAND.max_opening))
-        if hand_below(T, opening, self.table_height):
+        opening = float(np.clip(opening, 0.0, self.gripper.max_opening))
+        if hand_below(T, opening, self.table_height, self.gripper):
             return TrialResult(False, 0.0, opening, "hits_table")
         self._reset()
         pre = T.copy()
         pre[:3, 3] -= PREGRASP * T[:3, 2]
         self._open(opening)
-        pos, quat = _hand_pose(pre)
+        pos, quat = _hand_pose(pre, self.tcp_z)
         self.data.mocap_pos[0], self.data.mocap_quat[0] = pos, quat
         self.data.qpos[self.hand_adr:self.hand_adr + 3] = pos
         self.data.qpos[self.hand_adr + 3:self.hand_adr + 7] = quat

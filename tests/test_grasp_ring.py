@@ -9,6 +9,7 @@ import numpy as np
 import pytest
 import trimesh
 
+from saygrasp.arms.registry import gripper_of
 from saygrasp.core.gripper import PANDA_HAND, ROBOTIQ_2F85
 from saygrasp.grasp.collision import check_candidates
 from saygrasp.grasp.envelope import Envelope
@@ -48,12 +49,16 @@ def test_a_ring_lying_flat_is_pinched_level_across_its_tube(gripper):
 
 
 @pytest.mark.slow
-def test_the_physics_lifts_the_ring_by_the_planned_grasp(tmp_path):
+@pytest.mark.parametrize("robot", ["panda", "ur5e"])
+def test_the_physics_lifts_the_ring_by_the_planned_grasp(tmp_path, robot):
+    """Each arm's hand, floating, against the ring as convex pieces (as the simulator collides it)."""
+    gripper, build = gripper_of(robot)
     entry = entry_from_parts(ring_pieces(standin_ring(MAJOR, TUBE)), tmp_path, "ring", mass=0.1)
     T = np.eye(4)
     T[:3, 3] = [0.5, 0.0, 0.0]
-    trial = GraspTrial(Scene(robot=None, objects=[], placement=None), [Placement("ring", entry, T)], "ring")
-    plan = _ring_plan(PANDA_HAND)
+    trial = GraspTrial(Scene(robot=None, objects=[], placement=None), [Placement("ring", entry, T)], "ring",
+                       gripper=gripper, build=build)
+    plan = _ring_plan(gripper)
     results = [trial.trial(g.T_world_tcp, g.opening) for g in plan.candidates[:3]]
     assert sum(r.success for r in results) >= 2, results
 
@@ -82,3 +87,12 @@ def test_the_hand_opens_only_as_wide_as_a_neighbour_leaves_room_for():
     assert tight.opening[0] == pytest.approx(0.04 + 2 * 0.006, abs=1e-3)
     far = check_candidates(T[None], PANDA_HAND, points, normals, wall[:0] + [0.0, 1.0, 0.0], table, **args)
     assert far.opening[0] == pytest.approx(0.04 + 2 * 0.012, abs=1e-3)  # with room, as wide as ever
+
+
+def test_every_robot_names_its_gripper_and_an_unknown_one_is_refused():
+    from saygrasp.arms.registry import ROBOT_NAMES
+    from saygrasp.core.errors import MotionError
+
+    assert {gripper_of(name)[0].name for name in ROBOT_NAMES} == {PANDA_HAND.name, ROBOTIQ_2F85.name}
+    with pytest.raises(MotionError, match="unknown robot"):
+        gripper_of("kuka")

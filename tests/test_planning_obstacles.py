@@ -207,8 +207,15 @@ def test_no_obstacle_where_the_arm_stands_now():
     assert len(patch) > 100
     ghost = PlanningScene.from_observation("panda", 0.0, patch, camera_position=CAMERA)
     assert not ghost.is_valid(q, opening)  # its shadow reaches into the hand
+    class Standing:  # a driver that reports where the arm is
+        def joint_positions(self):
+            return q
+
+        def gripper_opening(self):
+            return opening
+
     scene = PlanningScene.from_observation("panda", 0.0, patch, camera_position=CAMERA,
-                                           robot_space=lambda P: robot.robot_points(P, q, opening))
+                                           robot_space=robot.space_at(Standing()))
     assert scene.is_valid(q, opening)
     # The patch itself is still there: a hand moved onto it collides.
     ik_on = robot_ik(scene, _top_down(x_free + 0.03, 0.0, 0.15), q)

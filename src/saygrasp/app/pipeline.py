@@ -21,6 +21,7 @@ from numpy.typing import NDArray
 from saygrasp.app.config import PipelineConfig
 from saygrasp.app.heard import heard_problem
 from saygrasp.app.interpret import check_spoken_turn, checkable
+from saygrasp.app.motion_scene import observed_scene
 from saygrasp.app.place import plan_pick_and_place, plan_put_down
 from saygrasp.app.questions import ask_back_question
 from saygrasp.app.results import PipelineResult, Stage
@@ -342,30 +343,10 @@ class Pipeline:
             return turn.stop("planned", "execution", doubt)
         return None
 
-    def robot_space(self, driver: RobotDriver) -> Callable[[NDArray[np.float64]], NDArray[np.bool_]]:
-        """Which world points the arm fills where the driver says it is now (the self-filter's test)."""
-        joints, opening = driver.joint_positions(), driver.gripper_opening()
-        return lambda points: self.self_filter.robot_points(points, joints, opening)
-
     def planning_scene(self, perception: PerceptionResult, frame: RGBDFrame, driver: RobotDriver) -> PlanningScene:
-        """The motion planner's obstacles from one view: the table, what was seen, the posed target;
-        none where the arm stands now."""
-        pose, table, target = perception.pose, perception.table, perception.target
-        assert pose is not None and table is not None and target is not None
-        return PlanningScene.from_observation(
-            self.robot.name,
-            table_height=table.height,
-            scene_points_world=perception.scene_points_world,
-            target_points=target.points_world,
-            target_mesh=self.library.shape_of(pose),
-            T_world_target=pose.T_world_obj,
-            T_world_base=self.T_world_base,
-            # The target's convex parts, so that a finger sweeping through the object is caught.
-            target_parts=self.library.parts_of(pose),
-            # Where the camera was: what lies in the shadow of a seen surface is not known to be free.
-            camera_position=frame.T_world_cam[:3, 3] if self.config.shadow_obstacles else None,
-            robot_space=self.robot_space(driver),
-        )
+        """The motion planner's obstacles from one view (``app.motion_scene``)."""
+        return observed_scene(self.robot.name, self.library, perception, frame, self.T_world_base,
+                              self.config.shadow_obstacles, self.self_filter.space_at(driver))
 
     def execute(self, result: PipelineResult, driver: RobotDriver) -> PipelineResult:
         """Run a plan that a ``confirm``-ed run left "planned", after the yes. The arm must still be

@@ -51,7 +51,7 @@ def push_aside(pipeline: Pipeline, driver: RobotDriver, perception: PerceptionRe
         pipeline.robot.name, table_height=table.height, scene_points_world=scene_points, target_points=points,
         T_world_base=pipeline.T_world_base,
         camera_position=frame.T_world_cam[:3, 3] if pipeline.config.shadow_obstacles else None,
-        robot_space=pipeline.robot_space(driver))
+        robot_space=pipeline.self_filter.space_at(driver))
     plan, problems, start = None, [], time.perf_counter()
     # Best first, within the pipeline's planning time: most fail at once, on the way down beside the object.
     for push in pushes:

@@ -88,7 +88,7 @@ def put_down(command: Command, held: Held, frame: RGBDFrame, pipeline: Pipeline,
                                                scene_points_world=points, T_world_base=pipeline.T_world_base,
                                                target_mesh=mesh, T_world_target=T_now,
                                                target_parts=library.parts_of(held),
-                                               robot_space=pipeline.robot_space(driver))
+                                               robot_space=pipeline.self_filter.space_at(driver))
         footprint = Footprint.from_mesh(mesh, held.R_world_obj)
         T_place = find_place_pose(destination, footprint, points, TableExtent.from_plane(perception.table),
                                   references, pipeline.config.speaker)

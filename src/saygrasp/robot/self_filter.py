@@ -10,6 +10,7 @@ whose 3D point lies within ``margin`` of one of the robot's geoms.
 
 from __future__ import annotations
 
+from collections.abc import Callable
 from dataclasses import replace
 
 import mujoco
@@ -20,6 +21,7 @@ from scipy.ndimage import binary_dilation
 from saygrasp.arms.registry import add_robot
 from saygrasp.core.camera import RGBDFrame
 from saygrasp.core.transforms import apply
+from saygrasp.robot.driver import RobotDriver
 
 
 def _inside_primitive(points_local: NDArray[np.float64], gtype: int, size: NDArray[np.float64], margin: float) -> NDArray[np.bool_]:
@@ -91,6 +93,11 @@ class RobotSelfFilter:
         out = np.zeros(len(P_all), dtype=bool)
         out[candidates[hit]] = True
         return out
+
+    def space_at(self, driver: RobotDriver) -> Callable[[NDArray[np.float64]], NDArray[np.bool_]]:
+        """``robot_points`` at where the driver says the arm is now (read once, here)."""
+        joints, opening = driver.joint_positions(), driver.gripper_opening()
+        return lambda points: self.robot_points(points, joints, opening)
 
     def filter_frame(self, frame: RGBDFrame, q_arm: ArrayLike, gripper_opening: float | None = None,
                      stride: int = 2) -> RGBDFrame:

@@ -3,8 +3,8 @@ benchmark camera, and each hand's first three tried with that hand floating (``s
 against the ring as 16 convex pieces (as a convex decomposition gives it to the simulator).
 Prints, per ring and hand, the observations with a grasp and how many of the grasps tried lift it,
 with the CPU;
-``--baseline`` also plans as before (no level copies, pairs not raised off the table, no tight
-opening near it), in the same process.
+``--baseline`` also plans as before (no level copies, no tight opening near the table), in the
+same process.
 
     python benchmarks/bench_rings.py --seeds 5
 """
@@ -20,7 +20,7 @@ import numpy as np
 from saygrasp.core.errors import GraspError
 from saygrasp.arms.registry import gripper_of
 from saygrasp.eval.machine import cpu_description
-from saygrasp.grasp import antipodal, collision, search
+from saygrasp.grasp import antipodal, collision
 from saygrasp.grasp.plan import plan_grasps
 from saygrasp.grasp.synthetic import object_pose, observed_points, ring_pieces, standin_ring
 from saygrasp.sim.grasp_trial import GraspTrial
@@ -44,12 +44,10 @@ def plan(mesh, gripper, seed):
 
 
 def baseline():
-    """The grasp stage as it was: no level copies of tilted pairs, pairs not raised off the table, the
-    tight opening only against the object."""
+    """The grasp stage as it was: no level copies of tilted pairs, the tight opening only against the object."""
     no_copies = mock.patch.object(antipodal, "_with_level_copies", lambda y, c, t: (y, c))
-    not_raised = mock.patch.object(search, "RAISED_FAMILIES", (1, 2, 3))
     wide_table = mock.patch.object(collision, "_table_gap", lambda out, T, opening, tight, *a: _old_gap(T, opening, *a))
-    return no_copies, not_raised, wide_table
+    return no_copies, wide_table
 
 
 def _old_gap(T, opening, gripper, pregrasp, wrist, table_height, table_clearance):

@@ -19,16 +19,6 @@ from saygrasp.grasp.options import GraspOptions
 from saygrasp.grasp.prepare import GraspScene
 from saygrasp.grasp.rim import rim_candidates
 
-# The families raised until the fingertips clear the table: the box families (1-3) and antipodal
-# pairs (4). A pair across a tube lying on the table sits at its middle, which puts a fingertip at the
-# table under a 20 mm tube. Wall pinches (5) stay at the wall's edge.
-RAISED_FAMILIES = (1, 2, 3, 4)
-# A pair is raised only while its contact points stay this far (m) inside the pads: raised further,
-# the pads would close on the top edge of what the pair was across (a spoon's 4 mm handle lying flat:
-# every such grasp slipped on the UR5e, clutter_pile, 20 rounds), and the contact check, which sees
-# only what lies between the pads, would not know.
-PAIR_ON_PAD = 0.003
-
 # (T_world_tcp, opening, width, kind, reason) of refused candidates, as arrays.
 RefusedBatch = tuple[NDArray[np.float64], NDArray[np.float64], NDArray[np.float64], NDArray, NDArray]
 
@@ -66,11 +56,10 @@ def generate(scene: GraspScene, box_grasp: Grasp, strategy: str, rng: np.random.
     family = np.concatenate([np.full(len(f[0]), k + 1) for k, f in enumerate(families)])
     T_all = np.concatenate([f[0] for f in families])
     kinds = np.concatenate([f[1] for f in families])
-    raised = np.nonzero(np.isin(family, RAISED_FAMILIES))[0]
-    T_up = lift_clear_of_table(T_all[raised], gripper, h, opt.table_clearance)
-    shift = np.linalg.norm(T_up[:, :3, 3] - T_all[raised, :3, 3], axis=1)
-    ok = (family[raised] != 4) | (shift <= gripper.pad_depth / 2 - PAIR_ON_PAD)
-    T_all[raised[ok]] = T_up[ok]
+    # The box families are raised until the fingertips clear the table. Antipodal pairs are not: raised,
+    # a pair across a spoon lying flat closed on its upper part and slipped (clutter_pile, both arms,
+    # 20 rounds); the contact check sees only what lies between the pads and cannot tell.
+    T_all[family < 4] = lift_clear_of_table(T_all[family < 4], gripper, h, opt.table_clearance)
     # Rim pinches are not lifted (they sit at the wall's edge); those whose hand is below the table
     # at any opening (most of a plate's) are rejected here without the point checks, and counted.
     low = (family == 5) & surely_hits_table(T_all, gripper, h, opt.table_clearance, opt.pregrasp_distance,

@@ -31,6 +31,9 @@ class PipelineConfig:
     # (robot/collision.py). Safer around an object whose back is hidden, but on these benchmarks it
     # refused more grasps than it saved (docs/decisions/0013-shadow-obstacles-off.md), so off by default: columns.
     shadow_obstacles: bool = False
+    # Judge a library object's grasp contacts on the outer surface of its convex parts (what the
+    # physics collides: grasp/contact_surface.py), not on its visual mesh.
+    contact_on_parts: bool = True
     # A registered pose that explains less of the seen points than this is no basis for a grasp: the
     # arm would close on air. In 200 pile rounds (both robots) every lifted object's pose explained
     # >= 53 % of its points; the grasps made on poses under 45 % (cereal boxes and a spoon on top of

@@ -16,6 +16,7 @@ from pathlib import Path
 from weakref import WeakKeyDictionary
 
 import numpy as np
+import trimesh
 from numpy.typing import NDArray
 
 from saygrasp.app.config import PipelineConfig
@@ -30,6 +31,7 @@ from saygrasp.arms.models import RobotModel
 from saygrasp.core.camera import RGBDFrame
 from saygrasp.core.command import Command
 from saygrasp.core.errors import SaygraspError
+from saygrasp.core.pose import ObjectPose
 from saygrasp.grasp.blockers import HemmedIn
 from saygrasp.grasp.plan import plan_grasps
 from saygrasp.grasp.planner_boxes import PlannerBoxes
@@ -296,13 +298,17 @@ class Pipeline:
                 turn.result.grasps = plan_grasps(pose, self.library.shape_of(pose),
                                                  perception.scene_points_world, perception.table.height,
                                                  self.robot.gripper, strategy=self.config.grasp_strategy,
-                                                 planner_boxes=boxes)
+                                                 planner_boxes=boxes, parts=self._contact_parts(pose))
                 turn.result.grasps = without_failed(turn.result.grasps, pose.T_world_obj, turn.failed_grasps)
         except SaygraspError as err:
             # Every grasp that fits would hit a neighbour: kept, so that app.clear_way can tell which.
             turn.result.blocked = err.blocked if isinstance(err, HemmedIn) else None
             return turn.stop("failed", "grasp", str(err))
         return None
+
+    def _contact_parts(self, pose: ObjectPose) -> list[trimesh.Trimesh] | None:
+        """The convex parts a library object's contacts are judged on (None: its visual mesh)."""
+        return self.library.parts_of(pose) if self.config.contact_on_parts and pose.observed_mesh is None else None
 
     def _plan_motion(self, turn: Turn) -> PipelineResult | None:
         """Motion: the first candidate that is reachable and collision-free, and for place / give the

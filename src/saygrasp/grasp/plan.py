@@ -18,6 +18,7 @@ from __future__ import annotations
 
 import logging
 import time
+from collections.abc import Sequence
 from dataclasses import dataclass, field
 
 import numpy as np
@@ -94,6 +95,7 @@ def plan_grasps(
     rng: np.random.Generator | None = None,
     options: GraspOptions | None = None,
     planner_boxes: PlannerBoxes | None = None,
+    parts: Sequence[trimesh.Trimesh] | None = None,
 ) -> GraspPlan:
     """Ranked grasps for ``pose.object_name`` (see the module doc for the strategies).
 
@@ -101,7 +103,8 @@ def plan_grasps(
     ``scene_points_world`` everything observed above the table (the object's own
     points included: they are told apart by their distance to the posed mesh). ``planner_boxes``: the
     motion planner's obstacles (``PlanningScene.obstacle_boxes``); with them no grasp is offered whose
-    hand the planner would find too close to one on its way in.
+    hand the planner would find too close to one on its way in. ``parts``: the object's convex parts
+    (model frame, as the physics collides it); with them contacts are judged on their outer surface.
     Raises ``GraspError("cannot grasp: ...")`` when no candidate is feasible.
     """
     t0 = time.perf_counter()
@@ -109,7 +112,7 @@ def plan_grasps(
     rng = rng if rng is not None else np.random.default_rng(0)
     vertices, faces, points = validate(pose, mesh, scene_points_world, table_height, gripper, strategy)
     box_grasp, box_reason = wsgs_box_grasp(pose.box, gripper, opt.width_margin, opt.approach_clearance, opt.pregrasp_distance)
-    scene = prepare_scene(pose, vertices, faces, points, table_height, gripper, opt, rng, planner_boxes)
+    scene = prepare_scene(pose, vertices, faces, points, table_height, gripper, opt, rng, planner_boxes, parts)
     t_prep = time.perf_counter()
     if strategy == "wsgs_box":
         return _box_grasp_only(pose.object_name, scene, box_grasp, box_reason, {"prepare": t_prep - t0}, t0)

@@ -6,6 +6,7 @@ mass. ``GraspScene.check`` and ``.score`` run the checks and the score on a batc
 
 from __future__ import annotations
 
+from collections.abc import Sequence
 from dataclasses import dataclass
 
 import numpy as np
@@ -17,6 +18,7 @@ from saygrasp.core.gripper import GripperGeometry
 from saygrasp.core.pose import ObjectPose, OrientedBox
 from saygrasp.grasp.antipodal import sample_surface
 from saygrasp.grasp.collision import CheckResult, check_candidates, split_scene_points, voxel_centres, voxel_downsample
+from saygrasp.grasp.contact_surface import part_surface_samples
 from saygrasp.grasp.options import STRATEGIES, GraspOptions
 from saygrasp.grasp.planner_boxes import PlannerBoxes
 from saygrasp.grasp.scoring import score, score_terms
@@ -110,15 +112,20 @@ class GraspScene:
 def prepare_scene(
     pose: ObjectPose, vertices: NDArray[np.float64], faces: NDArray[np.int64], scene: NDArray[np.float64],
     table_height: float, gripper: GripperGeometry, opt: GraspOptions, rng: np.random.Generator,
-    planner_boxes: PlannerBoxes | None = None,
+    planner_boxes: PlannerBoxes | None = None, parts: Sequence[trimesh.Trimesh] | None = None,
 ) -> GraspScene:
-    """Posed mesh samples (complete object, with normals) plus the observed object points; obstacles."""
+    """Posed mesh samples (complete object, with normals) plus the observed object points; obstacles.
+    With ``parts`` (the object's convex parts), the samples are of their outer surface instead: what
+    the physics collides (``contact_surface.py``)."""
     box = pose.box
     R, t = pose.R, pose.t
     area = float(np.linalg.norm(np.cross(vertices[faces[:, 1]] - vertices[faces[:, 0]],
                                          vertices[faces[:, 2]] - vertices[faces[:, 0]]), axis=1).sum() / 2)
     n_samples = int(np.clip(area / opt.sample_spacing**2, *opt.mesh_samples))
-    samples, normals = sample_surface(vertices, faces, n_samples, rng)
+    if parts:
+        samples, normals = part_surface_samples(parts, n_samples, rng)
+    else:
+        samples, normals = sample_surface(vertices, faces, n_samples, rng)
     # A pad patch holds about this many samples; ask for a share of them on each side.
     spacing = np.sqrt(area / n_samples)
     min_pad_points = int(np.clip(round(0.3 * gripper.finger_width * gripper.pad_depth / spacing**2), 1, 3))

@@ -45,7 +45,7 @@ def plan(mesh, gripper, seed):
 
 def baseline():
     """The grasp stage as it was: no level copies of tilted pairs, the tight opening only against the object."""
-    no_copies = mock.patch.object(antipodal, "_with_level_copies", lambda y, c, t: (y, c))
+    no_copies = mock.patch.object(antipodal, "level_copies", lambda y, c, t: (y[:0], c[:0]))
     wide_table = mock.patch.object(collision, "_table_gap", lambda out, T, opening, tight, *a: _old_gap(T, opening, *a))
     return no_copies, wide_table
 

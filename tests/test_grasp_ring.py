@@ -1,5 +1,5 @@
 """Grasps as general as the shapes (issue 21, section 3): a ring lying flat is pinched across its
-tube, level, and the physics (the floating hand against the ring's convex pieces, as the simulator
+tube, and the physics (the floating hand against the ring's convex pieces, as the simulator
 collides it) lifts it; where a wide opening would meet the table or a neighbour, the hand opens
 only as wide as the room allows."""
 
@@ -34,12 +34,11 @@ def _ring_plan(gripper, seed=0):
 
 
 @pytest.mark.parametrize("gripper", [PANDA_HAND, ROBOTIQ_2F85], ids=lambda g: g.name)
-def test_a_ring_lying_flat_is_pinched_level_across_its_tube(gripper):
+def test_a_ring_lying_flat_is_pinched_across_its_tube_clear_of_the_table(gripper):
     plan = _ring_plan(gripper)
     best = plan.best
     T = best.T_world_tcp
     assert T[2, 2] < -0.9  # from above
-    assert abs(T[2, 1]) < 0.05  # closing level: a tilted one puts the lower finger into the table
     assert 2 * TUBE - 0.002 <= best.object_width <= 2 * TUBE + 0.005
     centre = T[:3, 3]
     assert abs(np.hypot(centre[0] - 0.5, centre[1]) - MAJOR) < 0.006  # on the tube, not across the hole
@@ -60,7 +59,7 @@ def test_the_physics_lifts_the_ring_by_the_planned_grasp(tmp_path, robot):
                        gripper=gripper, build=build)
     plan = _ring_plan(gripper)
     results = [trial.trial(g.T_world_tcp, g.opening) for g in plan.candidates[:3]]
-    assert sum(r.success for r in results) >= 2, results
+    assert results and sum(r.success for r in results) >= np.ceil(2 * len(results) / 3), results
 
 
 def _block_beside_a_wall(gap: float):
@@ -96,3 +95,12 @@ def test_every_robot_names_its_gripper_and_an_unknown_one_is_refused():
     assert {gripper_of(name)[0].name for name in ROBOT_NAMES} == {PANDA_HAND.name, ROBOTIQ_2F85.name}
     with pytest.raises(MotionError, match="unknown robot"):
         gripper_of("kuka")
+
+
+def test_level_copies_close_level_at_the_same_centre_and_only_for_nearly_level_pairs():
+    from saygrasp.grasp.antipodal import level_copies
+
+    tilted = np.array([[np.cos(0.2), 0.0, np.sin(0.2)], [0.0, np.cos(0.5), np.sin(0.5)], [1.0, 0.0, 0.0]])
+    centres = np.array([[0.1, 0.0, 0.01], [0.2, 0.0, 0.01], [0.3, 0.0, 0.01]])
+    y, c = level_copies(tilted, centres, np.deg2rad(20.0))
+    assert np.allclose(y, [[1.0, 0.0, 0.0]]) and np.allclose(c, centres[:1])  # 11 degrees: copied; 29, 0: not

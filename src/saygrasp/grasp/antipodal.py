@@ -104,18 +104,21 @@ def antipodal_candidates(
     max_pairs: int = 60,
     roll_deg=(0, -30, 30, -60, 60, 90),
     n_sources: int = 150,
+    level: bool = False,
     max_tilt: float = np.deg2rad(20.0),
 ) -> tuple[NDArray, NDArray]:
     """TCP poses centred on antipodal pairs: closing along the pair, approach perpendicular to it,
     starting from gravity projected off the closing axis (as eq. 13-15 does for a') and rolled about it.
-    A pair whose axis is within ``max_tilt`` of level also gets a copy closing level (``_with_level_copies``)."""
+    ``level``: instead, the pairs whose axis is within ``max_tilt`` of level (but not level), each closing
+    level at the same centre (``level_copies``)."""
     p, q, _ = antipodal_pairs(points, normals, max_width, friction, rng, max_pairs, n_sources=n_sources)
     if len(p) == 0:
         return np.zeros((0, 4, 4)), np.zeros(0, dtype=object)
     y = q - p
     y /= np.linalg.norm(y, axis=1, keepdims=True)
     centres = (p + q) / 2
-    y, centres = _with_level_copies(y, centres, max_tilt)
+    if level:
+        y, centres = level_copies(y, centres, max_tilt)
     g = GRAVITY - (y @ GRAVITY)[:, None] * y
     gn = np.linalg.norm(g, axis=1)
     # A vertical closing axis has no gravity-like approach: use a horizontal one.
@@ -133,15 +136,14 @@ def antipodal_candidates(
     return T, np.full(len(T), "antipodal", dtype=object)
 
 
-def _with_level_copies(y: NDArray, centres: NDArray, max_tilt: float) -> tuple[NDArray, NDArray]:
-    """The closing axes plus, for each within ``max_tilt`` of level (but not level), a level copy at
-    the same centre. A random pair across a round section (a ring's tube, a lying can) is tilted by
-    where its source fell; from above, the lower finger then reaches below the pair by the tilt
-    times the opening (7 degrees and 56 mm: 7 mm, into the table under a 30 mm tube). The checks
-    decide whether the level closing still holds (its contacts move to the section's widest line)."""
+def level_copies(y: NDArray, centres: NDArray, max_tilt: float) -> tuple[NDArray, NDArray]:
+    """For each closing axis within ``max_tilt`` of level (but not level), a level one at the same
+    centre. A random pair across a round section (a ring's tube) is tilted by where its source fell;
+    from above, the lower finger then reaches below the pair by the tilt times the opening (7 degrees
+    and 56 mm: 7 mm, into the table under a 30 mm tube). The checks decide whether the level closing
+    still holds (its contacts move to the section's widest line)."""
     tilt = np.abs(y[:, 2])
     near = (tilt > 1e-3) & (tilt < np.sin(max_tilt))
     level = y[near].copy()
     level[:, 2] = 0.0
-    level /= np.linalg.norm(level, axis=1, keepdims=True)
-    return np.concatenate([y, level]), np.concatenate([centres, centres[near]])
+    return level / np.linalg.norm(level, axis=1, keepdims=True), centres[near]

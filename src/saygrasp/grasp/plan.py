@@ -36,7 +36,7 @@ from saygrasp.grasp.planner_boxes import PlannerBoxes
 from saygrasp.grasp.prepare import GraspScene, prepare_scene, validate
 from saygrasp.grasp.refusal import box_footprint, failure_fix, failure_message, lies_flat
 from saygrasp.grasp.seen import closing_on_seen
-from saygrasp.grasp.search import Checked, check_denser_rims, check_in_turn, generate, looks_reachable
+from saygrasp.grasp.search import Checked, check_denser_rims, check_in_turn, check_level_pairs, generate, looks_reachable
 
 log = logging.getLogger(__name__)
 
@@ -123,6 +123,8 @@ def plan_grasps(
     box_check = check_in_turn(checked, cands)
     if strategy == "full" and checked.n_reachable < opt.few_feasible:
         check_denser_rims(checked, rng)
+    if strategy == "full" and not checked.feasible:
+        check_level_pairs(checked, rng)
     t_check = time.perf_counter()
     timings = {"prepare": t_prep - t0, "generate": t_gen - t_prep, "check": t_check - t_gen}
     if not checked.feasible:

@@ -154,6 +154,20 @@ def check_denser_rims(checked: Checked, rng: np.random.Generator) -> None:
             break
 
 
+def check_level_pairs(checked: Checked, rng: np.random.Generator) -> None:
+    """The last resort when nothing else fits: antipodal pairs drawn again, each closing level
+    (``antipodal.level_copies``: a ring's tube lying flat). Only then: on a spoon, a level copy
+    outranked the top-down grasp that lifted it, and slipped (clutter_pile, Panda)."""
+    scene, opt = checked.scene, checked.scene.options
+    limit = scene.gripper.max_opening - opt.width_margin
+    T, kinds = antipodal_candidates(scene.samples, scene.normals, limit, opt.friction, rng, opt.antipodal_pairs,
+                                    n_sources=opt.antipodal_sources, level=True)
+    for start in range(0, len(T), opt.chunk):
+        checked.check(T[start:start + opt.chunk], kinds[start:start + opt.chunk])
+        if checked.n_reachable >= opt.enough:
+            break
+
+
 def _grasps(checks: CheckResult, idx: NDArray, kinds: NDArray, scores: NDArray, pregrasp: float) -> list[Grasp]:
     return [
         Grasp(

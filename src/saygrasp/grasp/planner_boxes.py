@@ -5,10 +5,11 @@ The planner (``robot/collision.py``) models what the camera saw as axis-aligned 
 surfaces, the far side behind their steep parts, the support columns under them
 (``robot/occupancy.py``), each grown by a pad. The grasp check's own obstacles are the seen points
 alone, so a grasp could pass here and then be refused on its approach (issue 21: the fingers kept
-5.5 mm from the seen points, the planner's obstacles were 2 cm columns). Here each candidate's hand
-(the fingers with the gap between them, and the palm, both swept back by the pre-grasp distance:
-``Envelope``) is tested against those boxes, grown by the planner's approach clearance, with the
-separating-axis test (15 axes per pair of boxes, all pairs at once).
+5.5 mm from the seen points, the planner's obstacles were 2 cm columns). Here each candidate's two
+fingers, swept back by the pre-grasp distance, are tested against those boxes, grown by the
+planner's approach clearance, with the separating-axis test (15 axes per pair of boxes, all pairs at
+once). The fingers only: they are the same boxes in the planner; its palm is the robot model's, and
+a box check of the grasp stage's larger palm box refused grasps the planner takes.
 """
 
 from __future__ import annotations
@@ -48,16 +49,19 @@ class PlannerBoxes:
 
 
 def hand_boxes(gripper: GripperGeometry, opening: NDArray, pregrasp: float) -> tuple[NDArray, NDArray]:
-    """(C, 2, 3) centres and half extents, in the TCP frame, of the swept fingers (with the gap between
-    them) and the swept palm, at each candidate's opening."""
+    """(C, 2, 3) centres and half extents, in the TCP frame, of the two fingers at each candidate's
+    opening, swept back by the pre-grasp distance: the planner's own finger boxes
+    (``robot.scene_spec.add_planning_fingers``), so both judge the same hand. The palm is the robot
+    model's in the planner; the point check here covers it and the gap between the fingers."""
     env = Envelope.of(gripper, np.asarray(opening, float), pregrasp)
     C = len(opening)
-    z_f, z_p = env.finger_z, env.palm_z
+    y_mid = (env.finger_y_in[:, 0] + env.finger_y_out[:, 0]) / 2
+    z_f = env.finger_z
     centres = np.zeros((C, 2, 3))
-    centres[:, 0, 2], centres[:, 1, 2] = (z_f[0] + z_f[1]) / 2, (z_p[0] + z_p[1]) / 2
+    centres[:, 0, 1], centres[:, 1, 1] = y_mid, -y_mid
+    centres[:, :, 2] = (z_f[0] + z_f[1]) / 2
     halves = np.empty((C, 2, 3))
-    halves[:, 0] = np.column_stack([np.full(C, env.half_fw), env.finger_y_out[:, 0], np.full(C, (z_f[1] - z_f[0]) / 2)])
-    halves[:, 1] = [env.palm_half_xy[0], env.palm_half_xy[1], (z_p[1] - z_p[0]) / 2]
+    halves[:] = [env.half_fw, gripper.finger_thickness / 2, (z_f[1] - z_f[0]) / 2]
     return centres, halves
 
 

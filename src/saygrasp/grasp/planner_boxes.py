@@ -5,11 +5,10 @@ The planner (``robot/collision.py``) models what the camera saw as axis-aligned 
 surfaces, the far side behind their steep parts, the support columns under them
 (``robot/occupancy.py``), each grown by a pad. The grasp check's own obstacles are the seen points
 alone, so a grasp could pass here and then be refused on its approach (issue 21: the fingers kept
-5.5 mm from the seen points, the planner's obstacles were 2 cm columns). Here each candidate's two
-fingers, swept back by the pre-grasp distance, are tested against those boxes, grown by the
-planner's approach clearance, with the separating-axis test (15 axes per pair of boxes, all pairs at
-once). The fingers only: they are the same boxes in the planner; its palm is the robot model's, and
-a box check of the grasp stage's larger palm box refused grasps the planner takes.
+5.5 mm from the seen points, the planner's obstacles were 2 cm columns). Here each candidate's hand
+as the planner models it (the two finger boxes and the palm box), swept back by the pre-grasp
+distance, is tested against those boxes, grown by the planner's approach clearance, with the
+separating-axis test (15 axes per pair of boxes, all pairs at once).
 """
 
 from __future__ import annotations
@@ -49,19 +48,20 @@ class PlannerBoxes:
 
 
 def hand_boxes(gripper: GripperGeometry, opening: NDArray, pregrasp: float) -> tuple[NDArray, NDArray]:
-    """(C, 2, 3) centres and half extents, in the TCP frame, of the two fingers at each candidate's
-    opening, swept back by the pre-grasp distance: the planner's own finger boxes
-    (``robot.scene_spec.add_planning_fingers``), so both judge the same hand. The palm is the robot
-    model's in the planner; the point check here covers it and the gap between the fingers."""
+    """(C, 3, 3) centres and half extents, in the TCP frame, of the two fingers at each candidate's
+    opening and the palm, each swept back by the pre-grasp distance: the planner's own hand (its finger
+    boxes, ``robot.scene_spec.add_planning_fingers``, and the palm box ``arms.gripper_build`` gives the
+    robot). The gap between the fingers is the point check's (an obstacle there would be squeezed)."""
     env = Envelope.of(gripper, np.asarray(opening, float), pregrasp)
     C = len(opening)
     y_mid = (env.finger_y_in[:, 0] + env.finger_y_out[:, 0]) / 2
-    z_f = env.finger_z
-    centres = np.zeros((C, 2, 3))
+    z_f, z_p = env.finger_z, env.palm_z
+    centres = np.zeros((C, 3, 3))
     centres[:, 0, 1], centres[:, 1, 1] = y_mid, -y_mid
-    centres[:, :, 2] = (z_f[0] + z_f[1]) / 2
-    halves = np.empty((C, 2, 3))
-    halves[:] = [env.half_fw, gripper.finger_thickness / 2, (z_f[1] - z_f[0]) / 2]
+    centres[:, :2, 2], centres[:, 2, 2] = (z_f[0] + z_f[1]) / 2, (z_p[0] + z_p[1]) / 2
+    halves = np.empty((C, 3, 3))
+    halves[:, :2] = [env.half_fw, gripper.finger_thickness / 2, (z_f[1] - z_f[0]) / 2]
+    halves[:, 2] = [env.palm_half_xy[0], env.palm_half_xy[1], (z_p[1] - z_p[0]) / 2]
     return centres, halves
 
 
@@ -75,7 +75,7 @@ def hits_boxes(T_world_tcp: NDArray, opening: NDArray, gripper: GripperGeometry,
     local_c, half_h = hand_boxes(gripper, opening, pregrasp)
     R = T_world_tcp[:, None, :3, :3]  # (C, 1, 3, 3): columns = the hand's axes in the world
     centre_h = np.einsum("cij,chj->chi", T_world_tcp[:, :3, :3], local_c) + T_world_tcp[:, None, :3, 3]
-    R = np.broadcast_to(R, (C, 2, 3, 3)).reshape(-1, 3, 3)
+    R = np.broadcast_to(R, (C, 3, 3, 3)).reshape(-1, 3, 3)
     centre_h, half_h = centre_h.reshape(-1, 3), half_h.reshape(-1, 3)
     half_b = boxes.halves + boxes.clearance
     # Only the pairs whose bounding spheres meet can touch (few: a hand is near a handful of boxes).
@@ -85,7 +85,7 @@ def hits_boxes(T_world_tcp: NDArray, opening: NDArray, gripper: GripperGeometry,
     touching = np.zeros(len(R), dtype=bool)
     if len(h):
         touching[h[_overlap(d_all[h, b], R[h], half_h[h], half_b[b])]] = True
-    return touching.reshape(C, 2).any(axis=1)
+    return touching.reshape(C, 3).any(axis=1)
 
 
 def _overlap(d: NDArray, R: NDArray, half_h: NDArray, half_b: NDArray) -> NDArray[np.bool_]:

@@ -101,6 +101,7 @@ class FakeSession:
                             "target_points": np.ones((5, 3)), "box": {"T_world_obj": np.eye(4), "center": [0, 0, 0.035], "extents": [0.07] * 3},
                             "grasp": {"T_world_tcp": np.eye(4), "opening": 0.08}})
         emit("view", {**self.render_view(), "sim_time": 0.2})
+        emit("stage", {"stage": "execution"})  # as app.session does before the arm moves
         if self.hold:  # "the arm moves" until stopped or released; at most HOLD_LIMIT_S, then it has moved
             began = time.monotonic()
             while not (self.stopped.is_set() or self.release.wait(0.01)) and time.monotonic() < began + HOLD_LIMIT_S:
@@ -158,6 +159,17 @@ def _stop_holds(client, session: FakeSession) -> None:
     took = time.monotonic() - sent
     assert answer == {"stopped": True}, \
         f"the stop found no turn; it took {took:.2f} s to answer; held motions ended: {session.hold_ends}"
+
+
+def _moving(ws) -> list[dict]:
+    """Until the turn's motion is under way: its "execution" stage. Not a "view": a page a few
+    messages behind skips views (``engine.VIEW_BACKLOG``), and then waited out the whole hold."""
+    seen = []
+    for _ in range(50):
+        seen.append(ws.receive_json())
+        if seen[-1]["type"] == "stage" and seen[-1].get("stage") == "execution":
+            return seen
+    raise AssertionError(f"no execution stage in {[m['type'] for m in seen]}")
 
 
 def _until(ws, kind: str, limit: int = 50) -> list[dict]:
@@ -246,7 +258,7 @@ def test_a_command_while_the_arm_moves_is_refused_and_stop_reaches_the_session(s
     with client.websocket_connect(_auth("/ws")) as ws:
         ws.receive_json()
         assert client.post(_auth("/api/say"), json={"text": "pick up the can"}).status_code == 202
-        _until(ws, "view")  # the motion is under way
+        _moving(ws)
         busy = client.post(_auth("/api/say"), json={"text": "pick up the banana"})
         assert busy.status_code == 409 and "busy" in busy.json()["message"]
         busy_audio = client.post(_auth("/api/audio"), content=_wav(1.0), headers={"Content-Type": "audio/wav"})
@@ -271,7 +283,7 @@ def test_a_stop_on_the_websocket_points_to_the_one_stop(served):
     with client.websocket_connect(_auth("/ws")) as ws:
         ws.receive_json()
         ws.send_json({"type": "say", "text": "pick up the can"})
-        _until(ws, "view")
+        _moving(ws)
         ws.send_json({"type": "stop"})
         _stop_holds(client, session)
         seen = _until(ws, "done")
@@ -301,7 +313,7 @@ def test_a_page_that_left_mid_motion_gets_the_state_when_it_returns(served):
     with client.websocket_connect(_auth("/ws")) as ws:
         ws.receive_json()
         client.post(_auth("/api/say"), json={"text": "pick up the can"})
-        _until(ws, "view")
+        _moving(ws)
     # the page is gone; the turn goes on
     with client.websocket_connect(_auth("/ws")) as ws:
         state = ws.receive_json()

@@ -198,12 +198,12 @@ def next_move(result: PipelineResult, library: ObjectLibrary, pipeline: Pipeline
         best = max(range(len(others)), key=lambda k: (alone[k], total[k]))
         if total[best] == 0:
             return None
-        return _move(perception, others[best], f"is in the way of the {target}")
+        return _move(perception, others[best], f"is in the way of the {target}", command)
     if result.stage == "perception" and perception.status == "not_found":
         hiders = [i for i in others if _may_hide(perception, i, library, command)]
         if hiders:
             best = max(hiders, key=lambda i: perception.proposals[i].n_pixels)
-            return _move(perception, best, f"may hide the {target}")
+            return _move(perception, best, f"may hide the {target}", command)
         return None
     if result.stage == "perception" and perception.target is not None:  # seen, but its pose is unclear
         near = cKDTree(perception.target.points_world)
@@ -211,7 +211,7 @@ def next_move(result: PipelineResult, library: ObjectLibrary, pipeline: Pipeline
             near.query(perception.proposals[i].points_world, distance_upper_bound=TOUCHING)[0]).any()]
         if touching:
             best = max(touching, key=lambda i: float(np.max(perception.proposals[i].points_world[:, 2])))
-            return _move(perception, best, f"lies against the {target}")
+            return _move(perception, best, f"lies against the {target}", command)
     return None
 
 
@@ -266,9 +266,13 @@ def _may_hide(perception: PerceptionResult, index: int, library: ObjectLibrary, 
     return width >= smallest and height >= 0.5 * smallest
 
 
-def _move(perception: PerceptionResult, index: int, why: str) -> Move:
+def _move(perception: PerceptionResult, index: int, why: str, command: Command) -> Move:
     verdict = next(v for v in perception.verdicts if v.proposal_index == index)
-    return Move(index, verdict.best_object, perception.proposals[index].centroid_world, f"it {why}")
+    # What a fresh view must not take the moved object for: the target, and what the request may mean by it
+    # (not for "the blue thing": that may be anything).
+    named = () if command.target.unlisted else command.target.object_names
+    target_kinds = tuple(dict.fromkeys(n for n in (perception.target_object, *named) if n))
+    return Move(index, verdict.best_object, perception.proposals[index].centroid_world, f"it {why}", target_kinds)
 
 
 def _away_points(perception: PerceptionResult | None, move: Move) -> NDArray[np.float64]:

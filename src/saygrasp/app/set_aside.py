@@ -33,8 +33,6 @@ from saygrasp.robot.planning import MotionOptions, PickPlan, PlacePlan, plan_pic
 AWAY_GAP = 0.07
 CLEARANCES = (0.04, 0.015)
 REACH = (0.30, 0.72)
-# The object the neighbour's own perception picks must be the one chosen in the earlier view (m).
-SAME_OBJECT = 0.05
 SIDE_WORDS = {"left_of": "to the left", "right_of": "to the right", "in_front_of": "toward you",
               "behind": "further back"}
 
@@ -49,6 +47,17 @@ class Move:
     object_name: str
     centroid: NDArray[np.float64]
     reason: str  # "it is in the way of the phone", "it may hide the toy figure"
+    keep_off: tuple[str, ...] = ()  # the request's target kinds: a fresh view that sees one there moves nothing
+
+
+def pinned_command(move: Move, library_names: list[str]) -> Command:
+    """"pick up the marker" meaning the object seen at ``move.centroid``, as whatever library object a fresh
+    view takes it for (a marker may now look like a bottle; two markers are no question)."""
+    noun = words(move.object_name)
+    names = tuple(dict.fromkeys((move.object_name, *library_names)))
+    at = tuple(float(c) for c in move.centroid[:3])
+    target = NounPhrase(head=noun, object_names=names, grounding_scores=(1.0,) * len(names), words=noun, at=at)
+    return Command(action="pick", target=target, text=f"pick up the {noun}")
 
 
 def words(name: str) -> str:
@@ -59,16 +68,15 @@ def set_aside(pipeline: Pipeline, driver: RobotDriver, frame: RGBDFrame, move: M
               away_from: NDArray[np.float64], announce: Announce) -> Action:
     """Pick ``move``'s object and put it down away from the points ``away_from`` (the target's, or where it
     may be hidden). Returns the action: done, refused (nothing moved) or failed (the arm moved)."""
-    noun = words(move.object_name)
-    command = Command(action="pick", target=NounPhrase(head=noun, object_names=(move.object_name,), words=noun),
-                      text=f"pick up the {noun}")
+    command = pinned_command(move, pipeline.library.names())
     sub = pipeline.run(frame, driver, text=command.text, command=command, confirm=lambda result: "set aside first")
     if sub.status != "planned" or sub.perception is None or sub.perception.target is None:
         return Action("set_aside", move.object_name, move.reason, "refused", sub.reason)
-    seen = sub.perception.target.centroid_world
-    if float(np.linalg.norm(seen[:2] - move.centroid[:2])) > SAME_OBJECT:
+    seen_as = sub.perception.target_object or move.object_name  # what this view takes it for
+    if seen_as in move.keep_off:
         return Action("set_aside", move.object_name, move.reason, "refused",
-                      f"the {noun} I can pick is not the one {move.reason}")
+                      f"what I see where the {words(move.object_name)} was looks like the {words(seen_as)} asked for")
+    noun = words(seen_as)
     try:
         side, pick, place = plan_aside(pipeline, sub, frame, driver, away_from)
     except SaygraspError as err:

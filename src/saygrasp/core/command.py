@@ -56,6 +56,7 @@ class NounPhrase:
     grounding_scores: tuple[float, ...] = ()
     words: str = ""
     shapes: tuple[str, ...] = ()
+    at: tuple[float, float, float] | None = None
 
     @property
     def unlisted(self) -> bool:

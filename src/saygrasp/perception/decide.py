@@ -41,6 +41,9 @@ from saygrasp.perception.templates import ObjectTemplate, TemplateBank
 # 60 packed scenes (2 of 5 objects left out of the library) gave right models median 0.93 (7 % below),
 # look-alikes median 0.50 (77 % below).
 NO_MODEL_BELOW = 0.7
+# A phrase pinned to where the robot saw its object (``NounPhrase.at``) means the proposal whose centroid
+# lies this near it on the table (m): within one view's segmentation and depth noise, short of a neighbour's.
+PIN_RADIUS = 0.05
 # Options offered for "the yellow thing" are named as the library object only when recognition is this sure.
 SAY_GUESS_ABOVE = 0.5
 
@@ -104,7 +107,7 @@ def decide(v: View, proposals: list[Proposal], allow_merge: bool, tables: ShapeT
         return empty("not_found", f"'{_said(command)}' is no object in the library", **_args(v, proposals, m))
 
     poses = _Poses(v, proposals)
-    totals, ok = _ranking(v, m)
+    totals, ok = _ranking(v, m, proposals)
     order = np.argsort(-np.where(ok, totals, totals - 1.0))
     counting = command.selector is not None or bool(command.target.sizes)
     close = bool(m.problem) or not ok.any() or (ok.sum() >= 2 and totals[order[0]] - totals[order[1]] < 0.06) or m.verdicts[order[0]].s_sem < 0.5
@@ -151,13 +154,26 @@ class _Poses:
         return self.done[i][0]
 
 
-def _ranking(v: View, m: MatchOutcome) -> tuple[NDArray[np.float64], NDArray[np.bool_]]:
+def _ranking(v: View, m: MatchOutcome, proposals: list[Proposal]) -> tuple[NDArray[np.float64], NDArray[np.bool_]]:
     """Each proposal's total score, and whether it may be the target."""
     totals = np.array([x.total for x in m.verdicts])
     # An excluded proposal is never a candidate, however well it scores.
     ok = np.array([x.s_sem >= v.opt.min_semantic and colour_ok(x, v.command, v.opt.min_colour) and not e
-                   for x, e in zip(m.verdicts, m.excluded or [False] * len(m.verdicts))])
+                   for x, e in zip(m.verdicts, m.excluded or [False] * len(m.verdicts))], dtype=bool)
+    if v.command.target.at is not None:
+        ok &= pinned(proposals, v.command.target.at)
     return totals, ok
+
+
+def pinned(proposals: list[Proposal], at: tuple[float, float, float]) -> NDArray[np.bool_]:
+    """(proposals,) True for the one whose centroid is nearest ``at`` on the table, if within ``PIN_RADIUS``."""
+    out = np.zeros(len(proposals), dtype=bool)
+    if not proposals:
+        return out
+    d = np.linalg.norm(np.array([p.centroid_world[:2] for p in proposals]) - np.asarray(at)[:2], axis=1)
+    nearest = int(np.argmin(d))
+    out[nearest] = d[nearest] <= PIN_RADIUS
+    return out
 
 
 def _verify(v: View, proposals: list[Proposal], m: MatchOutcome, totals: NDArray[np.float64], counting: bool,
@@ -181,7 +197,7 @@ def _verify(v: View, proposals: list[Proposal], m: MatchOutcome, totals: NDArray
         m = match(proposals, v.bank, v.command, v.speaker, v.rng, v.camera_world, v.table.normal, opt.match,
                   verified=verified, observed=m.observed, shape_colour=m.shape_colour)
     v.timings["verify"] = time.perf_counter() - t
-    totals, ok = _ranking(v, m)
+    totals, ok = _ranking(v, m, proposals)
     return m, totals, ok
 
 
@@ -213,6 +229,8 @@ def _refusal(v: View, proposals: list[Proposal], m: MatchOutcome, ok: NDArray[np
         return replace(empty("ambiguous", f"I see no {noun}, but there is {seen}: {ask}", **_args(v, proposals, m)),
                        seen_colours=other)
     looks = ", ".join(sorted({x.best_object for x in verdicts if x.best_object != "unknown"})) or "nothing I know"
+    if command.target.at is not None:
+        return empty("not_found", f"I no longer see the {said} where I saw it (I see: {looks})", **_args(v, proposals, m))
     return empty("not_found", f"I don't see {said} here (I see: {looks})", **_args(v, proposals, m))
 
 

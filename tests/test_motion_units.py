@@ -263,6 +263,20 @@ def test_sim_pick_of_nothing_fails_and_retreats():
     assert np.allclose(driver.joint_positions(), plan.retreat.end, atol=0.03)
 
 
+def test_sim_pick_of_something_thinner_than_planned_lifts_it():
+    # A 3 mm plate where the plan expected 40 mm (a spoon's handle turned between the fingers): the fingers
+    # stop at 3 mm with the pads in contact, which is not "closed fully"; the lift shows it is held.
+    size = (0.04, 0.003, 0.06)
+    world = _sim_world(size, mass=0.05)
+    c = [0.45, 0.0, 0.03]
+    scene, arm = _scene(points=_box_points(c, size), target_points=_box_points(c, size), box=(c, size))
+    plan = plan_pick(arm, scene, [_top_grasp(0.45, 0.0, 0.035, 0.04)], world.robot.home_qpos, ik=_ik)
+    z0 = _obj_z(world)
+    out = execute_pick(SimDriver(world), plan)
+    assert out.success, out.reason
+    assert 0.002 < out.finger_opening < 0.004 and _obj_z(world) - z0 > 0.10
+
+
 def test_dry_run_logs_the_sequence():
     scene, arm = _scene()
     plan = plan_pick(arm, scene, [_top_grasp(0.45, 0.0, 0.035, 0.04)], arm.home_qpos, ik=_ik)

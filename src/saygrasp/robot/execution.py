@@ -37,7 +37,10 @@ T = TypeVar("T")
 @dataclass(frozen=True)
 class ExecutionOptions:
     # The fingers count as "fully closed" (nothing held) below this gap (m). Thin
-    # objects lower it to half their planned width, never below 1.5 mm.
+    # objects lower it to half their planned width, never below 1.5 mm. Where the pads
+    # feel contact, only a gap under 1.5 mm is: the fingers stopped on something
+    # thinner than planned (a spoon's handle turned 90 degrees between them: 3.9 mm
+    # held where 8 mm was planned), and the lift tells whether it is held.
     empty_gap: float = 0.004
     min_empty_gap: float = 0.0015
     # After the lift the gap may shrink at most this much (m) from where it closed.
@@ -55,6 +58,11 @@ def robot_clock(driver: RobotDriver) -> Callable[[], float]:
 
 def _empty_gap(plan: PickPlan, opts: ExecutionOptions) -> float:
     return max(opts.min_empty_gap, min(opts.empty_gap, 0.5 * plan.grasp.object_width))
+
+
+def _nothing_between(gap: float, contact: bool | None, empty: float, opts: ExecutionOptions) -> bool:
+    """Whether fingers stopped at ``gap`` hold nothing (``contact``: the pads' contact sense, None if unknown)."""
+    return gap < opts.min_empty_gap or (gap < empty and contact is not True)
 
 
 def _back_out(plan: PickPlan, q_now: NDArray[np.float64]) -> Trajectory:
@@ -125,7 +133,7 @@ def execute_pick(driver: RobotDriver, plan: PickPlan, options: ExecutionOptions 
     closed_at = stage("close", lambda: driver.close_gripper(plan.close_force))
     if driver.halted:
         return _stopped(driver, "close", timings)
-    if closed_at < empty:
+    if _nothing_between(closed_at, driver.in_contact(), empty, opts):
         return fail("close", f"the fingers closed fully ({closed_at * 1000:.1f} mm): nothing between them",
                     retreat=True)
     if driver.in_contact() is False:
@@ -134,7 +142,7 @@ def execute_pick(driver: RobotDriver, plan: PickPlan, options: ExecutionOptions 
     gap, contact = driver.gripper_opening(), driver.in_contact()
     if not lifted_ok:
         return fail("lift", "the arm stopped while lifting", retreat=False)
-    if gap < empty:
+    if _nothing_between(gap, contact, empty, opts):
         return fail("lift", f"the object slipped out during the lift (finger gap {gap * 1000:.1f} mm)", retreat=False)
     if closed_at - gap > opts.max_slip:
         return fail("lift", f"the fingers closed further by {(closed_at - gap) * 1000:.1f} mm during the lift: "
@@ -169,7 +177,7 @@ def execute_place(driver: RobotDriver, plan: PlacePlan, options: ExecutionOption
             return _stopped(driver, name, timings)
         return Outcome(ok, name, reason, driver.gripper_opening(), driver.in_contact(), retreated, timings)
 
-    if driver.gripper_opening() < empty:
+    if _nothing_between(driver.gripper_opening(), driver.in_contact(), empty, opts):
         return result(False, "transit", "nothing is held (the fingers are closed): nothing to place")
     if not stage("transit", lambda: driver.move_joints(plan.transit)):
         return result(False, "transit", "the arm stopped on the way to the place spot; still holding the object")

@@ -22,10 +22,6 @@ class GraspOptions:
     table_clearance: float = 0.003  # lowest point of the hand above the table top
     obstacle_clearance: float = 0.002  # free space around the hand beyond the obstacle voxels' own error
     target_tolerance: float = 0.010  # observed points this close to the posed mesh are the object
-    # ... and those this close are what the posed mesh already stands for (perception's pose inlier distance,
-    # pose_options.inlier_m): only points the pose leaves unexplained may say the object is wider or elsewhere.
-    # A D435's noise puts a 71 mm phone's edge points up to 5 mm beyond its sides: 79 mm across for an 80 mm hand.
-    explained_by_model: float = 0.005
     pregrasp_distance: float = 0.10
     friction: float = 0.5  # for antipodal pairs: cone half-angle atan(0.5) = 26.6 deg
     sample_spacing: float = 0.006  # mesh surface samples about this far apart...

@@ -134,7 +134,7 @@ def plan_grasps(
     # Best first among those that look reachable, then the rest (the motion planner decides).
     feasible = checked.feasible
     if pose.observed_mesh is not None:
-        feasible = closing_on_seen(feasible, scene.observed_target, gripper)
+        feasible = closing_on_seen(feasible, scene.target_points[len(scene.samples):], gripper)
         if not feasible:
             raise GraspError("cannot grasp: every grasp of the object that fits closes only on the part of it the "
                              "camera did not see", "give the camera another view, or name it if it is in the library")

@@ -72,9 +72,8 @@ class GraspScene:
     options: GraspOptions
     samples: NDArray[np.float64]  # posed mesh surface samples (S, 3) ...
     normals: NDArray[np.float64]  # ... and their outward normals
-    target_points: NDArray[np.float64]  # the samples plus the observed object points the pose leaves unexplained
+    target_points: NDArray[np.float64]  # the samples plus the observed object points
     target_normals: NDArray[np.float64]  # NaN for the observed points (they have none)
-    observed_target: NDArray[np.float64]  # every observed point of the object
     obstacles: NDArray[np.float64]  # obstacle voxel centres
     obstacle_clearance: float  # the options' clearance plus the obstacle voxels' own error
     spacing: float  # mean distance between mesh samples
@@ -139,13 +138,11 @@ def prepare_scene(
     observed_target, obstacles = split_scene_points(scene, samples, opt.target_tolerance)
     if len(observed_target) > opt.max_observed_target:
         observed_target = observed_target[rng.choice(len(observed_target), opt.max_observed_target, replace=False)]
-    unexplained = split_scene_points(observed_target, samples, opt.explained_by_model)[1]
     obstacles, obstacle_voxel = _obstacle_voxels(obstacles, opt)
     return GraspScene(
         box=box, gripper=gripper, table_height=table_height, options=opt, samples=samples, normals=normals,
-        target_points=np.concatenate([samples, unexplained]),
-        target_normals=np.concatenate([normals, np.full((len(unexplained), 3), np.nan)]),
-        observed_target=observed_target,
+        target_points=np.concatenate([samples, observed_target]),
+        target_normals=np.concatenate([normals, np.full((len(observed_target), 3), np.nan)]),
         obstacles=obstacles,
         obstacle_clearance=opt.obstacle_clearance + 0.5 * np.sqrt(3.0) * obstacle_voxel,
         spacing=spacing, min_pad_points=min_pad_points,

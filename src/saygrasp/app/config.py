@@ -32,9 +32,9 @@ class PipelineConfig:
     # refused more grasps than it saved (docs/decisions/0013-shadow-obstacles-off.md), so off by default: columns.
     shadow_obstacles: bool = False
     # Judge a library object's grasp contacts on the outer surface of its convex parts (what the
-    # physics collides: grasp/contact_surface.py), not on its visual mesh. Off: on clutter_packed
-    # (Panda, 20 rounds, realistic sensing) it lowered grasp success 99.0 -> 93.1 % (a spoon's
-    # top-down grasps placed 2 mm higher closed on nothing); clutter_pile moved within its noise.
+    # physics collides: grasp/contact_surface.py), not on its visual mesh. Off: on clutter_pile
+    # (UR5e, 50 rounds, realistic sensing) it lowered grasp success 97.8 -> 94.5 %; Panda pile and
+    # UR5e packed moved within their noise (docs/grasping.md).
     contact_on_parts: bool = False
     # A registered pose that explains less of the seen points than this is no basis for a grasp: the
     # arm would close on air. In 200 pile rounds (both robots) every lifted object's pose explained

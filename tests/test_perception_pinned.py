@@ -12,9 +12,6 @@ from saygrasp.app.set_aside import Move, pinned_command, set_aside
 from saygrasp.core.command import Command, NounPhrase
 from saygrasp.eval.perception_metrics import mask_iou
 from saygrasp.perception import perceive
-from saygrasp.sim import ground_truth
-from saygrasp.sim.scene_file import parse_scene
-from saygrasp.sim.world import World
 
 # Two red apples alike: "the apple" is a question.
 SCENE = """
@@ -26,18 +23,18 @@ objects:
 """
 
 
+# Where the scene puts them (x, y on the table; the pin reads only those).
+PLACES = {"left_apple": (0.50, -0.15, 0.0), "right_apple": (0.50, 0.15, 0.0), "can": (0.58, 0.0, 0.0)}
+
+
 @pytest.fixture(scope="module")
-def view(library):
-    with World.from_scene(parse_scene(SCENE), library, settle_s=0.3) as world:
-        frame = world.render_rgbd()
-        ids, id2 = ground_truth.segmentation(world)
-        poses = ground_truth.object_poses(world)
-    return frame, ids, {v: k for k, v in id2.items()}, poses
+def view(scene_view):
+    return scene_view(SCENE)  # frame, {instance: true mask}
 
 
-def _at(view, instance: str, dx: float = 0.0) -> tuple[float, float, float]:
-    x, y, z = view[3][instance][:3, 3]
-    return (float(x + dx), float(y), float(z))
+def _at(instance: str, dx: float = 0.0) -> tuple[float, float, float]:
+    x, y, z = PLACES[instance]
+    return (x + dx, y, z)
 
 
 def _apple(at=None, names=("apple",)) -> Command:
@@ -45,22 +42,21 @@ def _apple(at=None, names=("apple",)) -> Command:
 
 
 def _is(view, result, instance: str) -> None:
-    frame, ids, label_of, _ = view
     assert result.status == "ok", result.reason
-    assert mask_iou(result.target.mask, ids == label_of[instance]) > 0.8
+    assert mask_iou(result.target.mask, view[1][instance]) > 0.8
 
 
 def test_two_look_alikes_are_a_question_until_one_is_pinned_by_where_it_is(view, library):
     assert perceive(view[0], _apple(), library).status == "ambiguous"
     for instance in ("left_apple", "right_apple"):
         # 3 cm off the centre still means that apple; the other is 30 cm away.
-        _is(view, perceive(view[0], _apple(at=_at(view, instance, dx=0.03)), library), instance)
+        _is(view, perceive(view[0], _apple(at=_at(instance, dx=0.03)), library), instance)
 
 
 def test_a_pinned_phrase_takes_the_object_for_what_this_view_sees_it_as(view, library):
     # Named "apple" when chosen, the object at the can's place is taken for what it looks like now.
     names = ("apple", *library.names())
-    result = perceive(view[0], _apple(at=_at(view, "can"), names=tuple(dict.fromkeys(names))), library)
+    result = perceive(view[0], _apple(at=_at("can"), names=tuple(dict.fromkeys(names))), library)
     _is(view, result, "can")
     assert result.target_object == "can" and result.pose is not None
 
@@ -72,7 +68,7 @@ def test_nothing_where_it_was_seen_is_said_so(view, library):
 
 def test_a_neighbour_that_now_looks_like_the_kind_asked_for_is_not_set_aside(view, library):
     # The request asked for an apple; the neighbour chosen (a "can") is pinned where an apple stands.
-    move = Move(0, "can", np.array(_at(view, "left_apple")), "it is in the way of the apple", keep_off=("apple",))
+    move = Move(0, "can", np.array(_at("left_apple")), "it is in the way of the apple", keep_off=("apple",))
     command = pinned_command(move, library.names())
     assert command.target.object_names[0] == "can" and set(command.target.object_names) == set(library.names())
     result = perceive(view[0], command, library)

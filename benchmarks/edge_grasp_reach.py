@@ -1,6 +1,6 @@
 """Could either arm take a flat object by an edge that overhangs the table?
 
-    OMP_NUM_THREADS=1 python benchmarks/edge_grasp_reach.py
+    OMP_NUM_THREADS=1 python benchmarks/edge_grasp_reach.py [--edge-y 0.35]
 
 Why this exists: the objects the grasp stage refuses as "lies flat" (book,
 plate, cereal box on its face, bowl upside down) are wider than either
@@ -14,7 +14,8 @@ This checks only the necessary part, inverse kinematics: the tool-centre
 point just beyond a side edge of the default table (the two side edges are
 the nearest edges; the far one is farther still), approach toward the table
 tilted down by 0-50 deg, fingers closing across the object's thickness (both
-finger orders), 1 + 6 random IK seeds each. Collisions of the arm with the
+finger orders), 1 + 6 random IK seeds each. ``--edge-y``: a side edge at that y instead (a narrower
+table: the default one is 1.2 m wide, its side edges at y = +-0.6 m). Collisions of the arm with the
 table are not checked, so every count is an upper bound. Printed: for each
 robot and tilt, how many of the poses at each x along the edge have an IK
 solution, and the half-angle of the pads' friction cone: the overhang's faces
@@ -26,6 +27,8 @@ from __future__ import annotations
 import os
 
 os.environ.setdefault("OMP_NUM_THREADS", "1")
+
+import argparse  # noqa: E402
 
 import mujoco  # noqa: E402
 import numpy as np  # noqa: E402
@@ -57,10 +60,14 @@ def edge_pose(x: float, y_edge: float, beyond: float, z: float, tilt_deg: float,
 
 
 def main() -> None:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--edge-y", type=float, help="the side edge's y (m); default: the default table's")
+    args = parser.parse_args()
     table = TableSpec()
-    y_edge = table.center[1] + table.size[1] / 2
+    y_edge = args.edge_y if args.edge_y is not None else table.center[1] + table.size[1] / 2
     rng = np.random.default_rng(0)
-    print(f"default table: {table.size[0]:.2f} x {table.size[1]:.2f} m, side edge at y = {y_edge:.2f} m; "
+    what = "a table" if args.edge_y is not None else f"default table: {table.size[0]:.2f} x {table.size[1]:.2f} m"
+    print(f"{what}, side edge at y = {y_edge:.2f} m; "
           f"poses per cell: {len(OVERHANG) * len(HEIGHTS) * 2}, IK seeds per pose: {1 + RANDOM_SEEDS}")
     for name in ("panda", "ur5e"):
         spec = mujoco.MjSpec()

@@ -158,6 +158,10 @@ def test_second_guesses_need_a_named_object_and_skip_unknown_real_objects(librar
     assert not no_command(reading("pick up the apple or the banana"))  # ambiguous is a fair question
     assert plausible_command(reading("Pick up the closest apple."))
     assert not plausible_command(reading("把桌子上的放在上面。", "zh"))  # no named object
+    # A guess placing the object by one described just as itself copies the target's words: no second guess.
+    assert not plausible_command(reading("Get the phone, it's on the phone."))
+    assert plausible_command(reading("Get the phone, it's on the book."))
+    assert plausible_command(reading("Pick up the red cup next to the blue cup."))
     assert rec._model is None
 
 

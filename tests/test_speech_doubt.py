@@ -56,7 +56,8 @@ def test_commands_are_no_loops(text):
 
 
 @pytest.mark.parametrize("text,language", [("Apple, banana, mug.", "en"), ("Red, green, yellow.", "en"),
-                                           ("Toy block and wide box", "en"), ("苹果、香蕉、马克杯。", "zh"),
+                                           ("Toy block and wide box", "en"), ("Apple banana mug.", "en"),
+                                           ("red apple tennis ball", "en"), ("苹果、香蕉、马克杯。", "zh"),
                                            ("一个苹果，一个香蕉", "zh")])
 def test_names_without_a_command_are_a_list(prompts, text, language):
     assert object_list(text, prompts[language]) is not None
@@ -64,6 +65,7 @@ def test_names_without_a_command_are_a_list(prompts, text, language):
 
 @pytest.mark.parametrize("text,language", [("The red apple.", "en"), ("Mug, please.", "en"),
                                            ("pick up the apple, the red one", "en"), ("apple next to the mug", "en"),
+                                           ("green apple", "en"), ("tennis ball", "en"),
                                            ("红色的苹果", "zh"), ("苹果，给我", "zh")])
 def test_commands_and_single_names_are_no_list(prompts, text, language):
     assert object_list(text, prompts[language]) is None
@@ -98,6 +100,12 @@ def test_forced_language_doubt():
         asked, heard = ("Mandarin", "English") if forced == "zh" else ("English", "Mandarin")
         assert doubt.reason == "language_mismatch"
         assert asked in doubt.message() and heard in doubt.message() and f"--language {forced}" in doubt.message()
+    # Detection only unsure of another language, the reading in the forced script: followed when the reading
+    # stands, named when the reading is doubted anyway (the flag is then the likelier cause).
+    unsure = doubt_reading("把桌子拿出来。", _segments(LOG_PROB_THRESHOLD - 0.15))
+    assert doubt_language("zh", "en", 0.3, "把桌子拿出来。", _segments(-0.3), None) is None
+    named = doubt_language("zh", "en", 0.3, "把桌子拿出来。", _segments(LOG_PROB_THRESHOLD - 0.15), unsure)
+    assert named is not None and "--language zh" in named.message()
 
 
 def _narrow(path: Path, out: Path) -> Path:

@@ -27,7 +27,7 @@ narrow_band and language_mismatch; object_list and no_speech came from espeak au
   (three times, or twice when it is a clause of three or more tokens): 拼拼拼拼, 名字名字名字,
   把桌子拿出来,把桌子拿出来 (English forced to Mandarin), "the the the".
 - ``object_list``: the reading is only names from the vocabulary prompt's lists, two or more of them,
-  and nothing else ("Apple, banana, mug."): Whisper primed by the prompt copies its list back when
+  and nothing else ("Apple, banana, mug.", or without the commas, as Whisper writes it on some CPUs): Whisper primed by the prompt copies its list back when
   it cannot make the words out (a narrow-band telephone recording). The parser would take the first
   name as a pick; nobody said that.
 - ``narrow_band`` (with a weak reading): the audio stops at ~4 kHz (``Audio.narrow_band``) and the
@@ -37,7 +37,8 @@ narrow_band and language_mismatch; object_list and no_speech came from espeak au
   ("List the pot, can.").
 - ``language_mismatch``: the language was forced (``--language``) but detection gives another one
   at least ``MISMATCH_PROB`` (or gives another one at all and the reading is not in the forced
-  language's script: "3-4-4-5-5-5-..." for English forced to Mandarin), and the forced reading is weak: written in the other language's script,
+  language's script: "3-4-4-5-5-5-..." for English forced to Mandarin, or is doubted by a rule above:
+  the question then names the flag), and the forced reading is weak: written in the other language's script,
   doubted by a rule above, or less sure than ``FORCED_SURE_LOGPROB``. On the fit run English forced
   to Mandarin read 把桌子拿出来 ("take the table out", from the prompt's example) at -0.55 to -0.94,
   English sentences at -0.29 to -0.85, 谢谢 at -0.31; clean readings in their own language had a
@@ -55,6 +56,7 @@ from collections.abc import Sequence
 from dataclasses import dataclass
 from functools import lru_cache
 
+from saygrasp.core.colours import COLOURS
 from saygrasp.speech.transcript import Segment, compression_ratio
 
 LOG_PROB_THRESHOLD = -1.0  # faster-whisper's log_prob_threshold
@@ -74,6 +76,7 @@ _LIST_SPLIT = re.compile(r"[,，、;；.。!！?？:：]+|\band\b|\bor\b|[和与
 _PROMPT_LIST_END = re.compile(r"[.。]")
 _PROMPT_ITEM_SPLIT = re.compile(r"[,，、;；]+")
 _DETERMINERS_EN = frozenset({"the", "a", "an", "some"})
+_COLOUR_WORDS = frozenset(COLOURS)
 _DETERMINERS_ZH = ("一个", "那个", "这个", "一只", "那只", "这只", "个", "的")
 
 
@@ -145,6 +148,8 @@ def object_list(text: str, prompt: str | None) -> list[str] | None:
         return None
     items, words = prompt_names(prompt)
     parts = [p.strip() for p in _LIST_SPLIT.split(text) if p and p.strip() and tokens_of(p)]
+    if len(parts) == 1 and not _HAN.search(parts[0]):
+        parts = _unpunctuated_names(parts[0], items)  # "Apple banana mug.": Whisper's commas vary by CPU
     if len(parts) < 2:
         return None
     for part in parts:
@@ -160,6 +165,29 @@ def object_list(text: str, prompt: str | None) -> list[str] | None:
             if not content or not all(w in words for w in content):
                 return None
     return parts
+
+
+def _unpunctuated_names(part: str, items: frozenset[str]) -> list[str]:
+    """The fewest prompt items whose words make up ``part`` in order (a colour item joins the name after
+    it: "red apple banana" is two names), or [part] when its words are not such a run."""
+    words = [w for w in tokens_of(part) if w not in _DETERMINERS_EN]
+    best: list[list[str] | None] = [[]] + [None] * len(words)  # best[k]: the fewest items covering words[:k]
+    for end in range(1, len(words) + 1):
+        for start in range(max(0, end - 3), end):
+            item = " ".join(words[start:end])
+            prev = best[start]
+            if prev is not None and item in items and (best[end] is None or len(prev) + 1 < len(best[end])):
+                best[end] = prev + [item]
+    found = best[len(words)]
+    if not found:
+        return [part]
+    names: list[str] = []
+    for item in found:  # a colour said before a name belongs to that name
+        if names and names[-1] in _COLOUR_WORDS:
+            names[-1] = f"{names[-1]} {item}"
+        else:
+            names.append(item)
+    return names
 
 
 def script_matches(text: str, language: str) -> bool:
@@ -218,8 +246,11 @@ def doubt_language(
     reading_doubt: ReadingDoubt | None,
 ) -> ReadingDoubt | None:
     """A forced language (``--language``) that the speech does not seem to be in (module docstring)."""
-    if detected == forced or (detected_probability < MISMATCH_PROB and script_matches(text, forced)):
-        return None  # detection agrees, or is unsure and Whisper wrote the forced language's script
+    if detected == forced or (detected_probability < MISMATCH_PROB and script_matches(text, forced)
+                              and reading_doubt is None):
+        # Detection agrees, or is unsure and Whisper wrote the forced language's script. When the reading is
+        # doubted anyway, the flag the speech may contradict is the likelier cause, and the question names it.
+        return None
     logprob = mean_logprob(segments)
     if script_matches(text, forced) and reading_doubt is None and logprob >= FORCED_SURE_LOGPROB:
         return None  # sure words in the forced language: the user knows their language

@@ -111,10 +111,22 @@ def no_command(reading: Reading) -> bool:
 def plausible_command(reading: Reading) -> bool:
     """A second guess (the other language, the n-best) is taken only if it parses as a
     command about a named object ("the one on the left" is no second guess) with at
-    most one word corrected: noise corrected into objects is no command."""
+    most one word corrected: noise corrected into objects is no command. Nor is a guess that places
+    the object by one described just as itself ("get the phone, it's on the phone" for "... on the
+    book"): a decoder unsure of the reference copies the target's words into it, and a person who
+    means two alike says which (the other one, the red one)."""
     command = reading.command
     return (reading.status == "ok" and len(reading.corrections) <= 1 and command is not None
-            and command.target.head not in WILDCARD_HEADS_EN | WILDCARD_HEADS_ZH)
+            and command.target.head not in WILDCARD_HEADS_EN | WILDCARD_HEADS_ZH and not _self_placed(command))
+
+
+def _self_placed(command: Command) -> bool:
+    """The command's relation refers to a phrase that names the target's object, colours and sizes again."""
+    r, t = command.relation, command.target
+    if r is None or r.reference2 is not None or not t.object_names:
+        return False
+    ref = r.reference
+    return (ref.object_names[:1], ref.colours, ref.sizes) == (t.object_names[:1], t.colours, t.sizes)
 
 
 def sounds_alike_en(heard: str, text: str) -> bool:

@@ -7,7 +7,7 @@ from __future__ import annotations
 from dataclasses import asdict, dataclass
 from typing import Literal
 
-ActionKind = Literal["grasp", "set_aside", "look", "push"]
+ActionKind = Literal["grasp", "set_aside", "look", "push", "slide"]
 ActionStatus = Literal["done", "failed", "refused"]
 
 
@@ -17,7 +17,8 @@ class Action:
 
     ``kind``: grasp (the named object), set_aside (another object picked and put down elsewhere on the
     table), look (a fresh camera view after the scene changed), push (another object slid along the table,
-    app.push_aside). ``object`` is the
+    app.push_aside), slide (the named object, lying flat, slid until it overhangs a table edge,
+    app.slide_to_edge). ``object`` is the
     library name of what it acted on; ``reason`` why it was done; ``status`` how it went and ``detail``
     what the stage said (e.g. the place spot, or why it failed)."""
 
@@ -33,7 +34,8 @@ class Action:
 
     def sentence(self) -> str:
         """One line for the CLI: "set aside can (it was in the way of the phone): done"."""
-        what = {"grasp": "grasp", "set_aside": "set aside", "look": "look again at", "push": "push"}[self.kind]
+        what = {"grasp": "grasp", "set_aside": "set aside", "look": "look again at", "push": "push",
+                "slide": "slide"}[self.kind]
         noun = self.object.replace("_", " ")
         tail = f": {self.status}" + (f" ({self.detail})" if self.detail and self.status != "done" else "")
         return f"{what} {noun} ({self.reason}){tail}"

@@ -9,7 +9,9 @@ The planner is a short loop over one choice (``next_move``), made from the last 
 * perception does not see the named object (mechanical search): of the perceived objects large enough to
   hide it, the one taking most of the view is set aside (it may lie under or behind it);
 * perception sees it but the pose does not explain its points (something lies on or against it): the
-  highest object touching it is set aside.
+  highest object touching it is set aside;
+* the target lies flat, wider than the hand opens every way across: it is slid over a seen edge of the
+  table (``slide_to_edge.py``) and taken across its thickness there.
 
 Each set-aside is a normal pick (``set_aside.py``: its own perception, pose, grasps, motion plan) and a
 put-down beside the target, further away, said aloud before the arm moves. An object that cannot be picked
@@ -34,6 +36,7 @@ from saygrasp.app.pipeline import Pipeline
 from saygrasp.app.push_aside import push_aside
 from saygrasp.app.results import PipelineResult
 from saygrasp.app.set_aside import Announce, Move, set_aside, words
+from saygrasp.app.slide_to_edge import slide_to_edge
 from saygrasp.core.camera import RGBDFrame
 from saygrasp.core.command import Command
 from saygrasp.grasp.blockers import BlockedGrasps, blocking_counts
@@ -57,6 +60,7 @@ MOVED_RADIUS = 0.12
 MOTION_CLEARANCE = 0.02
 # Touching the target: within this distance of its points (m).
 TOUCHING = 0.01
+MAX_SLIDES = 6  # pushes of a flat target toward the table's edge per request (each at most grasp.slide.MAX_STEP)
 
 
 def run_clearing(pipeline: Pipeline, frame: RGBDFrame, driver: RobotDriver, look: Look | None = None,
@@ -111,6 +115,8 @@ def _clear_once(pipeline: Pipeline, driver: RobotDriver, result: PipelineResult,
     offers until one moves; the actions go to ``actions``. Returns why to look again ("" = stop: nothing
     may or can be moved, or a move went wrong)."""
     config = pipeline.config
+    if result.lies_flat and config.slide_flat:  # the target itself is too wide every way: over the table's edge
+        return _slide_target(pipeline, driver, result, view, say, actions, counts)
     while config.move_others and counts["moved"] < config.max_moves and counts["refused"] < config.max_moves:
         move = next_move(result, pipeline.library, pipeline, tried)
         if move is None:
@@ -146,6 +152,20 @@ def _push_target(pipeline: Pipeline, driver: RobotDriver, result: PipelineResult
     if action.status == "refused":
         return ""
     counts["moved"] += 1
+    return "the scene changed" if action.status == "done" else ""
+
+
+def _slide_target(pipeline: Pipeline, driver: RobotDriver, result: PipelineResult, view: RGBDFrame, say: Announce,
+                  actions: list[Action], counts: dict[str, int]) -> str:
+    """Slide the target, lying flat, toward a table edge until it overhangs (one push of at most
+    ``MAX_SLIDES`` a request; the next view decides the next). Returns why to look again, or "" when it was
+    not slid."""
+    perception = result.perception
+    if counts.get("slid", 0) >= MAX_SLIDES or perception is None or perception.target is None:
+        return ""
+    counts["slid"] = counts.get("slid", 0) + 1
+    action = slide_to_edge(pipeline, driver, perception, view, say)
+    actions.append(action)
     return "the scene changed" if action.status == "done" else ""
 
 

@@ -51,3 +51,8 @@ class PipelineConfig:
     # rounds) every re-grasp that worked was the first; the second ones all failed again (mugs whose wall
     # pinches missed twice), so they only added failed grasps.
     max_regrasps: int = 1
+    # A target lying flat, wider than the stroke every way across: slide it over a seen table edge and take
+    # it across its thickness there (app.slide_to_edge). Off by default: on this table the pushes bring a
+    # book from the middle to the side edge, but the last centimetres fall short of the overhang the hand
+    # needs (docs/clear_the_way.md); an object already overhanging a seen edge is taken with it off too.
+    slide_flat: bool = False

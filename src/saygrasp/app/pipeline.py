@@ -22,7 +22,7 @@ from numpy.typing import NDArray
 from saygrasp.app.config import PipelineConfig
 from saygrasp.app.heard import heard_problem
 from saygrasp.app.interpret import check_spoken_turn, checkable
-from saygrasp.app.motion_scene import observed_scene
+from saygrasp.app.motion_scene import observed_scene, target_edge
 from saygrasp.app.place import plan_pick_and_place, plan_put_down
 from saygrasp.app.questions import ask_back_question
 from saygrasp.app.results import PipelineResult, Stage
@@ -32,7 +32,7 @@ from saygrasp.core.camera import RGBDFrame
 from saygrasp.core.command import Command
 from saygrasp.core.errors import SaygraspError
 from saygrasp.core.pose import ObjectPose
-from saygrasp.grasp.blockers import HemmedIn
+from saygrasp.grasp.blockers import HemmedIn, LiesFlat
 from saygrasp.grasp.plan import plan_grasps
 from saygrasp.grasp.planner_boxes import PlannerBoxes
 from saygrasp.grasp.tried import FailedGrasp, without_failed
@@ -298,11 +298,13 @@ class Pipeline:
                 turn.result.grasps = plan_grasps(pose, self.library.shape_of(pose),
                                                  perception.scene_points_world, perception.table.height,
                                                  self.robot.gripper, strategy=self.config.grasp_strategy,
-                                                 planner_boxes=boxes, parts=self._contact_parts(pose))
+                                                 planner_boxes=boxes, parts=self._contact_parts(pose),
+                                                 table_edge=target_edge(perception))
                 turn.result.grasps = without_failed(turn.result.grasps, pose.T_world_obj, turn.failed_grasps)
         except SaygraspError as err:
             # Every grasp that fits would hit a neighbour: kept, so that app.clear_way can tell which.
             turn.result.blocked = err.blocked if isinstance(err, HemmedIn) else None
+            turn.result.lies_flat = isinstance(err, LiesFlat)
             return turn.stop("failed", "grasp", str(err))
         return None
 
@@ -352,7 +354,7 @@ class Pipeline:
     def planning_scene(self, perception: PerceptionResult, frame: RGBDFrame, driver: RobotDriver) -> PlanningScene:
         """The motion planner's obstacles from one view (``app.motion_scene``)."""
         return observed_scene(self.robot.name, self.library, perception, frame, self.T_world_base,
-                              self.config.shadow_obstacles, self.self_filter.space_at(driver))
+                              self.config.shadow_obstacles, self.self_filter.space_at(driver), target_edge(perception))
 
     def execute(self, result: PipelineResult, driver: RobotDriver) -> PipelineResult:
         """Run a plan that a ``confirm``-ed run left "planned", after the yes. The arm must still be

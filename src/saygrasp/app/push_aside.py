@@ -21,6 +21,7 @@ from saygrasp.app.pipeline import Pipeline
 from saygrasp.app.set_aside import SIDE_WORDS, Announce, Move, sides, words
 from saygrasp.core.camera import RGBDFrame
 from saygrasp.core.errors import SaygraspError
+from saygrasp.core.push import Push
 from saygrasp.grasp.placement import TableExtent
 from saygrasp.grasp.push import push_candidates
 from saygrasp.perception.result import PerceptionResult
@@ -42,11 +43,27 @@ def push_aside(pipeline: Pipeline, driver: RobotDriver, perception: PerceptionRe
         return refuse("the table was not found in the view")
     points = perception.proposals[move.proposal_index].points_world
     scene_points = np.asarray(perception.scene_points_world, float).reshape(-1, 3)
-    others = _without(scene_points, points)
+    others = without(scene_points, points)
     table = TableExtent.from_plane(perception.table)
     pushes = push_candidates(points, others, table, pipeline.robot.gripper, pipeline.T_world_base[:2, 3])
     if not pushes:
         return refuse(f"there is no room to push the {words(move.object_name)} clear of where it is")
+    return run_push(pipeline, driver, perception, frame, move, pushes,
+                    lambda side: f"the {words(move.object_name)} {move.reason.removeprefix('it ')}; I will push it {side} first",
+                    announce)
+
+
+def run_push(pipeline: Pipeline, driver: RobotDriver, perception: PerceptionResult, frame: RGBDFrame, move: Move,
+             pushes: list[Push], saying: Callable[[str], str], announce: Announce, kind: str = "push",
+             back: bool = False) -> Action:
+    """Plan the first of ``pushes`` (best first) the arm can make within the planning time, say
+    ``saying(side)`` (which way it goes, in the speaker's words) and run it. The action is of ``kind``;
+    ``back``: the arm goes back to where it started after the push (out of the next view)."""
+    refuse = _refusal(move, kind)
+    table = perception.table
+    assert table is not None
+    points = perception.proposals[move.proposal_index].points_world
+    scene_points = np.asarray(perception.scene_points_world, float).reshape(-1, 3)
     scene = PlanningScene.from_observation(
         pipeline.robot.name, table_height=table.height, scene_points_world=scene_points, target_points=points,
         T_world_base=pipeline.T_world_base,
@@ -59,29 +76,29 @@ def push_aside(pipeline: Pipeline, driver: RobotDriver, perception: PerceptionRe
             break
         try:
             plan = plan_push(pipeline.robot, scene, push, driver.joint_positions(),
-                             MotionOptions(total_time_limit=pipeline.config.planning_time_s))
+                             MotionOptions(total_time_limit=pipeline.config.planning_time_s), back=back)
             break
         except SaygraspError as err:
             problems.append(err.problem)
     if plan is None:
         return refuse(problems[0])
     side = SIDE_WORDS[_side(pipeline, plan)]
-    announce(f"the {words(move.object_name)} {move.reason.removeprefix('it ')}; I will push it {side} first")
+    announce(saying(side))
     outcome = execute_push(driver, plan, force=pipeline.robot.gripper.force_limit)
     where = tuple(round(float(v), 4) for v in plan.push.end_centre)
-    return Action("push", move.object_name, move.reason, "done" if outcome.success else "failed",
-                  f"pushed {side}" if outcome.success else outcome.reason, where=where)
+    return Action(kind, move.object_name, move.reason, "done" if outcome.success else "failed",
+                  f"{'slid' if kind == 'slide' else 'pushed'} {side}" if outcome.success else outcome.reason, where=where)
 
 
-def _refusal(move: Move) -> Callable[[str], Action]:
-    return lambda why: Action("push", move.object_name, move.reason, "refused", why)
+def _refusal(move: Move, kind: str = "push") -> Callable[[str], Action]:
+    return lambda why: Action(kind, move.object_name, move.reason, "refused", why)
 
 
-def _without(points: NDArray[np.float64], own: NDArray[np.float64]) -> NDArray[np.float64]:
-    """``points`` minus those within ``OWN`` of ``own``."""
+def without(points: NDArray[np.float64], own: NDArray[np.float64], radius: float = OWN) -> NDArray[np.float64]:
+    """``points`` minus those within ``radius`` of ``own``."""
     if len(points) == 0 or len(own) == 0:
         return points
-    return points[~np.isfinite(cKDTree(own).query(points, distance_upper_bound=OWN)[0])]
+    return points[~np.isfinite(cKDTree(own).query(points, distance_upper_bound=radius)[0])]
 
 
 def _side(pipeline: Pipeline, plan: PushPlan) -> str:

@@ -48,6 +48,8 @@ class PipelineResult:
     actions: list[Action] = field(default_factory=list)
     # When the grasp stage refused because neighbours block every grasp that fits: those grasps.
     blocked: BlockedGrasps | None = None
+    # When the grasp stage refused because the target lies flat, wider than the stroke (``grasp.blockers.LiesFlat``).
+    lies_flat: bool = False
     # Set by the run that wrote the report (app.outputs / app.record), not by the pipeline.
     out: OutputFolder | None = None  # the OutputFolder the files went to
     record_path: Path | None = None  # its result.json, or the fallback file where that failed

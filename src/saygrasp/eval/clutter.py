@@ -171,7 +171,7 @@ def _play_round(world: World, suite: Suite, colour_of: dict[str, tuple[str, str]
         record["turns"].append(turn)
         if not turn["executed"]:
             declined.add(target)  # the target was not tried: ask for another object
-            if any(a["kind"] in ("set_aside", "push") and a["status"] != "refused" for a in turn["actions"]):
+            if any(a["kind"] in ("set_aside", "push", "slide") and a["status"] != "refused" for a in turn["actions"]):
                 # Others were moved for it (app.clear_way): the arm goes home, as after a grasp.
                 world.set_arm_qpos(world.robot.home_qpos)
                 world.settle(0.5)
@@ -251,6 +251,10 @@ def clutter_metrics(records: list[dict[str, Any]]) -> list[tuple[str, float]]:
         # app.push_aside: an object in the way that could not be picked (a cereal box lying flat) pushed clear.
         ("pushes tried", float(sum(a["kind"] == "push" for t in turns for a in t.get("actions", ())))),
         ("pushes done", float(sum(a["kind"] == "push" and a["status"] == "done"
+                                  for t in turns for a in t.get("actions", ())))),
+        # app.slide_to_edge: the target, lying flat, slid over a table edge to be taken across its thickness.
+        ("slides tried", float(sum(a["kind"] == "slide" for t in turns for a in t.get("actions", ())))),
+        ("slides done", float(sum(a["kind"] == "slide" and a["status"] == "done"
                                   for t in turns for a in t.get("actions", ())))),
         *_by_heap_size(turns),
         *unlisted_metrics(turns),

@@ -42,6 +42,11 @@ class BlockedGrasps:
         return len(self.opening)
 
 
+class LiesFlat(GraspError):
+    """No grasp works and the object lies flat, wider than the stroke every way across: only an edge grasp
+    (slid over a table edge, ``grasp/slide.py``) can take it."""
+
+
 class HemmedIn(GraspError):
     """No grasp works and some fit the object: neighbours are in the way. ``blocked`` holds those grasps."""
 

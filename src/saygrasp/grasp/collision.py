@@ -36,6 +36,8 @@ from scipy.spatial import cKDTree
 
 from saygrasp.core.gripper import GripperGeometry
 from saygrasp.core.pose import OrientedBox
+from saygrasp.core.table_edge import TableEdge
+from saygrasp.grasp.edge import clear_of_table
 from saygrasp.grasp.envelope import Envelope
 from saygrasp.grasp.planner_boxes import PlannerBoxes, hits_boxes
 
@@ -176,6 +178,7 @@ def check_candidates(
     box: OrientedBox | None = None,
     recentre: bool = True,
     planner_boxes: PlannerBoxes | None = None,
+    table_edge: TableEdge | None = None,
 ) -> CheckResult:
     """Run contact, width, friction, collision and table checks on C candidates at once.
 
@@ -183,6 +186,7 @@ def check_candidates(
     observed points (which have none). Each stage works only on the candidates
     still alive, so the expensive tests run on few rows. ``planner_boxes``: the motion
     planner's obstacles; a hand that would come within their clearance is ``hits_scene`` too.
+    ``table_edge``: a seen edge of the table; beyond it the hand may reach below the top (``grasp/edge.py``).
     """
     T = np.array(T_world_tcp, dtype=float, copy=True)
     C = len(T)
@@ -199,6 +203,10 @@ def check_candidates(
     tight = np.minimum(opening, np.where(np.isfinite(width), width, 0.0) + 2 * tight_clearance)
     # 4. The lowest corner of the swept hand (and the wrist behind it) stays above the table.
     above = _table_gap(out, T, opening, tight, gripper, pregrasp, wrist, table_height, table_clearance)
+    if table_edge is not None:
+        low = np.nonzero((above < table_clearance) & (out.reason == ""))[0]
+        past = clear_of_table(T[low], opening[low], gripper, pregrasp, wrist, table_edge, table_clearance)
+        above[low[past]] = table_clearance
     out.reject(np.arange(C), above < table_clearance, "hits_table")
     # 5. ... and the hand keeps obstacle_clearance from everything else.
     _scene_clearance(out, T, opening, tight, gripper, pregrasp, obstacle_points, obstacle_clearance)

@@ -25,11 +25,12 @@ import numpy as np
 import trimesh
 from numpy.typing import NDArray
 
+from saygrasp.core.table_edge import TableEdge
 from saygrasp.core.errors import GraspError
 from saygrasp.core.grasp import Grasp
 from saygrasp.core.gripper import GripperGeometry
 from saygrasp.core.pose import ObjectPose
-from saygrasp.grasp.blockers import BlockedGrasps, HemmedIn
+from saygrasp.grasp.blockers import BlockedGrasps, HemmedIn, LiesFlat
 from saygrasp.grasp.box_grasp import wsgs_box_grasp
 from saygrasp.grasp.options import QUALITY, GraspOptions
 from saygrasp.grasp.planner_boxes import PlannerBoxes
@@ -96,6 +97,7 @@ def plan_grasps(
     options: GraspOptions | None = None,
     planner_boxes: PlannerBoxes | None = None,
     parts: Sequence[trimesh.Trimesh] | None = None,
+    table_edge: TableEdge | None = None,
 ) -> GraspPlan:
     """Ranked grasps for ``pose.object_name`` (see the module doc for the strategies).
 
@@ -105,6 +107,7 @@ def plan_grasps(
     motion planner's obstacles (``PlanningScene.obstacle_boxes``); with them no grasp is offered whose
     hand the planner would find too close to one on its way in. ``parts``: the object's convex parts
     (model frame, as the physics collides it); with them contacts are judged on their outer surface.
+    ``table_edge``: a seen table edge; an object overhanging it gets grasps across its thickness there.
     Raises ``GraspError("cannot grasp: ...")`` when no candidate is feasible.
     """
     t0 = time.perf_counter()
@@ -112,7 +115,8 @@ def plan_grasps(
     rng = rng if rng is not None else np.random.default_rng(0)
     vertices, faces, points = validate(pose, mesh, scene_points_world, table_height, gripper, strategy)
     box_grasp, box_reason = wsgs_box_grasp(pose.box, gripper, opt.width_margin, opt.approach_clearance, opt.pregrasp_distance)
-    scene = prepare_scene(pose, vertices, faces, points, table_height, gripper, opt, rng, planner_boxes, parts)
+    scene = prepare_scene(pose, vertices, faces, points, table_height, gripper, opt, rng, planner_boxes, parts,
+                          table_edge)
     t_prep = time.perf_counter()
     if strategy == "wsgs_box":
         return _box_grasp_only(pose.object_name, scene, box_grasp, box_reason, {"prepare": t_prep - t0}, t0)
@@ -191,7 +195,10 @@ def _refusal(name: str, scene: GraspScene, counts: dict[str, int], refused: list
     limit = gripper.max_opening - opt.width_margin
     box_narrowest = 2.0 * float(np.min(box.half_extents))
     problem = failure_message(name, box, scene.table_height, gripper, opt, counts)
-    fix = failure_fix(counts, box_narrowest, limit, lies_flat(*box_footprint(box, scene.table_height), limit))
+    flat = lies_flat(*box_footprint(box, scene.table_height), limit)
+    fix = failure_fix(counts, box_narrowest, limit, flat)
+    if flat and box_narrowest <= limit:  # its thickness fits the hand: slid over an edge it can be taken
+        return LiesFlat(problem, fix)
     if not counts.get("hits_scene"):
         return GraspError(problem, fix)
     T, opening, reason = (np.concatenate([batch[k] for batch in refused]) for k in (0, 1, 4))

@@ -13,6 +13,7 @@ import numpy as np
 import trimesh
 from numpy.typing import NDArray
 
+from saygrasp.core.table_edge import TableEdge
 from saygrasp.core.errors import GraspError
 from saygrasp.core.gripper import GripperGeometry
 from saygrasp.core.pose import ObjectPose, OrientedBox
@@ -81,6 +82,7 @@ class GraspScene:
     com: NDArray[np.float64]
     object_radius: float
     planner_boxes: PlannerBoxes | None = None  # the motion planner's obstacles near the object
+    table_edge: TableEdge | None = None  # a seen table edge the object may overhang (grasp/edge.py)
 
     def check(self, T_world_tcp: NDArray[np.float64]) -> CheckResult:
         """``check_candidates`` with this scene's points and the options' clearances."""
@@ -101,6 +103,7 @@ class GraspScene:
             width_slack=float(np.clip(0.5 * self.spacing, 0.001, 0.003)),
             box=self.box,
             planner_boxes=self.planner_boxes,
+            table_edge=self.table_edge,
         )
 
     def score(self, checks: CheckResult) -> NDArray[np.float64]:
@@ -113,6 +116,7 @@ def prepare_scene(
     pose: ObjectPose, vertices: NDArray[np.float64], faces: NDArray[np.int64], scene: NDArray[np.float64],
     table_height: float, gripper: GripperGeometry, opt: GraspOptions, rng: np.random.Generator,
     planner_boxes: PlannerBoxes | None = None, parts: Sequence[trimesh.Trimesh] | None = None,
+    table_edge: TableEdge | None = None,
 ) -> GraspScene:
     """Posed mesh samples (complete object, with normals) plus the observed object points; obstacles.
     With ``parts`` (the object's convex parts), the samples are of their outer surface instead: what
@@ -149,6 +153,7 @@ def prepare_scene(
         com=centre_of_mass(vertices, faces) @ R.T + t,
         object_radius=float(np.linalg.norm(box.half_extents)),
         planner_boxes=None if planner_boxes is None else planner_boxes.near(box.center, reach),
+        table_edge=table_edge,
     )
 
 

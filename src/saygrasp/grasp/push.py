@@ -64,7 +64,7 @@ def push_candidates(points: ArrayLike, others: ArrayLike, table: TableExtent, gr
     Q = Q[np.isfinite(Q).all(axis=1) & (Q[:, 2] > table.height + TABLE_CLEARANCE)][:, :2]
     xy, base = voxel_downsample(P, 0.005)[:, :2], np.asarray(base_xy, float)
     # Points over or under the footprint (its outline grown by the clearance) lie on it, under it or against it.
-    touching = inside_convex(Q, _outline(xy), -CLEARANCE) if len(Q) else np.zeros(0, bool)
+    touching = inside_convex(Q, footprint_outline(xy), -CLEARANCE) if len(Q) else np.zeros(0, bool)
     centre = 0.5 * (xy.min(axis=0) + xy.max(axis=0))
     behind = gripper.palm_half_extents[0] + STANDOFF  # from the TCP to the object's back at the start
     found = []
@@ -74,7 +74,7 @@ def push_candidates(points: ArrayLike, others: ArrayLike, table: TableExtent, gr
         along = (xy - centre) @ d
         slide = float(np.ptp(along)) + PAST
         across = (xy - centre) @ lateral
-        if len(Q) and _runs_into(xy, Q, d, slide, touching):
+        if len(Q) and runs_into(xy, Q, d, slide, touching):
             continue
         room = float(cKDTree(Q).query(xy + slide * d)[0].min()) if len(Q) else np.inf
         end_xy = centre + slide * d
@@ -99,7 +99,7 @@ def push_candidates(points: ArrayLike, others: ArrayLike, table: TableExtent, gr
     return [push for _, push in found]
 
 
-def _runs_into(xy: Array, others: Array, d: Array, slide: float, touching: NDArray[np.bool_]) -> bool:
+def runs_into(xy: Array, others: Array, d: Array, slide: float, touching: NDArray[np.bool_]) -> bool:
     """Whether the footprint ``xy``, slid ``slide`` along ``d``, comes within ``CLEARANCE`` of ``others``.
 
     Points over or under the footprint (``touching``) are what it lies on, under or against: in a pile the
@@ -115,7 +115,7 @@ def _runs_into(xy: Array, others: Array, d: Array, slide: float, touching: NDArr
     return bool(cKDTree(swept).query(Q, distance_upper_bound=CLEARANCE)[0].min() < CLEARANCE)
 
 
-def _outline(xy: Array) -> Array:
+def footprint_outline(xy: Array) -> Array:
     """The footprint's convex outline (K, 2); a degenerate one (a line of points) as its corner points."""
     try:
         return xy[ConvexHull(xy).vertices]

@@ -14,10 +14,13 @@ from saygrasp.core.grasp import Grasp
 from saygrasp.grasp.antipodal import antipodal_candidates
 from saygrasp.grasp.candidates import box_axis_candidates, lift_clear_of_table, side_candidates, top_down_candidates
 from saygrasp.grasp.collision import CheckResult
+from saygrasp.grasp.edge import edge_candidates, overhangs_enough
 from saygrasp.grasp.envelope import surely_hits_table
 from saygrasp.grasp.options import GraspOptions
 from saygrasp.grasp.prepare import GraspScene
 from saygrasp.grasp.rim import rim_candidates
+
+EDGE_NEAR = 0.12  # m inside a seen table edge within which wall pinches are not refused as under the table unchecked
 
 # (T_world_tcp, opening, width, kind, reason) of refused candidates, as arrays.
 RefusedBatch = tuple[NDArray[np.float64], NDArray[np.float64], NDArray[np.float64], NDArray, NDArray]
@@ -31,7 +34,8 @@ def looks_reachable(T_world_tcp: NDArray, opt: GraspOptions) -> NDArray[np.bool_
 
 @dataclass(frozen=True)
 class Candidates:
-    """Generated candidates: poses, kinds and family (0 box grasp, 1-3 box families, 4 antipodal, 5 rim)."""
+    """Generated candidates: poses, kinds and family (0 box grasp, 1-3 box families, 4 antipodal, 5 rim,
+    6 across an overhang's thickness)."""
 
     T_world_tcp: NDArray[np.float64]
     kinds: NDArray
@@ -53,6 +57,8 @@ def generate(scene: GraspScene, box_grasp: Grasp, strategy: str, rng: np.random.
                                              n_sources=opt.antipodal_sources))
         families.append(rim_candidates(scene.samples, scene.normals, gripper, opt.friction, rng, opt.rim_max_wall,
                                        opt.rim_pairs, opt.rim_sources))
+    if scene.table_edge is not None and overhangs_enough(scene.samples, scene.table_edge, gripper):
+        families.append(edge_candidates(scene.samples, scene.table_edge, rng))
     family = np.concatenate([np.full(len(f[0]), k + 1) for k, f in enumerate(families)])
     T_all = np.concatenate([f[0] for f in families])
     kinds = np.concatenate([f[1] for f in families])
@@ -64,6 +70,8 @@ def generate(scene: GraspScene, box_grasp: Grasp, strategy: str, rng: np.random.
     # at any opening (most of a plate's) are rejected here without the point checks, and counted.
     low = (family == 5) & surely_hits_table(T_all, gripper, h, opt.table_clearance, opt.pregrasp_distance,
                                             2 * opt.approach_clearance, opt.wrist)
+    if scene.table_edge is not None:  # near a seen edge the hand may reach below the top: the checks decide
+        low &= scene.table_edge.beyond(T_all[:, :2, 3]) < -EDGE_NEAR
     n_low = int(low.sum())
     dropped = (T_all[low], np.full(n_low, 2 * opt.approach_clearance), np.full(n_low, np.nan), kinds[low],
                np.full(n_low, "hits_table", dtype=object))

@@ -38,6 +38,7 @@ from saygrasp.perception.recognition import shape_tables
 from saygrasp.perception.result import Proposal, TablePlane
 from saygrasp.perception.split import join_appendages, split_unexplained
 from saygrasp.perception.table import fit_table, object_mask
+from saygrasp.perception.table_edges import seen_edges
 from saygrasp.perception.templates import ObjectTemplate, TemplateBank
 
 if TYPE_CHECKING:
@@ -213,6 +214,7 @@ def _table_and_objects(frame: RGBDFrame, bank: TemplateBank, rng: np.random.Gene
     comes back with its depth smoothed."""
     cloud = backproject(frame)
     table, inliers = fit_table(cloud, rng)
+    table = replace(table, edges=seen_edges(table, inliers, cloud, frame))
     if table.noise_at_1m > NOISY_AT_1M:
         # A real camera's depth: smooth it (edges kept). The table and its noise stay as measured on
         # the raw depth: smoothing lifts table pixels beside an object by up to the raw noise, so the

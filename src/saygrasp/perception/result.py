@@ -10,6 +10,7 @@ from numpy.typing import NDArray
 from scipy.spatial import ConvexHull
 
 from saygrasp.core.pose import ObjectPose
+from saygrasp.core.table_edge import TableEdge
 
 PerceptionStatus = Literal["ok", "not_found", "ambiguous"]
 
@@ -31,6 +32,8 @@ class TablePlane:
     # Depth noise measured on the table itself: std (m) at 1 m, growing with depth squared
     # (stereo and time-of-flight cameras); ~0 for exact (simulated) depth.
     noise_at_1m: float = 0.0
+    # The stretches of the outline the camera saw the table end at (``perception.table_edges``), longest first.
+    edges: tuple[TableEdge, ...] = ()
 
     def noise_std(self, depth: NDArray[np.float64]) -> NDArray[np.float64]:
         """Expected depth-noise std (m) at camera depths ``depth`` (m)."""

@@ -24,6 +24,7 @@ NOISE_STDS = 3.0
 _LUMA = np.array([0.2126, 0.7152, 0.0722], dtype=np.float32)
 _L_OF_Y = (116.0 * np.cbrt(np.maximum(_LIN_LUT, (6 / 29) ** 3)) - 16.0).astype(np.float32)
 
+OVERHANG_REACH = 0.15  # m past a seen table edge that an object standing on the table may reach
 
 def fit_table(
     cloud: CloudImage,
@@ -135,7 +136,8 @@ def object_mask(
     """(H, W) mask of points standing on the table, and the (H, W) height map.
 
     Points must lie above the plane (by more than sensor noise), below
-    ``max_height`` (the robot arm hangs higher) and inside the table's hull.
+    ``max_height`` (the robot arm hangs higher) and inside the table's hull, or
+    up to ``OVERHANG_REACH`` past a seen edge of it (an object slid over the edge).
     Flat things (scissors, a phone lying down) barely rise above the plane, so
     near-plane pixels whose colour differs clearly from the table's own colour
     count as well.
@@ -170,5 +172,9 @@ def object_mask(
     if table.noise_at_1m > 1e-4:
         cand = _drop_speckles(cand)
     inside = np.zeros_like(cand)
-    inside[cand] = table.inside_xy(cloud.points_world[cand], margin=hull_margin)
+    P = cloud.points_world[cand]
+    on = table.inside_xy(P, margin=hull_margin)
+    for edge in table.edges:  # the part of an object that overhangs a seen edge is still the object
+        on |= edge.within(P[:, :2]) & (edge.beyond(P[:, :2]) <= OVERHANG_REACH)
+    inside[cand] = on
     return inside, h

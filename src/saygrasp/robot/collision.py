@@ -29,6 +29,7 @@ import numpy as np
 import trimesh
 from numpy.typing import ArrayLike, NDArray
 
+from saygrasp.core.table_edge import TableEdge
 from saygrasp.arms.models import RobotModel
 from saygrasp.core.errors import MotionError
 from saygrasp.core.transforms import matrix_to_quat_wxyz
@@ -96,6 +97,7 @@ class PlanningScene:
         camera_position: ArrayLike | None = None,
         shadow_depth: float = SHADOW_DEPTH,
         robot_space: Callable[[Array], NDArray[np.bool_]] | None = None,
+        table_edge: TableEdge | None = None,
     ) -> PlanningScene:
         """Build the scene from what perception saw.
 
@@ -122,6 +124,8 @@ class PlanningScene:
         took its pixels out of the view; the samples made from the rest (shadows, columns) must not put
         an obstacle there either, or the arm starts "in collision" with its own outline (after a push,
         the hand above the object it moved).
+        ``table_edge``: a seen edge of the table; beyond its seen stretch the space below the top is free
+        (an edge grasp of an object that overhangs it).
         """
         T_world_base = np.eye(4) if T_world_base is None else np.asarray(T_world_base, dtype=float)
         if not np.isfinite(table_height):
@@ -137,7 +141,7 @@ class PlanningScene:
         obstacles = observed_obstacles(scene_pts, tgt_pts, target_mesh, T_world_target, table_height, voxel,
                                        target_exclusion, camera_position, shadow_depth, robot_space)
         margin = float(clearance)
-        add_table_and_obstacles(spec, table_height, obstacles, margin)
+        add_table_and_obstacles(spec, table_height, obstacles, margin, table_edge)
         with_parts = add_target(spec, tgt_pts, target_mesh, T_world_target, target_parts, table_height, voxel,
                                 margin)
         model = spec.compile()
@@ -167,7 +171,7 @@ class PlanningScene:
             is_collision = model.geom_contype[g] != 0 or model.geom_conaffinity[g] != 0
             if name.startswith(FINGER_PREFIX):
                 category[g] = HAND
-            elif name == "planning/table":
+            elif name == "planning/table" or name.startswith("planning/table_"):
                 category[g] = TABLE
             elif name.startswith("planning/obstacle_"):
                 category[g] = OBSTACLE

@@ -45,6 +45,7 @@ class PushPlan:
     stroke: Trajectory
     up: Trajectory
     planning_time: float
+    back: Trajectory | None = None  # from the top of the rise back to where the arm started (out of the view)
 
 
 @dataclass(frozen=True)
@@ -72,8 +73,10 @@ def _shifted(T: Array, offset: ArrayLike) -> Array:
 
 
 def plan_push(robot: RobotModel, scene: PlanningScene, push: Push, q_start: ArrayLike,
-              options: MotionOptions | None = None) -> PushPlan:
-    """The push's four moves, or ``MotionError`` (nothing moved) when none of its twins can be made."""
+              options: MotionOptions | None = None, back: bool = False) -> PushPlan:
+    """The push's four moves (and with ``back`` a fifth, from the top of the rise back to ``q_start``: the
+    next view then sees the table without the arm over it), or ``MotionError`` (nothing moved) when none of
+    its twins can be made."""
     opts = options or MotionOptions()
     t0 = time.perf_counter()
     q_start = np.asarray(q_start, float)
@@ -108,13 +111,20 @@ def plan_push(robot: RobotModel, scene: PlanningScene, push: Push, q_start: Arra
             transit = plan_joint_path(lambda q: scene.is_valid(q, 0.0), q_start, q, robot.joint_lower,
                                       robot.joint_upper, time_limit=min(opts.time_limit, remaining),
                                       resolution=opts.resolution)
+            home = None
+            if back:
+                home = plan_joint_path(lambda q: scene.is_valid(q, 0.0), rise[-1], q_start, robot.joint_lower,
+                                       robot.joint_upper, time_limit=min(opts.time_limit, remaining),
+                                       resolution=opts.resolution)
         except MotionError as err:
             problems.append(err.problem)
             continue
         slow = opts.cartesian_speed_scale
         return PushPlan(push, timed(robot, opts, transit, opts.speed_scale, True, opts.acceleration_scale),
                         timed(robot, opts, down, slow, False), timed(robot, opts, stroke, 0.5 * slow, False),
-                        timed(robot, opts, rise, slow, False), time.perf_counter() - t0)
+                        timed(robot, opts, rise, slow, False), time.perf_counter() - t0,
+                        None if home is None else timed(robot, opts, home, opts.speed_scale, True,
+                                                        opts.acceleration_scale))
     raise MotionError(f"the push cannot be made ({problems[0]})", "clear some space around it")
 
 
@@ -131,6 +141,8 @@ def execute_push(driver: RobotDriver, plan: PushPlan, force: float) -> PushOutco
     rise = plan.up if pushed else _rise_from(driver, plan)
     if not driver.move_joints(rise):
         return PushOutcome(False, "the arm stopped while rising after the push")
+    if pushed and plan.back is not None and not driver.move_joints(plan.back):
+        return PushOutcome(False, "the arm stopped on its way back after the push")
     return PushOutcome(pushed, "pushed" if pushed else "the push was blocked part way; the hand rose from there")
 
 

@@ -17,6 +17,7 @@ import trimesh
 from numpy.typing import ArrayLike, NDArray
 from scipy.spatial import cKDTree
 
+from saygrasp.core.table_edge import TableEdge
 from saygrasp.arms.models import RobotModel
 from saygrasp.arms.registry import add_robot
 from saygrasp.core.errors import MotionError
@@ -122,18 +123,40 @@ def observed_obstacles(
     return occupancy_boxes(samples[free(samples)], table_height, voxel)
 
 
-def add_table_and_obstacles(spec: mujoco.MjSpec, table_height: float, obstacles: list[Box], margin: float) -> None:
-    spec.worldbody.add_geom(
-        name="planning/table",
-        type=mujoco.mjtGeom.mjGEOM_PLANE,
-        size=[0.0, 0.0, 1.0],
-        pos=[0.0, 0.0, table_height],
-        margin=margin,
-    )
+def add_table_and_obstacles(spec: mujoco.MjSpec, table_height: float, obstacles: list[Box], margin: float,
+                            table_edge: TableEdge | None = None) -> None:
+    """The table (a plane at its height; with a seen ``table_edge``, boxes that leave the space below
+    the top free beyond the seen stretch of the edge) and the obstacle boxes."""
+    if table_edge is None:
+        spec.worldbody.add_geom(name="planning/table", type=mujoco.mjtGeom.mjGEOM_PLANE, size=[0.0, 0.0, 1.0],
+                                pos=[0.0, 0.0, table_height], margin=margin)
+    else:
+        for k, (centre, half, yaw) in enumerate(table_boxes(table_edge)):
+            spec.worldbody.add_geom(name=f"planning/table_{k}", type=mujoco.mjtGeom.mjGEOM_BOX, size=list(half),
+                                    pos=list(centre), quat=[np.cos(yaw / 2), 0.0, 0.0, np.sin(yaw / 2)], margin=margin)
     for k, (c, h) in enumerate(obstacles):
         spec.worldbody.add_geom(
             name=f"planning/obstacle_{k}", type=mujoco.mjtGeom.mjGEOM_BOX, size=h, pos=c, margin=margin
         )
+
+
+TABLE_REACH = 2.0  # m: how far the table boxes reach into the table and along and past the edge
+TABLE_DEPTH = 1.0  # m below the top
+
+
+def table_boxes(edge: TableEdge) -> list[tuple[Array, Array, float]]:
+    """(centre, half extents, yaw) of the boxes standing for the table by a seen edge: one inside the
+    edge's line, and two past the line beyond the ends of its seen stretch (the table may go on there)."""
+    n, e = edge.outward, edge.along
+    yaw = float(np.arctan2(n[1], n[0]))  # the boxes' x along the outward normal
+    z = edge.height - TABLE_DEPTH / 2
+    mid = (edge.start + edge.end) / 2
+    inside = (np.array([*(mid - TABLE_REACH * n), z]), np.array([TABLE_REACH, TABLE_REACH, TABLE_DEPTH / 2]), yaw)
+    boxes = [inside]
+    for end, sign in ((edge.start, -1.0), (edge.end, 1.0)):
+        c = end + sign * TABLE_REACH / 2 * e + TABLE_REACH / 2 * n
+        boxes.append((np.array([*c, z]), np.array([TABLE_REACH / 2, TABLE_REACH / 2, TABLE_DEPTH / 2]), yaw))
+    return boxes
 
 
 def add_target(

@@ -1,0 +1,102 @@
+"""Where to slide an object lying flat so that part of it overhangs a seen table edge (then
+``grasp/edge.py`` closes the fingers across its thickness there).
+
+Straight pushes with the closed fingers (``core.push.Push``, planned and run by ``robot/push.py`` like any
+push), toward the seen stretch of an edge: along the edge's outward normal, or aimed at the nearest
+point of the stretch (less a margin at its ends) when the object lies beside its end. The push stops when the object reaches past
+the edge by the overhang this hand needs (``overhang_needed``: the palm's half-thickness and the finger's
+half-width beyond the edge, and a clearance), but never by more than ``MAX_SHARE`` of the object's own
+length across the edge, so that its centre of mass stays on the table. One push slides it ``MAX_STEP`` at
+most: a long push turns the object off the fingers' line, so the app looks again and pushes on
+(``app/clear_way.py``, ``MAX_SLIDES``). The sliding footprint must keep
+clear of every other object seen (``grasp.push``'s test), and the hand must start within reach.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+from numpy.typing import ArrayLike, NDArray
+
+from saygrasp.core.gripper import GripperGeometry
+from saygrasp.core.push import Push
+from saygrasp.core.table_edge import TableEdge
+from saygrasp.grasp.collision import voxel_downsample
+from saygrasp.grasp.edge import END_MARGIN, overhang_needed
+from saygrasp.grasp.push import CLEARANCE, REACH, START_REACH, STANDOFF, TABLE_CLEARANCE, footprint_outline, runs_into, push_height
+from saygrasp.grasp.placement import inside_convex
+
+Array = NDArray[np.float64]
+
+MAX_SHARE = 0.42  # of the object's length across the edge that may overhang
+MAX_AIM_DEG = 50.0  # a push aimed at the stretch's end may turn this far from the edge's normal
+MAX_STEP = 0.2  # m one push slides the object at most (the app looks again and pushes on)
+
+
+def slide_candidates(points: ArrayLike, others: ArrayLike, edges: tuple[TableEdge, ...], table_height: float,
+                     table_hull: ArrayLike, gripper: GripperGeometry, base_xy: ArrayLike = (0.0, 0.0)) -> list[Push]:
+    """The pushes that slide the object (its observed ``points``, world) toward the nearest seen edge
+    (``table_hull``: the seen table's outline) until it overhangs, shortest first; empty when none is clear
+    or within reach, or the object is too flat to push."""
+    P = np.asarray(points, float).reshape(-1, 3)
+    P = P[np.isfinite(P).all(axis=1)]
+    if len(P) == 0 or not edges:
+        return []
+    z = push_height(P, table_height, gripper)
+    if z is None:
+        return []
+    Q = np.asarray(others, float).reshape(-1, 3)
+    Q = Q[np.isfinite(Q).all(axis=1) & (Q[:, 2] > table_height + TABLE_CLEARANCE)][:, :2]
+    xy, base = voxel_downsample(P, 0.005)[:, :2], np.asarray(base_xy, float)
+    touching = inside_convex(Q, footprint_outline(xy), -CLEARANCE) if len(Q) else np.zeros(0, bool)
+    centre = 0.5 * (xy.min(axis=0) + xy.max(axis=0))
+    hull = np.asarray(table_hull, float).reshape(-1, 2)
+    behind = gripper.palm_half_extents[0] + STANDOFF
+    found = []
+    # The nearest edge only: pushes that brought it close to one must not take it over to another.
+    for edge in sorted(edges, key=lambda e: float(np.linalg.norm(e.nearest(centre) - centre)))[:1]:
+        across = float(np.ptp(xy @ edge.outward))
+        reach_past = min(overhang_needed(gripper), MAX_SHARE * across)
+        for end_centre in _ends(edge, xy, centre, reach_past):
+            d = end_centre - centre
+            slide = float(np.linalg.norm(d))
+            if slide < 1e-3 or d @ edge.outward <= 0.0:
+                continue  # it overhangs already
+            d = d / slide
+            slide = min(slide, MAX_STEP)  # a long push turns the object off the fingers: look again between steps
+            if not REACH[0] <= float(np.linalg.norm(end_centre - base)) <= REACH[1]:
+                continue  # it would end where the arm cannot take it
+            if len(Q) and runs_into(xy, Q, d, slide, touching):
+                continue
+            lateral = np.array([-d[1], d[0]])
+            along = (xy - centre) @ d
+            middle = 0.5 * float(((xy - centre) @ lateral).min() + ((xy - centre) @ lateral).max())
+            start_xy = centre + lateral * middle + d * (float(along.min()) - behind)
+            if float(np.linalg.norm(start_xy - base)) > START_REACH or not inside_convex(start_xy[None], hull, 0.0)[0]:
+                continue  # the hand starts beside the object, on the table, within reach
+            room = float(np.min(np.linalg.norm(Q - end_centre, axis=1))) if len(Q) else np.inf
+            found.append(Push(np.array([start_xy[0], start_xy[1], z]), d, slide + behind - gripper.finger_width / 2,
+                              np.array([end_centre[0], end_centre[1], float(np.median(P[:, 2]))]), room,
+                              float(P[:, 2].max())))
+    found.sort(key=lambda p: p.travel)
+    return found
+
+
+def _ends(edge: TableEdge, xy: Array, centre: Array, reach_past: float) -> list[Array]:
+    """Where the footprint's centre should end: overhanging by ``reach_past`` beside the seen stretch (at
+    least ``END_MARGIN`` from its ends), straight out from where it is, or at the nearest such place when
+    that is not straight out (a push aimed within ``MAX_AIM_DEG`` of the edge's normal)."""
+    # The whole footprint beside the stretch, so that the hand finds room there, when the stretch is long enough.
+    half_along = 0.5 * float(np.ptp(xy @ edge.along))
+    lo, hi = END_MARGIN + half_along, edge.length - END_MARGIN - half_along
+    if lo > hi:
+        lo = hi = 0.5 * edge.length
+    front = float(((xy - centre) @ edge.outward).max())  # the centre to the footprint's front, across the edge
+    depth = reach_past - front  # where the centre ends, past the edge's line (negative: on the table)
+    s_now = float((centre - edge.start) @ edge.along)
+    s = float(np.clip(s_now, lo, hi))
+    end = edge.start + s * edge.along + depth * edge.outward
+    aim = end - centre
+    if np.linalg.norm(aim) < 1e-6:
+        return []
+    cos = float(aim @ edge.outward) / float(np.linalg.norm(aim))
+    return [end] if np.degrees(np.arccos(np.clip(cos, -1.0, 1.0))) <= MAX_AIM_DEG else []

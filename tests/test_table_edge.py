@@ -1,0 +1,179 @@
+"""Seen table edges (perception/table_edges.py), the table beyond them (grasp/edge.py), grasps across the
+thickness of an object that overhangs one, and slides toward one (grasp/slide.py)."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+from saygrasp.core.gripper import PANDA_HAND
+from saygrasp.core.table_edge import TableEdge
+from saygrasp.grasp.edge import END_MARGIN, clear_of_table, overhang_needed
+from saygrasp.grasp.planner_boxes import hand_boxes
+from saygrasp.grasp.slide import MAX_AIM_DEG, MAX_SHARE, MAX_STEP, slide_candidates
+from saygrasp.perception.points import backproject
+from saygrasp.perception.table import fit_table, object_mask
+from saygrasp.perception.table_edges import seen_edges
+from saygrasp.sim import ground_truth
+from saygrasp.sim.scene_file import parse_scene
+from saygrasp.sim.world import World
+
+# The default table: x in [-0.2, 0.9], y in [-0.6, 0.6]; its side edges' lines.
+SIDES = {(0.0, 1.0): 0.6, (0.0, -1.0): 0.6, (-1.0, 0.0): 0.2, (1.0, 0.0): 0.9}
+EDGE = TableEdge(np.array([-0.18, 0.6]), np.array([0.36, 0.6]), np.array([0.0, 1.0]), 0.0)
+HULL = np.array([[-0.2, -0.6], [0.9, -0.6], [0.9, 0.6], [-0.2, 0.6]])
+WRIST = (0.06, 0.16)
+
+
+def _view(library, objects: str, move=None):
+    """(frame, cloud, table, inliers, true object points) of the default camera, ``move(world)`` first."""
+    with World.from_scene(parse_scene(f"robot: {{name: panda}}\nobjects: [{objects}]\n"), library, settle_s=0.3) as w:
+        if move is not None:
+            move(w)
+        frame = w.render_rgbd()
+        ids, names = ground_truth.segmentation(w)
+    cloud = backproject(frame)
+    table, inliers = fit_table(cloud, np.random.default_rng(0))
+    target = [k for k, n in names.items() if n == "target"]
+    true = cloud.points_world[ids == target[0]] if target else np.zeros((0, 3))
+    return frame, cloud, table, inliers, true
+
+
+def _on_true_side(edge: TableEdge) -> bool:
+    for (nx, ny), offset in SIDES.items():
+        n = np.array([nx, ny])
+        if edge.outward @ n > 0.999:
+            return bool(np.all(np.abs(np.array([edge.start @ n, edge.end @ n]) - offset) < 0.005))
+    return False
+
+
+def test_the_seen_edges_are_the_tables_own_and_the_image_border_is_none(library):
+    frame, cloud, table, inliers, _ = _view(library, "{name: apple, colour: red, position: [0.5, 0.0]}")
+    edges = seen_edges(table, inliers, cloud, frame)
+    # The outline also ends where the image does (its far corners): no edge there.
+    assert edges and all(_on_true_side(e) for e in edges), [(e.start, e.end) for e in edges]
+    sides = {tuple(np.round(e.outward).astype(int)) for e in edges if e.length > 0.4}
+    assert {(0, 1), (0, -1)} <= sides
+
+
+def _overhang_book(world, beyond: float = 0.06) -> None:
+    """Slide the book (placed at y = 0.3) along y until it reaches ``beyond`` past the +y edge."""
+    inst = world.instances["target"]
+    adr = world.model.jnt_qposadr[world.model.body_jntadr[inst.body_id]]
+    ids, names = ground_truth.segmentation(world)
+    label = [k for k, n in names.items() if n == "target"][0]
+    far = backproject(world.render_rgbd()).points_world[ids == label][:, 1].max()
+    world.data.qpos[adr + 1] += 0.6 + beyond - far
+    world.settle(0.5)
+
+
+BOOK = "{name: book, colour: red, instance: target, position: [0.15, 0.3]}"
+
+
+def test_an_edge_hidden_by_an_overhanging_object_is_still_seen_and_the_overhang_is_the_object(library):
+    frame, cloud, table, inliers, true = _view(library, BOOK, _overhang_book)
+    assert true[:, 1].max() > 0.63  # the book reaches past the edge
+    edges = seen_edges(table, inliers, cloud, frame)
+    plus_y = [e for e in edges if e.outward[1] > 0.99]
+    assert plus_y and _on_true_side(plus_y[0]) and plus_y[0].within(np.array([[0.15, 0.6]]))[0]
+    from dataclasses import replace
+    mask, _ = object_mask(cloud, replace(table, edges=edges), inliers, frame.rgb)
+    seen = cloud.points_world[mask]
+    past = true[:, 1] > 0.61
+    assert (seen[:, 1] > 0.61).sum() >= 0.9 * past.sum() > 50  # the book's part past the edge is kept
+
+
+def _hand_pose(xyz, approach, closing) -> np.ndarray:
+    z = np.asarray(approach, float) / np.linalg.norm(approach)
+    y = np.asarray(closing, float) - (np.asarray(closing, float) @ z) * z
+    y /= np.linalg.norm(y)
+    T = np.eye(4)
+    T[:3, :3] = np.column_stack([np.cross(y, z), y, z])
+    T[:3, 3] = xyz
+    return T
+
+
+def test_a_hand_below_the_top_is_clear_only_past_the_seen_edge():
+    along_edge = _hand_pose([0.25, 0.6 + 0.07, 0.015], [1.0, 0.0, -0.3], [0.0, 0.0, 1.0])  # closing vertically
+    over_table = _hand_pose([0.25, 0.6 - 0.05, 0.015], [1.0, 0.0, -0.3], [0.0, 0.0, 1.0])
+    past_the_end = _hand_pose([0.36 + END_MARGIN / 2, 0.65, 0.015], [1.0, 0.0, -0.3], [0.0, 0.0, 1.0])
+    T = np.stack([along_edge, over_table, past_the_end])
+    clear = clear_of_table(T, np.full(3, 0.04), PANDA_HAND, 0.05, WRIST, EDGE, 0.003)
+    assert clear.tolist() == [True, False, False]
+
+
+def test_the_table_test_never_misses_a_hand_part_in_the_table():
+    # Random hands about the edge; a dense sampling of each hand box finds a point inside the table's
+    # quarter-space (grown by the clearance) -> the test must say "not clear" (it may be stricter at corners).
+    rng = np.random.default_rng(3)
+    clearance, n = 0.003, 300
+    T = np.empty((n, 4, 4))
+    for k in range(n):
+        a = rng.normal(size=3)
+        a[2] = -abs(a[2])
+        T[k] = _hand_pose([rng.uniform(0.0, 0.3), 0.6 + rng.uniform(-0.03, 0.12), rng.uniform(-0.02, 0.05)], a,
+                          rng.normal(size=3))
+    opening = np.full(n, 0.04)
+    clear = clear_of_table(T, opening, PANDA_HAND, 0.05, WRIST, EDGE, clearance)
+    centres, halves = hand_boxes(PANDA_HAND, opening, 0.05)
+    g = np.linspace(-1.0, 1.0, 7)
+    grid = np.stack(np.meshgrid(g, g, g, indexing="ij"), axis=-1).reshape(-1, 3)
+    missed = 0
+    for k in np.flatnonzero(clear):
+        for b in range(3):
+            local = centres[k, b] + grid * halves[k, b]
+            world = local @ T[k, :3, :3].T + T[k, :3, 3]
+            inside = (world[:, 1] <= 0.6 + clearance) & (world[:, 2] <= clearance)
+            missed += int(inside.any())
+    assert clear.sum() > 20 and missed == 0
+
+
+def _footprint(cx, cy, sx=0.15, sy=0.22, h=0.03, step=0.005):
+    xs, ys = np.arange(-sx / 2, sx / 2 + 1e-9, step), np.arange(-sy / 2, sy / 2 + 1e-9, step)
+    X, Y = np.meshgrid(xs, ys)
+    return np.column_stack([X.ravel() + cx, Y.ravel() + cy, np.full(X.size, h)])
+
+
+def test_a_slide_goes_toward_the_nearest_seen_edge_in_steps_and_not_through_others():
+    book = _footprint(0.15, 0.3)
+    pushes = slide_candidates(book, np.zeros((0, 3)), (EDGE,), 0.0, HULL, PANDA_HAND)
+    assert pushes
+    p = pushes[0]
+    assert p.direction[1] > np.cos(np.deg2rad(MAX_AIM_DEG))  # toward the +y edge
+    assert p.travel <= MAX_STEP + PANDA_HAND.palm_half_extents[0] + 0.03  # one step at most
+    # A can standing between the book and the edge: no slide.
+    can = np.array([[0.15 + dx, 0.5 + dy, z] for dx in (-0.02, 0.0, 0.02) for dy in (-0.02, 0.0, 0.02) for z in (0.02, 0.08)])
+    assert slide_candidates(book, can, (EDGE,), 0.0, HULL, PANDA_HAND) == []
+
+
+def test_a_slide_stops_short_of_tipping_the_object_over():
+    # Near the edge already: the last push leaves at most MAX_SHARE of its width past the edge.
+    book = _footprint(0.15, 0.6 - 0.075 + 0.01, sx=0.22, sy=0.15)
+    pushes = slide_candidates(book, np.zeros((0, 3)), (EDGE,), 0.0, HULL, PANDA_HAND)
+    assert pushes
+    p = pushes[0]
+    front_after = (book[:, :2] @ p.direction).max() + (p.end_centre[:2] - (book[:, :2].min(0) + book[:, :2].max(0)) / 2) @ p.direction
+    assert front_after - 0.6 <= min(overhang_needed(PANDA_HAND), MAX_SHARE * 0.15) + 1e-6
+
+
+@pytest.mark.slow
+def test_a_book_overhanging_a_seen_edge_is_lifted_across_its_thickness(library):
+    from saygrasp.app.sim_run import Overrides, run_episode
+
+    def prepare(world):
+        _overhang_book(world)
+        return Overrides(say="pick up the red book")
+
+    scene = {"robot": {"name": "panda"}, "objects": [{"name": "book", "colour": "red", "instance": "target",
+                                                      "position": [0.15, 0.3]}]}
+    result = run_episode(scene, prepare=prepare, library=library)
+    assert result.status == "success", result.reason
+    assert result.plan is not None and result.plan.grasp.kind == "edge"
+
+
+def test_a_flat_book_in_the_middle_is_refused_as_lying_flat(library):
+    from saygrasp.app.sim_run import run_episode
+
+    scene = {"robot": {"name": "panda"}, "objects": [{"name": "book", "colour": "red", "position": [0.5, 0.0]}]}
+    result = run_episode(scene, say="pick up the red book", library=library)
+    assert result.status == "failed" and result.lies_flat and "lies flat" in result.reason

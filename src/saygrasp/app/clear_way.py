@@ -115,7 +115,7 @@ def _clear_once(pipeline: Pipeline, driver: RobotDriver, result: PipelineResult,
     offers until one moves; the actions go to ``actions``. Returns why to look again ("" = stop: nothing
     may or can be moved, or a move went wrong)."""
     config = pipeline.config
-    if result.lies_flat and config.slide_flat:  # the target itself is too wide every way: over the table's edge
+    if config.slide_flat and _flat(result):  # the target itself is too wide every way: over the table's edge
         return _slide_target(pipeline, driver, result, view, say, actions, counts)
     while config.move_others and counts["moved"] < config.max_moves and counts["refused"] < config.max_moves:
         move = next_move(result, pipeline.library, pipeline, tried)
@@ -167,6 +167,16 @@ def _slide_target(pipeline: Pipeline, driver: RobotDriver, result: PipelineResul
     action = slide_to_edge(pipeline, driver, perception, view, say)
     actions.append(action)
     return "the scene changed" if action.status == "done" else ""
+
+
+def _flat(result: PipelineResult) -> bool:
+    """Whether the target lies flat, too wide every way: refused as such, or taken only across an overhang
+    by grasps the arm cannot reach (it overhangs too little: slid further, the hand gets more room)."""
+    if result.lies_flat:
+        return True
+    grasps = result.grasps.candidates if result.grasps is not None else []
+    return result.status == "failed" and result.stage == "motion" and bool(grasps) and all(
+        g.kind == "edge" for g in grasps)
 
 
 def _failed_grasp(result: PipelineResult) -> FailedGrasp | None:

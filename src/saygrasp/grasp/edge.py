@@ -56,14 +56,25 @@ def overhang(samples: Array, edge: TableEdge) -> float:
     return float(edge.beyond(samples[beside, :2]).max()) if beside.any() else 0.0
 
 
-def edge_candidates(samples: Array, edge: TableEdge, rng: np.random.Generator) -> tuple[Array, NDArray]:
-    """(C, 4, 4) TCP poses closing across the overhang's thickness, kinds "edge"; none when nothing overhangs."""
+def edge_candidates(samples: Array, edge: TableEdge, gripper: GripperGeometry, rng: np.random.Generator
+                    ) -> tuple[Array, NDArray]:
+    """(C, 4, 4) TCP poses closing across the overhang's thickness, kinds "edge"; none when nothing overhangs.
+    Centred where a hand along the edge fits: its palm past the edge, its pads on the object (else anywhere
+    on the overhang, for the approaches that point back at the table)."""
     beside = edge.within(samples[:, :2], END_MARGIN)
-    past = edge.beyond(samples[:, :2]) > 0.0
-    over = samples[beside & past]
+    d = edge.beyond(samples[:, :2])
+    far = float(d[beside].max()) if beside.any() else 0.0
+    band = (d >= gripper.palm_half_extents[0] + EDGE_CLEARANCE / 2) & (d <= far - gripper.finger_width / 2)
+    over = samples[beside & band] if (beside & band).sum() >= POINTS // 2 else samples[beside & (d > 0.0)]
     if len(over) == 0:
         return np.zeros((0, 4, 4)), np.zeros(0, dtype=object)
-    centres = _column_middles(over, samples, rng)
+    # A hand coming in along the edge takes the overhang near its end (deeper, the palm meets the end face):
+    # half the centres lie within the fingers' length of either end.
+    s = over[:, :2] @ edge.along
+    reach = gripper.finger_length - gripper.pad_depth
+    near_end = (s - s.min() <= reach) | (s.max() - s <= reach)
+    centres = np.concatenate([_column_middles(over[near_end], samples, rng, POINTS // 2),
+                              _column_middles(over[~near_end], samples, rng, POINTS // 2)])
     n3 = np.array([*edge.outward, 0.0])
     e3 = np.array([*edge.along, 0.0])
     approaches = []
@@ -86,9 +97,11 @@ def edge_candidates(samples: Array, edge: TableEdge, rng: np.random.Generator) -
     return T_all, np.full(len(T_all), "edge", dtype=object)
 
 
-def _column_middles(over: Array, samples: Array, rng: np.random.Generator) -> Array:
-    """Up to ``POINTS`` points of the overhang, each at the middle of the object's thickness there."""
-    pick = over[rng.choice(len(over), size=min(POINTS, len(over)), replace=False)]
+def _column_middles(over: Array, samples: Array, rng: np.random.Generator, count: int) -> Array:
+    """Up to ``count`` points of the overhang, each at the middle of the object's thickness there."""
+    if len(over) == 0:
+        return np.zeros((0, 3))
+    pick = over[rng.choice(len(over), size=min(count, len(over)), replace=False)]
     d = np.linalg.norm(samples[None, :, :2] - pick[:, None, :2], axis=2)  # (P, S)
     near = d <= 0.01
     z = np.where(near, samples[None, :, 2], np.nan)

@@ -58,7 +58,7 @@ def generate(scene: GraspScene, box_grasp: Grasp, strategy: str, rng: np.random.
         families.append(rim_candidates(scene.samples, scene.normals, gripper, opt.friction, rng, opt.rim_max_wall,
                                        opt.rim_pairs, opt.rim_sources))
     if scene.table_edge is not None and overhangs_enough(scene.samples, scene.table_edge, gripper):
-        families.append(edge_candidates(scene.samples, scene.table_edge, rng))
+        families.append(edge_candidates(scene.samples, scene.table_edge, gripper, rng))
     family = np.concatenate([np.full(len(f[0]), k + 1) for k, f in enumerate(families)])
     T_all = np.concatenate([f[0] for f in families])
     kinds = np.concatenate([f[1] for f in families])

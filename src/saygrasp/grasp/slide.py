@@ -5,7 +5,7 @@ Straight pushes with the closed fingers (``core.push.Push``, planned and run by 
 push), toward the seen stretch of an edge: along the edge's outward normal, or aimed at the nearest
 point of the stretch (less a margin at its ends) when the object lies beside its end. The push stops when the object reaches past
 the edge by the overhang this hand needs (``overhang_needed``: the palm's half-thickness and the finger's
-half-width beyond the edge, and a clearance), but never by more than ``MAX_SHARE`` of the object's own
+half-width beyond the edge, and a clearance) and ``AIM_PAST`` more, but never by more than ``MAX_SHARE`` of the object's own
 length across the edge, so that its centre of mass stays on the table. One push slides it ``MAX_STEP`` at
 most: a long push turns the object off the fingers' line, so the app looks again and pushes on
 (``app/clear_way.py``, ``MAX_SLIDES``). The sliding footprint must keep
@@ -30,6 +30,9 @@ Array = NDArray[np.float64]
 MAX_SHARE = 0.42  # of the object's length across the edge that may overhang
 MAX_AIM_DEG = 50.0  # a push aimed at the stretch's end may turn this far from the edge's normal
 MAX_STEP = 0.2  # m one push slides the object at most (the app looks again and pushes on)
+# m past the overhang the hand needs that a slide aims for: pushes leave a flat object 1-2.5 cm short of where
+# they aim (the fingers slip along its side as it turns; book, Panda, flat_objects)
+AIM_PAST = 0.015
 
 
 def slide_candidates(points: ArrayLike, others: ArrayLike, edges: tuple[TableEdge, ...], table_height: float,
@@ -55,7 +58,7 @@ def slide_candidates(points: ArrayLike, others: ArrayLike, edges: tuple[TableEdg
     # The nearest edge only: pushes that brought it close to one must not take it over to another.
     for edge in sorted(edges, key=lambda e: float(np.linalg.norm(e.nearest(centre) - centre)))[:1]:
         across = float(np.ptp(xy @ edge.outward))
-        reach_past = min(overhang_needed(gripper), MAX_SHARE * across)
+        reach_past = min(overhang_needed(gripper) + AIM_PAST, MAX_SHARE * across)
         for end_centre in _ends(edge, xy, centre, reach_past):
             d = end_centre - centre
             slide = float(np.linalg.norm(d))

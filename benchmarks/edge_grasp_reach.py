@@ -8,13 +8,14 @@ gripper's stroke in every horizontal direction and leave no room under them.
 The usual way out is non-prehensile: slide the object until part of it
 overhangs the table edge, then close the fingers across its thickness, one
 finger above the overhang and one below it. That needs the hand outside the
-table, level with the table top, its approach pointing back at the table.
+table, level with the table top, its approach pointing back at the table or
+along the edge.
 
 This checks only the necessary part, inverse kinematics: the tool-centre
 point just beyond a side edge of the default table (the two side edges are
 the nearest edges; the far one is farther still), approach toward the table
-tilted down by 0-50 deg, fingers closing across the object's thickness (both
-finger orders), 1 + 6 random IK seeds each. ``--edge-y``: a side edge at that y instead (a narrower
+or turned toward along the edge (yaw 30-90 deg), tilted down by 0-50 deg, fingers closing across the
+object's thickness (both finger orders), 1 + 6 random IK seeds each. ``--edge-y``: a side edge at that y instead (a narrower
 table: the default one is 1.2 m wide, its side edges at y = +-0.6 m). Collisions of the arm with the
 table are not checked, so every count is an upper bound. Printed: for each
 robot and tilt, how many of the poses at each x along the edge have an IK
@@ -41,16 +42,22 @@ from saygrasp.sim.scene import TableSpec  # noqa: E402
 
 XS = (-0.1, 0.0, 0.1, 0.2, 0.3, 0.4, 0.5)  # along the side edge, m (the robot base is at x = 0)
 TILTS_DEG = (0, 20, 35, 50)  # approach below horizontal
+YAWS_DEG = (0, 30, 60, 90)  # approach turned from pointing back at the table (0) to along the edge (90)
 OVERHANG = (0.02, 0.04, 0.06)  # grasp point beyond the edge, m
 HEIGHTS = (0.015, 0.035)  # grasp point above the table top: a book's and a cereal box's mid-thickness
 RANDOM_SEEDS = 6
 
 
-def edge_pose(x: float, y_edge: float, beyond: float, z: float, tilt_deg: float, flip: bool) -> np.ndarray:
-    """TCP pose (z approach, y closing) beyond the +y edge, pointing back at the table (-y), tilted down."""
-    t = np.deg2rad(tilt_deg)
-    approach = np.array([0.0, -np.cos(t), -np.sin(t)])
-    closing = np.array([0.0, -np.sin(t), np.cos(t)])  # across the object's thickness, perpendicular to approach
+def edge_pose(x: float, y_edge: float, beyond: float, z: float, tilt_deg: float, flip: bool,
+              yaw_deg: float = 0.0) -> np.ndarray:
+    """TCP pose (z approach, y closing) beyond the +y edge, pointing back at the table (-y) turned ``yaw_deg``
+    toward +x (90: along the edge), tilted down."""
+    t, a = np.deg2rad(tilt_deg), np.deg2rad(yaw_deg)
+    horizontal = np.array([np.sin(a), -np.cos(a), 0.0])
+    approach = np.cos(t) * horizontal + np.array([0.0, 0.0, -np.sin(t)])
+    up = np.array([0.0, 0.0, 1.0])
+    closing = up - (up @ approach) * approach  # across the object's thickness, perpendicular to approach
+    closing /= np.linalg.norm(closing)
     if flip:
         closing = -closing
     T = np.eye(4)
@@ -76,17 +83,18 @@ def main() -> None:
         seeds = [robot.home_qpos] + [rng.uniform(robot.joint_lower, robot.joint_upper) for _ in range(RANDOM_SEEDS)]
         mu = (HAND_BUILD if name == "panda" else GRIPPER_BUILD).pad_friction[0]
         print(f"\n{name} (pad friction {mu}: friction cone half-angle {np.degrees(np.arctan(mu)):.0f} deg)")
-        for tilt in TILTS_DEG:
-            cells = []
-            for x in XS:
-                ok = 0
-                for beyond in OVERHANG:
-                    for z in HEIGHTS:
-                        for flip in (False, True):
-                            T = edge_pose(x, y_edge, beyond, z, tilt, flip)
-                            ok += any(ik.solve(T, q0).success for q0 in seeds)
-                cells.append(f"x={x:+.1f}: {ok:2d}/{len(OVERHANG) * len(HEIGHTS) * 2}")
-            print(f"  tilt {tilt:2d} deg  " + "  ".join(cells))
+        for yaw in YAWS_DEG:
+            for tilt in TILTS_DEG:
+                cells = []
+                for x in XS:
+                    ok = 0
+                    for beyond in OVERHANG:
+                        for z in HEIGHTS:
+                            for flip in (False, True):
+                                T = edge_pose(x, y_edge, beyond, z, tilt, flip, yaw)
+                                ok += any(ik.solve(T, q0).success for q0 in seeds)
+                    cells.append(f"x={x:+.1f}: {ok:2d}/{len(OVERHANG) * len(HEIGHTS) * 2}")
+                print(f"  yaw {yaw:2d} tilt {tilt:2d} deg  " + "  ".join(cells))
 
 
 if __name__ == "__main__":

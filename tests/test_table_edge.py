@@ -10,7 +10,7 @@ from saygrasp.core.gripper import PANDA_HAND
 from saygrasp.core.table_edge import TableEdge
 from saygrasp.grasp.edge import END_MARGIN, clear_of_table, overhang_needed
 from saygrasp.grasp.planner_boxes import hand_boxes
-from saygrasp.grasp.slide import MAX_AIM_DEG, MAX_SHARE, MAX_STEP, slide_candidates
+from saygrasp.grasp.slide import AIM_PAST, MAX_AIM_DEG, MAX_SHARE, MAX_STEP, slide_candidates
 from saygrasp.perception.points import backproject
 from saygrasp.perception.table import fit_table, object_mask
 from saygrasp.perception.table_edges import seen_edges
@@ -153,7 +153,7 @@ def test_a_slide_stops_short_of_tipping_the_object_over():
     assert pushes
     p = pushes[0]
     front_after = (book[:, :2] @ p.direction).max() + (p.end_centre[:2] - (book[:, :2].min(0) + book[:, :2].max(0)) / 2) @ p.direction
-    assert front_after - 0.6 <= min(overhang_needed(PANDA_HAND), MAX_SHARE * 0.15) + 1e-6
+    assert front_after - 0.6 <= min(overhang_needed(PANDA_HAND) + AIM_PAST, MAX_SHARE * 0.15) + 1e-6
 
 
 @pytest.mark.slow

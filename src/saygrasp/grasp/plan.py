@@ -197,10 +197,9 @@ def _refusal(name: str, scene: GraspScene, counts: dict[str, int], refused: list
     problem = failure_message(name, box, scene.table_height, gripper, opt, counts)
     flat = lies_flat(*box_footprint(box, scene.table_height), limit)
     fix = failure_fix(counts, box_narrowest, limit, flat)
-    if flat and box_narrowest <= limit:  # its thickness fits the hand: slid over an edge it can be taken
-        return LiesFlat(problem, fix)
     if not counts.get("hits_scene"):
-        return GraspError(problem, fix)
+        # Its thickness fits the hand: slid over a table edge it can be taken (app.slide_to_edge).
+        return LiesFlat(problem, fix) if flat and box_narrowest <= limit else GraspError(problem, fix)
     T, opening, reason = (np.concatenate([batch[k] for batch in refused]) for k in (0, 1, 4))
     hit = reason == "hits_scene"
     return HemmedIn(problem, fix, BlockedGrasps(T[hit], opening[hit], opt.pregrasp_distance, scene.obstacle_clearance))

@@ -30,7 +30,7 @@ MIN_PAST_SHARE = 0.25  # of the tested points between an edge's first and last s
 LINE_TOL = 0.004  # m a vertex may lie off its edge's line
 MIN_LENGTH = 0.15  # m
 ERODE_PX = 2
-HULL_POINTS = 20000
+EDGE_POINTS = 60000  # table pixels sampled to place the edges' lines
 BAND = 0.015  # m either side of an edge's line
 EDGE_QUANTILE = 0.95
 BORDER_PX = 2  # a tested point this close to the image border is not seen past
@@ -42,9 +42,9 @@ def seen_edges(table: TablePlane, inliers: NDArray[np.bool_], cloud: CloudImage,
     # The outline of the table's pixels less ERODE_PX at their border: the bottom millimetres of an object's
     # face are as near the plane as the table, and a face beyond the edge would bend the outline out there.
     core = minimum_filter(inliers, size=2 * ERODE_PX + 1, mode="constant", cval=False)
-    xy = cloud.points_world[core][:, :2]
-    if len(xy) > HULL_POINTS:  # the outline of a sample: its corners are as good, its cost a tenth
-        xy = xy[np.linspace(0, len(xy) - 1, HULL_POINTS).astype(np.int64)]
+    flat = cloud.points_world.reshape(-1, 3)
+    border = core & ~minimum_filter(core, size=3, mode="constant", cval=False)  # the outline is theirs alone
+    xy = flat[np.flatnonzero(border.ravel()), :2]
     if len(xy) < 3:
         return ()
     try:
@@ -55,7 +55,8 @@ def seen_edges(table: TablePlane, inliers: NDArray[np.bool_], cloud: CloudImage,
     lengths = np.linalg.norm(sides, axis=1)
     views = [_view_past(hull[i], sides[i], lengths[i], table, core, cloud, frame) for i in range(len(hull))]
     ok = np.array([_side_ok(labels) for labels, _ in views])
-    table_xy = cloud.points_world[inliers][:, :2]
+    idx = np.flatnonzero(inliers.ravel())
+    table_xy = flat[idx[:: max(1, len(idx) // EDGE_POINTS)], :2]
     edges = [_edge(hull, sides, run, table.height, table_xy, views) for run in _runs(ok, hull, sides)]
     return tuple(sorted((e for e in edges if e is not None and e.length >= MIN_LENGTH), key=lambda e: -e.length))
 

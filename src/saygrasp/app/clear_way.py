@@ -36,7 +36,7 @@ from saygrasp.app.pipeline import Pipeline
 from saygrasp.app.push_aside import push_aside
 from saygrasp.app.results import PipelineResult
 from saygrasp.app.set_aside import Announce, Move, set_aside, words
-from saygrasp.app.slide_to_edge import slide_to_edge
+from saygrasp.app.slide_to_edge import slide_blocker, slide_to_edge
 from saygrasp.core.camera import RGBDFrame
 from saygrasp.core.command import Command
 from saygrasp.grasp.blockers import BlockedGrasps, blocking_counts
@@ -116,7 +116,21 @@ def _clear_once(pipeline: Pipeline, driver: RobotDriver, result: PipelineResult,
     may or can be moved, or a move went wrong)."""
     config = pipeline.config
     if config.slide_flat and _flat(result):  # the target itself is too wide every way: over the table's edge
-        return _slide_target(pipeline, driver, result, view, say, actions, counts)
+        why = _slide_target(pipeline, driver, result, view, say, actions, counts)
+        if why or not config.move_others or counts["moved"] >= config.max_moves or result.perception is None:
+            return why
+        # No clear way to the edge: set aside what is in the way of the slide, and slide it after that.
+        blocker = slide_blocker(pipeline, result.perception, _neighbours(result.perception, pipeline.library, tried))
+        if blocker is None:
+            return ""
+        move, way = blocker
+        tried.append((move.centroid, move.object_name, False))
+        action = set_aside(pipeline, driver, look(), move, _away_points(result.perception, move), say, keep_free=way)
+        actions.append(action)
+        if action.where is not None:
+            tried.append((np.asarray(action.where), move.object_name, True))
+        counts["moved" if action.status != "refused" else "refused"] += 1
+        return "the scene changed" if action.status == "done" else ""
     while config.move_others and counts["moved"] < config.max_moves and counts["refused"] < config.max_moves:
         move = next_move(result, pipeline.library, pipeline, tried)
         if move is None:

@@ -14,7 +14,7 @@ from collections.abc import Callable
 
 import numpy as np
 from numpy.typing import NDArray
-from scipy.spatial import cKDTree
+from scipy.spatial import ConvexHull, QhullError, cKDTree
 
 from saygrasp.app.actions import Action
 from saygrasp.app.pipeline import Pipeline
@@ -22,7 +22,7 @@ from saygrasp.app.set_aside import SIDE_WORDS, Announce, Move, sides, words
 from saygrasp.core.camera import RGBDFrame
 from saygrasp.core.errors import SaygraspError
 from saygrasp.core.push import Push
-from saygrasp.grasp.placement import TableExtent
+from saygrasp.grasp.placement import TableExtent, inside_convex
 from saygrasp.grasp.push import push_candidates
 from saygrasp.perception.result import PerceptionResult
 from saygrasp.robot.collision import PlanningScene
@@ -65,7 +65,8 @@ def run_push(pipeline: Pipeline, driver: RobotDriver, perception: PerceptionResu
     points = perception.proposals[move.proposal_index].points_world
     scene_points = np.asarray(perception.scene_points_world, float).reshape(-1, 3)
     scene = PlanningScene.from_observation(
-        pipeline.robot.name, table_height=table.height, scene_points_world=scene_points, target_points=points,
+        pipeline.robot.name, table_height=table.height, scene_points_world=scene_points,
+        target_points=own_column(points, scene_points),
         T_world_base=pipeline.T_world_base,
         camera_position=frame.T_world_cam[:3, 3] if pipeline.config.shadow_obstacles else None,
         robot_space=pipeline.self_filter.space_at(driver))
@@ -92,6 +93,21 @@ def run_push(pipeline: Pipeline, driver: RobotDriver, perception: PerceptionResu
 
 def _refusal(move: Move, kind: str = "push") -> Callable[[str], Action]:
     return lambda why: Action(kind, move.object_name, move.reason, "refused", why)
+
+
+def own_column(points: NDArray[np.float64], scene_points: NDArray[np.float64]) -> NDArray[np.float64]:
+    """The object's points and every scene point under its outline (grown by ``OWN``) no higher than its top:
+    the lower part of a side face that the object's mask left out is its own, not an obstacle beside it
+    (the hand comes down right there to push)."""
+    if len(points) == 0 or len(scene_points) == 0:
+        return points
+    xy = points[:, :2]
+    try:
+        hull = xy[ConvexHull(xy).vertices]
+    except (QhullError, ValueError):
+        return points
+    under = inside_convex(scene_points[:, :2], hull, -OWN) & (scene_points[:, 2] <= points[:, 2].max() + 0.005)
+    return np.vstack([points, scene_points[under]])
 
 
 def without(points: NDArray[np.float64], own: NDArray[np.float64], radius: float = OWN) -> NDArray[np.float64]:

@@ -65,9 +65,10 @@ def words(name: str) -> str:
 
 
 def set_aside(pipeline: Pipeline, driver: RobotDriver, frame: RGBDFrame, move: Move,
-              away_from: NDArray[np.float64], announce: Announce) -> Action:
+              away_from: NDArray[np.float64], announce: Announce, keep_free: NDArray[np.float64] | None = None) -> Action:
     """Pick ``move``'s object and put it down away from the points ``away_from`` (the target's, or where it
-    may be hidden). Returns the action: done, refused (nothing moved) or failed (the arm moved)."""
+    may be hidden), and off the points ``keep_free`` (the way the target will slide). Returns the action:
+    done, refused (nothing moved) or failed (the arm moved)."""
     command = pinned_command(move, pipeline.library.names())
     sub = pipeline.run(frame, driver, text=command.text, command=command, confirm=lambda result: "set aside first")
     if sub.status != "planned" or sub.perception is None or sub.perception.target is None:
@@ -78,7 +79,7 @@ def set_aside(pipeline: Pipeline, driver: RobotDriver, frame: RGBDFrame, move: M
                       f"what I see where the {words(move.object_name)} was looks like the {words(seen_as)} asked for")
     noun = words(seen_as)
     try:
-        side, pick, place = plan_aside(pipeline, sub, frame, driver, away_from)
+        side, pick, place = plan_aside(pipeline, sub, frame, driver, away_from, keep_free)
     except SaygraspError as err:
         return Action("set_aside", move.object_name, move.reason, "refused", err.problem)
     announce(f"the {noun} {move.reason.removeprefix('it ')}; I will move it {SIDE_WORDS[side]} first")
@@ -98,7 +99,8 @@ def sides(speaker: SpeakerFrame, position: NDArray[np.float64], away: NDArray[np
 
 
 def plan_aside(pipeline: Pipeline, sub: PipelineResult, frame: RGBDFrame, driver: RobotDriver,
-               away_from: NDArray[np.float64]) -> tuple[str, PickPlan, PlacePlan]:
+               away_from: NDArray[np.float64], keep_free: NDArray[np.float64] | None = None
+               ) -> tuple[str, PickPlan, PlacePlan]:
     """(side, pick, put-down): a pick of ``sub``'s object whose grasp also suits a put-down on a free spot
     beside ``away_from``, the side it lies on tried first. ``MotionError`` when none can be planned."""
     perception = sub.perception
@@ -111,6 +113,8 @@ def plan_aside(pipeline: Pipeline, sub: PipelineResult, frame: RGBDFrame, driver
     points = np.asarray(perception.scene_points_world, dtype=float).reshape(-1, 3)
     if len(points) and len(perception.target.points_world):
         points = points[cKDTree(perception.target.points_world).query(points, distance_upper_bound=0.015)[0] == np.inf]
+    if keep_free is not None and len(keep_free):  # kept free as if something stood there
+        points = np.vstack([points, np.asarray(keep_free, float).reshape(-1, 3)])
     reference = PlaceReference.from_points("target", away_from)
     footprint = Footprint.from_mesh(pipeline.library.shape_of(pose), pose.R)
     table = TableExtent.from_plane(perception.table)

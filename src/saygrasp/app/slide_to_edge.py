@@ -10,17 +10,37 @@ the simulator.
 from __future__ import annotations
 
 import numpy as np
+from numpy.typing import NDArray
 
 from saygrasp.app.actions import Action
 from saygrasp.app.pipeline import Pipeline
 from saygrasp.app.push_aside import OWN, run_push, without
 from saygrasp.app.set_aside import Announce, Move, words
 from saygrasp.core.camera import RGBDFrame
-from saygrasp.grasp.slide import slide_candidates
+from saygrasp.grasp.slide import slide_blockers, slide_candidates
 from saygrasp.perception.result import PerceptionResult
 from saygrasp.robot.driver import RobotDriver
 
 REASON = "it lies flat"
+
+
+def slide_blocker(pipeline: Pipeline, perception: PerceptionResult, candidates: list[int]
+                  ) -> tuple[Move, NDArray[np.float64]] | None:
+    """The neighbour (of the proposals ``candidates``) in the way of the slide the target would get with
+    nothing else on the table, as a set-aside, and the points of that slide's way (where it must not be
+    put down); None when none is in the way, or no slide would be possible anyway."""
+    table, target = perception.table, perception.target
+    if table is None or target is None or not table.edges or not candidates:
+        return None
+    groups = [perception.proposals[i].points_world for i in candidates]
+    order, way = slide_blockers(target.points_world, groups, table.edges, table.height, table.hull_xy,
+                                pipeline.robot.gripper, pipeline.T_world_base[:2, 3])
+    if not order:
+        return None
+    index = candidates[order[0]]
+    verdict = next(v for v in perception.verdicts if v.proposal_index == index)
+    return Move(index, verdict.best_object, perception.proposals[index].centroid_world,
+                f"it is in the way of the {words(perception.target_object)}, which I must slide to the table's edge"), way
 
 
 def slide_to_edge(pipeline: Pipeline, driver: RobotDriver, perception: PerceptionResult, frame: RGBDFrame,

@@ -6,7 +6,8 @@ push), toward the seen stretch of an edge: along the edge's outward normal, or a
 point of the stretch (less a margin at its ends) when the object lies beside its end. The push stops when the object reaches past
 the edge by the overhang this hand needs (``overhang_needed``: the palm's half-thickness and the finger's
 half-width beyond the edge, and a clearance) and ``AIM_PAST`` more, but never by more than ``MAX_SHARE`` of the object's own
-length across the edge, so that its centre of mass stays on the table. One push slides it ``MAX_STEP`` at
+length across the edge, so that its centre of mass stays on the table. A rectangular object is pushed off its middle so that it turns until a side faces the edge
+(``TURN_GAIN``; a corner overhanging leaves no room for the hand). One push slides it ``MAX_STEP`` at
 most: a long push turns the object off the fingers' line, so the app looks again and pushes on
 (``app/clear_way.py``, ``MAX_SLIDES``). The sliding footprint must keep
 clear of every other object seen (``grasp.push``'s test), and the hand must start within reach.
@@ -22,7 +23,8 @@ from saygrasp.core.push import Push
 from saygrasp.core.table_edge import TableEdge
 from saygrasp.grasp.collision import voxel_downsample
 from saygrasp.grasp.edge import END_MARGIN, overhang_needed
-from saygrasp.grasp.push import CLEARANCE, REACH, START_REACH, STANDOFF, TABLE_CLEARANCE, footprint_outline, runs_into, push_height
+from saygrasp.grasp.push import (CLEARANCE, REACH, STANDOFF, START_REACH, STEP, TABLE_CLEARANCE, footprint_outline,
+                                 push_height, runs_into)
 from saygrasp.grasp.placement import inside_convex
 
 Array = NDArray[np.float64]
@@ -33,6 +35,11 @@ MAX_STEP = 0.2  # m one push slides the object at most (the app looks again and 
 # m past the overhang the hand needs that a slide aims for: pushes leave a flat object 1-2.5 cm short of where
 # they aim (the fingers slip along its side as it turns; book, Panda, flat_objects)
 AIM_PAST = 0.015
+# A footprint whose principal second moments differ by less than this factor is round: any side faces the
+# edge. Otherwise a push is made off its middle by a quarter of its width per TURN_GAIN rad it is turned
+# from square to the edge (a corner overhanging leaves no room for the hand: flat_objects, book).
+ROUND = 1.3
+TURN_GAIN = 3.0
 
 
 def slide_candidates(points: ArrayLike, others: ArrayLike, edges: tuple[TableEdge, ...], table_height: float,
@@ -72,8 +79,13 @@ def slide_candidates(points: ArrayLike, others: ArrayLike, edges: tuple[TableEdg
                 continue
             lateral = np.array([-d[1], d[0]])
             along = (xy - centre) @ d
-            middle = 0.5 * float(((xy - centre) @ lateral).min() + ((xy - centre) @ lateral).max())
-            start_xy = centre + lateral * middle + d * (float(along.min()) - behind)
+            across_d = (xy - centre) @ lateral
+            middle = 0.5 * float(across_d.min() + across_d.max())
+            # Off the middle by up to a quarter of its width, to turn it square to the edge on the way (a push
+            # to the left of its middle turns it clockwise); the next view corrects what this one misjudged.
+            turn = float(np.clip(TURN_GAIN * _squareness(xy, edge), -1.0, 1.0))
+            offset = middle - turn * 0.25 * float(np.ptp(across_d))
+            start_xy = centre + lateral * offset + d * (float(along.min()) - behind)
             if float(np.linalg.norm(start_xy - base)) > START_REACH or not inside_convex(start_xy[None], hull, 0.0)[0]:
                 continue  # the hand starts beside the object, on the table, within reach
             room = float(np.min(np.linalg.norm(Q - end_centre, axis=1))) if len(Q) else np.inf
@@ -82,6 +94,24 @@ def slide_candidates(points: ArrayLike, others: ArrayLike, edges: tuple[TableEdg
                               float(P[:, 2].max())))
     found.sort(key=lambda p: p.travel)
     return found
+
+
+def _squareness(xy: Array, edge: TableEdge) -> float:
+    """The angle (rad, counter-clockwise positive) the footprint should turn for one of its sides to face the
+    edge: from its nearest principal axis to the edge's normal; 0 for a round footprint (a plate)."""
+    X = xy - xy.mean(axis=0)
+    values, vectors = np.linalg.eigh(X.T @ X)
+    if values[1] < ROUND * values[0]:
+        return 0.0
+    n = edge.outward
+    best = 0.0
+    for k in range(2):
+        a = vectors[:, k]
+        angle = float(np.arctan2(a[0] * n[1] - a[1] * n[0], a @ n))  # from a to n
+        angle = (angle + np.pi / 2) % np.pi - np.pi / 2  # the nearest of a and -a
+        if k == 0 or abs(angle) < abs(best):
+            best = angle
+    return best
 
 
 def _ends(edge: TableEdge, xy: Array, centre: Array, reach_past: float) -> list[Array]:
@@ -103,3 +133,28 @@ def _ends(edge: TableEdge, xy: Array, centre: Array, reach_past: float) -> list[
         return []
     cos = float(aim @ edge.outward) / float(np.linalg.norm(aim))
     return [end] if np.degrees(np.arccos(np.clip(cos, -1.0, 1.0))) <= MAX_AIM_DEG else []
+
+
+def slide_blockers(points: ArrayLike, groups: list[Array], edges: tuple[TableEdge, ...], table_height: float,
+                   table_hull: ArrayLike, gripper: GripperGeometry, base_xy: ArrayLike = (0.0, 0.0)
+                   ) -> tuple[list[int], Array]:
+    """Which of ``groups`` (other objects' observed points) lie in the way of the slide this object would
+    get with nothing else on the table, nearest the object first, and the table points (world) that slide
+    sweeps (to keep free); empty when no slide would be possible."""
+    free = slide_candidates(points, np.zeros((0, 3)), edges, table_height, table_hull, gripper, base_xy)
+    if not free:
+        return [], np.zeros((0, 3))
+    P = np.asarray(points, float).reshape(-1, 3)
+    xy = voxel_downsample(P[np.isfinite(P).all(axis=1)], 0.005)[:, :2]
+    push = free[0]
+    centre = 0.5 * (xy.min(axis=0) + xy.max(axis=0))
+    whole = float(np.linalg.norm(push.end_centre[:2] - centre))  # the whole way to the edge, not only this push
+    hits = []
+    for k, Q in enumerate(groups):
+        Q = np.asarray(Q, float).reshape(-1, 3)
+        Q = Q[np.isfinite(Q).all(axis=1) & (Q[:, 2] > table_height + TABLE_CLEARANCE)][:, :2]
+        if len(Q) and runs_into(xy, Q, push.direction, whole, np.zeros(len(Q), bool)):
+            hits.append((float(np.min(np.linalg.norm(Q - centre, axis=1))), k))
+    steps = np.arange(0.0, whole + STEP, STEP)
+    swept = np.unique(np.round((xy[None] + steps[:, None, None] * push.direction).reshape(-1, 2) / STEP), axis=0) * STEP
+    return [k for _, k in sorted(hits)], np.column_stack([swept, np.full(len(swept), table_height + 0.02)])

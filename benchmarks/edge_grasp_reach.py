@@ -34,10 +34,10 @@ import argparse  # noqa: E402
 import mujoco  # noqa: E402
 import numpy as np  # noqa: E402
 
-from saygrasp.robot.ik import IKSolver  # noqa: E402
-from saygrasp.arms.registry import add_robot  # noqa: E402
 from saygrasp.arms.panda import HAND_BUILD  # noqa: E402
+from saygrasp.arms.registry import add_robot  # noqa: E402
 from saygrasp.arms.ur5e import GRIPPER_BUILD  # noqa: E402
+from saygrasp.robot.ik import IKSolver  # noqa: E402
 from saygrasp.sim.scene import TableSpec  # noqa: E402
 
 XS = (-0.1, 0.0, 0.1, 0.2, 0.3, 0.4, 0.5)  # along the side edge, m (the robot base is at x = 0)

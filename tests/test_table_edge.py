@@ -10,7 +10,14 @@ from saygrasp.core.gripper import PANDA_HAND
 from saygrasp.core.table_edge import TableEdge
 from saygrasp.grasp.edge import END_MARGIN, clear_of_table, overhang_needed
 from saygrasp.grasp.planner_boxes import hand_boxes
-from saygrasp.grasp.slide import AIM_PAST, MAX_AIM_DEG, MAX_SHARE, MAX_STEP, slide_candidates
+from saygrasp.grasp.slide import (
+    AIM_PAST,
+    MAX_AIM_DEG,
+    MAX_SHARE,
+    MAX_STEP,
+    slide_blockers,
+    slide_candidates,
+)
 from saygrasp.perception.points import backproject
 from saygrasp.perception.table import fit_table, object_mask
 from saygrasp.perception.table_edges import seen_edges
@@ -177,3 +184,31 @@ def test_a_flat_book_in_the_middle_is_refused_as_lying_flat(library):
     scene = {"robot": {"name": "panda"}, "objects": [{"name": "book", "colour": "red", "position": [0.5, 0.0]}]}
     result = run_episode(scene, say="pick up the red book", library=library)
     assert result.status == "failed" and result.lies_flat and "lies flat" in result.reason
+
+
+def test_what_stands_in_the_way_of_a_slide_is_named_and_its_way_kept_free():
+    book = _footprint(0.15, 0.3)
+    can = np.array([[0.15 + dx, 0.5 + dy, z] for dx in (-0.02, 0.0, 0.02) for dy in (-0.02, 0.0, 0.02)
+                    for z in (0.02, 0.08)])
+    apple = can + np.array([0.0, -0.6, 0.0])  # on the other side: not in the way
+    order, way = slide_blockers(book, [apple, can], (EDGE,), 0.0, HULL, PANDA_HAND)
+    assert order == [1]
+    # The way reaches from the book to the edge, through where the can stands.
+    assert way[:, 1].max() > 0.6 - 0.01 and np.min(np.linalg.norm(way[:, :2] - [0.15, 0.5], axis=1)) < 0.01
+
+
+@pytest.mark.slow
+def test_a_book_lying_flat_in_the_middle_is_slid_to_the_edge_and_lifted(library):
+    from saygrasp.app.config import PipelineConfig
+    from saygrasp.app.pipeline import Pipeline
+    from saygrasp.app.sim_run import run_episode
+
+    def pipeline(world):
+        return Pipeline(library, world.robot, PipelineConfig(slide_flat=True), T_world_base=world.scene.robot.T_world_base)
+
+    scene = {"robot": {"name": "panda"}, "objects": [{"name": "book", "colour": "red", "instance": "target",
+                                                      "position": [0.5, 0.0], "yaw_deg": 20}]}
+    result = run_episode(scene, say="pick up the red book", library=library, pipeline_factory=pipeline)
+    slides = [a for a in result.actions if a.kind == "slide"]
+    assert result.status == "success", (result.reason, [a.sentence() for a in result.actions])
+    assert slides and all(a.status == "done" for a in slides) and result.plan.grasp.kind == "edge"

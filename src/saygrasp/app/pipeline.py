@@ -24,6 +24,7 @@ from saygrasp.app.heard import heard_problem
 from saygrasp.app.interpret import check_spoken_turn, checkable
 from saygrasp.app.motion_scene import observed_scene, target_edge
 from saygrasp.app.place import plan_pick_and_place, plan_put_down
+from saygrasp.app.plausibility import review
 from saygrasp.app.questions import ask_back_question
 from saygrasp.app.results import PipelineResult, Stage
 from saygrasp.app.turn import AudioInput, Timer, Turn
@@ -49,7 +50,6 @@ from saygrasp.robot.execution import execute_pick, execute_place
 from saygrasp.robot.planning import MotionOptions, plan_pick
 from saygrasp.robot.self_filter import RobotSelfFilter
 from saygrasp.speech.audio import Audio, load_audio
-from saygrasp.app.plausibility import review
 from saygrasp.speech.recognizer import Recognizer
 from saygrasp.speech.transcript import Transcript
 from saygrasp.speech.tts import speak

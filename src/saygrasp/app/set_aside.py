@@ -23,9 +23,20 @@ from saygrasp.core.camera import RGBDFrame
 from saygrasp.core.command import Command, Destination, NounPhrase
 from saygrasp.core.errors import MotionError, SaygraspError
 from saygrasp.core.spatial import SpeakerFrame
-from saygrasp.grasp.placement import Footprint, PlaceReference, TableExtent, find_place_pose
+from saygrasp.grasp.placement import (
+    Footprint,
+    PlaceReference,
+    TableExtent,
+    find_place_pose,
+)
 from saygrasp.robot.driver import RobotDriver
-from saygrasp.robot.planning import MotionOptions, PickPlan, PlacePlan, plan_pick, plan_place
+from saygrasp.robot.planning import (
+    MotionOptions,
+    PickPlan,
+    PlacePlan,
+    plan_pick,
+    plan_place,
+)
 
 # The set-aside object goes at least this far (m) beyond the target's outline and its own footprint, so
 # that it does not hem the target in again; the spot keeps the first clearance from everything else seen

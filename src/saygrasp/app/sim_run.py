@@ -17,8 +17,8 @@ import numpy as np
 from numpy.typing import NDArray
 
 from saygrasp.app.clear_way import run_clearing
-from saygrasp.app.outputs import OutputFolder
 from saygrasp.app.config import GraspStrategy, PipelineConfig
+from saygrasp.app.outputs import OutputFolder
 from saygrasp.app.pipeline import AudioInput, Pipeline
 from saygrasp.app.record import RecordingDriver, recorded_run, write_record
 from saygrasp.app.report import result_images, summarise, write_report
@@ -103,7 +103,7 @@ def run_episode(
     pipeline_factory: Callable[[World], Pipeline] | None = None,
     prepare: Callable[[World], Overrides] | None = None,
     judge: EpisodeJudge | None = None,
-    move_others: bool = True, announce: Callable[[str], None] | None = None,
+    move_others: bool = True, announce: Callable[[str], None] | None = None, slide_flat: bool = False,
 ) -> PipelineResult:
     """Run one command on one scene in simulation; write the report into ``out_dir``.
 
@@ -114,7 +114,8 @@ def run_episode(
     An interrupt or crash mid-run leaves an "interrupted" / "error" record with every command the
     arm was sent. ``seed`` None places objects with the scene's own ``placement.seed``.
     ``prepare(world)`` (benchmarks) may change the command once the world is built; ``judge``
-    scores the run against ground truth. ``move_others``: set aside what is in the way (``app.clear_way``).
+    scores the run against ground truth. ``move_others``: set aside what is in the way (``app.clear_way``);
+    ``slide_flat``: slide a target lying flat over a table edge (``app.slide_to_edge``).
     The world has every object; the pipeline (a factory's too) lacks the ``library: false`` ones."""
     if isinstance(out_dir, (str, Path)):
         OutputFolder.check(out_dir)  # a file or an unwritable place fails now, not after the models load
@@ -132,7 +133,7 @@ def run_episode(
             overrides = prepare(world)
             say, audio = overrides.say, overrides.audio
         config = PipelineConfig(whisper_model=whisper_model, language=language, grasp_strategy=grasp_strategy,
-                                move_others=move_others)
+                                move_others=move_others, slide_flat=slide_flat)
         pipeline = _pipeline(world, library, config, pipeline_factory)
         setup_s = pipeline.preload(speech=audio is not None) if out_dir is not None else 0.0
         # Inputs and models are good: now the output folder (made only for a run that can start).

@@ -66,6 +66,9 @@ def register(subparsers: argparse._SubParsersAction) -> None:
     run.add_argument("--no-moving-others", dest="move_others", action="store_false",
                      help="never move an object the command did not name: refuse when others are in the way "
                           "(default: set them aside or push them first, saying so; docs/clear_the_way.md)")
+    run.add_argument("--slide-flat", action="store_true",
+                     help="slide a target lying flat (a book, a plate) over a seen table edge and take it there "
+                          "(docs/clear_the_way.md)")
     run.add_argument("--seed", type=cli_types.seed, default=None,
                      help="placement seed (default: the scene's placement.seed, as `scene render` uses)")
     run.set_defaults(func=_cmd_run)
@@ -93,6 +96,9 @@ def register(subparsers: argparse._SubParsersAction) -> None:
     bench.add_argument("--voices", nargs="+", metavar="VOICE",
                        help="speech episodes' voices: espeak-ng voice names, or folders of recordings whose "
                             "manifest.yaml maps each command to a file (e.g. tests/data/recordings/en-joe)")
+    bench.add_argument("--slide-flat", action="store_true",
+                       help="slide a target lying flat over a seen table edge and take it there (default: the "
+                            "suite's; docs/clear_the_way.md)")
     bench.set_defaults(func=_cmd_bench)
 
 
@@ -127,7 +133,7 @@ def _cmd_run(args: argparse.Namespace) -> int:
     result = run_episode(args.scene, out_dir=args.out, say=args.say, audio=audio, robot=args.robot,
                          camera=args.camera, extra_libraries=args.library, whisper_model=args.model,
                          grasp_strategy=args.strategy, seed=args.seed, language=args.language,
-                         judge=GroundTruthJudge(), move_others=args.move_others,
+                         judge=GroundTruthJudge(), move_others=args.move_others, slide_flat=args.slide_flat,
                          announce=lambda message: print(f"robot: {message}", flush=True))
     _keep_recording(result, audio if args.mic else None)
     _print_result(result)
@@ -190,7 +196,7 @@ def _cmd_bench(args: argparse.Namespace) -> int:
     _say_where(out)
     report = run_suite(args.suite, robot=args.robot, workers=args.workers, rounds=args.rounds,
                        limit=args.limit, out_dir=out, depth_noise=args.depth_noise, lighting=args.lighting,
-                       voices=args.voices, ray=args.ray, resume=args.resume)
+                       voices=args.voices, ray=args.ray, resume=args.resume, slide_flat=args.slide_flat)
     print(report.markdown)
     print(f"report: {out.path / 'report.md'}")
     return 0

@@ -18,6 +18,7 @@ import os
 import tempfile
 import time
 import traceback
+from dataclasses import replace
 from pathlib import Path
 from typing import Any, Callable
 
@@ -38,16 +39,6 @@ from saygrasp.eval.metrics import (
     speech_noise_metrics,
     wsgs_metrics,
 )
-from saygrasp.eval.speech_input import synthesise
-from saygrasp.eval.suites import (
-    EpisodeSpec,
-    Suite,
-    _words,
-    explicit_episodes,
-    load_suite,
-    seed2_episodes,
-    wsgs_table_episodes,
-)
 from saygrasp.eval.ray_backend import RayBackend
 from saygrasp.eval.runner import (
     Backend,
@@ -57,6 +48,16 @@ from saygrasp.eval.runner import (
     RunOutcome,
     SerialBackend,
     map_jobs,
+)
+from saygrasp.eval.speech_input import synthesise
+from saygrasp.eval.suites import (
+    EpisodeSpec,
+    Suite,
+    _words,
+    explicit_episodes,
+    load_suite,
+    seed2_episodes,
+    wsgs_table_episodes,
 )
 from saygrasp.eval.worker import worker
 from saygrasp.sim.world import World
@@ -89,7 +90,8 @@ def run_spec(spec: EpisodeSpec) -> dict[str, Any]:
 
             judge = GroundTruthJudge(spec.expected)
             result = run_episode(spec.scene, out_dir=None, library=state.library, record_frames=False,
-                                 prepare=prepare, pipeline_factory=state.pipeline, judge=judge)
+                                 prepare=prepare, pipeline_factory=lambda world: state.pipeline(world, spec.slide_flat),
+                                 judge=judge)
         score = judge.score
         assert score is not None  # the judge scores every run that returns
         record.update(
@@ -162,6 +164,7 @@ def _jobs(suite: Suite, path: Path, robot: str, rounds: int | None, limit: int |
         specs, metric_fn = explicit_episodes(suite, path.parent), episodes_metrics
     if limit:
         specs = specs[:limit]
+    specs = [replace(s, slide_flat=suite.slide_flat) for s in specs]
     _check_recorded(specs)
     return run_spec, [Job(s.id, (s,)) for s in specs], metric_fn, _spec_failed
 
@@ -203,13 +206,15 @@ def run_suite(
     voices: list[str] | None = None,
     ray: str | None = None,
     resume: bool = False,
+    slide_flat: bool = False,
 ) -> BenchReport:
     """``voices``: speech episodes' voices instead of the suite's (espeak-ng voice names or
     recordings folders, ``speech/recordings.py``). ``out_dir``: a folder path or an
     ``app.outputs.OutputFolder`` (never a folder of someone else's files); each episode's
     record is appended to its ``episodes.jsonl`` as it finishes, and ``resume`` runs only the
     episodes not in it. ``workers``: local processes (default 1), or with ``ray="local"`` the
-    local Ray's CPUs (default all); ``ray``: a cluster's address, or "local" (``eval.ray_backend``)."""
+    local Ray's CPUs (default all); ``ray``: a cluster's address, or "local" (``eval.ray_backend``).
+    ``slide_flat``: targets lying flat are slid over a table edge (the suite's ``slide_flat``)."""
     for name, value, low in (("workers", workers, 1), ("rounds", rounds, 1), ("limit", limit, 1)):
         if value is not None and (isinstance(value, bool) or not isinstance(value, (int, np.integer)) or value < low):
             raise SaygraspError(f"{name} must be a whole number, {low} or more (got {value!r})",
@@ -226,6 +231,8 @@ def run_suite(
         suite = suite.model_copy(update={"depth_noise": None if depth_noise == "none" else depth_noise})
     if lighting is not None:
         suite = suite.model_copy(update={"lighting": lighting})
+    if slide_flat:
+        suite = suite.model_copy(update={"slide_flat": True})
     robot = robot or suite.robot
     fn, jobs, metric_fn, on_failure = _jobs(suite, path, robot, rounds, limit)
     out = None if out_dir is None else out_dir if isinstance(out_dir, OutputFolder) else OutputFolder.open(out_dir, "bench")

@@ -25,9 +25,14 @@ from saygrasp.eval.episode import (
     score_episode,
 )
 from saygrasp.eval.stats import mean_sd
-from saygrasp.eval.unlisted import describe, seen_by_speaker, unlisted_metrics
-from saygrasp.eval.unseen import draw_unseen, unseen_count, unseen_entries, unseen_metrics
 from saygrasp.eval.suites import Suite, _scene, _words
+from saygrasp.eval.unlisted import describe, seen_by_speaker, unlisted_metrics
+from saygrasp.eval.unseen import (
+    draw_unseen,
+    unseen_count,
+    unseen_entries,
+    unseen_metrics,
+)
 from saygrasp.eval.worker import worker
 from saygrasp.objects.library import ObjectLibrary
 from saygrasp.objects.unseen import seed_of
@@ -144,7 +149,7 @@ def _play_round(world: World, suite: Suite, colour_of: dict[str, tuple[str, str]
                 record: dict[str, Any]) -> int:
     """Ask for remaining objects until the round ends; the turns go into ``record``. Returns the
     number of objects a grasp removed."""
-    pipeline = worker().pipeline(world)
+    pipeline = worker().pipeline(world, suite.slide_flat)
     # A pile leaves out objects that rolled out of the workspace (sim.clutter): never ask for those.
     remaining = [n for n in colour_of if n in world.instances]
     record["objects"] = len(remaining)

@@ -28,8 +28,8 @@ from pydantic import BaseModel, ConfigDict, Field, ValidationError, model_valida
 from saygrasp.core.errors import SaygraspError
 from saygrasp.core.limits import MAX_SEED
 from saygrasp.core.safe_yaml import YamlInputError, load_yaml, read_text_capped
-from saygrasp.sim.lighting import varied_lights
 from saygrasp.objects.library import ObjectLibrary
+from saygrasp.sim.lighting import varied_lights
 
 
 class SuiteError(SaygraspError):
@@ -105,6 +105,8 @@ class Suite(_Strict):
     depth_noise: Literal["d435", "azure_kinect"] | None = None
     # the scene lights: the default ones, or drawn per episode around them (sim/lighting.py)
     lighting: Literal["fixed", "varied"] = "fixed"
+    # slide a target lying flat over a seen table edge (app.slide_to_edge; PipelineConfig.slide_flat)
+    slide_flat: Annotated[bool, Field(strict=True)] = False
 
 
     @model_validator(mode="after")
@@ -173,6 +175,7 @@ class EpisodeSpec:
     speech: dict[str, Any] | None = None
     audio: str | None = None
     occluder_command: str | None = None  # e.g. "pick up the {target} behind the {occluder}"
+    slide_flat: bool = False  # the pipeline's PipelineConfig.slide_flat (the suite's)
 
 
 def _camera() -> dict:

@@ -4,6 +4,7 @@ per worker process (``eval.bench`` runs episodes in processes; the first call in
 from __future__ import annotations
 
 from collections.abc import Iterable
+from dataclasses import replace
 
 from saygrasp.app.pipeline import Pipeline
 from saygrasp.objects.library import ObjectLibrary
@@ -33,7 +34,8 @@ class Worker:
             self._with = (key, unseen_library(key, base=self.library))
         return self._with[1]
 
-    def pipeline(self, world: World) -> Pipeline:
+    def pipeline(self, world: World, slide_flat: bool = False) -> Pipeline:
+        """The robot's pipeline, for ``world``'s scene, with ``PipelineConfig.slide_flat`` as given."""
         name = world.robot.name
         if name not in self.pipelines:
             self.pipelines[name] = Pipeline(self.library, world.robot, T_world_base=world.scene.robot.T_world_base)
@@ -41,6 +43,7 @@ class Worker:
         pipe.library = pipeline_library(world.scene, world.library or self.library)
         pipe.robot = world.robot
         pipe.T_world_base = world.scene.robot.T_world_base
+        pipe.config = replace(pipe.config, slide_flat=slide_flat)
         return pipe
 
 

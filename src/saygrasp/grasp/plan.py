@@ -25,19 +25,31 @@ import numpy as np
 import trimesh
 from numpy.typing import NDArray
 
-from saygrasp.core.table_edge import TableEdge
 from saygrasp.core.errors import GraspError
 from saygrasp.core.grasp import Grasp
 from saygrasp.core.gripper import GripperGeometry
 from saygrasp.core.pose import ObjectPose
+from saygrasp.core.table_edge import TableEdge
 from saygrasp.grasp.blockers import BlockedGrasps, HemmedIn, LiesFlat
 from saygrasp.grasp.box_grasp import wsgs_box_grasp
 from saygrasp.grasp.options import QUALITY, GraspOptions
 from saygrasp.grasp.planner_boxes import PlannerBoxes
 from saygrasp.grasp.prepare import GraspScene, prepare_scene, validate
-from saygrasp.grasp.refusal import box_footprint, failure_fix, failure_message, lies_flat
+from saygrasp.grasp.refusal import (
+    box_footprint,
+    failure_fix,
+    failure_message,
+    lies_flat,
+)
+from saygrasp.grasp.search import (
+    Checked,
+    check_denser_rims,
+    check_in_turn,
+    check_level_pairs,
+    generate,
+    looks_reachable,
+)
 from saygrasp.grasp.seen import closing_on_seen
-from saygrasp.grasp.search import Checked, check_denser_rims, check_in_turn, check_level_pairs, generate, looks_reachable
 
 log = logging.getLogger(__name__)
 

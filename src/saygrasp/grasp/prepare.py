@@ -13,12 +13,18 @@ import numpy as np
 import trimesh
 from numpy.typing import NDArray
 
-from saygrasp.core.table_edge import TableEdge
 from saygrasp.core.errors import GraspError
 from saygrasp.core.gripper import GripperGeometry
 from saygrasp.core.pose import ObjectPose, OrientedBox
+from saygrasp.core.table_edge import TableEdge
 from saygrasp.grasp.antipodal import sample_surface
-from saygrasp.grasp.collision import CheckResult, check_candidates, split_scene_points, voxel_centres, voxel_downsample
+from saygrasp.grasp.collision import (
+    CheckResult,
+    check_candidates,
+    split_scene_points,
+    voxel_centres,
+    voxel_downsample,
+)
 from saygrasp.grasp.contact_surface import part_surface_samples
 from saygrasp.grasp.options import STRATEGIES, GraspOptions
 from saygrasp.grasp.planner_boxes import PlannerBoxes

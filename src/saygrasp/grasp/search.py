@@ -12,7 +12,12 @@ from numpy.typing import NDArray
 
 from saygrasp.core.grasp import Grasp
 from saygrasp.grasp.antipodal import antipodal_candidates
-from saygrasp.grasp.candidates import box_axis_candidates, lift_clear_of_table, side_candidates, top_down_candidates
+from saygrasp.grasp.candidates import (
+    box_axis_candidates,
+    lift_clear_of_table,
+    side_candidates,
+    top_down_candidates,
+)
 from saygrasp.grasp.collision import CheckResult
 from saygrasp.grasp.edge import edge_candidates, overhangs_enough
 from saygrasp.grasp.envelope import surely_hits_table

@@ -23,9 +23,18 @@ from saygrasp.core.push import Push
 from saygrasp.core.table_edge import TableEdge
 from saygrasp.grasp.collision import voxel_downsample
 from saygrasp.grasp.edge import END_MARGIN, overhang_needed
-from saygrasp.grasp.push import (CLEARANCE, REACH, STANDOFF, START_REACH, STEP, TABLE_CLEARANCE, footprint_outline,
-                                 push_height, runs_into)
 from saygrasp.grasp.placement import inside_convex
+from saygrasp.grasp.push import (
+    CLEARANCE,
+    REACH,
+    STANDOFF,
+    START_REACH,
+    STEP,
+    TABLE_CLEARANCE,
+    footprint_outline,
+    push_height,
+    runs_into,
+)
 
 Array = NDArray[np.float64]
 

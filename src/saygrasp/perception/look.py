@@ -33,7 +33,11 @@ from saygrasp.perception.join_colours import join_colour_cuts
 from saygrasp.perception.observed import Observed, describe
 from saygrasp.perception.options import PerceptionOptions
 from saygrasp.perception.points import CloudImage, backproject
-from saygrasp.perception.proposals import GeometricSegmenter, SegmentationHints, build_proposals
+from saygrasp.perception.proposals import (
+    GeometricSegmenter,
+    SegmentationHints,
+    build_proposals,
+)
 from saygrasp.perception.recognition import shape_tables
 from saygrasp.perception.result import Proposal, TablePlane
 from saygrasp.perception.split import join_appendages, split_unexplained

@@ -29,9 +29,9 @@ import numpy as np
 import trimesh
 from numpy.typing import ArrayLike, NDArray
 
-from saygrasp.core.table_edge import TableEdge
 from saygrasp.arms.models import RobotModel
 from saygrasp.core.errors import MotionError
+from saygrasp.core.table_edge import TableEdge
 from saygrasp.core.transforms import matrix_to_quat_wxyz
 from saygrasp.robot.ik import IKSolver
 from saygrasp.robot.occupancy import SHADOW_DEPTH

@@ -17,12 +17,17 @@ import trimesh
 from numpy.typing import ArrayLike, NDArray
 from scipy.spatial import cKDTree
 
-from saygrasp.core.table_edge import TableEdge
 from saygrasp.arms.models import RobotModel
 from saygrasp.arms.registry import add_robot
 from saygrasp.core.errors import MotionError
+from saygrasp.core.table_edge import TableEdge
 from saygrasp.core.transforms import apply, invert, matrix_to_quat_wxyz
-from saygrasp.robot.occupancy import obstacle_samples, occupancy_boxes, stray_filter, voxel_columns
+from saygrasp.robot.occupancy import (
+    obstacle_samples,
+    occupancy_boxes,
+    stray_filter,
+    voxel_columns,
+)
 
 Array = NDArray[np.float64]
 Box = tuple[Array, Array]  # (centre, half extents)

@@ -33,7 +33,7 @@ from saygrasp.core.camera import RGBDFrame
 from saygrasp.core.command import Command
 from saygrasp.core.errors import SaygraspError
 from saygrasp.core.pose import ObjectPose
-from saygrasp.grasp.blockers import HemmedIn, LiesFlat
+from saygrasp.grasp.blockers import LiesFlat
 from saygrasp.grasp.plan import plan_grasps
 from saygrasp.grasp.planner_boxes import PlannerBoxes
 from saygrasp.grasp.tried import FailedGrasp, without_failed
@@ -295,16 +295,14 @@ class Pipeline:
                 assert turn.frame is not None
                 turn.motion_scene = self.planning_scene(perception, turn.frame, turn.driver)
                 boxes = PlannerBoxes.of(turn.motion_scene.obstacle_boxes(), MotionOptions().contact_clearance)
-                turn.result.grasps = plan_grasps(pose, self.library.shape_of(pose),
-                                                 perception.scene_points_world, perception.table.height,
-                                                 self.robot.gripper, strategy=self.config.grasp_strategy,
-                                                 planner_boxes=boxes, parts=self._contact_parts(pose),
-                                                 table_edge=target_edge(perception))
+                turn.result.grasps = plan_grasps(
+                    pose, self.library.shape_of(pose), perception.scene_points_world, perception.table.height,
+                    self.robot.gripper, strategy=self.config.grasp_strategy, planner_boxes=boxes,
+                    parts=self._contact_parts(pose), table_edge=target_edge(perception))
                 turn.result.grasps = without_failed(turn.result.grasps, pose.T_world_obj, turn.failed_grasps)
         except SaygraspError as err:
-            # Every grasp that fits would hit a neighbour: kept, so that app.clear_way can tell which.
-            turn.result.blocked = err.blocked if isinstance(err, HemmedIn) else None
-            turn.result.lies_flat = isinstance(err, LiesFlat)
+            # For app.clear_way: the grasps a neighbour blocks (HemmedIn), whether the target lies flat (LiesFlat).
+            turn.result.blocked, turn.result.lies_flat = getattr(err, "blocked", None), isinstance(err, LiesFlat)
             return turn.stop("failed", "grasp", str(err))
         return None
 

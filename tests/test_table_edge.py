@@ -15,6 +15,7 @@ from saygrasp.grasp.slide import (
     MAX_AIM_DEG,
     MAX_SHARE,
     MAX_STEP,
+    overhangs_already,
     slide_blockers,
     slide_candidates,
 )
@@ -212,3 +213,14 @@ def test_a_book_lying_flat_in_the_middle_is_slid_to_the_edge_and_lifted(library)
     slides = [a for a in result.actions if a.kind == "slide"]
     assert result.status == "success", (result.reason, [a.sentence() for a in result.actions])
     assert slides and all(a.status == "done" for a in slides) and result.plan.grasp.kind == "edge"
+
+
+def test_an_object_overhanging_as_far_as_is_safe_is_not_slid_further():
+    width = 0.15
+    safe = MAX_SHARE * width  # less than the Panda's overhang_needed + AIM_PAST for a 15 cm book
+    at_limit = _footprint(0.15, 0.6 + safe - width / 2, sx=0.22, sy=width)
+    assert overhangs_already(at_limit, (EDGE,), PANDA_HAND)
+    assert slide_candidates(at_limit, np.zeros((0, 3)), (EDGE,), 0.0, HULL, PANDA_HAND) == []
+    short = _footprint(0.15, 0.6 + 0.01 - width / 2, sx=0.22, sy=width)
+    assert not overhangs_already(short, (EDGE,), PANDA_HAND)
+    assert slide_candidates(short, np.zeros((0, 3)), (EDGE,), 0.0, HULL, PANDA_HAND)

@@ -40,6 +40,8 @@ from saygrasp.app.slide_to_edge import slide_blocker, slide_to_edge
 from saygrasp.core.camera import RGBDFrame
 from saygrasp.core.command import Command
 from saygrasp.grasp.blockers import BlockedGrasps, blocking_counts
+from saygrasp.grasp.options import GraspOptions
+from saygrasp.grasp.refusal import box_footprint, lies_flat
 from saygrasp.grasp.tried import FailedGrasp
 from saygrasp.objects.library import ObjectLibrary
 from saygrasp.perception.result import PerceptionResult
@@ -115,7 +117,7 @@ def _clear_once(pipeline: Pipeline, driver: RobotDriver, result: PipelineResult,
     offers until one moves; the actions go to ``actions``. Returns why to look again ("" = stop: nothing
     may or can be moved, or a move went wrong)."""
     config = pipeline.config
-    if config.slide_flat and _flat(result):  # the target itself is too wide every way: over the table's edge
+    if config.slide_flat and _flat(result, pipeline):  # the target itself is too wide every way: over the table's edge
         why = _slide_target(pipeline, driver, result, view, say, actions, counts)
         if why or not config.move_others or counts["moved"] >= config.max_moves or result.perception is None:
             return why
@@ -183,14 +185,17 @@ def _slide_target(pipeline: Pipeline, driver: RobotDriver, result: PipelineResul
     return "the scene changed" if action.status == "done" else ""
 
 
-def _flat(result: PipelineResult) -> bool:
-    """Whether the target lies flat, too wide every way: refused as such, or taken only across an overhang
-    by grasps the arm cannot reach (it overhangs too little: slid further, the hand gets more room)."""
+def _flat(result: PipelineResult, pipeline: Pipeline) -> bool:
+    """Whether the target lies flat, too wide every way: refused as such, or its grasps (across an overhang,
+    pinches of a plate's rim there) all out of the arm's reach (slid further, the hand gets more room)."""
     if result.lies_flat:
         return True
-    grasps = result.grasps.candidates if result.grasps is not None else []
-    return result.status == "failed" and result.stage == "motion" and bool(grasps) and all(
-        g.kind == "edge" for g in grasps)
+    perception = result.perception
+    if result.status != "failed" or result.stage != "motion" or perception is None or perception.pose is None:
+        return False
+    assert perception.table is not None
+    limit = pipeline.robot.gripper.max_opening - GraspOptions().width_margin
+    return lies_flat(*box_footprint(perception.pose.box, perception.table.height), limit)
 
 
 def _failed_grasp(result: PipelineResult) -> FailedGrasp | None:

@@ -17,7 +17,7 @@ from saygrasp.app.pipeline import Pipeline
 from saygrasp.app.push_aside import OWN, run_push, without
 from saygrasp.app.set_aside import Announce, Move, words
 from saygrasp.core.camera import RGBDFrame
-from saygrasp.grasp.slide import slide_blockers, slide_candidates
+from saygrasp.grasp.slide import overhangs_already, slide_blockers, slide_candidates
 from saygrasp.perception.result import PerceptionResult
 from saygrasp.robot.driver import RobotDriver
 
@@ -58,6 +58,9 @@ def slide_to_edge(pipeline: Pipeline, driver: RobotDriver, perception: Perceptio
     pushes = slide_candidates(points, others, table.edges, table.height, table.hull_xy, pipeline.robot.gripper,
                               pipeline.T_world_base[:2, 3])
     if not pushes:
+        if overhangs_already(points, table.edges, pipeline.robot.gripper):
+            return refuse(f"the {words(move.object_name)} overhangs the table's edge as far as it safely can, and "
+                          "my hand still cannot take it there")
         return refuse(f"there is no clear way to slide the {words(move.object_name)} over the table's edge")
     return run_push(pipeline, driver, perception, frame, move, pushes,
                     lambda side: (f"the {words(move.object_name)} lies flat, too wide for my hand; I will slide it "

@@ -105,6 +105,20 @@ def slide_candidates(points: ArrayLike, others: ArrayLike, edges: tuple[TableEdg
     return found
 
 
+def overhangs_already(points: ArrayLike, edges: tuple[TableEdge, ...], gripper: GripperGeometry) -> bool:
+    """Whether the object (observed points) overhangs its nearest seen edge as far as a slide would take
+    it (within ``STEP``): a further slide could not help."""
+    P = np.asarray(points, float).reshape(-1, 3)
+    P = P[np.isfinite(P).all(axis=1)]
+    if len(P) == 0 or not edges:
+        return False
+    xy = P[:, :2]
+    centre = 0.5 * (xy.min(axis=0) + xy.max(axis=0))
+    edge = min(edges, key=lambda e: float(np.linalg.norm(e.nearest(centre) - centre)))
+    reach_past = min(overhang_needed(gripper) + AIM_PAST, MAX_SHARE * float(np.ptp(xy @ edge.outward)))
+    return float(edge.beyond(xy).max()) >= reach_past - STEP
+
+
 def _squareness(xy: Array, edge: TableEdge) -> float:
     """The angle (rad, counter-clockwise positive) the footprint should turn for one of its sides to face the
     edge: from its nearest principal axis to the edge's normal; 0 for a round footprint (a plate)."""

@@ -54,6 +54,9 @@ Array = NDArray[np.float64]
 
 # Geom categories.
 NONE, ARM, HAND, TABLE, OBSTACLE, TARGET, HELD = 0, 1, 2, 3, 4, 5, 6
+# rad a joint may read past its limit and still count as within it: a joint the physics left resting
+# on its limit (after a put-down) reads up to ~5e-5 past it, and the arm could not start from there.
+LIMIT_SLACK = 1e-3
 CATEGORY_NAMES = {NONE: "none", ARM: "arm", HAND: "hand", TABLE: "table", OBSTACLE: "obstacle", TARGET: "target",
                   HELD: "held"}
 
@@ -265,7 +268,7 @@ class PlanningScene:
         depth_limited = target_depth is not None and self.target_is_parts
         self.checks += 1
         q = np.asarray(q, dtype=float)
-        if np.any(q < self.robot.joint_lower - 1e-9) or np.any(q > self.robot.joint_upper + 1e-9):
+        if np.any(q < self.robot.joint_lower - LIMIT_SLACK) or np.any(q > self.robot.joint_upper + LIMIT_SLACK):
             return [("joint_limits", "", 0.0)]
         self._set(q, self.robot.gripper.max_opening if opening is None else opening)
         ncon = self.data.ncon

@@ -150,3 +150,14 @@ def test_each_grasp_the_arm_made_is_an_attempt_and_heaps_report_actions_by_size(
 ])
 def test_only_turns_where_the_arm_went_for_the_object_are_grasp_attempts(status, stage, moved):
     assert arm_moved(SimpleNamespace(status=status, stage=stage)) is moved
+
+
+def test_the_robot_asked_for_runs_listed_episodes_whatever_their_scenes_name():
+    # flat_objects' scenes name the Panda; `bench --robot ur5e` must not run them on it anyway.
+    from saygrasp.eval.bench import _jobs
+
+    suite, path = load_suite("flat_objects")
+    _, jobs, _, _ = _jobs(suite, path, "ur5e", None, None, "ur5e")
+    assert all(job.args[0].robot == "ur5e" for job in jobs)
+    _, jobs, _, _ = _jobs(suite, path, suite.robot, None, None)
+    assert all(job.args[0].robot is None for job in jobs)  # no --robot: each scene's own arm

@@ -89,7 +89,7 @@ def run_spec(spec: EpisodeSpec) -> dict[str, Any]:
                 return Overrides(say=text)
 
             judge = GroundTruthJudge(spec.expected)
-            result = run_episode(spec.scene, out_dir=None, library=state.library, record_frames=False,
+            result = run_episode(spec.scene, out_dir=None, library=state.library, record_frames=False, robot=spec.robot,
                                  prepare=prepare, pipeline_factory=lambda world: state.pipeline(world, spec.slide_flat),
                                  judge=judge)
         score = judge.score
@@ -146,9 +146,10 @@ def _check_recorded(specs: list[EpisodeSpec]) -> None:
 RESULTS = "episodes.jsonl"  # per-episode records as they finish, in the bench's output folder
 
 
-def _jobs(suite: Suite, path: Path, robot: str, rounds: int | None, limit: int | None
+def _jobs(suite: Suite, path: Path, robot: str, rounds: int | None, limit: int | None, chosen: str | None = None
           ) -> tuple[Callable[..., dict[str, Any]], list[Job], Callable[[list[dict[str, Any]]], Any], Callable]:
-    """The episode function, its jobs, the metrics over their records, and a dead worker's record."""
+    """The episode function, its jobs, the metrics over their records, and a dead worker's record.
+    ``chosen``: the arm asked for (``--robot``): listed episodes run with it, whatever their scenes name."""
     if suite.protocol == "clutter":
         n = rounds or suite.rounds
         rng = np.random.default_rng(suite.seed)  # round i's seed does not depend on how many rounds run
@@ -161,7 +162,7 @@ def _jobs(suite: Suite, path: Path, robot: str, rounds: int | None, limit: int |
     elif suite.protocol == "speech_noise":
         specs, metric_fn = seed2_episodes(suite, robot, snrs=SPEECH_NOISE_SNRS), speech_noise_metrics
     else:
-        specs, metric_fn = explicit_episodes(suite, path.parent), episodes_metrics
+        specs, metric_fn = explicit_episodes(suite, path.parent, chosen), episodes_metrics
     if limit:
         specs = specs[:limit]
     specs = [replace(s, slide_flat=suite.slide_flat) for s in specs]
@@ -233,8 +234,8 @@ def run_suite(
         suite = suite.model_copy(update={"lighting": lighting})
     if slide_flat:
         suite = suite.model_copy(update={"slide_flat": True})
-    robot = robot or suite.robot
-    fn, jobs, metric_fn, on_failure = _jobs(suite, path, robot, rounds, limit)
+    chosen, robot = robot, robot or suite.robot
+    fn, jobs, metric_fn, on_failure = _jobs(suite, path, robot, rounds, limit, chosen)
     out = None if out_dir is None else out_dir if isinstance(out_dir, OutputFolder) else OutputFolder.open(out_dir, "bench")
     results = None if out is None else _open_results(out, suite, robot, resume)
     outcome = map_jobs(fn, jobs, _backend(workers, ray), on_failure, results, desc=suite.name)

@@ -176,6 +176,7 @@ class EpisodeSpec:
     audio: str | None = None
     occluder_command: str | None = None  # e.g. "pick up the {target} behind the {occluder}"
     slide_flat: bool = False  # the pipeline's PipelineConfig.slide_flat (the suite's)
+    robot: str | None = None  # the arm instead of the scene's (``bench --robot`` on explicit episodes)
 
 
 def _camera() -> dict:
@@ -264,7 +265,8 @@ def seed2_episodes(suite: Suite, robot: str, snrs: list[float | None] | None = N
     return episodes
 
 
-def explicit_episodes(suite: Suite, base_dir: Path) -> list[EpisodeSpec]:
+def explicit_episodes(suite: Suite, base_dir: Path, robot: str | None = None) -> list[EpisodeSpec]:
+    """The suite's listed episodes; ``robot``: the arm every one runs with, whatever its scene names."""
     out = []
     for i, ep in enumerate(suite.episodes):
         scene = ep.scene if isinstance(ep.scene, dict) else str((base_dir / ep.scene).resolve())
@@ -272,5 +274,5 @@ def explicit_episodes(suite: Suite, base_dir: Path) -> list[EpisodeSpec]:
         if (ep.say is None) == (audio is None):
             raise SuiteError(f"episode {ep.id or i} needs exactly one of say or audio", "give the command as text (say) or a recording (audio)")
         out.append(EpisodeSpec(id=ep.id or f"episode{i}", scene=scene, command=ep.say, expected=ep.expected,
-                               tags=dict(ep.tags, input="speech" if audio else "text"), audio=audio))
+                               tags=dict(ep.tags, input="speech" if audio else "text"), audio=audio, robot=robot))
     return out

@@ -119,20 +119,9 @@ def _clear_once(pipeline: Pipeline, driver: RobotDriver, result: PipelineResult,
     config = pipeline.config
     if config.slide_flat and _flat(result, pipeline):  # the target itself is too wide every way: over the table's edge
         why = _slide_target(pipeline, driver, result, view, say, actions, counts)
-        if why or not config.move_others or counts["moved"] >= config.max_moves or result.perception is None:
+        if why or not config.move_others or counts["moved"] >= config.max_moves:
             return why
-        # No clear way to the edge: set aside what is in the way of the slide, and slide it after that.
-        blocker = slide_blocker(pipeline, result.perception, _neighbours(result.perception, pipeline.library, tried))
-        if blocker is None:
-            return ""
-        move, way = blocker
-        tried.append((move.centroid, move.object_name, False))
-        action = set_aside(pipeline, driver, look(), move, _away_points(result.perception, move), say, keep_free=way)
-        actions.append(action)
-        if action.where is not None:
-            tried.append((np.asarray(action.where), move.object_name, True))
-        counts["moved" if action.status != "refused" else "refused"] += 1
-        return "the scene changed" if action.status == "done" else ""
+        return _clear_slide(pipeline, driver, result, look, say, actions, tried, counts)
     while config.move_others and counts["moved"] < config.max_moves and counts["refused"] < config.max_moves:
         move = next_move(result, pipeline.library, pipeline, tried)
         if move is None:
@@ -182,6 +171,25 @@ def _slide_target(pipeline: Pipeline, driver: RobotDriver, result: PipelineResul
     counts["slid"] = counts.get("slid", 0) + 1
     action = slide_to_edge(pipeline, driver, perception, view, say)
     actions.append(action)
+    return "the scene changed" if action.status == "done" else ""
+
+
+def _clear_slide(pipeline: Pipeline, driver: RobotDriver, result: PipelineResult, look: Look, say: Announce,
+                 actions: list[Action], tried: list[Tried], counts: dict[str, int]) -> str:
+    """No clear way to the edge: set aside the neighbour in the way of the slide, off the slide's way, so that
+    the next view can slide it. Returns why to look again, or "" when nothing was moved."""
+    perception = result.perception
+    blocker = None if perception is None else slide_blocker(pipeline, perception,
+                                                            _neighbours(perception, pipeline.library, tried))
+    if blocker is None:
+        return ""
+    move, way = blocker
+    tried.append((move.centroid, move.object_name, False))
+    action = set_aside(pipeline, driver, look(), move, _away_points(perception, move), say, keep_free=way)
+    actions.append(action)
+    if action.where is not None:
+        tried.append((np.asarray(action.where), move.object_name, True))
+    counts["moved" if action.status != "refused" else "refused"] += 1
     return "the scene changed" if action.status == "done" else ""
 
 

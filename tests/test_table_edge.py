@@ -207,12 +207,17 @@ def test_a_book_lying_flat_in_the_middle_is_slid_to_the_edge_and_lifted(library)
     def pipeline(world):
         return Pipeline(library, world.robot, PipelineConfig(slide_flat=True), T_world_base=world.scene.robot.T_world_base)
 
+    from saygrasp.eval.episode import GroundTruthJudge
+
     scene = {"robot": {"name": "panda"}, "objects": [{"name": "book", "colour": "red", "instance": "target",
                                                       "position": [0.5, 0.0], "yaw_deg": 20}]}
-    result = run_episode(scene, say="pick up the red book", library=library, pipeline_factory=pipeline)
+    judge = GroundTruthJudge("target")
+    result = run_episode(scene, say="pick up the red book", library=library, pipeline_factory=pipeline, judge=judge)
     slides = [a for a in result.actions if a.kind == "slide"]
     assert result.status == "success", (result.reason, [a.sentence() for a in result.actions])
     assert slides and all(a.status == "done" for a in slides) and result.plan.grasp.kind == "edge"
+    # Scored by ground truth: lifted, and the right object, though it was slid away from where it was first seen.
+    assert judge.score.grasp_success and judge.score.right_instance
 
 
 def test_an_object_overhanging_as_far_as_is_safe_is_not_slid_further():

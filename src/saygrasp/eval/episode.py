@@ -96,6 +96,10 @@ def score_episode(world: World, result: PipelineResult, snapshot: Snapshot, expe
             score.lifted_instance, score.lift_height = lifted, float(rises[lifted])
             wanted = expected_instance or score.chosen_instance
             score.grasp_success = bool(rises[lifted] >= LIFT_SUCCESS_HEIGHT and (wanted is None or lifted == wanted))
+            if score.grasp_success and expected_instance is not None and lifted == expected_instance:
+                # The one asked for was lifted: the right object, though the last view's mask (after a slide or a
+                # set-aside moved it) may not overlap where the first view saw it.
+                score.chosen_instance, score.right_instance = lifted, True
     return score
 
 

@@ -14,7 +14,7 @@ from collections.abc import Callable
 
 import numpy as np
 from numpy.typing import NDArray
-from scipy.spatial import ConvexHull, QhullError, cKDTree
+from scipy.spatial import cKDTree
 
 from saygrasp.app.actions import Action
 from saygrasp.app.pipeline import Pipeline
@@ -23,7 +23,7 @@ from saygrasp.core.camera import RGBDFrame
 from saygrasp.core.errors import SaygraspError
 from saygrasp.core.push import Push
 from saygrasp.grasp.placement import TableExtent, inside_convex
-from saygrasp.grasp.push import push_candidates
+from saygrasp.grasp.push import footprint_outline, push_candidates
 from saygrasp.perception.result import PerceptionResult
 from saygrasp.robot.collision import PlanningScene
 from saygrasp.robot.driver import RobotDriver
@@ -101,12 +101,7 @@ def own_column(points: NDArray[np.float64], scene_points: NDArray[np.float64]) -
     (the hand comes down right there to push)."""
     if len(points) == 0 or len(scene_points) == 0:
         return points
-    xy = points[:, :2]
-    try:
-        hull = xy[ConvexHull(xy).vertices]
-    except (QhullError, ValueError):
-        return points
-    under = inside_convex(scene_points[:, :2], hull, -OWN) & (scene_points[:, 2] <= points[:, 2].max() + 0.005)
+    under = inside_convex(scene_points[:, :2], footprint_outline(points[:, :2]), -OWN) & (scene_points[:, 2] <= points[:, 2].max() + 0.005)
     return np.vstack([points, scene_points[under]])
 
 

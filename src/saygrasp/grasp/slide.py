@@ -72,7 +72,7 @@ def slide_candidates(points: ArrayLike, others: ArrayLike, edges: tuple[TableEdg
     behind = gripper.palm_half_extents[0] + STANDOFF
     found = []
     # The nearest edge only: pushes that brought it close to one must not take it over to another.
-    for edge in sorted(edges, key=lambda e: float(np.linalg.norm(e.nearest(centre) - centre)))[:1]:
+    for edge in (nearest_edge(edges, centre),):
         across = float(np.ptp(xy @ edge.outward))
         reach_past = min(overhang_needed(gripper) + AIM_PAST, MAX_SHARE * across)
         for end_centre in _ends(edge, xy, centre, reach_past):
@@ -105,6 +105,11 @@ def slide_candidates(points: ArrayLike, others: ArrayLike, edges: tuple[TableEdg
     return found
 
 
+def nearest_edge(edges: tuple[TableEdge, ...], centre: Array) -> TableEdge:
+    """The seen edge whose stretch passes nearest ``centre`` (x, y)."""
+    return min(edges, key=lambda e: float(np.linalg.norm(e.nearest(centre) - centre)))
+
+
 def overhangs_already(points: ArrayLike, edges: tuple[TableEdge, ...], gripper: GripperGeometry) -> bool:
     """Whether the object (observed points) overhangs its nearest seen edge as far as a slide would take
     it (within ``STEP``): a further slide could not help."""
@@ -114,7 +119,7 @@ def overhangs_already(points: ArrayLike, edges: tuple[TableEdge, ...], gripper: 
         return False
     xy = P[:, :2]
     centre = 0.5 * (xy.min(axis=0) + xy.max(axis=0))
-    edge = min(edges, key=lambda e: float(np.linalg.norm(e.nearest(centre) - centre)))
+    edge = nearest_edge(edges, centre)
     reach_past = min(overhang_needed(gripper) + AIM_PAST, MAX_SHARE * float(np.ptp(xy @ edge.outward)))
     return float(edge.beyond(xy).max()) >= reach_past - STEP
 

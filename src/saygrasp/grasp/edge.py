@@ -30,7 +30,7 @@ from saygrasp.grasp.planner_boxes import hand_boxes
 Array = NDArray[np.float64]
 
 YAWS_DEG = (0.0, 30.0, 60.0, 90.0)  # approach from pointing back at the table (0) to along the edge (90), either way
-TILTS_DEG = (0.0, 20.0, 35.0)  # approach below horizontal
+TILTS_DEG = (0.0, 10.0, 20.0, 35.0)  # approach below horizontal
 POINTS = 24  # overhang points the candidates are centred on
 EDGE_CLEARANCE = 0.015  # m between the edge and the hand's parts below the top, besides the pads' own width
 END_MARGIN = 0.05  # m from the seen stretch's ends

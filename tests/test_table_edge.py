@@ -7,14 +7,14 @@ import numpy as np
 import pytest
 
 from saygrasp.core.gripper import PANDA_HAND
-from saygrasp.core.table_edge import TableEdge
-from saygrasp.grasp.edge import END_MARGIN, clear_of_table, overhang_needed
+from saygrasp.core.table_edge import TableEdge, corners
+from saygrasp.grasp.edge import END_MARGIN, clear_of_table
 from saygrasp.grasp.planner_boxes import hand_boxes
 from saygrasp.grasp.slide import (
-    AIM_PAST,
     MAX_AIM_DEG,
     MAX_SHARE,
     MAX_STEP,
+    aimed_overhang,
     overhangs_already,
     slide_blockers,
     slide_candidates,
@@ -62,6 +62,12 @@ def test_the_seen_edges_are_the_tables_own_and_the_image_border_is_none(library)
     assert edges and all(_on_true_side(e) for e in edges), [(e.start, e.end) for e in edges]
     sides = {tuple(np.round(e.outward).astype(int)) for e in edges if e.length > 0.4}
     assert {(0, 1), (0, -1)} <= sides
+    # The side edges meet the near edge (x = -0.2) at corners; their far ends are where the view ends.
+    for e in edges:
+        if abs(e.outward[1]) > 0.99 and e.length > 0.4:
+            near_first = e.start[0] < e.end[0]
+            assert (e.corner_at_start, e.corner_at_end) == (near_first, not near_first)
+            assert abs(min(e.start[0], e.end[0]) + 0.2) < 0.005
 
 
 def _overhang_book(world, beyond: float = 0.06) -> None:
@@ -161,7 +167,47 @@ def test_a_slide_stops_short_of_tipping_the_object_over():
     assert pushes
     p = pushes[0]
     front_after = (book[:, :2] @ p.direction).max() + (p.end_centre[:2] - (book[:, :2].min(0) + book[:, :2].max(0)) / 2) @ p.direction
-    assert front_after - 0.6 <= min(overhang_needed(PANDA_HAND) + AIM_PAST, MAX_SHARE * 0.15) + 1e-6
+    assert front_after - 0.6 <= min(aimed_overhang(PANDA_HAND), MAX_SHARE * 0.15) + 1e-6
+
+
+SIDE = TableEdge(np.array([-0.185, 0.597]), np.array([0.36, 0.6]), np.array([0.0, 1.0]), 0.0)
+NEAR = TableEdge(np.array([-0.2, 0.59]), np.array([-0.2, -0.59]), np.array([-1.0, 0.0]), 0.0)
+FAR_SIDE = TableEdge(np.array([0.36, -0.6]), np.array([-0.1, -0.6]), np.array([0.0, -1.0]), 0.0)  # seen to 10 cm short
+
+
+def test_two_seen_edges_that_meet_end_at_their_corner():
+    side, near, far = corners((SIDE, NEAR, FAR_SIDE))
+    assert (side.corner_at_start, side.corner_at_end) == (True, False)
+    assert (near.corner_at_start, near.corner_at_end) == (True, False)  # its other end: 10 cm from FAR_SIDE's
+    assert not (far.corner_at_start or far.corner_at_end)
+    assert np.allclose(side.start, [-0.2, 0.597], atol=1e-3) and np.allclose(near.start, side.start, atol=1e-3)
+    assert np.allclose(side.end, SIDE.end) and side.outward @ SIDE.outward == 1.0
+
+
+def _in_boxes(point, boxes) -> bool:
+    for centre, half, yaw in boxes:
+        c, s = np.cos(yaw), np.sin(yaw)
+        d = np.asarray(point, float) - centre
+        local = np.array([c * d[0] + s * d[1], -s * d[0] + c * d[1], d[2]])
+        if np.all(np.abs(local) <= half):
+            return True
+    return False
+
+
+def test_past_a_corner_the_hand_may_go_below_the_top():
+    # A level hand along the +y edge toward +x, its wrist reaching back past the stretch's start at the corner.
+    level = _hand_pose([0.12, 0.675, 0.035], [1.0, 0.0, 0.0], [0.0, 0.0, 1.0])[None]
+    side, _, _ = corners((SIDE, NEAR, FAR_SIDE))
+    assert not clear_of_table(level, np.full(1, 0.08), PANDA_HAND, 0.1, WRIST, SIDE, 0.003)[0]  # the table may go on
+    assert clear_of_table(level, np.full(1, 0.08), PANDA_HAND, 0.1, WRIST, side, 0.003)[0]
+    # The planner's table: past the corner (beyond both lines) is free only when the corner is known.
+    from saygrasp.robot.scene_spec import table_boxes
+
+    past_corner = [-0.25, 0.65, -0.05]
+    assert _in_boxes(past_corner, table_boxes(SIDE)) and not _in_boxes(past_corner, table_boxes(side))
+    for inside in ([0.1, 0.5, -0.05], [-0.19, 0.59, -0.01]):  # the table itself, up to the corner
+        assert _in_boxes(inside, table_boxes(side))
+    assert not _in_boxes([0.1, 0.62, -0.05], table_boxes(side))  # past the edge
 
 
 @pytest.mark.slow
@@ -222,7 +268,7 @@ def test_a_book_lying_flat_in_the_middle_is_slid_to_the_edge_and_lifted(library)
 
 def test_an_object_overhanging_as_far_as_is_safe_is_not_slid_further():
     width = 0.15
-    safe = MAX_SHARE * width  # less than the Panda's overhang_needed + AIM_PAST for a 15 cm book
+    safe = MAX_SHARE * width  # less than the Panda's aimed_overhang for a 15 cm book
     at_limit = _footprint(0.15, 0.6 + safe - width / 2, sx=0.22, sy=width)
     assert overhangs_already(at_limit, (EDGE,), PANDA_HAND)
     assert slide_candidates(at_limit, np.zeros((0, 3)), (EDGE,), 0.0, HULL, PANDA_HAND) == []

@@ -14,12 +14,18 @@ Array = NDArray[np.float64]
 @dataclass(frozen=True)
 class TableEdge:
     """From ``start`` to ``end`` (world x, y, m) along the table top at ``height``; ``outward`` is the unit
-    horizontal normal pointing off the table. Beyond the line there is free space below the top."""
+    horizontal normal pointing off the table. Beyond the line there is free space below the top.
+
+    Past an end of the seen stretch the table may go on, unless that end is a corner (``corner_at_start``,
+    ``corner_at_end``): another seen edge meets it there, the end lies on that edge's line, and beyond it
+    is no table (``corners``)."""
 
     start: Array  # (2,)
     end: Array  # (2,)
     outward: Array  # (2,)
     height: float
+    corner_at_start: bool = False
+    corner_at_end: bool = False
 
     @property
     def length(self) -> float:
@@ -43,3 +49,29 @@ class TableEdge:
         """The point on the stretch nearest to ``xy`` (2,)."""
         s = float(np.clip((np.asarray(xy, float) - self.start) @ self.along, 0.0, self.length))
         return self.start + s * self.along
+
+
+CORNER_GAP = 0.03  # m an edge's end may lie from another edge's stretch for the two to meet at a corner
+CORNER_COS = 0.5  # the two edges' normals at most this aligned (at least 60 degrees apart)
+
+
+def corners(edges: tuple[TableEdge, ...]) -> tuple[TableEdge, ...]:
+    """The edges with each end that meets another edge (within ``CORNER_GAP`` of its stretch, the two at
+    least 60 degrees apart) moved onto where the two lines cross, and marked a corner: the camera saw the
+    table end on both sides there, and only the last centimetres at the corner were not seen past."""
+    out = []
+    for i, edge in enumerate(edges):
+        ends = {"start": edge.start, "end": edge.end}
+        marks = {"start": False, "end": False}
+        for j, other in enumerate(edges):
+            if i == j or abs(float(edge.outward @ other.outward)) > CORNER_COS:
+                continue
+            for name, p in ends.items():
+                if marks[name] or float(np.linalg.norm(other.nearest(p) - p)) > CORNER_GAP:
+                    continue
+                # Where this edge's line crosses the other's: p + t along, with other.beyond(...) == 0.
+                t = -float(other.beyond(p)[0]) / float(edge.along @ other.outward)
+                ends[name], marks[name] = p + t * edge.along, True
+        out.append(TableEdge(ends["start"], ends["end"], edge.outward, edge.height,
+                             corner_at_start=marks["start"], corner_at_end=marks["end"]))
+    return tuple(out)

@@ -13,7 +13,7 @@ The table beyond a seen edge (``core.table_edge``): the space under its top is t
 wrist behind it, swept from the pre-grasp) must miss it (separating-axis test against the two faces and
 the edge line). Along the edge the table is only known where it was seen: a candidate's TCP must lie
 beside the seen stretch, ``END_MARGIN`` from its ends, and every hand box that reaches below the top must
-lie beside it.
+lie beside it, except past an end where another seen edge meets it (a corner: the table ends there too).
 """
 
 from __future__ import annotations
@@ -42,6 +42,14 @@ def overhang_needed(gripper: GripperGeometry) -> float:
     """How far (m) an object should overhang for the hand, closing across its thickness, to reach below it
     along the edge: the palm's half-thickness and a finger's half-width past the edge, and a clearance."""
     return gripper.palm_half_extents[0] + gripper.finger_width / 2 + EDGE_CLEARANCE
+
+
+def level_overhang(gripper: GripperGeometry, wrist_half: float) -> float:
+    """How far (m) an object should overhang for a level hand along the edge (the only one that fits a slab
+    nearly as thick as the hand opens: tilted, the fingers must span its thickness over the pads' length):
+    the wrist behind the palm (``wrist_half``, half its width; ``GraspOptions.wrist``) then hangs below the
+    top too, and must be past the edge as the palm is."""
+    return max(gripper.palm_half_extents[0], wrist_half) + gripper.finger_width / 2 + EDGE_CLEARANCE
 
 
 def overhangs_enough(samples: Array, edge: TableEdge, gripper: GripperGeometry) -> bool:
@@ -151,7 +159,8 @@ def clear_of_table(T_world_tcp: Array, opening: Array, gripper: GripperGeometry,
     below = centres[:, :, 2] - r_up <= h_top
     s = np.einsum("cbk,k->cb", centres, e3) - float(np.array([*edge.start, 0.0]) @ e3)
     r_e = np.einsum("cbk,ck->cb", half, np.abs(np.einsum("k,ckj->cj", e3, R)))
-    inside_ends = (s - r_e >= clearance) & (s + r_e <= edge.length - clearance)
+    # At a corner the table ends past that end too (``core.table_edge.corners``): no bound there.
+    inside_ends = ((s - r_e >= clearance) | edge.corner_at_start) & ((s + r_e <= edge.length - clearance) | edge.corner_at_end)
     beside = edge.within(T_world_tcp[:, :2, 3], END_MARGIN)
     return (separated & (~below | inside_ends)).all(axis=1) & beside
 

@@ -4,7 +4,7 @@
 Straight pushes with the closed fingers (``core.push.Push``, planned and run by ``robot/push.py`` like any
 push), toward the seen stretch of an edge: along the edge's outward normal, or aimed at the nearest
 point of the stretch (less a margin at its ends) when the object lies beside its end. The push stops when the object reaches past
-the edge by the overhang this hand needs (``overhang_needed``: the palm's half-thickness and the finger's
+the edge by the overhang a level hand needs (``aimed_overhang``: its wrist's half-width and the finger's
 half-width beyond the edge, and a clearance) and ``AIM_PAST`` more, but never by more than ``MAX_SHARE`` of the object's own
 length across the edge, so that its centre of mass stays on the table. A rectangular object is pushed off its middle so that it turns until a side faces the edge
 (``TURN_GAIN``; a corner overhanging leaves no room for the hand). One push slides it ``MAX_STEP`` at
@@ -22,7 +22,8 @@ from saygrasp.core.gripper import GripperGeometry
 from saygrasp.core.push import Push
 from saygrasp.core.table_edge import TableEdge
 from saygrasp.grasp.collision import voxel_downsample
-from saygrasp.grasp.edge import END_MARGIN, overhang_needed
+from saygrasp.grasp.edge import END_MARGIN, level_overhang
+from saygrasp.grasp.options import GraspOptions
 from saygrasp.grasp.placement import inside_convex
 from saygrasp.grasp.push import (
     CLEARANCE,
@@ -74,7 +75,7 @@ def slide_candidates(points: ArrayLike, others: ArrayLike, edges: tuple[TableEdg
     # The nearest edge only: pushes that brought it close to one must not take it over to another.
     for edge in (nearest_edge(edges, centre),):
         across = float(np.ptp(xy @ edge.outward))
-        reach_past = min(overhang_needed(gripper) + AIM_PAST, MAX_SHARE * across)
+        reach_past = min(aimed_overhang(gripper), MAX_SHARE * across)
         for end_centre in _ends(edge, xy, centre, reach_past):
             d = end_centre - centre
             slide = float(np.linalg.norm(d))
@@ -105,6 +106,13 @@ def slide_candidates(points: ArrayLike, others: ArrayLike, edges: tuple[TableEdg
     return found
 
 
+def aimed_overhang(gripper: GripperGeometry) -> float:
+    """How far past the edge (m) a slide aims to take the object: as far as a level hand along the edge
+    needs (``grasp.edge.level_overhang``, with the default wrist) and ``AIM_PAST`` more. Thinner objects
+    are taken tilted with less, but more does them no harm."""
+    return level_overhang(gripper, GraspOptions().wrist[0]) + AIM_PAST
+
+
 def nearest_edge(edges: tuple[TableEdge, ...], centre: Array) -> TableEdge:
     """The seen edge whose stretch passes nearest ``centre`` (x, y)."""
     return min(edges, key=lambda e: float(np.linalg.norm(e.nearest(centre) - centre)))
@@ -120,7 +128,7 @@ def overhangs_already(points: ArrayLike, edges: tuple[TableEdge, ...], gripper: 
     xy = P[:, :2]
     centre = 0.5 * (xy.min(axis=0) + xy.max(axis=0))
     edge = nearest_edge(edges, centre)
-    reach_past = min(overhang_needed(gripper) + AIM_PAST, MAX_SHARE * float(np.ptp(xy @ edge.outward)))
+    reach_past = min(aimed_overhang(gripper), MAX_SHARE * float(np.ptp(xy @ edge.outward)))
     return float(edge.beyond(xy).max()) >= reach_past - STEP
 
 

@@ -6,7 +6,8 @@ slid until it overhangs, ``grasp/edge.py``). A side of the outline is an edge wh
 it: at ``BEYOND`` outside it, at the table's height, the pixel sees something at least ``DROP`` lower
 (the floor), or something standing there or nothing (an object over the edge, or the arm, hides what is under it; the edge is
 taken to go on straight under it when the edge is seen past at both ends of the stretch). Consecutive such sides along one straight line (within ``LINE_TOL``) are one edge; stretches shorter
-than ``MIN_LENGTH`` are not used. Each edge's line is then placed where the table's own pixels end.
+than ``MIN_LENGTH`` are not used. Each edge's line is then placed where the table's own pixels end, and
+where two edges meet, each runs to the corner (``core.table_edge.corners``).
 """
 
 from __future__ import annotations
@@ -17,7 +18,7 @@ from scipy.ndimage import minimum_filter
 from scipy.spatial import ConvexHull, QhullError
 
 from saygrasp.core.camera import RGBDFrame
-from saygrasp.core.table_edge import TableEdge
+from saygrasp.core.table_edge import TableEdge, corners
 from saygrasp.perception.points import CloudImage
 from saygrasp.perception.result import TablePlane
 
@@ -58,7 +59,7 @@ def seen_edges(table: TablePlane, inliers: NDArray[np.bool_], cloud: CloudImage,
     idx = np.flatnonzero(inliers.ravel())
     table_xy = flat[idx[:: max(1, len(idx) // EDGE_POINTS)], :2]
     edges = [_edge(hull, sides, run, table.height, table_xy, views) for run in _runs(ok, hull, sides)]
-    return tuple(sorted((e for e in edges if e is not None and e.length >= MIN_LENGTH), key=lambda e: -e.length))
+    return corners(tuple(sorted((e for e in edges if e is not None and e.length >= MIN_LENGTH), key=lambda e: -e.length)))
 
 
 def _outward(side: NDArray[np.float64]) -> NDArray[np.float64]:

@@ -151,14 +151,20 @@ TABLE_DEPTH = 1.0  # m below the top
 
 def table_boxes(edge: TableEdge) -> list[tuple[Array, Array, float]]:
     """(centre, half extents, yaw) of the boxes standing for the table by a seen edge: one inside the
-    edge's line, and two past the line beyond the ends of its seen stretch (the table may go on there)."""
+    edge's line, and two past the line beyond the ends of its seen stretch (the table may go on there).
+    At a corner end (``TableEdge.corner_at_start`` / ``_end``) the table stops: the inside box ends there
+    and no box stands past it."""
     n, e = edge.outward, edge.along
     yaw = float(np.arctan2(n[1], n[0]))  # the boxes' x along the outward normal
     z = edge.height - TABLE_DEPTH / 2
-    mid = (edge.start + edge.end) / 2
-    inside = (np.array([*(mid - TABLE_REACH * n), z]), np.array([TABLE_REACH, TABLE_REACH, TABLE_DEPTH / 2]), yaw)
+    lo = 0.0 if edge.corner_at_start else -TABLE_REACH  # along the edge from its start
+    hi = edge.length if edge.corner_at_end else edge.length + TABLE_REACH
+    mid = edge.start + (lo + hi) / 2 * e
+    inside = (np.array([*(mid - TABLE_REACH * n), z]), np.array([TABLE_REACH, (hi - lo) / 2, TABLE_DEPTH / 2]), yaw)
     boxes = [inside]
-    for end, sign in ((edge.start, -1.0), (edge.end, 1.0)):
+    for end, sign, corner in ((edge.start, -1.0, edge.corner_at_start), (edge.end, 1.0, edge.corner_at_end)):
+        if corner:
+            continue
         c = end + sign * TABLE_REACH / 2 * e + TABLE_REACH / 2 * n
         boxes.append((np.array([*c, z]), np.array([TABLE_REACH / 2, TABLE_REACH / 2, TABLE_DEPTH / 2]), yaw))
     return boxes

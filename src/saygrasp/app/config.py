@@ -52,7 +52,7 @@ class PipelineConfig:
     # pinches missed twice), so they only added failed grasps.
     max_regrasps: int = 1
     # A target lying flat, wider than the stroke every way across: slide it over a seen table edge and take
-    # it across its thickness there (app.slide_to_edge). Off by default: on this table the pushes bring a
-    # book from the middle to the side edge, but the last centimetres fall short of the overhang the hand
-    # needs (docs/clear_the_way.md); an object already overhanging a seen edge is taken with it off too.
-    slide_flat: bool = False
+    # it across its thickness there (app.slide_to_edge). On by default: flat_objects 0 -> 50 % on both
+    # arms, clutter_pile request success +1.4 (Panda) and +0.7 (UR5e) points in 50 rounds, grasp success
+    # not lower (docs/clear_the_way.md). An object already overhanging a seen edge is taken with it off too.
+    slide_flat: bool = True

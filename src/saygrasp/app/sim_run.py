@@ -103,7 +103,7 @@ def run_episode(
     pipeline_factory: Callable[[World], Pipeline] | None = None,
     prepare: Callable[[World], Overrides] | None = None,
     judge: EpisodeJudge | None = None,
-    move_others: bool = True, announce: Callable[[str], None] | None = None, slide_flat: bool = False,
+    move_others: bool = True, announce: Callable[[str], None] | None = None, slide_flat: bool = True,
 ) -> PipelineResult:
     """Run one command on one scene in simulation; write the report into ``out_dir``.
 

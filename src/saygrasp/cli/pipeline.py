@@ -66,9 +66,9 @@ def register(subparsers: argparse._SubParsersAction) -> None:
     run.add_argument("--no-moving-others", dest="move_others", action="store_false",
                      help="never move an object the command did not name: refuse when others are in the way "
                           "(default: set them aside or push them first, saying so; docs/clear_the_way.md)")
-    run.add_argument("--slide-flat", action="store_true",
+    run.add_argument("--slide-flat", action=argparse.BooleanOptionalAction, default=True,
                      help="slide a target lying flat (a book, a plate) over a seen table edge and take it there "
-                          "(docs/clear_the_way.md)")
+                          "(default: on; --no-slide-flat refuses it instead; docs/clear_the_way.md)")
     run.add_argument("--seed", type=cli_types.seed, default=None,
                      help="placement seed (default: the scene's placement.seed, as `scene render` uses)")
     run.set_defaults(func=_cmd_run)
@@ -96,9 +96,9 @@ def register(subparsers: argparse._SubParsersAction) -> None:
     bench.add_argument("--voices", nargs="+", metavar="VOICE",
                        help="speech episodes' voices: espeak-ng voice names, or folders of recordings whose "
                             "manifest.yaml maps each command to a file (e.g. tests/data/recordings/en-joe)")
-    bench.add_argument("--slide-flat", action="store_true",
-                       help="slide a target lying flat over a seen table edge and take it there (default: the "
-                            "suite's; docs/clear_the_way.md)")
+    bench.add_argument("--slide-flat", action=argparse.BooleanOptionalAction, default=None,
+                       help="slide a target lying flat over a seen table edge and take it there, or not "
+                            "(default: the suite's slide_flat, on unless it says otherwise; docs/clear_the_way.md)")
     bench.set_defaults(func=_cmd_bench)
 
 

@@ -207,7 +207,7 @@ def run_suite(
     voices: list[str] | None = None,
     ray: str | None = None,
     resume: bool = False,
-    slide_flat: bool = False,
+    slide_flat: bool | None = None,
 ) -> BenchReport:
     """``voices``: speech episodes' voices instead of the suite's (espeak-ng voice names or
     recordings folders, ``speech/recordings.py``). ``out_dir``: a folder path or an
@@ -215,7 +215,7 @@ def run_suite(
     record is appended to its ``episodes.jsonl`` as it finishes, and ``resume`` runs only the
     episodes not in it. ``workers``: local processes (default 1), or with ``ray="local"`` the
     local Ray's CPUs (default all); ``ray``: a cluster's address, or "local" (``eval.ray_backend``).
-    ``slide_flat``: targets lying flat are slid over a table edge (the suite's ``slide_flat``)."""
+    ``slide_flat``: targets lying flat are slid over a table edge, or not (None: the suite's ``slide_flat``)."""
     for name, value, low in (("workers", workers, 1), ("rounds", rounds, 1), ("limit", limit, 1)):
         if value is not None and (isinstance(value, bool) or not isinstance(value, (int, np.integer)) or value < low):
             raise SaygraspError(f"{name} must be a whole number, {low} or more (got {value!r})",
@@ -232,8 +232,8 @@ def run_suite(
         suite = suite.model_copy(update={"depth_noise": None if depth_noise == "none" else depth_noise})
     if lighting is not None:
         suite = suite.model_copy(update={"lighting": lighting})
-    if slide_flat:
-        suite = suite.model_copy(update={"slide_flat": True})
+    if slide_flat is not None:
+        suite = suite.model_copy(update={"slide_flat": slide_flat})
     chosen, robot = robot, robot or suite.robot
     fn, jobs, metric_fn, on_failure = _jobs(suite, path, robot, rounds, limit, chosen)
     out = None if out_dir is None else out_dir if isinstance(out_dir, OutputFolder) else OutputFolder.open(out_dir, "bench")

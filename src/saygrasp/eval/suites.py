@@ -106,7 +106,7 @@ class Suite(_Strict):
     # the scene lights: the default ones, or drawn per episode around them (sim/lighting.py)
     lighting: Literal["fixed", "varied"] = "fixed"
     # slide a target lying flat over a seen table edge (app.slide_to_edge; PipelineConfig.slide_flat)
-    slide_flat: Annotated[bool, Field(strict=True)] = False
+    slide_flat: Annotated[bool, Field(strict=True)] = True
 
 
     @model_validator(mode="after")
@@ -175,7 +175,7 @@ class EpisodeSpec:
     speech: dict[str, Any] | None = None
     audio: str | None = None
     occluder_command: str | None = None  # e.g. "pick up the {target} behind the {occluder}"
-    slide_flat: bool = False  # the pipeline's PipelineConfig.slide_flat (the suite's)
+    slide_flat: bool = True  # the pipeline's PipelineConfig.slide_flat (the suite's)
     robot: str | None = None  # the arm instead of the scene's (``bench --robot`` on explicit episodes)
 
 

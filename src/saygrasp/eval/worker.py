@@ -34,7 +34,7 @@ class Worker:
             self._with = (key, unseen_library(key, base=self.library))
         return self._with[1]
 
-    def pipeline(self, world: World, slide_flat: bool = False) -> Pipeline:
+    def pipeline(self, world: World, slide_flat: bool = True) -> Pipeline:
         """The robot's pipeline, for ``world``'s scene, with ``PipelineConfig.slide_flat`` as given."""
         name = world.robot.name
         if name not in self.pipelines:

@@ -2,9 +2,9 @@ name: flat_objects
 description: >
   Issue 20's flat objects: a book, a plate, a cereal box on its face and a bowl upside down, each
   alone and among three others, one request each (the default table and front camera). Each is
-  wider than either hand opens in every horizontal direction and leaves no room under it. With
-  --slide-flat the robot slides it over a table edge and takes it across its thickness there
-  (docs/clear_the_way.md); without, it refuses.
+  wider than either hand opens in every horizontal direction and leaves no room under it. The robot
+  slides it over a table edge and takes it across its thickness there (docs/clear_the_way.md); with
+  --no-slide-flat it refuses.
 protocol: episodes
 robot: panda
 episodes:

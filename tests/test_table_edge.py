@@ -7,7 +7,7 @@ import numpy as np
 import pytest
 
 from saygrasp.core.gripper import PANDA_HAND
-from saygrasp.core.table_edge import TableEdge, corners
+from saygrasp.core.table_edge import TableEdge, corners, remembered
 from saygrasp.grasp.edge import END_MARGIN, clear_of_table
 from saygrasp.grasp.planner_boxes import hand_boxes
 from saygrasp.grasp.slide import (
@@ -184,6 +184,21 @@ def test_two_seen_edges_that_meet_end_at_their_corner():
     assert np.allclose(side.end, SIDE.end) and side.outward @ SIDE.outward == 1.0
 
 
+def test_an_edge_an_object_now_hides_is_remembered_from_an_earlier_view():
+    # This view sees the side edge only up to x = 0.12 (a book slid over it hides the rest from the camera);
+    # an earlier one saw it to 0.36, and saw an edge this view does not see at all.
+    now = (TableEdge(np.array([-0.2, 0.6]), np.array([0.12, 0.601]), np.array([0.0, 1.0]), 0.0), NEAR)
+    back = TableEdge(np.array([0.9, -0.6]), np.array([0.9, 0.6]), np.array([1.0, 0.0]), 0.0)
+    edges = remembered(now, (SIDE, back, FAR_SIDE))
+    side = next(e for e in edges if e.outward[1] > 0.99)
+    xs = sorted([side.start[0], side.end[0]])
+    assert abs(xs[0] + 0.2) < 1e-3 and abs(xs[1] - 0.36) < 2e-3 and side.corner_at_start != side.corner_at_end
+    assert any(np.allclose(e.start, back.start) for e in edges) and len(edges) == 4
+    # An edge 3 cm off the line is another edge, not more of this one.
+    other = TableEdge(np.array([0.0, 0.63]), np.array([0.3, 0.63]), np.array([0.0, 1.0]), 0.0)
+    assert len(remembered(now, (other,))) == 3
+
+
 def _in_boxes(point, boxes) -> bool:
     for centre, half, yaw in boxes:
         c, s = np.cos(yaw), np.sin(yaw)
@@ -225,12 +240,13 @@ def test_a_book_overhanging_a_seen_edge_is_lifted_across_its_thickness(library):
     assert result.plan is not None and result.plan.grasp.kind == "edge"
 
 
-def test_a_flat_book_in_the_middle_is_refused_as_lying_flat(library):
+def test_a_flat_book_in_the_middle_is_refused_as_lying_flat_when_it_may_not_be_slid(library):
     from saygrasp.app.sim_run import run_episode
 
     scene = {"robot": {"name": "panda"}, "objects": [{"name": "book", "colour": "red", "position": [0.5, 0.0]}]}
-    result = run_episode(scene, say="pick up the red book", library=library)
+    result = run_episode(scene, say="pick up the red book", library=library, slide_flat=False)
     assert result.status == "failed" and result.lies_flat and "lies flat" in result.reason
+    assert [a.kind for a in result.actions] == ["grasp"]  # nothing moved
 
 
 def test_what_stands_in_the_way_of_a_slide_is_named_and_its_way_kept_free():
@@ -263,6 +279,22 @@ def test_a_book_lying_flat_in_the_middle_is_slid_to_the_edge_and_lifted(library)
     assert result.status == "success", (result.reason, [a.sentence() for a in result.actions])
     assert slides and all(a.status == "done" for a in slides) and result.plan.grasp.kind == "edge"
     # Scored by ground truth: lifted, and the right object, though it was slid away from where it was first seen.
+    assert judge.score.grasp_success and judge.score.right_instance
+
+
+@pytest.mark.slow
+def test_a_book_slid_to_where_it_hides_the_edge_from_the_camera_is_still_taken_there(library):
+    # Square to the edge from the start, the book is slid to x = 0.17-0.32 m, and from there it hides the
+    # side edge beyond x = 0.12 from the camera: only the earlier views saw the edge beside it.
+    from saygrasp.app.sim_run import run_episode
+    from saygrasp.eval.episode import GroundTruthJudge
+
+    scene = {"robot": {"name": "panda"}, "objects": [{"name": "book", "colour": "red", "instance": "target",
+                                                      "position": [0.5, 0.0]}]}
+    judge = GroundTruthJudge("target")
+    result = run_episode(scene, say="pick up the red book", library=library, judge=judge)
+    assert result.status == "success", (result.reason, [a.sentence() for a in result.actions])
+    assert any(a.kind == "slide" for a in result.actions) and result.plan.grasp.kind == "edge"
     assert judge.score.grasp_success and judge.score.right_instance
 
 

@@ -39,11 +39,14 @@ from saygrasp.app.set_aside import Announce, Move, set_aside, words
 from saygrasp.app.slide_to_edge import slide_blocker, slide_to_edge
 from saygrasp.core.camera import RGBDFrame
 from saygrasp.core.command import Command
+from saygrasp.core.errors import SaygraspError
+from saygrasp.core.table_edge import TableEdge
 from saygrasp.grasp.blockers import BlockedGrasps, blocking_counts
 from saygrasp.grasp.options import GraspOptions
 from saygrasp.grasp.refusal import box_footprint, lies_flat
 from saygrasp.grasp.tried import FailedGrasp
 from saygrasp.objects.library import ObjectLibrary
+from saygrasp.perception.look import SceneLook
 from saygrasp.perception.result import PerceptionResult
 from saygrasp.robot.driver import RobotDriver
 
@@ -80,6 +83,7 @@ def run_clearing(pipeline: Pipeline, frame: RGBDFrame, driver: RobotDriver, look
     tried: list[Tried] = []  # where chosen objects were, and where set-aside ones went
     failed: list[FailedGrasp] = []  # the target's grasps that failed (grasp.tried)
     counts = {"moved": 0, "refused": 0}
+    edges: tuple[TableEdge, ...] = ()  # the table's edges the views so far saw (an object slid over one hides it)
     while look is not None and config.execute:
         failed_grasp = _failed_grasp(result)
         if failed_grasp is not None:
@@ -96,9 +100,11 @@ def run_clearing(pipeline: Pipeline, frame: RGBDFrame, driver: RobotDriver, look
         assert command is not None  # a refusal at perception or grasp, or a grasp, comes after the command
         actions.append(Action("look", _target_name(command, result.perception), why))
         last = time.perf_counter()
+        edges = _table_edges(result) or edges
         view = look()
         result = pipeline.run(view, driver, text=command.text or "", command=command, failed_grasps=failed,
-                              progress=run_args.get("progress"), confirm=_not_moved(actions, run_args.get("confirm")))
+                              progress=run_args.get("progress"), confirm=_not_moved(actions, run_args.get("confirm")),
+                              scene=_look_knowing(pipeline, driver, view, edges))
         final = time.perf_counter() - last
         if result.status == "planned" and result.reason.startswith(MOVED_IT):  # not what was asked for: refuse
             result.status, result.stage = "failed", "perception"
@@ -191,6 +197,23 @@ def _clear_slide(pipeline: Pipeline, driver: RobotDriver, result: PipelineResult
         tried.append((np.asarray(action.where), move.object_name, True))
     counts["moved" if action.status != "refused" else "refused"] += 1
     return "the scene changed" if action.status == "done" else ""
+
+
+def _table_edges(result: PipelineResult) -> tuple[TableEdge, ...]:
+    table = result.perception.table if result.perception is not None else None
+    return table.edges if table is not None else ()
+
+
+def _look_knowing(pipeline: Pipeline, driver: RobotDriver, view: RGBDFrame, edges: tuple[TableEdge, ...]
+                  ) -> SceneLook | None:
+    """The look at a fresh view with the table's edges the earlier views saw (the table has not moved);
+    None (the run looks itself, and says what is wrong with the view) when none were seen or it fails."""
+    if not edges:
+        return None
+    try:
+        return pipeline.look(view, driver.joint_positions(), driver.gripper_opening(), colours="none", known_edges=edges)
+    except SaygraspError:
+        return None
 
 
 def _flat(result: PipelineResult, pipeline: Pipeline) -> bool:

@@ -1,10 +1,10 @@
 """The whole chain: speech -> text -> Command -> perception -> pose -> grasp -> motion -> outcome.
 
-This module is the one place that knows every stage. ``Pipeline.run`` walks one command through named
-steps (listen, understand, perceive, grasp, plan the motion, execute); each step is timed, and each step's
-failure becomes a ``PipelineResult`` with a ``status``, the ``stage`` that stopped and a ``reason``, instead
-of an exception. Nothing here reads the simulator's ground truth: the pipeline sees one RGB-D frame, the
-object library, the robot's model and a driver.
+This module is the one place that knows every stage. ``Pipeline.run`` walks one command through named steps
+(listen, understand, perceive, grasp, plan the motion, execute); each step is timed, and each step's failure
+becomes a ``PipelineResult`` with a ``status``, the ``stage`` that stopped and a ``reason``, instead of an
+exception. Nothing here reads the simulator's ground truth: the pipeline sees one RGB-D frame, the object
+library, the robot's model and a driver.
 """
 
 from __future__ import annotations
@@ -33,6 +33,7 @@ from saygrasp.core.camera import RGBDFrame
 from saygrasp.core.command import Command
 from saygrasp.core.errors import SaygraspError
 from saygrasp.core.pose import ObjectPose
+from saygrasp.core.table_edge import TableEdge
 from saygrasp.grasp.blockers import LiesFlat
 from saygrasp.grasp.plan import plan_grasps
 from saygrasp.grasp.planner_boxes import PlannerBoxes
@@ -61,8 +62,7 @@ class Pipeline:
     """Runs commands against one robot. Models load lazily, once per ``Pipeline``.
 
     ``library`` is the object library; ``robot`` the ``RobotModel`` of the arm that the run's driver moves.
-    The pipeline never touches a simulator: a camera frame comes in, joint commands go out through the driver.
-    """
+    The pipeline never touches a simulator: a camera frame comes in, joint commands go out through the driver."""
 
     def __init__(self, library: ObjectLibrary, robot: RobotModel, config: PipelineConfig | None = None,
                  T_world_base: NDArray[np.float64] | None = None) -> None:
@@ -160,9 +160,8 @@ class Pipeline:
         ``scene``: ``look`` of this ``frame`` made ahead (or a callable waiting for it) to decide on.
         ``failed_grasps``: grasps that failed on this object; not tried again (``grasp.tried``).
 
-        Every failure comes back as a result with ``stage`` and ``reason``; the arm
-        moves only once a reachable, collision-free grasp plan exists.
-        """
+        Every failure comes back as a result with ``stage`` and ``reason``; the arm moves only once a
+        reachable, collision-free grasp plan exists."""
         if (text is None) == (audio is None):
             raise ValueError("give exactly one of text or audio")
         timer = Timer()
@@ -247,11 +246,12 @@ class Pipeline:
             return None
         return transcript.command
 
-    def look(self, frame: RGBDFrame, joints: NDArray[np.float64], opening: float | None, colours: str = "seen") -> SceneLook:
-        """Perception's command-free part (``perception.look``) on ``frame``, the arm blanked out as it
-        stood when the frame was taken; safe on another thread while this one only listens."""
+    def look(self, frame: RGBDFrame, joints: NDArray[np.float64], opening: float | None, colours: str = "seen",
+             known_edges: tuple[TableEdge, ...] = ()) -> SceneLook:
+        """Perception's command-free part (``perception.look``) on ``frame``, the arm blanked out as it stood
+        then; safe on another thread while this one only listens. ``known_edges``: seen in earlier views."""
         return look(self.self_filter.filter_frame(frame, joints, opening), self.library, templates=self.templates,
-                    colours=colours)
+                    colours=colours, known_edges=known_edges)
 
     def _perceive(self, turn: Turn) -> PipelineResult | None:
         """Perception: the instance the command means and its pose, good enough to grasp."""

@@ -75,3 +75,25 @@ def corners(edges: tuple[TableEdge, ...]) -> tuple[TableEdge, ...]:
         out.append(TableEdge(ends["start"], ends["end"], edge.outward, edge.height,
                              corner_at_start=marks["start"], corner_at_end=marks["end"]))
     return tuple(out)
+
+
+SAME_LINE_COS = 0.9986  # two edges within 3 degrees of each other ...
+SAME_LINE_OFFSET = 0.015  # ... and this close (m) lie on one line
+
+
+def remembered(seen: tuple[TableEdge, ...], known: tuple[TableEdge, ...]) -> tuple[TableEdge, ...]:
+    """The edges of this view (``seen``) with those of earlier views of the same table (``known``): the
+    table does not move, but an object slid over an edge hides it from the camera. An edge on the line of
+    a seen one widens its stretch to both; one not seen now is kept as it was. Corners are found again."""
+    out = list(seen)
+    for old in known:
+        for k, new in enumerate(out):
+            ends = np.vstack([old.start, old.end])
+            if float(old.outward @ new.outward) >= SAME_LINE_COS and np.all(np.abs(new.beyond(ends)) <= SAME_LINE_OFFSET):
+                s = np.concatenate([[0.0, new.length], (ends - new.start) @ new.along])
+                out[k] = TableEdge(new.start + s.min() * new.along, new.start + s.max() * new.along, new.outward,
+                                   new.height)
+                break
+        else:
+            out.append(TableEdge(old.start, old.end, old.outward, old.height))
+    return corners(tuple(sorted(out, key=lambda e: -e.length)))

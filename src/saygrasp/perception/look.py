@@ -27,6 +27,7 @@ from numpy.typing import NDArray
 
 from saygrasp.core.camera import RGBDFrame
 from saygrasp.core.errors import PerceptionError
+from saygrasp.core.table_edge import TableEdge, remembered
 from saygrasp.perception.colour import NAMES, canonical, classify_rgb8
 from saygrasp.perception.denoise import NOISY_AT_1M, smooth_depth
 from saygrasp.perception.join_colours import join_colour_cuts
@@ -190,11 +191,13 @@ def templates_for(library: ObjectLibrary | None) -> TemplateBank:
 
 
 def look(frame: RGBDFrame, library: ObjectLibrary | None = None, options: PerceptionOptions | None = None,
-         templates: TemplateBank | None = None, colours: Literal["none", "seen"] | list[ColourKey] = "none") -> SceneLook:
+         templates: TemplateBank | None = None, colours: Literal["none", "seen"] | list[ColourKey] = "none",
+         known_edges: tuple[TableEdge, ...] = ()) -> SceneLook:
     """The command-free part of perception on one view.
 
     ``colours``: the segmentations to make now besides none made ("none"), the unhinted one and one
     per colour seen on the table ("seen": for a look made while the person speaks), or these hints.
+    ``known_edges``: the table's edges seen in earlier views of it (``core.table_edge.remembered``).
     Raises PerceptionError for unusable camera data or an empty library."""
     opt = options or PerceptionOptions()
     t0 = time.perf_counter()
@@ -202,7 +205,7 @@ def look(frame: RGBDFrame, library: ObjectLibrary | None = None, options: Percep
     timings = {"templates": time.perf_counter() - t0}
     t = time.perf_counter()
     rng = np.random.default_rng(opt.seed)
-    frame, cloud, table, on_table, heights, tall = _table_and_objects(frame, bank, rng, opt)
+    frame, cloud, table, on_table, heights, tall = _table_and_objects(frame, bank, rng, opt, known_edges)
     timings["points_table"] = time.perf_counter() - t
     scene = SceneLook(frame, cloud, table, on_table, heights, tall, bank, opt, timings, Draws.of(rng))
     wanted = [] if colours == "none" else ([(), *scene.seen_colours()] if colours == "seen" else list(colours))
@@ -211,14 +214,16 @@ def look(frame: RGBDFrame, library: ObjectLibrary | None = None, options: Percep
     return scene
 
 
-def _table_and_objects(frame: RGBDFrame, bank: TemplateBank, rng: np.random.Generator, opt: PerceptionOptions
+def _table_and_objects(frame: RGBDFrame, bank: TemplateBank, rng: np.random.Generator, opt: PerceptionOptions,
+                       known_edges: tuple[TableEdge, ...] = ()
                        ) -> tuple[RGBDFrame, CloudImage, TablePlane, NDArray[np.bool_], NDArray[np.float64], NDArray[np.bool_]]:
     """The table plane and which pixels stand on it: (frame, its points, the table, on-table mask,
     heights above the table, pixels too tall for any library object). A noisy camera's frame
     comes back with its depth smoothed."""
     cloud = backproject(frame)
     table, inliers = fit_table(cloud, rng)
-    table = replace(table, edges=seen_edges(table, inliers, cloud, frame))
+    edges = seen_edges(table, inliers, cloud, frame)
+    table = replace(table, edges=remembered(edges, known_edges) if known_edges else edges)
     if table.noise_at_1m > NOISY_AT_1M:
         # A real camera's depth: smooth it (edges kept). The table and its noise stay as measured on
         # the raw depth: smoothing lifts table pixels beside an object by up to the raw noise, so the

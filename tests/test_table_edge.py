@@ -11,11 +11,13 @@ from saygrasp.core.table_edge import TableEdge, corners, remembered
 from saygrasp.grasp.edge import END_MARGIN, clear_of_table
 from saygrasp.grasp.planner_boxes import hand_boxes
 from saygrasp.grasp.slide import (
+    COM_MARGIN,
     MAX_AIM_DEG,
     MAX_SHARE,
     MAX_STEP,
     aimed_overhang,
     overhangs_already,
+    safe_overhang,
     slide_blockers,
     slide_candidates,
 )
@@ -161,13 +163,15 @@ def test_a_slide_goes_toward_the_nearest_seen_edge_in_steps_and_not_through_othe
 
 
 def test_a_slide_stops_short_of_tipping_the_object_over():
-    # Near the edge already: the last push leaves at most MAX_SHARE of its width past the edge.
+    # Near the edge already: the last push leaves at most MAX_SHARE of its width past the edge, and its
+    # middle COM_MARGIN inside it.
     book = _footprint(0.15, 0.6 - 0.075 + 0.01, sx=0.22, sy=0.15)
     pushes = slide_candidates(book, np.zeros((0, 3)), (EDGE,), 0.0, HULL, PANDA_HAND)
     assert pushes
     p = pushes[0]
     front_after = (book[:, :2] @ p.direction).max() + (p.end_centre[:2] - (book[:, :2].min(0) + book[:, :2].max(0)) / 2) @ p.direction
     assert front_after - 0.6 <= min(aimed_overhang(PANDA_HAND), MAX_SHARE * 0.15) + 1e-6
+    assert front_after - 0.6 <= safe_overhang(PANDA_HAND, 0.15) + 1e-6 and p.end_centre[1] <= 0.6 - COM_MARGIN + 1e-6
 
 
 SIDE = TableEdge(np.array([-0.185, 0.597]), np.array([0.36, 0.6]), np.array([0.0, 1.0]), 0.0)
@@ -300,7 +304,7 @@ def test_a_book_slid_to_where_it_hides_the_edge_from_the_camera_is_still_taken_t
 
 def test_an_object_overhanging_as_far_as_is_safe_is_not_slid_further():
     width = 0.15
-    safe = MAX_SHARE * width  # less than the Panda's aimed_overhang for a 15 cm book
+    safe = safe_overhang(PANDA_HAND, width)  # less than the Panda's aimed_overhang for a 15 cm book
     at_limit = _footprint(0.15, 0.6 + safe - width / 2, sx=0.22, sy=width)
     assert overhangs_already(at_limit, (EDGE,), PANDA_HAND)
     assert slide_candidates(at_limit, np.zeros((0, 3)), (EDGE,), 0.0, HULL, PANDA_HAND) == []

@@ -6,7 +6,8 @@ push), toward the seen stretch of an edge: along the edge's outward normal, or a
 point of the stretch (less a margin at its ends) when the object lies beside its end. The push stops when the object reaches past
 the edge by the overhang a level hand needs (``aimed_overhang``: its wrist's half-width and the finger's
 half-width beyond the edge, and a clearance) and ``AIM_PAST`` more, but never by more than ``MAX_SHARE`` of the object's own
-length across the edge, so that its centre of mass stays on the table. A rectangular object is pushed off its middle so that it turns until a side faces the edge
+length across the edge and never with its middle less than ``COM_MARGIN`` inside the edge, so that its
+centre of mass stays on the table (``safe_overhang``). A rectangular object is pushed off its middle so that it turns until a side faces the edge
 (``TURN_GAIN``; a corner overhanging leaves no room for the hand). One push slides it ``MAX_STEP`` at
 most: a long push turns the object off the fingers' line, so the app looks again and pushes on
 (``app/clear_way.py``, ``MAX_SLIDES``). The sliding footprint must keep
@@ -40,6 +41,10 @@ from saygrasp.grasp.push import (
 Array = NDArray[np.float64]
 
 MAX_SHARE = 0.42  # of the object's length across the edge that may overhang
+# m the footprint's middle stays inside the edge at least: the last push of a slide can carry the object on
+# past where it aims (a bowl upside down, 150 mm across, aimed with its middle 9 mm inside, fell off the
+# table: flat_objects, UR5e, bowl among others)
+COM_MARGIN = 0.02
 MAX_AIM_DEG = 50.0  # a push aimed at the stretch's end may turn this far from the edge's normal
 MAX_STEP = 0.2  # m one push slides the object at most (the app looks again and pushes on)
 # m past the overhang the hand needs that a slide aims for: pushes leave a flat object 1-2.5 cm short of where
@@ -75,7 +80,7 @@ def slide_candidates(points: ArrayLike, others: ArrayLike, edges: tuple[TableEdg
     # The nearest edge only: pushes that brought it close to one must not take it over to another.
     for edge in (nearest_edge(edges, centre),):
         across = float(np.ptp(xy @ edge.outward))
-        reach_past = min(aimed_overhang(gripper), MAX_SHARE * across)
+        reach_past = safe_overhang(gripper, across)
         for end_centre in _ends(edge, xy, centre, reach_past):
             d = end_centre - centre
             slide = float(np.linalg.norm(d))
@@ -113,6 +118,12 @@ def aimed_overhang(gripper: GripperGeometry) -> float:
     return level_overhang(gripper, GraspOptions().wrist[0]) + AIM_PAST
 
 
+def safe_overhang(gripper: GripperGeometry, across: float) -> float:
+    """How far past the edge (m) a slide takes an object ``across`` m long across the edge: as far as the hand
+    needs (``aimed_overhang``), at most ``MAX_SHARE`` of its length, its middle ``COM_MARGIN`` inside."""
+    return min(aimed_overhang(gripper), MAX_SHARE * across, across / 2 - COM_MARGIN)
+
+
 def nearest_edge(edges: tuple[TableEdge, ...], centre: Array) -> TableEdge:
     """The seen edge whose stretch passes nearest ``centre`` (x, y)."""
     return min(edges, key=lambda e: float(np.linalg.norm(e.nearest(centre) - centre)))
@@ -128,7 +139,7 @@ def overhangs_already(points: ArrayLike, edges: tuple[TableEdge, ...], gripper: 
     xy = P[:, :2]
     centre = 0.5 * (xy.min(axis=0) + xy.max(axis=0))
     edge = nearest_edge(edges, centre)
-    reach_past = min(aimed_overhang(gripper), MAX_SHARE * float(np.ptp(xy @ edge.outward)))
+    reach_past = safe_overhang(gripper, float(np.ptp(xy @ edge.outward)))
     return float(edge.beyond(xy).max()) >= reach_past - STEP
 
 

@@ -141,6 +141,9 @@ def test_each_grasp_the_arm_made_is_an_attempt_and_heaps_report_actions_by_size(
     assert "actions per successful request, 5-8 on the table" not in metrics  # no success there
     small = [dict(t, on_table=min(t["on_table"], 5)) for t in turns]  # a 5-object pile: no rows by size
     assert not any("on the table" in name for name, _ in clutter_metrics([{"objects": 4, "turns": small}]))
+    # What ended on the floor is counted over the rounds (two rounds: one each).
+    fell = [{"objects": 5, "turns": turns, "fell": ["book"]}, {"objects": 5, "turns": turns, "fell": ["cup"]}]
+    assert dict(clutter_metrics(fell))["objects off the table"] == 2 and metrics["objects off the table"] == 0
 
 
 @pytest.mark.parametrize("status, stage, moved", [

@@ -144,7 +144,7 @@ def test_a_hidden_target_is_found_after_the_object_that_hid_it_is_set_aside(libr
         first, score, _ = _ask(world, library, colour_of, "sponge")
         assert score.grasp_success, first.reason
         remaining = [n for n in colour_of if n in world.instances]
-        _clear_away(world, remaining, score, 0)
+        _clear_away(world, remaining, score, 0, {})
         world.set_arm_qpos(world.robot.home_qpos)
         world.settle(0.5)
         result, score, said = _ask(world, library, colour_of, "toy_figure")

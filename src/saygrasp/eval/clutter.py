@@ -129,19 +129,22 @@ def _turn(world: World, pipeline: Pipeline, target: str, text: str) -> tuple[dic
     return turn, score
 
 
-def _clear_away(world: World, remaining: list[str], score: EpisodeScore, slot: int) -> tuple[int, int]:
-    """Whatever was lifted clear, and whatever fell off the table, leaves the scene.
-    Returns (objects parked, objects removed by a grasp)."""
+def _clear_away(world: World, remaining: list[str], score: EpisodeScore | None, slot: int, record: dict[str, Any]
+                ) -> tuple[int, int]:
+    """Whatever was lifted clear, and whatever fell off the table (listed in ``record["fell"]``), leaves the
+    scene. Returns (objects parked, objects removed by a grasp)."""
     poses = gt.object_poses(world)
     parked = removed = 0
     for n in list(remaining):
-        lifted = n == score.lifted_instance and (score.lift_height or 0.0) >= LIFT_SUCCESS_HEIGHT
-        fell = poses[n][2, 3] < world.scene.table.height - 0.05
+        lifted = score is not None and n == score.lifted_instance and (score.lift_height or 0.0) >= LIFT_SUCCESS_HEIGHT
+        fell = not lifted and poses[n][2, 3] < world.scene.table.height - 0.05
         if lifted or fell:
             _park(world, n, slot + parked)
             parked += 1
             remaining.remove(n)
             removed += int(lifted)
+            if fell:
+                record.setdefault("fell", []).append(n)
     return parked, removed
 
 
@@ -177,13 +180,15 @@ def _play_round(world: World, suite: Suite, colour_of: dict[str, tuple[str, str]
         if not turn["executed"]:
             declined.add(target)  # the target was not tried: ask for another object
             if any(a["kind"] in ("set_aside", "push", "slide") and a["status"] != "refused" for a in turn["actions"]):
-                # Others were moved for it (app.clear_way): the arm goes home, as after a grasp.
+                # Others were moved for it (app.clear_way): the arm goes home, as after a grasp, and what the
+                # moves pushed off the table leaves the scene.
                 world.set_arm_qpos(world.robot.home_qpos)
                 world.settle(0.5)
+                slot += _clear_away(world, remaining, None, slot, record)[0]
             continue
         declined.clear()  # the arm touched the scene: every object may be worth asking for again
         failures_in_a_row = 0 if score.grasp_success else failures_in_a_row + 1
-        parked, lifted = _clear_away(world, remaining, score, slot)
+        parked, lifted = _clear_away(world, remaining, score, slot, record)
         slot, removed = slot + parked, removed + lifted
         world.set_arm_qpos(world.robot.home_qpos)
         world.settle(0.5)
@@ -261,6 +266,8 @@ def clutter_metrics(records: list[dict[str, Any]]) -> list[tuple[str, float]]:
         ("slides tried", float(sum(a["kind"] == "slide" for t in turns for a in t.get("actions", ())))),
         ("slides done", float(sum(a["kind"] == "slide" and a["status"] == "done"
                                   for t in turns for a in t.get("actions", ())))),
+        # Objects that ended on the floor, not lifted: pushed, slid or knocked off the table.
+        ("objects off the table", float(sum(len(r.get("fell", ())) for r in records))),
         *_by_heap_size(turns),
         *unlisted_metrics(turns),
         *unseen_metrics(turns),

@@ -87,7 +87,7 @@ class _ScriptedPipeline:
         how = self.script[len(self.calls) - 1]
         shift = 0.02 * len(self.calls)  # the object is seen a little elsewhere each time
         pose = SimpleNamespace(T_world_obj=make_transform(np.eye(3), [0.5 + shift, 0.0, 0.0]))
-        perception = SimpleNamespace(pose=pose, target_object="mug", target=None)
+        perception = SimpleNamespace(pose=pose, target_object="mug", target=None, table=None)
         command = Command(action="pick", target=NounPhrase(head="mug", object_names=("mug",), words="mug"),
                           text="pick up the mug")
         plan = SimpleNamespace(grasp=Grasp(_top_down(0.5 + shift, 0.0), 0.06, 0.05, "box", 1.0))

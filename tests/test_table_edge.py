@@ -311,3 +311,24 @@ def test_an_object_overhanging_as_far_as_is_safe_is_not_slid_further():
     short = _footprint(0.15, 0.6 + 0.01 - width / 2, sx=0.22, sy=width)
     assert not overhangs_already(short, (EDGE,), PANDA_HAND)
     assert slide_candidates(short, np.zeros((0, 3)), (EDGE,), 0.0, HULL, PANDA_HAND)
+
+
+@pytest.mark.parametrize("size_mm, counts, slid", [
+    ((71, 147, 8), {"hits_table": 3100, "too_wide": 90}, True),  # a phone: narrower than the stroke, no top grasp
+    ((156, 230, 30), {"hits_table": 2000, "too_wide": 600}, True),  # a book: wider than the stroke every way
+    ((66, 66, 120), {"hits_table": 10, "too_wide": 50}, False),  # standing: its sides are in reach, not an edge's
+    ((150, 150, 90), {"hits_table": 100, "too_wide": 900}, False),  # thicker than the hand opens
+])
+def test_what_no_grasp_from_above_fits_is_slid_when_it_lies_flat_and_its_thickness_fits(size_mm, counts, slid):
+    from types import SimpleNamespace
+
+    from saygrasp.core.pose import OrientedBox
+    from saygrasp.grasp.blockers import LiesFlat
+    from saygrasp.grasp.options import GraspOptions
+    from saygrasp.grasp.plan import _refusal
+
+    half = np.array(size_mm, dtype=float) / 2000.0
+    box = OrientedBox(np.array([0.5, 0.0, half[2]]), np.eye(3), half)
+    scene = SimpleNamespace(box=box, gripper=PANDA_HAND, options=GraspOptions(), table_height=0.0)
+    err = _refusal("thing", scene, counts, [])
+    assert isinstance(err, LiesFlat) is slid, err

@@ -10,8 +10,9 @@ The planner is a short loop over one choice (``next_move``), made from the last 
   hide it, the one taking most of the view is set aside (it may lie under or behind it);
 * perception sees it but the pose does not explain its points (something lies on or against it): the
   highest object touching it is set aside;
-* the target lies flat, wider than the hand opens every way across: it is slid over a seen edge of the
-  table (``slide_to_edge.py``) and taken across its thickness there.
+* the target lies flat (lower than it is wide, its thickness fits the hand) and no grasp from above fits it
+  with nothing in the way (a book wider than the hand opens; a phone whose top grasps all touch the table):
+  it is slid over a seen edge of the table (``slide_to_edge.py``) and taken there.
 
 Each set-aside is a normal pick (``set_aside.py``: its own perception, pose, grasps, motion plan) and a
 put-down beside the target, further away, said aloud before the arm moves. An object that cannot be picked

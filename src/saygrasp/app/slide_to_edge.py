@@ -63,6 +63,6 @@ def slide_to_edge(pipeline: Pipeline, driver: RobotDriver, perception: Perceptio
                           "my hand still cannot take it there")
         return refuse(f"there is no clear way to slide the {words(move.object_name)} over the table's edge")
     return run_push(pipeline, driver, perception, frame, move, pushes,
-                    lambda side: (f"the {words(move.object_name)} lies flat, too wide for my hand; I will slide it "
-                                  f"{side} until it overhangs the table's edge, and take it there"),
+                    lambda side: (f"the {words(move.object_name)} lies flat and my hand cannot take it from above; "
+                                  f"I will slide it {side} until it overhangs the table's edge, and take it there"),
                     announce, kind="slide", back=True)  # the next view must see the edge, not the arm

@@ -43,8 +43,8 @@ class BlockedGrasps:
 
 
 class LiesFlat(GraspError):
-    """No grasp works and the object lies flat, wider than the stroke every way across: only an edge grasp
-    (slid over a table edge, ``grasp/slide.py``) can take it."""
+    """No grasp works, nothing is in the way, and the object lies flat (lower than it is wide) with a
+    thickness the hand fits: an edge grasp (slid over a table edge, ``grasp/slide.py``) can take it."""
 
 
 class HemmedIn(GraspError):

@@ -207,11 +207,16 @@ def _refusal(name: str, scene: GraspScene, counts: dict[str, int], refused: list
     limit = gripper.max_opening - opt.width_margin
     box_narrowest = 2.0 * float(np.min(box.half_extents))
     problem = failure_message(name, box, scene.table_height, gripper, opt, counts)
-    flat = lies_flat(*box_footprint(box, scene.table_height), limit)
+    horizontal, top = box_footprint(box, scene.table_height)
+    flat = lies_flat(horizontal, top, limit)
     fix = failure_fix(counts, box_narrowest, limit, flat)
     if not counts.get("hits_scene"):
-        # Its thickness fits the hand: slid over a table edge it can be taken (app.slide_to_edge).
-        return LiesFlat(problem, fix) if flat and box_narrowest <= limit else GraspError(problem, fix)
+        # Nothing in the way, no grasp from above fits, it is lower than it is wide and its thickness fits the
+        # hand: slid over a table edge it can be taken across its thickness (app.slide_to_edge). Wider than the
+        # stroke every way is one reason (a book); a phone 71 mm wide under an 80 mm stroke, whose every top
+        # grasp hits the table or is too wide by the camera's few mm, is another.
+        low = 2.0 * top < horizontal and box_narrowest <= limit
+        return LiesFlat(problem, fix) if low else GraspError(problem, fix)
     T, opening, reason = (np.concatenate([batch[k] for batch in refused]) for k in (0, 1, 4))
     hit = reason == "hits_scene"
     return HemmedIn(problem, fix, BlockedGrasps(T[hit], opening[hit], opt.pregrasp_distance, scene.obstacle_clearance))

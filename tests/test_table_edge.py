@@ -332,3 +332,37 @@ def test_what_no_grasp_from_above_fits_is_slid_when_it_lies_flat_and_its_thickne
     scene = SimpleNamespace(box=box, gripper=PANDA_HAND, options=GraspOptions(), table_height=0.0)
     err = _refusal("thing", scene, counts, [])
     assert isinstance(err, LiesFlat) is slid, err
+
+
+def test_a_bowl_upside_down_is_not_slid_no_grasp_would_fit_it_over_the_edge(library):
+    # A dome has no grasp across an overhang: sliding it would only carry it toward the floor.
+    from saygrasp.app.sim_run import run_episode
+
+    scene = {"robot": {"name": "panda"}, "objects": [{"name": "bowl", "colour": "blue", "instance": "target",
+                                                      "position": [0.5, 0.0], "quat_wxyz": [0, 1, 0, 0]}]}
+    result = run_episode(scene, say="pick up the blue bowl", library=library)
+    assert result.status == "failed" and result.lies_flat
+    slides = [a for a in result.actions if a.kind == "slide"]
+    assert [a.status for a in slides] == ["refused"] and "even overhanging the table's edge" in slides[0].detail
+    assert {a.kind for a in result.actions} == {"grasp", "slide"}  # nothing set aside to make way either
+
+
+@pytest.mark.parametrize("name, upside_down, fits", [("book", False, True), ("plate", False, True),
+                                                     ("phone", False, True), ("bowl", True, False)])
+def test_the_model_slid_over_the_edge_is_asked_for_a_grasp_before_the_arm_slides_it(library, name, upside_down, fits):
+    from saygrasp.core.pose import ObjectPose, OrientedBox
+    from saygrasp.grasp.after_slide import grasp_after_slide, slid_pose
+    from saygrasp.grasp.slide import safe_overhang
+
+    mesh = library.mesh(name)
+    T = np.eye(4)
+    T[:3, :3] = np.diag([1.0, -1.0, -1.0]) if upside_down else np.eye(3)
+    V = mesh.vertices @ T[:3, :3].T
+    T[:3, 3] = [0.25, 0.3, -V[:, 2].min()]
+    lo, hi = V.min(axis=0) + T[:3, 3], V.max(axis=0) + T[:3, 3]
+    pose = ObjectPose(name, T, OrientedBox(0.5 * (lo + hi), np.eye(3), 0.5 * (hi - lo)), 1.0, 0.001)
+    moved = slid_pose(T, np.asarray(mesh.vertices), (EDGE,), PANDA_HAND)
+    past = EDGE.beyond((mesh.vertices @ moved[:3, :3].T + moved[:3, 3])[:, :2])
+    across = float(np.ptp((mesh.vertices @ moved[:3, :3].T)[:, 1]))
+    assert past.max() == pytest.approx(safe_overhang(PANDA_HAND, across), abs=1e-6)  # as far as a slide takes it
+    assert (grasp_after_slide(pose, mesh, 0.0, PANDA_HAND, (EDGE,)) is None) is fits

@@ -37,7 +37,8 @@ from saygrasp.app.pipeline import Pipeline
 from saygrasp.app.push_aside import push_aside
 from saygrasp.app.results import PipelineResult
 from saygrasp.app.set_aside import Announce, Move, set_aside, words
-from saygrasp.app.slide_to_edge import slide_blocker, slide_to_edge
+from saygrasp.app.slide_to_edge import REASON as slide_reason
+from saygrasp.app.slide_to_edge import pointless_slide, slide_blocker, slide_to_edge
 from saygrasp.core.camera import RGBDFrame
 from saygrasp.core.command import Command
 from saygrasp.core.errors import SaygraspError
@@ -126,7 +127,8 @@ def _clear_once(pipeline: Pipeline, driver: RobotDriver, result: PipelineResult,
     config = pipeline.config
     if config.slide_flat and _flat(result, pipeline):  # the target itself is too wide every way: over the table's edge
         why = _slide_target(pipeline, driver, result, view, say, actions, counts)
-        if why or not config.move_others or counts["moved"] >= config.max_moves:
+        if (why or not config.move_others or counts["moved"] >= config.max_moves
+                or counts.get("slid", 0) >= MAX_SLIDES):
             return why
         return _clear_slide(pipeline, driver, result, look, say, actions, tried, counts)
     while config.move_others and counts["moved"] < config.max_moves and counts["refused"] < config.max_moves:
@@ -175,6 +177,12 @@ def _slide_target(pipeline: Pipeline, driver: RobotDriver, result: PipelineResul
     perception = result.perception
     if counts.get("slid", 0) >= MAX_SLIDES or perception is None or perception.target is None:
         return ""
+    if not counts.get("slid"):  # once a request: would a slide lead anywhere? (a bowl upside down: no)
+        why_not = pointless_slide(pipeline, perception)
+        if why_not:
+            counts["slid"] = MAX_SLIDES  # and nothing is set aside to make way for a slide either
+            actions.append(Action("slide", perception.target_object, slide_reason, "refused", why_not))
+            return ""
     counts["slid"] = counts.get("slid", 0) + 1
     action = slide_to_edge(pipeline, driver, perception, view, say)
     actions.append(action)

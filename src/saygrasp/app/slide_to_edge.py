@@ -1,6 +1,7 @@
-"""Sliding the named object, lying flat and wider than the hand opens every way across (a book, a plate, a
-cereal box on its face), over a seen edge of the table, so that the next grasp can close across its
-thickness where it overhangs (``grasp/edge.py``). Said before the arm moves.
+"""Sliding the named object, lying flat where no grasp from above fits it (a book, a plate, a cereal box on
+its face, a phone in a pile), over a seen edge of the table, so that the next grasp can close across its
+thickness where it overhangs (``grasp/edge.py``). Said before the arm moves; not tried when no grasp would
+fit it there either (``grasp/after_slide.py``: a bowl upside down).
 
 Planned from the view the object was refused in (its observed points, the rest of the scene, the table's
 seen edges; ``grasp/slide.py`` chooses the push, ``robot/push.py`` plans and runs it). Nothing here reads
@@ -17,6 +18,7 @@ from saygrasp.app.pipeline import Pipeline
 from saygrasp.app.push_aside import OWN, run_push, without
 from saygrasp.app.set_aside import Announce, Move, words
 from saygrasp.core.camera import RGBDFrame
+from saygrasp.grasp.after_slide import grasp_after_slide
 from saygrasp.grasp.slide import overhangs_already, slide_blockers, slide_candidates
 from saygrasp.perception.result import PerceptionResult
 from saygrasp.robot.driver import RobotDriver
@@ -41,6 +43,21 @@ def slide_blocker(pipeline: Pipeline, perception: PerceptionResult, candidates: 
     verdict = next(v for v in perception.verdicts if v.proposal_index == index)
     return Move(index, verdict.best_object, perception.proposals[index].centroid_world,
                 f"it is in the way of the {words(perception.target_object)}, which I must slide to the table's edge"), way
+
+
+def pointless_slide(pipeline: Pipeline, perception: PerceptionResult) -> str:
+    """Why sliding the perceived target over its nearest seen edge could not end in a grasp (no grasp of the
+    hand fits its model slid there: ``grasp_after_slide``), or "" when one would (or nothing is known to
+    judge by: no pose, an object with no model, no edge; the slide itself then says what it can do)."""
+    pose, table = perception.pose, perception.table
+    if pose is None or pose.observed_mesh is not None or table is None or not table.edges:
+        return ""
+    err = grasp_after_slide(pose, pipeline.library.shape_of(pose), table.height, pipeline.robot.gripper,
+                            table.edges)
+    if err is None:
+        return ""
+    return (f"no grasp of my hand would fit the {words(pose.object_name)} even overhanging the table's edge "
+            f"({err.problem.removeprefix('cannot grasp: ')})")
 
 
 def slide_to_edge(pipeline: Pipeline, driver: RobotDriver, perception: PerceptionResult, frame: RGBDFrame,

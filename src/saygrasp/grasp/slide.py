@@ -98,7 +98,7 @@ def slide_candidates(points: ArrayLike, others: ArrayLike, edges: tuple[TableEdg
             middle = 0.5 * float(across_d.min() + across_d.max())
             # Off the middle by up to a quarter of its width, to turn it square to the edge on the way (a push
             # to the left of its middle turns it clockwise); the next view corrects what this one misjudged.
-            turn = float(np.clip(TURN_GAIN * _squareness(xy, edge), -1.0, 1.0))
+            turn = float(np.clip(TURN_GAIN * squareness(xy, edge), -1.0, 1.0))
             offset = middle - turn * 0.25 * float(np.ptp(across_d))
             start_xy = centre + lateral * offset + d * (float(along.min()) - behind)
             if float(np.linalg.norm(start_xy - base)) > START_REACH or not inside_convex(start_xy[None], hull, 0.0)[0]:
@@ -143,7 +143,7 @@ def overhangs_already(points: ArrayLike, edges: tuple[TableEdge, ...], gripper: 
     return float(edge.beyond(xy).max()) >= reach_past - STEP
 
 
-def _squareness(xy: Array, edge: TableEdge) -> float:
+def squareness(xy: Array, edge: TableEdge) -> float:
     """The angle (rad, counter-clockwise positive) the footprint should turn for one of its sides to face the
     edge: from its nearest principal axis to the edge's normal; 0 for a round footprint (a plate)."""
     X = xy - xy.mean(axis=0)

@@ -19,7 +19,6 @@ from __future__ import annotations
 
 import argparse
 import json
-import os
 import re
 import subprocess
 import sys
@@ -27,7 +26,7 @@ from dataclasses import dataclass, field
 from datetime import UTC, datetime
 from pathlib import Path
 
-from saygrasp.eval.machine import cpu_model
+from saygrasp.eval.machine import cpu_description
 
 ROOT = Path(__file__).resolve().parents[1]
 HISTORY = ROOT / "benchmarks" / "history"
@@ -318,7 +317,7 @@ def add_bench_report(report_path: Path, variant: str, command: str, commit: str 
         raise HistoryError(f"no benchmarks/history/{suite}/suite.json: describe the suite first")
     run = {"suite": suite, "variant": variant,
            "date": date or datetime.now(UTC).strftime("%Y-%m-%dT%H:%M"),
-           "commit": commit or _git_commit(), "cpu": cpu or f"{cpu_model()}, {os.cpu_count()} cores",
+           "commit": commit or _git_commit(), "cpu": cpu or cpu_description(),
            "command": command, "metrics": [list(m) for m in report["metrics"]]}
     if note:
         run["note"] = note
@@ -336,7 +335,7 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--variant", help="--add: the column (e.g. 'Panda', 'Panda, d435 depth')")
     ap.add_argument("--command", help="--add: the command that produced the report")
     ap.add_argument("--commit", help="--add: default: git rev-parse --short HEAD")
-    ap.add_argument("--cpu", help="--add: default: this machine's CPU model and core count")
+    ap.add_argument("--cpu", help="--add: default: this machine's CPU (model, family, vector set) and core count")
     ap.add_argument("--date", help="--add: ISO date and time, UTC (default: now)")
     ap.add_argument("--note", help="--add: one short note shown with the run")
     args = ap.parse_args(argv)

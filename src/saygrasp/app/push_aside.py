@@ -43,7 +43,7 @@ def push_aside(pipeline: Pipeline, driver: RobotDriver, perception: PerceptionRe
         return refuse("the table was not found in the view")
     points = perception.proposals[move.proposal_index].points_world
     scene_points = np.asarray(perception.scene_points_world, float).reshape(-1, 3)
-    others = without(scene_points, points)
+    others = without(scene_points, own_column(points, scene_points))  # as the plan sees it (run_push)
     table = TableExtent.from_plane(perception.table)
     pushes = push_candidates(points, others, table, pipeline.robot.gripper, pipeline.T_world_base[:2, 3])
     if not pushes:

@@ -15,7 +15,7 @@ from numpy.typing import NDArray
 
 from saygrasp.app.actions import Action
 from saygrasp.app.pipeline import Pipeline
-from saygrasp.app.push_aside import OWN, run_push, without
+from saygrasp.app.push_aside import own_column, run_push, without
 from saygrasp.app.set_aside import Announce, Move, words
 from saygrasp.core.camera import RGBDFrame
 from saygrasp.grasp.after_slide import grasp_after_slide
@@ -71,7 +71,10 @@ def slide_to_edge(pipeline: Pipeline, driver: RobotDriver, perception: Perceptio
     if table is None or not table.edges:
         return refuse("I do not see an edge of the table to slide it to")
     points = perception.target.points_world
-    others = without(np.asarray(perception.scene_points_world, float).reshape(-1, 3), points, OWN)
+    scene_points = np.asarray(perception.scene_points_world, float).reshape(-1, 3)
+    # The lower part of its side faces, a few mm outside the top's outline, is its own, not in the way
+    # (a cereal box on its face was never slid: its front face, left out of the mask, blocked every slide).
+    others = without(scene_points, own_column(points, scene_points))
     pushes = slide_candidates(points, others, table.edges, table.height, table.hull_xy, pipeline.robot.gripper,
                               pipeline.T_world_base[:2, 3])
     if not pushes:

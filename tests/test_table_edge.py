@@ -366,3 +366,20 @@ def test_the_model_slid_over_the_edge_is_asked_for_a_grasp_before_the_arm_slides
     across = float(np.ptp((mesh.vertices @ moved[:3, :3].T)[:, 1]))
     assert past.max() == pytest.approx(safe_overhang(PANDA_HAND, across), abs=1e-6)  # as far as a slide takes it
     assert (grasp_after_slide(pose, mesh, 0.0, PANDA_HAND, (EDGE,)) is None) is fits
+
+
+def test_the_lower_part_of_its_own_side_face_does_not_stop_a_slide():
+    # The mask holds a box's top; the camera also sees its front face (toward the edge) 3 mm outside the
+    # top's outline, lower down. That face is the box's own column, not a neighbour in the slide's way.
+    from saygrasp.app.push_aside import own_column, without
+
+    top = _footprint(0.15, 0.35, sx=0.19, sy=0.19, h=0.07)
+    xs = np.arange(0.06, 0.24, 0.005)
+    face = np.array([[x, 0.35 + 0.095 + 0.003, z] for x in xs for z in (0.02, 0.035, 0.05)])
+    scene = np.vstack([top, face])
+    assert slide_candidates(top, without(scene, top), (EDGE,), 0.0, HULL, PANDA_HAND) == []  # the face alone stops it
+    assert slide_candidates(top, without(scene, own_column(top, scene)), (EDGE,), 0.0, HULL, PANDA_HAND)
+    # A can standing 5 cm in front of the box is still in the way.
+    can = np.array([[0.15 + dx, 0.5 + dy, z] for dx in (-0.02, 0.0, 0.02) for dy in (-0.02, 0.0, 0.02) for z in (0.02, 0.08)])
+    scene = np.vstack([scene, can])
+    assert slide_candidates(top, without(scene, own_column(top, scene)), (EDGE,), 0.0, HULL, PANDA_HAND) == []

@@ -125,7 +125,7 @@ def _clear_once(pipeline: Pipeline, driver: RobotDriver, result: PipelineResult,
     offers until one moves; the actions go to ``actions``. Returns why to look again ("" = stop: nothing
     may or can be moved, or a move went wrong)."""
     config = pipeline.config
-    if config.slide_flat and _flat(result, pipeline):  # the target itself is too wide every way: over the table's edge
+    if config.slide_flat and _flat(result, pipeline):  # the target lies flat: over the table's edge
         why = _slide_target(pipeline, driver, result, view, say, actions, counts)
         if (why or not config.move_others or counts["moved"] >= config.max_moves
                 or counts.get("slid", 0) >= MAX_SLIDES):
@@ -226,8 +226,9 @@ def _look_knowing(pipeline: Pipeline, driver: RobotDriver, view: RGBDFrame, edge
 
 
 def _flat(result: PipelineResult, pipeline: Pipeline) -> bool:
-    """Whether the target lies flat, too wide every way: refused as such, or its grasps (across an overhang,
-    pinches of a plate's rim there) all out of the arm's reach (slid further, the hand gets more room)."""
+    """Whether the target is to be slid: refused as lying flat (``LiesFlat``), or too wide every way with its
+    grasps (across an overhang, pinches of a plate's rim there) all out of the arm's reach (slid further,
+    the hand gets more room)."""
     if result.lies_flat:
         return True
     perception = result.perception

@@ -256,7 +256,7 @@ def plan_pick(
     ik: IKFunction | None = None,
     start_gap: float | None = None,
 ) -> PickPlan:
-    """Plan a pick for the first candidate (best first; those out of the wrist's reach last) that works.
+    """Plan a pick for the first candidate (best first) that is reachable and collision-free.
 
     ``robot``: the RobotModel (only its limits and gripper are read; names come
     from ``scene.robot``; None: ``scene.robot``). ``ik(scene, T_world_tcp, q_seed) -> IKResult`` may

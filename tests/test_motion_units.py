@@ -162,7 +162,7 @@ def test_plan_joint_path_goes_around_an_obstacle():
         assert segment_is_valid(a, b, valid, 0.01)
 
 
-def test_plan_pick_tries_candidates_in_order_those_out_of_reach_last_and_reports_why():
+def test_plan_pick_tries_candidates_in_order_and_reports_why():
     target_c, size = [0.45, 0.0, 0.03], [0.04, 0.04, 0.06]
     scene, arm = _scene(points=_box_points(target_c, size), target_points=_box_points(target_c, size),
                         box=(target_c, size))
@@ -170,19 +170,15 @@ def test_plan_pick_tries_candidates_in_order_those_out_of_reach_last_and_reports
     low = _top_grasp(0.45, 0.0, -0.05, 0.04)  # fingers through the table
     good = _top_grasp(0.45, 0.0, 0.03, 0.04)
     plan = plan_pick(arm, scene, [far, low, good], arm.home_qpos, ik=_ik)
-    assert plan.grasp_index == 2  # the caller's index
-    assert [i for i, _ in plan.rejected] == [1]  # the one out of reach goes last: never tried here
-    # Only max_candidates are tried: twelve out of reach ranked first do not hide the one that works.
-    plan = plan_pick(arm, scene, [far] * 12 + [low, good], arm.home_qpos, ik=_ik)
-    assert plan.grasp_index == 13 and [i for i, _ in plan.rejected] == [12]
-    with pytest.raises(MotionError, match="none of the 2") as err:
-        plan_pick(arm, scene, [far, low], arm.home_qpos, ik=_ik)
-    assert "#1: approach in collision" in str(err.value) and "#0: no IK" in str(err.value)
+    assert plan.grasp_index == 2
+    assert len(plan.rejected) == 2 and "IK" in plan.rejected[0][1]
     assert np.allclose(plan.transit.start, arm.home_qpos)
     assert np.allclose(plan.transit.end, plan.approach.start)
     assert np.allclose(plan.approach.end, plan.lift.start)
     assert np.allclose(scene.tcp_pose(plan.lift.end)[2, 3] - scene.tcp_pose(plan.approach.end)[2, 3],
                        plan.lift_height, atol=2e-3)
+    with pytest.raises(MotionError, match="none of the 2"):
+        plan_pick(arm, scene, [far, low], arm.home_qpos, ik=_ik)
 
 
 def test_start_in_collision_and_planner_timeout_are_motion_errors():

@@ -186,10 +186,6 @@ class IKSolver:
         T_now = self.fk(q)
         return float(np.linalg.norm(T_now[:3, 3] - T[:3, 3])), rotation_angle(T_now[:3, :3], T[:3, :3])
 
-    def in_reach(self, T_world_tcp: ArrayLike) -> bool:
-        """The quick necessary test ``solve`` starts with: the wrist within the arm's reach of its shoulder."""
-        return not self._reach_message(np.asarray(T_world_tcp, dtype=float))
-
     def _reach_message(self, T: NDArray[np.float64]) -> str:
         """A quick necessary test: the wrist must be within the arm's reach of the shoulder."""
         p_base = (invert(self.T_world_base) @ T)[:3, 3]
@@ -300,13 +296,6 @@ class _MinkParts:
         constraints = [mink.DofFreezingTask(model, dof_indices=frozen)] if frozen else []
         return cls(config, frame, posture, [frame, posture], [mink.ConfigurationLimit(model)], constraints,
                    model.qpos0.copy())
-
-
-def reachable_first(solver: IKSolver, poses: list[tuple[NDArray[np.float64], ...]]) -> list[int]:
-    """Indices into ``poses`` (per candidate, the TCP poses it needs: pre-grasp and grasp), those whose every
-    pose passes ``solver.in_reach`` first, each group in its given order."""
-    ok = [all(solver.in_reach(T) for T in group) for group in poses]
-    return [i for i, good in enumerate(ok) if good] + [i for i, good in enumerate(ok) if not good]
 
 
 def solve_ik(

@@ -27,7 +27,7 @@ from saygrasp.core.errors import MotionError
 from saygrasp.core.grasp import Grasp
 from saygrasp.robot.cartesian import Contact, arm_alternatives, cartesian_path, scene_ik, track_pose
 from saygrasp.robot.collision import PlanningScene
-from saygrasp.robot.ik import IKResult, reachable_first
+from saygrasp.robot.ik import IKResult
 from saygrasp.robot.joint_path import plan_joint_path
 from saygrasp.robot.trajectory import Trajectory, time_parameterise
 
@@ -274,11 +274,7 @@ def plan_pick(
         raise MotionError(f"start configuration has {q_start.size} joints, the robot {scene.n_joints}",
                           "pass the arm's joint positions")
     search = _PickSearch(robot, scene, opts, ik or _default_ik, q_start)
-    # Those the wrist test says the arm can reach first (a mug on its side had 12 unreachable ones on top).
-    order = reachable_first(scene_ik(scene), [(g.pregrasp(), g.T_world_tcp) for g in grasps])[: opts.max_candidates]
-    found, idx = search.run([grasps[i] for i in order])
-    search.rejected = [(order[i], why) for i, why in search.rejected]
-    idx = order[idx]
+    found, idx = search.run(list(grasps[: opts.max_candidates]))
     if found is None:
         summary = "; ".join(f"#{i}: {why}" for i, why in search.rejected[:5])
         raise MotionError(

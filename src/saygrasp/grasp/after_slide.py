@@ -4,10 +4,10 @@ The object's model is moved to where a slide would leave it (``grasp/slide.py``)
 nearest seen edge, as the slide turns a rectangular footprint, and overhanging that edge as far as a slide
 safely takes it (``safe_overhang``). The grasp planner is then asked for grasps there, as the next view
 would (every family, the edge grasps across the overhang among them), with nothing else on the table and
-the model's own surface as the points seen. A dome (a bowl upside down) has no grasp there at any overhang;
-a slab nearly as thick as the hand opens (a cereal box on its face, on the Panda) needs more overhang than
-is safe. Sliding those only moves them toward the floor. Reach is not judged here: the motion stage does,
-after the slide.
+the model's own surface as the points seen. A dome (a bowl upside down) has no grasp there at any overhang:
+sliding it only moves it toward the floor. A book, a plate, a phone and a cereal box on its face pass (the
+box on the Panda only by a level closing, with an exact pose). Reach is not judged here: the motion stage
+does, after the slide.
 """
 
 from __future__ import annotations

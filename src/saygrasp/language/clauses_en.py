@@ -232,7 +232,7 @@ def choose(g: Grounder, clauses: list[list[str]], parsed: list[Clause]) -> tuple
 
     def known(cl: Clause) -> bool:
         return cl.target is not None and cl.target.kind in ("noun", "wildcard", "pronoun") and (
-            cl.target.kind != "noun" or cl.target.shape_noun or g.ground_en(cl.target.head).status != "unknown")
+            cl.target.kind != "noun" or cl.target.shape_noun or g.ground_en(cl.target.noun).status != "unknown")
 
     def score(cl: Clause) -> float:
         if cl.target is None or not cl.target.head:

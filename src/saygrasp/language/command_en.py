@@ -34,7 +34,7 @@ def np_grounding(g: Grounder, np_: NP) -> Grounding | None:
     if np_.kind == "wildcard":
         return g.wildcard(np_.head[0])
     if np_.kind in ("noun",) and not np_.shape_noun:
-        return g.ground_en(np_.head)
+        return g.ground_en(np_.noun)
     return None
 
 

@@ -39,6 +39,12 @@ class NP:
     quantity: str = ""  # "two", "all", "both"
     shapes: list[tuple[str, ...]] = field(default_factory=list)  # the classes of each shape word said
     shape_noun: bool = False  # the noun is a shape the library has no word for ("the cylinder"): not grounded
+    name: list[str] = field(default_factory=list)  # the library name said, when longer than ``head`` ("red apple")
+
+    @property
+    def noun(self) -> list[str]:
+        """The words to ground: the library name said whole, else the head."""
+        return self.name or self.head
 
     @property
     def text(self) -> str:
@@ -133,10 +139,14 @@ class PhraseReader:
             np_.kind = kind
             np_.words = toks[start : i + 1]
             return np_, i + 1
+        first = i
         i = self._modifiers(toks, i, np_)
+        head_at = i
         i = self._head(toks, i, np_)
         if not np_.head:
             return None, start
+        if np_.kind == "noun" and head_at > first:
+            self._name_said_whole(toks, first, head_at, i, np_)
         if np_.kind == "noun" and np_.head[-1] in L.LOCATIONS_EN:
             np_.kind = "location"
         if np_.kind == "noun" and is_shape_noun_en(np_.head, self.object_words):
@@ -182,6 +192,36 @@ class PhraseReader:
                 break
             i += 1
         return i
+
+    def _name_said_whole(self, toks: list[str], first: int, head_at: int, end: int, np_: NP) -> None:
+        """A library name that starts with modifier words ("tall mug", "big box"), said whole, is that name.
+
+        Its size and shape words name the object, not a ranking or a shape to check: read as a size,
+        "the tall mug" of a user's object was the built-in mug, the tallest one. Its colour word stays
+        a colour where the object is listed with it ("red apple"), so a green apple is still no red one.
+        """
+        for k in range(first, head_at):
+            words = toks[k:head_at]
+            if not all(w in L.COLOURS_EN or w in L.SIZES_EN or w in L.SHAPE_WORDS_EN for w in words):
+                continue
+            named = self.g.en_index.get(" ".join(self.g.normalise_en(toks[k:end])))
+            if named:
+                break
+        else:
+            return
+        own_colours = {c for name in named for c in self.g.colours[name]}
+        kept = 0  # the name's leading colour words that stay colours: not repeated in the head
+        while kept < len(words) and words[kept] in L.COLOURS_EN and L.COLOURS_EN[words[kept]] in own_colours:
+            kept += 1
+        for w in words[kept:]:
+            if w in L.SIZES_EN and L.SIZES_EN[w] in np_.sizes:
+                np_.sizes.remove(L.SIZES_EN[w])
+            elif w in L.COLOURS_EN and L.COLOURS_EN[w] in np_.colours:
+                np_.colours.remove(L.COLOURS_EN[w])
+            elif w in L.SHAPE_WORDS_EN and L.SHAPE_WORDS_EN[w] in np_.shapes:
+                np_.shapes.remove(L.SHAPE_WORDS_EN[w])
+        np_.name = toks[k:end]
+        np_.head = toks[k + kept:end]
 
     def _noun_follows(self, toks: list[str], j: int) -> bool:
         """More of the noun phrase follows at ``j``: a noun, a wildcard head or another modifier."""

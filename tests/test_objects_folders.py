@@ -172,7 +172,7 @@ def test_concave_user_mesh_decomposed_once_then_cached(tmp_path):
 
     assert key == hashlib.sha256((folder / "pot.obj").read_bytes()).hexdigest()
     meta = json.loads((cache / key / "meta.json").read_text())
-    assert meta["settings"]["max_parts"] == 4
+    assert meta["settings"]["max_parts"] == 4 and meta["decomposition"]["method"] == "coacd"
     hulls = lib.collision_meshes("pot")
     centre = np.array([0.0, 0.0, 0.03])
     assert not any(np.all(np.einsum("ij,ij->i", h.face_normals, centre - h.triangles[:, 0]) <= 0) for h in hulls)
@@ -183,6 +183,23 @@ def test_concave_user_mesh_decomposed_once_then_cached(tmp_path):
     assert again.get("pot").collision_paths == parts
     assert [p.stat().st_mtime_ns for p in parts] == mtimes  # reused, not rewritten
     assert second < first / 5
+
+
+def test_a_hand_written_folder_decomposes_within_the_time_limit(tmp_path, monkeypatch, caplog):
+    # The library's own decomposition of a folder without parts is bounded like `objects add`'s:
+    # out of time, the convex hull, said in a warning (ten scanned meshes once took 17 min here).
+    from saygrasp.objects import convex, shapes
+
+    monkeypatch.setattr(convex, "DECOMPOSITION_TIME_LIMIT", 1e-3)
+    cup = shapes.revolve([(0, 0), (0.03, 0), (0.03, 0.05), (0.025, 0.05), (0.025, 0.005), (0, 0.005)], 12)
+    folder = make_folder(tmp_path / "lib", name="pot", yaml_text=GOOD_YAML.format(name="pot")
+                         + "decomposition: coacd\n", mesh=cup, mesh_name="pot.obj")
+    with caplog.at_level("WARNING"):
+        lib = ObjectLibrary.from_folders(folder, include_builtin=False)
+    assert len(lib.get("pot").collision_paths) == 1
+    assert "within" in caplog.text and "convex hull" in caplog.text
+    meta = json.loads((lib.get("pot").collision_paths[0].parent / "meta.json").read_text())
+    assert meta["decomposition"]["method"] == "hull_after_timeout"
 
 
 def test_bare_mesh_file_entry(tmp_path):

@@ -27,7 +27,7 @@ from saygrasp.objects.meshio import file_sha256, normalising_transform
 
 log = logging.getLogger(__name__)
 
-CACHE_VERSION = 1
+CACHE_VERSION = 2  # 2: bounded decomposition
 # A mesh whose volume is this close to its hull's is treated as convex.
 CONVEX_VOLUME_RATIO = 0.97
 MAX_HULL_VERTICES = 64  # per CoACD part
@@ -115,8 +115,13 @@ def cached_model(
     threshold: float,
     max_parts: int,
     root: Path | None = None,
+    time_limit: float | None = None,
 ) -> tuple[Path, tuple[Path, ...]]:
-    """(model-frame mesh path, convex part paths) for a user mesh, computed once and cached."""
+    """(model-frame mesh path, convex part paths) for a user mesh, computed once and cached.
+
+    The decomposition is bounded (``bounded_convex_parts``: at most ``time_limit`` seconds, default
+    ``DECOMPOSITION_TIME_LIMIT``, then the convex hull with a warning).
+    """
     settings = {
         "version": CACHE_VERSION,
         "up_axis": up_axis,
@@ -137,7 +142,11 @@ def cached_model(
             return folder / "model.obj", parts
     model = mesh.copy()
     model.apply_transform(normalising_transform(mesh, up_axis))
-    pieces = convex_parts(model, method, threshold, max_parts)
+    if method == "hull" or (method == "auto" and is_convex_enough(model)):
+        pieces, how = [simplify_hull(model.convex_hull)], {"method": "hull"}
+    else:
+        # Bounded, as `objects add`: a hand-written folder of ten scanned meshes spent 17 min in CoACD.
+        pieces, how = bounded_convex_parts(model, threshold, max_parts, time_limit or DECOMPOSITION_TIME_LIMIT)
     with atomic_directory(folder) as tmp:
         write_obj(model, tmp / "model.obj")
         names = []
@@ -145,7 +154,8 @@ def cached_model(
             names.append(f"part_{i:02d}.obj")
             write_obj(piece, tmp / names[-1])
         (tmp / "meta.json").write_text(
-            json.dumps({"source": str(mesh_file), "settings": settings, "parts": names}, indent=2)
+            json.dumps({"source": str(mesh_file), "settings": settings, "parts": names, "decomposition": how},
+                       indent=2)
         )
     log.info("cached model and %d convex parts of %s in %s", len(pieces), mesh_file, folder)
     return folder / "model.obj", tuple(folder / n for n in names)

@@ -239,6 +239,21 @@ def test_unseen_suites_put_two_or_three_dev_objects_in_each_round(name, listed):
         assert len(set(pairs)) == len(pairs)
 
 
+def test_the_held_out_check_draws_only_test_seeds_in_the_same_layouts():
+    from saygrasp.core.errors import SaygraspError
+    from saygrasp.eval.unseen import held_out_suite
+
+    suite, dev_rounds = _first_rounds("unseen_mesh_pile")
+    held = held_out_suite(suite)
+    for (seed, dev_objects, _), (other_seed, objects) in zip(dev_rounds, (
+            (s, _round_objects(held, np.random.default_rng(s))[0]) for s, _, _ in dev_rounds)):
+        generated = [seed_of(o["name"]) for o in objects if seed_of(o["name"]) is not None]
+        assert seed == other_seed and len(objects) == len(dev_objects)
+        assert generated and all(g in TEST_SEEDS for g in generated)
+    with pytest.raises(SaygraspError, match="no generated objects"):
+        held_out_suite(load_suite("clutter_pile")[0])
+
+
 def test_unseen_suite_fields_are_checked():
     base = {"name": "x", "protocol": "clutter", "object_pool": ["apple"]}
     with pytest.raises(ValueError, match="needs unseen_seeds"):

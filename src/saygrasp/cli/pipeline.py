@@ -93,6 +93,9 @@ def register(subparsers: argparse._SubParsersAction) -> None:
     bench.add_argument("--lighting", choices=("fixed", "varied"),
                        help="the scene lights: the default ones, or drawn per episode around them (sim/lighting.py; "
                             "default: the suite's)")
+    bench.add_argument("--held-out", action="store_true",
+                       help="generated-object suites: draw the objects from the reserved test seeds "
+                            "(objects/unseen.py TEST_SEEDS, the final check) instead of the development ones")
     bench.add_argument("--voices", nargs="+", metavar="VOICE",
                        help="speech episodes' voices: espeak-ng voice names, or folders of recordings whose "
                             "manifest.yaml maps each command to a file (e.g. tests/data/recordings/en-joe)")
@@ -196,7 +199,8 @@ def _cmd_bench(args: argparse.Namespace) -> int:
     _say_where(out)
     report = run_suite(args.suite, robot=args.robot, workers=args.workers, rounds=args.rounds,
                        limit=args.limit, out_dir=out, depth_noise=args.depth_noise, lighting=args.lighting,
-                       voices=args.voices, ray=args.ray, resume=args.resume, slide_flat=args.slide_flat)
+                       voices=args.voices, ray=args.ray, resume=args.resume, slide_flat=args.slide_flat,
+                       held_out=args.held_out)
     print(report.markdown)
     print(f"report: {out.path / 'report.md'}")
     return 0

@@ -59,6 +59,7 @@ from saygrasp.eval.suites import (
     seed2_episodes,
     wsgs_table_episodes,
 )
+from saygrasp.eval.unseen import held_out_suite
 from saygrasp.eval.worker import worker
 from saygrasp.sim.world import World
 from saygrasp.speech.recordings import Recordings, is_recordings_folder
@@ -208,6 +209,7 @@ def run_suite(
     ray: str | None = None,
     resume: bool = False,
     slide_flat: bool | None = None,
+    held_out: bool = False,
 ) -> BenchReport:
     """``voices``: speech episodes' voices instead of the suite's (espeak-ng voice names or
     recordings folders, ``speech/recordings.py``). ``out_dir``: a folder path or an
@@ -215,7 +217,8 @@ def run_suite(
     record is appended to its ``episodes.jsonl`` as it finishes, and ``resume`` runs only the
     episodes not in it. ``workers``: local processes (default 1), or with ``ray="local"`` the
     local Ray's CPUs (default all); ``ray``: a cluster's address, or "local" (``eval.ray_backend``).
-    ``slide_flat``: targets lying flat are slid over a table edge, or not (None: the suite's ``slide_flat``)."""
+    ``slide_flat``: targets lying flat are slid over a table edge, or not (None: the suite's ``slide_flat``).
+    ``held_out``: a generated-object suite draws its objects from ``TEST_SEEDS``, the reserved range."""
     for name, value, low in (("workers", workers, 1), ("rounds", rounds, 1), ("limit", limit, 1)):
         if value is not None and (isinstance(value, bool) or not isinstance(value, (int, np.integer)) or value < low):
             raise SaygraspError(f"{name} must be a whole number, {low} or more (got {value!r})",
@@ -234,6 +237,8 @@ def run_suite(
         suite = suite.model_copy(update={"lighting": lighting})
     if slide_flat is not None:
         suite = suite.model_copy(update={"slide_flat": slide_flat})
+    if held_out:
+        suite = held_out_suite(suite)
     chosen, robot = robot, robot or suite.robot
     fn, jobs, metric_fn, on_failure = _jobs(suite, path, robot, rounds, limit, chosen)
     out = None if out_dir is None else out_dir if isinstance(out_dir, OutputFolder) else OutputFolder.open(out_dir, "bench")

@@ -141,7 +141,8 @@ def _fmt(value: float | None) -> str:
 
 def render_markdown(report: BenchReport, suite: Suite) -> str:
     noise = (f", depth noise {suite.depth_noise}" if suite.depth_noise else "") + \
-        (", lighting varied" if suite.lighting == "varied" else "")
+        (", lighting varied" if suite.lighting == "varied" else "") + \
+        (f", generated objects from seeds {suite.unseen_seeds[0]}-{suite.unseen_seeds[1] - 1}" if suite.unseen_seeds else "")
     lines = [f"## {suite.name} ({report.robot}{noise})", "", suite.description.strip(), ""]
     if suite.protocol in ("seed2_table", "speech_noise"):
         lines += [f"Speech voices: {', '.join(suite.speech.voices)}.", ""]

@@ -13,9 +13,19 @@ from typing import Any
 
 import numpy as np
 
+from saygrasp.core.errors import SaygraspError
 from saygrasp.eval.unlisted import request_metrics
 from saygrasp.eval.suites import Suite
-from saygrasp.objects.unseen import look_of, object_name
+from saygrasp.objects.unseen import TEST_SEEDS, look_of, object_name
+
+
+def held_out_suite(suite: Suite) -> Suite:
+    """``suite`` with its generated objects drawn from ``TEST_SEEDS``, the range kept for the final
+    check (same layouts and requests, other objects; the report's title says which seeds)."""
+    if suite.unseen_seeds is None:
+        raise SaygraspError(f"suite {suite.name!r} has no generated objects to draw from the held-out seeds",
+                            "use --held-out with a generated-object suite (unseen_mesh_*, no_mesh_unseen_*)")
+    return suite.model_copy(update={"unseen_seeds": (TEST_SEEDS.start, TEST_SEEDS.stop)})
 
 
 def unseen_count(suite: Suite, rng: np.random.Generator) -> int:

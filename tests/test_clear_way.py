@@ -207,3 +207,25 @@ def test_an_object_just_set_aside_is_not_taken_for_a_thing_with_no_model(library
     assert check(thing).startswith(MOVED_IT)
     fruit = SimpleNamespace(command=parse("pick up the orange", library), perception=seen_there)
     assert check(fruit) == ""  # the named kind: the target itself, moved into room
+
+
+def test_a_target_chosen_after_a_set_aside_is_judged_in_the_view_it_was_chosen_in():
+    # First view: the cup covers the left block. It is set aside to the right; the next view sees the
+    # target where the cup stood, and the chosen mask covers it. Judged in the first view it was "the cup".
+    from types import SimpleNamespace
+
+    def view(**where):
+        labels = np.zeros((20, 30), np.int32)
+        for label, (name, cols) in enumerate(where.items(), start=1):
+            labels[5:15, cols] = label
+        return Snapshot(labels, {i: n for i, n in enumerate(where, start=1)}, {n: np.eye(4) for n in where})
+
+    first = view(cup=slice(0, 10), doohickey=slice(8, 12))
+    after = view(doohickey=slice(0, 10), cup=slice(20, 30))
+    mask = np.zeros((20, 30), bool)
+    mask[5:15, 0:10] = True
+    result = SimpleNamespace(ok=False, perception=SimpleNamespace(target=SimpleNamespace(mask=mask), pose=None),
+                             place_outcome=None, outcome=None)
+    assert score_episode(None, result, first, "doohickey").chosen_instance == "cup"
+    judged = score_episode(None, result, first, "doohickey", later_looks=[after])
+    assert judged.chosen_instance == "doohickey" and judged.right_instance

@@ -186,5 +186,6 @@ def test_a_wrong_move_is_another_object_lifted_or_gone_for():
     assert went_for_another({"target": "a", "lifted": "b", "chosen": "a"})
     assert not went_for_another({"target": "a", "lifted": "a", "chosen": "b"})  # one proposal over two, the right one lifted
     assert went_for_another({"target": "a", "lifted": None, "chosen": "b"})
-    cleared = [{"kind": "set_aside", "status": "done"}]  # its last look is not the frame "chosen" was judged on
-    assert not went_for_another({"target": "a", "lifted": None, "chosen": "b", "actions": cleared})
+    # "chosen" is judged in the look it was chosen in, so a set-aside first excuses nothing.
+    cleared = [{"kind": "set_aside", "status": "done"}]
+    assert went_for_another({"target": "a", "lifted": None, "chosen": "b", "actions": cleared})

@@ -23,6 +23,7 @@ from saygrasp.app.pipeline import AudioInput, Pipeline
 from saygrasp.app.record import RecordingDriver, recorded_run, write_record
 from saygrasp.app.report import result_images, summarise, write_report
 from saygrasp.app.results import PipelineResult
+from saygrasp.core.camera import RGBDFrame
 from saygrasp.core.errors import SceneError
 from saygrasp.objects.library import ObjectLibrary
 from saygrasp.robot.drivers.sim import SimDriver
@@ -38,9 +39,9 @@ SceneInput = Scene | dict | str | Path  # a Scene, its fields, or a scene file
 
 
 class EpisodeJudge(Protocol):
-    """Reads the simulator's ground truth around one run: ``observe`` when the camera frame is taken
-    (before anything moves), ``judge`` once the run ended; what it returns is the report's
-    ``ground_truth`` (JSON-able)."""
+    """Reads the simulator's ground truth around one run: ``observe`` whenever a camera frame is taken
+    (the first before anything moves, then each look after a set-aside, push or slide), ``judge`` once
+    the run ended; what it returns is the report's ``ground_truth`` (JSON-able)."""
 
     def observe(self, world: World, camera: str) -> None: ...
 
@@ -149,8 +150,13 @@ def run_episode(
                    "scene": str(getattr(world_scene, "path", None) or "<scene>"), "seed": seed, "title": title}
         _start_record(out, request)
         question_path = out.file("question.wav") if out is not None else None
+        def look() -> RGBDFrame:
+            if judge is not None:
+                judge.observe(world, cam)
+            return world.render_rgbd(cam)
+
         with recorded_run(driver, out, request):  # Ctrl-C or a crash: the record of what moved is written first
-            result = run_clearing(pipeline, frame, driver, look=lambda: world.render_rgbd(cam), announce=announce,
+            result = run_clearing(pipeline, frame, driver, look=look, announce=announce,
                                   text=say, audio=audio, question_audio_path=question_path)
         if setup_s:
             result.timings["setup"] = result.timings.get("setup", 0.0) + setup_s

@@ -116,9 +116,15 @@ def _turn(world: World, pipeline: Pipeline, target: str, text: str) -> tuple[dic
     cam = world.camera_names[0]
     frame = world.render_rgbd(cam)
     snapshot = Snapshot.take(world, cam)
+    later: list[Snapshot] = []
+
+    def look():  # the ground truth of every later frame too: the target may be chosen in any of them
+        later.append(Snapshot.take(world, cam))
+        return world.render_rgbd(cam)
+
     # With a camera to look again with: neighbours in the way may be set aside first (app.clear_way).
-    result = run_clearing(pipeline, frame, SimDriver(world), look=lambda: world.render_rgbd(cam), text=text)
-    score = score_episode(world, result, snapshot, target)
+    result = run_clearing(pipeline, frame, SimDriver(world), look=look, text=text)
+    score = score_episode(world, result, snapshot, target, later_looks=later)
     pose = result.perception.pose if result.perception is not None else None
     turn = {"command": text, "status": result.status, "stage": result.stage, "reason": result.reason,
             "success": score.grasp_success, "executed": arm_moved(result), "grasps": grasps_executed(result),

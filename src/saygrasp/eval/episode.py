@@ -8,6 +8,7 @@ the product's simulated run never imports this package: the caller hands the jud
 
 from __future__ import annotations
 
+from collections.abc import Sequence
 from dataclasses import dataclass, field
 
 import numpy as np
@@ -55,26 +56,38 @@ class Snapshot:
         return cls(labels, ids, gt.object_poses(world))
 
 
-def score_episode(world: World, result: PipelineResult, snapshot: Snapshot, expected_instance: str | None) -> EpisodeScore:
-    """Compare what the pipeline chose (against the scene as it was seen) and did (now) with ground truth."""
+def _best_instance(mask: NDArray[np.bool_], seen: Snapshot) -> tuple[str | None, float]:
+    """The instance whose true mask overlaps ``mask`` most in ``seen``, and that overlap (IoU)."""
+    best, best_iou = None, 0.0
+    for label, name in seen.id_to_instance.items():
+        iou = pm.mask_iou(mask, seen.labels == label)
+        if iou > best_iou:
+            best, best_iou = name, iou
+    return best, best_iou
+
+
+def score_episode(world: World, result: PipelineResult, snapshot: Snapshot, expected_instance: str | None,
+                  later_looks: Sequence[Snapshot] = ()) -> EpisodeScore:
+    """Compare what the pipeline chose (against the scene as it was seen) and did (now) with ground truth.
+
+    ``later_looks``: the ground truth at each later camera frame of the request (after set-asides or
+    pushes). The chosen proposal is judged in the look its mask fits best, the one it was chosen in:
+    judged against the first, a target chosen after a neighbour was moved away was scored as that
+    neighbour, where the neighbour had stood."""
     score = EpisodeScore(expected_instance=expected_instance, robot_said_success=result.ok)
     perception = result.perception
     if perception is not None and perception.target is not None:
-        ids, id_to_instance = snapshot.labels, snapshot.id_to_instance
         mask = perception.target.mask
-        # The chosen instance is the one whose true mask overlaps the chosen proposal most.
-        best, best_iou = None, 0.0
-        for label, name in id_to_instance.items():
-            iou = pm.mask_iou(mask, ids == label)
-            if iou > best_iou:
-                best, best_iou = name, iou
+        seen = max([snapshot, *later_looks], key=lambda look: _best_instance(mask, look)[1])
+        ids, id_to_instance = seen.labels, seen.id_to_instance
+        best, _ = _best_instance(mask, seen)
         score.chosen_instance = best
         if expected_instance is not None:
             score.mask_iou = pm.mask_iou(mask, ids == _label_of(id_to_instance, expected_instance))
             score.right_instance = best == expected_instance and score.mask_iou >= 0.5
         if perception.pose is not None and best is not None:
             instance = expected_instance if expected_instance is not None else best
-            T_true = snapshot.poses[instance]
+            T_true = seen.poses[instance]
             entry = world.library.get(gt.library_name(world, instance))
             mesh = world.library.mesh(entry.name)
             # E-CPE at the centre of the model's bounding box; box symmetry about the model axes.
@@ -143,18 +156,22 @@ def _label_of(id_to_instance: dict[int, str], instance: str) -> int:
 
 
 class GroundTruthJudge:
-    """``app.sim_run.EpisodeJudge`` from the simulator's ground truth: ``observe`` keeps the snapshot
-    when the frame is taken, ``judge`` scores the finished run; the score stays in ``score``."""
+    """``app.sim_run.EpisodeJudge`` from the simulator's ground truth: ``observe`` keeps a snapshot
+    each time a frame is taken, ``judge`` scores the finished run; the score stays in ``score``."""
 
     def __init__(self, expected_instance: str | None = None) -> None:
         self.expected_instance = expected_instance
         self.snapshot: Snapshot | None = None
+        self.later_looks: list[Snapshot] = []
         self.score: EpisodeScore | None = None
 
     def observe(self, world: World, camera: str) -> None:
-        self.snapshot = Snapshot.take(world, camera)
+        if self.snapshot is None:
+            self.snapshot = Snapshot.take(world, camera)
+        else:
+            self.later_looks.append(Snapshot.take(world, camera))
 
     def judge(self, world: World, result: PipelineResult) -> dict[str, object]:
         assert self.snapshot is not None, "observe() runs before judge()"
-        self.score = score_episode(world, result, self.snapshot, self.expected_instance)
+        self.score = score_episode(world, result, self.snapshot, self.expected_instance, self.later_looks)
         return vars(self.score)

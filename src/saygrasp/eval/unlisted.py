@@ -55,16 +55,14 @@ def describe(target: str, colour_of: dict[str, tuple[str, str]], positions: dict
 
 def went_for_another(turn: dict[str, Any]) -> bool:
     """The arm went for another object than the one asked for: another rose; or none did, and the
-    proposal chosen covers another one most. One that covers two in a pile, the target lifted, is no
-    wrong move; nor is a turn that set others aside first (its last look is not the frame ``chosen``
-    was judged on)."""
+    proposal chosen covers another one most (``chosen`` is judged in the look it was chosen in, after
+    any set-aside). One that covers two in a pile, the target lifted, is no wrong move."""
     target = turn.get("target")
     if target is None:  # a record from before "target" was kept: its mask test
         return not turn.get("right_instance")
     if turn.get("lifted") is not None:
         return turn["lifted"] != target
-    cleared = any(a.get("kind") in ("set_aside", "push") and a.get("status") == "done" for a in turn.get("actions", ()))
-    return not cleared and turn.get("chosen") not in (None, target)
+    return turn.get("chosen") not in (None, target)
 
 
 def request_metrics(asked: list[dict[str, Any]], what: str, prefix: str) -> list[tuple[str, float]]:

@@ -46,6 +46,10 @@ NO_MODEL_BELOW = 0.7
 PIN_RADIUS = 0.05
 # Options offered for "the yellow thing" are named as the library object only when recognition is this sure.
 SAY_GUESS_ABOVE = 0.5
+# A candidate that recognition takes for another listed object this many times more than for the named one
+# is that other object as far as the camera can tell: asked about, never taken (set by hand; a white
+# widget 0.69 / 0.31 taken for a white gewgaw whose own blue-capped top failed the colour).
+LOOKS_OTHER_RATIO = 2.0
 
 ShapeTables = tuple[list[Observed], tuple[NDArray[np.float64], NDArray[np.float64]]]  # observed, (geo, colour prior)
 
@@ -258,6 +262,8 @@ def _choose(v: View, proposals: list[Proposal], m: MatchOutcome, totals: NDArray
     options = _options(order, ok, proposals, m, bank, command.target.unlisted) if open_choice else ()
     open_choice = open_choice and int(ok.sum()) >= 2
     ambiguous = ambiguous or open_choice
+    other = "" if ambiguous else _looks_like_another(command, verdicts[best])
+    ambiguous = ambiguous or bool(other)
     if ambiguous and allow_merge and runner is not None and m.target_object_per_proposal[runner] == target_object != UNKNOWN:
         # Two close candidates of the same object and colour that touch in 3D and
         # together still fit inside the model are one object cut by an occluder.
@@ -278,6 +284,9 @@ def _choose(v: View, proposals: list[Proposal], m: MatchOutcome, totals: NDArray
         noun = " ".join([*command.target.colours, *command.target.sizes, command.target.head])
         reason = (f"I see more than one {noun} ({totals[best]:.3f} vs {runner_score:.3f}): which one? "
                   "Say e.g. 'the one on the left' or 'the one next to the mug'")
+    elif other:
+        reason = (f"the {_phrase(command.target)} I can see looks more like the {other} "
+                  f"({verdicts[best].best_object_probability:.2f} vs {verdicts[best].s_sem:.2f}): is it the one you mean?")
     elif ambiguous:
         reason = f"two candidates are too close to call ({totals[best]:.3f} vs {runner_score:.3f}): say which one"
     else:
@@ -322,6 +331,17 @@ def _said_colour(command: Command) -> str | None:
 def _phrase(np_: NounPhrase) -> str:
     """"red apple": a noun phrase as said, for messages."""
     return " ".join([*np_.colours, *np_.sizes, np_.head.replace("_", " ")]).strip()
+
+
+def _looks_like_another(command: Command, verdict: ProposalVerdict) -> str:
+    """The other listed object the chosen candidate looks like (``LOOKS_OTHER_RATIO``), as said; "" when none.
+    A phrase that names no kind ("the white thing") may mean any object, so it never asks this."""
+    other = verdict.best_object
+    if command.target.unlisted or other == UNKNOWN or other in command.target.object_names:
+        return ""
+    if verdict.best_object_probability < LOOKS_OTHER_RATIO * max(verdict.s_sem, 1e-9):
+        return ""
+    return other.replace("_", " ")
 
 
 def _is_wildcard(command: Command, bank: TemplateBank) -> bool:

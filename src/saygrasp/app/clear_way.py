@@ -36,6 +36,7 @@ from saygrasp.app.actions import Action
 from saygrasp.app.pipeline import Pipeline
 from saygrasp.app.push_aside import push_aside
 from saygrasp.app.results import PipelineResult
+from saygrasp.app.retry import failed_grasp_of, where_it_was
 from saygrasp.app.set_aside import Announce, Move, set_aside, words
 from saygrasp.app.slide_to_edge import REASON as slide_reason
 from saygrasp.app.slide_to_edge import pointless_slide, slide_blocker, slide_to_edge
@@ -87,7 +88,7 @@ def run_clearing(pipeline: Pipeline, frame: RGBDFrame, driver: RobotDriver, look
     counts = {"moved": 0, "refused": 0}
     edges: tuple[TableEdge, ...] = ()  # the table's edges the views so far saw (an object slid over one hides it)
     while look is not None and config.execute:
-        failed_grasp = _failed_grasp(result)
+        failed_grasp = failed_grasp_of(result)
         if failed_grasp is not None:
             if len(failed) >= config.max_regrasps:
                 break
@@ -100,6 +101,8 @@ def run_clearing(pipeline: Pipeline, frame: RGBDFrame, driver: RobotDriver, look
                 break
         command = result.command
         assert command is not None  # a refusal at perception or grasp, or a grasp, comes after the command
+        if failed_grasp is not None:
+            command = where_it_was(command, result.perception)
         actions.append(Action("look", _target_name(command, result.perception), why))
         last = time.perf_counter()
         edges = _table_edges(result) or edges
@@ -237,17 +240,6 @@ def _flat(result: PipelineResult, pipeline: Pipeline) -> bool:
     assert perception.table is not None
     limit = pipeline.robot.gripper.max_opening - GraspOptions().width_margin
     return lies_flat(*box_footprint(perception.pose.box, perception.table.height), limit)
-
-
-def _failed_grasp(result: PipelineResult) -> FailedGrasp | None:
-    """The target's grasp, when the arm went for it and the fingers closed on nothing or it slipped out (not
-    when someone stopped the arm); else None."""
-    outcome, plan = result.outcome, result.plan
-    pose = result.perception.pose if result.perception is not None else None
-    if (result.status != "failed" or result.stage != "execution" or outcome is None or outcome.stopped
-            or outcome.stage not in ("close", "lift") or plan is None or pose is None):
-        return None
-    return FailedGrasp.of(pose.T_world_obj, plan.grasp.T_world_tcp)
 
 
 def _not_moved(actions: list[Action], confirm: Callable[[PipelineResult], str] | None

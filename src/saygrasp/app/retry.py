@@ -1,0 +1,37 @@
+"""A request's next try after its grasp of the target failed: what failed, and what to look for again."""
+
+from __future__ import annotations
+
+from dataclasses import replace
+
+from saygrasp.app.results import PipelineResult
+from saygrasp.core.command import Command
+from saygrasp.grasp.tried import FailedGrasp
+from saygrasp.perception.result import PerceptionResult
+
+
+def where_it_was(command: Command, perception: PerceptionResult | None) -> Command:
+    """The command of a grasp that failed, for the next try: the object tried, where it was seen.
+
+    A phrase whose referent depends on the rest of the scene ("the leftmost grey thing", "the cup left of
+    the bowl", "the big one", "the grey thing") may pick out another object once the failed grasp moved
+    things: it is pinned to the tried object's place (``NounPhrase.at``). A kind and a colour ("the red
+    cup") still name the same object, and an unmoved pin would refuse one the grasp pushed a little."""
+    target = perception.target if perception is not None else None
+    scene_dependent = (command.selector is not None or command.relation is not None or bool(command.target.sizes)
+                       or command.target.unlisted)
+    if target is None or not scene_dependent or command.target.at is not None:
+        return command
+    at = tuple(float(c) for c in target.centroid_world[:3])
+    return replace(command, target=replace(command.target, at=at))
+
+
+def failed_grasp_of(result: PipelineResult) -> FailedGrasp | None:
+    """The target's grasp, when the arm went for it and the fingers closed on nothing or it slipped out (not
+    when someone stopped the arm); else None."""
+    outcome, plan = result.outcome, result.plan
+    pose = result.perception.pose if result.perception is not None else None
+    if (result.status != "failed" or result.stage != "execution" or outcome is None or outcome.stopped
+            or outcome.stage not in ("close", "lift") or plan is None or pose is None):
+        return None
+    return FailedGrasp.of(pose.T_world_obj, plan.grasp.T_world_tcp)

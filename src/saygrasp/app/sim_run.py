@@ -48,6 +48,15 @@ class EpisodeJudge(Protocol):
     def judge(self, world: World, result: PipelineResult) -> dict[str, object]: ...
 
 
+def _looking(world: World, camera: str, judge: EpisodeJudge | None) -> Callable[[], RGBDFrame]:
+    """A fresh camera frame each call, the judge told of each (it scores the frame a target was chosen in)."""
+    def look() -> RGBDFrame:
+        if judge is not None:
+            judge.observe(world, camera)
+        return world.render_rgbd(camera)
+    return look
+
+
 @dataclass
 class Overrides:
     """The command a benchmark's ``prepare(world)`` decides once the world is built (e.g. one naming
@@ -150,13 +159,8 @@ def run_episode(
                    "scene": str(getattr(world_scene, "path", None) or "<scene>"), "seed": seed, "title": title}
         _start_record(out, request)
         question_path = out.file("question.wav") if out is not None else None
-        def look() -> RGBDFrame:
-            if judge is not None:
-                judge.observe(world, cam)
-            return world.render_rgbd(cam)
-
         with recorded_run(driver, out, request):  # Ctrl-C or a crash: the record of what moved is written first
-            result = run_clearing(pipeline, frame, driver, look=look, announce=announce,
+            result = run_clearing(pipeline, frame, driver, look=_looking(world, cam, judge), announce=announce,
                                   text=say, audio=audio, question_audio_path=question_path)
         if setup_s:
             result.timings["setup"] = result.timings.get("setup", 0.0) + setup_s

@@ -19,6 +19,7 @@ from saygrasp.core.colours import COLOURS
 from saygrasp.core.command import Command, NounPhrase
 from saygrasp.core.spatial import SpeakerFrame
 from saygrasp.perception.colour import canonical, similarity_to_rgb
+from saygrasp.perception.doubt import indistinguishable, is_wildcard, looks_like_another
 from saygrasp.perception.grounding import UNKNOWN
 from saygrasp.perception.matching import MatchOutcome, match
 from saygrasp.perception.observed import Observed
@@ -46,10 +47,6 @@ NO_MODEL_BELOW = 0.7
 PIN_RADIUS = 0.05
 # Options offered for "the yellow thing" are named as the library object only when recognition is this sure.
 SAY_GUESS_ABOVE = 0.5
-# A candidate that recognition takes for another listed object this many times more than for the named one
-# is that other object as far as the camera can tell: asked about, never taken (set by hand; a white
-# widget 0.69 / 0.31 taken for a white gewgaw whose own blue-capped top failed the colour).
-LOOKS_OTHER_RATIO = 2.0
 
 ShapeTables = tuple[list[Observed], tuple[NDArray[np.float64], NDArray[np.float64]]]  # observed, (geo, colour prior)
 
@@ -252,17 +249,17 @@ def _choose(v: View, proposals: list[Proposal], m: MatchOutcome, totals: NDArray
     target_object = m.target_object_per_proposal[best]
     # Two of the same object and colour: say so, whether their scores are within the margin
     # or not (registration noise moves two identical apples' scores by a few hundredths).
-    look_alike = runner is not None and _look_alikes(
+    look_alike = runner is not None and indistinguishable(
         command, m, verdicts, best, runner, float(totals[best]), runner_score, target_object)
     ambiguous = ambiguous or look_alike
     # "anything but the block", "the apple, not the red one": what the exclusions leave (or what
     # "anything" allows) is all the user asked for, so two or more left is a question, not a pick.
     open_choice = (runner is not None and command.relation is None and command.selector is None
-                   and (bool(command.exclusions) or _is_wildcard(command, bank)))
+                   and (bool(command.exclusions) or is_wildcard(command, bank)))
     options = _options(order, ok, proposals, m, bank, command.target.unlisted) if open_choice else ()
     open_choice = open_choice and int(ok.sum()) >= 2
     ambiguous = ambiguous or open_choice
-    other = "" if ambiguous else _looks_like_another(command, verdicts[best])
+    other = "" if ambiguous else looks_like_another(command, verdicts[best])
     ambiguous = ambiguous or bool(other)
     if ambiguous and allow_merge and runner is not None and m.target_object_per_proposal[runner] == target_object != UNKNOWN:
         # Two close candidates of the same object and colour that touch in 3D and
@@ -333,25 +330,6 @@ def _phrase(np_: NounPhrase) -> str:
     return " ".join([*np_.colours, *np_.sizes, np_.head.replace("_", " ")]).strip()
 
 
-def _looks_like_another(command: Command, verdict: ProposalVerdict) -> str:
-    """The other listed object the chosen candidate looks like (``LOOKS_OTHER_RATIO``), as said; "" when none.
-    A phrase that names no kind ("the white thing") may mean any object, so it never asks this."""
-    other = verdict.best_object
-    if command.target.unlisted or other == UNKNOWN or other in command.target.object_names:
-        return ""
-    if verdict.best_object_probability < LOOKS_OTHER_RATIO * max(verdict.s_sem, 1e-9):
-        return ""
-    return other.replace("_", " ")
-
-
-def _is_wildcard(command: Command, bank: TemplateBank) -> bool:
-    """The target may be any library object ("anything", "the red one", "the cylinder")."""
-    if command.target.shapes and not command.target.object_names:
-        return True
-    names = set(bank.names())
-    return len(names) > 1 and names <= set(command.target.object_names)
-
-
 def _options(order: NDArray[np.int64], ok: NDArray[np.bool_], proposals: list[Proposal], m: MatchOutcome,
              bank: TemplateBank, unlisted: bool = False) -> tuple[str, ...]:
     """The remaining candidates as "the green apple", best first; a description seen more than once
@@ -397,20 +375,3 @@ def _other_colours(command: Command, m: MatchOutcome, verdicts: list[ProposalVer
         found.append(tpl.colour_names[_nearest_declared_colour(proposals[v.proposal_index].lab, tpl)])
     said = {canonical(c) for c in command.target.colours}
     return tuple(sorted(set(found) - said))
-
-
-def _look_alikes(command: Command, m: MatchOutcome, verdicts: list[ProposalVerdict], best: int, runner: int,
-                 best_score: float, runner_score: float, target_object: str) -> bool:
-    """Two instances of the same object that the command cannot tell apart ("the red apple", two red apples).
-
-    Their scores may still differ (one is seen more fully, so its shape fits
-    better), but nothing the user said prefers it: ask back instead of guessing.
-    A relation or a selector ("left of the mug", "the second", "the biggest")
-    is what tells them apart, so then the ranking stands.
-    """
-    if command.relation is not None or command.selector is not None:
-        return False
-    if m.target_object_per_proposal[runner] != target_object:
-        return False
-    appe = {v.proposal_index: v.s_appe for v in verdicts}
-    return appe.get(runner, 0.0) >= 0.8 * appe.get(best, 0.0) and runner_score >= 0.85 * best_score

@@ -155,6 +155,17 @@ class _Poses:
         return self.done[i][0]
 
 
+def _explains_better(v: View, proposal: Proposal, other: str, named_fit: float) -> bool:
+    """Whether the model of ``other`` explains ``proposal``'s points at least as well as the named one's
+    registration did (``named_fit``). Recognition alone is no proof in a pile: of 18 candidates it took
+    for another object (50-round clutter and unseen-object runs), 15 were the named one, half hidden (a
+    mug seen as a cup); the other model's registration was lower for those (cup 0.66-0.83 against mug
+    0.78-0.87) and higher for the wrong ones (a spoon 0.91 against remote 0.78)."""
+    tpl = v.bank[other]
+    rgb = tpl.colour_rgbs[_nearest_declared_colour(proposal.lab, tpl)]
+    return estimate_pose(proposal, tpl, v.table, v.frame, v.depth, v.rng, rgb, v.opt.pose).score >= named_fit
+
+
 def _ranking(v: View, m: MatchOutcome, proposals: list[Proposal]) -> tuple[NDArray[np.float64], NDArray[np.bool_]]:
     """Each proposal's total score, and whether it may be the target."""
     totals = np.array([x.total for x in m.verdicts])
@@ -260,6 +271,8 @@ def _choose(v: View, proposals: list[Proposal], m: MatchOutcome, totals: NDArray
     open_choice = open_choice and int(ok.sum()) >= 2
     ambiguous = ambiguous or open_choice
     other = "" if ambiguous else looks_like_another(command, verdicts[best])
+    if other and opt.estimate_pose and not _explains_better(v, proposals[best], other, poses.get(best, m).score):
+        other = ""
     ambiguous = ambiguous or bool(other)
     if ambiguous and allow_merge and runner is not None and m.target_object_per_proposal[runner] == target_object != UNKNOWN:
         # Two close candidates of the same object and colour that touch in 3D and
@@ -282,7 +295,7 @@ def _choose(v: View, proposals: list[Proposal], m: MatchOutcome, totals: NDArray
         reason = (f"I see more than one {noun} ({totals[best]:.3f} vs {runner_score:.3f}): which one? "
                   "Say e.g. 'the one on the left' or 'the one next to the mug'")
     elif other:
-        reason = (f"the {_phrase(command.target)} I can see looks more like the {other} "
+        reason = (f"the {_phrase(command.target)} I can see looks more like the {other.replace('_', ' ')} "
                   f"({verdicts[best].best_object_probability:.2f} vs {verdicts[best].s_sem:.2f}): is it the one you mean?")
     elif ambiguous:
         reason = f"two candidates are too close to call ({totals[best]:.3f} vs {runner_score:.3f}): say which one"

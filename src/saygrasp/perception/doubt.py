@@ -9,21 +9,22 @@ from saygrasp.perception.matching import MatchOutcome
 from saygrasp.perception.result import ProposalVerdict
 from saygrasp.perception.templates import TemplateBank
 
-# A candidate that recognition takes for another listed object this many times more than for the named one
-# is that other object as far as the camera can tell: asked about, never taken (set by hand; a white
-# widget 0.69 / 0.31 taken for a white gewgaw whose own blue-capped top failed the colour).
+# A candidate that recognition takes for another listed object this many times more than for the named one,
+# and whose points that object's model explains at least as well, is that other object as far as the
+# camera can tell: asked about, never taken (set by hand; a white widget 0.69 / 0.31 was taken for a
+# white gewgaw whose own blue-capped top failed the colour). decide._explains_better is the second test.
 LOOKS_OTHER_RATIO = 2.0
 
 
 def looks_like_another(command: Command, verdict: ProposalVerdict) -> str:
-    """The other listed object the chosen candidate looks like (``LOOKS_OTHER_RATIO``), as said; "" when none.
+    """The other listed object the chosen candidate looks like (``LOOKS_OTHER_RATIO``); "" when none.
     A phrase that names no kind ("the white thing") may mean any object, so it never asks this."""
     other = verdict.best_object
     if command.target.unlisted or other == UNKNOWN or other in command.target.object_names:
         return ""
     if verdict.best_object_probability < LOOKS_OTHER_RATIO * max(verdict.s_sem, 1e-9):
         return ""
-    return other.replace("_", " ")
+    return other
 
 
 def is_wildcard(command: Command, bank: TemplateBank) -> bool:

@@ -20,3 +20,10 @@ def test_a_scene_dependent_phrase_is_pinned_to_where_the_tried_object_was(librar
     # A kind and a colour name the same object wherever the grasp pushed it.
     assert where_it_was(parse("pick up the red cup", library), seen).target.at is None
     assert where_it_was(parse("pick up the leftmost apple", library), SimpleNamespace(target=None)).target.at is None
+
+
+def test_the_refusals_say_the_phrase_once_with_one_article():
+    from saygrasp.perception.decide import _with_the
+
+    assert _with_the("the leftmost grey thing") == "the leftmost grey thing"  # was "the the leftmost ..."
+    assert _with_the("marker") == "the marker" and _with_the("a red apple") == "a red apple"

@@ -226,7 +226,8 @@ def _refusal(v: View, proposals: list[Proposal], m: MatchOutcome, ok: NDArray[np
     if excluded:
         # What was asked for is here only as what must not be taken: refuse, never fall back on it.
         left_out = " or ".join(_phrase(e) for e in command.exclusions)
-        return replace(empty("not_found", f"I see no {said} that is not the {left_out}: nothing is left to pick",
+        return replace(empty("not_found", f"I see no {_with_the(said).split(' ', 1)[1]} that is not the {left_out}: "
+                             "nothing is left to pick",
                              **_args(v, proposals, m)), excluded=excluded)
     # "the yellow thing" seen only in blue is no misheard colour: any thing is in some colour.
     other = _other_colours(command, m, verdicts, proposals, v.bank, v.opt.min_semantic) \
@@ -242,7 +243,8 @@ def _refusal(v: View, proposals: list[Proposal], m: MatchOutcome, ok: NDArray[np
                        seen_colours=other)
     looks = ", ".join(sorted({x.best_object for x in verdicts if x.best_object != "unknown"})) or "nothing I know"
     if command.target.at is not None:
-        return empty("not_found", f"I no longer see the {said} where I saw it (I see: {looks})", **_args(v, proposals, m))
+        return empty("not_found", f"I no longer see {_with_the(said)} where I saw it (I see: {looks})",
+                     **_args(v, proposals, m))
     return empty("not_found", f"I don't see {said} here (I see: {looks})", **_args(v, proposals, m))
 
 
@@ -331,6 +333,11 @@ def _args(v: View, proposals: list[Proposal], m: MatchOutcome) -> dict:
 def _said(command: Command) -> str:
     """The target as the user said it, for messages."""
     return command.target.words or " ".join([*command.target.colours, command.target.head]).strip()
+
+
+def _with_the(said: str) -> str:
+    """"the leftmost grey thing" as said, or with "the" before a phrase said without one ("marker")."""
+    return said if said.split(" ", 1)[0].lower() in ("the", "a", "an", "this", "that") else f"the {said}"
 
 
 def _said_colour(command: Command) -> str | None:

@@ -36,6 +36,9 @@ class PipelineConfig:
     # (UR5e, 50 rounds, realistic sensing) it lowered grasp success 97.8 -> 94.5 %; Panda pile and
     # UR5e packed moved within their noise (docs/grasping.md).
     contact_on_parts: bool = False
+    # Try this many of the best grasps in physics (the robot's hand floating against the object's convex
+    # parts at its estimated pose, app/grasp_trials.py) and take first the first one that lifts it; 0: off.
+    physics_trials: int = 0
     # A registered pose that explains less of the seen points than this is no basis for a grasp: the
     # arm would close on air. In 200 pile rounds (both robots) every lifted object's pose explained
     # >= 53 % of its points; the grasps made on poses under 45 % (cereal boxes and a spoon on top of

@@ -20,6 +20,7 @@ import trimesh
 from numpy.typing import NDArray
 
 from saygrasp.app.config import PipelineConfig
+from saygrasp.app.grasp_trials import physics_ranked
 from saygrasp.app.heard import heard_problem
 from saygrasp.app.interpret import check_spoken_turn, checkable
 from saygrasp.app.motion_scene import observed_scene, target_edge
@@ -295,11 +296,11 @@ class Pipeline:
                 assert turn.frame is not None
                 turn.motion_scene = self.planning_scene(perception, turn.frame, turn.driver)
                 boxes = PlannerBoxes.of(turn.motion_scene.obstacle_boxes(), MotionOptions().contact_clearance)
-                turn.result.grasps = plan_grasps(
+                grasps = without_failed(plan_grasps(
                     pose, self.library.shape_of(pose), perception.scene_points_world, perception.table.height,
                     self.robot.gripper, strategy=self.config.grasp_strategy, planner_boxes=boxes,
-                    parts=self._contact_parts(pose), table_edge=target_edge(perception))
-                turn.result.grasps = without_failed(turn.result.grasps, pose.T_world_obj, turn.failed_grasps)
+                    parts=self._contact_parts(pose), table_edge=target_edge(perception)), pose.T_world_obj, turn.failed_grasps)
+                turn.result.grasps = physics_ranked(grasps, perception, self.library, self.robot.name, self.config)
         except SaygraspError as err:
             # For app.clear_way: the grasps a neighbour blocks (HemmedIn), whether the target lies flat (LiesFlat).
             turn.result.blocked, turn.result.lies_flat = getattr(err, "blocked", None), isinstance(err, LiesFlat)

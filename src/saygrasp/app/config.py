@@ -38,6 +38,9 @@ class PipelineConfig:
     contact_on_parts: bool = False
     # Try this many of the best grasps in physics (the robot's hand floating against the object's convex
     # parts at its estimated pose, app/grasp_trials.py) and take first the first one that lifts it; 0: off.
+    # Off: with 4, unseen_mesh_pile (50 rounds) grasp success on generated objects went 96.7 -> 97.5 %
+    # (Panda) and 97.5 -> 97.5 % (UR5e) on dev seeds, 92.7 -> 92.7 % (Panda) held out, and speech end ->
+    # grasp chosen 0.24 -> 0.31 s, which the 1.0 s spoken budget (0.95 s now) cannot spare.
     physics_trials: int = 0
     # A registered pose that explains less of the seen points than this is no basis for a grasp: the
     # arm would close on air. In 200 pile rounds (both robots) every lifted object's pose explained

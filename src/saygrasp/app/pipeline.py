@@ -330,8 +330,7 @@ class Pipeline:
             return turn.stop("failed", "motion", str(err))
         destination = command.destination
         if command.action in ("place", "give") and destination is not None:
-            # A grasp must suit both the pick and the put-down: on a place failure, plan the pick
-            # again from the next candidate (app.place).
+            # A grasp must suit the pick and the put-down: on a place failure, the next candidate (app.place).
             with timer.stage("place_planning"):
                 try:
                     result.plan, result.place_plan = plan_pick_and_place(

@@ -7,7 +7,8 @@
         --command "saygrasp bench --suite wsgs_table --robot panda --workers 1"   # store a `saygrasp bench` run
 
 benchmarks/history/<suite>/suite.json describes a suite (title, order, about, rerun commands, optional
-anchor_label, targets and column order "variants"); every other JSON file there is one run of one
+anchor_label, targets, column order "variants" and optional "index_variants", the columns the index
+shows); every other JSON file there is one run of one
 column ("variant"): {suite, variant, date (ISO, UTC), commit, cpu, command, metrics: [[name, value,
 anchor?], ...], note?}. A suite's page (docs/benchmarks/<suite>.md) shows the latest run of each
 column, every metric; a metric that run did not measure is taken from the column's latest run that did,
@@ -22,7 +23,7 @@ import json
 import re
 import subprocess
 import sys
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 from datetime import UTC, datetime
 from pathlib import Path
 
@@ -67,6 +68,7 @@ class Suite:
     targets: dict[str, str] = field(default_factory=dict)
     variants: list[str] = field(default_factory=list)
     runs: list[Run] = field(default_factory=list)
+    index_variants: list[str] = field(default_factory=list)  # the columns docs/benchmarks.md shows (all when empty)
 
 
 def _shown(path: Path) -> str:
@@ -108,7 +110,8 @@ def load_history(folder: Path = HISTORY) -> list[Suite]:
             raise HistoryError(f"{sub.relative_to(ROOT)}: no suite.json")
         meta = _read_json(meta_path)
         suite = Suite(sub.name, meta["title"], int(meta["order"]), meta["about"], list(meta["rerun"]),
-                      meta.get("anchor_label"), dict(meta.get("targets", {})), list(meta.get("variants", [])))
+                      meta.get("anchor_label"), dict(meta.get("targets", {})), list(meta.get("variants", [])),
+                      index_variants=list(meta.get("index_variants", [])))
         for path in sorted(sub.glob("*.json")):
             if path.name == "suite.json":
                 continue
@@ -244,7 +247,10 @@ def render_page(suite: Suite) -> str:
 
 
 def render_entry(suite: Suite) -> list[str]:
-    """A suite's part of docs/benchmarks.md: its headline metrics, the commands, a link to its page."""
+    """A suite's part of docs/benchmarks.md: its headline metrics, the commands, a link to its page
+    (the columns of ``index_variants`` only, when the suite names them; its page has them all)."""
+    if suite.index_variants:
+        suite = replace(suite, runs=[r for r in suite.runs if r.variant in suite.index_variants])
     shown = headline(suite)
     total = len(_names(suite)[0])
     more = f"All {total} metrics, what the suite is, the" if total > len(shown) else "What the suite is, the"

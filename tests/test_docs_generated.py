@@ -53,6 +53,17 @@ def test_each_suite_has_its_page_and_the_index_links_it_and_stays_short():
     assert len(index.encode()) <= 32 * 1024  # the hook's aim is 30 kB: the detail lives on the suites' pages
 
 
+def test_a_suite_may_show_fewer_columns_on_the_index_than_on_its_page():
+    report = _report_module()
+    suite = next(s for s in report.load_history() if s.index_variants)
+    hidden = sorted({r.variant for r in suite.runs} - set(suite.index_variants))
+    assert hidden  # e.g. the generated-object suites' "lighting fixed" columns
+    entry, page = "\n".join(report.render_entry(suite)), report.render_page(suite)
+    head = next(line for line in entry.splitlines() if line.startswith("| metric |"))
+    assert all(v not in head for v in hidden) and all(v in head for v in suite.index_variants)
+    assert all(v in page for v in hidden)
+
+
 def test_only_pages_the_script_wrote_are_removed(tmp_path):
     report = _report_module()
     report.DOC = tmp_path / "benchmarks.md"

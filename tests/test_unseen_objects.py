@@ -290,3 +290,10 @@ def test_the_command_line_writes_the_folders(tmp_path, capsys):
     assert ObjectLibrary.from_folders(tmp_path, include_builtin=False).names() == ["unseen_2", "unseen_3"]
     with pytest.raises(SystemExit):
         unseen_main(["--seeds", "a:b", "--out", str(tmp_path)])
+
+
+def test_bench_held_out_on_a_suite_without_generated_objects_is_a_usage_error_that_writes_nothing(tmp_path, capsys):
+    from saygrasp.cli import main
+
+    assert main(["bench", "--suite", "clutter_pile", "--held-out", "--rounds", "1", "--out", str(tmp_path / "b")]) == 2
+    assert "no generated objects" in capsys.readouterr().err and not (tmp_path / "b").exists()

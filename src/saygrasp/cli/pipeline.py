@@ -22,6 +22,7 @@ from saygrasp.core.io import atomic_write_bytes
 from saygrasp.eval.bench import RESULTS, run_suite
 from saygrasp.eval.episode import GroundTruthJudge
 from saygrasp.eval.suites import load_suite
+from saygrasp.eval.unseen import held_out_suite
 from saygrasp.speech import audio as speech_audio
 from saygrasp.speech.audio import Audio
 
@@ -190,7 +191,9 @@ def _print_result(result: PipelineResult) -> None:
 
 
 def _cmd_bench(args: argparse.Namespace) -> int:
-    load_suite(args.suite)  # a bad suite file fails before the output folder is made
+    suite, _ = load_suite(args.suite)  # a bad suite file fails before the output folder is made
+    if args.held_out:
+        held_out_suite(suite)  # so does --held-out on a suite with no generated objects
     if args.resume and not (args.out / RESULTS).is_file():  # checked before a fresh folder is made
         raise SaygraspError(f"--resume: {args.out} holds no {RESULTS} of an earlier run",
                             "give --out the folder the interrupted run reported into (its report: line), "

@@ -51,3 +51,24 @@ def test_same_seed_same_noise_and_the_scene_field_is_validated() -> None:
     assert Scene.model_validate({"cameras": [cam]}).cameras[0].depth_noise == "d435"
     with pytest.raises(ValueError, match="depth_noise"):
         Scene.model_validate({"cameras": [{**cam, "depth_noise": "kinect_v9"}]})
+
+
+def test_a_scene_opened_twice_gives_the_same_noisy_depth() -> None:
+    """With no seed given (a session opened on a scene), the scene's own placement seed seeds the noise:
+    a replayed command sees the same camera frames (it drew from entropy, and a test's outcome varied)."""
+    from saygrasp.sim.world import World
+
+    scene = Scene.model_validate({
+        "cameras": [{"name": "front", "look_at": [0.5, 0, 0], "depth_noise": "d435"}],
+        "objects": [{"name": "mug"}, {"name": "apple"}],
+        "placement": {"layout": "packed", "seed": 11},
+    })
+    frames = []
+    for seed in (None, None, 12):
+        world = World.from_scene(scene, with_robot=False, seed=seed)
+        try:
+            frames.append(world.render_rgbd("front").depth)
+        finally:
+            world.close()
+    assert np.array_equal(frames[0], frames[1], equal_nan=True)
+    assert not np.array_equal(frames[0], frames[2], equal_nan=True)  # the noise is there, and a seed changes it

@@ -29,12 +29,20 @@ from saygrasp.sim.pile import pile
 from saygrasp.sim.scene import Scene
 
 
+def scene_seed(scene: Scene, seed: int | None = None) -> int:
+    """The seed a scene is built with: the caller's, else its placement rule's, else 0 (never entropy,
+    so a scene file gives the same world, depth noise included, every time it is opened)."""
+    if seed is not None:
+        return int(seed)
+    return int(scene.placement.seed) if scene.placement else 0
+
+
 def place_scene_objects(
     scene: Scene, library: ObjectLibrary, seed: int | None = None
 ) -> tuple[list[Placement], OccludedLayout | None]:
     """Placements for every object of a scene: explicit poses as given, the rest by the placement rule."""
     rule = scene.placement
-    rng = np.random.default_rng(seed if seed is not None else (rule.seed if rule else 0))
+    rng = np.random.default_rng(scene_seed(scene, seed))
     used: set[str] = {o.instance for o in scene.objects if o.instance}
     counts: dict[str, int] = {}
 

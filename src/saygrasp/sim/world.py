@@ -13,7 +13,7 @@ import numpy as np
 
 from saygrasp.objects.library import ObjectLibrary
 from saygrasp.sim.build import build_spec
-from saygrasp.sim.clutter import place_scene_objects
+from saygrasp.sim.clutter import place_scene_objects, scene_seed
 from saygrasp.sim.compiled import CompiledWorld
 from saygrasp.sim.ground_truth import visible_fraction
 from saygrasp.sim.scene import Scene
@@ -41,7 +41,7 @@ class World(CompiledWorld):
         robot_name = robot or (scene.robot.name if scene.robot is not None else None)
         spec, robot_model = build_spec(scene, placements, robot_name if with_robot else None)
         world = cls(spec, scene, library, placements, robot_model, layout)
-        world.noise_rng = np.random.default_rng(seed)
+        world.noise_rng = np.random.default_rng(scene_seed(scene, seed))
         if settle_s > 0:
             world.settle(settle_s)
         if layout is not None:

@@ -162,6 +162,21 @@ def test_plan_joint_path_goes_around_an_obstacle():
         assert segment_is_valid(a, b, valid, 0.01)
 
 
+def test_a_plan_is_the_same_whatever_was_planned_before_it():
+    """OMPL's random streams are seeded from the plan's inputs: a replayed round plans the same paths."""
+    def outside_ball(q):
+        return float(np.linalg.norm(q)) > 0.5
+
+    lower, upper = -np.ones(3), np.ones(3)
+    qa, qb = np.array([-0.8, 0.05, 0.0]), np.array([0.8, -0.05, 0.0])
+    first = plan_joint_path(outside_ball, qa, qb, lower, upper, simplify=False)
+    plan_joint_path(outside_ball, qb, qa, lower, upper)  # something else in between
+    again = plan_joint_path(outside_ball, qa, qb, lower, upper, simplify=False)
+    assert len(first) > 2 and first.shape == again.shape and np.array_equal(first, again)
+    assert np.array_equal(plan_joint_path(outside_ball, qa, qb, lower, upper),
+                          plan_joint_path(outside_ball, qa, qb, lower, upper))
+
+
 def test_plan_pick_tries_candidates_in_order_and_reports_why():
     target_c, size = [0.45, 0.0, 0.03], [0.04, 0.04, 0.06]
     scene, arm = _scene(points=_box_points(target_c, size), target_points=_box_points(target_c, size),

@@ -9,11 +9,13 @@ arm) the joint paths came out 4.7 -> 2.9 rad (Panda) and 9.2 -> 2.7 rad
 (UR5e) long, the timed transits 3.8 -> 2.6 s and 5.1 -> 2.6 s. OMPL's
 ``smoothBSpline`` in place of the corner cuts was no better there (2.5 s vs
 2.6 s Panda, 2.4 s vs 2.3 s UR5e) and planned slower. The planner and the
-simplifier draw from OMPL's own random generator (RRT-Connect always did).
+simplifier draw from OMPL's own random generator, seeded from the plan's inputs before each plan
+(``_seed_from``): the same start, goal and scene give the same path in any process, so a run replays.
 """
 
 from __future__ import annotations
 
+import zlib
 from collections.abc import Callable
 
 import numpy as np
@@ -105,9 +107,26 @@ def _as_array(path: og.PathGeometric, n: int) -> Array:
     return np.array([[path.getState(k)[i] for i in range(n)] for k in range(path.getStateCount())])
 
 
+def _seed_from(*arrays: Array) -> None:
+    """Seed OMPL's generator of random-number streams from the plan's inputs (rounded to 1e-6 rad).
+
+    Every sampler and simplifier made after this draws a stream fixed by that seed, so a plan no
+    longer depends on how many plans the process made before it (a test's outcome on the suite's order).
+    OMPL reports an error when the seed changes after its first use; that is the point here, so it is hushed.
+    """
+    data = b"".join(np.round(np.asarray(a, float), 6).tobytes() for a in arrays)
+    seed = (zlib.crc32(data) & 0x7FFFFFFF) or 1  # OMPL ignores a seed of 0
+    ou.setLogLevel(ou.LogLevel.LOG_NONE)
+    try:
+        ou.RNG.setSeed(seed)
+    finally:
+        ou.setLogLevel(ou.LogLevel.LOG_WARN)
+
+
 def _rrt_connect(is_valid: Callable[[Array], bool], q_start: Array, q_goal: Array, lower: Array, upper: Array,
                  time_limit: float, resolution: float) -> Array:
     """RRT-Connect's raw path (K, n), its ends exactly ``q_start`` and ``q_goal``."""
+    _seed_from(q_start, q_goal, lower, upper)
     space, info = _space_information(is_valid, lower, upper, resolution)
     setup = og.SimpleSetup(info)
     setup.setStartAndGoalStates(_state(space, q_start), _state(space, q_goal))
@@ -126,6 +145,7 @@ def simplify_path(raw: ArrayLike, is_valid: Callable[[Array], bool], lower: Arra
     """A shorter path with the same ends, inside the free space: OMPL's shortcutting (its greedy rope
     pass, then random vertex pairs), then corner cuts; every new edge checked every ``resolution`` rad."""
     raw, lower, upper = np.asarray(raw, float), np.asarray(lower, float), np.asarray(upper, float)
+    _seed_from(raw, lower, upper)
     space, info = _space_information(is_valid, lower, upper, resolution)
     path = og.PathGeometric(info)
     for q in raw:

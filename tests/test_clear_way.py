@@ -229,3 +229,29 @@ def test_a_target_chosen_after_a_set_aside_is_judged_in_the_view_it_was_chosen_i
     assert score_episode(None, result, first, "doohickey").chosen_instance == "cup"
     judged = score_episode(None, result, first, "doohickey", later_looks=[after])
     assert judged.chosen_instance == "doohickey" and judged.right_instance
+
+
+@pytest.mark.parametrize("hand_clear, goes_on", [(True, True), (False, False)])
+def test_a_failed_set_aside_looks_again_only_when_the_hand_came_away_clear(monkeypatch, hand_clear, goes_on):
+    """A set-aside whose grasp closed on nothing (or whose object slipped out) leaves the hand clear and empty:
+    the request looks again and goes on. Any other failure after the arm moved (stopped on the approach,
+    stopped while setting it down) ends the request."""
+    from types import SimpleNamespace
+
+    import saygrasp.app.clear_way as cw
+    from saygrasp.app.set_aside import Move
+
+    move = Move(3, "soda_bottle", np.array([0.5, 0.1, 0.05]), "it is in the way of the mug")
+    failed = Action("set_aside", "soda_bottle", move.reason, "failed",
+                    "the fingers closed fully (0.4 mm): nothing between them", where=(0.6, 0.2, 0.05),
+                    hand_clear=hand_clear)
+    monkeypatch.setattr(cw, "next_move", lambda *args: move)
+    monkeypatch.setattr(cw, "set_aside", lambda *args, **kw: failed)
+    monkeypatch.setattr(cw, "_away_points", lambda *args: np.zeros((0, 3)))
+    config = PipelineConfig()
+    pipeline = SimpleNamespace(config=config, library=None)
+    result = SimpleNamespace(lies_flat=False, status="failed", stage="grasp", perception=None)
+    actions, tried, counts = [], [], {"moved": 0, "refused": 0}
+    why = cw._clear_once(pipeline, None, result, None, lambda: None, lambda m: None, actions, tried, counts)
+    assert bool(why) == goes_on and counts["moved"] == 1 and actions == [failed]
+    assert any(t[1] == "soda_bottle" and not t[2] for t in tried)  # not offered again where it still lies

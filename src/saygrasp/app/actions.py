@@ -28,6 +28,9 @@ class Action:
     status: ActionStatus = "done"
     detail: str = ""
     where: tuple[float, float, float] | None = None  # where a set-aside put it down / a push should leave it (world, m)
+    # A failed action after which the hand is clear and holds nothing: its grasp closed on nothing or the
+    # object slipped out, or its push was blocked and the hand rose. The scene may have changed: look again.
+    hand_clear: bool = False
 
     def to_dict(self) -> dict[str, object]:
         return asdict(self)

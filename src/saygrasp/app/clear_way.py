@@ -75,8 +75,8 @@ def run_clearing(pipeline: Pipeline, frame: RGBDFrame, driver: RobotDriver, look
                  announce: Announce | None = None, **run_args) -> PipelineResult:
     """``pipeline.run(frame, driver, **run_args)``; when it refuses because of what is around the target and
     ``look`` gives fresh camera views, set objects aside or push them (at most ``max_moves``) and run it
-    again; when its grasp closed on nothing or slipped, look again and grasp another way (at most
-    ``max_regrasps``). The result's ``actions`` list what was done and why, its last entry the grasp of the
+    again (also after a move that failed but left the hand clear and empty); when its grasp closed on nothing
+    or slipped, look again and grasp another way (at most ``max_regrasps``). The result's ``actions`` list what was done and why, its last entry the grasp of the
     target."""
     start = time.perf_counter()
     result, view = pipeline.run(frame, driver, **run_args), frame  # view: the frame ``result`` perceived
@@ -150,7 +150,10 @@ def _clear_once(pipeline: Pipeline, driver: RobotDriver, result: PipelineResult,
             counts["refused"] += 1
             continue
         counts["moved"] += 1
-        return "the scene changed" if action.status == "done" else ""  # failed: the arm moved, went wrong
+        if action.status == "done":
+            return "the scene changed"
+        # Failed: go on only where the hand came away clear and empty (the object may have been nudged or dropped).
+        return "the move failed; the scene may have changed" if action.hand_clear else ""
     return ""
 
 

@@ -88,7 +88,8 @@ def run_push(pipeline: Pipeline, driver: RobotDriver, perception: PerceptionResu
     outcome = execute_push(driver, plan, force=pipeline.robot.gripper.force_limit)
     where = tuple(round(float(v), 4) for v in plan.push.end_centre)
     return Action(kind, move.object_name, move.reason, "done" if outcome.success else "failed",
-                  f"{'slid' if kind == 'slide' else 'pushed'} {side}" if outcome.success else outcome.reason, where=where)
+                  f"{'slid' if kind == 'slide' else 'pushed'} {side}" if outcome.success else outcome.reason, where=where,
+                  hand_clear=not outcome.success and outcome.hand_clear)
 
 
 def _refusal(move: Move, kind: str = "push") -> Callable[[str], Action]:

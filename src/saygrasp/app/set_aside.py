@@ -19,6 +19,7 @@ from saygrasp.app.actions import Action
 from saygrasp.app.pipeline import Pipeline
 from saygrasp.app.place import plan_pick_and_place
 from saygrasp.app.results import PipelineResult
+from saygrasp.app.retry import failed_grasp_of
 from saygrasp.core.camera import RGBDFrame
 from saygrasp.core.command import Command, Destination, NounPhrase
 from saygrasp.core.errors import MotionError, SaygraspError
@@ -98,7 +99,8 @@ def set_aside(pipeline: Pipeline, driver: RobotDriver, frame: RGBDFrame, move: M
     done = pipeline.execute(sub, driver)
     spot = tuple(round(float(v), 4) for v in place.T_world_obj_place[:3, 3])
     return Action("set_aside", move.object_name, move.reason, "done" if done.ok else "failed",
-                  f"put down {SIDE_WORDS[side]}" if done.ok else done.reason, where=spot)
+                  f"put down {SIDE_WORDS[side]}" if done.ok else done.reason, where=spot,
+                  hand_clear=not done.ok and failed_grasp_of(done) is not None)
 
 
 def sides(speaker: SpeakerFrame, position: NDArray[np.float64], away: NDArray[np.float64]) -> list[str]:

@@ -52,6 +52,7 @@ class PushPlan:
 class PushOutcome:
     success: bool
     reason: str
+    hand_clear: bool = False  # the hand rose from the stroke, finished or not (not stopped on the way)
 
 
 def push_poses(push: Push) -> list[Array]:
@@ -143,7 +144,7 @@ def execute_push(driver: RobotDriver, plan: PushPlan, force: float) -> PushOutco
         return PushOutcome(False, "the arm stopped while rising after the push")
     if pushed and plan.back is not None and not driver.move_joints(plan.back):
         return PushOutcome(False, "the arm stopped on its way back after the push")
-    return PushOutcome(pushed, "pushed" if pushed else "the push was blocked part way; the hand rose from there")
+    return PushOutcome(pushed, "pushed" if pushed else "the push was blocked part way; the hand rose from there", True)
 
 
 def _rise_from(driver: RobotDriver, plan: PushPlan) -> Trajectory:

@@ -99,6 +99,32 @@ def test_an_edge_hidden_by_an_overhanging_object_is_still_seen_and_the_overhang_
     assert (seen[:, 1] > 0.61).sum() >= 0.9 * past.sum() > 50  # the book's part past the edge is kept
 
 
+def _overhang_minus_y(world, beyond: float = 0.03) -> None:
+    """Slide the target along y until it reaches ``beyond`` past the -y edge."""
+    inst = world.instances["target"]
+    adr = world.model.jnt_qposadr[world.model.body_jntadr[inst.body_id]]
+    ids, names = ground_truth.segmentation(world)
+    label = [k for k, n in names.items() if n == "target"][0]
+    near = backproject(world.render_rgbd()).points_world[ids == label][:, 1].min()
+    world.data.qpos[adr + 1] -= 0.6 + beyond + near
+    world.settle(0.5)
+
+
+def test_an_edge_runs_on_beside_the_object_that_hides_it_to_where_the_table_is_seen_reaching_it(library):
+    """A book over the -y edge hides the view past it, and the outline stops being straight there: the
+    stretch seen past ends before the book. The table is seen reaching the line beyond the book, so the
+    edge goes on beside it (a slide or an edge grasp of the book may use it), and no further than the table."""
+    frame, cloud, table, inliers, true = _view(library, "{name: book, colour: red, instance: target, position: [0.3, -0.45]}",
+                                               _overhang_minus_y)
+    assert true[:, 1].min() < -0.62  # over the edge
+    minus_y = [e for e in seen_edges(table, inliers, cloud, frame) if e.outward[1] < -0.99]
+    assert minus_y and _on_true_side(minus_y[0])
+    edge = minus_y[0]
+    middle = np.array([[0.5 * (true[:, 0].min() + true[:, 0].max()), -0.6]])
+    assert edge.within(middle, END_MARGIN)[0]
+    assert max(edge.start[0], edge.end[0]) < 0.9  # the table's own end
+
+
 def _hand_pose(xyz, approach, closing) -> np.ndarray:
     z = np.asarray(approach, float) / np.linalg.norm(approach)
     y = np.asarray(closing, float) - (np.asarray(closing, float) @ z) * z

@@ -7,7 +7,8 @@ it: at ``BEYOND`` outside it, at the table's height, the pixel sees something at
 (the floor), or something standing there or nothing (an object over the edge, or the arm, hides what is under it; the edge is
 taken to go on straight under it when the edge is seen past at both ends of the stretch). Consecutive such sides along one straight line (within ``LINE_TOL``) are one edge; stretches shorter
 than ``MIN_LENGTH`` are not used. Each edge's line is then placed where the table's own pixels end, and
-where two edges meet, each runs to the corner (``core.table_edge.corners``).
+where two edges meet, each runs to the corner (``core.table_edge.corners``). Past an end that is no corner,
+an edge runs on along its line to where the table's own pixels are last seen reaching it (``_through_hidden``).
 """
 
 from __future__ import annotations
@@ -35,6 +36,8 @@ EDGE_POINTS = 60000  # table pixels sampled to place the edges' lines
 BAND = 0.015  # m either side of an edge's line
 EDGE_QUANTILE = 0.95
 BORDER_PX = 2  # a tested point this close to the image border is not seen past
+MAX_HIDDEN = 0.4  # m an edge may be run on past its seen stretch, across what hides it
+REACH_BAND = 0.02  # m inside the line that the table's own pixels must reach there
 
 
 def seen_edges(table: TablePlane, inliers: NDArray[np.bool_], cloud: CloudImage, frame: RGBDFrame
@@ -59,7 +62,39 @@ def seen_edges(table: TablePlane, inliers: NDArray[np.bool_], cloud: CloudImage,
     idx = np.flatnonzero(inliers.ravel())
     table_xy = flat[idx[:: max(1, len(idx) // EDGE_POINTS)], :2]
     edges = [_edge(hull, sides, run, table.height, table_xy, views) for run in _runs(ok, hull, sides)]
-    return corners(tuple(sorted((e for e in edges if e is not None and e.length >= MIN_LENGTH), key=lambda e: -e.length)))
+    edges = [_through_hidden(e, table, core, cloud, frame, table_xy) for e in edges if e is not None]
+    return corners(tuple(sorted((e for e in edges if e.length >= MIN_LENGTH), key=lambda e: -e.length)))
+
+
+def _through_hidden(edge: TableEdge, table: TablePlane, core: NDArray[np.bool_], cloud: CloudImage,
+                    frame: RGBDFrame, table_xy: NDArray[np.float64]) -> TableEdge:
+    """``edge`` run on along its line past either end, up to the last place within ``MAX_HIDDEN`` where the
+    table's own pixels reach within ``REACH_BAND`` of the line (the table goes on to the line there), unless
+    the camera sees the table past the line before it. The stretch seen past stops where an object lying
+    over the edge hides the view past it, or where the image's border cuts the line; the object beside that
+    stretch is then the one that would be slid there (``grasp.slide``), and the table seen reaching the line
+    beyond it shows that the edge goes on."""
+    ends = []
+    d = edge.beyond(table_xy)
+    near = (d <= 0.0) & (d >= -REACH_BAND)  # the table's pixels just inside the line
+    for end, way in ((edge.start, -1.0), (edge.end, 1.0)):
+        # Tested every STEP along the line beyond this end, at distances (k + 0.5) STEP, k = 0, 1, ...
+        first = end if way > 0 else end - MAX_HIDDEN * edge.along
+        labels, _ = _view_past(first, MAX_HIDDEN * edge.along, MAX_HIDDEN, table, core, cloud, frame)
+        labels = labels if way > 0 else labels[::-1]
+        # Up to where the camera sees the table past the line (it does not end there): seen past, hidden by
+        # something on it, or out of the image.
+        hidden = np.cumprod(labels != TABLE).astype(bool)
+        beyond = way * ((table_xy - end) @ edge.along)
+        reach = 0.0
+        for k in np.flatnonzero(hidden)[::-1]:
+            if np.any(near & (np.abs(beyond - (k + 0.5) * STEP) <= STEP / 2)):
+                reach = (k + 0.5) * STEP
+                break
+        ends.append(end + way * reach * edge.along)
+    if np.allclose(ends[0], edge.start) and np.allclose(ends[1], edge.end):
+        return edge
+    return TableEdge(start=ends[0], end=ends[1], outward=edge.outward, height=edge.height)
 
 
 def _outward(side: NDArray[np.float64]) -> NDArray[np.float64]:

@@ -21,6 +21,7 @@ from saygrasp.grasp.slide import (
     slide_blockers,
     slide_candidates,
 )
+from saygrasp.grasp.push import hand_in_the_way, runs_into
 from saygrasp.perception.points import backproject
 from saygrasp.perception.table import fit_table, object_mask
 from saygrasp.perception.table_edges import seen_edges
@@ -288,6 +289,27 @@ def test_what_stands_in_the_way_of_a_slide_is_named_and_its_way_kept_free():
     assert order == [1]
     # The way reaches from the book to the edge, through where the can stands.
     assert way[:, 1].max() > 0.6 - 0.01 and np.min(np.linalg.norm(way[:, :2] - [0.15, 0.5], axis=1)) < 0.01
+
+
+def test_a_neighbour_where_the_hand_comes_down_for_the_slide_stops_it_and_is_named_and_its_place_kept_free():
+    # The book slides toward +y; the hand comes down behind it (-y side), where a can stands, clear of the
+    # book's own way to the edge: the planner would refuse the slide (UR5e, flat_objects, plate among others).
+    book = _footprint(0.15, 0.3)
+    free = slide_candidates(book, np.zeros((0, 3)), (EDGE,), 0.0, HULL, PANDA_HAND)
+    assert free
+    start = free[0].start
+    can = np.array([[start[0] + dx, start[1] - 0.03 + dy, z] for dx in (-0.02, 0.0, 0.02) for dy in (-0.02, 0.0, 0.02)
+                    for z in (0.02, 0.08)])
+    assert not runs_into(book[:, :2], can[:, :2], free[0].direction, MAX_STEP, np.zeros(len(can), bool))
+    assert hand_in_the_way(free[0], can, PANDA_HAND).any()
+    assert slide_candidates(book, can, (EDGE,), 0.0, HULL, PANDA_HAND) == []
+    # Lower than the palm's underside and beside the fingers, a flat thing there is no obstacle.
+    coaster = can[can[:, 2] < 0.05] + np.array([0.06, 0.0, 0.0])
+    assert slide_candidates(book, coaster, (EDGE,), 0.0, HULL, PANDA_HAND)
+    order, way = slide_blockers(book, [can], (EDGE,), 0.0, HULL, PANDA_HAND)
+    assert order == [0]
+    # Nothing is to be put down where the hand comes down either.
+    assert np.min(np.linalg.norm(way[:, :2] - can[:, :2].mean(axis=0), axis=1)) < 0.01
 
 
 @pytest.mark.slow

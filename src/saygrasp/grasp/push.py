@@ -38,6 +38,9 @@ MIN_CONTACT = 0.005
 TABLE_CLEARANCE = 0.005  # m between the fingertips and the table while pushing
 MAX_PUSH_HEIGHT = 0.04  # m above the table: pushed low, the object slides rather than tips
 MIN_OFFSET = 0.02  # m: an object narrower than 8 cm across the push is pushed through its middle only
+# m the hand keeps from other objects' seen points on its way down and along the stroke: the planner's
+# obstacles reach this far past the points they are made from (half a 2 cm column, its pad, its clearance)
+HAND_CLEARANCE = 0.016
 
 
 def push_height(points: Array, table_height: float, gripper: GripperGeometry) -> float | None:
@@ -97,6 +100,39 @@ def push_candidates(points: ArrayLike, others: ArrayLike, table: TableExtent, gr
                 np.array([end_xy[0], end_xy[1], float(np.median(P[:, 2]))]), room, float(P[:, 2].max()))))
     found.sort(key=lambda f: (-min(f[1].room, ROOMY), f[1].travel, f[0]))
     return [push for _, push in found]
+
+
+def hand_in_the_way(push: Push, others: Array, gripper: GripperGeometry) -> NDArray[np.bool_]:
+    """(N,) which of ``others`` (world points of other objects) stand where the closed hand goes for
+    ``push``: pointing down, its x along the push (``robot.push.push_poses``), it comes down onto the
+    start and moves ``travel`` along. A point is in the way when it lies within ``HAND_CLEARANCE`` of the
+    closed fingers' footprint there, above the fingertips, or of the palm's, above the palm's underside.
+    The motion planner would refuse that push; the object standing there can be moved first."""
+    Q = np.asarray(others, float).reshape(-1, 3)
+    if len(Q) == 0:
+        return np.zeros(0, dtype=bool)
+    d = np.asarray(push.direction, float)
+    lateral = np.array([-d[1], d[0]])
+    rel = Q[:, :2] - push.start[:2]
+    along, across = rel @ d, np.abs(rel @ lateral)
+    height = Q[:, 2] - push.start[2]  # above the TCP
+    m = HAND_CLEARANCE
+    fingers = ((along >= -gripper.finger_width / 2 - m) & (along <= push.travel + gripper.finger_width / 2 + m)
+               & (across <= gripper.finger_thickness + m) & (height >= -gripper.pad_depth / 2 - m))
+    px, py = gripper.palm_half_extents[:2]
+    palm = ((along >= -px - m) & (along <= push.travel + px + m) & (across <= py + m)
+            & (height >= gripper.finger_length - gripper.pad_depth / 2 - m))
+    return fingers | palm
+
+
+def hand_way(push: Push, gripper: GripperGeometry) -> Array:
+    """(K, 2) table points, ``STEP`` apart, under the palm (grown by ``HAND_CLEARANCE``) as it comes down
+    for ``push`` and moves along it: where nothing may be put down before the push."""
+    d = np.asarray(push.direction, float)
+    lateral = np.array([-d[1], d[0]])
+    px, py = np.asarray(gripper.palm_half_extents[:2]) + HAND_CLEARANCE
+    a, c = np.meshgrid(np.arange(-px, push.travel + px + 1e-9, STEP), np.arange(-py, py + 1e-9, STEP))
+    return push.start[:2] + a.reshape(-1, 1) * d + c.reshape(-1, 1) * lateral
 
 
 def runs_into(xy: Array, others: Array, d: Array, slide: float, touching: NDArray[np.bool_]) -> bool:

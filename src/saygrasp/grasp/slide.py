@@ -11,10 +11,14 @@ centre of mass stays on the table (``safe_overhang``). A rectangular object is p
 (``TURN_GAIN``; a corner overhanging leaves no room for the hand). One push slides it ``MAX_STEP`` at
 most: a long push turns the object off the fingers' line, so the app looks again and pushes on
 (``app/clear_way.py``, ``MAX_SLIDES``). The sliding footprint must keep
-clear of every other object seen (``grasp.push``'s test), and the hand must start within reach.
+clear of every other object seen (``grasp.push``'s test), the hand must start within reach, and where it
+comes down and sweeps along must be clear of the others too (``grasp.push.hand_in_the_way``: else the planner
+refuses the slide, and the one standing there is set aside first, ``slide_blockers``).
 """
 
 from __future__ import annotations
+
+from dataclasses import replace
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
@@ -34,6 +38,8 @@ from saygrasp.grasp.push import (
     STEP,
     TABLE_CLEARANCE,
     footprint_outline,
+    hand_in_the_way,
+    hand_way,
     push_height,
     runs_into,
 )
@@ -69,8 +75,9 @@ def slide_candidates(points: ArrayLike, others: ArrayLike, edges: tuple[TableEdg
     z = push_height(P, table_height, gripper)
     if z is None:
         return []
-    Q = np.asarray(others, float).reshape(-1, 3)
-    Q = Q[np.isfinite(Q).all(axis=1) & (Q[:, 2] > table_height + TABLE_CLEARANCE)][:, :2]
+    Q3 = np.asarray(others, float).reshape(-1, 3)
+    Q3 = Q3[np.isfinite(Q3).all(axis=1) & (Q3[:, 2] > table_height + TABLE_CLEARANCE)]
+    Q = Q3[:, :2]
     xy, base = voxel_downsample(P, 0.005)[:, :2], np.asarray(base_xy, float)
     touching = inside_convex(Q, footprint_outline(xy), -CLEARANCE) if len(Q) else np.zeros(0, bool)
     centre = 0.5 * (xy.min(axis=0) + xy.max(axis=0))
@@ -104,9 +111,11 @@ def slide_candidates(points: ArrayLike, others: ArrayLike, edges: tuple[TableEdg
             if float(np.linalg.norm(start_xy - base)) > START_REACH or not inside_convex(start_xy[None], hull, 0.0)[0]:
                 continue  # the hand starts beside the object, on the table, within reach
             room = float(np.min(np.linalg.norm(Q - end_centre, axis=1))) if len(Q) else np.inf
-            found.append(Push(np.array([start_xy[0], start_xy[1], z]), d, slide + behind - gripper.finger_width / 2,
-                              np.array([end_centre[0], end_centre[1], float(np.median(P[:, 2]))]), room,
-                              float(P[:, 2].max())))
+            push = Push(np.array([start_xy[0], start_xy[1], z]), d, slide + behind - gripper.finger_width / 2,
+                        np.array([end_centre[0], end_centre[1], float(np.median(P[:, 2]))]), room, float(P[:, 2].max()))
+            if len(Q3) and hand_in_the_way(push, Q3, gripper).any():
+                continue  # the hand cannot come down there, or its palm would sweep into something
+            found.append(push)
     found.sort(key=lambda p: p.travel)
     return found
 
@@ -186,8 +195,9 @@ def slide_blockers(points: ArrayLike, groups: list[Array], edges: tuple[TableEdg
                    table_hull: ArrayLike, gripper: GripperGeometry, base_xy: ArrayLike = (0.0, 0.0)
                    ) -> tuple[list[int], Array]:
     """Which of ``groups`` (other objects' observed points) lie in the way of the slide this object would
-    get with nothing else on the table, nearest the object first, and the table points (world) that slide
-    sweeps (to keep free); empty when no slide would be possible."""
+    get with nothing else on the table (the object's or the hand's), nearest the object first, and the
+    table points (world) that slide sweeps, the object and the hand's palm (to keep free); empty when no
+    slide would be possible."""
     free = slide_candidates(points, np.zeros((0, 3)), edges, table_height, table_hull, gripper, base_xy)
     if not free:
         return [], np.zeros((0, 3))
@@ -196,12 +206,16 @@ def slide_blockers(points: ArrayLike, groups: list[Array], edges: tuple[TableEdg
     push = free[0]
     centre = 0.5 * (xy.min(axis=0) + xy.max(axis=0))
     whole = float(np.linalg.norm(push.end_centre[:2] - centre))  # the whole way to the edge, not only this push
+    # The hand's way for the whole slide: it comes down where this push starts and follows the object.
+    hand = replace(push, travel=push.travel + whole - min(whole, MAX_STEP))
     hits = []
     for k, Q in enumerate(groups):
         Q = np.asarray(Q, float).reshape(-1, 3)
-        Q = Q[np.isfinite(Q).all(axis=1) & (Q[:, 2] > table_height + TABLE_CLEARANCE)][:, :2]
-        if len(Q) and runs_into(xy, Q, push.direction, whole, np.zeros(len(Q), bool)):
-            hits.append((float(np.min(np.linalg.norm(Q - centre, axis=1))), k))
+        Q = Q[np.isfinite(Q).all(axis=1) & (Q[:, 2] > table_height + TABLE_CLEARANCE)]
+        if len(Q) and (runs_into(xy, Q[:, :2], push.direction, whole, np.zeros(len(Q), bool))
+                       or hand_in_the_way(hand, Q, gripper).any()):
+            hits.append((float(np.min(np.linalg.norm(Q[:, :2] - centre, axis=1))), k))
     steps = np.arange(0.0, whole + STEP, STEP)
-    swept = np.unique(np.round((xy[None] + steps[:, None, None] * push.direction).reshape(-1, 2) / STEP), axis=0) * STEP
+    swept = np.concatenate([(xy[None] + steps[:, None, None] * push.direction).reshape(-1, 2), hand_way(hand, gripper)])
+    swept = np.unique(np.round(swept / STEP), axis=0) * STEP
     return [k for _, k in sorted(hits)], np.column_stack([swept, np.full(len(swept), table_height + 0.02)])

@@ -60,7 +60,8 @@ def test_a_suite_may_show_fewer_columns_on_the_index_than_on_its_page():
     assert hidden  # e.g. the generated-object suites' "lighting fixed" columns
     entry, page = "\n".join(report.render_entry(suite)), report.render_page(suite)
     head = next(line for line in entry.splitlines() if line.startswith("| metric |"))
-    assert all(v not in head for v in hidden) and all(v in head for v in suite.index_variants)
+    columns = {cell.strip() for cell in head.strip().strip("|").split("|")}  # "Panda" is in "Panda, realistic"
+    assert not columns & set(hidden) and set(suite.index_variants) <= columns
     assert all(v in page for v in hidden)
 
 

@@ -64,3 +64,24 @@ def test_the_cup_beside_it_stays_a_cup(view, library):
     r = perceive(frame, _command("cup"), library, templates=templates_for(library))
     assert r.status == "ok", r.reason
     assert mask_iou(r.target.mask, masks["cup"]) > 0.9
+
+
+# A white phone lying on a blue sponge that it mostly hides (clutter_pile round 2, Panda): the phone does not
+# reach the table and touches only the sponge, which does; the two together looked like an upside-down bowl.
+STACK = """
+robot: {name: panda}
+objects:
+  - {name: sponge, instance: sponge, colour: blue, position: [0.55, -0.03, 0.0]}
+  - {name: phone, instance: phone, colour: white, position: [0.57, -0.03, 0.031], quat_wxyz: [0.9848078, 0, 0, 0.1736482]}
+  - {name: mug, instance: mug, colour: yellow, position: [0.45, 0.15]}
+"""
+
+
+def test_an_object_lying_on_another_is_not_joined_to_it_when_it_is_a_library_object_on_its_own(scene_view, library):
+    from saygrasp.language import parse
+
+    frame, masks = scene_view(STACK)
+    r = perceive(frame, parse("pick up the white phone", library), library, templates=templates_for(library))
+    assert r.status == "ok" and r.target_object == "phone"
+    assert mask_iou(r.proposals[r.target_index].mask, masks["phone"]) > 0.9
+    assert not any(v.best_object == "bowl" for v in r.verdicts)

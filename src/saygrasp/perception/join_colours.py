@@ -8,7 +8,8 @@ reasons a person would use:
 
 - **support**: pieces that do not reach the table and touch, directly or through each other, just
   one piece of their surface that does are held up by it (a cap, a band, a spot): they are part of
-  it, unless it is a library object on its own and the union is not (a sponge leaning on a block);
+  it, unless it or one of them is a library object on its own and the union is not (a sponge leaning
+  on a block; a phone lying on a sponge);
 - **a model**: the union is explained by a library object about as well as its best piece alone
   (``keep``, 80 %: a textured library object, whose look has all the colours; vertical stripes each
   reach the table; a piece of an object lying in a pile, whose lowest points rest on others).
@@ -87,10 +88,12 @@ def _groups(proposals: list[Proposal], o: ColourJoinOptions,
         standing = {i for i in members if _reaches_table(proposals[i], o)}
         touch = _touching([proposals[i].mask for i in members])
         for group in _held_up(members, standing, touch):
-            # Unless the one that stands is a library object on its own that the union is not: a sponge
-            # leaning on a block (block 0.97, both 0.41) is held up by it without being part of it.
+            # Unless one of them is a library object on its own that the union is not: a sponge leaning on
+            # a block (block 0.97, both 0.41) is held up by it without being part of it, and a phone lying on
+            # a sponge that it mostly hides (phone 0.54, the sponge's rim 0.12, both 0.19) is not part of it.
             whole, parts = union_like(group)
-            if parts[0] < o.alone or whole >= o.keep * parts[0]:
+            alone = [p for p in parts if p >= o.alone]
+            if not alone or whole >= o.keep * max(alone):
                 out.append(group)
     return out
 

@@ -73,14 +73,14 @@ def test_the_seen_edges_are_the_tables_own_and_the_image_border_is_none(library)
             assert abs(min(e.start[0], e.end[0]) + 0.2) < 0.005
 
 
-def _overhang_book(world, beyond: float = 0.06) -> None:
-    """Slide the book (placed at y = 0.3) along y until it reaches ``beyond`` past the +y edge."""
+def _overhang(world, beyond: float = 0.06, side: float = 1.0) -> None:
+    """Slide the target along y until it reaches ``beyond`` past the +y edge (``side`` 1) or the -y one (-1)."""
     inst = world.instances["target"]
     adr = world.model.jnt_qposadr[world.model.body_jntadr[inst.body_id]]
     ids, names = ground_truth.segmentation(world)
     label = [k for k, n in names.items() if n == "target"][0]
-    far = backproject(world.render_rgbd()).points_world[ids == label][:, 1].max()
-    world.data.qpos[adr + 1] += 0.6 + beyond - far
+    far = (side * backproject(world.render_rgbd()).points_world[ids == label][:, 1]).max()
+    world.data.qpos[adr + 1] += side * (0.6 + beyond - far)
     world.settle(0.5)
 
 
@@ -88,7 +88,7 @@ BOOK = "{name: book, colour: red, instance: target, position: [0.15, 0.3]}"
 
 
 def test_an_edge_hidden_by_an_overhanging_object_is_still_seen_and_the_overhang_is_the_object(library):
-    frame, cloud, table, inliers, true = _view(library, BOOK, _overhang_book)
+    frame, cloud, table, inliers, true = _view(library, BOOK, _overhang)
     assert true[:, 1].max() > 0.63  # the book reaches past the edge
     edges = seen_edges(table, inliers, cloud, frame)
     plus_y = [e for e in edges if e.outward[1] > 0.99]
@@ -100,23 +100,12 @@ def test_an_edge_hidden_by_an_overhanging_object_is_still_seen_and_the_overhang_
     assert (seen[:, 1] > 0.61).sum() >= 0.9 * past.sum() > 50  # the book's part past the edge is kept
 
 
-def _overhang_minus_y(world, beyond: float = 0.03) -> None:
-    """Slide the target along y until it reaches ``beyond`` past the -y edge."""
-    inst = world.instances["target"]
-    adr = world.model.jnt_qposadr[world.model.body_jntadr[inst.body_id]]
-    ids, names = ground_truth.segmentation(world)
-    label = [k for k, n in names.items() if n == "target"][0]
-    near = backproject(world.render_rgbd()).points_world[ids == label][:, 1].min()
-    world.data.qpos[adr + 1] -= 0.6 + beyond + near
-    world.settle(0.5)
-
-
 def test_an_edge_runs_on_beside_the_object_that_hides_it_to_where_the_table_is_seen_reaching_it(library):
     """A book over the -y edge hides the view past it, and the outline stops being straight there: the
     stretch seen past ends before the book. The table is seen reaching the line beyond the book, so the
     edge goes on beside it (a slide or an edge grasp of the book may use it), and no further than the table."""
     frame, cloud, table, inliers, true = _view(library, "{name: book, colour: red, instance: target, position: [0.3, -0.45]}",
-                                               _overhang_minus_y)
+                                               lambda world: _overhang(world, 0.03, -1.0))
     assert true[:, 1].min() < -0.62  # over the edge
     minus_y = [e for e in seen_edges(table, inliers, cloud, frame) if e.outward[1] < -0.99]
     assert minus_y and _on_true_side(minus_y[0])
@@ -261,7 +250,7 @@ def test_a_book_overhanging_a_seen_edge_is_lifted_across_its_thickness(library):
     from saygrasp.app.sim_run import Overrides, run_episode
 
     def prepare(world):
-        _overhang_book(world)
+        _overhang(world)
         return Overrides(say="pick up the red book")
 
     scene = {"robot": {"name": "panda"}, "objects": [{"name": "book", "colour": "red", "instance": "target",

@@ -25,7 +25,7 @@ from saygrasp.perception.matching import MatchOutcome, match
 from saygrasp.perception.observed import Observed
 from saygrasp.perception.shape import describe_unlisted
 from saygrasp.perception.options import PerceptionOptions
-from saygrasp.perception.places import pinned, put_down
+from saygrasp.perception.places import pinned, standing_at
 from saygrasp.perception.pose import PoseEstimate, estimate_pose
 from saygrasp.perception.pose_observed import observed_pose
 from saygrasp.perception.proposals import merge_fragments
@@ -172,7 +172,7 @@ def _ranking(v: View, m: MatchOutcome, proposals: list[Proposal]) -> tuple[NDArr
                    for x, e in zip(m.verdicts, m.excluded or [False] * len(m.verdicts))], dtype=bool)
     if v.command.target.at is not None:
         ok &= pinned(proposals, v.command.target.at)
-    return totals, ok & ~put_down(proposals, v.command.target.not_at)
+    return totals, ok & ~standing_at(proposals, v.command.target.not_at)
 
 
 def _verify(v: View, proposals: list[Proposal], m: MatchOutcome, totals: NDArray[np.float64], counting: bool,
@@ -228,7 +228,7 @@ def _refusal(v: View, proposals: list[Proposal], m: MatchOutcome, ok: NDArray[np
         ask = f"do you mean the {other[0]} {head}?" if len(other) == 1 else "which one do you mean?"
         return replace(empty("ambiguous", f"I see no {noun}, but there is {seen}: {ask}", **_args(v, proposals, m)),
                        seen_colours=other)
-    moved = put_down(proposals, command.target.not_at)
+    moved = standing_at(proposals, command.target.not_at)
     looks = ", ".join(sorted({x.best_object for x in verdicts if x.best_object != "unknown"
                               and not moved[x.proposal_index]})) or "nothing I know"
     if command.target.at is not None:

@@ -25,7 +25,7 @@ def pinned(proposals: list[Proposal], at: tuple[float, float, float]) -> NDArray
     return out
 
 
-def put_down(proposals: list[Proposal], places: tuple[tuple[float, float, float], ...]) -> NDArray[np.bool_]:
+def standing_at(proposals: list[Proposal], places: tuple[tuple[float, float, float], ...]) -> NDArray[np.bool_]:
     """(proposals,) True for what stands where the robot put objects down (``places``)."""
     out = np.zeros(len(proposals), dtype=bool)
     for place in places:

@@ -1,11 +1,9 @@
-"""A request's next look, after its grasp of the target failed or after it moved other objects: what
-failed, and what to look for again."""
+"""A request's next try after its grasp of the target failed: what failed, and what to look for again."""
 
 from __future__ import annotations
 
 from dataclasses import replace
 
-from saygrasp.app.actions import Action
 from saygrasp.app.results import PipelineResult
 from saygrasp.core.command import Command
 from saygrasp.grasp.tried import FailedGrasp
@@ -37,18 +35,3 @@ def failed_grasp_of(result: PipelineResult) -> FailedGrasp | None:
             or outcome.stage not in ("close", "lift") or plan is None or pose is None):
         return None
     return FailedGrasp.of(pose.T_world_obj, plan.grasp.T_world_tcp)
-
-
-def put_down(actions: list[Action], name: str, unlisted: bool) -> list[Action]:
-    """The moves of ``actions`` that put an object other than the target down at a known place. An object
-    of the named kind (``name``) that was moved is the target itself, pushed into room: others are never of
-    its kind. Any object may be one a phrase without a kind means ("the orange thing")."""
-    return [a for a in actions if a.status == "done" and a.where is not None and (unlisted or a.object != name)]
-
-
-def not_where_put(command: Command, actions: list[Action], name: str) -> Command:
-    """``command`` for the next look after ``actions``: its target is none of the objects they put down
-    (``NounPhrase.not_at``). The one set aside to uncover a toy block, seen again, may look more like a toy
-    block than anything else in view; the search then goes on instead of ending there."""
-    spots = tuple(tuple(float(c) for c in a.where[:3]) for a in put_down(actions, name, command.target.unlisted))
-    return replace(command, target=replace(command.target, not_at=spots)) if spots else command

@@ -57,9 +57,6 @@ class NounPhrase:
     words: str = ""
     shapes: tuple[str, ...] = ()
     at: tuple[float, float, float] | None = None
-    # Where the robot put down objects it moved for this request (world, m): the phrase means none of
-    # what is seen there, however much it looks like what was asked for.
-    not_at: tuple[tuple[float, float, float], ...] = ()
 
     @property
     def unlisted(self) -> bool:

@@ -86,7 +86,8 @@ class _ScriptedPipeline:
         self.calls.append(tuple(failed_grasps))
         how = self.script[len(self.calls) - 1]
         shift = 0.02 * len(self.calls)  # the object is seen a little elsewhere each time
-        pose = SimpleNamespace(T_world_obj=make_transform(np.eye(3), [0.5 + shift, 0.0, 0.0]))
+        T_world_obj = make_transform(np.eye(3), [0.5 + shift, 0.0, 0.0])
+        pose = SimpleNamespace(T_world_obj=T_world_obj, box=SimpleNamespace(center=T_world_obj[:3, 3] + [0, 0, 0.05]))
         perception = SimpleNamespace(pose=pose, target_object="mug", target=None, table=None)
         command = Command(action="pick", target=NounPhrase(head="mug", object_names=("mug",), words="mug"),
                           text="pick up the mug")

@@ -12,6 +12,7 @@ from __future__ import annotations
 import logging
 import time
 from collections.abc import Callable, Sequence
+from dataclasses import replace
 from pathlib import Path
 from weakref import WeakKeyDictionary
 
@@ -38,7 +39,7 @@ from saygrasp.core.table_edge import TableEdge
 from saygrasp.grasp.blockers import LiesFlat
 from saygrasp.grasp.plan import plan_grasps
 from saygrasp.grasp.planner_boxes import PlannerBoxes
-from saygrasp.grasp.tried import FailedGrasp, without_failed
+from saygrasp.grasp.tried import FailedGrasp, untried_pose, without_failed
 from saygrasp.language.parse import declared_language_mismatch, parse
 from saygrasp.language.parse import prepare as prepare_language
 from saygrasp.objects.library import ObjectLibrary
@@ -289,7 +290,9 @@ class Pipeline:
         """Grasp candidates for the posed object, best first."""
         perception = turn.result.perception
         assert perception is not None and perception.pose is not None and perception.table is not None
-        pose = perception.pose
+        pose = untried_pose(perception.pose, turn.failed_grasps)
+        if pose is not perception.pose:  # a grasp failed under a pose the view could not tell from this one
+            perception = turn.result.perception = replace(perception, pose=pose)
         try:
             with turn.timer.stage("grasp"):
                 # The planner's obstacles first: the grasp stage offers only grasps whose hand clears them.
@@ -299,7 +302,8 @@ class Pipeline:
                 grasps = without_failed(plan_grasps(
                     pose, self.library.shape_of(pose), perception.scene_points_world, perception.table.height,
                     self.robot.gripper, strategy=self.config.grasp_strategy, planner_boxes=boxes,
-                    parts=self._contact_parts(pose), table_edge=target_edge(perception)), pose.T_world_obj, turn.failed_grasps)
+                    parts=self._contact_parts(pose), table_edge=target_edge(perception)), pose.T_world_obj, turn.failed_grasps,
+                    pose.box.center)
                 turn.result.grasps = physics_ranked(grasps, perception, self.library, self.robot.name, self.config)
         except SaygraspError as err:
             # For app.clear_way: the grasps a neighbour blocks (HemmedIn), whether the target lies flat (LiesFlat).

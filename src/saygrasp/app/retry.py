@@ -34,4 +34,4 @@ def failed_grasp_of(result: PipelineResult) -> FailedGrasp | None:
     if (result.status != "failed" or result.stage != "execution" or outcome is None or outcome.stopped
             or outcome.stage not in ("close", "lift") or plan is None or pose is None):
         return None
-    return FailedGrasp.of(pose.T_world_obj, plan.grasp.T_world_tcp)
+    return FailedGrasp.of(pose.T_world_obj, plan.grasp.T_world_tcp, pose.box.center)

@@ -34,6 +34,10 @@ class ObjectPose:
     ``observed_mesh``: for an object the library has no model of, the shape completed from the
     view (a ``trimesh.Trimesh`` in the model frame: z up, standing on z = 0), which the grasp
     and motion stages use in place of the library's mesh; None for a library object.
+
+    ``alternatives``: other poses of the object that explain the view about as well (a mug lying across
+    the view turned end to end: mouth and base look alike edge-on); a grasp valid under all of them
+    does not depend on which one is right.
     """
 
     object_name: str
@@ -42,6 +46,7 @@ class ObjectPose:
     fitness: float = 0.0
     rmse: float = float("nan")
     observed_mesh: Any = None  # trimesh.Trimesh; core imports no mesh library
+    alternatives: tuple[ObjectPose, ...] = ()
 
     @property
     def R(self) -> NDArray[np.float64]:

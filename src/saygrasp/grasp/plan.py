@@ -154,12 +154,19 @@ def plan_grasps(
         if not feasible:
             raise GraspError("cannot grasp: every grasp of the object that fits closes only on the part of it the "
                              "camera did not see", "give the camera another view, or name it if it is in the library")
-    reach = looks_reachable(np.array([g.T_world_tcp for g in feasible]), opt)
+    T_feasible = np.array([g.T_world_tcp for g in feasible])
+    reach = looks_reachable(T_feasible, opt)
     value = np.array([g.score for g in feasible])
     if pose.observed_mesh is not None and opt.quality != "analytic":
         value = ranking_value(feasible, points, table_height, gripper, opt.quality)
         timings["quality"] = time.perf_counter() - t_check
-    order = sorted(range(len(feasible)), key=lambda i: (not reach[i], -value[i]))
+    # Where the view cannot tell the pose from another (ObjectPose.alternatives), the grasps that work
+    # under every one of them come first: they do not depend on which one is right.
+    robust = np.ones(len(feasible), dtype=bool)
+    for other in pose.alternatives:
+        robust &= prepare_scene(other, vertices, faces, points, table_height, gripper, opt, rng, planner_boxes, parts,
+                                table_edge).check(T_feasible).reason == ""
+    order = sorted(range(len(feasible)), key=lambda i: (not reach[i], not robust[i], -value[i]))
     feasible = [feasible[i] for i in order]
     timings["total"] = time.perf_counter() - t0
     n_all = len(cands.T_world_tcp)

@@ -37,6 +37,8 @@ from saygrasp.perception.pose_score import (
 )
 from saygrasp.perception.pose_search import search, table_frame
 from saygrasp.perception.pose_symmetry import (
+    half_turn,
+    other_place,
     spin_axis_world,
     sweep_both_ways,
     turn_doubtful,
@@ -96,11 +98,29 @@ def estimate_pose(
         best, spread = sweep_both_ways(best, spin, tried, Pd, Pw, tpl, tree, table, frame, depth, o)
     elif doubtful(best, o) and not round_:
         best = turn_doubtful(best, most, P, Pd, Pw, tpl, tree, table, frame, depth, o, columns)
-    return _estimate(best, tpl, spread)
+    others: list[Candidate] = []
+    if o.half_turn and spin is None and not _turns_onto_itself(tpl, best.T, table.normal):
+        turned = half_turn(best, Pd, Pw, tpl, tree, table, frame, depth, o, columns)
+        if turned.beats(best, o.occupied_tie):
+            best, turned = turned, best
+        if best.score - turned.score <= o.occupied_tie and other_place(best.T, turned.T, tpl, o.inlier_m):
+            others.append(turned)
+    return _estimate(best, tpl, spread, others)
 
 
-def _estimate(best: Candidate, tpl: ObjectTemplate, spread: float) -> PoseEstimate:
-    T = best.T
-    pose = ObjectPose(object_name=tpl.name, T_world_obj=T, box=posed_box(tpl.box, T), fitness=float(best.fitness),
-                      rmse=float(best.rmse))
+def _turns_onto_itself(tpl: ObjectTemplate, T: NDArray[np.float64], normal: NDArray[np.float64]) -> bool:
+    """Whether a half turn about the table's normal changes nothing by the object's symmetry: a sphere, a box,
+    a can (either end alike), or a round body standing on end."""
+    if tpl.symmetry in ("sphere", "box", "cylinder_flip"):
+        return True
+    return tpl.symmetry == "cylinder" and abs(float(T[:3, 2] @ normal)) > 0.97 * float(np.linalg.norm(normal))
+
+
+def _pose(c: Candidate, tpl: ObjectTemplate, alternatives: tuple[ObjectPose, ...] = ()) -> ObjectPose:
+    return ObjectPose(object_name=tpl.name, T_world_obj=c.T, box=posed_box(tpl.box, c.T), fitness=float(c.fitness),
+                      rmse=float(c.rmse), alternatives=alternatives)
+
+
+def _estimate(best: Candidate, tpl: ObjectTemplate, spread: float, others: list[Candidate]) -> PoseEstimate:
+    pose = _pose(best, tpl, tuple(_pose(c, tpl) for c in others))
     return PoseEstimate(pose, float(best.viol), float(np.clip(best.score, 0.0, 1.0)), spread)

@@ -44,7 +44,10 @@ class PoseOptions:
     # 12 steps: 4 left a bowl tilted by 43 deg at 0.49, 12 reach it (0.79).
     refine_6d: bool = True
     icp_6d_iters: int = 12
+    # The pose turned end to end is refined too (pose_symmetry.half_turn): the better of the two is the
+    # pose, the other an alternative the view cannot rule out when within ``occupied_tie`` of it.
+    half_turn: bool = True
 
     def quick(self) -> PoseOptions:
         """Cheaper settings for verifying candidates (the chosen one is registered again in full)."""
-        return replace(self, n_yaw=6, rounds=4, n_refine=1, icp_iters=6, n_icp_points=250)
+        return replace(self, n_yaw=6, rounds=4, n_refine=1, icp_iters=6, n_icp_points=250, half_turn=False)

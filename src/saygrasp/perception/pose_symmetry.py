@@ -10,6 +10,13 @@ A nearly round object with one feature (a mug: its handle; ``SpinAxis`` in the t
 turned about its own axis in fine steps instead (``sweep_both_ways``): the body fits every yaw,
 the handle seen in the depth image (or the space it cannot be in) picks it. A hidden handle
 leaves an arc of yaws the view cannot tell apart; the pose takes its middle and reports its width.
+
+An object lying with both ends seen edge-on (a mug on its side across the view: mouth and base look
+alike from there) also fits turned end to end (``half_turn``): half a turn about the table's normal
+through its box centre, refined, and for a template with a spin axis swept about it (the handle,
+which the turn moved to its other side). The better of the two is the pose; the other, when it
+scores within ``PoseOptions.occupied_tie`` and puts the surface elsewhere, is reported with it as a
+pose the view cannot rule out (``ObjectPose.alternatives``).
 """
 
 from __future__ import annotations
@@ -25,7 +32,7 @@ from saygrasp.core.camera import RGBDFrame
 from saygrasp.core.transforms import invert, make_transform, rotvec_to_matrix
 from saygrasp.perception.pose_options import PoseOptions
 from saygrasp.perception.pose_refine import icp
-from saygrasp.perception.pose_score import Candidate, Columns, make_candidate
+from saygrasp.perception.pose_score import Candidate, Columns, make_candidate, with_occupied
 from saygrasp.perception.pose_view import feature_in_view, points_at
 from saygrasp.perception.result import TablePlane
 from saygrasp.perception.templates import ObjectTemplate, SpinAxis
@@ -75,6 +82,31 @@ def _try_quarter_turns(best: Candidate, P: NDArray, Pd: NDArray, Pw: NDArray, tp
         if cand.beats(best, o.occupied_tie):
             best = cand
     return best
+
+
+def half_turn(best: Candidate, Pd: NDArray, Pw: NDArray, tpl: ObjectTemplate, tree: cKDTree, table: TablePlane,
+              frame: RGBDFrame, depth: NDArray, o: PoseOptions, columns: Columns | None) -> Candidate:
+    """The best pose turned end to end (see the module doc), refined."""
+    normal = table.normal / np.linalg.norm(table.normal)
+    pivot = best.T[:3, :3] @ tpl.box.center + best.T[:3, 3]
+    T = make_transform(rotvec_to_matrix(np.pi * normal), pivot) @ make_transform(np.eye(3), -pivot) @ best.T
+    T = icp(Pd, Pw, tpl, tree, T, o.icp_iters, planar_axis=table.normal)
+    turned = make_candidate(T, Pd, tpl, tree, frame, depth, o, columns)
+    for a in tpl.spin_axes:  # the feature went to the other side: find it about the axis, however it lies
+        d = T[:3, :3] @ a.direction
+        swept, _ = _spin_sweep(turned, (T[:3, :3] @ a.point + T[:3, 3], d / np.linalg.norm(d), a), Pd, Pw, tpl, tree,
+                               table, frame, depth, o)
+        if swept.score > turned.score:
+            turned = with_occupied(swept, tpl, columns, o)
+    return turned
+
+
+def other_place(a: NDArray, b: NDArray, tpl: ObjectTemplate, min_m: float) -> bool:
+    """Whether poses ``a`` and ``b`` put the model's surface in different places (on average more than
+    ``min_m`` from each other's): not one pose of a symmetric shape twice."""
+    pa = tpl.points @ a[:3, :3].T + a[:3, 3]
+    pb = tpl.points @ b[:3, :3].T + b[:3, 3]
+    return float(cKDTree(pb).query(pa)[0].mean()) > min_m
 
 
 def spin_axis_world(T: NDArray, tpl: ObjectTemplate, normal: NDArray) -> SpinLine | None:

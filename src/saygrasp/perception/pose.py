@@ -40,6 +40,7 @@ from saygrasp.perception.pose_symmetry import (
     half_turn,
     other_place,
     spin_axis_world,
+    spun,
     sweep_both_ways,
     turn_doubtful,
 )
@@ -100,10 +101,12 @@ def estimate_pose(
         best = turn_doubtful(best, most, P, Pd, Pw, tpl, tree, table, frame, depth, o, columns)
     others: list[Candidate] = []
     if o.half_turn and spin is None and not _turns_onto_itself(tpl, best.T, table.normal):
+        best = spun(best, Pd, Pw, tpl, tree, table, frame, depth, o, columns)  # lying: the feature's roll too
         turned = half_turn(best, Pd, Pw, tpl, tree, table, frame, depth, o, columns)
         if turned.beats(best, o.occupied_tie):
             best, turned = turned, best
-        if best.score - turned.score <= o.occupied_tie and other_place(best.T, turned.T, tpl, o.inlier_m):
+        if best.score - turned.score <= o.occupied_tie and other_place(best.T, turned.T, tpl, o.alternative_away_m,
+                                                                          o.alternative_share):
             others.append(turned)
     return _estimate(best, tpl, spread, others)
 

@@ -47,6 +47,10 @@ class PoseOptions:
     # The pose turned end to end is refined too (pose_symmetry.half_turn): the better of the two is the
     # pose, the other an alternative the view cannot rule out when within ``occupied_tie`` of it.
     half_turn: bool = True
+    # ... when it puts this share of the surface this far from where the pose has it (a lying mug's base
+    # where the other has its mouth: about a tenth; a can or a box turned onto itself: none).
+    alternative_away_m: float = 0.01
+    alternative_share: float = 0.05
 
     def quick(self) -> PoseOptions:
         """Cheaper settings for verifying candidates (the chosen one is registered again in full)."""

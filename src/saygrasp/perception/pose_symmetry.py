@@ -91,22 +91,30 @@ def half_turn(best: Candidate, Pd: NDArray, Pw: NDArray, tpl: ObjectTemplate, tr
     pivot = best.T[:3, :3] @ tpl.box.center + best.T[:3, 3]
     T = make_transform(rotvec_to_matrix(np.pi * normal), pivot) @ make_transform(np.eye(3), -pivot) @ best.T
     T = icp(Pd, Pw, tpl, tree, T, o.icp_iters, planar_axis=table.normal)
-    turned = make_candidate(T, Pd, tpl, tree, frame, depth, o, columns)
-    for a in tpl.spin_axes:  # the feature went to the other side: find it about the axis, however it lies
-        d = T[:3, :3] @ a.direction
-        swept, _ = _spin_sweep(turned, (T[:3, :3] @ a.point + T[:3, 3], d / np.linalg.norm(d), a), Pd, Pw, tpl, tree,
+    return spun(make_candidate(T, Pd, tpl, tree, frame, depth, o, columns), Pd, Pw, tpl, tree, table, frame, depth, o,
+                columns)
+
+
+def spun(c: Candidate, Pd: NDArray, Pw: NDArray, tpl: ObjectTemplate, tree: cKDTree, table: TablePlane,
+         frame: RGBDFrame, depth: NDArray, o: PoseOptions, columns: Columns | None) -> Candidate:
+    """``c`` swept about the template's spin axes however they lie (a mug on its side: the handle's roll about
+    the body), where that scores better."""
+    for a in tpl.spin_axes:
+        d = c.T[:3, :3] @ a.direction
+        swept, _ = _spin_sweep(c, (c.T[:3, :3] @ a.point + c.T[:3, 3], d / np.linalg.norm(d), a), Pd, Pw, tpl, tree,
                                table, frame, depth, o)
-        if swept.score > turned.score:
-            turned = with_occupied(swept, tpl, columns, o)
-    return turned
+        if swept.score > c.score:
+            c = with_occupied(swept, tpl, columns, o)
+    return c
 
 
-def other_place(a: NDArray, b: NDArray, tpl: ObjectTemplate, min_m: float) -> bool:
-    """Whether poses ``a`` and ``b`` put the model's surface in different places (on average more than
-    ``min_m`` from each other's): not one pose of a symmetric shape twice."""
+def other_place(a: NDArray, b: NDArray, tpl: ObjectTemplate, away_m: float, share: float) -> bool:
+    """Whether poses ``a`` and ``b`` put part of the model's surface in different places: at least ``share``
+    of it more than ``away_m`` from the other's (a mug's base where the other has its mouth), not one pose
+    of a symmetric shape twice."""
     pa = tpl.points @ a[:3, :3].T + a[:3, 3]
     pb = tpl.points @ b[:3, :3].T + b[:3, 3]
-    return float(cKDTree(pb).query(pa)[0].mean()) > min_m
+    return float((cKDTree(pb).query(pa)[0] > away_m).mean()) >= share
 
 
 def spin_axis_world(T: NDArray, tpl: ObjectTemplate, normal: NDArray) -> SpinLine | None:
@@ -158,7 +166,7 @@ def _spin_sweep(best: Candidate, axis: SpinLine, Pd: NDArray, Pw: NDArray, tpl: 
     def turned(theta: float) -> NDArray:
         return make_transform(rotvec_to_matrix(theta * d), p0) @ make_transform(np.eye(3), -p0) @ best.T
 
-    evidence = _feature_evidence(best.T, spin, turned, Pd, tpl, frame, depth, o)
+    evidence = _feature_evidence(best.T, spin, turned, Pd, tpl, table, frame, depth, o)
     e = evidence(np.arange(n) * step)
     good = np.flatnonzero(e >= e.max() - o.spin_margin)
     if len(good) == n:
@@ -184,9 +192,10 @@ def _spin_sweep(best: Candidate, axis: SpinLine, Pd: NDArray, Pw: NDArray, tpl: 
 
 
 def _feature_evidence(T0: NDArray, spin: SpinAxis, turned: Callable[[float], NDArray], Pd: NDArray,
-                      tpl: ObjectTemplate, frame: RGBDFrame, depth: NDArray,
+                      tpl: ObjectTemplate, table: TablePlane, frame: RGBDFrame, depth: NDArray,
                       o: PoseOptions) -> Callable[[NDArray], NDArray]:
-    """The evidence for each yaw ``turned`` gives (``_spin_sweep``), as a function of the yaws."""
+    """The evidence for each yaw ``turned`` gives (``_spin_sweep``), as a function of the yaws. A feature
+    turned into the table (about a lying axis) counts as seen through: the table is in front of it."""
     F, Fn = tpl.points[spin.feature], tpl.normals[spin.feature]
     # The body turns onto itself, so the seen points it explains are the same at every yaw:
     # only the rest (the handle's, if seen) are matched again, against the feature alone.
@@ -208,6 +217,7 @@ def _feature_evidence(T0: NDArray, spin: SpinAxis, turned: Callable[[float], NDA
         # A seen handle shows ~half its samples (its camera side); a few points that happen to
         # lie at some surface's depth (the body's outline, a neighbour) are no sighting.
         seen_share = np.where(seen_share >= o.spin_seen_floor, seen_share, 0.0)
+        through = through | (table.signed_height(pf) < -o.spin_free_space_tol_m)
         return fit + seen_share - through.reshape(len(Ts), -1).mean(axis=1)
 
     return evidence

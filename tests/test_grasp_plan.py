@@ -332,3 +332,28 @@ def test_the_neighbour_check_runs_last(library):
     assert list(res.reason) == ["hits_scene", "hits_table"]
     alone = check_candidates(above[None], PANDA_HAND, samples, normals, np.zeros((0, 3)), 0.0, **kw)
     assert list(alone.reason) == [""]
+
+
+def test_where_the_view_cannot_tell_the_pose_from_another_the_first_grasp_holds_under_both(library):
+    """A mug standing, seen so that its half turn about the vertical explains the view as well (its handle
+    could be on either side): the first grasp offered closes on it under either pose, by the independent
+    verifier (the points seen are those both poses share)."""
+    from dataclasses import replace
+
+    from scipy.spatial import cKDTree
+
+    from saygrasp.core.transforms import make_transform, rot_z
+
+    mesh = library.mesh("mug")
+    T = resting_poses(mesh)["upright"]
+    pose = object_pose("mug", mesh, T)
+    c = pose.box.center
+    T_turned = make_transform(rot_z(np.pi), c) @ make_transform(np.eye(3), -c) @ T
+    turned = object_pose("mug", mesh, T_turned)
+    seen = observed_points(mesh, T, np.random.default_rng(0))
+    surface, _ = sample_surface(np.asarray(mesh.vertices), np.asarray(mesh.faces), 20000, np.random.default_rng(3))
+    seen = seen[cKDTree(surface @ T_turned[:3, :3].T + T_turned[:3, 3]).query(seen)[0] < 0.003]
+    plan = plan_grasps(replace(pose, alternatives=(turned,)), mesh, seen, 0.0, PANDA_HAND, rng=np.random.default_rng(1))
+    first = plan.candidates[0]
+    assert verify(first, mesh, T, PANDA_HAND, 0.0) == []
+    assert verify(first, mesh, T_turned, PANDA_HAND, 0.0) == []

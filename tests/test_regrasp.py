@@ -171,3 +171,24 @@ def test_a_hemmed_in_target_nothing_else_can_be_moved_for_is_pushed_itself_once(
     # pushed once, looked again, refused again: no second push of the target
     assert [(a.kind, a.status) for a in result.actions] == [("push", "done"), ("look", "done"), ("grasp", "refused")]
     assert len(pipeline.calls) == 2
+
+
+def test_after_a_failed_grasp_the_next_plan_is_made_under_the_pose_the_view_could_not_rule_out():
+    from saygrasp.core.pose import ObjectPose, OrientedBox
+    from saygrasp.grasp.tried import untried_pose
+
+    def pose(yaw: float, *alternatives: ObjectPose) -> ObjectPose:
+        T = make_transform(rot_z(yaw), [0.5, 0.0, 0.04])
+        return ObjectPose("mug", T, OrientedBox(T[:3, 3], T[:3, :3], np.full(3, 0.04)), 0.9, 0.002, None, alternatives)
+
+    one_end, other_end = pose(0.1), pose(0.1 + np.pi)
+    seen = pose(0.1, other_end)
+    failed_at_one_end = FailedGrasp.of(one_end.T_world_obj, _top_down(0.5, 0.0), one_end.box.center)
+    chosen = untried_pose(seen, [failed_at_one_end])
+    assert np.allclose(chosen.T_world_obj, other_end.T_world_obj)
+    assert len(chosen.alternatives) == 1 and np.allclose(chosen.alternatives[0].T_world_obj, seen.T_world_obj)
+    # A failure under the other end speaks for the seen pose; no failure, or no alternative: the pose as seen.
+    failed_at_other_end = FailedGrasp.of(other_end.T_world_obj, _top_down(0.5, 0.0), other_end.box.center)
+    assert untried_pose(seen, [failed_at_other_end]) is seen
+    assert untried_pose(seen, []) is seen
+    assert untried_pose(one_end, [failed_at_one_end]) is one_end

@@ -12,7 +12,6 @@ from __future__ import annotations
 import logging
 import time
 from collections.abc import Callable, Sequence
-from dataclasses import replace
 from pathlib import Path
 from weakref import WeakKeyDictionary
 
@@ -29,6 +28,7 @@ from saygrasp.app.place import plan_pick_and_place, plan_put_down
 from saygrasp.app.plausibility import review
 from saygrasp.app.questions import ask_back_question
 from saygrasp.app.results import PipelineResult, Stage
+from saygrasp.app.retry import posed_untried
 from saygrasp.app.turn import AudioInput, Timer, Turn
 from saygrasp.arms.models import RobotModel
 from saygrasp.core.camera import RGBDFrame
@@ -39,7 +39,7 @@ from saygrasp.core.table_edge import TableEdge
 from saygrasp.grasp.blockers import LiesFlat
 from saygrasp.grasp.plan import plan_grasps
 from saygrasp.grasp.planner_boxes import PlannerBoxes
-from saygrasp.grasp.tried import FailedGrasp, untried_pose, without_failed
+from saygrasp.grasp.tried import FailedGrasp, without_failed
 from saygrasp.language.parse import declared_language_mismatch, parse
 from saygrasp.language.parse import prepare as prepare_language
 from saygrasp.objects.library import ObjectLibrary
@@ -132,8 +132,6 @@ class Pipeline:
 
     def understand(self, text: str) -> Command:
         return parse(text, self.library, language=self.config.language)
-
-    # -- the whole chain -------------------------------------------------------
 
     def run(
         self,
@@ -288,11 +286,9 @@ class Pipeline:
 
     def _grasp(self, turn: Turn) -> PipelineResult | None:
         """Grasp candidates for the posed object, best first."""
-        perception = turn.result.perception
+        perception = turn.result.perception = posed_untried(turn.result.perception, turn.failed_grasps)
         assert perception is not None and perception.pose is not None and perception.table is not None
-        pose = untried_pose(perception.pose, turn.failed_grasps)
-        if pose is not perception.pose:  # a grasp failed under a pose the view could not tell from this one
-            perception = turn.result.perception = replace(perception, pose=pose)
+        pose = perception.pose
         try:
             with turn.timer.stage("grasp"):
                 # The planner's obstacles first: the grasp stage offers only grasps whose hand clears them.
@@ -302,8 +298,8 @@ class Pipeline:
                 grasps = without_failed(plan_grasps(
                     pose, self.library.shape_of(pose), perception.scene_points_world, perception.table.height,
                     self.robot.gripper, strategy=self.config.grasp_strategy, planner_boxes=boxes,
-                    parts=self._contact_parts(pose), table_edge=target_edge(perception)), pose.T_world_obj, turn.failed_grasps,
-                    pose.box.center)
+                    parts=self._contact_parts(pose), table_edge=target_edge(perception)),
+                    pose.T_world_obj, turn.failed_grasps, pose.box.center)
                 turn.result.grasps = physics_ranked(grasps, perception, self.library, self.robot.name, self.config)
         except SaygraspError as err:
             # For app.clear_way: the grasps a neighbour blocks (HemmedIn), whether the target lies flat (LiesFlat).

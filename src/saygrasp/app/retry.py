@@ -2,11 +2,12 @@
 
 from __future__ import annotations
 
+from collections.abc import Sequence
 from dataclasses import replace
 
 from saygrasp.app.results import PipelineResult
 from saygrasp.core.command import Command
-from saygrasp.grasp.tried import FailedGrasp
+from saygrasp.grasp.tried import FailedGrasp, untried_pose
 from saygrasp.perception.result import PerceptionResult
 
 
@@ -35,3 +36,11 @@ def failed_grasp_of(result: PipelineResult) -> FailedGrasp | None:
             or outcome.stage not in ("close", "lift") or plan is None or pose is None):
         return None
     return FailedGrasp.of(pose.T_world_obj, plan.grasp.T_world_tcp, pose.box.center)
+
+
+def posed_untried(perception: PerceptionResult | None, failed: Sequence[FailedGrasp]) -> PerceptionResult | None:
+    """``perception`` with the pose to plan the next grasp under (``grasp.tried.untried_pose``): after a failed
+    grasp, of the poses the view could not tell apart, the one least like the pose it failed under."""
+    pose = perception.pose if perception is not None else None
+    chosen = pose if pose is None else untried_pose(pose, failed)
+    return perception if chosen is pose or perception is None else replace(perception, pose=chosen)

@@ -1,18 +1,12 @@
 """Get the one that was asked for: when the target cannot be grasped because of what is around it, move
 those objects aside first, look again, and try the target again.
 
-The planner is a short loop over one choice (``next_move``), made from the last run's refusal:
-
-* the grasp stage refused because every grasp that fits the target would hit a neighbour (``hits_scene``),
-  or the motion planner found the way in to every grasp in collision: the perceived neighbour in the way
-  of most of those grasps (of most that it alone blocks first: moving it frees them) is set aside;
-* perception does not see the named object (mechanical search): of the perceived objects large enough to
-  hide it, the one taking most of the view is set aside (it may lie under or behind it);
-* perception sees it but the pose does not explain its points (something lies on or against it): the
-  highest object touching it is set aside;
-* the target lies flat (lower than it is wide, its thickness fits the hand) and no grasp from above fits it
-  with nothing in the way (a book wider than the hand opens; a phone whose top grasps all touch the table):
-  it is slid over a seen edge of the table (``slide_to_edge.py``) and taken there.
+The planner is a short loop over one choice (``next_move.py``: what to move, from how the last run was
+refused: a neighbour in the way of the target's grasps, one that may hide it, one lying against it, or
+what hems in a neighbour that could not be picked), plus the target itself when it lies flat (lower than
+it is wide, its thickness fits the hand) and no grasp from above fits it with nothing in the way (a book
+wider than the hand opens; a phone whose top grasps all touch the table): it is slid over a seen edge of
+the table (``slide_to_edge.py``) and taken there.
 
 Each set-aside is a normal pick (``set_aside.py``: its own perception, pose, grasps, motion plan) and a
 put-down beside the target, further away, said aloud before the arm moves. An object that cannot be picked
@@ -30,10 +24,11 @@ from collections.abc import Callable
 
 import numpy as np
 from numpy.typing import NDArray
-from scipy.spatial import cKDTree
 
 from saygrasp.app.actions import Action
 from saygrasp.app.pipeline import Pipeline
+from saygrasp.app.next_move import SAME_PLACE, Tried, blocked, hemming, neighbours, next_move
+from saygrasp.app.next_move import target_name as _target_name
 from saygrasp.app.push_aside import push_aside
 from saygrasp.app.results import PipelineResult
 from saygrasp.app.retry import failed_grasp_of, where_it_was
@@ -41,33 +36,18 @@ from saygrasp.app.set_aside import Announce, Move, set_aside, words
 from saygrasp.app.slide_to_edge import REASON as slide_reason
 from saygrasp.app.slide_to_edge import pointless_slide, slide_blocker, slide_to_edge
 from saygrasp.core.camera import RGBDFrame
-from saygrasp.core.command import Command
 from saygrasp.core.errors import SaygraspError
 from saygrasp.core.table_edge import TableEdge
-from saygrasp.grasp.blockers import BlockedGrasps, blocking_counts
 from saygrasp.grasp.options import GraspOptions
 from saygrasp.grasp.refusal import box_footprint, lies_flat
 from saygrasp.grasp.tried import FailedGrasp
-from saygrasp.objects.library import ObjectLibrary
 from saygrasp.perception.look import SceneLook
 from saygrasp.perception.result import PerceptionResult
 from saygrasp.robot.driver import RobotDriver
 
 Look = Callable[[], RGBDFrame]
-Tried = tuple[NDArray[np.float64], str, bool]  # (where, object name, whether it is where it was set aside)
-# A proposal recognised with less than this probability is not known well enough to pick on purpose.
-MIN_RECOGNISED = 0.3
-# An object already moved (or that could not be) is not chosen again within this distance (m).
-SAME_PLACE = 0.04
 # The start of the reason a re-run is refused with when it would take an object just set aside.
 MOVED_IT = "what I see there now is"
-# An object set aside is not chosen again near where it was put (m), though it may look a little shifted
-# there (a cup's visible side, seen from elsewhere, or one that rolled when it was let go).
-MOVED_RADIUS = 0.12
-# The clearance (m) a neighbour must keep from a candidate's hand to be out of the motion planner's way.
-MOTION_CLEARANCE = 0.02
-# Touching the target: within this distance of its points (m).
-TOUCHING = 0.01
 MAX_SLIDES = 6  # pushes of a flat target toward the table's edge per request (each at most grasp.slide.MAX_STEP)
 
 
@@ -134,20 +114,25 @@ def _clear_once(pipeline: Pipeline, driver: RobotDriver, result: PipelineResult,
                 or counts.get("slid", 0) >= MAX_SLIDES):
             return why
         return _clear_slide(pipeline, driver, result, look, say, actions, tried, counts)
+    inner: list[tuple[Move, PerceptionResult, RGBDFrame]] = []  # what hems in a neighbour that could not be moved
     while config.move_others and counts["moved"] < config.max_moves and counts["refused"] < config.max_moves:
-        move = next_move(result, pipeline.library, pipeline, tried)
+        move, seen, seen_in = inner.pop() if inner else (next_move(result, pipeline.library, pipeline, tried),
+                                                          result.perception, view)
         if move is None:
             return _push_target(pipeline, driver, result, view, say, actions, counts)
         tried.append((move.centroid, move.object_name, False))
-        action = set_aside(pipeline, driver, look(), move, _away_points(result.perception, move), say)
-        if action.status == "refused" and result.perception is not None:  # it cannot be picked: push it
+        refusals: list[PipelineResult] = []
+        frame = look()
+        action = set_aside(pipeline, driver, frame, move, _away_points(result.perception, move), say, refusals=refusals)
+        if action.status == "refused" and seen is not None:  # it cannot be picked: push it
             actions.append(action)
-            action = push_aside(pipeline, driver, result.perception, view, move, say)
+            action = push_aside(pipeline, driver, seen, seen_in, move, say)
         actions.append(action)
         if action.where is not None:
             tried.append((np.asarray(action.where), move.object_name, True))
-        if action.status == "refused":  # nothing moved: the same view, the next candidate
+        if action.status == "refused":  # nothing moved: what hems it in, else the next candidate of the same view
             counts["refused"] += 1
+            inner += [(m, r.perception, frame) for r in refusals if (m := hemming(pipeline, r, result, tried))]
             continue
         counts["moved"] += 1
         if action.status == "done":
@@ -162,7 +147,7 @@ def _push_target(pipeline: Pipeline, driver: RobotDriver, result: PipelineResult
     """When neighbours hem the target in and none of them can be moved: push the target itself into room
     (once a request). Returns why to look again, or "" when it was not pushed."""
     perception = result.perception
-    if counts.get("target_pushed") or _blocked(result) is None or perception is None or perception.target is None:
+    if counts.get("target_pushed") or blocked(result) is None or perception is None or perception.target is None:
         return ""
     counts["target_pushed"] = 1
     move = Move(perception.target_index, perception.target_object, perception.target.centroid_world,
@@ -201,7 +186,7 @@ def _clear_slide(pipeline: Pipeline, driver: RobotDriver, result: PipelineResult
     the next view can slide it. Returns why to look again, or "" when nothing was moved."""
     perception = result.perception
     blocker = None if perception is None else slide_blocker(pipeline, perception,
-                                                            _neighbours(perception, pipeline.library, tried))
+                                                            neighbours(perception, pipeline.library, tried))
     if blocker is None:
         return ""
     move, way = blocker
@@ -266,100 +251,6 @@ def _not_moved(actions: list[Action], confirm: Callable[[PipelineResult], str] |
     return check
 
 
-def next_move(result: PipelineResult, library: ObjectLibrary, pipeline: Pipeline,
-              tried: list[Tried]) -> Move | None:
-    """What to set aside next, from how ``result`` was refused, or None (nothing would help)."""
-    perception, command = result.perception, result.command
-    if result.status != "failed" or perception is None or command is None:
-        return None
-    target = words(_target_name(command, perception))
-    others = _neighbours(perception, library, tried)
-    if not others:
-        return None
-    blocked = _blocked(result)
-    if blocked is not None:
-        alone, total = blocking_counts(blocked, pipeline.robot.gripper,
-                                       [perception.proposals[i].points_world for i in others])
-        best = max(range(len(others)), key=lambda k: (alone[k], total[k]))
-        if total[best] == 0:
-            return None
-        return _move(perception, others[best], f"is in the way of the {target}", command)
-    if result.stage == "perception" and perception.status == "not_found":
-        hiders = [i for i in others if _may_hide(perception, i, library, command)]
-        if hiders:
-            best = max(hiders, key=lambda i: perception.proposals[i].n_pixels)
-            return _move(perception, best, f"may hide the {target}", command)
-        return None
-    if result.stage == "perception" and perception.target is not None:  # seen, but its pose is unclear
-        near = cKDTree(perception.target.points_world)
-        touching = [i for i in others if np.isfinite(
-            near.query(perception.proposals[i].points_world, distance_upper_bound=TOUCHING)[0]).any()]
-        if touching:
-            best = max(touching, key=lambda i: float(np.max(perception.proposals[i].points_world[:, 2])))
-            return _move(perception, best, f"lies against the {target}", command)
-    return None
-
-
-def _same(centroid: NDArray[np.float64], name: str, tried: Tried) -> bool:
-    """Whether a proposal is an object already tried (near where it was) or set aside (its kind, near the spot)."""
-    where, moved_name, set_down = tried
-    d = float(np.linalg.norm(centroid[:2] - where[:2]))
-    return d < SAME_PLACE or (set_down and name == moved_name and d < MOVED_RADIUS)
-
-
-def _blocked(result: PipelineResult) -> BlockedGrasps | None:
-    """The grasps neighbours are in the way of: those the grasp stage refused for it, or, when the motion
-    planner found the hand's way in to every candidate in collision, the candidates (tested with a wider
-    clearance: the planner's model of the hand and the wrist is larger than the grasp check's)."""
-    if result.stage == "grasp" and result.blocked is not None and len(result.blocked):
-        return result.blocked
-    grasps = result.grasps
-    if result.stage == "motion" and grasps is not None and grasps.candidates and "in collision" in result.reason:
-        T = np.array([g.T_world_tcp for g in grasps.candidates])
-        return BlockedGrasps(T, np.array([g.opening for g in grasps.candidates]),
-                             grasps.candidates[0].pregrasp_distance, clearance=MOTION_CLEARANCE)
-    return None
-
-
-def _neighbours(perception: PerceptionResult, library: ObjectLibrary, tried: list[Tried]) -> list[int]:
-    """Proposals other than the target that are recognised as a library object and not tried already (nor
-    recognised as the target's kind: a piece of the target split off by the segmentation looks like that)."""
-    names = set(library.names()) - {perception.target_object}
-    out = []
-    for v in perception.verdicts:
-        p = perception.proposals[v.proposal_index]
-        if (v.proposal_index == perception.target_index or v.best_object not in names
-                or v.best_object_probability < MIN_RECOGNISED or len(p.points_world) == 0):
-            continue
-        if any(_same(p.centroid_world, v.best_object, t) for t in tried):
-            continue
-        out.append(v.proposal_index)
-    return out
-
-
-def _may_hide(perception: PerceptionResult, index: int, library: ObjectLibrary, command: Command) -> bool:
-    """Whether the proposal is large enough to hide one of the objects the command may mean: as wide
-    across and half as high as the named object's smallest side."""
-    P = perception.proposals[index].points_world
-    table = perception.table.height if perception.table is not None else float(P[:, 2].min())
-    width = float(np.max(np.ptp(P[:, :2], axis=0)))
-    height = float(P[:, 2].max()) - table
-    sides = [np.sort(library.mesh(n).extents)[0] for n in command.target.object_names if n in set(library.names())]
-    if not sides:
-        return False
-    smallest = float(min(sides))
-    return width >= smallest and height >= 0.5 * smallest
-
-
-def _move(perception: PerceptionResult, index: int, why: str, command: Command) -> Move:
-    verdict = next(v for v in perception.verdicts if v.proposal_index == index)
-    # What a fresh view must not take the moved object for: the target, and what the request may mean by it
-    # (not for "the blue thing": that may be anything).
-    named = () if command.target.unlisted else command.target.object_names
-    target_kinds = tuple(dict.fromkeys(n for n in (perception.target_object, *named) if n))
-    return Move(index, verdict.best_object, perception.proposals[index].centroid_world, f"it {why}", target_kinds)
-
-
 def _away_points(perception: PerceptionResult | None, move: Move) -> NDArray[np.float64]:
     """Where the set-aside object must not go: the target's points, or, when it is not seen, the moved
     object's own (the target may lie under or behind it)."""
@@ -367,15 +258,6 @@ def _away_points(perception: PerceptionResult | None, move: Move) -> NDArray[np.
     if perception.target is not None:
         return perception.target.points_world
     return perception.proposals[move.proposal_index].points_world
-
-
-def _target_name(command: Command, perception: PerceptionResult | None) -> str:
-    if perception is not None and perception.target_object:
-        return perception.target_object
-    if command.target.unlisted:  # it may be any object, or one with no model: called as it was said
-        return " ".join((*command.target.colours, command.target.head))
-    names = command.target.object_names
-    return names[0] if names else command.target.head
 
 
 def _grasp_action(result: PipelineResult) -> Action:

@@ -77,13 +77,17 @@ def words(name: str) -> str:
 
 
 def set_aside(pipeline: Pipeline, driver: RobotDriver, frame: RGBDFrame, move: Move,
-              away_from: NDArray[np.float64], announce: Announce, keep_free: NDArray[np.float64] | None = None) -> Action:
+              away_from: NDArray[np.float64], announce: Announce, keep_free: NDArray[np.float64] | None = None,
+              refusals: list[PipelineResult] | None = None) -> Action:
     """Pick ``move``'s object and put it down away from the points ``away_from`` (the target's, or where it
     may be hidden), and off the points ``keep_free`` (the way the target will slide). Returns the action:
-    done, refused (nothing moved) or failed (the arm moved)."""
+    done, refused (nothing moved) or failed (the arm moved). When its own pick was refused, that run goes to
+    ``refusals`` (what is in *its* way)."""
     command = pinned_command(move, pipeline.library.names())
     sub = pipeline.run(frame, driver, text=command.text, command=command, confirm=lambda result: "set aside first")
     if sub.status != "planned" or sub.perception is None or sub.perception.target is None:
+        if refusals is not None:
+            refusals.append(sub)
         return Action("set_aside", move.object_name, move.reason, "refused", sub.reason)
     seen_as = sub.perception.target_object or move.object_name  # what this view takes it for
     if seen_as in move.keep_off:

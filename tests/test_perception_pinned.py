@@ -37,8 +37,9 @@ def _at(instance: str, dx: float = 0.0) -> tuple[float, float, float]:
     return (x + dx, y, z)
 
 
-def _apple(at=None, names=("apple",)) -> Command:
-    return Command("pick", NounPhrase("apple", object_names=names, grounding_scores=(1.0,) * len(names), at=at))
+def _apple(at=None, names=("apple",), not_at=()) -> Command:
+    return Command("pick", NounPhrase("apple", object_names=names, grounding_scores=(1.0,) * len(names), at=at,
+                                      not_at=not_at))
 
 
 def _is(view, result, instance: str) -> None:
@@ -83,3 +84,35 @@ def test_a_neighbour_that_now_looks_like_the_kind_asked_for_is_not_set_aside(vie
 
     action = set_aside(Pipeline(), None, view[0], move, np.zeros((0, 3)), announce=lambda message: None)
     assert action.status == "refused" and "looks like the apple asked for" in action.detail
+
+
+def test_what_the_robot_put_down_is_not_taken_for_the_object_asked_for(view, library):
+    # The robot set one apple aside (it is where the robot put it down, 2 cm off its centre): "the apple" is
+    # the other one, and no question; with both put down, no apple is left to take.
+    _is(view, perceive(view[0], _apple(not_at=(("apple", _at("left_apple", dx=0.02)),)), library), "right_apple")
+    _is(view, perceive(view[0], _apple(not_at=(("apple", _at("right_apple")),)), library), "left_apple")
+    both = perceive(view[0], _apple(not_at=(("apple", _at("left_apple")), ("apple", _at("right_apple")))), library)
+    assert both.status == "not_found" and "besides what I moved (I see: can)" in both.reason
+
+
+def test_what_is_seen_where_the_robot_put_something_down_as_another_thing_is_not_left_out(view, library):
+    # A can put down where the left apple is seen: what is seen there is an apple (the can may have been
+    # pushed with the apple against it), so it is not left out: the request is as it would be without it.
+    plain = perceive(view[0], _apple(), library)
+    after = perceive(view[0], _apple(not_at=(("can", _at("left_apple")),)), library)
+    assert (after.status, after.target_index, after.reason) == (plain.status, plain.target_index, plain.reason)
+
+
+def test_the_next_look_after_a_set_aside_is_for_none_of_what_was_put_down(library):
+    from saygrasp.app.actions import Action
+    from saygrasp.app.retry import not_where_put
+    from saygrasp.language import parse
+
+    actions = [Action("set_aside", "sponge", "it may hide the toy block", "done", "", where=(0.62, 0.1, 0.02)),
+               Action("look", "toy_block", "the scene changed"),
+               Action("set_aside", "can", "it may hide the toy block", "refused", "no room"),
+               Action("push", "toy_block", "it is hemmed in", "done", "", where=(0.5, -0.1, 0.02))]
+    command = not_where_put(parse("pick up the toy block", library), actions, "toy_block")
+    assert command.target.not_at == (("sponge", (0.62, 0.1, 0.02)),)  # not the refused move, nor the block pushed
+    thing = not_where_put(parse("pick up the yellow thing", library), actions, "yellow thing")
+    assert len(thing.target.not_at) == 2  # a thing of no kind may be any object moved

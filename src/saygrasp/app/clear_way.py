@@ -31,7 +31,7 @@ from saygrasp.app.next_move import SAME_PLACE, Tried, blocked, hemming, neighbou
 from saygrasp.app.next_move import target_name as _target_name
 from saygrasp.app.push_aside import push_aside
 from saygrasp.app.results import PipelineResult
-from saygrasp.app.retry import failed_grasp_of, where_it_was
+from saygrasp.app.retry import failed_grasp_of, not_where_put, put_down, where_it_was
 from saygrasp.app.set_aside import Announce, Move, set_aside, words
 from saygrasp.app.slide_to_edge import REASON as slide_reason
 from saygrasp.app.slide_to_edge import pointless_slide, slide_blocker, slide_to_edge
@@ -83,6 +83,7 @@ def run_clearing(pipeline: Pipeline, frame: RGBDFrame, driver: RobotDriver, look
         assert command is not None  # a refusal at perception or grasp, or a grasp, comes after the command
         if failed_grasp is not None:
             command = where_it_was(command, result.perception)
+        command = not_where_put(command, actions, _target_name(command, result.perception))
         actions.append(Action("look", _target_name(command, result.perception), why))
         last = time.perf_counter()
         edges = _table_edges(result) or edges
@@ -237,13 +238,10 @@ def _not_moved(actions: list[Action], confirm: Callable[[PipelineResult], str] |
     def check(result: PipelineResult) -> str:
         target = result.perception.target if result.perception is not None else None
         name = _target_name(result.command, result.perception) if result.command is not None else ""
-        # An object of the named kind that was moved is the target itself, pushed into room: others are
-        # never of its kind. Any object may be one a phrase without a kind means ("the orange thing").
         unlisted = result.command is not None and result.command.target.unlisted
-        for action in actions:
-            if action.object == name and not unlisted:
-                continue
-            if target is not None and action.where is not None and action.status == "done" and float(
+        for action in put_down(actions, name, unlisted):
+            assert action.where is not None
+            if target is not None and float(
                     np.linalg.norm(target.centroid_world[:2] - np.asarray(action.where)[:2])) < SAME_PLACE + 0.02:
                 return (f"{MOVED_IT} the {words(action.object)} I set aside, not the "
                         f"{words(_target_name(result.command, None)) if result.command else 'object'} asked for")

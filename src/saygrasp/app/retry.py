@@ -1,10 +1,12 @@
-"""A request's next try after its grasp of the target failed: what failed, and what to look for again."""
+"""A request's next look, after its grasp of the target failed or after it moved other objects: what
+failed, and what to look for again."""
 
 from __future__ import annotations
 
 from collections.abc import Sequence
 from dataclasses import replace
 
+from saygrasp.app.actions import Action
 from saygrasp.app.results import PipelineResult
 from saygrasp.core.command import Command
 from saygrasp.grasp.tried import FailedGrasp, untried_pose
@@ -44,3 +46,21 @@ def posed_untried(perception: PerceptionResult | None, failed: Sequence[FailedGr
     pose = perception.pose if perception is not None else None
     chosen = pose if pose is None else untried_pose(pose, failed)
     return perception if chosen is pose or perception is None else replace(perception, pose=chosen)
+
+
+def put_down(actions: list[Action], name: str, unlisted: bool) -> list[Action]:
+    """The moves of ``actions`` that put an object other than the target down at a known place. An object
+    of the named kind (``name``) that was moved is the target itself, pushed into room: others are never of
+    its kind. Any object may be one a phrase without a kind means ("the orange thing")."""
+    return [a for a in actions if a.status == "done" and a.where is not None and (unlisted or a.object != name)]
+
+
+def not_where_put(command: Command, actions: list[Action], name: str) -> Command:
+    """``command`` for the next look after ``actions``: its target is none of the objects they put down that
+    the view still takes for what was put down (``NounPhrase.not_at``). The sponge set aside to uncover a toy
+    block, seen again, may look more like a toy block than anything else in view; the search then goes on
+    instead of ending there. What is seen there as something else (the book pushed, seen with the phone it
+    carried as "the phone") is not left out."""
+    spots = tuple((a.object, tuple(float(c) for c in a.where[:3]))
+                  for a in put_down(actions, name, command.target.unlisted) if a.where is not None)
+    return replace(command, target=replace(command.target, not_at=spots)) if spots else command

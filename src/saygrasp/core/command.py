@@ -57,6 +57,9 @@ class NounPhrase:
     words: str = ""
     shapes: tuple[str, ...] = ()
     at: tuple[float, float, float] | None = None
+    # The objects the robot moved for this request and where it put them down (name, world m): the phrase
+    # means none of them, seen there as what they are, however much they look like what was asked for.
+    not_at: tuple[tuple[str, tuple[float, float, float]], ...] = ()
 
     @property
     def unlisted(self) -> bool:

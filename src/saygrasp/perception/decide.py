@@ -25,6 +25,7 @@ from saygrasp.perception.matching import MatchOutcome, match
 from saygrasp.perception.observed import Observed
 from saygrasp.perception.shape import describe_unlisted
 from saygrasp.perception.options import PerceptionOptions
+from saygrasp.perception.places import pinned, standing_at
 from saygrasp.perception.pose import PoseEstimate, estimate_pose
 from saygrasp.perception.pose_observed import observed_pose
 from saygrasp.perception.proposals import merge_fragments
@@ -42,9 +43,6 @@ from saygrasp.perception.templates import ObjectTemplate, TemplateBank
 # 60 packed scenes (2 of 5 objects left out of the library) gave right models median 0.93 (7 % below),
 # look-alikes median 0.50 (77 % below).
 NO_MODEL_BELOW = 0.7
-# A phrase pinned to where the robot saw its object (``NounPhrase.at``) means the proposal whose centroid
-# lies this near it on the table (m): within one view's segmentation and depth noise, short of a neighbour's.
-PIN_RADIUS = 0.05
 # Options offered for "the yellow thing" are named as the library object only when recognition is this sure.
 SAY_GUESS_ABOVE = 0.5
 
@@ -174,18 +172,15 @@ def _ranking(v: View, m: MatchOutcome, proposals: list[Proposal]) -> tuple[NDArr
                    for x, e in zip(m.verdicts, m.excluded or [False] * len(m.verdicts))], dtype=bool)
     if v.command.target.at is not None:
         ok &= pinned(proposals, v.command.target.at)
-    return totals, ok
+    return totals, ok & ~_moved(proposals, m, v.command)
 
 
-def pinned(proposals: list[Proposal], at: tuple[float, float, float]) -> NDArray[np.bool_]:
-    """(proposals,) True for the one whose centroid is nearest ``at`` on the table, if within ``PIN_RADIUS``."""
-    out = np.zeros(len(proposals), dtype=bool)
-    if not proposals:
-        return out
-    d = np.linalg.norm(np.array([p.centroid_world[:2] for p in proposals]) - np.asarray(at)[:2], axis=1)
-    nearest = int(np.argmin(d))
-    out[nearest] = d[nearest] <= PIN_RADIUS
-    return out
+def _moved(proposals: list[Proposal], m: MatchOutcome, command: Command) -> NDArray[np.bool_]:
+    """(proposals,) What the robot put down for this request, seen where it put it as what it is."""
+    seen_as = [""] * len(proposals)
+    for x in m.verdicts:
+        seen_as[x.proposal_index] = x.best_object
+    return standing_at(proposals, seen_as, command.target.not_at)
 
 
 def _verify(v: View, proposals: list[Proposal], m: MatchOutcome, totals: NDArray[np.float64], counting: bool,
@@ -241,11 +236,14 @@ def _refusal(v: View, proposals: list[Proposal], m: MatchOutcome, ok: NDArray[np
         ask = f"do you mean the {other[0]} {head}?" if len(other) == 1 else "which one do you mean?"
         return replace(empty("ambiguous", f"I see no {noun}, but there is {seen}: {ask}", **_args(v, proposals, m)),
                        seen_colours=other)
-    looks = ", ".join(sorted({x.best_object for x in verdicts if x.best_object != "unknown"})) or "nothing I know"
+    moved = _moved(proposals, m, command)
+    looks = ", ".join(sorted({x.best_object for x in verdicts if x.best_object != "unknown"
+                              and not moved[x.proposal_index]})) or "nothing I know"
     if command.target.at is not None:
         return empty("not_found", f"I no longer see {_with_the(said)} where I saw it (I see: {looks})",
                      **_args(v, proposals, m))
-    return empty("not_found", f"I don't see {said} here (I see: {looks})", **_args(v, proposals, m))
+    besides = " besides what I moved" if moved.any() else ""
+    return empty("not_found", f"I don't see {said} here{besides} (I see: {looks})", **_args(v, proposals, m))
 
 
 def _choose(v: View, proposals: list[Proposal], m: MatchOutcome, totals: NDArray[np.float64], ok: NDArray[np.bool_],

@@ -10,6 +10,7 @@ from saygrasp.app.actions import Action, moved_others
 from saygrasp.app.clear_way import run_clearing
 from saygrasp.app.config import PipelineConfig
 from saygrasp.app.pipeline import Pipeline
+from saygrasp.app.results import PipelineResult
 from saygrasp.app.set_aside import sides
 from saygrasp.core.gripper import PANDA_HAND
 from saygrasp.core.spatial import SpeakerFrame
@@ -255,3 +256,43 @@ def test_a_failed_set_aside_looks_again_only_when_the_hand_came_away_clear(monke
     why = cw._clear_once(pipeline, None, result, None, lambda: None, lambda m: None, actions, tried, counts)
     assert bool(why) == goes_on and counts["moved"] == 1 and actions == [failed]
     assert any(t[1] == "soda_bottle" and not t[2] for t in tried)  # not offered again where it still lies
+
+
+def test_a_neighbour_hemmed_in_itself_has_what_hems_it_moved_first_never_the_target(library):
+    """The sponge is in the way of the phone, but its own pick was refused: a can stands beside its grasps.
+    The can is moved next, said as in the way of the sponge, which is in the way of the phone. A piece
+    that looks like the phone, in the same place, is never chosen."""
+    from types import SimpleNamespace
+
+    from saygrasp.app.next_move import hemming
+    from saygrasp.core.command import Command, NounPhrase
+
+    def seen(points, name):
+        points = np.atleast_2d(np.asarray(points, float))
+        return SimpleNamespace(points_world=points, centroid_world=points.mean(axis=0), n_pixels=len(points))
+
+    def verdict(i, name):
+        return SimpleNamespace(proposal_index=i, best_object=name, best_object_probability=0.9)
+
+    def command(name):
+        return Command("pick", NounPhrase(name, object_names=(name,), grounding_scores=(1.0,)))
+
+    phone = seen([[0.5, 0.0, 0.01]], "phone")
+    request = PipelineResult("failed", "grasp", "hemmed in", command=command("phone"),
+                             perception=SimpleNamespace(target=phone, target_object="phone", target_index=0))
+    sponge = seen([[0.6, 0.0, 0.05]], "sponge")
+    beside_finger = [0.6, 0.025 + PANDA_HAND.finger_thickness / 2, 0.1]
+    pipeline = SimpleNamespace(library=library, robot=SimpleNamespace(gripper=PANDA_HAND))
+
+    def refused(second: str):
+        perception = SimpleNamespace(target=sponge, target_object="sponge", target_index=0,
+                                     proposals=[sponge, seen([beside_finger], second)],
+                                     verdicts=[verdict(0, "sponge"), verdict(1, second)])
+        return PipelineResult("failed", "grasp", "hemmed in", command=command("sponge"), perception=perception,
+                              blocked=_grasps(0.6))
+
+    move = hemming(pipeline, refused("can"), request, [])
+    assert move is not None and move.object_name == "can"
+    assert move.reason == "it is in the way of the sponge, which is in the way of the phone"
+    assert "phone" in move.keep_off
+    assert hemming(pipeline, refused("phone"), request, []) is None

@@ -50,7 +50,7 @@ def hemming(pipeline: Pipeline, refused: PipelineResult, request: PipelineResult
         return None
     target = perception.target_object
     move = next_move(refused, pipeline.library, pipeline, [*tried, (perception.target.centroid_world, target, False)])
-    if move is None:
+    if move is None or move.object_name == target:  # a piece of the target split off looks like it
         return None
     keep_off = tuple(dict.fromkeys((*move.keep_off, target)))  # a fresh view that sees the target there moves nothing
     return Move(move.proposal_index, move.object_name, move.centroid,

@@ -66,3 +66,13 @@ def test_rotation_vector_matches_rot_z_and_keeps_its_axis():
     R = rotvec_to_matrix(1.3 * axis)
     assert np.allclose(R @ axis, axis) and np.allclose(R @ R.T, np.eye(3))
     assert np.allclose(rotvec_to_matrix(np.zeros(3)), np.eye(3))
+
+
+def test_turn_about_keeps_the_point_on_its_axis_and_turns_everything_else_about_it():
+    from saygrasp.core.transforms import apply, rotvec_to_matrix, turn_about
+
+    point, rotvec = np.array([0.4, -0.2, 0.1]), np.array([0.0, 0.0, np.pi / 2])
+    T = turn_about(rotvec, point)
+    assert np.allclose(apply(T, point[None])[0], point)
+    assert np.allclose(T[:3, :3], rotvec_to_matrix(rotvec))
+    assert np.allclose(apply(T, (point + [0.1, 0.0, 0.3])[None])[0], point + [0.0, 0.1, 0.3])

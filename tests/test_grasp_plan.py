@@ -342,13 +342,13 @@ def test_where_the_view_cannot_tell_the_pose_from_another_the_first_grasp_holds_
 
     from scipy.spatial import cKDTree
 
-    from saygrasp.core.transforms import make_transform, rot_z
+    from saygrasp.core.transforms import turn_about
 
     mesh = library.mesh("mug")
     T = resting_poses(mesh)["upright"]
     pose = object_pose("mug", mesh, T)
     c = pose.box.center
-    T_turned = make_transform(rot_z(np.pi), c) @ make_transform(np.eye(3), -c) @ T
+    T_turned = turn_about([0.0, 0.0, np.pi], c) @ T
     turned = object_pose("mug", mesh, T_turned)
     seen = observed_points(mesh, T, np.random.default_rng(0))
     surface, _ = sample_surface(np.asarray(mesh.vertices), np.asarray(mesh.faces), 20000, np.random.default_rng(3))

@@ -14,6 +14,8 @@ Everything is decided from what the camera saw (proposals, observed points); not
 
 from __future__ import annotations
 
+from dataclasses import replace
+
 import numpy as np
 from numpy.typing import NDArray
 from scipy.spatial import cKDTree
@@ -53,8 +55,7 @@ def hemming(pipeline: Pipeline, refused: PipelineResult, request: PipelineResult
     if move is None or move.object_name == target:  # a piece of the target split off looks like it
         return None
     keep_off = tuple(dict.fromkeys((*move.keep_off, target)))  # a fresh view that sees the target there moves nothing
-    return Move(move.proposal_index, move.object_name, move.centroid,
-                f"{move.reason}, which is in the way of the {words(target)}", keep_off)
+    return replace(move, reason=f"{move.reason}, which is in the way of the {words(target)}", keep_off=keep_off)
 
 
 def next_move(result: PipelineResult, library: ObjectLibrary, pipeline: Pipeline,

@@ -54,6 +54,13 @@ def rotvec_to_matrix(w: ArrayLike) -> NDArray[np.float64]:
     return Rotation.from_rotvec(np.asarray(w, dtype=float)).as_matrix()
 
 
+def turn_about(rotvec: ArrayLike, point: ArrayLike) -> NDArray[np.float64]:
+    """The rigid motion that turns by ``rotvec`` (axis times angle, radians) about the line through ``point``."""
+    p = np.asarray(point, dtype=float)
+    R = rotvec_to_matrix(rotvec)
+    return make_transform(R, p - R @ p)
+
+
 def rot_z(angle: float) -> NDArray[np.float64]:
     c, s = np.cos(angle), np.sin(angle)
     return np.array([[c, -s, 0.0], [s, c, 0.0], [0.0, 0.0, 1.0]])

@@ -29,7 +29,7 @@ from numpy.typing import NDArray
 from scipy.spatial import cKDTree
 
 from saygrasp.core.camera import RGBDFrame
-from saygrasp.core.transforms import invert, make_transform, rotvec_to_matrix
+from saygrasp.core.transforms import invert, make_transform, turn_about
 from saygrasp.perception.pose_options import PoseOptions
 from saygrasp.perception.pose_refine import icp
 from saygrasp.perception.pose_score import Candidate, Columns, make_candidate, with_occupied
@@ -70,7 +70,7 @@ def _try_quarter_turns(best: Candidate, P: NDArray, Pd: NDArray, Pw: NDArray, tp
     v = np.cross(normal, u)
     starts = []
     for sign in (1.0, -1.0):
-        turn = make_transform(rotvec_to_matrix(sign * np.pi / 2 * normal), pivot) @ make_transform(np.eye(3), -pivot)
+        turn = turn_about(sign * np.pi / 2 * normal, pivot)
         for a in steps:
             for b in steps:
                 Ts = make_transform(np.eye(3), a * u + b * v) @ turn @ best.T
@@ -89,7 +89,7 @@ def half_turn(best: Candidate, Pd: NDArray, Pw: NDArray, tpl: ObjectTemplate, tr
     """The best pose turned end to end (see the module doc), refined."""
     normal = table.normal / np.linalg.norm(table.normal)
     pivot = best.T[:3, :3] @ tpl.box.center + best.T[:3, 3]
-    T = make_transform(rotvec_to_matrix(np.pi * normal), pivot) @ make_transform(np.eye(3), -pivot) @ best.T
+    T = turn_about(np.pi * normal, pivot) @ best.T
     T = icp(Pd, Pw, tpl, tree, T, o.icp_iters, planar_axis=table.normal)
     return spun(make_candidate(T, Pd, tpl, tree, frame, depth, o, columns), Pd, Pw, tpl, tree, table, frame, depth, o,
                 columns)
@@ -164,7 +164,7 @@ def _spin_sweep(best: Candidate, axis: SpinLine, Pd: NDArray, Pw: NDArray, tpl: 
     step = 2 * np.pi / n
 
     def turned(theta: float) -> NDArray:
-        return make_transform(rotvec_to_matrix(theta * d), p0) @ make_transform(np.eye(3), -p0) @ best.T
+        return turn_about(theta * d, p0) @ best.T
 
     evidence = _feature_evidence(best.T, spin, turned, Pd, tpl, table, frame, depth, o)
     e = evidence(np.arange(n) * step)

@@ -35,6 +35,9 @@ class ObjectPose:
     view (a ``trimesh.Trimesh`` in the model frame: z up, standing on z = 0), which the grasp
     and motion stages use in place of the library's mesh; None for a library object.
 
+    ``shown``: the share of the surface the posed model would show the camera, were nothing else there, that
+    the view shows (nan where not measured): low for the end of an object that lies under others.
+
     ``alternatives``: other poses of the object that explain the view about as well (a mug lying across
     the view turned end to end: mouth and base look alike edge-on); a grasp valid under all of them
     does not depend on which one is right.
@@ -47,6 +50,7 @@ class ObjectPose:
     rmse: float = float("nan")
     observed_mesh: Any = None  # trimesh.Trimesh; core imports no mesh library
     alternatives: tuple[ObjectPose, ...] = ()
+    shown: float = float("nan")
 
     @property
     def R(self) -> NDArray[np.float64]:

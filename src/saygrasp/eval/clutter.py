@@ -126,11 +126,15 @@ def _turn(world: World, pipeline: Pipeline, target: str, text: str) -> tuple[dic
     result = run_clearing(pipeline, frame, SimDriver(world), look=look, text=text)
     score = score_episode(world, result, snapshot, target, later_looks=later)
     pose = result.perception.pose if result.perception is not None else None
+    seen = result.perception
+    looks_like = seen.verdicts[seen.target_index].best_object if seen is not None and seen.target_index is not None else None
     turn = {"command": text, "status": result.status, "stage": result.stage, "reason": result.reason,
             "success": score.grasp_success, "executed": arm_moved(result), "grasps": grasps_executed(result),
             "right_instance": score.right_instance, "chosen": score.chosen_instance, "lifted": score.lifted_instance
             if (score.lift_height or 0.0) >= LIFT_SUCCESS_HEIGHT else None, "target": target,
-            "pose_fitness": None if pose is None else round(float(pose.fitness), 4), "timings": dict(result.timings),
+            "pose_fitness": None if pose is None else round(float(pose.fitness), 4),
+            "pose_shown": None if pose is None or pose.shown != pose.shown else round(float(pose.shown), 3),
+            "looks_like": looks_like, "timings": dict(result.timings),
             "actions": [a.to_dict() for a in result.actions]}
     return turn, score
 

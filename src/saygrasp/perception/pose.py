@@ -36,6 +36,7 @@ from saygrasp.perception.pose_score import (
     with_occupied,
 )
 from saygrasp.perception.pose_search import search, table_frame
+from saygrasp.perception.pose_view import shown_share
 from saygrasp.perception.pose_symmetry import (
     half_turn,
     other_place,
@@ -108,7 +109,8 @@ def estimate_pose(
         if best.score - turned.score <= o.occupied_tie and other_place(best.T, turned.T, tpl, o.alternative_away_m,
                                                                           o.alternative_share):
             others.append(turned)
-    return _estimate(best, tpl, spread, others)
+    shown = shown_share(best.T, tpl, frame, depth, proposal.mask, o.free_space_tol_m)
+    return _estimate(best, tpl, spread, others, shown)
 
 
 def _turns_onto_itself(tpl: ObjectTemplate, T: NDArray[np.float64], normal: NDArray[np.float64]) -> bool:
@@ -119,11 +121,12 @@ def _turns_onto_itself(tpl: ObjectTemplate, T: NDArray[np.float64], normal: NDAr
     return tpl.symmetry == "cylinder" and abs(float(T[:3, 2] @ normal)) > 0.97 * float(np.linalg.norm(normal))
 
 
-def _pose(c: Candidate, tpl: ObjectTemplate, alternatives: tuple[ObjectPose, ...] = ()) -> ObjectPose:
+def _pose(c: Candidate, tpl: ObjectTemplate, alternatives: tuple[ObjectPose, ...] = (), shown: float = float("nan")
+          ) -> ObjectPose:
     return ObjectPose(object_name=tpl.name, T_world_obj=c.T, box=posed_box(tpl.box, c.T), fitness=float(c.fitness),
-                      rmse=float(c.rmse), alternatives=alternatives)
+                      rmse=float(c.rmse), alternatives=alternatives, shown=shown)
 
 
-def _estimate(best: Candidate, tpl: ObjectTemplate, spread: float, others: list[Candidate]) -> PoseEstimate:
-    pose = _pose(best, tpl, tuple(_pose(c, tpl) for c in others))
+def _estimate(best: Candidate, tpl: ObjectTemplate, spread: float, others: list[Candidate], shown: float) -> PoseEstimate:
+    pose = _pose(best, tpl, tuple(_pose(c, tpl) for c in others), shown)
     return PoseEstimate(pose, float(best.viol), float(np.clip(best.score, 0.0, 1.0)), spread)

@@ -86,3 +86,28 @@ def free_space_violation(T_world_obj: NDArray, tpl: ObjectTemplate, frame: RGBDF
     if not inside.any():
         return 1.0
     return float(bad.sum() / facing.sum())
+
+
+def shown_share(T_world_obj: NDArray, tpl: ObjectTemplate, frame: RGBDFrame, depth: NDArray, mask: NDArray[np.bool_],
+                tol: float, block_px: int = 4) -> float:
+    """Share of the posed model's surface that the camera would see, were nothing else there, that the
+    proposal (``mask``) shows at the model's depth (within ``tol``): most of it for a phone in plain view,
+    a tenth for the end of one under a box. A model registered to a small part of what it would show is
+    weak evidence of what the object is: any model of that colour and size explains a fragment.
+
+    The model is a sparse sample (a point every few pixels), so its own nearest surface is taken per
+    ``block_px`` square (a mug's far wall behind its near one is not shown)."""
+    p = tpl.points @ T_world_obj[:3, :3].T + T_world_obj[:3, 3]
+    z, u, v, _, inside = project(p, tpl.normals @ T_world_obj[:3, :3].T, frame)
+    if not inside.any():
+        return 0.0
+    K = frame.intrinsics
+    z, u, v = z[inside], u[inside], v[inside]
+    cols = -(-K.width // block_px)
+    block = (v // block_px) * cols + u // block_px
+    nearest = np.full(cols * -(-K.height // block_px), np.inf)
+    np.minimum.at(nearest, block, z)
+    visible = z <= nearest[block] + tol
+    with np.errstate(invalid="ignore"):
+        shown = visible & mask[v, u] & (np.abs(depth[v, u] - z) < tol)
+    return float(shown.sum() / max(int(visible.sum()), 1))

@@ -19,7 +19,7 @@ from saygrasp.core.colours import COLOURS
 from saygrasp.core.command import Command, NounPhrase
 from saygrasp.core.spatial import SpeakerFrame
 from saygrasp.perception.colour import canonical, similarity_to_rgb
-from saygrasp.perception.doubt import indistinguishable, is_wildcard, looks_like_another
+from saygrasp.perception.doubt import glimpsed, indistinguishable, is_wildcard, looks_like_another
 from saygrasp.perception.grounding import UNKNOWN
 from saygrasp.perception.matching import MatchOutcome, match
 from saygrasp.perception.observed import Observed
@@ -115,6 +115,12 @@ def decide(v: View, proposals: list[Proposal], allow_merge: bool, tables: ShapeT
     refusal = _refusal(v, proposals, m, ok)
     if refusal is not None:
         return refusal
+    ok, glimpse = _without_glimpses(v, m, totals, ok, poses)
+    if not ok.any():
+        name = m.target_object_per_proposal[glimpse].replace("_", " ")
+        return empty("not_found", f"I don't see {_said(command)} here for sure: what may be it shows only "
+                     f"{100 * poses.get(glimpse, m).pose.shown:.0f} % of a {name}, too little to tell it from another "
+                     "object", **_args(v, proposals, m))
     return _choose(v, proposals, m, totals, ok, allow_merge, poses)
 
 
@@ -151,6 +157,19 @@ class _Poses:
                 self.done[i] = (observed_pose(self.proposals[i], v.table, v.camera_world), False)
             v.timings["pose"] = v.timings.get("pose", 0.0) + time.perf_counter() - tp
         return self.done[i][0]
+
+
+def _without_glimpses(v: View, m: MatchOutcome, totals: NDArray[np.float64], ok: NDArray[np.bool_], poses: _Poses
+                      ) -> tuple[NDArray[np.bool_], int]:
+    """``ok`` less the best candidates that show too little of the named object to be taken for it
+    (``doubt.glimpsed``), best first until one is not; and the last left out (-1: none)."""
+    ok, last = ok.copy(), -1
+    while v.opt.estimate_pose and ok.any():
+        best = int(np.argmax(np.where(ok, totals, -np.inf)))
+        if m.target_object_per_proposal[best] == UNKNOWN or not glimpsed(v.command, m.verdicts[best], poses.get(best, m).pose.shown):
+            break
+        ok[best], last = False, best
+    return ok, last
 
 
 def _explains_better(v: View, proposal: Proposal, other: str, named_fit: float) -> bool:

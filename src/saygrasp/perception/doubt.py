@@ -14,6 +14,14 @@ from saygrasp.perception.templates import TemplateBank
 # camera can tell: asked about, never taken (set by hand; a white widget 0.69 / 0.31 was taken for a
 # white gewgaw whose own blue-capped top failed the colour). decide._explains_better is the second test.
 LOOKS_OTHER_RATIO = 2.0
+# A candidate that recognition does not take for the named object, and that is the named object only because
+# the named model's registration explains its points, must show at least this share of what that model would
+# show (``ObjectPose.shown``): any model of the colour explains a fragment. The end of a black remote under a
+# cereal box, recognised as a marker, registered as the phone asked for at 0.90 while showing 3 % of a phone,
+# and the arm went for it. `scripts/fit_min_shown.py` on the dev runs of edb8446 (clutter_pile both arms,
+# clutter_heap, unseen_mesh_pile Panda; AMD EPYC): the highest share that stops at most 5 % of the right
+# choices that were lifted (0.365: 9 of 186), which stops 2 of the 4 wrong ones (0.10, 0.18).
+MIN_SHOWN_UNRECOGNISED = 0.36
 
 
 def looks_like_another(command: Command, verdict: ProposalVerdict) -> str:
@@ -25,6 +33,15 @@ def looks_like_another(command: Command, verdict: ProposalVerdict) -> str:
     if verdict.best_object_probability < LOOKS_OTHER_RATIO * max(verdict.s_sem, 1e-9):
         return ""
     return other
+
+
+def glimpsed(command: Command, verdict: ProposalVerdict, shown: float) -> bool:
+    """Whether the candidate is too little of the named object to be taken for it (``MIN_SHOWN_UNRECOGNISED``):
+    recognition takes it for something else and the view shows only a small part of the named model. A
+    phrase that names no kind may mean any object, and one recognised as the named kind is known as that."""
+    if command.target.unlisted or verdict.best_object in command.target.object_names or shown != shown:
+        return False
+    return shown < MIN_SHOWN_UNRECOGNISED
 
 
 def is_wildcard(command: Command, bank: TemplateBank) -> bool:

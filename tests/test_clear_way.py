@@ -296,3 +296,38 @@ def test_a_neighbour_hemmed_in_itself_has_what_hems_it_moved_first_never_the_tar
     assert move.reason == "it is in the way of the sponge, which is in the way of the phone"
     assert "phone" in move.keep_off
     assert hemming(pipeline, refused("phone"), request, []) is None
+
+
+def test_a_search_from_a_glimpse_of_what_may_be_the_target_moves_what_lies_against_it_first(library):
+    """Not found for sure: what may be the phone shows too little of it (``PerceptionResult.glimpses``). The
+    rest of it may lie under what lies against that glimpse, so that is moved first, though a larger object
+    elsewhere takes more of the view; without a glimpse the larger one is."""
+    from types import SimpleNamespace
+
+    from saygrasp.app.next_move import next_move
+    from saygrasp.core.command import Command, NounPhrase
+
+    def block(x0, x1, y0, y1, top, step=0.01):
+        xs, ys = np.meshgrid(np.arange(x0, x1, step), np.arange(y0, y1, step))
+        points = np.c_[xs.ravel(), ys.ravel(), np.full(xs.size, top)]
+        return SimpleNamespace(points_world=points, centroid_world=points.mean(axis=0), n_pixels=len(points))
+
+    glimpse = block(0.50, 0.52, 0.00, 0.02, 0.01)  # the end of something black
+    box = block(0.515, 0.70, -0.05, 0.10, 0.07)  # lying against it, 6 cm higher
+    far = block(0.30, 0.50, 0.25, 0.45, 0.08)  # larger, elsewhere
+    names = ["marker", "cereal_box", "book"]
+    command = Command("pick", NounPhrase("phone", colours=("black",), object_names=("phone",), grounding_scores=(1.0,)))
+
+    def result(glimpses):
+        perception = SimpleNamespace(
+            status="not_found", target=None, target_index=None, target_object=None, glimpses=glimpses,
+            proposals=[glimpse, box, far], table=SimpleNamespace(height=0.0),
+            verdicts=[SimpleNamespace(proposal_index=i, best_object=n, best_object_probability=0.9)
+                      for i, n in enumerate(names)])
+        return PipelineResult("failed", "perception", "not found for sure", command=command, perception=perception)
+
+    pipeline = SimpleNamespace(library=library, robot=SimpleNamespace(gripper=PANDA_HAND))
+    move = next_move(result((0,)), library, pipeline, [])
+    assert move is not None and move.object_name == "cereal_box" and move.reason == "it may lie on the phone"
+    move = next_move(result(()), library, pipeline, [])
+    assert move is not None and move.object_name == "book" and move.reason == "it may hide the phone"

@@ -4,7 +4,8 @@
   planner found the way in to every grasp in collision: the neighbour in the way of most of those grasps
   (of most that it alone blocks first: moving it frees them).
 * Perception does not see the named object (mechanical search): of the objects large enough to hide it, the
-  one taking most of the view (it may lie under or behind it).
+  highest one lying against a glimpse of what may be it (``PerceptionResult.glimpses``), else the one taking
+  most of the view (it may lie under or behind it).
 * Perception sees it but its pose does not explain its points: the highest object touching it.
 * A neighbour chosen so could not be picked because it is hemmed in itself (``hemming``): what is in *its*
   way, so that moving that first frees it.
@@ -77,19 +78,34 @@ def next_move(result: PipelineResult, library: ObjectLibrary, pipeline: Pipeline
             return None
         return _move(perception, others[best], f"is in the way of the {target}", command)
     if result.stage == "perception" and perception.status == "not_found":
-        hiders = [i for i in others if _may_hide(perception, i, library, command)]
+        # A glimpse of what may be it is never moved (it may be it); the rest of it may lie under what lies
+        # against that glimpse.
+        hiders = [i for i in others if _may_hide(perception, i, library, command) and i not in perception.glimpses]
+        over = [i for g in perception.glimpses for i in _touching(perception, hiders, g, plan=True)]
+        if over:
+            return _move(perception, _highest(perception, over), f"may lie on the {target}", command)
         if hiders:
             best = max(hiders, key=lambda i: perception.proposals[i].n_pixels)
             return _move(perception, best, f"may hide the {target}", command)
         return None
-    if result.stage == "perception" and perception.target is not None:  # seen, but its pose is unclear
-        near = cKDTree(perception.target.points_world)
-        touching = [i for i in others if np.isfinite(
-            near.query(perception.proposals[i].points_world, distance_upper_bound=TOUCHING)[0]).any()]
+    if result.stage == "perception" and perception.target_index is not None:  # seen, but its pose is unclear
+        touching = _touching(perception, others, perception.target_index)
         if touching:
-            best = max(touching, key=lambda i: float(np.max(perception.proposals[i].points_world[:, 2])))
-            return _move(perception, best, f"lies against the {target}", command)
+            return _move(perception, _highest(perception, touching), f"lies against the {target}", command)
     return None
+
+
+def _touching(perception: PerceptionResult, candidates: list[int], index: int, plan: bool = False) -> list[int]:
+    """The candidates with a point within ``TOUCHING`` of proposal ``index``'s points (``plan``: seen from
+    above, as what lies over the hidden part of a glimpse is, its side face higher up than the glimpse)."""
+    axes = slice(0, 2) if plan else slice(0, 3)
+    near = cKDTree(perception.proposals[index].points_world[:, axes])
+    return [i for i in candidates if np.isfinite(
+        near.query(perception.proposals[i].points_world[:, axes], distance_upper_bound=TOUCHING)[0]).any()]
+
+
+def _highest(perception: PerceptionResult, candidates: list[int]) -> int:
+    return max(candidates, key=lambda i: float(np.max(perception.proposals[i].points_world[:, 2])))
 
 
 def _same(centroid: NDArray[np.float64], name: str, tried: Tried) -> bool:

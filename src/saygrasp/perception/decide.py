@@ -18,16 +18,16 @@ from saygrasp.core.camera import RGBDFrame
 from saygrasp.core.colours import COLOURS
 from saygrasp.core.command import Command, NounPhrase
 from saygrasp.core.spatial import SpeakerFrame
-from saygrasp.perception.colour import canonical, similarity_to_rgb
+from saygrasp.perception.colour import canonical
 from saygrasp.perception.doubt import glimpsed, indistinguishable, is_wildcard, looks_like_another
 from saygrasp.perception.grounding import UNKNOWN
 from saygrasp.perception.matching import MatchOutcome, match
 from saygrasp.perception.observed import Observed
-from saygrasp.perception.shape import describe_unlisted
 from saygrasp.perception.options import PerceptionOptions
 from saygrasp.perception.places import pinned, standing_at
 from saygrasp.perception.pose import PoseEstimate, estimate_pose
 from saygrasp.perception.pose_observed import observed_pose
+from saygrasp.perception.questions import nearest_declared_colour, options_said, other_colours
 from saygrasp.perception.proposals import merge_fragments
 from saygrasp.perception.result import (
     MatchScore,
@@ -37,14 +37,12 @@ from saygrasp.perception.result import (
     ProposalVerdict,
     TablePlane,
 )
-from saygrasp.perception.templates import ObjectTemplate, TemplateBank
+from saygrasp.perception.templates import TemplateBank
 
 # A registration below this is no evidence the model is the object: scripts/no_model_threshold.py on
 # 60 packed scenes (2 of 5 objects left out of the library) gave right models median 0.93 (7 % below),
 # look-alikes median 0.50 (77 % below).
 NO_MODEL_BELOW = 0.7
-# Options offered for "the yellow thing" are named as the library object only when recognition is this sure.
-SAY_GUESS_ABOVE = 0.5
 
 ShapeTables = tuple[list[Observed], tuple[NDArray[np.float64], NDArray[np.float64]]]  # observed, (geo, colour prior)
 
@@ -115,12 +113,12 @@ def decide(v: View, proposals: list[Proposal], allow_merge: bool, tables: ShapeT
     refusal = _refusal(v, proposals, m, ok)
     if refusal is not None:
         return refusal
-    ok, glimpse = _without_glimpses(v, m, totals, ok, poses)
+    ok, glimpses = _without_glimpses(v, m, totals, ok, poses)
     if not ok.any():
-        name = m.target_object_per_proposal[glimpse].replace("_", " ")
-        return empty("not_found", f"I don't see {_said(command)} here for sure: what may be it shows only "
-                     f"{100 * poses.get(glimpse, m).pose.shown:.0f} % of a {name}, too little to tell it from another "
-                     "object", **_args(v, proposals, m))
+        name = m.target_object_per_proposal[glimpses[-1]].replace("_", " ")
+        return replace(empty("not_found", f"I don't see {_said(command)} here for sure: what may be it shows only "
+                             f"{100 * poses.get(glimpses[-1], m).pose.shown:.0f} % of a {name}, too little to tell it "
+                             "from another object", **_args(v, proposals, m)), glimpses=tuple(glimpses))
     return _choose(v, proposals, m, totals, ok, allow_merge, poses)
 
 
@@ -145,7 +143,7 @@ class _Poses:
             if self.colour is not None:
                 rgb = np.array(COLOURS[self.colour][:3])
             else:
-                rgb = tpl.colour_rgbs[_nearest_declared_colour(self.proposals[i].lab, tpl)]
+                rgb = tpl.colour_rgbs[nearest_declared_colour(self.proposals[i].lab, tpl)]
             po = v.opt.pose.quick() if quick else v.opt.pose
             self.done[i] = (estimate_pose(self.proposals[i], tpl, v.table, v.frame, v.depth, v.rng, rgb, po), quick)
             est = self.done[i][0]
@@ -160,16 +158,17 @@ class _Poses:
 
 
 def _without_glimpses(v: View, m: MatchOutcome, totals: NDArray[np.float64], ok: NDArray[np.bool_], poses: _Poses
-                      ) -> tuple[NDArray[np.bool_], int]:
+                      ) -> tuple[NDArray[np.bool_], list[int]]:
     """``ok`` less the best candidates that show too little of the named object to be taken for it
-    (``doubt.glimpsed``), best first until one is not; and the last left out (-1: none)."""
-    ok, last = ok.copy(), -1
+    (``doubt.glimpsed``), best first until one is not; and those left out."""
+    ok, out = ok.copy(), []
     while v.opt.estimate_pose and ok.any():
         best = int(np.argmax(np.where(ok, totals, -np.inf)))
         if m.target_object_per_proposal[best] == UNKNOWN or not glimpsed(v.command, m.verdicts[best], poses.get(best, m).pose.shown):
             break
-        ok[best], last = False, best
-    return ok, last
+        ok[best] = False
+        out.append(best)
+    return ok, out
 
 
 def _explains_better(v: View, proposal: Proposal, other: str, named_fit: float) -> bool:
@@ -179,7 +178,7 @@ def _explains_better(v: View, proposal: Proposal, other: str, named_fit: float) 
     mug seen as a cup); the other model's registration was lower for those (cup 0.66-0.83 against mug
     0.78-0.87) and higher for the wrong ones (a spoon 0.91 against remote 0.78)."""
     tpl = v.bank[other]
-    rgb = tpl.colour_rgbs[_nearest_declared_colour(proposal.lab, tpl)]
+    rgb = tpl.colour_rgbs[nearest_declared_colour(proposal.lab, tpl)]
     return estimate_pose(proposal, tpl, v.table, v.frame, v.depth, v.rng, rgb, v.opt.pose).score >= named_fit
 
 
@@ -244,7 +243,7 @@ def _refusal(v: View, proposals: list[Proposal], m: MatchOutcome, ok: NDArray[np
                              "nothing is left to pick",
                              **_args(v, proposals, m)), excluded=excluded)
     # "the yellow thing" seen only in blue is no misheard colour: any thing is in some colour.
-    other = _other_colours(command, m, verdicts, proposals, v.bank, v.opt.min_semantic) \
+    other = other_colours(command, m, verdicts, proposals, v.bank, v.opt.min_semantic) \
         if _said_colour(command) and not command.target.unlisted else ()
     if other:
         # The named object is here, in another colour: a misheard or misremembered colour is
@@ -286,7 +285,7 @@ def _choose(v: View, proposals: list[Proposal], m: MatchOutcome, totals: NDArray
     # "anything" allows) is all the user asked for, so two or more left is a question, not a pick.
     open_choice = (runner is not None and command.relation is None and command.selector is None
                    and (bool(command.exclusions) or is_wildcard(command, bank)))
-    options = _options(order, ok, proposals, m, bank, command.target.unlisted) if open_choice else ()
+    options = options_said(order, ok, proposals, m, bank, command.target.unlisted) if open_choice else ()
     open_choice = open_choice and int(ok.sum()) >= 2
     ambiguous = ambiguous or open_choice
     other = "" if ambiguous else looks_like_another(command, verdicts[best])
@@ -365,50 +364,3 @@ def _said_colour(command: Command) -> str | None:
 def _phrase(np_: NounPhrase) -> str:
     """"red apple": a noun phrase as said, for messages."""
     return " ".join([*np_.colours, *np_.sizes, np_.head.replace("_", " ")]).strip()
-
-
-def _options(order: NDArray[np.int64], ok: NDArray[np.bool_], proposals: list[Proposal], m: MatchOutcome,
-             bank: TemplateBank, unlisted: bool = False) -> tuple[str, ...]:
-    """The remaining candidates as "the green apple", best first; a description seen more than once
-    says so ("the green apple (2 of them)"), and counts as that many options."""
-    out: list[str] = []
-    for i in (int(k) for k in order):
-        if not ok[i]:
-            continue
-        v = m.verdicts[i]
-        name = v.best_object if v.best_object != UNKNOWN else m.target_object_per_proposal[i]
-        # A guess at what it is that recognition does not back is not said to the person: what is seen is.
-        seen = describe_unlisted(m.observed[i])
-        if name == UNKNOWN or (unlisted and v.best_object_probability < SAY_GUESS_ABOVE):
-            text = seen
-        else:
-            tpl = bank[name]
-            col = tpl.colour_names[_nearest_declared_colour(proposals[i].lab, tpl)] if tpl.colour_names else ""
-            # "the grey remote" for a yellow banana the library lacks: say what is seen.
-            text = seen if unlisted and col and col not in seen.split() else f"the {col} {name.replace('_', ' ')}".replace("  ", " ")
-        out.append(text)
-    counts = {t: out.count(t) for t in out}
-    return tuple(t if n == 1 else f"{t} ({n} of them)" for t, n in counts.items())
-
-
-def _nearest_declared_colour(lab: NDArray[np.float64], tpl: ObjectTemplate) -> int:
-    """Index of the library colour of ``tpl`` that the observed points look most like."""
-    return int(np.argmax([float(similarity_to_rgb(lab, c).mean()) for c in tpl.colour_rgbs]))
-
-
-def _other_colours(command: Command, m: MatchOutcome, verdicts: list[ProposalVerdict], proposals: list[Proposal],
-                   bank: TemplateBank, min_semantic: float) -> tuple[str, ...]:
-    """The colours (of those the library gives the object) in which the named object is seen,
-    when it is not seen in the colour the command said."""
-    found: list[str] = []
-    for v in verdicts:
-        name = m.target_object_per_proposal[v.proposal_index]
-        if v.s_sem < min_semantic or v.best_object != name or name not in command.target.object_names \
-                or (m.excluded and m.excluded[v.proposal_index]):
-            continue
-        tpl = bank[name]
-        if not tpl.colour_names:
-            continue
-        found.append(tpl.colour_names[_nearest_declared_colour(proposals[v.proposal_index].lab, tpl)])
-    said = {canonical(c) for c in command.target.colours}
-    return tuple(sorted(set(found) - said))

@@ -133,6 +133,8 @@ class PerceptionResult:
     options: tuple[str, ...] = ()
     # Proposals left out because they match one of the command's exclusions.
     excluded: tuple[int, ...] = ()
+    # Not found: what may be the target but shows too little of it to tell (perception.doubt.glimpsed).
+    glimpses: tuple[int, ...] = ()
 
     @property
     def target(self) -> Proposal | None:

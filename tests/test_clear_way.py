@@ -201,13 +201,33 @@ def test_an_object_just_set_aside_is_not_taken_for_a_thing_with_no_model(library
     from saygrasp.language import parse
 
     moved = Action("set_aside", "orange", "it is in the way of the thing", "done", "", where=(0.44, -0.03, 0.02))
-    seen_there = SimpleNamespace(target=SimpleNamespace(centroid_world=np.array([0.45, -0.03, 0.03])),
-                                 target_object="orange")
+    there = SimpleNamespace(centroid_world=np.array([0.45, -0.03, 0.03]))
+    seen_there = SimpleNamespace(target=there, target_index=0, proposals=[there], target_object="orange")
     check = _not_moved([moved], None)
     thing = SimpleNamespace(command=parse("pick up the leftmost orange thing", library), perception=seen_there)
     assert check(thing).startswith(MOVED_IT)
     fruit = SimpleNamespace(command=parse("pick up the orange", library), perception=seen_there)
     assert check(fruit) == ""  # the named kind: the target itself, moved into room
+
+
+def test_a_target_uncovered_beside_the_object_just_set_aside_is_not_taken_for_it(library):
+    """The lemon set aside to free the sponge is put down 5 cm from it; the next view sees both. The
+    sponge chosen is not the lemon: the lemon is what lies nearest the place it was put down (a pile
+    run refused the sponge as "the lemon I set aside")."""
+    from types import SimpleNamespace
+
+    from saygrasp.app.clear_way import MOVED_IT, _not_moved
+    from saygrasp.language import parse
+
+    moved = Action("set_aside", "lemon", "it is in the way of the sponge", "done", "", where=(0.44, -0.03, 0.02))
+    lemon = SimpleNamespace(centroid_world=np.array([0.445, -0.03, 0.03]))
+    sponge = SimpleNamespace(centroid_world=np.array([0.44, 0.015, 0.02]))
+    check = _not_moved([moved], None)
+    command = parse("pick up the yellow sponge", library)
+    beside = SimpleNamespace(target=sponge, target_index=1, proposals=[lemon, sponge], target_object="sponge")
+    assert check(SimpleNamespace(command=command, perception=beside)) == ""
+    taken = SimpleNamespace(target=lemon, target_index=0, proposals=[lemon, sponge], target_object="sponge")
+    assert check(SimpleNamespace(command=command, perception=taken)).startswith(MOVED_IT)
 
 
 def test_a_target_chosen_after_a_set_aside_is_judged_in_the_view_it_was_chosen_in():

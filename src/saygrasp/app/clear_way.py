@@ -234,19 +234,28 @@ def _flat(result: PipelineResult, pipeline: Pipeline) -> bool:
 def _not_moved(actions: list[Action], confirm: Callable[[PipelineResult], str] | None
                ) -> Callable[[PipelineResult], str]:
     """The run's ``confirm`` with one check first: the target chosen in the new view is not an object just
-    set aside (one that looks like the named one would otherwise be taken for it)."""
+    set aside (one that looks like the named one would otherwise be taken for it): near where it was put
+    down, and nearer it than anything else seen there (the object put down is the proposal nearest its place:
+    a target uncovered beside it is not)."""
     def check(result: PipelineResult) -> str:
-        target = result.perception.target if result.perception is not None else None
-        name = _target_name(result.command, result.perception) if result.command is not None else ""
+        perception = result.perception
+        target = perception.target if perception is not None else None
+        name = _target_name(result.command, perception) if result.command is not None else ""
         unlisted = result.command is not None and result.command.target.unlisted
         for action in put_down(actions, name, unlisted):
             assert action.where is not None
-            if target is not None and float(
-                    np.linalg.norm(target.centroid_world[:2] - np.asarray(action.where)[:2])) < SAME_PLACE + 0.02:
+            if target is not None and float(np.linalg.norm(target.centroid_world[:2] - np.asarray(action.where)[:2])
+                                            ) < SAME_PLACE + 0.02 and _nearest_seen(perception, action.where):
                 return (f"{MOVED_IT} the {words(action.object)} I set aside, not the "
                         f"{words(_target_name(result.command, None)) if result.command else 'object'} asked for")
         return confirm(result) if confirm is not None else ""
     return check
+
+
+def _nearest_seen(perception: PerceptionResult, where: tuple[float, ...]) -> bool:
+    """Whether the perceived target is the proposal nearest ``where`` (seen from above)."""
+    d = [float(np.linalg.norm(p.centroid_world[:2] - np.asarray(where)[:2])) for p in perception.proposals]
+    return int(np.argmin(d)) == perception.target_index
 
 
 def _away_points(perception: PerceptionResult | None, move: Move) -> NDArray[np.float64]:

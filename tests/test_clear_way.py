@@ -351,3 +351,65 @@ def test_a_search_from_a_glimpse_of_what_may_be_the_target_moves_what_lies_again
     assert move is not None and move.object_name == "cereal_box" and move.reason == "it may lie on the phone"
     move = next_move(result(()), library, pipeline, [])
     assert move is not None and move.object_name == "book" and move.reason == "it may hide the phone"
+
+
+def test_a_search_with_nothing_recognised_that_may_hide_the_target_pushes_what_is_not_recognised(library):
+    """No recognised object is large enough to hide the bottle, but a large one recognition does not know is
+    (a cereal box seen edge-on past a pile): it is offered as a move of UNKNOWN, which is pushed, never picked,
+    and said as "the object"."""
+    from types import SimpleNamespace
+
+    from saygrasp.app.next_move import next_move
+    from saygrasp.app.set_aside import words
+    from saygrasp.core.command import Command, NounPhrase
+    from saygrasp.perception.grounding import UNKNOWN
+
+    def block(x0, x1, y0, y1, top, step=0.01):
+        xs, ys = np.meshgrid(np.arange(x0, x1, step), np.arange(y0, y1, step))
+        points = np.c_[xs.ravel(), ys.ravel(), np.full(xs.size, top)]
+        return SimpleNamespace(points_world=points, centroid_world=points.mean(axis=0), n_pixels=len(points))
+
+    ball = block(0.30, 0.33, 0.20, 0.23, 0.03)  # recognised, too small to hide a bottle
+    big = block(0.50, 0.70, -0.05, 0.02, 0.20)  # large, unknown
+    command = Command("pick", NounPhrase("bottle", colours=("white",), object_names=("bottle",), grounding_scores=(1.0,)))
+
+    def result(big_as, probability):
+        perception = SimpleNamespace(
+            status="not_found", target=None, target_index=None, target_object=None, glimpses=(),
+            proposals=[ball, big], table=SimpleNamespace(height=0.0),
+            verdicts=[SimpleNamespace(proposal_index=0, best_object="ball", best_object_probability=0.9),
+                      SimpleNamespace(proposal_index=1, best_object=big_as, best_object_probability=probability)])
+        return PipelineResult("failed", "perception", "not found", command=command, perception=perception)
+
+    pipeline = SimpleNamespace(library=library, robot=SimpleNamespace(gripper=PANDA_HAND))
+    for big_as, probability in ((UNKNOWN, 0.1), ("cereal_box", 0.2)):
+        move = next_move(result(big_as, probability), library, pipeline, [])
+        assert move is not None and move.proposal_index == 1 and move.object_name == UNKNOWN
+    assert words(UNKNOWN) == "object"
+    move = next_move(result("cereal_box", 0.9), library, pipeline, [])  # recognised: set aside as itself
+    assert move is not None and move.object_name == "cereal_box"
+
+
+def test_an_object_recognition_does_not_know_is_pushed_never_picked(monkeypatch):
+    from types import SimpleNamespace
+
+    import saygrasp.app.clear_way as cw
+    from saygrasp.app.set_aside import Move
+    from saygrasp.perception.grounding import UNKNOWN
+
+    move = Move(1, UNKNOWN, np.array([0.6, 0.0, 0.1]), "it may hide the bottle")
+    pushed = Action("push", UNKNOWN, move.reason, "done", "pushed to the left", where=(0.6, 0.15, 0.1))
+
+    def no_pick(*args, **kw):
+        raise AssertionError("an object recognition does not know was picked")
+
+    monkeypatch.setattr(cw, "next_move", lambda *args: move)
+    monkeypatch.setattr(cw, "set_aside", no_pick)
+    monkeypatch.setattr(cw, "push_aside", lambda *args: pushed)
+    monkeypatch.setattr(cw, "_away_points", lambda *args: np.zeros((0, 3)))
+    pipeline = SimpleNamespace(config=PipelineConfig(), library=None)
+    result = SimpleNamespace(lies_flat=False, status="failed", stage="perception", perception=SimpleNamespace())
+    actions, counts = [], {"moved": 0, "refused": 0}
+    why = cw._clear_once(pipeline, None, result, None, lambda: None, lambda m: None, actions, [], counts)
+    assert why == "the scene changed" and actions == [pushed] and counts["moved"] == 1
+    assert pushed.sentence() == "push object (it may hide the bottle): done"

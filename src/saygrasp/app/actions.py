@@ -7,6 +7,8 @@ from __future__ import annotations
 from dataclasses import asdict, dataclass
 from typing import Literal
 
+from saygrasp.perception.grounding import UNKNOWN
+
 ActionKind = Literal["grasp", "set_aside", "look", "push", "slide"]
 ActionStatus = Literal["done", "failed", "refused"]
 
@@ -39,7 +41,7 @@ class Action:
         """One line for the CLI: "set aside can (it was in the way of the phone): done"."""
         what = {"grasp": "grasp", "set_aside": "set aside", "look": "look again at", "push": "push",
                 "slide": "slide"}[self.kind]
-        noun = self.object.replace("_", " ")
+        noun = words(self.object)
         tail = f": {self.status}" + (f" ({self.detail})" if self.detail and self.status != "done" else "")
         return f"{what} {noun} ({self.reason}){tail}"
 
@@ -47,3 +49,8 @@ class Action:
 def moved_others(actions: list[Action]) -> int:
     """How many objects the person did not name were moved (set-asides and pushes that were carried out)."""
     return sum(a.kind in ("set_aside", "push") and a.status == "done" for a in actions)
+
+
+def words(name: str) -> str:
+    """"cereal box" for ``cereal_box``; "object" for one recognition does not know (``UNKNOWN``)."""
+    return "object" if name == UNKNOWN else name.replace("_", " ")

@@ -41,6 +41,7 @@ from saygrasp.core.table_edge import TableEdge
 from saygrasp.grasp.options import GraspOptions
 from saygrasp.grasp.refusal import box_footprint, lies_flat
 from saygrasp.grasp.tried import FailedGrasp
+from saygrasp.perception.grounding import UNKNOWN
 from saygrasp.perception.look import SceneLook
 from saygrasp.perception.result import PerceptionResult
 from saygrasp.robot.driver import RobotDriver
@@ -123,9 +124,13 @@ def _clear_once(pipeline: Pipeline, driver: RobotDriver, result: PipelineResult,
             return _push_target(pipeline, driver, result, view, say, actions, counts)
         tried.append((move.centroid, move.object_name, False))
         refusals: list[PipelineResult] = []
-        frame = look()
-        action = set_aside(pipeline, driver, frame, move, _away_points(result.perception, move), say, refusals=refusals)
-        if action.status == "refused" and seen is not None:  # it cannot be picked: push it
+        if move.object_name == UNKNOWN and seen is not None:  # not known well enough to pick: pushed only
+            frame, action = seen_in, push_aside(pipeline, driver, seen, seen_in, move, say)
+        else:
+            frame = look()
+            action = set_aside(pipeline, driver, frame, move, _away_points(result.perception, move), say,
+                               refusals=refusals)
+        if action.status == "refused" and seen is not None and move.object_name != UNKNOWN:  # cannot be picked: push it
             actions.append(action)
             action = push_aside(pipeline, driver, seen, seen_in, move, say)
         actions.append(action)

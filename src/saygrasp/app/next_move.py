@@ -5,7 +5,8 @@
   (of most that it alone blocks first: moving it frees them).
 * Perception does not see the named object (mechanical search): of the objects large enough to hide it, the
   highest one lying against a glimpse of what may be it (``PerceptionResult.glimpses``), else the one taking
-  most of the view (it may lie under or behind it).
+  most of the view (it may lie under or behind it); when none is recognised, the largest that is not (pushed
+  only).
 * Perception sees it but its pose does not explain its points: the highest object touching it.
 * A neighbour chosen so could not be picked because it is hemmed in itself (``hemming``): what is in *its*
   way, so that moving that first frees it.
@@ -27,6 +28,7 @@ from saygrasp.app.set_aside import Move, words
 from saygrasp.core.command import Command
 from saygrasp.grasp.blockers import BlockedGrasps, blocking_counts
 from saygrasp.objects.library import ObjectLibrary
+from saygrasp.perception.grounding import UNKNOWN
 from saygrasp.perception.result import PerceptionResult
 
 Tried = tuple[NDArray[np.float64], str, bool]  # (where, object name, whether it is where it was set aside)
@@ -87,6 +89,13 @@ def next_move(result: PipelineResult, library: ObjectLibrary, pipeline: Pipeline
         if hiders:
             best = max(hiders, key=lambda i: perception.proposals[i].n_pixels)
             return _move(perception, best, f"may hide the {target}", command)
+        # What recognition does not know well enough to pick may hide it too, and can still be pushed
+        # (``clear_way`` only pushes a move of UNKNOWN): a cereal box seen edge-on past the pile's top.
+        unknown = [i for i in _unrecognised(perception, tried)
+                   if _may_hide(perception, i, library, command) and i not in perception.glimpses]
+        if unknown:
+            best = max(unknown, key=lambda i: perception.proposals[i].n_pixels)
+            return replace(_move(perception, best, f"may hide the {target}", command), object_name=UNKNOWN)
         return None
     if result.stage == "perception" and perception.target_index is not None:  # seen, but its pose is unclear
         touching = _touching(perception, others, perception.target_index)
@@ -106,6 +115,14 @@ def _touching(perception: PerceptionResult, candidates: list[int], index: int, p
 
 def _highest(perception: PerceptionResult, candidates: list[int]) -> int:
     return max(candidates, key=lambda i: float(np.max(perception.proposals[i].points_world[:, 2])))
+
+
+def _unrecognised(perception: PerceptionResult, tried: list[Tried]) -> list[int]:
+    """Proposals other than the target recognised as no library object well enough to pick, not tried already."""
+    return [v.proposal_index for v in perception.verdicts
+            if v.proposal_index != perception.target_index and len(perception.proposals[v.proposal_index].points_world)
+            and (v.best_object == UNKNOWN or v.best_object_probability < MIN_RECOGNISED)
+            and not any(_same(perception.proposals[v.proposal_index].centroid_world, UNKNOWN, t) for t in tried)]
 
 
 def _same(centroid: NDArray[np.float64], name: str, tried: Tried) -> bool:

@@ -15,7 +15,7 @@ import numpy as np
 from numpy.typing import NDArray
 from scipy.spatial import cKDTree
 
-from saygrasp.app.actions import Action
+from saygrasp.app.actions import Action, words
 from saygrasp.app.pipeline import Pipeline
 from saygrasp.app.place import plan_pick_and_place
 from saygrasp.app.results import PipelineResult
@@ -70,10 +70,6 @@ def pinned_command(move: Move, library_names: list[str]) -> Command:
     at = tuple(float(c) for c in move.centroid[:3])
     target = NounPhrase(head=noun, object_names=names, grounding_scores=(1.0,) * len(names), words=noun, at=at)
     return Command(action="pick", target=target, text=f"pick up the {noun}")
-
-
-def words(name: str) -> str:
-    return name.replace("_", " ")
 
 
 def set_aside(pipeline: Pipeline, driver: RobotDriver, frame: RGBDFrame, move: Move,

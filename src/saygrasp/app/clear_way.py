@@ -130,9 +130,9 @@ def _clear_once(pipeline: Pipeline, driver: RobotDriver, result: PipelineResult,
             frame = look()
             action = set_aside(pipeline, driver, frame, move, _away_points(result.perception, move), say,
                                refusals=refusals)
-        if action.status == "refused" and seen is not None and move.object_name != UNKNOWN:  # cannot be picked: push it
-            actions.append(action)
-            action = push_aside(pipeline, driver, seen, seen_in, move, say)
+            if action.status == "refused" and seen is not None:  # it cannot be picked: push it
+                actions.append(action)
+                action = push_aside(pipeline, driver, seen, seen_in, move, say)
         actions.append(action)
         if action.where is not None:
             tried.append((np.asarray(action.where), move.object_name, True))

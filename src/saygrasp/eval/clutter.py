@@ -133,7 +133,7 @@ def _turn(world: World, pipeline: Pipeline, target: str, text: str) -> tuple[dic
             "right_instance": score.right_instance, "chosen": score.chosen_instance, "lifted": score.lifted_instance
             if (score.lift_height or 0.0) >= LIFT_SUCCESS_HEIGHT else None, "target": target,
             "pose_fitness": None if pose is None else round(float(pose.fitness), 4),
-            "pose_shown": None if pose is None or pose.shown != pose.shown else round(float(pose.shown), 3),
+            "pose_shown": None if pose is None or np.isnan(pose.shown) else round(float(pose.shown), 3),
             "looks_like": looks_like, "timings": dict(result.timings),
             "actions": [a.to_dict() for a in result.actions]}
     return turn, score

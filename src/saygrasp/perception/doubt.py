@@ -3,6 +3,8 @@ the camera sees says it is something else."""
 
 from __future__ import annotations
 
+import math
+
 from saygrasp.core.command import Command
 from saygrasp.perception.grounding import UNKNOWN
 from saygrasp.perception.matching import MatchOutcome
@@ -39,7 +41,7 @@ def glimpsed(command: Command, verdict: ProposalVerdict, shown: float) -> bool:
     """Whether the candidate is too little of the named object to be taken for it (``MIN_SHOWN_UNRECOGNISED``):
     recognition takes it for something else and the view shows only a small part of the named model. A
     phrase that names no kind may mean any object, and one recognised as the named kind is known as that."""
-    if command.target.unlisted or verdict.best_object in command.target.object_names or shown != shown:
+    if command.target.unlisted or verdict.best_object in command.target.object_names or math.isnan(shown):
         return False
     return shown < MIN_SHOWN_UNRECOGNISED
 

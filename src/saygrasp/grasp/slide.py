@@ -61,6 +61,10 @@ AIM_PAST = 0.015
 # from square to the edge (a corner overhanging leaves no room for the hand: flat_objects, book).
 ROUND = 1.3
 TURN_GAIN = 3.0
+# deg: a pushed object's path strays from the pushes' line the further it goes (it turns, the fingers slip
+# along its side, each push is re-aimed from where it got to), so the way kept free for a slide widens by
+# this angle each side of it (a book's third push, 0.4 m on, ran into the apple set aside 0.14 m off the line)
+DRIFT_DEG = 10.0
 
 
 def slide_candidates(points: ArrayLike, others: ArrayLike, edges: tuple[TableEdge, ...], table_height: float,
@@ -216,6 +220,26 @@ def slide_blockers(points: ArrayLike, groups: list[Array], edges: tuple[TableEdg
                        or hand_in_the_way(hand, Q, gripper).any()):
             hits.append((float(np.min(np.linalg.norm(Q[:, :2] - centre, axis=1))), k))
     steps = np.arange(0.0, whole + STEP, STEP)
-    swept = np.concatenate([(xy[None] + steps[:, None, None] * push.direction).reshape(-1, 2), hand_way(hand, gripper)])
+    # The later pushes start off the object's middle by up to a quarter of its width, to turn it square to the
+    # edge (``slide_candidates``): the hand may come down anywhere in that band (a mug set aside just beside
+    # the first push's way blocked the third: flat_objects, book among others).
+    lateral = np.array([-push.direction[1], push.direction[0]])
+    band = 0.25 * float(np.ptp(xy @ lateral))
+    hands = [hand_way(replace(hand, start=hand.start + np.append(k * band * lateral, 0.0)), gripper) for k in (-1, 0, 1)]
+    swept = _drifting(np.concatenate([(xy[None] + steps[:, None, None] * push.direction).reshape(-1, 2), *hands]),
+                      hand.start[:2], push.direction)
     swept = np.unique(np.round(swept / STEP), axis=0) * STEP
     return [k for _, k in sorted(hits)], np.column_stack([swept, np.full(len(swept), table_height + 0.02)])
+
+
+def _drifting(way: Array, start: Array, direction: Array) -> Array:
+    """The table points ``way`` (K, 2) widened sideways by ``DRIFT_DEG`` each side of ``direction`` from
+    ``start`` on: where the slide's object and hand may go as it strays."""
+    lateral = np.array([-direction[1], direction[0]])
+    progress = np.clip((way - start) @ direction, 0.0, None)
+    reach = progress * np.tan(np.radians(DRIFT_DEG))
+    half = np.arange(0.0, float(reach.max()) + STEP, STEP)
+    shifts = np.concatenate([-half[:0:-1], half])  # 0 among them: the way itself is kept
+    keep = np.abs(shifts)[None, :] <= reach[:, None] + 1e-9
+    moved = way[:, None, :] + shifts[None, :, None] * lateral
+    return moved[keep]

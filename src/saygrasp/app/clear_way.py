@@ -27,7 +27,7 @@ from numpy.typing import NDArray
 
 from saygrasp.app.actions import Action
 from saygrasp.app.pipeline import Pipeline
-from saygrasp.app.next_move import SAME_PLACE, Tried, blocked, hemming, neighbours, next_move
+from saygrasp.app.next_move import SAME_PLACE, Tried, blocked, hemming, neighbours, next_move, unrecognised
 from saygrasp.app.next_move import target_name as _target_name
 from saygrasp.app.push_aside import push_aside
 from saygrasp.app.results import PipelineResult
@@ -115,7 +115,7 @@ def _clear_once(pipeline: Pipeline, driver: RobotDriver, result: PipelineResult,
         if (why or not config.move_others or counts["moved"] >= config.max_moves
                 or counts.get("slid", 0) >= MAX_SLIDES):
             return why
-        return _clear_slide(pipeline, driver, result, look, say, actions, tried, counts)
+        return _clear_slide(pipeline, driver, result, view, look, say, actions, tried, counts)
     inner: list[tuple[Move, PerceptionResult, RGBDFrame]] = []  # what hems in a neighbour that could not be moved
     while config.move_others and counts["moved"] < config.max_moves and counts["refused"] < config.max_moves:
         move, seen, seen_in = inner.pop() if inner else (next_move(result, pipeline.library, pipeline, tried),
@@ -174,30 +174,38 @@ def _slide_target(pipeline: Pipeline, driver: RobotDriver, result: PipelineResul
     perception = result.perception
     if counts.get("slid", 0) >= MAX_SLIDES or perception is None or perception.target is None:
         return ""
-    if not counts.get("slid"):  # once a request: would a slide lead anywhere? (a bowl upside down: no)
+    if not counts.get("slide_judged"):  # once a request: would a slide lead anywhere? (a bowl upside down: no)
+        counts["slide_judged"] = 1
         why_not = pointless_slide(pipeline, perception)
         if why_not:
             counts["slid"] = MAX_SLIDES  # and nothing is set aside to make way for a slide either
             actions.append(Action("slide", perception.target_object, slide_reason, "refused", why_not))
             return ""
-    counts["slid"] = counts.get("slid", 0) + 1
     action = slide_to_edge(pipeline, driver, perception, view, say)
     actions.append(action)
+    # Only pushes made count against the bound: a refused slide moved nothing, and what it leads to (a
+    # neighbour set aside to make way) has its own bound (``max_moves``).
+    counts["slid"] = counts.get("slid", 0) + (action.status != "refused")
     return "the scene changed" if action.status == "done" else ""
 
 
-def _clear_slide(pipeline: Pipeline, driver: RobotDriver, result: PipelineResult, look: Look, say: Announce,
-                 actions: list[Action], tried: list[Tried], counts: dict[str, int]) -> str:
-    """No clear way to the edge: set aside the neighbour in the way of the slide, off the slide's way, so that
-    the next view can slide it. Returns why to look again, or "" when nothing was moved."""
+def _clear_slide(pipeline: Pipeline, driver: RobotDriver, result: PipelineResult, view: RGBDFrame, look: Look,
+                 say: Announce, actions: list[Action], tried: list[Tried], counts: dict[str, int]) -> str:
+    """No clear way to the edge: set aside the neighbour in the way of the slide (push it, when it is not
+    recognised well enough to pick), off the slide's way, so that the next view can slide the target.
+    Returns why to look again, or "" when nothing was moved."""
     perception = result.perception
     blocker = None if perception is None else slide_blocker(pipeline, perception,
-                                                            neighbours(perception, pipeline.library, tried))
+                                                            neighbours(perception, pipeline.library, tried),
+                                                            unrecognised(perception, tried))
     if blocker is None:
         return ""
     move, way = blocker
     tried.append((move.centroid, move.object_name, False))
-    action = set_aside(pipeline, driver, look(), move, _away_points(perception, move), say, keep_free=way)
+    if move.object_name == UNKNOWN:  # an apple half hidden against a cereal box, taken for nothing sure
+        action = push_aside(pipeline, driver, perception, view, move, say, keep_free=way)
+    else:
+        action = set_aside(pipeline, driver, look(), move, _away_points(perception, move), say, keep_free=way)
     actions.append(action)
     if action.where is not None:
         tried.append((np.asarray(action.where), move.object_name, True))

@@ -91,7 +91,7 @@ def next_move(result: PipelineResult, library: ObjectLibrary, pipeline: Pipeline
             return _move(perception, best, f"may hide the {target}", command)
         # What recognition does not know well enough to pick may hide it too, and can still be pushed
         # (``clear_way`` only pushes a move of UNKNOWN): a cereal box seen edge-on past the pile's top.
-        unknown = [i for i in _unrecognised(perception, tried)
+        unknown = [i for i in unrecognised(perception, tried)
                    if _may_hide(perception, i, library, command) and i not in perception.glimpses]
         if unknown:
             best = max(unknown, key=lambda i: perception.proposals[i].n_pixels)
@@ -117,7 +117,7 @@ def _highest(perception: PerceptionResult, candidates: list[int]) -> int:
     return max(candidates, key=lambda i: float(np.max(perception.proposals[i].points_world[:, 2])))
 
 
-def _unrecognised(perception: PerceptionResult, tried: list[Tried]) -> list[int]:
+def unrecognised(perception: PerceptionResult, tried: list[Tried]) -> list[int]:
     """Proposals other than the target recognised as no library object well enough to pick, not tried already."""
     return [v.proposal_index for v in perception.verdicts
             if v.proposal_index != perception.target_index and len(perception.proposals[v.proposal_index].points_world)

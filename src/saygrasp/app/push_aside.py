@@ -35,9 +35,10 @@ OWN = 0.015
 
 
 def push_aside(pipeline: Pipeline, driver: RobotDriver, perception: PerceptionResult, frame: RGBDFrame,
-               move: Move, announce: Announce) -> Action:
-    """Push ``move``'s object (seen in ``perception``, the view of ``frame``) clear of where it is. The action:
-    done, refused (nothing moved) or failed (the arm moved and the push did not go through)."""
+               move: Move, announce: Announce, keep_free: NDArray[np.float64] | None = None) -> Action:
+    """Push ``move``'s object (seen in ``perception``, the view of ``frame``) clear of where it is, to end off
+    the table points ``keep_free`` (world; the way a target will slide). The action: done, refused (nothing
+    moved) or failed (the arm moved and the push did not go through)."""
     refuse = _refusal(move)
     if perception.table is None:
         return refuse("the table was not found in the view")
@@ -45,7 +46,7 @@ def push_aside(pipeline: Pipeline, driver: RobotDriver, perception: PerceptionRe
     scene_points = np.asarray(perception.scene_points_world, float).reshape(-1, 3)
     others = without(scene_points, own_column(points, scene_points))  # as the plan sees it (run_push)
     table = TableExtent.from_plane(perception.table)
-    pushes = push_candidates(points, others, table, pipeline.robot.gripper, pipeline.T_world_base[:2, 3])
+    pushes = push_candidates(points, others, table, pipeline.robot.gripper, pipeline.T_world_base[:2, 3], keep_free)
     if not pushes:
         return refuse(f"there is no room to push the {words(move.object_name)} clear of where it is")
     return run_push(pipeline, driver, perception, frame, move, pushes,

@@ -20,17 +20,20 @@ from saygrasp.app.set_aside import Announce, Move, words
 from saygrasp.core.camera import RGBDFrame
 from saygrasp.grasp.after_slide import grasp_after_slide
 from saygrasp.grasp.slide import overhangs_already, slide_blockers, slide_candidates
+from saygrasp.perception.grounding import UNKNOWN
 from saygrasp.perception.result import PerceptionResult
 from saygrasp.robot.driver import RobotDriver
 
 REASON = "it lies flat"
 
 
-def slide_blocker(pipeline: Pipeline, perception: PerceptionResult, candidates: list[int]
+def slide_blocker(pipeline: Pipeline, perception: PerceptionResult, candidates: list[int], unknown: list[int] = ()
                   ) -> tuple[Move, NDArray[np.float64]] | None:
-    """The neighbour (of the proposals ``candidates``) in the way of the slide the target would get with
-    nothing else on the table, as a set-aside, and the points of that slide's way (where it must not be
-    put down); None when none is in the way, or no slide would be possible anyway."""
+    """The neighbour (of the proposals ``candidates``, recognised, and ``unknown``, not recognised well
+    enough to pick: its move is of ``UNKNOWN``, only pushed) in the way of the slide the target would get
+    with nothing else on the table, and the points of that slide's way (where it must not be put down);
+    None when none is in the way, or no slide would be possible anyway."""
+    candidates = [*candidates, *unknown]
     table, target = perception.table, perception.target
     if table is None or target is None or not table.edges or not candidates:
         return None
@@ -41,7 +44,8 @@ def slide_blocker(pipeline: Pipeline, perception: PerceptionResult, candidates: 
         return None
     index = candidates[order[0]]
     verdict = next(v for v in perception.verdicts if v.proposal_index == index)
-    return Move(index, verdict.best_object, perception.proposals[index].centroid_world,
+    name = UNKNOWN if index in unknown else verdict.best_object
+    return Move(index, name, perception.proposals[index].centroid_world,
                 f"it is in the way of the {words(perception.target_object)}, which I must slide to the table's edge"), way
 
 

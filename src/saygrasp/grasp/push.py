@@ -41,6 +41,7 @@ MIN_OFFSET = 0.02  # m: an object narrower than 8 cm across the push is pushed t
 # m the hand keeps from other objects' seen points on its way down and along the stroke: the planner's
 # obstacles reach this far past the points they are made from (half a 2 cm column, its pad, its clearance)
 HAND_CLEARANCE = 0.016
+MAX_CLEAR_PUSH = 0.3  # m an object may be pushed to end clear of a way kept free (the arm moves it no further)
 
 
 def push_height(points: Array, table_height: float, gripper: GripperGeometry) -> float | None:
@@ -53,9 +54,11 @@ def push_height(points: Array, table_height: float, gripper: GripperGeometry) ->
 
 
 def push_candidates(points: ArrayLike, others: ArrayLike, table: TableExtent, gripper: GripperGeometry,
-                    base_xy: ArrayLike = (0.0, 0.0)) -> list[Push]:
+                    base_xy: ArrayLike = (0.0, 0.0), keep_free: ArrayLike | None = None) -> list[Push]:
     """The pushes that slide the object (its observed ``points``, world) clear of its place without hitting
-    ``others`` (every other point seen, world), best first; empty when none does (or it is too flat)."""
+    ``others`` (every other point seen, world), best first; empty when none does (or it is too flat).
+    ``keep_free``: table points (world) it must also end clear of (the way another object will slide),
+    pushed on up to ``MAX_CLEAR_PUSH`` for that."""
     P = np.asarray(points, float).reshape(-1, 3)
     P = P[np.isfinite(P).all(axis=1)]
     if len(P) == 0:
@@ -70,12 +73,18 @@ def push_candidates(points: ArrayLike, others: ArrayLike, table: TableExtent, gr
     touching = inside_convex(Q, footprint_outline(xy), -CLEARANCE) if len(Q) else np.zeros(0, bool)
     centre = 0.5 * (xy.min(axis=0) + xy.max(axis=0))
     behind = gripper.palm_half_extents[0] + STANDOFF  # from the TCP to the object's back at the start
+    kept = np.zeros((0, 3)) if keep_free is None else np.asarray(keep_free, float).reshape(-1, 3)
+    free = cKDTree(kept[:, :2]) if len(kept) else None
     found = []
     for angle in np.linspace(0.0, 2 * np.pi, DIRECTIONS, endpoint=False):
         d = np.array([np.cos(angle), np.sin(angle)])
         lateral = np.array([-d[1], d[0]])
         along = (xy - centre) @ d
         slide = float(np.ptp(along)) + PAST
+        if free is not None:
+            slide = _clear_of(xy, d, slide, free)
+            if slide is None:
+                continue
         across = (xy - centre) @ lateral
         if len(Q) and runs_into(xy, Q, d, slide, touching):
             continue
@@ -100,6 +109,16 @@ def push_candidates(points: ArrayLike, others: ArrayLike, table: TableExtent, gr
                 np.array([end_xy[0], end_xy[1], float(np.median(P[:, 2]))]), room, float(P[:, 2].max()))))
     found.sort(key=lambda f: (-min(f[1].room, ROOMY), f[1].travel, f[0]))
     return [push for _, push in found]
+
+
+def _clear_of(xy: Array, d: Array, shortest: float, kept: cKDTree) -> float | None:
+    """The shortest push (m, from ``shortest`` on, up to ``MAX_CLEAR_PUSH``) along ``d`` after which the
+    footprint ``xy`` keeps ``CLEARANCE`` from the points of ``kept``; None when none does."""
+    lengths = np.arange(shortest, max(shortest, MAX_CLEAR_PUSH) + 1e-9, STEP)
+    moved = xy[None] + lengths[:, None, None] * d
+    gaps = kept.query(moved.reshape(-1, 2), distance_upper_bound=CLEARANCE)[0].reshape(len(lengths), -1)
+    clear = ~np.isfinite(gaps).any(axis=1)
+    return float(lengths[np.argmax(clear)]) if clear.any() else None
 
 
 def hand_in_the_way(push: Push, others: Array, gripper: GripperGeometry) -> NDArray[np.bool_]:

@@ -1,6 +1,6 @@
 """Pushing one object out of the way when it cannot be picked up itself (a cereal box lying flat is wider
 than the hand opens): slide it along the table with the closed fingers, clear of the place it took and of
-everything else seen, saying so first.
+everything else seen, saying so first; where there is no room for that, off half of its place.
 
 Planned from the view the object was chosen in (its observed points, the rest of the scene, the table
 outline; ``grasp/push.py`` chooses the push, ``robot/push.py`` plans and runs it). Nothing here reads the
@@ -32,6 +32,9 @@ from saygrasp.robot.push import PushPlan, execute_push, plan_push
 
 # Scene points this close to the object's (m) are its own, not something it could be pushed into.
 OWN = 0.015
+# Of its own length an object is pushed when there is no room to push it clear of its place (a cereal box
+# lying flat in a heap, over what the request asks for: there is seldom room for all of its 27 cm).
+PART_SHARE = 0.5
 
 
 def push_aside(pipeline: Pipeline, driver: RobotDriver, perception: PerceptionResult, frame: RGBDFrame,
@@ -47,6 +50,9 @@ def push_aside(pipeline: Pipeline, driver: RobotDriver, perception: PerceptionRe
     others = without(scene_points, own_column(points, scene_points))  # as the plan sees it (run_push)
     table = TableExtent.from_plane(perception.table)
     pushes = push_candidates(points, others, table, pipeline.robot.gripper, pipeline.T_world_base[:2, 3], keep_free)
+    if not pushes:  # no room to push it clear of its whole place: off part of it (what it hides or hems may show)
+        pushes = push_candidates(points, others, table, pipeline.robot.gripper, pipeline.T_world_base[:2, 3],
+                                 keep_free, share=PART_SHARE)
     if not pushes:
         return refuse(f"there is no room to push the {words(move.object_name)} clear of where it is")
     return run_push(pipeline, driver, perception, frame, move, pushes,

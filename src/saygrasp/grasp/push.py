@@ -54,11 +54,13 @@ def push_height(points: Array, table_height: float, gripper: GripperGeometry) ->
 
 
 def push_candidates(points: ArrayLike, others: ArrayLike, table: TableExtent, gripper: GripperGeometry,
-                    base_xy: ArrayLike = (0.0, 0.0), keep_free: ArrayLike | None = None) -> list[Push]:
+                    base_xy: ArrayLike = (0.0, 0.0), keep_free: ArrayLike | None = None, share: float = 1.0
+                    ) -> list[Push]:
     """The pushes that slide the object (its observed ``points``, world) clear of its place without hitting
     ``others`` (every other point seen, world), best first; empty when none does (or it is too flat).
     ``keep_free``: table points (world) it must also end clear of (the way another object will slide),
-    pushed on up to ``MAX_CLEAR_PUSH`` for that."""
+    pushed on up to ``MAX_CLEAR_PUSH`` for that. ``share``: of its own length it is pushed (less than 1:
+    off part of its place only)."""
     P = np.asarray(points, float).reshape(-1, 3)
     P = P[np.isfinite(P).all(axis=1)]
     if len(P) == 0:
@@ -80,7 +82,7 @@ def push_candidates(points: ArrayLike, others: ArrayLike, table: TableExtent, gr
         d = np.array([np.cos(angle), np.sin(angle)])
         lateral = np.array([-d[1], d[0]])
         along = (xy - centre) @ d
-        slide = float(np.ptp(along)) + PAST
+        slide = share * float(np.ptp(along)) + PAST
         if free is not None:
             slide = _clear_of(xy, d, slide, free)
             if slide is None:

@@ -89,6 +89,36 @@ def test_something_too_flat_for_the_fingertips_is_not_pushed():
     assert push_candidates(phone, np.zeros((0, 3)), TABLE, PANDA_HAND) == []
 
 
+def test_with_no_room_to_push_it_clear_of_its_place_it_can_be_pushed_off_half_of_it():
+    box = _box((0.5, 0.0), (0.10, 0.10, 0.06))
+    walls = np.vstack([_box((0.5, 0.12), (0.4, 0.04, 0.06)), _box((0.5, -0.12), (0.4, 0.04, 0.06)),
+                       _box((0.62, 0.0), (0.04, 0.28, 0.06)),
+                       _box((0.32, 0.0), (0.04, 0.28, 0.06))])  # 11 cm of room toward the robot
+    assert push_candidates(box, walls, TABLE, PANDA_HAND) == []  # its own length and 3 cm: 13 cm
+    half = push_candidates(box, walls, TABLE, PANDA_HAND, share=0.5)
+    assert half and _directions(half) <= {180}
+    for p in half:
+        assert p.end_centre[0] == pytest.approx(0.5 - 0.05 - PAST, abs=0.006)  # half its length and 3 cm
+
+
+def test_a_push_kept_off_a_way_goes_on_until_the_object_is_clear_of_it_or_is_not_offered():
+    apple = _box((0.45, -0.2), (0.07, 0.07, 0.07))
+    free = push_candidates(apple, np.zeros((0, 3)), TABLE, PANDA_HAND)
+    # A way 0.1 m wide along x through where the apple would end pushed its own length toward -y or +y.
+    xs, ys = np.meshgrid(np.arange(0.3, 0.6, 0.01), np.arange(-0.35, -0.05, 0.01))
+    way = np.column_stack([xs.ravel(), ys.ravel(), np.full(xs.size, 0.02)])
+    kept = push_candidates(apple, np.zeros((0, 3)), TABLE, PANDA_HAND, keep_free=way)
+    assert kept and len(kept) < len(free)
+    for p in kept:
+        moved = apple[:, :2] + (p.end_centre[:2] - 0.5 * (apple[:, :2].min(axis=0) + apple[:, :2].max(axis=0)))
+        gap = np.min(np.linalg.norm(moved[:, None] - way[None, :, :2], axis=2))
+        assert gap >= CLEARANCE - 1e-6  # it ends clear of the way
+    assert max(p.travel for p in kept) > max(p.travel for p in free)  # pushed on further than its own length
+    gx, gy = np.meshgrid(np.arange(-0.2, 0.9, 0.01), np.arange(-0.6, 0.6, 0.01))
+    everywhere = np.column_stack([gx.ravel(), gy.ravel(), np.zeros(gx.size)])
+    assert push_candidates(apple, np.zeros((0, 3)), TABLE, PANDA_HAND, keep_free=everywhere) == []
+
+
 @pytest.mark.slow
 def test_a_flat_cereal_box_is_pushed_where_the_plan_said_and_the_arm_ends_clear_of_it():
     library = ObjectLibrary.builtin()

@@ -301,6 +301,28 @@ def test_a_neighbour_where_the_hand_comes_down_for_the_slide_stops_it_and_is_nam
     assert np.min(np.linalg.norm(way[:, :2] - can[:, :2].mean(axis=0), axis=1)) < 0.01
 
 
+def test_the_way_kept_free_for_a_slide_covers_the_later_pushes_hands_and_widens_as_the_object_strays():
+    # A book far from the edge needs several pushes, each re-aimed from where the last left it, off its
+    # middle to turn it: what is set aside just beside the first push's line can block a later one (the
+    # third push ran into the apple set aside 0.14 m off the line: flat_objects, book among others).
+    book = _footprint(0.15, -0.1)
+    free = slide_candidates(book, np.zeros((0, 3)), (EDGE,), 0.0, HULL, PANDA_HAND)
+    order, way = slide_blockers(book, [], (EDGE,), 0.0, HULL, PANDA_HAND)
+    assert order == [] and free
+    d, start = free[0].direction, free[0].start[:2]
+    lateral = np.array([-d[1], d[0]])
+    rel = way[:, :2] - start
+    along, across = rel @ d, np.abs(rel @ lateral)
+    palm = PANDA_HAND.palm_half_extents[1]
+    near, far = along < 0.05, along > 0.5
+    assert near.any() and far.any()
+    # Wider than one palm from the start (the later hands start off the middle), and wider still far on.
+    assert across[near].max() > palm + 0.03
+    assert across[far].max() > across[near].max() + 0.5 * np.tan(np.radians(5.0))
+    # but not without bound: beyond the palm, the turning band and the drift, nothing is kept
+    assert across.max() < palm + 0.05 + 0.9 * np.tan(np.radians(15.0))
+
+
 @pytest.mark.slow
 def test_a_book_lying_flat_in_the_middle_is_slid_to_the_edge_and_lifted(library):
     from saygrasp.app.config import PipelineConfig
@@ -320,6 +342,37 @@ def test_a_book_lying_flat_in_the_middle_is_slid_to_the_edge_and_lifted(library)
     assert result.status == "success", (result.reason, [a.sentence() for a in result.actions])
     assert slides and all(a.status == "done" for a in slides) and result.plan.grasp.kind == "edge"
     # Scored by ground truth: lifted, and the right object, though it was slid away from where it was first seen.
+    assert judge.score.grasp_success and judge.score.right_instance
+
+
+AMONG_OTHERS = [{"name": "apple", "colour": "green", "position": [0.40, -0.22]},
+                {"name": "can", "colour": "red", "position": [0.62, 0.22]},
+                {"name": "mug", "colour": "white", "position": [0.36, 0.20], "yaw_deg": 90}]
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("robot, target, say", [
+    ("panda", {"name": "book", "colour": "red", "position": [0.5, 0.0], "yaw_deg": 20}, "pick up the red book"),
+    ("ur5e", {"name": "cereal_box", "colour": "yellow", "position": [0.5, 0.0], "quat_wxyz": [0.7071068, 0.7071068, 0, 0]},
+     "pick up the yellow cereal box")])
+def test_a_flat_target_among_others_is_slid_past_what_is_moved_out_of_its_way_and_lifted(library, robot, target, say):
+    # flat_objects: the book's slide to the side edge takes four pushes, past three objects set aside
+    # beside its way (the first ones were put down where a later push's hand went); the cereal box's
+    # slide is blocked by the apple half hidden against it, which recognition does not know.
+    from saygrasp.app.config import PipelineConfig
+    from saygrasp.app.pipeline import Pipeline
+    from saygrasp.app.sim_run import run_episode
+    from saygrasp.eval.episode import GroundTruthJudge
+
+    def pipeline(world):
+        return Pipeline(library, world.robot, PipelineConfig(slide_flat=True), T_world_base=world.scene.robot.T_world_base)
+
+    scene = {"robot": {"name": robot}, "objects": [{**target, "instance": "target"}, *AMONG_OTHERS]}
+    judge = GroundTruthJudge("target")
+    result = run_episode(scene, say=say, library=library, pipeline_factory=pipeline, judge=judge)
+    done = [a.kind for a in result.actions if a.status == "done" and a.kind != "look"]
+    assert result.status == "success", (result.reason, [a.sentence() for a in result.actions])
+    assert done.count("slide") >= 2 and done.count("set_aside") + done.count("push") >= 1, done
     assert judge.score.grasp_success and judge.score.right_instance
 
 

@@ -34,7 +34,7 @@ from saygrasp.app.results import PipelineResult
 from saygrasp.app.retry import failed_grasp_of, not_where_put, put_down, where_it_was
 from saygrasp.app.set_aside import Announce, Move, set_aside, words
 from saygrasp.app.slide_to_edge import REASON as slide_reason
-from saygrasp.app.slide_to_edge import pointless_slide, slide_blocker, slide_to_edge
+from saygrasp.app.slide_to_edge import pointless_slide, reposition_for_slide, slide_blocker, slide_to_edge
 from saygrasp.core.camera import RGBDFrame
 from saygrasp.core.errors import SaygraspError
 from saygrasp.core.table_edge import TableEdge
@@ -112,10 +112,11 @@ def _clear_once(pipeline: Pipeline, driver: RobotDriver, result: PipelineResult,
     config = pipeline.config
     if config.slide_flat and _flat(result, pipeline):  # the target lies flat: over the table's edge
         why = _slide_target(pipeline, driver, result, view, say, actions, counts)
-        if (why or not config.move_others or counts["moved"] >= config.max_moves
-                or counts.get("slid", 0) >= MAX_SLIDES):
+        if why or counts.get("slid", 0) >= MAX_SLIDES:
             return why
-        return _clear_slide(pipeline, driver, result, view, look, say, actions, tried, counts)
+        if config.move_others and counts["moved"] < config.max_moves:
+            why = _clear_slide(pipeline, driver, result, view, look, say, actions, tried, counts)
+        return why or _reposition(pipeline, driver, result, view, say, actions, counts)
     inner: list[tuple[Move, PerceptionResult, RGBDFrame]] = []  # what hems in a neighbour that could not be moved
     while config.move_others and counts["moved"] < config.max_moves and counts["refused"] < config.max_moves:
         move, seen, seen_in = inner.pop() if inner else (next_move(result, pipeline.library, pipeline, tried),
@@ -210,6 +211,20 @@ def _clear_slide(pipeline: Pipeline, driver: RobotDriver, result: PipelineResult
     if action.where is not None:
         tried.append((np.asarray(action.where), move.object_name, True))
     counts["moved" if action.status != "refused" else "refused"] += 1
+    return "the scene changed" if action.status == "done" else ""
+
+
+def _reposition(pipeline: Pipeline, driver: RobotDriver, result: PipelineResult, view: RGBDFrame, say: Announce,
+                actions: list[Action], counts: dict[str, int]) -> str:
+    """No slide of the flat target can start where it lies, and nothing moved out of its way helps: push it
+    to where one can (once a request; ``reposition_for_slide``). Returns why to look again, or ""."""
+    perception = result.perception
+    if counts.get("repositioned") or perception is None or perception.target is None or perception.table is None:
+        return ""
+    counts["repositioned"] = 1
+    action = reposition_for_slide(pipeline, driver, perception, view, say)
+    actions.append(action)
+    counts["slid"] = counts.get("slid", 0) + (action.status != "refused")
     return "the scene changed" if action.status == "done" else ""
 
 

@@ -15,10 +15,12 @@ from numpy.typing import NDArray
 
 from saygrasp.app.actions import Action
 from saygrasp.app.pipeline import Pipeline
-from saygrasp.app.push_aside import own_column, run_push, without
+from saygrasp.app.push_aside import PART_SHARE, own_column, run_push, without
 from saygrasp.app.set_aside import Announce, Move, words
 from saygrasp.core.camera import RGBDFrame
 from saygrasp.grasp.after_slide import grasp_after_slide
+from saygrasp.grasp.placement import TableExtent
+from saygrasp.grasp.push import push_candidates
 from saygrasp.grasp.slide import overhangs_already, slide_blockers, slide_candidates
 from saygrasp.perception.grounding import UNKNOWN
 from saygrasp.perception.result import PerceptionResult
@@ -90,3 +92,38 @@ def slide_to_edge(pipeline: Pipeline, driver: RobotDriver, perception: Perceptio
                     lambda side: (f"the {words(move.object_name)} lies flat and my hand cannot take it from above; "
                                   f"I will slide it {side} until it overhangs the table's edge, and take it there"),
                     announce, kind="slide", back=True)  # the next view must see the edge, not the arm
+
+
+def reposition_for_slide(pipeline: Pipeline, driver: RobotDriver, perception: PerceptionResult, frame: RGBDFrame,
+                         announce: Announce) -> Action:
+    """Push the perceived target, lying flat where no slide to the edge can start (its way there blocked by
+    what cannot be moved, or the push would start or end out of reach), to where one can: a push it can make
+    now (``grasp.push.push_candidates``, off its whole place, else half of it) after which a slide would be
+    clear of everything seen. The action is a ``slide`` (it counts against the slides' bound); refused when no
+    push leads to one."""
+    assert perception.target is not None and perception.table is not None
+    move = Move(perception.target_index, perception.target_object, perception.target.centroid_world, REASON)
+    table, gripper, base = perception.table, pipeline.robot.gripper, pipeline.T_world_base[:2, 3]
+    points = perception.target.points_world
+    scene_points = np.asarray(perception.scene_points_world, float).reshape(-1, 3)
+    others = without(scene_points, own_column(points, scene_points))
+    extent = TableExtent.from_plane(table)
+    xy = points[:, :2]
+    centre = 0.5 * (xy.min(axis=0) + xy.max(axis=0))
+    leads = []
+    for share in (1.0, PART_SHARE):
+        for push in push_candidates(points, others, extent, gripper, base, share=share):
+            moved = points + np.append(push.end_centre[:2] - centre, 0.0)
+            if slide_candidates(moved, others, table.edges, table.height, table.hull_xy, gripper, base):
+                leads.append(push)
+        if leads:
+            break
+    if not leads:
+        return Action("slide", move.object_name, REASON, "refused",
+                      f"there is no clear way to slide the {words(move.object_name)} over the table's edge, "
+                      "nor to push it where there would be one")
+    return run_push(pipeline, driver, perception, frame, move, leads,
+                    lambda side: (f"the {words(move.object_name)} lies flat and my hand cannot take it from above, "
+                                  f"nor slide it to the table's edge from here; I will push it {side} first"),
+                    announce, kind="slide", back=True)
+

@@ -345,6 +345,32 @@ def test_a_book_lying_flat_in_the_middle_is_slid_to_the_edge_and_lifted(library)
     assert judge.score.grasp_success and judge.score.right_instance
 
 
+def test_a_flat_object_no_slide_can_start_from_is_first_pushed_to_where_one_can():
+    # Beside the +y edge but well past the end of its seen stretch (to x = 0.36): a slide from here would be
+    # aimed more than MAX_AIM_DEG off the edge's normal, or start out of reach.
+    from saygrasp.grasp.placement import TableExtent
+    from saygrasp.grasp.slide import pushes_toward_a_slide
+
+    book = _footprint(0.5, 0.38)
+    table = TableExtent(0.0, (-0.2, 0.9), (-0.6, 0.6), HULL)
+    assert slide_candidates(book, np.zeros((0, 3)), (EDGE,), 0.0, HULL, PANDA_HAND) == []
+    leads = pushes_toward_a_slide(book, np.zeros((0, 3)), table, (EDGE,), PANDA_HAND)
+    assert leads and leads[0].direction[0] < -0.9  # toward the robot, beside the edge's seen stretch
+    centre = 0.5 * (book[:, :2].min(axis=0) + book[:, :2].max(axis=0))
+    for push in leads:
+        moved = book + np.append(push.end_centre[:2] - centre, 0.0)
+        assert slide_candidates(moved, np.zeros((0, 3)), (EDGE,), 0.0, HULL, PANDA_HAND)
+    # A wall 3.5 cm behind it: no push toward the robot, and whatever leads elsewhere slides clear of the wall.
+    wall = np.array([[x, y, z] for x in (0.38, 0.39) for y in np.arange(0.1, 0.6, 0.01) for z in (0.02, 0.08)])
+    for push in pushes_toward_a_slide(book, wall, table, (EDGE,), PANDA_HAND):
+        assert push.direction[0] > -0.5
+        moved = book + np.append(push.end_centre[:2] - centre, 0.0)
+        assert slide_candidates(moved, wall, (EDGE,), 0.0, HULL, PANDA_HAND)
+    enclosed = np.vstack([wall, wall + [0.24, 0.0, 0.0],
+                          [[x, y, z] for x in np.arange(0.38, 0.64, 0.01) for y in (0.23, 0.24, 0.53, 0.54) for z in (0.02, 0.08)]])
+    assert pushes_toward_a_slide(book, enclosed, table, (EDGE,), PANDA_HAND) == []
+
+
 AMONG_OTHERS = [{"name": "apple", "colour": "green", "position": [0.40, -0.22]},
                 {"name": "can", "colour": "red", "position": [0.62, 0.22]},
                 {"name": "mug", "colour": "white", "position": [0.36, 0.20], "yaw_deg": 90}]

@@ -20,8 +20,7 @@ from saygrasp.app.set_aside import Announce, Move, words
 from saygrasp.core.camera import RGBDFrame
 from saygrasp.grasp.after_slide import grasp_after_slide
 from saygrasp.grasp.placement import TableExtent
-from saygrasp.grasp.push import push_candidates
-from saygrasp.grasp.slide import overhangs_already, slide_blockers, slide_candidates
+from saygrasp.grasp.slide import overhangs_already, pushes_toward_a_slide, slide_blockers, slide_candidates
 from saygrasp.perception.grounding import UNKNOWN
 from saygrasp.perception.result import PerceptionResult
 from saygrasp.robot.driver import RobotDriver
@@ -107,17 +106,8 @@ def reposition_for_slide(pipeline: Pipeline, driver: RobotDriver, perception: Pe
     points = perception.target.points_world
     scene_points = np.asarray(perception.scene_points_world, float).reshape(-1, 3)
     others = without(scene_points, own_column(points, scene_points))
-    extent = TableExtent.from_plane(table)
-    xy = points[:, :2]
-    centre = 0.5 * (xy.min(axis=0) + xy.max(axis=0))
-    leads = []
-    for share in (1.0, PART_SHARE):
-        for push in push_candidates(points, others, extent, gripper, base, share=share):
-            moved = points + np.append(push.end_centre[:2] - centre, 0.0)
-            if slide_candidates(moved, others, table.edges, table.height, table.hull_xy, gripper, base):
-                leads.append(push)
-        if leads:
-            break
+    leads = pushes_toward_a_slide(points, others, TableExtent.from_plane(table), table.edges, gripper, base,
+                                  shares=(1.0, PART_SHARE))
     if not leads:
         return Action("slide", move.object_name, REASON, "refused",
                       f"there is no clear way to slide the {words(move.object_name)} over the table's edge, "

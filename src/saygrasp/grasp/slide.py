@@ -29,7 +29,7 @@ from saygrasp.core.table_edge import TableEdge
 from saygrasp.grasp.collision import voxel_downsample
 from saygrasp.grasp.edge import END_MARGIN, level_overhang
 from saygrasp.grasp.options import GraspOptions
-from saygrasp.grasp.placement import inside_convex
+from saygrasp.grasp.placement import TableExtent, inside_convex
 from saygrasp.grasp.push import (
     CLEARANCE,
     REACH,
@@ -40,6 +40,7 @@ from saygrasp.grasp.push import (
     footprint_outline,
     hand_in_the_way,
     hand_way,
+    push_candidates,
     push_height,
     runs_into,
 )
@@ -122,6 +123,27 @@ def slide_candidates(points: ArrayLike, others: ArrayLike, edges: tuple[TableEdg
             found.append(push)
     found.sort(key=lambda p: p.travel)
     return found
+
+
+def pushes_toward_a_slide(points: ArrayLike, others: ArrayLike, table: TableExtent, edges: tuple[TableEdge, ...],
+                          gripper: GripperGeometry, base_xy: ArrayLike = (0.0, 0.0), shares: tuple[float, ...] = (1.0,)
+                          ) -> list[Push]:
+    """The pushes of the object (``grasp.push.push_candidates``, of each share of its length in turn until
+    some qualify) after which a slide toward the nearest seen edge would be clear of ``others``: for an
+    object no slide can start from where it lies (too far along the edge's seen stretch, its way there
+    blocked), best first."""
+    P = np.asarray(points, float).reshape(-1, 3)
+    P = P[np.isfinite(P).all(axis=1)]
+    if len(P) == 0 or not edges or table.hull_xy is None:
+        return []
+    centre = 0.5 * (P[:, :2].min(axis=0) + P[:, :2].max(axis=0))
+    for share in shares:
+        leads = [push for push in push_candidates(P, others, table, gripper, base_xy, share=share)
+                 if slide_candidates(P + np.append(push.end_centre[:2] - centre, 0.0), others, edges, table.height,
+                                     table.hull_xy, gripper, base_xy)]
+        if leads:
+            return leads
+    return []
 
 
 def aimed_overhang(gripper: GripperGeometry) -> float:

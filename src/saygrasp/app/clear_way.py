@@ -6,7 +6,8 @@ refused: a neighbour in the way of the target's grasps, one that may hide it, on
 what hems in a neighbour that could not be picked), plus the target itself when it lies flat (lower than
 it is wide, its thickness fits the hand) and no grasp from above fits it with nothing in the way (a book
 wider than the hand opens; a phone whose top grasps all touch the table): it is slid over a seen edge of
-the table (``slide_to_edge.py``) and taken there.
+the table (``slide_to_edge.py``; what stands in the slide's way is set aside or pushed first, and where
+no slide can start the target is pushed to where one can) and taken there.
 
 Each set-aside is a normal pick (``set_aside.py``: its own perception, pose, grasps, motion plan) and a
 put-down beside the target, further away, said aloud before the arm moves. An object that cannot be picked

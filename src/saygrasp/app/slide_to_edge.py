@@ -1,7 +1,8 @@
 """Sliding the named object, lying flat where no grasp from above fits it (a book, a plate, a cereal box on
 its face, a phone in a pile), over a seen edge of the table, so that the next grasp can close across its
 thickness where it overhangs (``grasp/edge.py``). Said before the arm moves; not tried when no grasp would
-fit it there either (``grasp/after_slide.py``: a bowl upside down).
+fit it there either (``grasp/after_slide.py``: a bowl upside down). Where no slide can start from where it
+lies, it is first pushed to where one can (``reposition_for_slide``).
 
 Planned from the view the object was refused in (its observed points, the rest of the scene, the table's
 seen edges; ``grasp/slide.py`` chooses the push, ``robot/push.py`` plans and runs it). Nothing here reads
@@ -28,7 +29,8 @@ from saygrasp.robot.driver import RobotDriver
 REASON = "it lies flat"
 
 
-def slide_blocker(pipeline: Pipeline, perception: PerceptionResult, candidates: list[int], unknown: list[int] = ()
+def slide_blocker(pipeline: Pipeline, perception: PerceptionResult, candidates: list[int],
+                  unknown: tuple[int, ...] | list[int] = ()
                   ) -> tuple[Move, NDArray[np.float64]] | None:
     """The neighbour (of the proposals ``candidates``, recognised, and ``unknown``, not recognised well
     enough to pick: its move is of ``UNKNOWN``, only pushed) in the way of the slide the target would get
@@ -116,4 +118,3 @@ def reposition_for_slide(pipeline: Pipeline, driver: RobotDriver, perception: Pe
                     lambda side: (f"the {words(move.object_name)} lies flat and my hand cannot take it from above, "
                                   f"nor slide it to the table's edge from here; I will push it {side} first"),
                     announce, kind="slide", back=True)
-

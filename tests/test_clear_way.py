@@ -388,6 +388,12 @@ def test_a_search_with_nothing_recognised_that_may_hide_the_target_pushes_what_i
     assert words(UNKNOWN) == "object"
     move = next_move(result("cereal_box", 0.9), library, pipeline, [])  # recognised: set aside as itself
     assert move is not None and move.object_name == "cereal_box"
+    # With nothing recognised at all on the table, the one recognition does not know is offered all the same.
+    alone = result(UNKNOWN, 0.1)
+    alone.perception.proposals = [big]
+    alone.perception.verdicts = [SimpleNamespace(proposal_index=0, best_object=UNKNOWN, best_object_probability=0.1)]
+    move = next_move(alone, library, pipeline, [])
+    assert move is not None and move.proposal_index == 0 and move.object_name == UNKNOWN
 
 
 def test_an_object_recognition_does_not_know_is_pushed_never_picked(monkeypatch):

@@ -69,10 +69,10 @@ def next_move(result: PipelineResult, library: ObjectLibrary, pipeline: Pipeline
         return None
     target = words(target_name(command, perception))
     others = neighbours(perception, library, tried)
-    if not others:
-        return None
     in_way = blocked(result)
     if in_way is not None:
+        if not others:
+            return None
         alone, total = blocking_counts(in_way, pipeline.robot.gripper,
                                        [perception.proposals[i].points_world for i in others])
         best = max(range(len(others)), key=lambda k: (alone[k], total[k]))

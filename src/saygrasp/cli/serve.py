@@ -26,6 +26,20 @@ from saygrasp.web.app import create_app
 from saygrasp.web.engine import Engine
 
 EXIT_INTERRUPTED = 130
+
+
+class _Server(uvicorn.Server):
+    """uvicorn's server, noting the signals that stopped it: after a graceful shutdown it re-raises them to
+    the handler it found, and under ``asyncio.run`` that is asyncio's, which can end the run without a
+    KeyboardInterrupt (Ctrl-C then exited 0: the browser test, once in CI)."""
+
+    def __init__(self, config: uvicorn.Config) -> None:
+        super().__init__(config)
+        self.stopped_by: list[int] = []
+
+    def handle_exit(self, sig: int, frame) -> None:
+        self.stopped_by.append(sig)
+        super().handle_exit(sig, frame)
 LOCAL_HOSTS = frozenset({"127.0.0.1", "localhost", "::1"})
 
 
@@ -104,7 +118,10 @@ def _cmd_serve(args: argparse.Namespace) -> int:
         # uvicorn re-raises the signal that stopped it: SIGINT as KeyboardInterrupt (below), SIGTERM
         # as this exit, so that the arm is halted and the upload folder removed either way.
         signal.signal(signal.SIGTERM, lambda *_: sys.exit(128 + signal.SIGTERM))
-        uvicorn.Server(config).run(sockets=[sock])
+        server = _Server(config)
+        server.run(sockets=[sock])
+        if signal.SIGINT in server.stopped_by:  # handed back to asyncio's own handler, which may end quietly
+            raise KeyboardInterrupt
     except KeyboardInterrupt:
         engine.stop()
         print("interrupted: the arm is stopped", file=sys.stderr)

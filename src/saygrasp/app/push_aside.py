@@ -46,8 +46,7 @@ def push_aside(pipeline: Pipeline, driver: RobotDriver, perception: PerceptionRe
     if perception.table is None:
         return refuse("the table was not found in the view")
     points = perception.proposals[move.proposal_index].points_world
-    scene_points = np.asarray(perception.scene_points_world, float).reshape(-1, 3)
-    others = without(scene_points, own_column(points, scene_points))  # as the plan sees it (run_push)
+    others = seen_around(perception, points)  # as the plan sees it (run_push)
     table = TableExtent.from_plane(perception.table)
     pushes = push_candidates(points, others, table, pipeline.robot.gripper, pipeline.T_world_base[:2, 3], keep_free)
     if not pushes:  # no room to push it clear of its whole place: off part of it (what it hides or hems may show)
@@ -101,6 +100,13 @@ def run_push(pipeline: Pipeline, driver: RobotDriver, perception: PerceptionResu
 
 def _refusal(move: Move, kind: str = "push") -> Callable[[str], Action]:
     return lambda why: Action(kind, move.object_name, move.reason, "refused", why)
+
+
+def seen_around(perception: PerceptionResult, points: NDArray[np.float64]) -> NDArray[np.float64]:
+    """The scene points seen besides the object of ``points`` and its ``own_column``: what pushing it must
+    keep clear of."""
+    scene_points = np.asarray(perception.scene_points_world, float).reshape(-1, 3)
+    return without(scene_points, own_column(points, scene_points))
 
 
 def own_column(points: NDArray[np.float64], scene_points: NDArray[np.float64]) -> NDArray[np.float64]:

@@ -16,7 +16,7 @@ from numpy.typing import NDArray
 
 from saygrasp.app.actions import Action
 from saygrasp.app.pipeline import Pipeline
-from saygrasp.app.push_aside import PART_SHARE, own_column, run_push, without
+from saygrasp.app.push_aside import PART_SHARE, run_push, seen_around
 from saygrasp.app.set_aside import Announce, Move, words
 from saygrasp.core.camera import RGBDFrame
 from saygrasp.grasp.after_slide import grasp_after_slide
@@ -78,10 +78,9 @@ def slide_to_edge(pipeline: Pipeline, driver: RobotDriver, perception: Perceptio
     if table is None or not table.edges:
         return refuse("I do not see an edge of the table to slide it to")
     points = perception.target.points_world
-    scene_points = np.asarray(perception.scene_points_world, float).reshape(-1, 3)
     # The lower part of its side faces, a few mm outside the top's outline, is its own, not in the way
     # (a cereal box on its face was never slid: its front face, left out of the mask, blocked every slide).
-    others = without(scene_points, own_column(points, scene_points))
+    others = seen_around(perception, points)
     pushes = slide_candidates(points, others, table.edges, table.height, table.hull_xy, pipeline.robot.gripper,
                               pipeline.T_world_base[:2, 3])
     if not pushes:
@@ -106,8 +105,7 @@ def reposition_for_slide(pipeline: Pipeline, driver: RobotDriver, perception: Pe
     move = Move(perception.target_index, perception.target_object, perception.target.centroid_world, REASON)
     table, gripper, base = perception.table, pipeline.robot.gripper, pipeline.T_world_base[:2, 3]
     points = perception.target.points_world
-    scene_points = np.asarray(perception.scene_points_world, float).reshape(-1, 3)
-    others = without(scene_points, own_column(points, scene_points))
+    others = seen_around(perception, points)
     leads = pushes_toward_a_slide(points, others, TableExtent.from_plane(table), table.edges, gripper, base,
                                   shares=(1.0, PART_SHARE))
     if not leads:

@@ -76,15 +76,15 @@ def push_candidates(points: ArrayLike, others: ArrayLike, table: TableExtent, gr
     centre = 0.5 * (xy.min(axis=0) + xy.max(axis=0))
     behind = gripper.palm_half_extents[0] + STANDOFF  # from the TCP to the object's back at the start
     kept = np.zeros((0, 3)) if keep_free is None else np.asarray(keep_free, float).reshape(-1, 3)
-    free = cKDTree(kept[:, :2]) if len(kept) else None
+    kept_tree = cKDTree(kept[:, :2]) if len(kept) else None
     found = []
     for angle in np.linspace(0.0, 2 * np.pi, DIRECTIONS, endpoint=False):
         d = np.array([np.cos(angle), np.sin(angle)])
         lateral = np.array([-d[1], d[0]])
         along = (xy - centre) @ d
         slide = share * float(np.ptp(along)) + PAST
-        if free is not None:
-            slide = _clear_of(xy, d, slide, free)
+        if kept_tree is not None:
+            slide = _clear_of(xy, d, slide, kept_tree)
             if slide is None:
                 continue
         across = (xy - centre) @ lateral
